@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(nprt VERSION 0.1.0 LANGUAGES CXX)
+
+# Modules link one way only (ARCHITECTURE.md): raster and preprocess know nothing of each other;
+# shading sits on both; reference on shading; app, tests and bench may link anything. Each module
+# exposes only its own include/ folder, so a wrong include fails to compile.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
+set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(cmake/nprt_options.cmake)
+include(cmake/nprt_dependencies.cmake)
+
+add_subdirectory(preprocess)
+#add_subdirectory(raster)
+add_subdirectory(app)
+#add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,50 @@
+// The `nprt` command line: one subcommand per job (ARCHITECTURE.md, "app").
+// Errors: every nprt::Error is printed once here as "nprt: error: ..." with exit status 1;
+// usage errors (CLI11) exit with status 2.
+
+#include "commands.hpp"
+
+#include "nprt/preprocess/error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#ifndef NPRT_VERSION
+#define NPRT_VERSION "0.0.0"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
+  app.set_version_flag("--version", "nprt " NPRT_VERSION);
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+
+  nprt::app::Commands commands;
+  nprt::app::addCommands(app, commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    std::unique_ptr<tbb::global_control> limit;
+    if (threads > 0)
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(threads));
+    return nprt::app::runCommand(app, commands,
+                                 threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  } catch (const nprt::Error& e) {
+    std::cerr << "nprt: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "nprt: error: out of memory\n";
+    return 1;
+  }
+}

@@ -1,0 +1,13 @@
+# Compile options every nprt target gets: warnings (errors in CI), and sanitizers when asked.
+add_library(nprt_options INTERFACE)
+target_compile_options(nprt_options INTERFACE -Wall -Wextra -Wpedantic)
+if(NPRT_WERROR)
+  target_compile_options(nprt_options INTERFACE -Werror)
+endif()
+if(NPRT_SANITIZE)
+  target_compile_options(nprt_options INTERFACE -fsanitize=${NPRT_SANITIZE} -fno-omit-frame-pointer
+                                                -fno-sanitize-recover=all)
+  target_link_options(nprt_options INTERFACE -fsanitize=${NPRT_SANITIZE})
+endif()
+# Release builds: the rasterizer is written to vectorise on the baseline ISA; -march is left to the
+# user (a binary built here must run on CI's machine and on the device machine alike).

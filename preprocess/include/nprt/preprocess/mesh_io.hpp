@@ -1,0 +1,36 @@
+#pragma once
+// Strict mesh readers: OFF, OBJ, PLY (ascii, binary little and big endian) and STL (ascii, binary).
+//
+// Why our own readers: measured on malformed files (ARCHITECTURE.md, "Notes on the Debian 12
+// packages"), OpenMesh 9 and assimp 5.2 each accept truncated files, NaN coordinates or
+// out-of-range indices, crash or hang on some, and neither keeps vertex order and count on its own.
+// These formats are small grammars; every reader here
+//  - keeps vertices in file order and indices as written (STL, which has no shared vertices, gets
+//    exactly equal positions merged in order of first appearance);
+//  - triangulates a polygon v0 v1 ... vn-1 as the fan (v0, vi, vi+1), the GL_TRIANGLE_FAN order,
+//    exact for the convex polygons these formats hold;
+//  - rejects, with file:line and what was expected: truncation, NaN or infinite coordinates,
+//    indices out of range, counts the file cannot hold (checked against its size before anything
+//    is allocated), text where numbers belong, no faces, only degenerate faces;
+//  - tolerates comments, CRLF, blank lines and the OFF header's edge count (ignored).
+
+#include "nprt/preprocess/mesh.hpp"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace nprt::preprocess {
+
+/// Reads a mesh, choosing the format by extension (.off .obj .ply .stl, any case). Throws FileError.
+Mesh readMesh(const std::filesystem::path& path);
+
+/// Reads a mesh from bytes already in memory; `name` is used in messages, `ext` chooses the format.
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext);
+
+/// Resolves `--mesh`: an existing path is taken as is; otherwise a name such as "horse" is looked up
+/// as NAME.{off,obj,ply,stl} in each folder of NPRT_MODEL_PATH (colon-separated), which defaults to
+/// "data/models:../shared/meshes" (relative to the working directory, then to the source tree).
+std::filesystem::path resolveMesh(const std::string& pathOrName);
+
+} // namespace nprt::preprocess

@@ -1,0 +1,63 @@
+#include "mesh_builder.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace nprt::preprocess::detail {
+
+void MeshBuilder::vertex(double x, double y, double z, std::size_t line) {
+  glm::vec3 p(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    throw FileError(mesh_.source, line,
+                    "expected finite vertex coordinates (single precision), vertex " +
+                        std::to_string(mesh_.positions.size()));
+  mesh_.positions.push_back(p);
+}
+
+void MeshBuilder::polygon(std::span<const std::int64_t> indices, std::size_t line) {
+  const auto n = static_cast<std::int64_t>(mesh_.positions.size());
+  if (indices.size() < 3)
+    throw FileError(mesh_.source, line,
+                    "expected a face of at least 3 vertices, found " + std::to_string(indices.size()));
+  for (std::int64_t i : indices)
+    if (i < 0 || i >= n)
+      throw FileError(mesh_.source, line,
+                      "expected vertex indices in [0, " + std::to_string(n - 1) + "], found " + std::to_string(i));
+  ++mesh_.inputFaces;
+  // Fan triangulation (v0, vi, vi+1): GL_TRIANGLE_FAN order, exact for convex polygons.
+  for (std::size_t k = 1; k + 1 < indices.size(); ++k) {
+    Triangle t{static_cast<Index>(indices[0]), static_cast<Index>(indices[k]), static_cast<Index>(indices[k + 1])};
+    bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    bool zeroArea = false;
+    if (!repeated) {
+      // Exactly zero area in double precision (collinear or coincident corners).
+      glm::dvec3 a(mesh_.positions[t[0]]), b(mesh_.positions[t[1]]), c(mesh_.positions[t[2]]);
+      glm::dvec3 cr = glm::cross(b - a, c - a);
+      zeroArea = cr.x == 0.0 && cr.y == 0.0 && cr.z == 0.0;
+    }
+    if (repeated || zeroArea)
+      ++mesh_.degenerateFaces;
+    else
+      mesh_.triangles.push_back(t);
+  }
+}
+
+Mesh MeshBuilder::finish() {
+  if (mesh_.inputFaces == 0) throw FileError(mesh_.source, 0, "expected at least one face, found none");
+  if (mesh_.triangles.empty())
+    throw FileError(mesh_.source, 0,
+                    "expected at least one non-degenerate face, found only " + std::to_string(mesh_.degenerateFaces) +
+                        " degenerate ones");
+  // Duplicates: same vertex set as an earlier triangle, in either orientation.
+  std::vector<Triangle> keys(mesh_.triangles);
+  for (Triangle& k : keys) std::sort(k.begin(), k.end());
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i] == keys[i - 1]) ++mesh_.duplicateFaces;
+  return std::move(mesh_);
+}
+
+} // namespace nprt::preprocess::detail

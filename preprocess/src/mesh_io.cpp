@@ -1,0 +1,74 @@
+#include "nprt/preprocess/mesh_io.hpp"
+
+#include "nprt/preprocess/error.hpp"
+#include "readers.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace nprt::preprocess {
+
+namespace fs = std::filesystem;
+
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext) {
+  std::string e(ext);
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!e.empty() && e.front() == '.') e.erase(0, 1);
+  if (e == "off") return detail::readOff(bytes, name);
+  if (e == "obj") return detail::readObj(bytes, name);
+  if (e == "ply") return detail::readPly(bytes, name);
+  if (e == "stl") return detail::readStl(bytes, name);
+  throw FileError(name, 0, "expected a mesh file ending in .off, .obj, .ply or .stl");
+}
+
+Mesh readMesh(const fs::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw FileError(name, 0, "expected a mesh file, found a directory");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw FileError(name, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw FileError(name, 0, "read error");
+  const std::string bytes = std::move(ss).str();
+  return readMeshFromMemory(bytes, name, path.extension().string());
+}
+
+fs::path resolveMesh(const std::string& pathOrName) {
+  std::error_code ec;
+  if (fs::exists(pathOrName, ec)) return pathOrName;
+  if (pathOrName.find('/') != std::string::npos || fs::path(pathOrName).has_extension())
+    throw FileError(pathOrName, 0, "no such file");
+  std::vector<fs::path> dirs;
+  const char* env = std::getenv("NPRT_MODEL_PATH");
+  if (env && *env) {
+    std::string s(env);
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t end = s.find(':', start);
+      if (end == std::string::npos) end = s.size();
+      if (end > start) dirs.emplace_back(s.substr(start, end - start));
+      start = end + 1;
+    }
+  } else {
+    dirs = {"data/models", "../shared/meshes"};
+#ifdef NPRT_SOURCE_DIR
+    dirs.emplace_back(fs::path(NPRT_SOURCE_DIR) / "data/models");
+    dirs.emplace_back(fs::path(NPRT_SOURCE_DIR) / "../shared/meshes");
+#endif
+  }
+  std::string tried;
+  for (const fs::path& d : dirs)
+    for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
+      fs::path p = d / (pathOrName + ext);
+      if (fs::is_regular_file(p, ec)) return p;
+    }
+  for (const fs::path& d : dirs) tried.append(tried.empty() ? "" : ":").append(d.string());
+  throw FileError(pathOrName, 0, "no such file, and no mesh of that name in NPRT_MODEL_PATH (" + tried + ")");
+}
+
+} // namespace nprt::preprocess

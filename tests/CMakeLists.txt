@@ -1,0 +1,20 @@
+include(Catch)
+add_library(nprt_catch_main STATIC catch_main.cpp)
+target_link_libraries(nprt_catch_main PUBLIC Catch2::Catch2)
+
+# One test executable per module; CTest labels let `ctest -L raster` run one module.
+function(nprt_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nprt_options nprt_catch_main)
+  target_compile_definitions(${name} PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             NPRT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${name} PROPERTIES LABELS ${label})
+endfunction()
+
+nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_normals.cpp)
+target_link_libraries(test_preprocess PRIVATE nprt::preprocess)
+
+# The command line, end to end.
+nprt_test(test_cli cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_cli nprt)

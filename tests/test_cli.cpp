@@ -1,0 +1,81 @@
+// The `nprt` executable end to end: `info --json` on every shared mesh, exit codes and messages.
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+struct Run {
+  int status;
+  std::string out;
+};
+// Runs nprt with arguments; stderr goes to stdout when `mergeErr`.
+Run runNprt(const std::string& args, bool mergeErr = false) {
+  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + (mergeErr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+} // namespace
+
+TEST_CASE("nprt info --json prints one object with every key, on every shared mesh", "[cli]") {
+  for (const std::string& name : nprt::test::sharedMeshNames()) {
+    INFO(name);
+    const Run r = runNprt("info --json --mesh " + (nprt::test::sharedMeshes() / (name + ".off")).string());
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    for (const char* key :
+         {"vertices", "faces", "input_faces", "degenerate_faces", "duplicate_faces", "boundary_edges", "boundary_loops",
+          "non_manifold_edges", "non_manifold_vertices", "components", "genus", "bbox"})
+      CHECK(j.contains(key));
+  }
+  // Figures from shared/README.md: horse 48,485 vertices and 96,966 faces; the quads triangulate to two each.
+  const auto horse =
+      nlohmann::json::parse(runNprt("info --json --mesh " + (nprt::test::sharedMeshes() / "horse.off").string()).out);
+  CHECK(horse["vertices"] == 48485);
+  CHECK(horse["faces"] == 96966);
+  CHECK(horse["genus"] == 0);
+  const auto cube = nlohmann::json::parse(
+      runNprt("info --json --mesh " + (nprt::test::sharedMeshes() / "cube_quad.off").string()).out);
+  CHECK(cube["input_faces"] == 6);
+  CHECK(cube["faces"] == 12);
+}
+
+TEST_CASE("nprt info finds a mesh by name through NPRT_MODEL_PATH", "[cli]") {
+  const Run r = runNprt("info --json --mesh eight", false);
+  // The default path includes ../shared/meshes relative to the source tree.
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["genus"] == 2);
+  const Run missing = runNprt("info --mesh eight", true);
+  const std::string cmd =
+      "env NPRT_MODEL_PATH=/nonexistent " + std::string(NPRT_BINARY_DIR) + "/bin/nprt info --mesh eight 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 512> buf{};
+  std::string out(buf.data(), fread(buf.data(), 1, buf.size(), p));
+  CHECK(WEXITSTATUS(pclose(p)) == 1);
+  CHECK(out == "nprt: error: eight: no such file, and no mesh of that name in NPRT_MODEL_PATH (/nonexistent)\n");
+}
+
+TEST_CASE("nprt: bad files exit 1 with one error line, usage errors exit 2", "[cli]") {
+  const std::string bad = std::string(NPRT_BINARY_DIR) + "/bad-input.off";
+  std::ofstream(bad) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n";
+  const Run r = runNprt("info --mesh " + bad, true);
+  CHECK(r.status == 1);
+  CHECK(r.out == "nprt: error: " + bad + ":6: expected vertex indices in [0, 2], found 9\n");
+  CHECK(runNprt("info").status == 2);
+  CHECK(runNprt("frobnicate").status == 2);
+  CHECK(runNprt("--threads 0 info --mesh eight").status == 2);
+  CHECK(runNprt("--version", true).out.find("nprt ") == 0);
+  CHECK(runNprt("--help").status == 0);
+}
