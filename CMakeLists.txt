@@ -21,7 +21,7 @@ include(cmake/nprt_options.cmake)
 include(cmake/nprt_dependencies.cmake)
 
 add_subdirectory(preprocess)
-#add_subdirectory(raster)
+add_subdirectory(raster)
 add_subdirectory(app)
 #add_subdirectory(bench)
 

@@ -1,0 +1,56 @@
+#pragma once
+// The render target: RGBA8 colour, a depth buffer (D24 unorm or D32F), and an optional primitive-id
+// buffer. Rows are stored bottom-up, as GL's window coordinates (origin lower left); an image file
+// is written top row first, so the one flip happens at save time (GL-RULES.md, "Coverage").
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace nprt::raster {
+
+enum class DepthFormat { D24, D32F };
+
+using Rgba8 = std::array<std::uint8_t, 4>;
+
+/// The primitive-id value of a pixel no triangle wrote.
+inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
+
+/// 24-bit unorm from a window-space depth in [0, 1]: round(z * (2^24 - 1)), round to nearest.
+std::uint32_t depthToD24(float z);
+
+class Framebuffer {
+public:
+  Framebuffer(int width, int height, DepthFormat depth = DepthFormat::D24, bool primitiveIds = false);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  DepthFormat depthFormat() const { return depthFormat_; }
+  bool hasPrimitiveIds() const { return !primId_.empty(); }
+
+  void clear(Rgba8 colour, float depth = 1.0F);
+
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width_ + x; }
+  Rgba8& colour(int x, int y) { return colour_[index(x, y)]; }
+  const Rgba8& colour(int x, int y) const { return colour_[index(x, y)]; }
+  std::uint32_t primitiveId(int x, int y) const { return primId_.empty() ? kNoPrimitive : primId_[index(x, y)]; }
+  /// Depth as stored: the 24-bit value for D24, the float's bits for D32F.
+  std::uint32_t depthBits(int x, int y) const { return depth_[index(x, y)]; }
+  /// Depth as a float in [0, 1].
+  float depth(int x, int y) const;
+
+  const std::vector<Rgba8>& colours() const { return colour_; }
+  std::vector<Rgba8>& colours() { return colour_; }
+  std::vector<std::uint32_t>& depthStorage() { return depth_; }
+  std::vector<std::uint32_t>& primitiveIdStorage() { return primId_; }
+  const std::vector<std::uint32_t>& primitiveIdStorage() const { return primId_; }
+
+private:
+  int width_, height_;
+  DepthFormat depthFormat_;
+  std::vector<Rgba8> colour_;
+  std::vector<std::uint32_t> depth_; // D24 value, or the bits of a D32F value (compared as float)
+  std::vector<std::uint32_t> primId_;
+};
+
+} // namespace nprt::raster

@@ -1,0 +1,309 @@
+#pragma once
+// Triangle setup: viewport transform, sub-pixel snapping, culling, integer edge functions and
+// the float plane equations used for interpolation (after llvmpipe's lp_setup_tri.c).
+//
+// Fixed-point budget
+//  - Window coordinates are snapped to 1/256 pixel (FIXED_ORDER 8, GL_SUBPIXEL_BITS = 8) after
+//    subtracting the half-pixel offset, rounding to nearest even (llvmpipe's cvtps2dq), so pixel
+//    centres fall on multiples of 256.
+//  - The guard band (clip.hpp) keeps |x|, |y| < 2^14 pixels: fixed coordinates below 2^22, edge
+//    deltas below 2^23, edge-function products below 2^46: exact in int64 with room to spare.
+//  - Coverage: a pixel centre p is inside when every edge function E_i(p) > 0, or = 0 on an edge
+//    that owns its pixels. llvmpipe's tie-break (measured into an FBO, GL-RULES.md): left and
+//    bottom edges are inclusive in window coordinates (y up). For a counter-clockwise triangle the
+//    left edges are those going down (dy < 0), the bottom edges horizontal ones going right
+//    (dy == 0, dx > 0). On an edge shared by two triangles the directions are opposite, so
+//    exactly one of them owns each pixel on it: watertight.
+//  - Interpolation uses float planes built from the unsnapped float window positions, as llvmpipe
+//    does; only coverage uses the snapped ones.
+
+#include "nprt/raster/clip.hpp"
+#include "nprt/raster/state.hpp"
+
+#include <glm/vec2.hpp>
+
+#include <algorithm>
+
+#include <cmath>
+#include <cstdint>
+
+namespace nprt::raster {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr std::int64_t kFixedOne = 1 << kSubpixelBits;
+
+struct Viewport {
+  int x = 0, y = 0, width = 1, height = 1;
+};
+
+/// An edge function E(px, py) = c + stepX * px + stepY * py at pixel (px, py), whose centre is
+/// the fixed-point point (256 px, 256 py). Inside: E >= 0 (the bias for non-owning edges is in c).
+struct Edge {
+  std::int64_t c, stepX, stepY;
+};
+
+/// A primitive ready to rasterize: a triangle, or a line as the parallelogram llvmpipe draws.
+template <int N> struct SetupTriangle {
+  Edge edge[4];               ///< triangles use 3; the 4th is then always true (c = 0, steps 0)
+  int minX, minY, maxX, maxY; ///< inclusive pixel bounds, already clamped to the viewport
+  // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space).
+  float x0, y0;
+  float b1x, b1y, b2x, b2y;
+  float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
+  /// Window-space depth z0 + dzdx (x - x0) + dzdy (y - y0) (+ polygon offset), evaluated in double
+  /// so that the only error left is the final rounding to the depth format.
+  double z0, dzdx, dzdy;
+  float varying[3][N > 0 ? N : 1];
+  std::uint32_t primitiveId;
+  bool frontFacing;
+};
+
+/// Round to nearest, ties to even, as cvtps2dq under the default MXCSR.
+inline std::int64_t snap(float windowCoord) {
+  return static_cast<std::int64_t>(std::nearbyint((windowCoord - 0.5F) * static_cast<float>(kFixedOne)));
+}
+
+inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int64_t yj) {
+  const std::int64_t dx = xj - xi, dy = yj - yi;
+  const bool owns = dy < 0 || (dy == 0 && dx > 0); // left or bottom edge (see above)
+  // E(P) = dx (Py - yi) - dy (Px - xi), P = 256 (px, py).
+  return {dy * xi - dx * yi - (owns ? 0 : 1), -dy * kFixedOne, dx * kFixedOne};
+}
+
+inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+/// Minimum resolvable difference r of glPolygonOffset for the depth format: 1 / (2^24 - 1) for
+/// D24 (Mesa's util_get_depth_format_mrd); for D32F 2^(e - 23) with e the exponent of the largest
+/// |z| of the triangle (GL 4.6 §14.6.5).
+inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
+  if (!d32f) return 1.0F / 16777215.0F;
+  int e = 0;
+  std::frexp(maxAbsZ, &e); // maxAbsZ = m 2^e, m in [0.5, 1): IEEE exponent is e - 1
+  return std::ldexp(1.0F, e - 1 - 23);
+}
+
+/// Sets up one triangle from clip-space vertices already inside the clip volume. Returns false
+/// when it is culled, has zero area after snapping, or covers no pixel centre of the viewport.
+template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                                    const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
+                                    SetupTriangle<N>& out) {
+  const ClipVertex<N>* v[3] = {&a, &b, &c};
+  float xw[3], yw[3], zw[3], invW[3];
+  std::int64_t X[3], Y[3];
+  const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
+  const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
+  for (int i = 0; i < 3; ++i) {
+    const glm::vec4& p = v[i]->position;
+    invW[i] = 1.0F / p.w;
+    // Viewport transform (GL 4.6 §13.8.1): x_w = (w/2) x_ndc + (x + w/2), z_w = z_ndc / 2 + 1/2.
+    xw[i] = p.x * invW[i] * sx + tx;
+    yw[i] = p.y * invW[i] * sy + ty;
+    zw[i] = p.z * invW[i] * 0.5F + 0.5F;
+    X[i] = snap(xw[i]);
+    Y[i] = snap(yw[i]);
+  }
+  const std::int64_t det = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  if (det == 0) return false;
+  const bool front = det > 0;
+  if ((state.cull == CullMode::Back && !front) || (state.cull == CullMode::Front && front)) return false;
+  int o[3] = {0, 1, 2};
+  if (!front) std::swap(o[1], o[2]); // make it counter-clockwise; the edge rules then apply as is
+
+  const std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
+  const std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
+  // Pixel centres 256 px within [min, max]: px from ceil(min / 256) to floor(max / 256).
+  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minXf, kFixedOne), vp.x));
+  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(maxXf, kFixedOne), vp.x + vp.width - 1));
+  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minYf, kFixedOne), vp.y));
+  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(maxYf, kFixedOne), vp.y + vp.height - 1));
+  if (out.minX > out.maxX || out.minY > out.maxY) return false;
+
+  for (int e = 0; e < 3; ++e) {
+    const int i = o[e], j = o[(e + 1) % 3];
+    out.edge[e] = makeEdge(X[i], Y[i], X[j], Y[j]);
+  }
+  out.edge[3] = {0, 0, 0};
+
+  // Barycentric planes from the float positions, in the original vertex order (attributes follow
+  // their vertices; only the edge functions care about orientation). Computed in double, stored
+  // as float.
+  const double ex1 = double(xw[1]) - xw[0], ey1 = double(yw[1]) - yw[0];
+  const double ex2 = double(xw[2]) - xw[0], ey2 = double(yw[2]) - yw[0];
+  const double area = ex1 * ey2 - ex2 * ey1;
+  if (!(std::abs(area) > 0.0) || !std::isfinite(area)) return false;
+  out.x0 = xw[0], out.y0 = yw[0];
+  out.b1x = static_cast<float>(ey2 / area), out.b1y = static_cast<float>(-ex2 / area);
+  out.b2x = static_cast<float>(-ey1 / area), out.b2y = static_cast<float>(ex1 / area);
+
+  // dz/dx, dz/dy of the window-space depth plane.
+  const double dz1 = double(zw[1]) - zw[0], dz2 = double(zw[2]) - zw[0];
+  const double dzdx = (dz1 * ey2 - dz2 * ey1) / area, dzdy = (dz2 * ex1 - dz1 * ex2) / area;
+  double offset = 0.0;
+  if (state.offsetFactor != 0.0F || state.offsetUnits != 0.0F) {
+    const float maxZ = std::max({std::abs(zw[0]), std::abs(zw[1]), std::abs(zw[2])});
+    offset = state.offsetFactor * std::max(std::abs(dzdx), std::abs(dzdy)) +
+             static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.invW[i] = invW[i];
+    for (int k = 0; k < N; ++k) out.varying[i][k] = v[i]->varying[k];
+  }
+  out.z0 = zw[0] + offset;
+  out.dzdx = dzdx;
+  out.dzdy = dzdy;
+  out.primitiveId = primitiveId;
+  out.frontFacing = front;
+  return true;
+}
+
+} // namespace nprt::raster
+
+namespace nprt::raster {
+
+/// Sets up a line segment from clip-space vertices inside the clip volume, as llvmpipe's
+/// lp_setup_line.c does for non-smooth, non-multisampled lines (GL 4.6 §14.5): a parallelogram
+/// that extends round(width) pixels in the minor direction, whose ends are moved by half a pixel
+/// along the major axis so that the diamond-exit rule decides whether each end pixel is drawn.
+/// Attributes are interpolated along the major axis only ("the preferred wide-lines formula").
+template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
+                                const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
+                                SetupTriangle<N>& out) {
+  const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
+  const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
+  const ClipVertex<N>* v[2] = {&a, &b};
+  float xw[2], yw[2], zw[2], invW[2];
+  for (int i = 0; i < 2; ++i) {
+    const glm::vec4& p = v[i]->position;
+    invW[i] = 1.0F / p.w;
+    xw[i] = p.x * invW[i] * sx + tx;
+    yw[i] = p.y * invW[i] * sy + ty;
+    zw[i] = p.z * invW[i] * 0.5F + 0.5F;
+  }
+  // Names as in lp_setup_line.c: v1 = a, v2 = b, d = v1 - v2.
+  const float dx = xw[0] - xw[1], dy = yw[0] - yw[1];
+  if (dx * dx + dy * dy == 0.0F) return false;
+  auto sign = [](float f) { return f >= 0.0F; };
+  auto frac = [](float f) { return f - std::floor(f); };
+  // Position of each end relative to its pixel centre.
+  const float x1diff = xw[0] - std::floor(xw[0]) - 0.5F, y1diff = yw[0] - std::floor(yw[0]) - 0.5F;
+  float x2diff = xw[1] - std::floor(xw[1]) - 0.5F, y2diff = yw[1] - std::floor(yw[1]) - 0.5F;
+  const std::int64_t halfWidth =
+      static_cast<std::int64_t>(std::lround(std::max(1.0F, state.lineWidth))) * kFixedOne / 2;
+  float xOff = 0, yOff = 0, xOffEnd = 0, yOffEnd = 0;
+  int first = 0, second = 1; // after the swap: which input vertex is "v1" and which "v2"
+  const bool xMajor = std::abs(dx) >= std::abs(dy);
+  if (xMajor) {
+    const float dydx = dy / dx;
+    if (y2diff == -0.5F && dy < 0.0F) y2diff = 0.5F;
+    // Diamond-exit rule at the start: drawn if the segment leaves the start pixel's diamond.
+    bool drawStart, drawEnd;
+    if (std::abs(x1diff) + std::abs(y1diff) < 0.5F)
+      drawStart = true;
+    else if (sign(x1diff) == sign(-dx))
+      drawStart = false;
+    else if (sign(-y1diff) != sign(dy))
+      drawStart = true;
+    else {
+      const float yi = frac(yw[0]) + x1diff * dydx;
+      drawStart = yi < 1.0F && yi > 0.0F;
+    }
+    if (std::abs(x2diff) + std::abs(y2diff) < 0.5F)
+      drawEnd = false;
+    else if (sign(x2diff) != sign(-dx))
+      drawEnd = false;
+    else if (sign(-y2diff) == sign(dy))
+      drawEnd = true;
+    else {
+      const float yi = frac(yw[1]) + x2diff * dydx;
+      drawEnd = yi < 1.0F && yi > 0.0F;
+    }
+    if (dx < 0.0F) {
+      std::swap(first, second);
+      if ((x1diff <= 0.0F) != drawStart) xOffEnd = -x1diff - 0.5F, yOffEnd = xOffEnd * dydx;
+      if ((x2diff > 0.0F) != drawEnd) xOff = -x2diff - 0.5F, yOff = xOff * dydx;
+    } else {
+      if ((x1diff > 0.0F) != drawStart) xOff = -x1diff + 0.5F, yOff = xOff * dydx;
+      if ((x2diff <= 0.0F) != drawEnd) xOffEnd = -x2diff + 0.5F, yOffEnd = xOffEnd * dydx;
+    }
+  } else {
+    const float dxdy = dx / dy;
+    if (x2diff == -0.5F && dx < 0.0F) x2diff = 0.5F;
+    bool drawStart, drawEnd;
+    if (std::abs(x1diff) + std::abs(y1diff) < 0.5F)
+      drawStart = true;
+    else if (sign(-y1diff) == sign(dy))
+      drawStart = false;
+    else if (sign(x1diff) != sign(-dx))
+      drawStart = true;
+    else {
+      const float xi = frac(xw[0]) + y1diff * dxdy;
+      drawStart = xi < 1.0F && xi > 0.0F;
+    }
+    if (std::abs(x2diff) + std::abs(y2diff) < 0.5F)
+      drawEnd = false;
+    else if (sign(-y2diff) != sign(dy))
+      drawEnd = false;
+    else if (sign(x2diff) == sign(-dx))
+      drawEnd = true;
+    else {
+      const float xi = frac(xw[1]) + y2diff * dxdy;
+      drawEnd = xi < 1.0F && xi >= 0.0F;
+    }
+    // Whether the unmoved parallelogram already draws each end pixel, under the fill rule of
+    // setup.hpp (the min-y edge owned: llvmpipe's rule into an FBO, bottom_edge_rule off).
+    if (dy > 0.0F) {
+      std::swap(first, second);
+      if ((y1diff > 0.0F) != drawStart) yOffEnd = -y1diff + 0.5F, xOffEnd = yOffEnd * dxdy;
+      if ((y2diff <= 0.0F) != drawEnd) yOff = -y2diff + 0.5F, xOff = yOff * dxdy;
+    } else {
+      if ((y1diff <= 0.0F) != drawStart) yOff = -y1diff - 0.5F, xOff = yOff * dxdy;
+      if ((y2diff > 0.0F) != drawEnd) yOffEnd = -y2diff - 0.5F, xOffEnd = yOffEnd * dxdy;
+    }
+  }
+  // The parallelogram: ends moved by the offsets, widened in the minor direction.
+  const std::int64_t ax = snap(xw[first] + xOff), ay = snap(yw[first] + yOff);
+  const std::int64_t bx = snap(xw[second] + xOffEnd), by = snap(yw[second] + yOffEnd);
+  std::int64_t X[4], Y[4];
+  if (xMajor) {
+    X[0] = ax, Y[0] = ay - halfWidth, X[1] = bx, Y[1] = by - halfWidth;
+    X[2] = bx, Y[2] = by + halfWidth, X[3] = ax, Y[3] = ay + halfWidth;
+  } else {
+    X[0] = ax - halfWidth, Y[0] = ay, X[1] = bx - halfWidth, Y[1] = by;
+    X[2] = bx + halfWidth, Y[2] = by, X[3] = ax + halfWidth, Y[3] = ay;
+  }
+  // Orient counter-clockwise (shoelace), so that makeEdge's ownership rule applies.
+  std::int64_t area2 = 0;
+  for (int i = 0; i < 4; ++i) area2 += X[i] * Y[(i + 1) % 4] - X[(i + 1) % 4] * Y[i];
+  if (area2 == 0) return false;
+  int o[4] = {0, 1, 2, 3};
+  if (area2 < 0) std::swap(o[1], o[3]);
+  for (int e = 0; e < 4; ++e) out.edge[e] = makeEdge(X[o[e]], Y[o[e]], X[o[(e + 1) % 4]], Y[o[(e + 1) % 4]]);
+
+  const std::int64_t minXf = std::min({X[0], X[1], X[2], X[3]}), maxXf = std::max({X[0], X[1], X[2], X[3]});
+  const std::int64_t minYf = std::min({Y[0], Y[1], Y[2], Y[3]}), maxYf = std::max({Y[0], Y[1], Y[2], Y[3]});
+  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minXf, kFixedOne), vp.x));
+  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(maxXf, kFixedOne), vp.x + vp.width - 1));
+  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minYf, kFixedOne), vp.y));
+  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(maxYf, kFixedOne), vp.y + vp.height - 1));
+  if (out.minX > out.maxX || out.minY > out.maxY) return false;
+
+  // Interpolation along the major axis between the unmoved ends: l1 = (x - x0) / (x1 - x0).
+  out.x0 = xw[0], out.y0 = yw[0];
+  const float dMajor = xMajor ? xw[1] - xw[0] : yw[1] - yw[0];
+  out.b1x = xMajor ? 1.0F / dMajor : 0.0F;
+  out.b1y = xMajor ? 0.0F : 1.0F / dMajor;
+  out.b2x = out.b2y = 0.0F;
+  for (int i = 0; i < 3; ++i) {
+    const int src = i < 2 ? i : 1;
+    out.invW[i] = invW[src];
+    for (int k = 0; k < N; ++k) out.varying[i][k] = v[src]->varying[k];
+  }
+  out.z0 = zw[0];
+  out.dzdx = xMajor ? (double(zw[1]) - zw[0]) / dMajor : 0.0;
+  out.dzdy = xMajor ? 0.0 : (double(zw[1]) - zw[0]) / dMajor;
+  out.primitiveId = primitiveId;
+  out.frontFacing = true;
+  return true;
+}
+
+} // namespace nprt::raster

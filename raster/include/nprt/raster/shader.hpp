@@ -1,0 +1,33 @@
+#pragma once
+// The programmable stages, as C++ templates (no virtual call per vertex or per fragment).
+//
+// A shader is a type S with
+//   static constexpr int kVaryings;            // floats passed from vertex to fragment stage
+//   static constexpr bool kMayDiscard;         // false lets the depth test run before shading
+//   void vertex(std::uint32_t vertexId, glm::vec4& gl_Position, float* varyings) const;
+//   std::uint8_t fragment(const FragmentQuad<kVaryings>& q, glm::vec4 (&gl_FragColor)[4]) const;
+// fragment() shades a 2x2 quad at once, helper lanes included, and returns the mask of lanes it
+// keeps (a cleared bit is GLSL's discard). Quads are how GL defines dFdx, dFdy and texture LOD
+// (GL 4.6 §8.14.1, §15.2.3): lanes 0 (x, y), 1 (x + 1, y), 2 (x, y + 1), 3 (x + 1, y + 1) in window
+// coordinates, x and y even.
+
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+
+namespace nprt::raster {
+
+template <int N> struct FragmentQuad {
+  float varying[N > 0 ? N : 1][4]; ///< perspective-correct varyings, [varying][lane]
+  float fragCoordX[4], fragCoordY[4];
+  float fragDepth[4];        ///< window-space depth before the depth-buffer conversion
+  std::uint32_t primitiveId; ///< gl_PrimitiveID
+  bool frontFacing;          ///< gl_FrontFacing
+  std::uint8_t coverage;     ///< lanes inside the primitive; the others are helper lanes
+};
+
+/// Coarse derivatives within a quad (GLSL dFdx, dFdy): the same value for all four lanes.
+inline float dFdx(const float (&v)[4]) { return v[1] - v[0]; }
+inline float dFdy(const float (&v)[4]) { return v[2] - v[0]; }
+
+} // namespace nprt::raster

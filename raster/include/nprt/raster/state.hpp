@@ -1,0 +1,28 @@
+#pragma once
+// Fixed-function state of a draw: what glEnable/glDepthFunc/glPolygonOffset/glCullFace set.
+
+#include <cstdint>
+
+namespace nprt::raster {
+
+enum class CullMode { None, Back, Front };
+enum class DepthFunc { Less, LEqual, Always };
+
+struct DrawState {
+  CullMode cull = CullMode::None; ///< front faces are counter-clockwise in window coordinates (GL_CCW)
+  bool depthTest = true;
+  DepthFunc depthFunc = DepthFunc::Less;
+  bool depthWrite = true;
+  bool colourWrite = true;
+  /// glPolygonOffset(factor, units): o = factor * max(|dz/dx|, |dz/dy|) + r * units (GL 4.6 §14.6.5).
+  float offsetFactor = 0.0F;
+  float offsetUnits = 0.0F;
+  /// Standard alpha blending: src * a_src + dst * (1 - a_src) (used for lines).
+  bool blend = false;
+  /// glLineWidth, in pixels.
+  float lineWidth = 1.0F;
+  /// Added to the index of each primitive to give gl_PrimitiveID.
+  std::uint32_t primitiveIdBase = 0;
+};
+
+} // namespace nprt::raster

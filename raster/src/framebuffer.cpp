@@ -1,0 +1,39 @@
+#include "nprt/raster/framebuffer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace nprt::raster {
+
+std::uint32_t depthToD24(float z) {
+  // In double: z * (2^24 - 1) is not exact in float for z near 1.
+  return static_cast<std::uint32_t>(std::nearbyint(static_cast<double>(std::clamp(z, 0.0F, 1.0F)) * 16777215.0));
+}
+
+Framebuffer::Framebuffer(int width, int height, DepthFormat depth, bool primitiveIds)
+    : width_(width), height_(height), depthFormat_(depth), colour_(static_cast<std::size_t>(width) * height),
+      depth_(colour_.size()), primId_(primitiveIds ? colour_.size() : 0) {
+  clear({0, 0, 0, 0});
+}
+
+void Framebuffer::clear(Rgba8 c, float d) {
+  std::fill(colour_.begin(), colour_.end(), c);
+  std::uint32_t bits = 0;
+  if (depthFormat_ == DepthFormat::D24)
+    bits = depthToD24(d);
+  else
+    std::memcpy(&bits, &d, 4);
+  std::fill(depth_.begin(), depth_.end(), bits);
+  std::fill(primId_.begin(), primId_.end(), kNoPrimitive);
+}
+
+float Framebuffer::depth(int x, int y) const {
+  const std::uint32_t b = depth_[index(x, y)];
+  if (depthFormat_ == DepthFormat::D24) return static_cast<float>(b / 16777215.0);
+  float f;
+  std::memcpy(&f, &b, 4);
+  return f;
+}
+
+} // namespace nprt::raster

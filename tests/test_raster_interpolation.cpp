@@ -1,0 +1,188 @@
+// Interpolation and depth: perspective-correct varyings against the analytic value, depth linear
+// in window space with D24 rounding, depth functions, polygon offset, determinism across threads.
+
+#include "raster_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <glm/geometric.hpp>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+using namespace nprt;
+using namespace nprt::test;
+
+namespace {
+// Perspective projection, column-major as GL: fovy 90 degrees, aspect w/h, near 0.5, far 20.
+glm::dmat4 perspective(double aspect) {
+  const double n = 0.5, f = 20;
+  glm::dmat4 p(0.0);
+  p[0][0] = 1.0 / aspect;
+  p[1][1] = 1.0;
+  p[2][2] = -(f + n) / (f - n);
+  p[2][3] = -1.0;
+  p[3][2] = -2.0 * f * n / (f - n);
+  return p;
+}
+} // namespace
+
+TEST_CASE("Perspective-correct varyings on a tilted quad match the analytic value", "[raster][interpolation]") {
+  const int w = 96, h = 64;
+  // A quad in eye space, strongly tilted in depth: corners with (u, v) texture coordinates.
+  const glm::dvec3 e[4] = {{-2, -1.5, -1.2}, {2, -1.5, -6}, {2, 1.5, -6}, {-2, 1.5, -1.2}};
+  const double uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const glm::dmat4 proj = perspective(double(w) / h);
+  std::vector<glm::vec4> pos;
+  std::vector<std::array<float, 2>> var;
+  for (int i = 0; i < 4; ++i) {
+    pos.emplace_back(proj * glm::dvec4(e[i], 1.0));
+    var.push_back({static_cast<float>(uv[i][0]), static_cast<float>(uv[i][1])});
+  }
+  raster::Framebuffer fb(w, h);
+  fb.clear({0, 0, 0, 0});
+  struct Capture : ClipShader<2> {
+    std::vector<glm::vec2>* out;
+    std::uint8_t fragment(const raster::FragmentQuad<2>& q, glm::vec4 (&c)[4]) const {
+      for (int l = 0; l < 4; ++l) {
+        c[l] = glm::vec4(1);
+        if (q.coverage & (1u << l))
+          (*out)[static_cast<std::size_t>(q.fragCoordY[l]) * width + static_cast<std::size_t>(q.fragCoordX[l])] = {
+              q.varying[0][l], q.varying[1][l]};
+      }
+      return 0xF;
+    }
+  };
+  std::vector<glm::vec2> got(static_cast<std::size_t>(w) * h, glm::vec2(-1));
+  Capture s;
+  s.positions = &pos, s.varyings = &var, s.width = w, s.out = &got;
+  raster::drawTriangles(fb, raster::DrawState{}, s, 4, std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+
+  // Analytic: the eye ray through each pixel centre meets the quad's plane; (u, v) from the
+  // bilinear (here affine: the quad is a parallelogram) parametrisation.
+  const glm::dvec3 o = e[0], du = e[1] - e[0], dv = e[3] - e[0], nrm = glm::cross(du, dv);
+  double worst = 0;
+  int n = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const glm::vec2 g = got[static_cast<std::size_t>(y) * w + x];
+      if (g.x < 0) continue;
+      const double ndcX = 2.0 * (x + 0.5) / w - 1, ndcY = 2.0 * (y + 0.5) / h - 1;
+      const glm::dvec3 dir(ndcX * double(w) / h, ndcY, -1.0);
+      const double t = glm::dot(o, nrm) / glm::dot(dir, nrm);
+      const glm::dvec3 p = t * dir - o;
+      const double u = glm::dot(p, du) / glm::dot(du, du), v = glm::dot(p, dv) / glm::dot(dv, dv);
+      worst = std::max({worst, std::abs(u - g.x), std::abs(v - g.y)});
+      ++n;
+    }
+  CHECK(n > w * h / 3);
+  // float evaluation of planes at window coordinates ~100: a few ulps of 1 (2^-23 ~ 1.2e-7 each).
+  CHECK(worst < 2e-5);
+  // And affine interpolation would be far off: the same quad has u(centre of screen) != 0.5.
+}
+
+TEST_CASE("Depth: linear in window space, stored as round(z (2^24 - 1))", "[raster][depth]") {
+  const int w = 16, h = 16;
+  for (double z : {0.0, 0.25, 0.3, 0.5, 0.7071, 0.999999, 1.0}) {
+    const std::vector<glm::vec4> pos{fromWindow(-1, -1, z, w, h), fromWindow(40, -1, z, w, h),
+                                     fromWindow(-1, 40, z, w, h)};
+    raster::Framebuffer fb(w, h);
+    ClipShader<0> s{&pos};
+    raster::DrawState st;
+    st.depthFunc = raster::DepthFunc::Always;
+    raster::drawTriangles(fb, st, s, 3, std::vector<std::uint32_t>{0, 1, 2});
+    const float zw = static_cast<float>(2.0 * z - 1.0) * 0.5F + 0.5F; // what the viewport transform computes
+    const auto expected = static_cast<std::uint32_t>(std::nearbyint(double(zw) * 16777215.0));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) CHECK(fb.depthBits(x, y) == expected);
+  }
+  // A slanted plane: depth at each pixel centre within one D24 step of the exact linear value.
+  const std::vector<glm::vec4> pos{fromWindow(0, 0, 0.1, w, h), fromWindow(16, 0, 0.9, w, h),
+                                   fromWindow(0, 16, 0.5, w, h)};
+  raster::Framebuffer fb(w, h);
+  ClipShader<0> s{&pos};
+  raster::drawTriangles(fb, raster::DrawState{}, s, 3, std::vector<std::uint32_t>{0, 1, 2});
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x + y < 15; ++x) {
+      const double exact = 0.1 + 0.8 * (x + 0.5) / 16 + 0.4 * (y + 0.5) / 16;
+      CHECK(std::abs(double(fb.depthBits(x, y)) - exact * 16777215.0) <= 1.0);
+    }
+}
+
+TEST_CASE("Depth functions: LESS keeps the first of equals, LEQUAL the last, ALWAYS the last", "[raster][depth]") {
+  const int w = 8, h = 8;
+  // Two full-screen triangles pairs: A at depth 0.5 coloured red, B at depth 0.5 (equal) or 0.3.
+  auto render = [&](raster::DepthFunc f, double zb) {
+    std::vector<glm::vec4> pos;
+    std::vector<std::array<float, 1>> var;
+    for (double z : {0.5, zb}) {
+      for (auto [x, y] : {std::pair{-1.0, -1.0}, {30.0, -1.0}, {-1.0, 30.0}}) pos.push_back(fromWindow(x, y, z, w, h));
+    }
+    for (float c : {0.2F, 0.2F, 0.2F, 0.8F, 0.8F, 0.8F}) var.push_back({c});
+    raster::Framebuffer fb(w, h);
+    ClipShader<1> s{&pos, &var};
+    raster::DrawState st;
+    st.depthFunc = f;
+    raster::drawTriangles(fb, st, s, 6, std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5});
+    return fb.colour(3, 3)[0];
+  };
+  const std::uint8_t first = 51, second = 204;
+  CHECK(render(raster::DepthFunc::Less, 0.5) == first);
+  CHECK(render(raster::DepthFunc::LEqual, 0.5) == second);
+  CHECK(render(raster::DepthFunc::Less, 0.3) == second);
+  CHECK(render(raster::DepthFunc::Less, 0.7) == first);
+  CHECK(render(raster::DepthFunc::Always, 0.7) == second);
+}
+
+TEST_CASE("Polygon offset: units move depth by r = 1 / (2^24 - 1), factor by the slope", "[raster][depth]") {
+  const int w = 16, h = 16;
+  auto depthAt = [&](double z0, double z1, float factor, float units, int x, int y) {
+    const std::vector<glm::vec4> pos{fromWindow(0, 0, z0, w, h), fromWindow(16, 0, z1, w, h),
+                                     fromWindow(0, 16, z0, w, h)};
+    raster::Framebuffer fb(w, h);
+    ClipShader<0> s{&pos};
+    raster::DrawState st;
+    st.offsetFactor = factor;
+    st.offsetUnits = units;
+    raster::drawTriangles(fb, st, s, 3, std::vector<std::uint32_t>{0, 1, 2});
+    return static_cast<long>(fb.depthBits(x, y));
+  };
+  // Flat at z = 0.25 (exact after the transform, 0.25 (2^24 - 1) = ...3.75, no tie): units add whole steps.
+  CHECK(depthAt(0.25, 0.25, 0, 4, 2, 2) - depthAt(0.25, 0.25, 0, 0, 2, 2) == 4);
+  CHECK(depthAt(0.25, 0.25, 0, -3, 2, 2) - depthAt(0.25, 0.25, 0, 0, 2, 2) == -3);
+  // Slope dz/dx = 0.4 / 16 per pixel: factor 2 adds 0.05 (in D24 steps, within rounding).
+  const double expected = 2 * 0.4 / 16 * 16777215.0;
+  CHECK(std::abs(depthAt(0.3, 0.7, 2, 0, 3, 3) - depthAt(0.3, 0.7, 0, 0, 3, 3) - expected) <= 2.0);
+}
+
+TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across runs", "[raster][threads]") {
+  Rng rng{2024};
+  const int w = 300, h = 200;
+  std::vector<glm::vec4> pos;
+  std::vector<std::array<float, 3>> var;
+  std::vector<std::uint32_t> idx;
+  // A soup of 20,000 overlapping triangles at random depths, many crossing tile boundaries.
+  for (int t = 0; t < 20000; ++t) {
+    const double cx = rng.uniform(-20, w + 20), cy = rng.uniform(-20, h + 20), r = rng.uniform(0.3, 40);
+    for (int k = 0; k < 3; ++k) {
+      pos.push_back(fromWindow(cx + rng.uniform(-r, r), cy + rng.uniform(-r, r), rng.uniform(0, 1), w, h));
+      var.push_back(
+          {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())});
+      idx.push_back(static_cast<std::uint32_t>(idx.size()));
+    }
+  }
+  auto render = [&](int threads) {
+    raster::Framebuffer fb(w, h, raster::DepthFormat::D24, true);
+    ClipShader<3> s{&pos, &var};
+    tbb::task_arena arena(threads);
+    arena.execute(
+        [&] { raster::drawTriangles(fb, raster::DrawState{}, s, static_cast<std::uint32_t>(pos.size()), idx); });
+    return std::pair{fb.colours(), fb.primitiveIdStorage()};
+  };
+  const auto reference = render(1);
+  for (int threads : {1, 2, 7, 64}) {
+    INFO(threads << " threads");
+    const auto r = render(threads);
+    CHECK(r.first == reference.first);
+    CHECK(r.second == reference.second);
+  }
+}
