@@ -22,8 +22,9 @@ include(cmake/nprt_dependencies.cmake)
 
 add_subdirectory(preprocess)
 add_subdirectory(raster)
+add_subdirectory(shading)
 add_subdirectory(app)
-#add_subdirectory(bench)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,15 +1,75 @@
 #include "commands.hpp"
 
+#include "nprt/preprocess/error.hpp"
+
+#include <charconv>
+
 namespace nprt::app {
+
+namespace {
+void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
+  cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
+  cmd->add_option("--style", s.style, "normals | depth | primid | flat | three-tone")->capture_default_str();
+  cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
+  cmd->add_option("--distance", s.distance, "eye distance from the centre (unit-sphere model; 0: frame it)")
+      ->check(CLI::Range(0.0F, 1e6F));
+  cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
+      ->check(CLI::Range(1.0F, 170.0F))
+      ->capture_default_str();
+  cmd->add_option("--up", s.up, "the model's up axis: x | y | z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  cmd->add_option("--cull", s.cull, "face culling: none | back")
+      ->check(CLI::IsMember({"none", "back"}))
+      ->capture_default_str();
+  cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
+      ->capture_default_str();
+}
+
+std::pair<float, float> parsePair(const std::string& text, const char* what) {
+  const std::size_t comma = text.find(',');
+  float a = 0, b = 0;
+  auto parse = [&](std::string_view s, float& v) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
+  };
+  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), a) ||
+      !parse(std::string_view(text).substr(comma + 1), b))
+    throw Error(std::string(what) + ": expected two numbers AZ,EL, found '" + text + "'");
+  return {a, b};
+}
+} // namespace
+
+shading::SceneOptions sceneOptions(const SceneArgs& a) {
+  shading::SceneOptions o;
+  o.width = a.width;
+  o.height = a.height;
+  o.style = shading::parseStyle(a.style);
+  std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = parsePair(a.view, "--view");
+  std::tie(o.lightAzimuthDeg, o.lightElevationDeg) = parsePair(a.light, "--light");
+  o.camera.distance = a.distance;
+  o.camera.fovDeg = a.fov;
+  o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
+  o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
+  return o;
+}
 
 void addCommands(CLI::App& app, Commands& c) {
   c.infoCmd = app.add_subcommand("info", "counts and topology of a mesh");
   c.infoCmd->add_option("--mesh", c.info.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
   c.infoCmd->add_flag("--json", c.info.json, "print exactly one JSON object");
+
+  c.renderCmd = app.add_subcommand("render", "render a mesh in one style to an image");
+  addSceneOptions(c.renderCmd, c.render.scene);
+  c.renderCmd->add_option("--backend", c.render.backend, "cpu")->check(CLI::IsMember({"cpu"}))->capture_default_str();
+  c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
 }
 
-int runCommand(const CLI::App& /*app*/, const Commands& c, int /*threads*/) {
+int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.infoCmd->parsed()) return runInfo(c.info);
+  if (c.renderCmd->parsed()) return runRender(c.render, threads);
   return 2;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Subcommands of `nprt`: each has an options struct, filled by CLI11, and a run function.
 
+#include "nprt/shading/scene.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -12,14 +14,38 @@ struct InfoOptions {
   bool json = false;
 };
 
+/// What `render` and `compare` share: the scene.
+struct SceneArgs {
+  std::string mesh;
+  std::string style = "normals";
+  int width = 800, height = 600;
+  std::string view = "0,0";
+  float distance = 0, fov = 35;
+  std::string up = "y";
+  std::string cull = "none";
+  std::string light = "-30,30";
+};
+
+struct RenderOptions {
+  SceneArgs scene;
+  std::string backend = "cpu";
+  std::string out;
+};
+
 struct Commands {
   InfoOptions info;
+  RenderOptions render;
   CLI::App* infoCmd = nullptr;
+  CLI::App* renderCmd = nullptr;
 };
 
 void addCommands(CLI::App& app, Commands& c);
 int runCommand(const CLI::App& app, const Commands& c, int threads);
 
 int runInfo(const InfoOptions& o);
+int runRender(const RenderOptions& o, int threads);
+
+/// The scene options from the command line; throws nprt::Error on a malformed value.
+shading::SceneOptions sceneOptions(const SceneArgs& a);
 
 } // namespace nprt::app

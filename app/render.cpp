@@ -1,0 +1,28 @@
+// `nprt render`: one style, one backend, one image.
+
+#include "commands.hpp"
+#include "image_io.hpp"
+
+#include "nprt/preprocess/mesh_io.hpp"
+
+#include <chrono>
+#include <iostream>
+
+namespace nprt::app {
+
+int runRender(const RenderOptions& o, int threads) {
+  const shading::SceneOptions so = sceneOptions(o.scene);
+  const auto path = preprocess::resolveMesh(o.scene.mesh);
+  const preprocess::Mesh mesh = preprocess::readMesh(path);
+  const shading::Scene scene = shading::makeScene(mesh, so);
+  const auto t0 = std::chrono::steady_clock::now();
+  const raster::Framebuffer fb = shading::renderCpu(scene);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  writeImage(o.out, fb);
+  std::cerr << "nprt: rendered " << path.string() << " (" << mesh.triangles.size() << " triangles), style "
+            << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
+            << o.backend << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
+  return 0;
+}
+
+} // namespace nprt::app

@@ -1,0 +1,12 @@
+# nprt::shading — the styles (written once for both backends: glsl/*.glsl), the Scene, the camera.
+add_library(nprt_shading src/camera.cpp src/scene.cpp src/render_cpu.cpp)
+add_library(nprt::shading ALIAS nprt_shading)
+target_include_directories(nprt_shading PUBLIC include)
+target_link_libraries(nprt_shading PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options)
+
+# The GLSL sources as C++ string constants, for the GL backend.
+set(NPRT_GLSL_STYLES_FILE ${CMAKE_CURRENT_SOURCE_DIR}/glsl/styles.glsl)
+file(READ ${NPRT_GLSL_STYLES_FILE} NPRT_GLSL_STYLES)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${NPRT_GLSL_STYLES_FILE})
+configure_file(glsl_sources.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nprt/shading/glsl_sources.hpp @ONLY)
+target_include_directories(nprt_shading PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

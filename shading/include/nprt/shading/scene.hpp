@@ -1,0 +1,58 @@
+#pragma once
+// A Scene is everything both backends need to render one image: mesh buffers (already normalised
+// to the unit sphere), camera, style and its parameters, fixed-function state. Both backends take
+// the same Scene, so the cross-check compares like with like.
+
+#include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/state.hpp"
+#include "nprt/shading/camera.hpp"
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nprt::preprocess {
+struct Mesh;
+}
+
+namespace nprt::shading {
+
+enum class Style { Normals, Depth, PrimitiveId, Flat, ThreeTone };
+
+Style parseStyle(std::string_view name); ///< throws nprt::Error on an unknown name
+std::string_view styleName(Style s);
+
+struct SceneOptions {
+  int width = 800, height = 600;
+  CameraParams camera;
+  Style style = Style::Normals;
+  raster::CullMode cull = raster::CullMode::None;
+  glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
+  /// Light direction in eye space as azimuth, elevation (degrees) from the view direction.
+  float lightAzimuthDeg = -30.0F, lightElevationDeg = 30.0F;
+};
+
+struct Scene {
+  int width = 0, height = 0;
+  std::vector<glm::vec3> positions;   ///< #V, model space = the unit-sphere-normalised mesh
+  std::vector<glm::vec3> normals;     ///< #V unit vertex normals (area-weighted)
+  std::vector<std::uint32_t> indices; ///< 3 #F
+  Camera camera;
+  Style style = Style::Normals;
+  raster::DrawState state;
+  glm::vec4 background{0.0F};
+  glm::vec3 diffuse{1.0F};
+  glm::vec3 lightEye{0.0F, 0.0F, 1.0F}; ///< GL_LIGHT0's position in eye space (a point light, w = 1)
+};
+
+Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
+
+/// Renders with the CPU rasterizer: colour, D24 depth and primitive ids.
+raster::Framebuffer renderCpu(const Scene& scene);
+/// The same into an existing framebuffer of the scene's size (cleared first).
+void renderCpu(const Scene& scene, raster::Framebuffer& fb);
+
+} // namespace nprt::shading

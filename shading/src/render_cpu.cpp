@@ -1,0 +1,84 @@
+// The CPU backend: each style as a raster shader (raster/shader.hpp), the fragment math from
+// glsl/styles.glsl. The vertex stage is GL's: eye-space position and normal-matrix normal.
+
+#include "nprt/raster/draw.hpp"
+#include "nprt/shading/scene.hpp"
+#include "style_math.hpp"
+
+namespace nprt::shading {
+
+namespace {
+
+struct Transforms {
+  glm::mat4 modelView, mvp;
+  glm::mat3 normal;
+  explicit Transforms(const Scene& s)
+      : modelView(s.camera.view), mvp(s.camera.projection * s.camera.view), normal(normalMatrix(s.camera.view)) {}
+};
+
+/// Varyings: eye-space normal (3) and eye-space light vector (3).
+struct LitVertexStage {
+  static constexpr int kVaryings = 6;
+  const Scene* scene;
+  Transforms xf;
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float* v) const {
+    const glm::vec4 p(scene->positions[i], 1.0F);
+    glPosition = xf.mvp * p;
+    const glm::vec3 n = xf.normal * scene->normals[i];
+    const glm::vec3 l = scene->lightEye - glm::vec3(xf.modelView * p);
+    v[0] = n.x, v[1] = n.y, v[2] = n.z, v[3] = l.x, v[4] = l.y, v[5] = l.z;
+  }
+};
+
+template <class Colour> struct LitShader : LitVertexStage {
+  static constexpr bool kMayDiscard = false;
+  Colour colour;
+  std::uint8_t fragment(const raster::FragmentQuad<6>& q, glm::vec4 (&out)[4]) const {
+    for (int l = 0; l < 4; ++l)
+      out[l] = colour(glm::vec3(q.varying[0][l], q.varying[1][l], q.varying[2][l]),
+                      glm::vec3(q.varying[3][l], q.varying[4][l], q.varying[5][l]), q, l);
+    return 0xF;
+  }
+};
+
+template <class Colour> void drawLit(raster::Framebuffer& fb, const Scene& s, Colour c) {
+  LitShader<Colour> shader{{&s, Transforms(s)}, c};
+  raster::drawTriangles(fb, s.state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+}
+
+} // namespace
+
+raster::Framebuffer renderCpu(const Scene& s) {
+  raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
+  renderCpu(s, fb);
+  return fb;
+}
+
+void renderCpu(const Scene& s, raster::Framebuffer& fb) {
+  const glm::vec4 bg = glm::clamp(s.background, 0.0F, 1.0F);
+  fb.clear({raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)});
+  using Q = raster::FragmentQuad<6>;
+  switch (s.style) {
+  case Style::Normals:
+    drawLit(fb, s, [](glm::vec3 n, glm::vec3, const Q&, int) { return glsl::normalsColour(n); });
+    break;
+  case Style::Depth:
+    drawLit(fb, s, [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::depthColour(q.fragDepth[l]); });
+    break;
+  case Style::PrimitiveId:
+    drawLit(fb, s, [](glm::vec3, glm::vec3, const Q& q, int) { return glsl::primitiveIdColour(q.primitiveId); });
+    break;
+  case Style::Flat: {
+    const glm::vec4 c(s.diffuse, 1.0F);
+    drawLit(fb, s, [c](glm::vec3, glm::vec3, const Q&, int) { return c; });
+    break;
+  }
+  case Style::ThreeTone: {
+    const glm::vec3 d = s.diffuse;
+    drawLit(fb, s, [d](glm::vec3 n, glm::vec3 l, const Q&, int) { return glsl::threeTone(n, l, d); });
+    break;
+  }
+  }
+}
+
+} // namespace nprt::shading
