@@ -23,6 +23,7 @@ include(cmake/nprt_dependencies.cmake)
 add_subdirectory(preprocess)
 add_subdirectory(raster)
 add_subdirectory(shading)
+add_subdirectory(reference)
 add_subdirectory(app)
 add_subdirectory(bench)
 

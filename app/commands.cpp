@@ -56,6 +56,14 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   return o;
 }
 
+void addCompare(CLI::App& app, Commands& c) {
+  c.compareCmd = app.add_subcommand("compare", "render with two backends and compare pixel by pixel");
+  addSceneOptions(c.compareCmd, c.compare.scene);
+  c.compareCmd->add_option("--backends", c.compare.backends, "cpu,gl")->capture_default_str();
+  c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
+      ->required();
+}
+
 void addCommands(CLI::App& app, Commands& c) {
   c.infoCmd = app.add_subcommand("info", "counts and topology of a mesh");
   c.infoCmd->add_option("--mesh", c.info.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
@@ -63,13 +71,17 @@ void addCommands(CLI::App& app, Commands& c) {
 
   c.renderCmd = app.add_subcommand("render", "render a mesh in one style to an image");
   addSceneOptions(c.renderCmd, c.render.scene);
-  c.renderCmd->add_option("--backend", c.render.backend, "cpu")->check(CLI::IsMember({"cpu"}))->capture_default_str();
+  c.renderCmd->add_option("--backend", c.render.backend, "cpu | gl")
+      ->check(CLI::IsMember({"cpu", "gl"}))
+      ->capture_default_str();
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
+  addCompare(app, c);
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.infoCmd->parsed()) return runInfo(c.info);
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
+  if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
   return 2;
 }
 

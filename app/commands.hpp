@@ -32,11 +32,19 @@ struct RenderOptions {
   std::string out;
 };
 
+struct CompareOptions {
+  SceneArgs scene;
+  std::string backends = "cpu,gl";
+  std::string out;
+};
+
 struct Commands {
   InfoOptions info;
   RenderOptions render;
+  CompareOptions compare;
   CLI::App* infoCmd = nullptr;
   CLI::App* renderCmd = nullptr;
+  CLI::App* compareCmd = nullptr;
 };
 
 void addCommands(CLI::App& app, Commands& c);
@@ -44,6 +52,7 @@ int runCommand(const CLI::App& app, const Commands& c, int threads);
 
 int runInfo(const InfoOptions& o);
 int runRender(const RenderOptions& o, int threads);
+int runCompare(const CompareOptions& o, int threads);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

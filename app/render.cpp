@@ -4,9 +4,12 @@
 #include "image_io.hpp"
 
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/reference/gl_context.hpp"
+#include "nprt/reference/gl_renderer.hpp"
 
 #include <chrono>
 #include <iostream>
+#include <memory>
 
 namespace nprt::app {
 
@@ -15,8 +18,10 @@ int runRender(const RenderOptions& o, int threads) {
   const auto path = preprocess::resolveMesh(o.scene.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
   const shading::Scene scene = shading::makeScene(mesh, so);
+  std::unique_ptr<reference::GlContext> gl;
+  if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
-  const raster::Framebuffer fb = shading::renderCpu(scene);
+  const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   writeImage(o.out, fb);
   std::cerr << "nprt: rendered " << path.string() << " (" << mesh.triangles.size() << " triangles), style "

@@ -42,6 +42,7 @@ public:
   const std::vector<Rgba8>& colours() const { return colour_; }
   std::vector<Rgba8>& colours() { return colour_; }
   std::vector<std::uint32_t>& depthStorage() { return depth_; }
+  const std::vector<std::uint32_t>& depthStorage() const { return depth_; }
   std::vector<std::uint32_t>& primitiveIdStorage() { return primId_; }
   const std::vector<std::uint32_t>& primitiveIdStorage() const { return primId_; }
 

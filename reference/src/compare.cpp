@@ -1,0 +1,60 @@
+#include "nprt/reference/compare.hpp"
+
+#include "nprt/preprocess/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace nprt::reference {
+
+CompareMetrics compareImages(const raster::Framebuffer& a, const raster::Framebuffer& b,
+                             std::vector<raster::Rgba8>* diff) {
+  if (a.width() != b.width() || a.height() != b.height()) throw Error("compare: images of different sizes");
+  if (!a.hasPrimitiveIds() || !b.hasPrimitiveIds()) throw Error("compare: both images need primitive ids");
+  CompareMetrics m;
+  m.width = a.width();
+  m.height = a.height();
+  m.pixels = static_cast<std::size_t>(m.width) * m.height;
+  if (diff) diff->assign(m.pixels, {0, 0, 0, 255});
+  double sq = 0;
+  const auto& ca = a.colours();
+  const auto& cb = b.colours();
+  const auto& pa = a.primitiveIdStorage();
+  const auto& pb = b.primitiveIdStorage();
+  for (std::size_t i = 0; i < m.pixels; ++i) {
+    const bool inA = pa[i] != raster::kNoPrimitive, inB = pb[i] != raster::kNoPrimitive;
+    m.coveredA += inA;
+    m.coveredB += inB;
+    int d = 0;
+    for (int c = 0; c < 4; ++c) {
+      const int e = std::abs(int(ca[i][c]) - int(cb[i][c]));
+      d = std::max(d, e);
+      if (c < 3) sq += double(e) * e;
+    }
+    m.identicalPixels += d == 0;
+    m.within1Pixels += d <= 1;
+    m.within2Pixels += d <= 2;
+    m.maxChannelDiff = std::max(m.maxChannelDiff, d);
+    if (inA != inB) ++m.coverageMismatch;
+    if (inA && inB) {
+      m.primIdMismatch += pa[i] != pb[i];
+      const auto da = static_cast<long>(a.depthStorage()[i]), db = static_cast<long>(b.depthStorage()[i]);
+      m.depthMismatch += std::labs(da - db) > 2;
+    }
+    if (diff) {
+      if (inA != inB)
+        (*diff)[i] = {255, 0, 255, 255};
+      else if (d > 0) {
+        const float t = std::min(1.0F, static_cast<float>(d - 1) / 7.0F); // 1 -> blue, 8+ -> red
+        (*diff)[i] = {static_cast<std::uint8_t>(255 * t), 0, static_cast<std::uint8_t>(255 * (1 - t)), 255};
+      }
+    }
+  }
+  const double mse = sq / (3.0 * static_cast<double>(m.pixels));
+  m.psnrDb = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : std::numeric_limits<double>::infinity();
+  return m;
+}
+
+} // namespace nprt::reference

@@ -1,0 +1,231 @@
+#include "nprt/reference/gl_renderer.hpp"
+
+#include "nprt/preprocess/error.hpp"
+#include "nprt/reference/gl_context.hpp"
+#include "nprt/shading/glsl_sources.hpp"
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace nprt::reference {
+
+namespace {
+
+// The vertex stage of every lit style, GL's: clip position, normal-matrix normal, light vector.
+const char* kVertexShader = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+uniform mat4 mvp;
+uniform mat4 modelView;
+uniform mat3 normalMatrix;
+uniform vec3 lightEye;
+out vec3 vNormal;
+out vec3 vLight;
+void main() {
+  vec4 p = vec4(position, 1.0);
+  gl_Position = mvp * p;
+  vNormal = normalMatrix * normal;
+  vLight = lightEye - vec3(modelView * p);
+}
+)glsl";
+
+std::string fragmentShader(shading::Style style) {
+  std::string body;
+  switch (style) {
+  case shading::Style::Normals: body = "fragColour = normalsColour(vNormal);"; break;
+  case shading::Style::Depth: body = "fragColour = depthColour(gl_FragCoord.z);"; break;
+  case shading::Style::PrimitiveId: body = "fragColour = primitiveIdColour(uint(gl_PrimitiveID));"; break;
+  case shading::Style::Flat: body = "fragColour = vec4(diffuse, 1.0);"; break;
+  case shading::Style::ThreeTone: body = "fragColour = threeTone(vNormal, vLight, diffuse);"; break;
+  }
+  return std::string("#version 450 core\n") + shading::kGlslStyles +
+         "\nin vec3 vNormal;\nin vec3 vLight;\nuniform vec3 diffuse;\n"
+         "layout(location = 0) out vec4 fragColour;\nlayout(location = 1) out uint primitiveId;\n"
+         "void main() {\n  " +
+         body + "\n  primitiveId = uint(gl_PrimitiveID);\n}\n";
+}
+
+GLuint compile(GLenum type, const std::string& src) {
+  const GLuint s = glCreateShader(type);
+  const char* p = src.c_str();
+  glShaderSource(s, 1, &p, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw Error(std::string("GLSL compile error: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const std::string& vs, const std::string& fs) {
+  const GLuint p = glCreateProgram();
+  const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw Error(std::string("GLSL link error: ") + log);
+  }
+  return p;
+}
+
+void check(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error 0x") + std::to_string(e) + " in " + where);
+}
+
+GLenum depthFunc(raster::DepthFunc f) {
+  switch (f) {
+  case raster::DepthFunc::Less: return GL_LESS;
+  case raster::DepthFunc::LEqual: return GL_LEQUAL;
+  case raster::DepthFunc::Always: return GL_ALWAYS;
+  }
+  return GL_LESS;
+}
+
+/// Fixed-function state as raster::DrawState describes it.
+void applyState(const raster::DrawState& st) {
+  if (st.depthTest)
+    glEnable(GL_DEPTH_TEST);
+  else
+    glDisable(GL_DEPTH_TEST);
+  glDepthFunc(depthFunc(st.depthFunc));
+  glDepthMask(st.depthWrite ? GL_TRUE : GL_FALSE);
+  const GLboolean c = st.colourWrite ? GL_TRUE : GL_FALSE;
+  glColorMaski(0, c, c, c, c);
+  glFrontFace(GL_CCW);
+  if (st.cull == raster::CullMode::None)
+    glDisable(GL_CULL_FACE);
+  else {
+    glEnable(GL_CULL_FACE);
+    glCullFace(st.cull == raster::CullMode::Back ? GL_BACK : GL_FRONT);
+  }
+  if (st.offsetFactor != 0.0F || st.offsetUnits != 0.0F) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(st.offsetFactor, st.offsetUnits);
+  } else {
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  if (st.blend) {
+    glEnablei(GL_BLEND, 0);
+    glBlendFunci(0, GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  } else {
+    glDisablei(GL_BLEND, 0);
+  }
+  glLineWidth(st.lineWidth);
+}
+
+/// An FBO of the scene's size with the three attachments; deleted with the object.
+struct Fbo {
+  GLuint fbo = 0, colour = 0, depth = 0, prim = 0;
+  Fbo(int w, int h) {
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    auto rb = [&](GLenum format, GLenum attachment) {
+      GLuint r = 0;
+      glGenRenderbuffers(1, &r);
+      glBindRenderbuffer(GL_RENDERBUFFER, r);
+      glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, r);
+      return r;
+    };
+    colour = rb(GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    prim = rb(GL_R32UI, GL_COLOR_ATTACHMENT1);
+    depth = rb(GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+    const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, bufs);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error("OpenGL: incomplete framebuffer");
+  }
+  ~Fbo() {
+    glDeleteRenderbuffers(1, &colour);
+    glDeleteRenderbuffers(1, &prim);
+    glDeleteRenderbuffers(1, &depth);
+    glDeleteFramebuffers(1, &fbo);
+  }
+};
+
+} // namespace
+
+raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  Fbo fbo(s.width, s.height);
+  glViewport(0, 0, s.width, s.height);
+  glDepthRange(0.0, 1.0);
+  glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
+  glDisable(GL_MULTISAMPLE);
+
+  // Clear: background colour, no primitive (0xFFFFFFFF), depth 1.
+  glDepthMask(GL_TRUE);
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  const glm::vec4 bg = s.background;
+  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+  const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 1, none);
+  const GLfloat one = 1.0F;
+  glClearBufferfv(GL_DEPTH, 0, &one);
+
+  GLuint vao = 0, vbo[3] = {};
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(3, vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo[0]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.positions.size() * sizeof(glm::vec3)), s.positions.data(),
+               GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo[1]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.normals.size() * sizeof(glm::vec3)), s.normals.data(),
+               GL_STATIC_DRAW);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(1);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, vbo[2]);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.indices.size() * sizeof(std::uint32_t)),
+               s.indices.data(), GL_STATIC_DRAW);
+
+  const GLuint prog = link(kVertexShader, fragmentShader(s.style));
+  glUseProgram(prog);
+  const glm::mat4 mvp = s.camera.projection * s.camera.view;
+  const glm::mat3 nm = shading::normalMatrix(s.camera.view);
+  glUniformMatrix4fv(glGetUniformLocation(prog, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniformMatrix4fv(glGetUniformLocation(prog, "modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
+  glUniformMatrix3fv(glGetUniformLocation(prog, "normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
+  glUniform3fv(glGetUniformLocation(prog, "lightEye"), 1, glm::value_ptr(s.lightEye));
+  glUniform3fv(glGetUniformLocation(prog, "diffuse"), 1, glm::value_ptr(s.diffuse));
+  applyState(s.state);
+  if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.indices.size()), GL_UNSIGNED_INT, nullptr);
+  check("draw");
+
+  // Read back, bottom row first as the CPU framebuffer stores it.
+  raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, fb.colours().data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, s.width, s.height, GL_RED_INTEGER, GL_UNSIGNED_INT, fb.primitiveIdStorage().data());
+  std::vector<float> depth(static_cast<std::size_t>(s.width) * s.height);
+  glReadPixels(0, 0, s.width, s.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+  for (std::size_t i = 0; i < depth.size(); ++i) fb.depthStorage()[i] = raster::depthToD24(depth[i]);
+  check("read back");
+
+  glDeleteProgram(prog);
+  glDeleteBuffers(3, vbo);
+  glDeleteVertexArrays(1, &vao);
+  return fb;
+}
+
+} // namespace nprt::reference
