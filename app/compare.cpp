@@ -8,6 +8,8 @@
 #include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/compare.hpp"
+#include "nprt/reference/embree_visibility.hpp"
+#include "nprt/reference/explain.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 
@@ -16,6 +18,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace nprt::app {
@@ -54,19 +57,40 @@ int runCompare(const CompareOptions& o, int threads) {
   const auto path = preprocess::resolveMesh(o.scene.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
   const shading::Scene scene = shading::makeScene(mesh, so);
-  if (o.backends != "cpu,gl") throw nprt::Error("--backends: expected cpu,gl, found '" + o.backends + "'");
-  reference::GlContext gl; // fails first, with its reason, before any work
+  if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
+    throw nprt::Error("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
+  const bool embree = o.backends == "cpu,embree";
+  if (embree && scene.style != shading::Style::PrimitiveId)
+    throw nprt::Error("--backends cpu,embree needs --style primid");
+  std::unique_ptr<reference::GlContext> gl;
+  if (!embree) gl = std::make_unique<reference::GlContext>(); // fails first, with its reason, before any work
   const raster::Framebuffer a = shading::renderCpu(scene);
-  const raster::Framebuffer b = reference::renderGl(gl, scene);
+  const std::vector<glm::vec3> window = reference::windowSpaceVertices(scene);
+  raster::Framebuffer b =
+      embree ? reference::EmbreeScene(window, scene.indices).primitiveIdImage(scene.width, scene.height)
+             : reference::renderGl(*gl, scene);
+  if (embree) // colour the ray-cast ids as the primid style does, so the colour figures mean the same
+    for (std::size_t i = 0; i < b.colours().size(); ++i) {
+      const std::uint32_t id = b.primitiveIdStorage()[i];
+      b.colours()[i] = id == raster::kNoPrimitive ? a.colours()[0] : shading::primitiveIdRgba8(id);
+    }
   std::vector<raster::Rgba8> diff;
   const reference::CompareMetrics m = reference::compareImages(a, b, &diff);
+  // Tolerances. Embree: its float edge tests at window coordinates below 2^13 px err by far less
+  // than 1e-3 px. GL: llvmpipe's vertex shader rounds the last bit of a clip coordinate its own
+  // way now and then (fused multiply-adds), which moves a snapped vertex, and so an edge, by one
+  // 1/256-pixel step; its float depth planes err by up to ~1e-5 in depth.
+  const double edgeTol = embree ? 1e-3 : 1.0 / 256 + 1e-4;
+  const reference::MismatchCounts why =
+      reference::explainMismatches(window, scene.indices, a, b, edgeTol, embree ? 1e-6 : 1e-5);
+  const std::string nameB = embree ? "embree" : "gl";
 
   nlohmann::ordered_json j;
   j["width"] = m.width;
   j["height"] = m.height;
   j["pixels"] = m.pixels;
   j["covered_cpu"] = m.coveredA;
-  j["covered_gl"] = m.coveredB;
+  j["covered_" + nameB] = m.coveredB;
   j["coverage_mismatch"] = m.coverageMismatch;
   j["identical_pixels"] = m.identicalPixels;
   j["identical_share"] = percent(m.identicalPixels, m.pixels);
@@ -76,10 +100,16 @@ int runCompare(const CompareOptions& o, int threads) {
   j["max_channel_diff"] = m.maxChannelDiff;
   j["psnr_db"] = std::isfinite(m.psnrDb) ? nlohmann::ordered_json(m.psnrDb) : nlohmann::ordered_json("inf");
   j["primid_mismatch"] = m.primIdMismatch;
-  j["depth_mismatch"] = m.depthMismatch;
-  j["gl_renderer"] = gl.renderer();
-  j["gl_version"] = gl.version();
-  j["gl_platform"] = gl.platform();
+  j["primid_agreement"] = percent(m.coveredA - m.primIdMismatch, m.coveredA);
+  j["mismatch_at_edge"] = why.edge;
+  j["mismatch_depth_tie"] = why.depthTie;
+  j["mismatch_unexplained"] = why.unexplained;
+  if (!embree) {
+    j["depth_mismatch"] = m.depthMismatch;
+    j["gl_renderer"] = gl->renderer();
+    j["gl_version"] = gl->version();
+    j["gl_platform"] = gl->platform();
+  }
   j["cpu_model"] = cpuModel();
   j["threads"] = threads;
   j["style"] = std::string(shading::styleName(scene.style));
@@ -92,10 +122,10 @@ int runCompare(const CompareOptions& o, int threads) {
 
   const std::filesystem::path dir = o.out;
   writeImage(dir / "cpu.png", a);
-  writeImage(dir / "gl.png", b);
+  writeImage(dir / (nameB + ".png"), b);
   writeImage(dir / "diff.png", m.width, m.height, diff);
   writeText(dir / "report.json", j.dump(2) + "\n");
-  writeText(dir / "report.html", html(j, "gl"));
+  writeText(dir / "report.html", html(j, nameB));
   std::cout << j.dump() << '\n';
   return 0;
 }

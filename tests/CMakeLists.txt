@@ -22,3 +22,8 @@ add_dependencies(test_cli nprt)
 nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.cpp test_raster_texture.cpp
           test_raster_lines.cpp)
 target_link_libraries(test_raster PRIVATE nprt::raster)
+
+nprt_test(test_gl gl test_gl.cpp)
+target_link_libraries(test_gl PRIVATE nprt::reference)
+nprt_test(test_embree embree test_embree.cpp)
+target_link_libraries(test_embree PRIVATE nprt::reference)

@@ -48,6 +48,11 @@ template <class Colour> void drawLit(raster::Framebuffer& fb, const Scene& s, Co
 
 } // namespace
 
+raster::Rgba8 primitiveIdRgba8(std::uint32_t id) {
+  const glm::vec4 c = glsl::primitiveIdColour(id);
+  return {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b), raster::toUnorm8(c.a)};
+}
+
 raster::Framebuffer renderCpu(const Scene& s) {
   raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
   renderCpu(s, fb);

@@ -58,6 +58,19 @@ template <int N> struct SetupTriangle {
   bool frontFacing;
 };
 
+struct WindowVertex {
+  float x, y, z, invW;
+};
+
+/// Perspective division and viewport transform (GL 4.6 §13.8.1): x_w = (w/2) x_ndc + (x + w/2),
+/// z_w = z_ndc / 2 + 1/2, with 1/w computed once, as llvmpipe's draw module does.
+inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
+  const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
+  const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
+  const float invW = 1.0F / p.w;
+  return {std::fma(p.x * invW, sx, tx), std::fma(p.y * invW, sy, ty), std::fma(p.z * invW, 0.5F, 0.5F), invW};
+}
+
 /// Round to nearest, ties to even, as cvtps2dq under the default MXCSR.
 inline std::int64_t snap(float windowCoord) {
   return static_cast<std::int64_t>(std::nearbyint((windowCoord - 0.5F) * static_cast<float>(kFixedOne)));
@@ -90,15 +103,9 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
   const ClipVertex<N>* v[3] = {&a, &b, &c};
   float xw[3], yw[3], zw[3], invW[3];
   std::int64_t X[3], Y[3];
-  const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
-  const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
   for (int i = 0; i < 3; ++i) {
-    const glm::vec4& p = v[i]->position;
-    invW[i] = 1.0F / p.w;
-    // Viewport transform (GL 4.6 §13.8.1): x_w = (w/2) x_ndc + (x + w/2), z_w = z_ndc / 2 + 1/2.
-    xw[i] = p.x * invW[i] * sx + tx;
-    yw[i] = p.y * invW[i] * sy + ty;
-    zw[i] = p.z * invW[i] * 0.5F + 0.5F;
+    const WindowVertex w = toWindow(v[i]->position, vp);
+    xw[i] = w.x, yw[i] = w.y, zw[i] = w.z, invW[i] = w.invW;
     X[i] = snap(xw[i]);
     Y[i] = snap(yw[i]);
   }
@@ -168,16 +175,11 @@ namespace nprt::raster {
 template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
                                 const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
                                 SetupTriangle<N>& out) {
-  const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
-  const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
   const ClipVertex<N>* v[2] = {&a, &b};
   float xw[2], yw[2], zw[2], invW[2];
   for (int i = 0; i < 2; ++i) {
-    const glm::vec4& p = v[i]->position;
-    invW[i] = 1.0F / p.w;
-    xw[i] = p.x * invW[i] * sx + tx;
-    yw[i] = p.y * invW[i] * sy + ty;
-    zw[i] = p.z * invW[i] * 0.5F + 0.5F;
+    const WindowVertex w = toWindow(v[i]->position, vp);
+    xw[i] = w.x, yw[i] = w.y, zw[i] = w.z, invW[i] = w.invW;
   }
   // Names as in lp_setup_line.c: v1 = a, v2 = b, d = v1 - v2.
   const float dx = xw[0] - xw[1], dy = yw[0] - yw[1];

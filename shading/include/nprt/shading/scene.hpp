@@ -50,6 +50,9 @@ struct Scene {
 
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 
+/// The primid style's colour of a primitive id, as unorm8 (the id + 1 in RGB).
+raster::Rgba8 primitiveIdRgba8(std::uint32_t id);
+
 /// Renders with the CPU rasterizer: colour, D24 depth and primitive ids.
 raster::Framebuffer renderCpu(const Scene& scene);
 /// The same into an existing framebuffer of the scene's size (cleared first).

@@ -1,0 +1,120 @@
+#include "nprt/reference/embree_visibility.hpp"
+
+#include "nprt/preprocess/error.hpp"
+
+#include <embree3/rtcore.h>
+#include <glm/glm.hpp>
+#include <tbb/parallel_for.h>
+
+#include <cstring>
+#include <limits>
+
+#include "nprt/raster/setup.hpp"
+
+namespace nprt::reference {
+
+struct EmbreeScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+};
+
+EmbreeScene::EmbreeScene(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) throw Error("Embree: rtcNewDevice failed");
+  impl_->scene = rtcNewScene(impl_->device);
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), positions.size()));
+  auto* ib = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
+  if (!vb || !ib) throw Error("Embree: cannot allocate geometry buffers");
+  std::memcpy(vb, positions.data(), positions.size() * sizeof(glm::vec3));
+  std::memcpy(ib, indices.data(), indices.size() * sizeof(std::uint32_t));
+  // Embree skips triangles with a NaN vertex (behind the eye in windowSpaceVertices).
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(impl_->scene, g);
+  rtcReleaseGeometry(g);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST); // watertight traversal
+  rtcCommitScene(impl_->scene);
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (impl_->scene) rtcReleaseScene(impl_->scene);
+  if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+void EmbreeScene::firstHits(const std::vector<glm::vec3>& from, const std::vector<glm::vec3>& to,
+                            std::vector<std::uint32_t>& ids) const {
+  ids.assign(from.size(), raster::kNoPrimitive);
+  constexpr std::size_t kPacket = 8;
+  tbb::parallel_for(std::size_t{0}, (from.size() + kPacket - 1) / kPacket, [&](std::size_t p) {
+    alignas(32) RTCRayHit8 rh;
+    alignas(32) int valid[kPacket]; // rtcIntersect8 requires 32-byte alignment
+    for (std::size_t k = 0; k < kPacket; ++k) {
+      const std::size_t i = p * kPacket + k;
+      valid[k] = i < from.size() ? -1 : 0;
+      const glm::vec3 o = i < from.size() ? from[i] : glm::vec3(0),
+                      d = i < from.size() ? to[i] - from[i] : glm::vec3(1);
+      rh.ray.org_x[k] = o.x, rh.ray.org_y[k] = o.y, rh.ray.org_z[k] = o.z;
+      rh.ray.dir_x[k] = d.x, rh.ray.dir_y[k] = d.y, rh.ray.dir_z[k] = d.z;
+      rh.ray.tnear[k] = 0.0F, rh.ray.tfar[k] = 1.0F;
+      rh.ray.time[k] = 0.0F, rh.ray.mask[k] = 0xFFFFFFFFu, rh.ray.id[k] = static_cast<unsigned>(k), rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcIntersect8(valid, impl_->scene, &ctx, &rh);
+    for (std::size_t k = 0; k < kPacket; ++k) {
+      const std::size_t i = p * kPacket + k;
+      if (i < from.size() && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) ids[i] = rh.hit.primID[k];
+    }
+  });
+}
+
+bool EmbreeScene::segmentClear(glm::vec3 from, glm::vec3 to, float tolerance) const {
+  RTCRay r;
+  const glm::vec3 d = to - from;
+  r.org_x = from.x, r.org_y = from.y, r.org_z = from.z;
+  r.dir_x = d.x, r.dir_y = d.y, r.dir_z = d.z;
+  r.tnear = 0.0F, r.tfar = 1.0F - tolerance, r.time = 0.0F, r.mask = 0xFFFFFFFFu, r.id = 0, r.flags = 0;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded1(impl_->scene, &ctx, &r);
+  return r.tfar >= 0.0F; // Embree sets tfar to -inf when occluded
+}
+
+raster::Framebuffer EmbreeScene::primitiveIdImage(int width, int height) const {
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  std::vector<glm::vec3> from(n), to(n);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
+      from[i] = {x + 0.5F, y + 0.5F, 0.0F};
+      to[i] = {x + 0.5F, y + 0.5F, 1.0F};
+    }
+  raster::Framebuffer fb(width, height, raster::DepthFormat::D24, true);
+  fb.clear({0, 0, 0, 0});
+  firstHits(from, to, fb.primitiveIdStorage());
+  return fb;
+}
+
+std::vector<glm::vec3> windowSpaceVertices(const shading::Scene& s) {
+  const glm::mat4 mvp = s.camera.projection * s.camera.view; // as the CPU vertex stage computes it
+  const raster::Viewport vp{0, 0, s.width, s.height};
+  std::vector<glm::vec3> out(s.positions.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const glm::vec4 c = mvp * glm::vec4(s.positions[i], 1.0F);
+    if (!(c.w > 0.0F)) {
+      out[i] = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+      continue;
+    }
+    const raster::WindowVertex w = raster::toWindow(c, vp);
+    out[i] = {static_cast<float>(raster::snap(w.x)) / raster::kFixedOne + 0.5F,
+              static_cast<float>(raster::snap(w.y)) / raster::kFixedOne + 0.5F, w.z};
+  }
+  return out;
+}
+
+} // namespace nprt::reference

@@ -1,0 +1,43 @@
+// The rasterizer's visibility against Embree ray casts through every pixel centre, on the
+// rasterizer's own (snapped, window-space) geometry: coverage and primitive ids agree except
+// where a pixel centre lies within float distance of an edge or two triangles tie in depth.
+
+#include "nprt/reference/compare.hpp"
+#include "nprt/reference/embree_visibility.hpp"
+#include "nprt/reference/explain.hpp"
+#include "scene_support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace nprt;
+using namespace nprt::test;
+
+TEST_CASE("Embree: primitive ids agree with ray casts on the shared meshes, 8 views", "[embree]") {
+  std::size_t covered = 0, mismatched = 0;
+  for (const char* mesh : {"horse", "camel", "bunny", "fandisk", "elephant-with-holes", "mesh_with_border"})
+    for (auto view : eightViews()) {
+      INFO(mesh << " view " << view.first << "," << view.second);
+      const shading::Scene s = meshScene(mesh, shading::Style::PrimitiveId, view, 320, 240);
+      const raster::Framebuffer a = shading::renderCpu(s);
+      const std::vector<glm::vec3> window = reference::windowSpaceVertices(s);
+      const raster::Framebuffer b = reference::EmbreeScene(window, s.indices).primitiveIdImage(s.width, s.height);
+      const reference::CompareMetrics m = reference::compareImages(a, b);
+      // Edge tolerance: Embree's float edge tests at coordinates below 512 px err by < 1e-4 px.
+      const reference::MismatchCounts why = reference::explainMismatches(window, s.indices, a, b, 1e-3, 1e-6);
+      CHECK(why.unexplained == 0);
+      covered += m.coveredA;
+      mismatched += m.primIdMismatch + m.coverageMismatch;
+    }
+  INFO(mismatched << " of " << covered << " covered pixels differ");
+  CHECK(static_cast<double>(mismatched) <= 1e-4 * static_cast<double>(covered) * 3); // README: 99.99% at 1080p
+}
+
+TEST_CASE("Embree: random triangle soups", "[embree]") {
+  for (std::uint64_t seed : {7u, 8u}) {
+    const shading::Scene s = soupScene(seed, shading::Style::PrimitiveId, 256, 192, 3000);
+    const raster::Framebuffer a = shading::renderCpu(s);
+    const std::vector<glm::vec3> window = reference::windowSpaceVertices(s);
+    const raster::Framebuffer b = reference::EmbreeScene(window, s.indices).primitiveIdImage(s.width, s.height);
+    CHECK(reference::explainMismatches(window, s.indices, a, b, 1e-3, 1e-6).unexplained == 0);
+  }
+}

@@ -1,0 +1,102 @@
+// The CPU backend against real OpenGL (llvmpipe here, run with GALLIVM_PERF=no_aos_sampling
+// LP_PERF=no_rast_linear as GL-RULES.md prescribes). Geometry first (coverage, primitive ids),
+// then shaded styles. These tests fail, never skip, when no GL context can be made.
+
+#include "nprt/reference/compare.hpp"
+#include "nprt/reference/embree_visibility.hpp"
+#include "nprt/reference/explain.hpp"
+#include "nprt/reference/gl_context.hpp"
+#include "nprt/reference/gl_renderer.hpp"
+#include "scene_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+
+using namespace nprt;
+using namespace nprt::test;
+
+namespace {
+reference::GlContext& gl() {
+  // Before the driver loads: float texture filtering and no low-precision linear rasterizer.
+  static const bool env = (setenv("GALLIVM_PERF", "no_aos_sampling", 1), setenv("LP_PERF", "no_rast_linear", 1), true);
+  (void)env;
+  static reference::GlContext context;
+  return context;
+}
+
+struct Result {
+  reference::CompareMetrics m;
+  reference::MismatchCounts why;
+};
+
+Result compareWithGl(const shading::Scene& s) {
+  const raster::Framebuffer a = shading::renderCpu(s);
+  const raster::Framebuffer b = reference::renderGl(gl(), s);
+  // Mismatches are explained when the pixel centre is within one 1/256-pixel snapping step of an
+  // edge (llvmpipe's vertex shader rounds the last bit of a clip coordinate its own way now and
+  // then, moving a snapped vertex by one step), or when the two triangles' depths there differ by
+  // less than llvmpipe's float depth-plane error (~1e-5 at these sizes; measured: the D24 depths
+  // of the two backends differ by at most ~50 steps = 3e-6 on the shared meshes at 512x512).
+  return {reference::compareImages(a, b),
+          reference::explainMismatches(reference::windowSpaceVertices(s), s.indices, a, b, 1.0 / 256 + 1e-4, 1e-5)};
+}
+} // namespace
+
+TEST_CASE("GL: a context can be made (llvmpipe here)", "[gl]") {
+  INFO("renderer " << gl().renderer() << ", version " << gl().version());
+  CHECK(gl().version().find("4.5") != std::string::npos);
+}
+
+TEST_CASE("GL: coverage and primitive ids identical on the shared meshes, 8 views", "[gl]") {
+  for (const char* mesh : {"horse", "camel", "bunny", "fandisk", "elephant-with-holes", "mesh_with_border"})
+    for (auto view : eightViews()) {
+      INFO(mesh << " view " << view.first << "," << view.second);
+      const Result r = compareWithGl(meshScene(mesh, shading::Style::PrimitiveId, view, 200, 150));
+      CHECK(r.m.coveredA > 1000);
+      CHECK(r.m.coverageMismatch == 0);
+      // Different ids on a covered pixel only at a depth tie or within a snapping step of an edge.
+      CHECK(r.why.unexplained == 0);
+      CHECK(r.m.primIdMismatch <= r.m.coveredA / 10000 + 2);
+    }
+}
+
+TEST_CASE("GL: coverage identical on random triangle soups", "[gl]") {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    INFO("seed " << seed);
+    const Result r = compareWithGl(soupScene(seed, shading::Style::PrimitiveId, 256, 192, 3000));
+    CHECK(r.m.coverageMismatch == 0);
+    CHECK(r.why.unexplained == 0);
+  }
+}
+
+TEST_CASE("GL: shaded styles within one unit everywhere, identical on 99.9% of pixels", "[gl]") {
+  for (shading::Style style :
+       {shading::Style::Normals, shading::Style::Depth, shading::Style::Flat, shading::Style::ThreeTone})
+    for (const char* mesh : {"horse", "camel", "fandisk"})
+      for (auto view : {std::pair{90.0F, 10.0F}, std::pair{225.0F, 0.0F}, std::pair{315.0F, 60.0F}}) {
+        INFO(shading::styleName(style) << " " << mesh << " view " << view.first << "," << view.second);
+        const Result r = compareWithGl(meshScene(mesh, style, view, 240, 180));
+        CHECK(r.m.coverageMismatch == 0);
+        // Pixels where the two pick different triangles (depth ties) may differ by more.
+        CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);
+        CHECK(static_cast<double>(r.m.identicalPixels) >= 0.999 * static_cast<double>(r.m.pixels));
+      }
+}
+
+TEST_CASE("GL: culling, depth functions and polygon offset agree", "[gl]") {
+  shading::Scene s = meshScene("camel", shading::Style::Normals, {60, 20}, 200, 150);
+  s.state.cull = raster::CullMode::Back;
+  Result r = compareWithGl(s);
+  CHECK(r.m.coverageMismatch == 0);
+  CHECK(r.m.within1Pixels == r.m.pixels);
+  s.state.cull = raster::CullMode::Front;
+  r = compareWithGl(s);
+  CHECK(r.m.coverageMismatch == 0);
+  s.state.cull = raster::CullMode::None;
+  s.state.depthFunc = raster::DepthFunc::LEqual;
+  s.state.offsetFactor = 1.0F, s.state.offsetUnits = 1.0F;
+  r = compareWithGl(s);
+  CHECK(r.m.coverageMismatch == 0);
+  CHECK(r.why.unexplained == 0);
+}
