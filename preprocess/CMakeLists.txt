@@ -10,6 +10,10 @@ add_library(nprt_preprocess
   src/connectivity.cpp
   src/normals.cpp
   src/mesh_info.cpp
+  src/curvature_taubin.cpp
+  src/surfaces.cpp
+  src/hatch.cpp
+  src/feature_edges.cpp
 )
 add_library(nprt::preprocess ALIAS nprt_preprocess)
 target_include_directories(nprt_preprocess PUBLIC include)

@@ -1,0 +1,43 @@
+#pragma once
+// Principal curvature per vertex, under one convention for every estimator (CURVATURE.md):
+// outward normals, convex positive (a sphere of radius r gives k1 = k2 = +1/r), k1 >= k2,
+// T1, T2 unit, orthogonal to each other and to the normal, (T1, T2, n) right-handed. Where no
+// estimate can be made the vertex is flagged invalid (k1 = k2 = 0, T1, T2 some tangent frame),
+// never NaN.
+
+#include "nprt/preprocess/mesh.hpp"
+#include "nprt/preprocess/normals.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace nprt::preprocess {
+
+struct Curvature {
+  std::vector<float> k1, k2;       ///< #V principal curvatures, k1 >= k2
+  std::vector<glm::vec3> t1, t2;   ///< #V principal directions of k1 and k2
+  std::vector<glm::vec3> normal;   ///< #V the unit normals the estimate used
+  std::vector<std::uint8_t> valid; ///< #V 1 where estimated
+};
+
+/// Taubin 1995, "Estimating the Tensor of Curvature of a Surface from a Polyhedral
+/// Approximation", step by step as CURVATURE.md gives it: the matrix
+/// M = sum_j w_ij kappa_ij T_ij T_ij^T over the one-ring (w_ij proportional to the area of the
+/// triangles on edge ij), restricted to the tangent plane by a Householder reflection, its 2x2
+/// minor diagonalised by a Givens rotation (theta = atan2(2 m12, m11 - m22) / 2, no division by
+/// m12), k1 = 3 m11' - m22', k2 = 3 m22' - m11'. Parallel over vertices (TBB). A vertex with fewer
+/// than two neighbours, or with zero total weight, is invalid.
+Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                     NormalWeighting weighting = NormalWeighting::Area);
+
+/// Vertex -> incident triangles as compressed rows: triangles of v are
+/// items[offsets[v]] .. items[offsets[v + 1] - 1], in increasing order.
+struct VertexTriangles {
+  std::vector<Index> offsets, items;
+};
+VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Triangle>& triangles);
+
+/// An orthonormal tangent frame (t1, t2) with (t1, t2, n) right-handed, for any unit n.
+void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2);
+
+} // namespace nprt::preprocess

@@ -1,0 +1,33 @@
+#pragma once
+// Feature edges for line drawings: boundary edges, crease edges (dihedral angle above a
+// threshold), and, for a given eye, silhouette edges (between a front- and a back-facing face).
+
+#include "nprt/preprocess/mesh.hpp"
+
+#include <array>
+#include <vector>
+
+namespace nprt::preprocess {
+
+/// The default crease threshold: the angle between the two face normals, in degrees. 40 degrees
+/// keeps the fandisk's and the horse's hooves' sharp edges and leaves the smooth body alone.
+inline constexpr float kDefaultCreaseDegrees = 40.0F;
+
+struct FeatureEdges {
+  std::vector<std::array<Index, 2>> vertices; ///< every manifold edge, once
+  std::vector<std::array<Index, 2>> faces;    ///< its one (boundary: second = kNone) or two faces
+  std::vector<std::uint8_t> boundary, crease; ///< per edge
+  static constexpr Index kNone = ~Index{0};
+};
+
+/// Every edge with its faces, and which are boundary or crease edges. Non-manifold edges (three or
+/// more faces) are listed as boundary edges: they are where the surface is not a sheet.
+FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                          float creaseDegrees = kDefaultCreaseDegrees);
+
+/// Per edge: 1 where one face faces the eye and the other does not (a face faces the eye when
+/// dot(normal, eye - corner) > 0).
+std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vector<glm::vec3>& positions,
+                                          const std::vector<Triangle>& triangles, const glm::vec3& eye);
+
+} // namespace nprt::preprocess

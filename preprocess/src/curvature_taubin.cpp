@@ -1,0 +1,118 @@
+#include "nprt/preprocess/curvature.hpp"
+
+#include <glm/glm.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace nprt::preprocess {
+
+VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Triangle>& triangles) {
+  VertexTriangles vt;
+  vt.offsets.assign(vertexCount + 1, 0);
+  for (const Triangle& t : triangles)
+    for (Index v : t) ++vt.offsets[v + 1];
+  for (std::size_t v = 0; v < vertexCount; ++v) vt.offsets[v + 1] += vt.offsets[v];
+  vt.items.resize(vt.offsets[vertexCount]);
+  std::vector<Index> fill(vt.offsets.begin(), vt.offsets.end() - 1);
+  for (Index f = 0; f < triangles.size(); ++f)
+    for (Index v : triangles[f]) vt.items[fill[v]++] = f;
+  return vt;
+}
+
+void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
+  // The axis least aligned with n, projected: never degenerate for a unit n.
+  const glm::vec3 a =
+      std::abs(n.x) < 0.57F ? glm::vec3(1, 0, 0) : (std::abs(n.y) < 0.57F ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
+  t1 = glm::normalize(a - glm::dot(a, n) * n);
+  t2 = glm::cross(n, t1);
+}
+
+Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                     NormalWeighting weighting) {
+  const std::size_t nv = positions.size();
+  Curvature c;
+  c.k1.assign(nv, 0.0F);
+  c.k2.assign(nv, 0.0F);
+  c.t1.resize(nv);
+  c.t2.resize(nv);
+  c.valid.assign(nv, 0);
+  c.normal = vertexNormals(positions, triangles, weighting);
+  const VertexTriangles vt = vertexTriangles(nv, triangles);
+
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 512), [&](const auto& range) {
+    struct Neighbour {
+      Index v;
+      double w;
+    };
+    std::vector<Neighbour> ring;
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const glm::dvec3 n(c.normal[i]);
+      const glm::dvec3 vi(positions[i]);
+      // Step 3: w_ij proportional to the summed area of the triangles on edge ij.
+      ring.clear();
+      for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) {
+        const Triangle& t = triangles[vt.items[k]];
+        const double area = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
+                                                         glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
+        for (Index v : t) {
+          if (v == i) continue;
+          auto it = std::find_if(ring.begin(), ring.end(), [v](const Neighbour& nb) { return nb.v == v; });
+          if (it == ring.end())
+            ring.push_back({v, area});
+          else
+            it->w += area;
+        }
+      }
+      double wsum = 0;
+      for (const Neighbour& nb : ring) wsum += nb.w;
+      glm::vec3 t1, t2;
+      tangentFrame(c.normal[i], t1, t2);
+      c.t1[i] = t1, c.t2[i] = t2;
+      if (ring.size() < 2 || !(wsum > 0)) continue;
+
+      // Steps 2 and 4: M = sum w_ij kappa_ij T_ij T_ij^T.
+      glm::dmat3 M(0.0);
+      for (const Neighbour& nb : ring) {
+        const glm::dvec3 d = glm::dvec3(positions[nb.v]) - vi;
+        const double len2 = glm::dot(d, d);
+        const glm::dvec3 tp = d - glm::dot(d, n) * n;
+        const double tl = glm::length(tp);
+        if (!(len2 > 0) || !(tl > 0)) continue;
+        const glm::dvec3 T = tp / tl;
+        const double kappa = 2.0 * glm::dot(n, -d) / len2; // 2 n.(v_i - v_j) / |v_j - v_i|^2: convex positive
+        M += (nb.w / wsum) * kappa * glm::outerProduct(T, T);
+      }
+
+      // Step 5: Householder reflection Q mapping E1 to +-n; its columns 2, 3 span the tangent plane.
+      const glm::dvec3 e1(1, 0, 0);
+      const double lm = glm::length(e1 - n), lp = glm::length(e1 + n);
+      const glm::dvec3 W = lm > lp ? (e1 - n) / lm : (e1 + n) / lp;
+      const glm::dmat3 Q = glm::dmat3(1.0) - 2.0 * glm::outerProduct(W, W);
+      const glm::dvec3 q2 = Q[1], q3 = Q[2];
+      const double m11 = glm::dot(q2, M * q2), m12 = glm::dot(q2, M * q3), m22 = glm::dot(q3, M * q3);
+
+      // Step 6: Givens rotation diagonalising the minor.
+      const double theta = 0.5 * std::atan2(2.0 * m12, m11 - m22);
+      const double cs = std::cos(theta), sn = std::sin(theta);
+      const double a11 = cs * cs * m11 + 2 * cs * sn * m12 + sn * sn * m22;
+      const double a22 = sn * sn * m11 - 2 * cs * sn * m12 + cs * cs * m22;
+      glm::dvec3 d1 = cs * q2 + sn * q3, d2 = -sn * q2 + cs * q3;
+
+      // Step 7: principal curvatures from the eigenvalues, ordered k1 >= k2.
+      double k1 = 3 * a11 - a22, k2 = 3 * a22 - a11;
+      if (k1 < k2) std::swap(k1, k2), std::swap(d1, d2);
+      if (!std::isfinite(k1) || !std::isfinite(k2)) continue;
+      c.k1[i] = static_cast<float>(k1);
+      c.k2[i] = static_cast<float>(k2);
+      c.t1[i] = glm::vec3(glm::normalize(d1));
+      c.t2[i] = glm::cross(c.normal[i], c.t1[i]); // right-handed (T1, T2, n)
+      c.valid[i] = 1;
+    }
+  });
+  return c;
+}
+
+} // namespace nprt::preprocess

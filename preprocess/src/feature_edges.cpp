@@ -1,0 +1,53 @@
+#include "nprt/preprocess/feature_edges.hpp"
+
+#include "nprt/preprocess/connectivity.hpp"
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+
+namespace nprt::preprocess {
+
+namespace {
+glm::dvec3 faceNormal(const std::vector<glm::vec3>& p, const Triangle& t) {
+  return glm::cross(glm::dvec3(p[t[1]]) - glm::dvec3(p[t[0]]), glm::dvec3(p[t[2]]) - glm::dvec3(p[t[0]]));
+}
+} // namespace
+
+FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                          float creaseDegrees) {
+  const Connectivity c(positions.size(), triangles);
+  FeatureEdges e;
+  const double cosLimit = std::cos(creaseDegrees * 3.14159265358979323846 / 180.0);
+  for (Index h = 0; h < c.halfEdgeCount(); ++h) {
+    const Index t = c.twin(h);
+    if (t != Connectivity::kNone && t < h) continue; // each interior edge once
+    e.vertices.push_back({c.from(h), c.to(h)});
+    e.faces.push_back({Connectivity::face(h), t == Connectivity::kNone ? FeatureEdges::kNone : Connectivity::face(t)});
+    const bool open = t == Connectivity::kNone;
+    bool crease = false;
+    if (!open) {
+      const glm::dvec3 a = faceNormal(positions, triangles[Connectivity::face(h)]);
+      const glm::dvec3 b = faceNormal(positions, triangles[Connectivity::face(t)]);
+      const double la = glm::length(a), lb = glm::length(b);
+      crease = la > 0 && lb > 0 && glm::dot(a, b) / (la * lb) < cosLimit;
+    }
+    e.boundary.push_back(open);
+    e.crease.push_back(crease);
+  }
+  return e;
+}
+
+std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vector<glm::vec3>& positions,
+                                          const std::vector<Triangle>& triangles, const glm::vec3& eye) {
+  auto facing = [&](Index f) {
+    const Triangle& t = triangles[f];
+    return glm::dot(faceNormal(positions, t), glm::dvec3(eye) - glm::dvec3(positions[t[0]])) > 0;
+  };
+  std::vector<std::uint8_t> s(e.vertices.size(), 0);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (e.faces[i][1] != FeatureEdges::kNone) s[i] = facing(e.faces[i][0]) != facing(e.faces[i][1]);
+  return s;
+}
+
+} // namespace nprt::preprocess

@@ -1,0 +1,119 @@
+// Taubin 1995 against surfaces of known curvature, and the conventions of CURVATURE.md.
+
+#include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/surfaces.hpp"
+
+#include <catch2/catch.hpp>
+#include <glm/glm.hpp>
+
+#include <cmath>
+
+using namespace nprt::preprocess;
+
+namespace {
+void checkConventions(const Curvature& c) {
+  int bad = 0;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    const bool finite = std::isfinite(c.k1[i]) && std::isfinite(c.k2[i]) && std::isfinite(c.t1[i].x) &&
+                        std::isfinite(c.t1[i].y) && std::isfinite(c.t1[i].z) && std::isfinite(c.t2[i].x);
+    const bool ordered = c.k1[i] >= c.k2[i];
+    const bool unit = std::abs(glm::length(c.t1[i]) - 1) < 1e-5F && std::abs(glm::length(c.t2[i]) - 1) < 1e-5F;
+    const bool orthogonal = std::abs(glm::dot(c.t1[i], c.t2[i])) < 1e-5F &&
+                            std::abs(glm::dot(c.t1[i], c.normal[i])) < 1e-5F &&
+                            std::abs(glm::dot(c.t2[i], c.normal[i])) < 1e-5F;
+    const bool rightHanded = glm::dot(glm::cross(c.t1[i], c.t2[i]), c.normal[i]) > 0.99F;
+    bad += !(finite && ordered && unit && orthogonal && rightHanded);
+  }
+  CHECK(bad == 0);
+}
+
+double angleDeg(glm::vec3 a, glm::vec3 b) { // modulo 180 degrees
+  return std::acos(std::min(1.0, static_cast<double>(std::abs(glm::dot(a, b))))) * 180.0 / 3.14159265358979;
+}
+} // namespace
+
+TEST_CASE("Taubin on a sphere: the mean curvature is exact, k1 and k2 within the ring's anisotropy",
+          "[preprocess][curvature]") {
+  const double r = 2.0;
+  const TestSurface s = sphere(r, 3); // 642 vertices
+  const Curvature c = taubin1995(s.mesh.positions, s.mesh.triangles, NormalWeighting::Max1999);
+  checkConventions(c);
+  double worstMean = 0, worstSpread = 0;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    CHECK(c.valid[i]);
+    worstMean = std::max(worstMean, std::abs((c.k1[i] + c.k2[i]) / 2 * r - 1));
+    worstSpread = std::max(worstSpread, static_cast<double>(c.k1[i] - c.k2[i]) * r);
+  }
+  // With Max 1999 normals (exact on a sphere) every kappa_ij is exactly 1/r, so trace(M) = 1/r and
+  // (k1 + k2) / 2 = 2 (m11' + m22') / 2 = 1/r: exact up to float rounding.
+  CHECK(worstMean < 1e-5);
+  // k1 - k2 = 4 (m11' - m22') comes from the uneven spread of the edge directions around each
+  // vertex, which Taubin's factor 3 assumes away: 0.414 / r measured on this icosphere.
+  CHECK(worstSpread < 0.45);
+}
+
+TEST_CASE("Taubin on a torus: signs, ordering, frames, and the known error", "[preprocess][curvature]") {
+  const TestSurface t = torus(3, 1, 96, 32);
+  const Curvature c = taubin1995(t.mesh.positions, t.mesh.triangles);
+  checkConventions(c);
+  double sq = 0, worstAngle = 0;
+  int signErrors = 0;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    CHECK(c.k1[i] > 0); // the meridian curvature 1/r is the signed maximum everywhere
+    // k2 = cos v / (R + r cos v) in [-1/2, 1/4]: its sign where it is beyond Taubin's error (the
+    // inner, saddle-shaped side, k2 < -0.3).
+    if (std::abs(t.k2[i]) > 0.3F) signErrors += (c.k2[i] > 0) != (t.k2[i] > 0);
+    sq += std::pow(c.k1[i] - t.k1[i], 2);
+    worstAngle = std::max(worstAngle, angleDeg(c.t1[i], t.t1[i]));
+  }
+  CHECK(signErrors == 0);
+  const double rms = std::sqrt(sq / static_cast<double>(c.k1.size())) / t.curvatureScale;
+  // CURVATURE.md: Taubin does not converge on tori, 25-32% RMS k1 error. Measured here 31.5%.
+  CHECK(rms > 0.2);
+  CHECK(rms < 0.35);
+  CHECK(worstAngle < 22.0); // 19.8 degrees measured
+}
+
+TEST_CASE("Taubin on an open cylinder: boundary vertices estimated, no NaN", "[preprocess][curvature]") {
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature c = taubin1995(cy.mesh.positions, cy.mesh.triangles);
+  checkConventions(c);
+  double worstK1 = 0, worstK2 = 0, worstAngle = 0;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    CHECK(c.valid[i]);
+    if (cy.boundary[i]) continue;
+    worstK1 = std::max(worstK1, static_cast<double>(std::abs(c.k1[i] - cy.k1[i])));
+    worstK2 = std::max(worstK2, static_cast<double>(std::abs(c.k2[i] - cy.k2[i])));
+    worstAngle = std::max(worstAngle, angleDeg(c.t1[i], cy.t1[i]));
+  }
+  // Measured: 0.114, 0.194 (times 1/r) and 11.1 degrees; regression guards with a margin.
+  CHECK(worstK1 < 0.13);
+  CHECK(worstK2 < 0.21);
+  CHECK(worstAngle < 12.5);
+}
+
+TEST_CASE("Taubin: flipping the winding negates and swaps k1 and k2", "[preprocess][curvature]") {
+  TestSurface t = torus(3, 1, 48, 16);
+  const Curvature a = taubin1995(t.mesh.positions, t.mesh.triangles);
+  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
+  const Curvature b = taubin1995(t.mesh.positions, t.mesh.triangles);
+  for (std::size_t i = 0; i < a.k1.size(); ++i) {
+    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
+    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
+    CHECK(angleDeg(b.t1[i], a.t2[i]) < 0.1);
+  }
+}
+
+TEST_CASE("Taubin: valence-3 vertices, isolated vertices and degenerate faces", "[preprocess][curvature]") {
+  // A tetrahedron (valence 3 everywhere), an unused vertex, and a zero-area triangle.
+  const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {5, 5, 5}, {2, 2, 2}};
+  const std::vector<Triangle> t{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 5, 0}};
+  const Curvature c = taubin1995(p, t);
+  checkConventions(c);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(c.valid[i]);
+    CHECK(c.k1[i] > 0); // convex
+  }
+  CHECK_FALSE(c.valid[4]);
+  CHECK(c.k1[4] == 0.0F);
+}

@@ -1,0 +1,72 @@
+// Hatch coordinates (the report's eq. 1-4) on a flat patch with a known T1, and feature edges.
+
+#include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/hatch_coordinates.hpp"
+#include "nprt/preprocess/mesh_info.hpp"
+#include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/preprocess/surfaces.hpp"
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <glm/glm.hpp>
+
+using namespace nprt::preprocess;
+
+TEST_CASE("Hatch coordinates on a flat patch are the projections onto T1 and T2", "[preprocess][hatch]") {
+  // A tilted plane patch; all normals n, all T1 at angle a in the plane.
+  const glm::vec3 n = glm::normalize(glm::vec3(0.2F, -0.3F, 1.0F));
+  const glm::vec3 u = glm::normalize(glm::cross(n, glm::vec3(1, 0, 0))), w = glm::cross(n, u);
+  const float a = 0.7F;
+  const glm::vec3 t1 = std::cos(a) * u + std::sin(a) * w, t2 = glm::cross(n, t1);
+  std::vector<glm::vec3> p;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) p.push_back(0.3F * float(i) * u + 0.25F * float(j) * w + 0.1F * float(i * j) * u);
+  std::vector<Triangle> tris{{0, 1, 5}, {0, 5, 4}, {6, 7, 11}, {10, 14, 15}};
+  const std::vector<glm::vec3> normals(p.size(), n), T1(p.size(), t1), T2(p.size(), t2);
+  const float scale = 2.5F;
+  const auto h = hatchCoordinates(p, tris, normals, T1, T2, scale);
+  for (std::size_t f = 0; f < tris.size(); ++f)
+    for (int s = 0; s < 3; ++s)
+      for (int c = 0; c < 3; ++c) {
+        const glm::vec3 d = p[tris[f][c]] - p[tris[f][s]];
+        const glm::vec2 got = h[f][3 * c + s];
+        CHECK(got.x == Approx(scale * glm::dot(d, t1)).margin(1e-5));
+        CHECK(got.y == Approx(scale * glm::dot(d, t2)).margin(1e-5));
+        if (c == s) CHECK(got == glm::vec2(0.0F)); // (s, t) = (0, 0) at the source vertex
+      }
+  // Off the plane, only the tangential part counts: lifting a vertex along n changes nothing.
+  p[5] += 0.4F * n;
+  const auto lifted = hatchCoordinates(p, tris, normals, T1, T2, scale);
+  CHECK(lifted[0][3 * 2 + 0].x == Approx(h[0][3 * 2 + 0].x).margin(1e-5));
+}
+
+TEST_CASE("Feature edges: the cube's 12 creases, boundaries as nprt info counts them", "[preprocess][features]") {
+  const Mesh cube = readMesh(nprt::test::sharedMeshes() / "cube_quad.off");
+  const FeatureEdges e = featureEdges(cube.positions, cube.triangles);
+  CHECK(e.vertices.size() == 18);
+  int creases = 0;
+  for (auto c : e.crease) creases += c;
+  CHECK(creases == 12); // the diagonals of the faces are flat
+  const Mesh open = readMesh(nprt::test::sharedMeshes() / "mesh_with_border.off");
+  const FeatureEdges b = featureEdges(open.positions, open.triangles);
+  std::size_t boundary = 0;
+  for (auto x : b.boundary) boundary += x;
+  CHECK(boundary == meshInfo(open).boundaryEdges);
+}
+
+TEST_CASE("Silhouette edges of a sphere lie where the normal is orthogonal to the view", "[preprocess][features]") {
+  const TestSurface s = sphere(1.0, 3);
+  const glm::vec3 eye(0, 0, 10);
+  const FeatureEdges e = featureEdges(s.mesh.positions, s.mesh.triangles);
+  const auto sil = silhouetteEdges(e, s.mesh.positions, s.mesh.triangles, eye);
+  int count = 0;
+  for (std::size_t i = 0; i < sil.size(); ++i) {
+    if (!sil[i]) continue;
+    ++count;
+    const glm::vec3 m = 0.5F * (s.mesh.positions[e.vertices[i][0]] + s.mesh.positions[e.vertices[i][1]]);
+    // The contour generator from a point at distance 10 lies at n . (eye - p) = 0, z = 0.1; edges
+    // of this icosphere are 0.06 long.
+    CHECK(std::abs(glm::dot(glm::normalize(m), glm::normalize(eye - m))) < 0.08);
+  }
+  CHECK(count >= 40); // a closed loop around the sphere, ~2 pi / 0.06 edges
+}
