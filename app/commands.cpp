@@ -53,6 +53,28 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.camera.fovDeg = a.fov;
   o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
   o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
+  o.lineWidth = a.lineWidth;
+  o.creaseDegrees = a.creaseAngle;
+  o.hatchScale = a.hatchScale;
+  o.seed = a.seed;
+  const bool npr = o.style == shading::Style::ThreeTone || o.style == shading::Style::Pencil;
+  const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
+  if (lines != "none") {
+    std::size_t start = 0;
+    while (start <= lines.size()) {
+      const std::size_t end = std::min(lines.find(',', start), lines.size());
+      const std::string k = lines.substr(start, end - start);
+      if (k == "silhouette")
+        o.silhouettes = true;
+      else if (k == "boundary")
+        o.boundaries = true;
+      else if (k == "crease")
+        o.creases = true;
+      else
+        throw Error("--lines: expected none or a comma list of silhouette, boundary, crease, found '" + k + "'");
+      start = end + 1;
+    }
+  }
   return o;
 }
 

@@ -24,6 +24,12 @@ struct SceneArgs {
   std::string up = "y";
   std::string cull = "none";
   std::string light = "-30,30";
+  std::string lines = "auto";
+  float lineWidth = 2.0F;
+  float creaseAngle = 40.0F;
+  float hatchScale = 1.0F;
+  std::uint64_t seed = 1;
+  std::string lineVisibility = "depth";
 };
 
 struct RenderOptions {

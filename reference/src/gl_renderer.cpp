@@ -14,8 +14,10 @@ namespace nprt::reference {
 
 namespace {
 
-// The vertex stage of every lit style, GL's: clip position, normal-matrix normal, light vector.
-const char* kVertexShader = R"glsl(#version 450 core
+// The vertex stage of every lit style, GL's: clip position, normal-matrix normal, light vector;
+// for the pencil style also the three hatch coordinate sets.
+std::string vertexShader(bool hatch) {
+  return std::string("#version 450 core\n") + (hatch ? "#define HATCH 1\n" : "") + R"glsl(
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 uniform mat4 mvp;
@@ -24,11 +26,40 @@ uniform mat3 normalMatrix;
 uniform vec3 lightEye;
 out vec3 vNormal;
 out vec3 vLight;
+#ifdef HATCH
+layout(location = 2) in vec4 hatch01;
+layout(location = 3) in vec2 hatch2;
+out vec2 vSt0;
+out vec2 vSt1;
+out vec2 vSt2;
+#endif
 void main() {
   vec4 p = vec4(position, 1.0);
   gl_Position = mvp * p;
   vNormal = normalMatrix * normal;
   vLight = lightEye - vec3(modelView * p);
+#ifdef HATCH
+  vSt0 = hatch01.xy;
+  vSt1 = hatch01.zw;
+  vSt2 = hatch2;
+#endif
+}
+)glsl";
+}
+
+const char* kLineVertexShader = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+uniform mat4 mvp;
+void main() { gl_Position = mvp * vec4(position, 1.0); }
+)glsl";
+
+const char* kLineFragmentShader = R"glsl(#version 450 core
+uniform vec3 lineColour;
+layout(location = 0) out vec4 fragColour;
+layout(location = 1) out uint primitiveId;
+void main() {
+  fragColour = vec4(lineColour, 1.0);
+  primitiveId = uint(gl_PrimitiveID);
 }
 )glsl";
 
@@ -40,9 +71,11 @@ std::string fragmentShader(shading::Style style) {
   case shading::Style::PrimitiveId: body = "fragColour = primitiveIdColour(uint(gl_PrimitiveID));"; break;
   case shading::Style::Flat: body = "fragColour = vec4(diffuse, 1.0);"; break;
   case shading::Style::ThreeTone: body = "fragColour = threeTone(vNormal, vLight, diffuse);"; break;
+  case shading::Style::Pencil: body = "fragColour = pencil(hatchTexture, vSt0, vSt1, vSt2, vNormal, vLight);"; break;
   }
   return std::string("#version 450 core\n") + shading::kGlslStyles +
-         "\nin vec3 vNormal;\nin vec3 vLight;\nuniform vec3 diffuse;\n"
+         "\nin vec3 vNormal;\nin vec3 vLight;\nin vec2 vSt0;\nin vec2 vSt1;\nin vec2 vSt2;\nuniform vec3 diffuse;\n"
+         "uniform sampler3D hatchTexture;\n"
          "layout(location = 0) out vec4 fragColour;\nlayout(location = 1) out uint primitiveId;\n"
          "void main() {\n  " +
          body + "\n  primitiveId = uint(gl_PrimitiveID);\n}\n";
@@ -178,10 +211,10 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   const GLfloat one = 1.0F;
   glClearBufferfv(GL_DEPTH, 0, &one);
 
-  GLuint vao = 0, vbo[3] = {};
+  GLuint vao = 0, vbo[5] = {}, tex = 0;
   glGenVertexArrays(1, &vao);
   glBindVertexArray(vao);
-  glGenBuffers(3, vbo);
+  glGenBuffers(5, vbo);
   glBindBuffer(GL_ARRAY_BUFFER, vbo[0]);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.positions.size() * sizeof(glm::vec3)), s.positions.data(),
                GL_STATIC_DRAW);
@@ -196,7 +229,38 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.indices.size() * sizeof(std::uint32_t)),
                s.indices.data(), GL_STATIC_DRAW);
 
-  const GLuint prog = link(kVertexShader, fragmentShader(s.style));
+  const bool pencil = s.style == shading::Style::Pencil;
+  if (pencil) {
+    glBindBuffer(GL_ARRAY_BUFFER, vbo[3]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.hatch.size() * sizeof(s.hatch[0])), s.hatch.data(),
+                 GL_STATIC_DRAW);
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(s.hatch[0]), nullptr);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, sizeof(s.hatch[0]),
+                          reinterpret_cast<const void*>(4 * sizeof(float)));
+    glEnableVertexAttribArray(2);
+    glEnableVertexAttribArray(3);
+    // The same texels and sampler state as the CPU backend's.
+    const raster::Texture& t = *s.hatchTexture;
+    const raster::TextureLevel& l = t.level(0);
+    glGenTextures(1, &tex);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_3D, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, l.width, l.height, l.depth, 0, GL_RED, GL_UNSIGNED_BYTE, l.texels.data());
+    auto wrap = [](raster::Wrap w) {
+      return w == raster::Wrap::Repeat        ? GL_REPEAT
+             : w == raster::Wrap::ClampToEdge ? GL_CLAMP_TO_EDGE
+                                              : GL_MIRRORED_REPEAT;
+    };
+    const GLint lin = s.hatchSampler.magFilter == raster::Filter::Linear ? GL_LINEAR : GL_NEAREST;
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, lin);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, lin);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, wrap(s.hatchSampler.wrapS));
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, wrap(s.hatchSampler.wrapT));
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, wrap(s.hatchSampler.wrapR));
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  }
+  const GLuint prog = link(vertexShader(pencil), fragmentShader(s.style));
   glUseProgram(prog);
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
   const glm::mat3 nm = shading::normalMatrix(s.camera.view);
@@ -205,10 +269,31 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   glUniformMatrix3fv(glGetUniformLocation(prog, "normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
   glUniform3fv(glGetUniformLocation(prog, "lightEye"), 1, glm::value_ptr(s.lightEye));
   glUniform3fv(glGetUniformLocation(prog, "diffuse"), 1, glm::value_ptr(s.diffuse));
+  glUniform1i(glGetUniformLocation(prog, "hatchTexture"), 0);
   applyState(s.state);
   if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.indices.size()), GL_UNSIGNED_INT, nullptr);
   check("draw");
+
+  GLuint lineProg = 0;
+  if (!s.linePoints.empty()) {
+    GLuint lineVao = 0;
+    glGenVertexArrays(1, &lineVao);
+    glBindVertexArray(lineVao);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo[4]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.linePoints.size() * sizeof(glm::vec3)), s.linePoints.data(),
+                 GL_STATIC_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(0);
+    lineProg = link(kLineVertexShader, kLineFragmentShader);
+    glUseProgram(lineProg);
+    glUniformMatrix4fv(glGetUniformLocation(lineProg, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniform3fv(glGetUniformLocation(lineProg, "lineColour"), 1, glm::value_ptr(s.lineColour));
+    applyState(s.lineState);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
+    check("draw lines");
+    glDeleteVertexArrays(1, &lineVao);
+  }
 
   // Read back, bottom row first as the CPU framebuffer stores it.
   raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
@@ -223,7 +308,9 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   check("read back");
 
   glDeleteProgram(prog);
-  glDeleteBuffers(3, vbo);
+  if (lineProg) glDeleteProgram(lineProg);
+  if (tex) glDeleteTextures(1, &tex);
+  glDeleteBuffers(5, vbo);
   glDeleteVertexArrays(1, &vao);
   return fb;
 }

@@ -28,3 +28,16 @@ vec4 threeTone(vec3 n, vec3 l, vec3 diffuse) {
   float k = d < kShadowBelow ? 0.6F : (d > kHighlightAbove ? 1.2F : 1.0F);
   return vec4(clamp(k * diffuse, 0.0F, 1.0F), 1.0F);
 }
+
+// Pencil hatching (the report, §I.B.3 and §II.B.3): p = max(n . l, 0) picks the tone (the third
+// texture coordinate), and the three coordinate sets, one per source vertex of the face, give
+// three samples whose average is the colour. LINEAR filtering, REPEAT on s and t, CLAMP_TO_EDGE on
+// p (set on the sampler).
+vec4 pencil(sampler3D hatch, vec2 st0, vec2 st1, vec2 st2, vec3 n, vec3 l) {
+  float p = max(dot(normalize(n), normalize(l)), 0.0F);
+  float a = texture(hatch, vec3(st0, p)).r;
+  float b = texture(hatch, vec3(st1, p)).r;
+  float c = texture(hatch, vec3(st2, p)).r;
+  float v = (a + b + c) / 3.0F;
+  return vec4(v, v, v, 1.0F);
+}

@@ -46,6 +46,49 @@ template <class Colour> void drawLit(raster::Framebuffer& fb, const Scene& s, Co
   raster::drawTriangles(fb, s.state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
 }
 
+/// Pencil: the lit varyings plus the three hatch coordinate sets (6).
+struct PencilShader {
+  static constexpr int kVaryings = 12;
+  static constexpr bool kMayDiscard = false;
+  LitVertexStage lit;
+  glsl::sampler3D hatch;
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float* v) const {
+    lit.vertex(i, glPosition, v);
+    for (int k = 0; k < 6; ++k) v[6 + k] = lit.scene->hatch[i][k];
+  }
+  std::uint8_t fragment(const raster::FragmentQuad<12>& q, glm::vec4 (&out)[4]) const {
+    for (int l = 0; l < 4; ++l) {
+      auto v = [&](int k) { return q.varying[k][l]; };
+      out[l] = glsl::pencil(hatch, {v(6), v(7)}, {v(8), v(9)}, {v(10), v(11)}, {v(0), v(1), v(2)}, {v(3), v(4), v(5)});
+    }
+    return 0xF;
+  }
+};
+
+/// Lines: a constant colour.
+struct LineShader {
+  static constexpr int kVaryings = 0;
+  static constexpr bool kMayDiscard = false;
+  const Scene* scene;
+  glm::mat4 mvp;
+  glm::vec4 colour;
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float*) const {
+    glPosition = mvp * glm::vec4(scene->linePoints[i], 1.0F);
+  }
+  std::uint8_t fragment(const raster::FragmentQuad<0>&, glm::vec4 (&out)[4]) const {
+    for (auto& o : out) o = colour;
+    return 0xF;
+  }
+};
+
+void drawSceneLines(raster::Framebuffer& fb, const Scene& s) {
+  if (s.linePoints.empty()) return;
+  std::vector<std::uint32_t> idx(s.linePoints.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
+  const LineShader shader{&s, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
+  raster::drawLines(fb, s.lineState, shader, static_cast<std::uint32_t>(idx.size()), idx);
+}
+
 } // namespace
 
 raster::Rgba8 primitiveIdRgba8(std::uint32_t id) {
@@ -83,7 +126,13 @@ void renderCpu(const Scene& s, raster::Framebuffer& fb) {
     drawLit(fb, s, [d](glm::vec3 n, glm::vec3 l, const Q&, int) { return glsl::threeTone(n, l, d); });
     break;
   }
+  case Style::Pencil: {
+    const PencilShader shader{{&s, Transforms(s)}, {s.hatchTexture.get(), s.hatchSampler}};
+    raster::drawTriangles(fb, s.state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+    break;
   }
+  }
+  drawSceneLines(fb, s);
 }
 
 } // namespace nprt::shading

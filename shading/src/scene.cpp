@@ -1,8 +1,12 @@
 #include "nprt/shading/scene.hpp"
 
+#include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/error.hpp"
+#include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh.hpp"
 #include "nprt/preprocess/normals.hpp"
+#include "nprt/shading/hatch_texture.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -11,9 +15,9 @@
 namespace nprt::shading {
 
 Style parseStyle(std::string_view name) {
-  for (Style s : {Style::Normals, Style::Depth, Style::PrimitiveId, Style::Flat, Style::ThreeTone})
+  for (Style s : {Style::Normals, Style::Depth, Style::PrimitiveId, Style::Flat, Style::ThreeTone, Style::Pencil})
     if (styleName(s) == name) return s;
-  throw Error("expected a style normals, depth, primid, flat or three-tone, found '" + std::string(name) + "'");
+  throw Error("expected a style normals, depth, primid, flat, three-tone or pencil, found '" + std::string(name) + "'");
 }
 
 std::string_view styleName(Style s) {
@@ -23,6 +27,7 @@ std::string_view styleName(Style s) {
   case Style::PrimitiveId: return "primid";
   case Style::Flat: return "flat";
   case Style::ThreeTone: return "three-tone";
+  case Style::Pencil: return "pencil";
   }
   return "?";
 }
@@ -38,12 +43,50 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.camera = orbitCamera(o.camera, static_cast<float>(o.width) / static_cast<float>(o.height));
   s.style = o.style;
   s.state.cull = o.cull;
-  const bool npr = o.style == Style::ThreeTone;
+  const bool npr = o.style == Style::ThreeTone || o.style == Style::Pencil;
   s.background = npr ? glm::vec4(1.0F) : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
   // The light: a point far out in the given direction from the eye's line of sight, in eye space.
   const float az = glm::radians(o.lightAzimuthDeg), el = glm::radians(o.lightElevationDeg);
   s.lightEye = 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+
+  // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
+  if (o.silhouettes || o.boundaries || o.creases) {
+    const preprocess::FeatureEdges fe = preprocess::featureEdges(s.positions, mesh.triangles, o.creaseDegrees);
+    const auto sil = preprocess::silhouetteEdges(fe, s.positions, mesh.triangles, s.camera.eye);
+    for (std::size_t e = 0; e < fe.vertices.size(); ++e)
+      if ((o.silhouettes && sil[e]) || (o.boundaries && fe.boundary[e]) || (o.creases && fe.crease[e])) {
+        s.linePoints.push_back(s.positions[fe.vertices[e][0]]);
+        s.linePoints.push_back(s.positions[fe.vertices[e][1]]);
+      }
+    s.state.offsetFactor = 1.0F, s.state.offsetUnits = 1.0F;
+    s.lineState.depthFunc = raster::DepthFunc::LEqual;
+    s.lineState.depthWrite = false;
+    s.lineState.lineWidth = o.lineWidth;
+    s.lineColour = o.lineColour;
+  }
+
+  // Pencil: Taubin's T1 (the report's choice), hatch coordinates per face corner, the texture.
+  if (o.style == Style::Pencil) {
+    const preprocess::Curvature c = preprocess::taubin1995(s.positions, mesh.triangles);
+    const auto fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);
+    std::vector<glm::vec3> pos, nrm;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        pos.push_back(s.positions[mesh.triangles[f][k]]);
+        nrm.push_back(s.normals[mesh.triangles[f][k]]);
+        std::array<float, 6> h{};
+        for (int set = 0; set < 3; ++set) h[2 * set] = fh[f][3 * k + set].x, h[2 * set + 1] = fh[f][3 * k + set].y;
+        s.hatch.push_back(h);
+      }
+    s.positions = std::move(pos);
+    s.normals = std::move(nrm);
+    for (std::size_t i = 0; i < s.indices.size(); ++i) s.indices[i] = static_cast<std::uint32_t>(i);
+    s.hatchTexture = std::make_shared<raster::Texture>(makeHatchTexture({o.hatchSize, o.hatchLayers, o.seed}));
+    s.hatchSampler.minFilter = s.hatchSampler.magFilter = raster::Filter::Linear;
+    s.hatchSampler.wrapS = s.hatchSampler.wrapT = raster::Wrap::Repeat;
+    s.hatchSampler.wrapR = raster::Wrap::ClampToEdge;
+  }
   return s;
 }
 

@@ -1,10 +1,25 @@
 #pragma once
 // glsl/styles.glsl compiled as C++: the CPU backend runs the very source the GL backend runs.
+// GLSL's built-in types and functions are glm's; sampler3D and texture() are raster's sampler with
+// GL's semantics.
+
+#include "nprt/raster/texture.hpp"
 
 #include <glm/glm.hpp>
 
 namespace nprt::shading::glsl {
 using namespace glm;
 using uint = unsigned int;
+
+/// A sampler3D uniform: the texture and its sampler state. Only non-mipmapped filtering with equal
+/// minification and magnification filters, where the level of detail cannot change the result.
+struct sampler3D {
+  const raster::Texture* texture;
+  raster::Sampler sampler;
+};
+inline vec4 texture(const sampler3D& s, vec3 str) {
+  return raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear, str);
+}
+
 #include "../glsl/styles.glsl"
 } // namespace nprt::shading::glsl

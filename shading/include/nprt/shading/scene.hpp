@@ -5,11 +5,14 @@
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
+#include "nprt/raster/texture.hpp"
 #include "nprt/shading/camera.hpp"
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,7 +23,7 @@ struct Mesh;
 
 namespace nprt::shading {
 
-enum class Style { Normals, Depth, PrimitiveId, Flat, ThreeTone };
+enum class Style { Normals, Depth, PrimitiveId, Flat, ThreeTone, Pencil };
 
 Style parseStyle(std::string_view name); ///< throws nprt::Error on an unknown name
 std::string_view styleName(Style s);
@@ -33,6 +36,15 @@ struct SceneOptions {
   glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
   /// Light direction in eye space as azimuth, elevation (degrees) from the view direction.
   float lightAzimuthDeg = -30.0F, lightElevationDeg = 30.0F;
+  // Lines drawn over the style: which feature edges, how wide, what colour.
+  bool silhouettes = false, boundaries = false, creases = false;
+  float creaseDegrees = 40.0F;
+  float lineWidth = 2.0F;
+  glm::vec3 lineColour{0.0F};
+  // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
+  float hatchScale = 1.0F;
+  std::uint64_t seed = 1;
+  int hatchSize = 512, hatchLayers = 6;
 };
 
 struct Scene {
@@ -46,6 +58,19 @@ struct Scene {
   glm::vec4 background{0.0F};
   glm::vec3 diffuse{1.0F};
   glm::vec3 lightEye{0.0F, 0.0F, 1.0F}; ///< GL_LIGHT0's position in eye space (a point light, w = 1)
+
+  // Pencil: the vertices are per face corner (3 per face, indices 0 .. 3F - 1, so primitive ids
+  // are still face indices), each with the face's three hatch coordinate sets at that corner.
+  std::vector<std::array<float, 6>> hatch; ///< #V (s0, t0, s1, t1, s2, t2)
+  std::shared_ptr<const raster::Texture> hatchTexture;
+  raster::Sampler hatchSampler;
+
+  // Lines, drawn after the mesh: 2 model-space points per segment. Visibility by the depth buffer:
+  // the mesh is drawn with polygon offset (1, 1) and the lines with LEQUAL, no depth writes (as
+  // rtsc does); reference/line_visibility.hpp offers Embree ray casts instead.
+  std::vector<glm::vec3> linePoints;
+  raster::DrawState lineState;
+  glm::vec3 lineColour{0.0F};
 };
 
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
