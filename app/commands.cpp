@@ -9,7 +9,7 @@ namespace nprt::app {
 namespace {
 void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
-  cmd->add_option("--style", s.style, "normals | depth | primid | flat | three-tone")->capture_default_str();
+  cmd->add_option("--style", s.style, "normals | depth | primid | flat | three-tone | pencil")->capture_default_str();
   cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
@@ -26,6 +26,22 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
+  cmd->add_option("--lines", s.lines,
+                  "none, or a comma list of silhouette, boundary, crease (auto: all three for three-tone and pencil)")
+      ->capture_default_str();
+  cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
+      ->check(CLI::Range(1.0F, 64.0F))
+      ->capture_default_str();
+  cmd->add_option("--crease-angle", s.creaseAngle, "crease threshold: degrees between face normals")
+      ->check(CLI::Range(0.0F, 180.0F))
+      ->capture_default_str();
+  cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
+      ->check(CLI::IsMember({"depth", "embree"}))
+      ->capture_default_str();
+  cmd->add_option("--hatch-scale", s.hatchScale, "pencil: texture repeats per unit length of the normalised model")
+      ->check(CLI::Range(1e-3F, 1e3F))
+      ->capture_default_str();
+  cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
 }
 
 std::pair<float, float> parsePair(const std::string& text, const char* what) {

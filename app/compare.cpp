@@ -12,6 +12,7 @@
 #include "nprt/reference/explain.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
+#include "nprt/reference/line_visibility.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -56,7 +57,8 @@ int runCompare(const CompareOptions& o, int threads) {
   const shading::SceneOptions so = sceneOptions(o.scene);
   const auto path = preprocess::resolveMesh(o.scene.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
-  const shading::Scene scene = shading::makeScene(mesh, so);
+  shading::Scene scene = shading::makeScene(mesh, so);
+  if (o.scene.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(scene);
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
     throw nprt::Error("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
   const bool embree = o.backends == "cpu,embree";

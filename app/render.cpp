@@ -6,6 +6,7 @@
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
+#include "nprt/reference/line_visibility.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -17,7 +18,8 @@ int runRender(const RenderOptions& o, int threads) {
   const shading::SceneOptions so = sceneOptions(o.scene);
   const auto path = preprocess::resolveMesh(o.scene.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
-  const shading::Scene scene = shading::makeScene(mesh, so);
+  shading::Scene scene = shading::makeScene(mesh, so);
+  if (o.scene.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(scene);
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();

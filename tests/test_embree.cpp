@@ -5,6 +5,7 @@
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/explain.hpp"
+#include "nprt/reference/line_visibility.hpp"
 #include "scene_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -39,5 +40,34 @@ TEST_CASE("Embree: random triangle soups", "[embree]") {
     const std::vector<glm::vec3> window = reference::windowSpaceVertices(s);
     const raster::Framebuffer b = reference::EmbreeScene(window, s.indices).primitiveIdImage(s.width, s.height);
     CHECK(reference::explainMismatches(window, s.indices, a, b, 1e-3, 1e-6).unexplained == 0);
+  }
+}
+
+TEST_CASE("Line visibility: Embree ray casts agree with the depth buffer", "[embree][lines]") {
+  for (const char* mesh : {"horse", "camel", "fandisk"}) {
+    shading::SceneOptions o;
+    o.width = 640, o.height = 480;
+    o.style = shading::Style::ThreeTone; // never black: black pixels are line pixels
+    o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+    o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
+    o.silhouettes = o.boundaries = o.creases = true;
+    shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
+    const raster::Framebuffer depth = shading::renderCpu(s);
+    const reference::LineVisibilityStats st = reference::applyEmbreeLineVisibility(s);
+    const raster::Framebuffer rays = shading::renderCpu(s);
+    std::size_t both = 0, either = 0;
+    for (std::size_t i = 0; i < depth.colours().size(); ++i) {
+      const bool a = depth.colours()[i] == raster::Rgba8{0, 0, 0, 255},
+                 b = rays.colours()[i] == raster::Rgba8{0, 0, 0, 255};
+      both += a && b;
+      either += a || b;
+    }
+    const double iou = static_cast<double>(both) / static_cast<double>(either);
+    INFO(mesh << ": " << st.visiblePieces << " of " << st.pieces << " pieces visible; line pixels IoU " << iou);
+    CHECK(st.visiblePieces > 0);
+    CHECK(st.visiblePieces < st.pieces);
+    // Measured 0.81 (horse), 0.84 (camel), 0.97 (fandisk), the same for tolerances from 1e-3 to
+    // 1e-2: the two methods differ where silhouettes graze the surface. A regression guard.
+    CHECK(iou > 0.78);
   }
 }

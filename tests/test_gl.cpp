@@ -100,3 +100,27 @@ TEST_CASE("GL: culling, depth functions and polygon offset agree", "[gl]") {
   CHECK(r.m.coverageMismatch == 0);
   CHECK(r.why.unexplained == 0);
 }
+
+TEST_CASE("GL: the report's styles, with and without lines, on the horse and the camel", "[gl]") {
+  for (const char* mesh : {"horse", "camel"})
+    for (shading::Style style : {shading::Style::ThreeTone, shading::Style::Pencil})
+      for (bool lines : {false, true}) {
+        INFO(mesh << " " << shading::styleName(style) << (lines ? " with lines" : ""));
+        shading::SceneOptions o;
+        o.width = 320, o.height = 240;
+        o.style = style;
+        o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+        o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
+        o.silhouettes = o.boundaries = o.creases = lines;
+        const shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
+        if (lines) CHECK(!s.linePoints.empty());
+        const Result r = compareWithGl(s);
+        CHECK(r.m.coverageMismatch == 0);
+        if (style == shading::Style::ThreeTone) {
+          CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);
+          CHECK(static_cast<double>(r.m.identicalPixels) >= 0.999 * static_cast<double>(r.m.pixels));
+        } else { // pencil: trilinear filtering, float on both sides (GALLIVM_PERF=no_aos_sampling)
+          CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
+        }
+      }
+}

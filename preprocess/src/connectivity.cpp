@@ -21,7 +21,7 @@ struct UnionFind {
 } // namespace
 
 Connectivity::Connectivity(std::size_t vertexCount, const std::vector<Triangle>& triangles)
-    : triangles_(&triangles), twin_(3 * triangles.size(), kNone), nonManifoldEdge_(3 * triangles.size(), 0),
+    : triangles_(triangles), twin_(3 * triangles.size(), kNone), nonManifoldEdge_(3 * triangles.size(), 0),
       vertexHalfEdge_(vertexCount, kNone), vertexFlags_(vertexCount, 0) {
   const auto nh = static_cast<Index>(twin_.size());
 

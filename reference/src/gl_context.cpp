@@ -118,6 +118,7 @@ GlContext::~GlContext() {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
     eglTerminate(display_);
+    eglReleaseThread(); // frees the thread's EGL state, which eglTerminate keeps
     display_ = context_ = nullptr;
   }
 }

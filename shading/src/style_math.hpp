@@ -21,5 +21,12 @@ inline vec4 texture(const sampler3D& s, vec3 str) {
   return raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear, str);
 }
 
+// Internal linkage: every translation unit that includes this gets its own copy (GLSL functions
+// cannot be marked inline).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+namespace {
 #include "../glsl/styles.glsl"
+} // namespace
+#pragma GCC diagnostic pop
 } // namespace nprt::shading::glsl

@@ -23,14 +23,14 @@ public:
   Connectivity(std::size_t vertexCount, const std::vector<Triangle>& triangles);
 
   std::size_t vertexCount() const { return vertexHalfEdge_.size(); }
-  std::size_t faceCount() const { return triangles_->size(); }
+  std::size_t faceCount() const { return triangles_.size(); }
   std::size_t halfEdgeCount() const { return twin_.size(); }
 
   static Index face(Index h) { return h / 3; }
   static Index next(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
   static Index prev(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
   Index twin(Index h) const { return twin_[h]; }
-  Index from(Index h) const { return (*triangles_)[h / 3][h % 3]; }
+  Index from(Index h) const { return triangles_[h / 3][h % 3]; }
   Index to(Index h) const { return from(next(h)); }
   bool isBoundary(Index h) const { return twin_[h] == kNone && !nonManifoldEdge_[h]; }
   bool isNonManifoldEdge(Index h) const { return nonManifoldEdge_[h] != 0; }
@@ -83,7 +83,7 @@ public:
 
 private:
   static constexpr std::uint8_t kManifold = 1, kBoundary = 2;
-  const std::vector<Triangle>* triangles_;
+  std::vector<Triangle> triangles_; // a copy: the structure must not outlive a caller's array
   std::vector<Index> twin_;
   std::vector<std::uint8_t> nonManifoldEdge_; // per half-edge
   std::vector<Index> vertexHalfEdge_;

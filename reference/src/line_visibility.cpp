@@ -1,0 +1,64 @@
+#include "nprt/reference/line_visibility.hpp"
+
+#include "nprt/reference/embree_visibility.hpp"
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+
+namespace nprt::reference {
+
+LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, float tolerance) {
+  LineVisibilityStats st;
+  if (s.linePoints.empty()) return st;
+  std::vector<glm::vec3> triPositions = s.positions;
+  const EmbreeScene embree(triPositions, s.indices);
+  const glm::mat4 mvp = s.camera.projection * s.camera.view;
+  auto window = [&](glm::vec3 p) {
+    const glm::vec4 c = mvp * glm::vec4(p, 1.0F);
+    return glm::vec2(c.x / c.w * 0.5F * s.width, c.y / c.w * 0.5F * s.height);
+  };
+  // Every piece's midpoint and its ray towards the eye, in one batch.
+  std::vector<glm::vec3> from, to;
+  std::vector<std::size_t> firstPiece;
+  for (std::size_t i = 0; i + 1 < s.linePoints.size(); i += 2) {
+    const glm::vec3 a = s.linePoints[i], b = s.linePoints[i + 1];
+    const float len = glm::length(window(b) - window(a));
+    const int n = std::max(1, static_cast<int>(std::ceil(std::isfinite(len) ? 2.0F * len : 1.0F)));
+    firstPiece.push_back(from.size());
+    for (int k = 0; k < n; ++k) {
+      const glm::vec3 m = a + (static_cast<float>(k) + 0.5F) / static_cast<float>(n) * (b - a);
+      const glm::vec3 dir = glm::normalize(s.camera.eye - m);
+      from.push_back(m + tolerance * dir);
+      to.push_back(s.camera.eye);
+    }
+  }
+  firstPiece.push_back(from.size());
+  std::vector<std::uint32_t> hits;
+  embree.firstHits(from, to, hits);
+
+  std::vector<glm::vec3> visible;
+  for (std::size_t seg = 0; seg + 1 < firstPiece.size(); ++seg) {
+    const glm::vec3 a = s.linePoints[2 * seg], b = s.linePoints[2 * seg + 1];
+    const std::size_t n = firstPiece[seg + 1] - firstPiece[seg];
+    std::size_t k = 0;
+    while (k < n) {
+      if (hits[firstPiece[seg] + k] != raster::kNoPrimitive) {
+        ++k;
+        continue;
+      }
+      const std::size_t start = k;
+      while (k < n && hits[firstPiece[seg] + k] == raster::kNoPrimitive) ++k;
+      visible.push_back(a + static_cast<float>(start) / static_cast<float>(n) * (b - a));
+      visible.push_back(a + static_cast<float>(k) / static_cast<float>(n) * (b - a));
+      st.visiblePieces += k - start;
+    }
+    st.pieces += n;
+    ++st.segments;
+  }
+  s.linePoints = std::move(visible);
+  s.lineState.depthTest = false;
+  return st;
+}
+
+} // namespace nprt::reference

@@ -1,0 +1,94 @@
+// The styles: the hatch texture's construction, three-tone's three tones, pencil's monotone tone,
+// and lines drawn where the feature edges are.
+
+#include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/shading/hatch_texture.hpp"
+#include "scene_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <set>
+
+using namespace nprt;
+using namespace nprt::test;
+
+TEST_CASE("Hatch texture: the report's line counts, nested layers, the lightest empty", "[shading][hatch]") {
+  const shading::HatchTextureParams p{256, 6, 42};
+  const raster::Texture t = shading::makeHatchTexture(p);
+  const auto& texels = t.level(0).texels;
+  std::vector<std::set<int>> rows(6);
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 256; ++y) {
+      const std::uint8_t* row = &texels[(static_cast<std::size_t>(z) * 256 + y) * 256];
+      const bool black = row[0] == 0;
+      for (int x = 0; x < 256; ++x) REQUIRE(row[x] == (black ? 0 : 255)); // full-width lines only
+      if (black) rows[z].insert(y);
+    }
+  // Counted from the lightest (z = 5, p = 1): 0, 32, 96, 192, then capped at 256.
+  const int expected[6] = {256, 256, 192, 96, 32, 0};
+  for (int z = 0; z < 6; ++z) CHECK(static_cast<int>(rows[z].size()) == expected[z]);
+  for (int z = 0; z + 1 < 6; ++z)
+    for (int y : rows[z + 1]) CHECK(rows[z].count(y) == 1); // darker layers contain the lighter ones' lines
+  // Seeded: the same seed, the same texture; another seed, other rows.
+  CHECK(shading::makeHatchTexture(p).level(0).texels == texels);
+  CHECK(shading::makeHatchTexture({256, 6, 43}).level(0).texels != texels);
+  CHECK(shading::hatchLinesInLayer(4, 512) == 320);
+}
+
+TEST_CASE("Pencil: the tone darkens monotonically as n . l falls", "[shading][pencil]") {
+  const raster::Texture t = shading::makeHatchTexture({128, 6, 7});
+  raster::Sampler smp;
+  smp.wrapS = smp.wrapT = raster::Wrap::Repeat;
+  smp.wrapR = raster::Wrap::ClampToEdge;
+  const shading::glsl::sampler3D hatch{&t, smp};
+  // Over a whole period of the texture (every texel centre in s and t), the mean is the
+  // p-interpolation of the layers' means, which nesting makes monotone.
+  double previous = 2.0;
+  for (int step = 0; step <= 50; ++step) {
+    const float angle = static_cast<float>(step) / 50.0F * 1.5707964F; // n . l = cos(angle) from 1 to 0
+    const glm::vec3 n(0, 0, 1), l(std::sin(angle), 0, std::cos(angle));
+    double sum = 0;
+    for (int j = 0; j < 128; ++j)
+      for (int i = 0; i < 128; i += 4) {
+        const glm::vec2 st((i + 0.5F) / 128, (j + 0.5F) / 128);
+        sum += shading::glsl::pencil(hatch, st, st + glm::vec2(0.25F, 0.5F), st + glm::vec2(0.5F, 0.25F), n, l).r;
+      }
+    const double mean = sum / (128.0 * 32.0);
+    INFO("n.l = " << std::cos(angle));
+    CHECK(mean <= previous + 1e-6);
+    previous = mean;
+  }
+  CHECK(previous < 0.1); // n . l = 0: the darkest layer
+}
+
+TEST_CASE("Three-tone without lines: exactly three colours besides the background", "[shading][three-tone]") {
+  for (const char* mesh : {"horse", "camel", "bunny", "fandisk"}) {
+    shading::Scene s = meshScene(mesh, shading::Style::ThreeTone, {60, 20}, 320, 240);
+    const raster::Framebuffer fb = shading::renderCpu(s);
+    std::set<std::array<std::uint8_t, 4>> colours;
+    for (const auto& c : fb.colours()) colours.insert(c);
+    colours.erase({255, 255, 255, 255});
+    INFO(mesh);
+    CHECK(colours.size() == 3);
+    // 0.6, 1.0 and 1.2 (clamped) times the default diffuse (0.85, 0.55, 0.25).
+    const auto d = [](float k, float c) { return raster::toUnorm8(std::min(1.0F, k * c)); };
+    for (float k : {0.6F, 1.0F, 1.2F}) CHECK(colours.count({d(k, 0.85F), d(k, 0.55F), d(k, 0.25F), 255}) == 1);
+  }
+}
+
+TEST_CASE("Lines: boundary lines trace the open mesh's border; line colour only where lines are", "[shading][lines]") {
+  shading::SceneOptions o;
+  o.width = 320, o.height = 240;
+  o.style = shading::Style::Flat;
+  o.diffuse = glm::vec3(1.0F);
+  o.boundaries = true;
+  o.lineColour = glm::vec3(0.0F);
+  o.camera.elevationDeg = 30;
+  const preprocess::Mesh& m = sharedMesh("mesh_with_border");
+  const shading::Scene s = shading::makeScene(m, o);
+  CHECK(s.linePoints.size() == 2 * 80); // the 80 boundary edges nprt info counts
+  const raster::Framebuffer fb = shading::renderCpu(s);
+  std::size_t black = 0;
+  for (const auto& c : fb.colours()) black += c == raster::Rgba8{0, 0, 0, 255};
+  CHECK(black > 200); // a closed border line around the patch, 2 px wide
+}
