@@ -1,2 +1,2 @@
 add_executable(nprt_bench_raster bench_raster.cpp)
-target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::reference nlohmann_json::nlohmann_json TBB::tbb)

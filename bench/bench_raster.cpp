@@ -1,10 +1,15 @@
 // Rasterizer benchmark: ms per frame of the horse (96,966 triangles) at 1920x1080, no culling, on
-// 1 and all threads, for a depth-only pass, flat colour and normal shading. Median of repeated
-// frames after a warm-up. Prints a table and writes it as JSON (--json FILE).
+// 1 and all threads, for a depth-only pass, flat colour and normal shading, beside llvmpipe on the
+// same scenes in the same run (its peer: LP_NUM_THREADS=0, i.e. one thread, and = all cores).
+// Median of repeated frames after a warm-up; GL frames end with glFinish. llvmpipe runs in child
+// processes, forked before this process starts any thread, since LP_NUM_THREADS is read once.
+// Prints a Markdown table and writes it as JSON (--json FILE).
 //
 // Usage: nprt_bench_raster [--mesh FILE] [--frames N] [--json FILE]
 
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/reference/gl_context.hpp"
+#include "nprt/reference/gl_renderer.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,7 +21,11 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 
 using namespace nprt;
 
@@ -55,6 +64,73 @@ int main(int argc, char** argv) {
   }
   const preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
   const int maxThreads = static_cast<int>(std::thread::hardware_concurrency());
+  struct Pass {
+    const char* name;
+    shading::Style style;
+    bool colour;
+  };
+  const Pass passes[] = {{"depth-only", shading::Style::Flat, false},
+                         {"flat", shading::Style::Flat, true},
+                         {"normals", shading::Style::Normals, true}};
+  auto sceneFor = [&](const Pass& p) {
+    shading::SceneOptions o;
+    o.width = 1920, o.height = 1080;
+    o.style = p.style;
+    o.camera.up = shading::UpAxis::Z;
+    o.camera.azimuthDeg = 90;
+    shading::Scene scene = shading::makeScene(mesh, o);
+    scene.state.colourWrite = p.colour;
+    return scene;
+  };
+
+  // llvmpipe first, in children: "pass threads ms" lines back through a pipe.
+  std::map<std::pair<std::string, int>, double> glMs;
+  std::string glRenderer = "none";
+  for (int threads : {1, maxThreads}) {
+    int fd[2];
+    if (pipe(fd) != 0) break;
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(fd[0]);
+      setenv("LP_NUM_THREADS", threads == 1 ? "0" : std::to_string(threads).c_str(), 1);
+      setenv("LP_PERF", "no_rast_linear", 1);
+      std::ostringstream out;
+      try {
+        reference::GlContext gl;
+        out << "renderer " << gl.renderer() << "\n";
+        for (const Pass& p : passes) {
+          reference::GlTiming t{frames, 0};
+          (void)reference::renderGl(gl, sceneFor(p), &t);
+          out << p.name << " " << t.medianMs << "\n";
+        }
+      } catch (const std::exception& e) {
+        out << "error " << e.what() << "\n";
+      }
+      const std::string s = out.str();
+      (void)!write(fd[1], s.data(), s.size());
+      _exit(0);
+    }
+    close(fd[1]);
+    std::string text;
+    char buf[4096];
+    ssize_t n;
+    while ((n = read(fd[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+    close(fd[0]);
+    waitpid(pid, nullptr, 0);
+    std::istringstream in(text);
+    std::string key;
+    while (in >> key) {
+      if (key == "renderer" || key == "error") {
+        std::getline(in, glRenderer);
+        glRenderer.erase(0, 1);
+        if (key == "error") std::cerr << "llvmpipe: " << glRenderer << "\n";
+      } else {
+        double ms = 0;
+        in >> ms;
+        glMs[{key, threads}] = ms;
+      }
+    }
+  }
   nlohmann::ordered_json report;
   report["machine"] = cpuModel();
   report["mesh"] = meshName;
@@ -63,27 +139,20 @@ int main(int argc, char** argv) {
   report["frames"] = frames;
   std::cout << "nprt raster benchmark: " << meshName << " (" << mesh.triangles.size() << " triangles), 1920x1080, "
             << "no culling, median of " << frames << " frames, " << cpuModel() << "\n\n";
-  std::cout << "| pass | threads | CPU ms/frame |\n|---|---|---|\n";
-  struct Pass {
-    const char* name;
-    shading::Style style;
-    bool colour;
-  };
-  for (const Pass& p : {Pass{"depth-only", shading::Style::Flat, false}, Pass{"flat", shading::Style::Flat, true},
-                        Pass{"normals", shading::Style::Normals, true}}) {
-    shading::SceneOptions o;
-    o.width = 1920, o.height = 1080;
-    o.style = p.style;
-    o.camera.up = shading::UpAxis::Z;
-    o.camera.azimuthDeg = 90;
-    shading::Scene scene = shading::makeScene(mesh, o);
-    scene.state.colourWrite = p.colour;
+  std::cout << "peer: " << glRenderer << " (LP_NUM_THREADS=0 for 1 thread)\n\n";
+  report["peer"] = glRenderer;
+  std::cout << "| pass | threads | nprt CPU ms/frame | llvmpipe ms/frame | llvmpipe / nprt |\n|---|---|---|---|---|\n";
+  for (const Pass& p : passes) {
+    const shading::Scene scene = sceneFor(p);
     for (int threads : {1, maxThreads}) {
       tbb::task_arena arena(threads);
-      raster::Framebuffer fb(o.width, o.height, raster::DepthFormat::D24, true);
+      raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
       const double ms = medianMs(frames, [&] { arena.execute([&] { shading::renderCpu(scene, fb); }); });
-      std::cout << "| " << p.name << " | " << threads << " | " << ms << " |\n";
-      report["results"].push_back({{"pass", p.name}, {"threads", threads}, {"cpu_ms", ms}});
+      const auto it = glMs.find({p.name, threads});
+      const double gl = it == glMs.end() ? 0.0 : it->second;
+      std::cout << "| " << p.name << " | " << threads << " | " << ms << " | " << (gl > 0 ? std::to_string(gl) : "-")
+                << " | " << (gl > 0 ? std::to_string(gl / ms) : "-") << " |\n";
+      report["results"].push_back({{"pass", p.name}, {"threads", threads}, {"cpu_ms", ms}, {"llvmpipe_ms", gl}});
     }
   }
   if (!jsonPath.empty()) std::ofstream(jsonPath) << report.dump(2) << '\n';

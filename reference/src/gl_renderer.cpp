@@ -7,8 +7,11 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace nprt::reference {
 
@@ -192,7 +195,7 @@ struct Fbo {
 
 } // namespace
 
-raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
+raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, GlTiming* timing) {
   while (glGetError() != GL_NO_ERROR) {
   }
   Fbo fbo(s.width, s.height);
@@ -200,16 +203,6 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   glDepthRange(0.0, 1.0);
   glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
   glDisable(GL_MULTISAMPLE);
-
-  // Clear: background colour, no primitive (0xFFFFFFFF), depth 1.
-  glDepthMask(GL_TRUE);
-  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  const glm::vec4 bg = s.background;
-  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-  const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
-  glClearBufferuiv(GL_COLOR, 1, none);
-  const GLfloat one = 1.0F;
-  glClearBufferfv(GL_DEPTH, 0, &one);
 
   GLuint vao = 0, vbo[5] = {}, tex = 0;
   glGenVertexArrays(1, &vao);
@@ -270,14 +263,10 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
   glUniform3fv(glGetUniformLocation(prog, "lightEye"), 1, glm::value_ptr(s.lightEye));
   glUniform3fv(glGetUniformLocation(prog, "diffuse"), 1, glm::value_ptr(s.diffuse));
   glUniform1i(glGetUniformLocation(prog, "hatchTexture"), 0);
-  applyState(s.state);
   if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.indices.size()), GL_UNSIGNED_INT, nullptr);
-  check("draw");
 
-  GLuint lineProg = 0;
+  GLuint lineProg = 0, lineVao = 0;
   if (!s.linePoints.empty()) {
-    GLuint lineVao = 0;
     glGenVertexArrays(1, &lineVao);
     glBindVertexArray(lineVao);
     glBindBuffer(GL_ARRAY_BUFFER, vbo[4]);
@@ -289,10 +278,42 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
     glUseProgram(lineProg);
     glUniformMatrix4fv(glGetUniformLocation(lineProg, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
     glUniform3fv(glGetUniformLocation(lineProg, "lineColour"), 1, glm::value_ptr(s.lineColour));
-    applyState(s.lineState);
-    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
-    check("draw lines");
-    glDeleteVertexArrays(1, &lineVao);
+  }
+
+  // One frame: clear (background, no primitive = 0xFFFFFFFF, depth 1), the mesh, the lines.
+  const auto frame = [&] {
+    glDepthMask(GL_TRUE);
+    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    const glm::vec4 bg = s.background;
+    glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+    const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
+    glClearBufferuiv(GL_COLOR, 1, none);
+    const GLfloat one = 1.0F;
+    glClearBufferfv(GL_DEPTH, 0, &one);
+    glBindVertexArray(vao);
+    glUseProgram(prog);
+    applyState(s.state);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.indices.size()), GL_UNSIGNED_INT, nullptr);
+    if (lineProg) {
+      glBindVertexArray(lineVao);
+      glUseProgram(lineProg);
+      applyState(s.lineState);
+      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
+    }
+  };
+  frame();
+  glFinish();
+  check("draw");
+  if (timing && timing->frames > 0) {
+    std::vector<double> ms;
+    for (int i = 0; i < timing->frames; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      frame();
+      glFinish();
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(ms.begin(), ms.end());
+    timing->medianMs = ms[ms.size() / 2];
   }
 
   // Read back, bottom row first as the CPU framebuffer stores it.
@@ -309,6 +330,7 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s) {
 
   glDeleteProgram(prog);
   if (lineProg) glDeleteProgram(lineProg);
+  if (lineVao) glDeleteVertexArrays(1, &lineVao);
   if (tex) glDeleteTextures(1, &tex);
   glDeleteBuffers(5, vbo);
   glDeleteVertexArrays(1, &vao);

@@ -5,6 +5,7 @@
 // the fragment shader on the quad, then colour (round to nearest), depth and primitive id.
 
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/round.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
 
@@ -22,8 +23,8 @@ struct Tile {
 
 /// Float in [0, 1] to unorm8, round to nearest (GL 4.6 §2.3.5.2).
 inline std::uint8_t toUnorm8(float c) {
-  const float x = std::clamp(c, 0.0F, 1.0F) * 255.0F;
-  return static_cast<std::uint8_t>(std::nearbyint(x));
+  const float x = std::clamp(c, 0.0F, 1.0F) * 255.0F; // NaN -> clamp keeps NaN -> cvtss2si gives INT_MIN
+  return static_cast<std::uint8_t>(std::clamp(roundToInt(x), 0, 255));
 }
 
 inline bool depthPasses(DepthFunc f, bool d32f, std::uint32_t incoming, std::uint32_t stored) {
@@ -39,7 +40,7 @@ inline bool depthPasses(DepthFunc f, bool d32f, std::uint32_t incoming, std::uin
 
 inline std::uint32_t depthValue(bool d32f, double z) {
   z = std::clamp(z, 0.0, 1.0); // GL clamps window depth to the depth range before storing
-  if (!d32f) return static_cast<std::uint32_t>(std::nearbyint(z * 16777215.0));
+  if (!d32f) return static_cast<std::uint32_t>(roundToInt64(z * 16777215.0));
   const float f = static_cast<float>(z);
   std::uint32_t bits;
   std::memcpy(&bits, &f, 4);
@@ -62,16 +63,23 @@ template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVary
   FragmentQuad<N> q;
   q.primitiveId = t.primitiveId;
   q.frontFacing = t.frontFacing;
+  // Edge functions stepped exactly in 64-bit integers: at the quad's lower-left pixel, plus one
+  // step in x and/or y for the other lanes.
+  std::int64_t rowE[4];
+  for (int e = 0; e < 4; ++e) rowE[e] = t.edge[e].c + t.edge[e].stepX * qx0 + t.edge[e].stepY * qy0;
   for (int qy = qy0; qy < y1; qy += 2) {
+    // Lanes outside the clipped box (tile, viewport, bounding box) are never covered.
+    const std::uint8_t rowMask = static_cast<std::uint8_t>((qy >= y0 ? 0x3 : 0) | (qy + 1 < y1 ? 0xC : 0));
+    std::int64_t E[4] = {rowE[0], rowE[1], rowE[2], rowE[3]};
     for (int qx = qx0; qx < x1; qx += 2) {
-      std::uint8_t cover = 0;
-      for (int lane = 0; lane < 4; ++lane) {
-        const int px = qx + (lane & 1), py = qy + (lane >> 1);
-        if (px < x0 || px >= x1 || py < y0 || py >= y1) continue;
-        bool in = true;
-        for (const Edge& e : t.edge) in = in && e.c + e.stepX * px + e.stepY * py >= 0; // 64-bit, exact
-        if (in) cover |= static_cast<std::uint8_t>(1u << lane);
+      std::uint8_t cover = 0xF;
+      for (int e = 0; e < 4; ++e) {
+        const std::int64_t a = E[e], b = a + t.edge[e].stepX, c = a + t.edge[e].stepY, d = c + t.edge[e].stepX;
+        cover &= static_cast<std::uint8_t>((a >= 0) | (b >= 0) << 1 | (c >= 0) << 2 | (d >= 0) << 3);
+        E[e] += 2 * t.edge[e].stepX;
       }
+      const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
+      cover &= rowMask & colMask;
       if (!cover) continue;
 
       // Barycentrics at the four pixel centres (helper lanes too, for derivatives).
@@ -130,6 +138,7 @@ template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVary
         if (writePrim) prim[i] = t.primitiveId;
       }
     }
+    for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edge[e].stepY;
   }
 }
 

@@ -18,6 +18,7 @@
 //    does; only coverage uses the snapped ones.
 
 #include "nprt/raster/clip.hpp"
+#include "nprt/raster/round.hpp"
 #include "nprt/raster/state.hpp"
 
 #include <glm/vec2.hpp>
@@ -72,9 +73,8 @@ inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
 }
 
 /// Round to nearest, ties to even, as cvtps2dq under the default MXCSR.
-inline std::int64_t snap(float windowCoord) {
-  return static_cast<std::int64_t>(std::nearbyint((windowCoord - 0.5F) * static_cast<float>(kFixedOne)));
-}
+/// Inside the guard band |windowCoord| < 2^14, so the product fits an int32 with room to spare.
+inline std::int64_t snap(float windowCoord) { return roundToInt((windowCoord - 0.5F) * static_cast<float>(kFixedOne)); }
 
 inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int64_t yj) {
   const std::int64_t dx = xj - xi, dy = yj - yi;

@@ -10,7 +10,13 @@ namespace nprt::reference {
 
 class GlContext;
 
+/// Frame timing: after the first frame, `frames` more (clear, draw, glFinish), median in ms.
+struct GlTiming {
+  int frames = 0;
+  double medianMs = 0;
+};
+
 /// Renders `scene` with the current context. Throws nprt::Error on a GL failure.
-raster::Framebuffer renderGl(GlContext& context, const shading::Scene& scene);
+raster::Framebuffer renderGl(GlContext& context, const shading::Scene& scene, GlTiming* timing = nullptr);
 
 } // namespace nprt::reference
