@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
   app.require_subcommand(1);
+  app.fallthrough(); // global options (--threads) may also follow the subcommand
   int threads = 0;
   app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));

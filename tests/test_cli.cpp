@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -78,4 +79,18 @@ TEST_CASE("nprt: bad files exit 1 with one error line, usage errors exit 2", "[c
   CHECK(runNprt("--threads 0 info --mesh eight").status == 2);
   CHECK(runNprt("--version", true).out.find("nprt ") == 0);
   CHECK(runNprt("--help").status == 0);
+}
+
+TEST_CASE("nprt compare without OpenGL says why in one line and exits 1", "[cli]") {
+  // No EGL vendor library: glvnd finds no implementation, as on a machine without Mesa.
+  const std::string cmd = "env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json " + std::string(NPRT_BINARY_DIR) +
+                          "/bin/nprt compare --mesh eight --width 16 --height 16 --out " + NPRT_BINARY_DIR +
+                          "/no-gl 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 1024> buf{};
+  const std::string out(buf.data(), fread(buf.data(), 1, buf.size(), p));
+  CHECK(WEXITSTATUS(pclose(p)) == 1);
+  CHECK(out.rfind("nprt: error: no OpenGL context: ", 0) == 0);
+  CHECK(std::count(out.begin(), out.end(), '\n') == 1);
 }

@@ -186,3 +186,42 @@ TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across ru
     CHECK(r.second == reference.second);
   }
 }
+
+namespace {
+struct Discarding : ClipShader<0> {
+  static constexpr bool kMayDiscard = true;
+  std::uint8_t fragment(const raster::FragmentQuad<0>& q, glm::vec4 (&c)[4]) const {
+    std::uint8_t keep = 0;
+    for (int l = 0; l < 4; ++l) {
+      c[l] = glm::vec4(1.0F, 0.5F, 0.25F, 0.25F);
+      if ((static_cast<int>(q.fragCoordX[l]) + static_cast<int>(q.fragCoordY[l])) % 2 == 0) keep |= 1u << l;
+    }
+    return keep; // a checkerboard of discards
+  }
+};
+} // namespace
+
+TEST_CASE("Discard keeps the pixel as it was; blending is src a + dst (1 - a)", "[raster][fragment]") {
+  const int w = 8, h = 8;
+  const std::vector<glm::vec4> pos{fromWindow(-1, -1, 0.5, w, h), fromWindow(30, -1, 0.5, w, h),
+                                   fromWindow(-1, 30, 0.5, w, h)};
+  raster::Framebuffer fb(w, h);
+  fb.clear({0, 0, 255, 255});
+  Discarding s;
+  s.positions = &pos;
+  raster::DrawState st;
+  raster::drawTriangles(fb, st, s, 3, std::vector<std::uint32_t>{0, 1, 2});
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool kept = (x + y) % 2 == 0;
+      CHECK(fb.colour(x, y) == (kept ? raster::Rgba8{255, 128, 64, 64} : raster::Rgba8{0, 0, 255, 255}));
+      CHECK(fb.depthBits(x, y) == (kept ? raster::depthToD24(0.5F) : raster::depthToD24(1.0F)));
+    }
+  // Blending onto the same target: 0.25 src + 0.75 dst, per channel, then round to nearest.
+  st.blend = true;
+  st.depthFunc = raster::DepthFunc::Always;
+  raster::drawTriangles(fb, st, s, 3, std::vector<std::uint32_t>{0, 1, 2});
+  const auto blend = [](float src, std::uint8_t dst) { return raster::toUnorm8(src * 0.25F + dst / 255.0F * 0.75F); };
+  CHECK(fb.colour(0, 0) == raster::Rgba8{blend(1, 255), blend(0.5F, 128), blend(0.25F, 64), blend(0.25F, 64)});
+  CHECK(fb.colour(1, 0) == raster::Rgba8{0, 0, 255, 255}); // still discarded
+}

@@ -79,6 +79,8 @@ GlContext::GlContext() {
 void GlContext::create() {
   const char* env = std::getenv("NPRT_GL_PLATFORM");
   const std::string want = env ? env : "";
+  if (!want.empty() && want != "surfaceless" && want != "device")
+    throw Error("NPRT_GL_PLATFORM: expected surfaceless or device, found '" + want + "'");
   std::string why;
   EGLDisplay d = EGL_NO_DISPLAY;
   if (want.empty() || want == "surfaceless") {
