@@ -114,12 +114,25 @@ void addCommands(CLI::App& app, Commands& c) {
       ->capture_default_str();
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
   addCompare(app, c);
+
+  c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
+  c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
+      ->required();
+  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995")
+      ->check(CLI::IsMember({"taubin1995"}))
+      ->capture_default_str();
+  c.curvatureCmd->add_option("--normals", c.curvature.normals, "vertex normal weighting: area | angle | max1999")
+      ->check(CLI::IsMember({"area", "angle", "max1999"}))
+      ->capture_default_str();
+  c.curvatureCmd->add_option("--out", c.curvature.out, "CSV file: vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid")
+      ->required();
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.infoCmd->parsed()) return runInfo(c.info);
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
+  if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
   return 2;
 }
 

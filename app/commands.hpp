@@ -44,10 +44,19 @@ struct CompareOptions {
   std::string out;
 };
 
+struct CurvatureOptions {
+  std::string mesh;
+  std::string estimator = "taubin1995";
+  std::string normals = "area";
+  std::string out;
+};
+
 struct Commands {
   InfoOptions info;
   RenderOptions render;
   CompareOptions compare;
+  CurvatureOptions curvature;
+  CLI::App* curvatureCmd = nullptr;
   CLI::App* infoCmd = nullptr;
   CLI::App* renderCmd = nullptr;
   CLI::App* compareCmd = nullptr;
@@ -59,6 +68,7 @@ int runCommand(const CLI::App& app, const Commands& c, int threads);
 int runInfo(const InfoOptions& o);
 int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
+int runCurvature(const CurvatureOptions& o);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

@@ -94,3 +94,21 @@ TEST_CASE("nprt compare without OpenGL says why in one line and exits 1", "[cli]
   CHECK(out.rfind("nprt: error: no OpenGL context: ", 0) == 0);
   CHECK(std::count(out.begin(), out.end(), '\n') == 1);
 }
+
+TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN", "[cli]") {
+  const std::string out = std::string(NPRT_BINARY_DIR) + "/eight-curvature.csv";
+  REQUIRE(runNprt("curvature --mesh " + (nprt::test::sharedMeshes() / "eight.off").string() +
+                  " --normals max1999 --out " + out)
+              .status == 0);
+  std::ifstream f(out);
+  std::string line;
+  std::getline(f, line);
+  CHECK(line == "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid");
+  int rows = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    CHECK(line.find("nan") == std::string::npos);
+    CHECK(std::count(line.begin(), line.end(), ',') == 9);
+  }
+  CHECK(rows == 315); // eight.off's vertices
+}

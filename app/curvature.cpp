@@ -1,0 +1,33 @@
+// `nprt curvature`: principal curvatures and directions per vertex, in the mesh's own coordinates.
+
+#include "commands.hpp"
+#include "image_io.hpp"
+
+#include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/mesh_io.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace nprt::app {
+
+int runCurvature(const CurvatureOptions& o) {
+  const auto path = preprocess::resolveMesh(o.mesh);
+  const preprocess::Mesh mesh = preprocess::readMesh(path);
+  const preprocess::Curvature c =
+      preprocess::taubin1995(mesh.positions, mesh.triangles, preprocess::parseNormalWeighting(o.normals));
+  std::string csv = "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid\n";
+  char line[256];
+  for (std::size_t v = 0; v < c.k1.size(); ++v) {
+    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", v, c.k1[v], c.k2[v], c.t1[v].x,
+                  c.t1[v].y, c.t1[v].z, c.t2[v].x, c.t2[v].y, c.t2[v].z, c.valid[v] ? 1 : 0);
+    csv += line;
+  }
+  writeText(o.out, csv);
+  std::cerr << "nprt: curvature of " << path.string() << " (" << c.k1.size() << " vertices), " << o.estimator << ", "
+            << o.normals << " normals -> " << o.out << '\n';
+  return 0;
+}
+
+} // namespace nprt::app
