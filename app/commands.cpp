@@ -1,6 +1,8 @@
 #include "commands.hpp"
 
 #include "nprt/preprocess/error.hpp"
+#include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/reference/line_visibility.hpp"
 
 #include <charconv>
 
@@ -100,6 +102,17 @@ void addCompare(CLI::App& app, Commands& c) {
   c.compareCmd->add_option("--backends", c.compare.backends, "cpu,gl")->capture_default_str();
   c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
       ->required();
+}
+
+LoadedScene loadScene(const SceneArgs& a) {
+  const shading::SceneOptions so = sceneOptions(a);
+  LoadedScene l;
+  l.path = preprocess::resolveMesh(a.mesh);
+  const preprocess::Mesh mesh = preprocess::readMesh(l.path);
+  l.triangles = mesh.triangles.size();
+  l.scene = shading::makeScene(mesh, so);
+  if (a.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(l.scene);
+  return l;
 }
 
 void addCommands(CLI::App& app, Commands& c) {

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
 
 namespace nprt::app {
@@ -72,5 +73,13 @@ int runCurvature(const CurvatureOptions& o);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);
+
+/// The mesh found, read and made into a scene, with Embree line visibility when asked for.
+struct LoadedScene {
+  std::filesystem::path path;
+  std::size_t triangles = 0;
+  shading::Scene scene;
+};
+LoadedScene loadScene(const SceneArgs& a);
 
 } // namespace nprt::app

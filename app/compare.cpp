@@ -54,11 +54,9 @@ std::string html(const nlohmann::ordered_json& j, const std::string& nameB) {
 } // namespace
 
 int runCompare(const CompareOptions& o, int threads) {
-  const shading::SceneOptions so = sceneOptions(o.scene);
-  const auto path = preprocess::resolveMesh(o.scene.mesh);
-  const preprocess::Mesh mesh = preprocess::readMesh(path);
-  shading::Scene scene = shading::makeScene(mesh, so);
-  if (o.scene.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(scene);
+  const LoadedScene loaded = loadScene(o.scene);
+  const shading::Scene& scene = loaded.scene;
+  const auto& path = loaded.path;
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
     throw nprt::Error("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
   const bool embree = o.backends == "cpu,embree";

@@ -15,18 +15,16 @@
 namespace nprt::app {
 
 int runRender(const RenderOptions& o, int threads) {
-  const shading::SceneOptions so = sceneOptions(o.scene);
-  const auto path = preprocess::resolveMesh(o.scene.mesh);
-  const preprocess::Mesh mesh = preprocess::readMesh(path);
-  shading::Scene scene = shading::makeScene(mesh, so);
-  if (o.scene.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(scene);
+  const LoadedScene loaded = loadScene(o.scene);
+  const shading::Scene& scene = loaded.scene;
+  const auto& path = loaded.path;
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
   const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   writeImage(o.out, fb);
-  std::cerr << "nprt: rendered " << path.string() << " (" << mesh.triangles.size() << " triangles), style "
+  std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
             << o.backend << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
   return 0;

@@ -24,6 +24,7 @@
 #include <glm/vec2.hpp>
 
 #include <algorithm>
+#include <span>
 
 #include <cmath>
 #include <cstdint>
@@ -85,6 +86,19 @@ inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int
 
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+/// The pixels whose centres (256 px, 256 py) can lie in the hull of the fixed-point points: px from
+/// ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport. False when empty.
+template <class Setup>
+bool pixelBounds(std::span<const std::int64_t> X, std::span<const std::int64_t> Y, const Viewport& vp, Setup& out) {
+  const auto [minX, maxX] = std::minmax_element(X.begin(), X.end());
+  const auto [minY, maxY] = std::minmax_element(Y.begin(), Y.end());
+  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-*minX, kFixedOne), vp.x));
+  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(*maxX, kFixedOne), vp.x + vp.width - 1));
+  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-*minY, kFixedOne), vp.y));
+  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(*maxY, kFixedOne), vp.y + vp.height - 1));
+  return out.minX <= out.maxX && out.minY <= out.maxY;
+}
+
 /// Minimum resolvable difference r of glPolygonOffset for the depth format: 1 / (2^24 - 1) for
 /// D24 (Mesa's util_get_depth_format_mrd); for D32F 2^(e - 23) with e the exponent of the largest
 /// |z| of the triangle (GL 4.6 §14.6.5).
@@ -116,14 +130,7 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
   int o[3] = {0, 1, 2};
   if (!front) std::swap(o[1], o[2]); // make it counter-clockwise; the edge rules then apply as is
 
-  const std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
-  const std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
-  // Pixel centres 256 px within [min, max]: px from ceil(min / 256) to floor(max / 256).
-  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minXf, kFixedOne), vp.x));
-  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(maxXf, kFixedOne), vp.x + vp.width - 1));
-  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minYf, kFixedOne), vp.y));
-  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(maxYf, kFixedOne), vp.y + vp.height - 1));
-  if (out.minX > out.maxX || out.minY > out.maxY) return false;
+  if (!pixelBounds(std::span<const std::int64_t>(X, 3), std::span<const std::int64_t>(Y, 3), vp, out)) return false;
 
   for (int e = 0; e < 3; ++e) {
     const int i = o[e], j = o[(e + 1) % 3];
@@ -281,13 +288,7 @@ template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, 
   if (area2 < 0) std::swap(o[1], o[3]);
   for (int e = 0; e < 4; ++e) out.edge[e] = makeEdge(X[o[e]], Y[o[e]], X[o[(e + 1) % 4]], Y[o[(e + 1) % 4]]);
 
-  const std::int64_t minXf = std::min({X[0], X[1], X[2], X[3]}), maxXf = std::max({X[0], X[1], X[2], X[3]});
-  const std::int64_t minYf = std::min({Y[0], Y[1], Y[2], Y[3]}), maxYf = std::max({Y[0], Y[1], Y[2], Y[3]});
-  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minXf, kFixedOne), vp.x));
-  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(maxXf, kFixedOne), vp.x + vp.width - 1));
-  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-minYf, kFixedOne), vp.y));
-  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(maxYf, kFixedOne), vp.y + vp.height - 1));
-  if (out.minX > out.maxX || out.minY > out.maxY) return false;
+  if (!pixelBounds(std::span<const std::int64_t>(X, 4), std::span<const std::int64_t>(Y, 4), vp, out)) return false;
 
   // Interpolation along the major axis between the unmoved ends: l1 = (x - x0) / (x1 - x0).
   out.x0 = xw[0], out.y0 = yw[0];
