@@ -44,6 +44,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(CLI::Range(1e-3F, 1e3F))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
+  cmd->add_option("--estimator", s.estimator, "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004"}))
+      ->capture_default_str();
 }
 
 std::pair<float, float> parsePair(const std::string& text, const char* what) {
@@ -75,6 +78,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.creaseDegrees = a.creaseAngle;
   o.hatchScale = a.hatchScale;
   o.seed = a.seed;
+  o.estimator = a.estimator;
   const bool npr = o.style == shading::Style::ThreeTone || o.style == shading::Style::Pencil;
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines != "none") {
@@ -131,8 +135,8 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
-  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995")
-      ->check(CLI::IsMember({"taubin1995"}))
+  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004"}))
       ->capture_default_str();
   c.curvatureCmd->add_option("--normals", c.curvature.normals, "vertex normal weighting: area | angle | max1999")
       ->check(CLI::IsMember({"area", "angle", "max1999"}))

@@ -31,6 +31,7 @@ struct SceneArgs {
   float hatchScale = 1.0F;
   std::uint64_t seed = 1;
   std::string lineVisibility = "depth";
+  std::string estimator = "taubin1995";
 };
 
 struct RenderOptions {

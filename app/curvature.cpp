@@ -15,8 +15,8 @@ namespace nprt::app {
 int runCurvature(const CurvatureOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
-  const preprocess::Curvature c =
-      preprocess::taubin1995(mesh.positions, mesh.triangles, preprocess::parseNormalWeighting(o.normals));
+  const preprocess::Curvature c = preprocess::estimateCurvature(o.estimator, mesh.positions, mesh.triangles,
+                                                                preprocess::parseNormalWeighting(o.normals));
   std::string csv = "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid\n";
   char line[256];
   for (std::size_t v = 0; v < c.k1.size(); ++v) {

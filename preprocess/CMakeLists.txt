@@ -11,6 +11,7 @@ add_library(nprt_preprocess
   src/normals.cpp
   src/mesh_info.cpp
   src/curvature_taubin.cpp
+  src/curvature_rusinkiewicz.cpp
   src/surfaces.cpp
   src/hatch.cpp
   src/feature_edges.cpp

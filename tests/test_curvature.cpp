@@ -1,11 +1,13 @@
 // Taubin 1995 against surfaces of known curvature, and the conventions of CURVATURE.md.
 
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/surfaces.hpp"
 
 #include <catch2/catch.hpp>
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace nprt::preprocess;
@@ -116,4 +118,86 @@ TEST_CASE("Taubin: valence-3 vertices, isolated vertices and degenerate faces", 
   }
   CHECK_FALSE(c.valid[4]);
   CHECK(c.k1[4] == 0.0F);
+}
+
+namespace {
+struct Errors {
+  double k1Rms, t1Median, t1P95;
+};
+// k1 RMS over interior vertices / the surface's scale; T1 angle (mod 180) where |k1 - k2| > 5% of it.
+Errors errors(const TestSurface& t, const Curvature& c) {
+  double sq = 0;
+  int n = 0;
+  std::vector<double> ang;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    if (t.boundary[i]) continue;
+    sq += std::pow(c.k1[i] - t.k1[i], 2), ++n;
+    if (!t.umbilic[i] && std::abs(t.k1[i] - t.k2[i]) > 0.05F * t.curvatureScale)
+      ang.push_back(angleDeg(c.t1[i], t.t1[i]));
+  }
+  std::sort(ang.begin(), ang.end());
+  return {std::sqrt(sq / n) / t.curvatureScale, ang.empty() ? 0 : ang[ang.size() / 2],
+          ang.empty() ? 0 : ang[ang.size() * 95 / 100]};
+}
+} // namespace
+
+TEST_CASE("Rusinkiewicz 2004: exact on spheres and cylinders, second order on a regular torus",
+          "[preprocess][curvature]") {
+  const TestSurface s = sphere(2.0, 3);
+  const Curvature cs = rusinkiewicz2004(s.mesh.positions, s.mesh.triangles);
+  checkConventions(cs);
+  for (std::size_t i = 0; i < cs.k1.size(); ++i) {
+    // Max 1999 normals are exact on a sphere, so every normal difference is exactly dp / r.
+    CHECK(cs.k1[i] * 2 == Approx(1.0).epsilon(1e-5));
+    CHECK(cs.k2[i] * 2 == Approx(1.0).epsilon(1e-5));
+  }
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature cc = rusinkiewicz2004(cy.mesh.positions, cy.mesh.triangles);
+  checkConventions(cc);
+  CHECK(errors(cy, cc).k1Rms < 1e-4);
+  // Halving the edge length: the error falls about 4x (measured 4.0x and 3.5x).
+  double previous = 1;
+  for (int res : {48, 96, 192}) {
+    const TestSurface t = torus(3, 1, res, res / 3);
+    const double e = errors(t, rusinkiewicz2004(t.mesh.positions, t.mesh.triangles)).k1Rms;
+    INFO(res << " x " << res / 3 << ": k1 RMS " << e);
+    if (res > 48) CHECK(previous / e > 3.3);
+    previous = e;
+  }
+}
+
+TEST_CASE("Curvature on a tangentially jittered torus: the figures of CURVATURE.md", "[preprocess][curvature]") {
+  const TestSurface t = torus(3, 1, 192, 64, 0.3, 7); // jitter up to 0.3 of the grid step
+  const Errors r = errors(t, rusinkiewicz2004(t.mesh.positions, t.mesh.triangles, NormalWeighting::Max1999));
+  const Errors ra = errors(t, rusinkiewicz2004(t.mesh.positions, t.mesh.triangles, NormalWeighting::Area));
+  const Errors ta = errors(t, taubin1995(t.mesh.positions, t.mesh.triangles));
+  // CURVATURE.md: 0.023 / 0.56 / 1.6 (Max 1999), 0.111 / 2.4 / 6.3 (area), 0.257 / 12.6 / 31.9
+  // (Taubin). Measured here: 0.0225 / 0.55 / 1.60, 0.110 / 2.34 / 6.28, 0.255 / 12.4 / 31.7.
+  CHECK(r.k1Rms < 0.025);
+  CHECK(r.t1Median < 0.6);
+  CHECK(r.t1P95 < 1.8);
+  CHECK(ra.k1Rms < 0.12);
+  CHECK(ra.t1Median > r.t1Median); // area-weighted normals are worse on irregular meshes
+  CHECK(ta.k1Rms > 0.2);           // Taubin does not converge
+}
+
+TEST_CASE("Rusinkiewicz 2004: flipped winding, valence 3, boundaries, no NaN", "[preprocess][curvature]") {
+  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
+  const Curvature a = rusinkiewicz2004(t.mesh.positions, t.mesh.triangles);
+  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
+  const Curvature b = rusinkiewicz2004(t.mesh.positions, t.mesh.triangles);
+  for (std::size_t i = 0; i < a.k1.size(); ++i) {
+    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
+    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
+    if (a.k1[i] - a.k2[i] > 0.05F) CHECK(angleDeg(b.t1[i], a.t2[i]) < 0.1);
+  }
+  const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {5, 5, 5}, {2, 2, 2}};
+  const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 5, 0}};
+  const Curvature c = rusinkiewicz2004(p, tri);
+  checkConventions(c);
+  for (int i = 0; i < 4; ++i) CHECK((c.valid[i] && c.k2[i] > 0)); // a tetrahedron is convex
+  CHECK_FALSE(c.valid[4]);
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  checkConventions(rusinkiewicz2004(cy.mesh.positions, cy.mesh.triangles));
+  CHECK_THROWS_AS(estimateCurvature("nonsense", p, tri, NormalWeighting::Area), nprt::Error);
 }

@@ -93,13 +93,21 @@ TestSurface cylinder(double r, double h, int around, int along) {
   return s;
 }
 
-TestSurface torus(double R, double r, int nu, int nv) {
+TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64_t seed) {
   TestSurface s;
-  s.name = "torus";
+  s.name = jitter > 0 ? "torus-jittered" : "torus";
   resize(s, static_cast<std::size_t>(nu) * nv);
+  std::uint64_t state = seed;
+  auto uniform = [&] { // SplitMix64 -> [-1, 1), an explicit, portable mapping
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
+  };
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
-      const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
+      const double du = jitter * uniform(), dv = jitter * uniform();
+      const double u = 2 * kPi * (i + du) / nu, v = 2 * kPi * (j + dv) / nv;
       const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nu;
       s.mesh.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
                                     r * std::sin(v));

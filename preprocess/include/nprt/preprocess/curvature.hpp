@@ -9,6 +9,7 @@
 #include "nprt/preprocess/normals.hpp"
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace nprt::preprocess {
@@ -29,6 +30,16 @@ struct Curvature {
 /// than two neighbours, or with zero total weight, is invalid.
 Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                      NormalWeighting weighting = NormalWeighting::Area);
+
+/// Rusinkiewicz 2004 (see curvature_rusinkiewicz.cpp): per-face fit of the second fundamental
+/// form to the normal differences, averaged per vertex with mixed Voronoi weights. Sensitive to the
+/// normal weighting: Max 1999 normals are much better than area-weighted ones on irregular meshes.
+Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                           NormalWeighting weighting = NormalWeighting::Max1999);
+
+/// The estimator of that name: "taubin1995" or "rusinkiewicz2004"; throws nprt::Error otherwise.
+Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
+                            const std::vector<Triangle>& triangles, NormalWeighting weighting);
 
 /// Vertex -> incident triangles as compressed rows: triangles of v are
 /// items[offsets[v]] .. items[offsets[v + 1] - 1], in increasing order.

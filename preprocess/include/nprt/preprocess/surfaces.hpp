@@ -4,6 +4,7 @@
 
 #include "nprt/preprocess/mesh.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,9 @@ struct TestSurface {
 TestSurface sphere(double r, int levels);
 /// Open cylinder of radius r and height h: `around` x (`along` + 1) vertices.
 TestSurface cylinder(double r, double h, int around, int along);
-/// Torus ((R + r cos v) cos u, (R + r cos v) sin u, r sin v): nu x nv vertices.
-TestSurface torus(double R, double r, int nu, int nv);
+/// Torus ((R + r cos v) cos u, (R + r cos v) sin u, r sin v): nu x nv vertices. `jitter` > 0 moves
+/// every vertex on the surface by up to jitter grid steps in u and v (seeded, SplitMix64), the
+/// "tangentially jittered" family of CURVATURE.md; the exact curvature is that of the moved point.
+TestSurface torus(double R, double r, int nu, int nv, double jitter = 0.0, std::uint64_t seed = 1);
 
 } // namespace nprt::preprocess

@@ -43,6 +43,7 @@ struct SceneOptions {
   glm::vec3 lineColour{0.0F};
   // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
   float hatchScale = 1.0F;
+  std::string estimator = "taubin1995"; ///< principal directions for the strokes (the report: Taubin)
   std::uint64_t seed = 1;
   int hatchSize = 512, hatchLayers = 6;
 };
