@@ -1,6 +1,7 @@
 // Texture sampling against an independent double-precision evaluation of the spec's formulas
 // (GL 4.6 §8.14): every target, format, filter and wrap mode at random coordinates.
 
+#include "nprt/raster/round.hpp"
 #include "nprt/raster/texture.hpp"
 #include "raster_support.hpp"
 
@@ -148,4 +149,19 @@ TEST_CASE("Texture LOD from derivatives: rho in texels of level 0", "[raster][te
   CHECK(textureLambda(tex, {1.0F / 64, 0, 0}, {0, 1.0F / 32, 0}) == Approx(0.0).margin(1e-6));
   CHECK(textureLambda(tex, {4.0F / 64, 0, 0}, {0, 1.0F / 32, 0}) == Approx(2.0).margin(1e-6));
   CHECK(textureLambda(tex, {3.0F / 64, 4.0F / 32, 0}, {0, 1.0F / 32, 0}) == Approx(std::log2(5.0)).margin(1e-6));
+}
+
+TEST_CASE("fusedMultiplyAdd is the correctly rounded fmaf", "[raster][round]") {
+  Rng rng{77};
+  int wrong = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Products and addends of similar and very different magnitudes, and near-cancellations.
+    const float a = static_cast<float>(rng.uniform(-4, 4) * std::ldexp(1.0, static_cast<int>(rng.next() % 40) - 20));
+    const float b = static_cast<float>(rng.uniform(-4, 4) * std::ldexp(1.0, static_cast<int>(rng.next() % 40) - 20));
+    const float c =
+        (i % 3 == 0) ? -a * b * (1.0F + static_cast<float>(rng.uniform(-1e-6, 1e-6)))
+                     : static_cast<float>(rng.uniform(-4, 4) * std::ldexp(1.0, static_cast<int>(rng.next() % 40) - 20));
+    wrong += nprt::raster::fusedMultiplyAdd(a, b, c) != std::fma(a, b, c);
+  }
+  CHECK(wrong == 0);
 }

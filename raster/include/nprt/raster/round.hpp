@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -25,6 +26,31 @@ inline std::int64_t roundToInt64(double x) {
   return _mm_cvtsd_si64(_mm_set_sd(x));
 #else
   return static_cast<std::int64_t>(std::nearbyint(x));
+#endif
+}
+
+/// Fused multiply-add in float, correctly rounded, without a library call: the product of two
+/// floats is exact in double; the sum is rounded to odd in double (Boldo & Melquiond 2008,
+/// "Emulation of FMA and correctly rounded sums"), so the final rounding to float is correct.
+/// std::fmaf is a slow libm routine on baseline x86-64 (no FMA instructions).
+inline float fusedMultiplyAdd(float a, float b, float c) {
+#if defined(__FMA__)
+  return std::fma(a, b, c);
+#else
+  const double p = static_cast<double>(a) * static_cast<double>(b); // exact: 48 significant bits
+  const double cd = c;
+  const double s = p + cd;
+  // TwoSum: the exact error of s = p + c.
+  const double bp = s - cd;
+  const double e = (p - bp) + (cd - (s - bp));
+  if (e == 0.0 || !std::isfinite(s)) return static_cast<float>(s);
+  std::uint64_t bits;
+  std::memcpy(&bits, &s, sizeof bits);
+  if ((bits & 1u) == 0) { // s even: the odd neighbour on the side of the exact value
+    const double odd = std::nextafter(s, e > 0 ? HUGE_VAL : -HUGE_VAL);
+    return static_cast<float>(odd);
+  }
+  return static_cast<float>(s);
 #endif
 }
 

@@ -65,12 +65,15 @@ struct WindowVertex {
 };
 
 /// Perspective division and viewport transform (GL 4.6 §13.8.1): x_w = (w/2) x_ndc + (x + w/2),
-/// z_w = z_ndc / 2 + 1/2, with 1/w computed once, as llvmpipe's draw module does.
+/// z_w = z_ndc / 2 + 1/2, with 1/w computed once and the multiply-add fused, as llvmpipe's draw
+/// module does (lp_build_fmuladd; measured: without the fusion a vertex now and then snaps one
+/// 1/256 step away from llvmpipe's).
 inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
   const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
   const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
   const float invW = 1.0F / p.w;
-  return {std::fma(p.x * invW, sx, tx), std::fma(p.y * invW, sy, ty), std::fma(p.z * invW, 0.5F, 0.5F), invW};
+  return {fusedMultiplyAdd(p.x * invW, sx, tx), fusedMultiplyAdd(p.y * invW, sy, ty),
+          fusedMultiplyAdd(p.z * invW, 0.5F, 0.5F), invW};
 }
 
 /// Round to nearest, ties to even, as cvtps2dq under the default MXCSR.
