@@ -44,8 +44,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(CLI::Range(1e-3F, 1e3F))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
-  cmd->add_option("--estimator", s.estimator, "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004"}))
+  cmd->add_option("--estimator", s.estimator,
+                  "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004 | quadric")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "quadric"}))
       ->capture_default_str();
 }
 
@@ -135,8 +136,8 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
-  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004"}))
+  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004 | quadric")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "quadric"}))
       ->capture_default_str();
   c.curvatureCmd->add_option("--normals", c.curvature.normals, "vertex normal weighting: area | angle | max1999")
       ->check(CLI::IsMember({"area", "angle", "max1999"}))

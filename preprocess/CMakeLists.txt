@@ -12,6 +12,7 @@ add_library(nprt_preprocess
   src/mesh_info.cpp
   src/curvature_taubin.cpp
   src/curvature_rusinkiewicz.cpp
+  src/curvature_quadric.cpp
   src/surfaces.cpp
   src/hatch.cpp
   src/feature_edges.cpp

@@ -201,3 +201,48 @@ TEST_CASE("Rusinkiewicz 2004: flipped winding, valence 3, boundaries, no NaN", "
   checkConventions(rusinkiewicz2004(cy.mesh.positions, cy.mesh.triangles));
   CHECK_THROWS_AS(estimateCurvature("nonsense", p, tri, NormalWeighting::Area), nprt::Error);
 }
+
+TEST_CASE("Quadric fit (2-ring): the issue's targets on a 12k-vertex jittered torus, 4x convergence",
+          "[preprocess][curvature]") {
+  const TestSurface t = torus(3, 1, 192, 64, 0.3, 7); // 12,288 vertices
+  const Curvature c = quadricFit(t.mesh.positions, t.mesh.triangles, 2);
+  checkConventions(c);
+  const Errors e = errors(t, c);
+  INFO("k1 RMS " << e.k1Rms << ", T1 median " << e.t1Median << ", p95 " << e.t1P95);
+  // Issue 6's targets for the best estimator: k1 <= 1%, T1 median <= 0.5, p95 <= 2 degrees.
+  // Measured: 0.0097, 0.29, 0.77 (CURVATURE.md's scratch quadric: 0.009, 0.93, 2.1).
+  CHECK(e.k1Rms <= 0.01);
+  CHECK(e.t1Median <= 0.5);
+  CHECK(e.t1P95 <= 2.0);
+  double previous = 1;
+  for (int res : {48, 96, 192}) { // measured 4.2x and 4.1x
+    const TestSurface r = torus(3, 1, res, res / 3);
+    const double k = errors(r, quadricFit(r.mesh.positions, r.mesh.triangles, 2)).k1Rms;
+    if (res > 48) CHECK(previous / k > 3.5);
+    previous = k;
+  }
+}
+
+TEST_CASE("Quadric fit: sphere, flipped winding, low valence, no NaN", "[preprocess][curvature]") {
+  const TestSurface s = sphere(2.0, 3);
+  const Curvature c = quadricFit(s.mesh.positions, s.mesh.triangles, 2);
+  checkConventions(c);
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    CHECK(c.k1[i] * 2 == Approx(1.0).margin(0.03)); // measured 2.3% at worst at this resolution
+    CHECK(c.k2[i] * 2 == Approx(1.0).margin(0.03));
+  }
+  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
+  const Curvature a = quadricFit(t.mesh.positions, t.mesh.triangles, 2);
+  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
+  const Curvature b = quadricFit(t.mesh.positions, t.mesh.triangles, 2);
+  for (std::size_t i = 0; i < a.k1.size(); ++i) {
+    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
+    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
+  }
+  // A tetrahedron: its 2-ring is still the 3 other vertices, fewer than the 5 a fit needs.
+  const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  const Curvature q = quadricFit(p, tri, 2);
+  checkConventions(q);
+  for (int i = 0; i < 4; ++i) CHECK_FALSE(q.valid[i]); // flagged, not NaN
+}

@@ -163,7 +163,8 @@ Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::v
                             const std::vector<Triangle>& triangles, NormalWeighting weighting) {
   if (estimator == "taubin1995") return taubin1995(positions, triangles, weighting);
   if (estimator == "rusinkiewicz2004") return rusinkiewicz2004(positions, triangles, weighting);
-  throw Error("expected an estimator taubin1995 or rusinkiewicz2004, found '" + std::string(estimator) + "'");
+  if (estimator == "quadric") return quadricFit(positions, triangles, 2, weighting);
+  throw Error("expected an estimator taubin1995, rusinkiewicz2004 or quadric, found '" + std::string(estimator) + "'");
 }
 
 } // namespace nprt::preprocess

@@ -37,7 +37,13 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
 Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                            NormalWeighting weighting = NormalWeighting::Max1999);
 
-/// The estimator of that name: "taubin1995" or "rusinkiewicz2004"; throws nprt::Error otherwise.
+/// Osculating quadric over the k-ring (see curvature_quadric.cpp); `rings` = k. A vertex whose
+/// k-ring has fewer than 5 other vertices is invalid.
+Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings = 2,
+                     NormalWeighting weighting = NormalWeighting::Max1999);
+
+/// The estimator of that name: "taubin1995", "rusinkiewicz2004" or "quadric" (2-ring); throws
+/// nprt::Error otherwise.
 Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
                             const std::vector<Triangle>& triangles, NormalWeighting weighting);
 
