@@ -46,8 +46,10 @@ inline float fusedMultiplyAdd(float a, float b, float c) {
   if (e == 0.0 || !std::isfinite(s)) return static_cast<float>(s);
   std::uint64_t bits;
   std::memcpy(&bits, &s, sizeof bits);
-  if ((bits & 1u) == 0) { // s even: the odd neighbour on the side of the exact value
-    const double odd = std::nextafter(s, e > 0 ? HUGE_VAL : -HUGE_VAL);
+  if ((bits & 1u) == 0) {                            // s even: step to the odd neighbour on the side of the exact value
+    bits = (e > 0) == (s > 0) ? bits + 1 : bits - 1; // away from or towards zero (s != 0 here)
+    double odd;
+    std::memcpy(&odd, &bits, sizeof odd);
     return static_cast<float>(odd);
   }
   return static_cast<float>(s);
