@@ -144,6 +144,11 @@ void addCommands(CLI::App& app, Commands& c) {
       ->capture_default_str();
   c.curvatureCmd->add_option("--out", c.curvature.out, "CSV file: vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid")
       ->required();
+
+  c.curvatureBenchCmd = app.add_subcommand("curvature-bench", "every estimator against exact curvature");
+  c.curvatureBenchCmd->add_flag("--quick", c.curvatureBench.quick, "two resolutions instead of three");
+  c.curvatureBenchCmd->add_option("--out", c.curvatureBench.out, "folder for results.csv, results.json, table.md")
+      ->required();
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
@@ -151,6 +156,7 @@ int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
   if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
+  if (c.curvatureBenchCmd->parsed()) return runCurvatureBench(c.curvatureBench, threads);
   return 2;
 }
 

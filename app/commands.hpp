@@ -53,12 +53,19 @@ struct CurvatureOptions {
   std::string out;
 };
 
+struct CurvatureBenchOptions {
+  bool quick = false;
+  std::string out;
+};
+
 struct Commands {
   InfoOptions info;
   RenderOptions render;
   CompareOptions compare;
   CurvatureOptions curvature;
   CLI::App* curvatureCmd = nullptr;
+  CurvatureBenchOptions curvatureBench;
+  CLI::App* curvatureBenchCmd = nullptr;
   CLI::App* infoCmd = nullptr;
   CLI::App* renderCmd = nullptr;
   CLI::App* compareCmd = nullptr;
@@ -71,6 +78,7 @@ int runInfo(const InfoOptions& o);
 int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
+int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

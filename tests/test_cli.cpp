@@ -112,3 +112,18 @@ TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN", "[cli]") {
   }
   CHECK(rows == 315); // eight.off's vertices
 }
+
+TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/curvature-bench";
+  REQUIRE(runNprt("curvature-bench --quick --out " + dir).status == 0);
+  std::ifstream csv(dir + "/results.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header.rfind("estimator,normals,surface,family,resolution,vertices,mean_edge,k1_rms", 0) == 0);
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  CHECK(rows == 4 * 2 * 7); // estimators x resolutions x (surface, family) cases
+  const auto j = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
+  CHECK(j.size() == static_cast<std::size_t>(rows));
+  CHECK(std::ifstream(dir + "/table.md").good());
+}

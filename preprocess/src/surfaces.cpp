@@ -93,6 +93,27 @@ TestSurface cylinder(double r, double h, int around, int along) {
   return s;
 }
 
+double meanEdgeLength(const Mesh& m) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k, ++n)
+      sum += glm::length(glm::dvec3(m.positions[t[k]]) - glm::dvec3(m.positions[t[(k + 1) % 3]]));
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+void addNormalNoise(TestSurface& s, double fraction, std::uint64_t seed) {
+  const double amplitude = fraction * meanEdgeLength(s.mesh);
+  std::uint64_t state = seed;
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    const double u = static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0; // [-1, 1)
+    s.mesh.positions[i] += static_cast<float>(amplitude * u) * s.normal[i];
+  }
+}
+
 TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64_t seed) {
   TestSurface s;
   s.name = jitter > 0 ? "torus-jittered" : "torus";

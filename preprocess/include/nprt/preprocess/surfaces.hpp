@@ -30,4 +30,12 @@ TestSurface cylinder(double r, double h, int around, int along);
 /// "tangentially jittered" family of CURVATURE.md; the exact curvature is that of the moved point.
 TestSurface torus(double R, double r, int nu, int nv, double jitter = 0.0, std::uint64_t seed = 1);
 
+/// Mean edge length of the mesh (each undirected edge counted once per triangle side; fine as a scale).
+double meanEdgeLength(const Mesh& mesh);
+
+/// The "normal noise" family: every vertex moved along its exact normal by a uniform amount in
+/// [-fraction, fraction] x the mean edge length (seeded, SplitMix64). The exact curvature stays
+/// that of the smooth surface.
+void addNormalNoise(TestSurface& s, double fraction, std::uint64_t seed);
+
 } // namespace nprt::preprocess
