@@ -45,8 +45,8 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
   cmd->add_option("--estimator", s.estimator,
-                  "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004 | quadric")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "quadric"}))
+                  "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004 | meyer2003 | quadric")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "meyer2003", "quadric"}))
       ->capture_default_str();
 }
 
@@ -136,8 +136,9 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
-  c.curvatureCmd->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004 | quadric")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "quadric"}))
+  c.curvatureCmd
+      ->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004 | meyer2003 | quadric")
+      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "meyer2003", "quadric"}))
       ->capture_default_str();
   c.curvatureCmd->add_option("--normals", c.curvature.normals, "vertex normal weighting: area | angle | max1999")
       ->check(CLI::IsMember({"area", "angle", "max1999"}))

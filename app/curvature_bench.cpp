@@ -110,6 +110,7 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
   const std::vector<Estimator> estimators = {{"taubin1995", NormalWeighting::Area},
                                              {"rusinkiewicz2004", NormalWeighting::Area},
                                              {"rusinkiewicz2004", NormalWeighting::Max1999},
+                                             {"meyer2003", NormalWeighting::Max1999},
                                              {"quadric", NormalWeighting::Max1999}};
   const auto all = cases(o.quick);
   nlohmann::ordered_json results = nlohmann::ordered_json::array();

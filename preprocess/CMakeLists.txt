@@ -13,6 +13,7 @@ add_library(nprt_preprocess
   src/curvature_taubin.cpp
   src/curvature_rusinkiewicz.cpp
   src/curvature_quadric.cpp
+  src/curvature_meyer.cpp
   src/surfaces.cpp
   src/hatch.cpp
   src/feature_edges.cpp

@@ -122,7 +122,7 @@ TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]"
   CHECK(header.rfind("estimator,normals,surface,family,resolution,vertices,mean_edge,k1_rms", 0) == 0);
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  CHECK(rows == 4 * 2 * 7); // estimators x resolutions x (surface, family) cases
+  CHECK(rows == 5 * 2 * 7); // estimators x resolutions x (surface, family) cases
   const auto j = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
   CHECK(j.size() == static_cast<std::size_t>(rows));
   CHECK(std::ifstream(dir + "/table.md").good());

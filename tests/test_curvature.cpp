@@ -246,3 +246,34 @@ TEST_CASE("Quadric fit: sphere, flipped winding, low valence, no NaN", "[preproc
   checkConventions(q);
   for (int i = 0; i < 4; ++i) CHECK_FALSE(q.valid[i]); // flagged, not NaN
 }
+
+TEST_CASE("Meyer 2003: exact on spheres, converges on a regular torus, not on a jittered one",
+          "[preprocess][curvature]") {
+  const TestSurface s = sphere(2.0, 3);
+  const Curvature cs = meyer2003(s.mesh.positions, s.mesh.triangles);
+  checkConventions(cs);
+  for (std::size_t i = 0; i < cs.k1.size(); ++i) CHECK(cs.k1[i] * 2 == Approx(1.0).margin(1e-4)); // measured 3.7e-6
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature cc = meyer2003(cy.mesh.positions, cy.mesh.triangles);
+  checkConventions(cc); // boundary vertices included (angle deficit against pi)
+  CHECK(errors(cy, cc).k1Rms < 1e-4);
+  double previous = 1;
+  for (int res : {48, 96, 192}) { // measured 3.6x and 4.0x
+    const TestSurface t = torus(3, 1, res, res / 3);
+    const double e = errors(t, meyer2003(t.mesh.positions, t.mesh.triangles)).k1Rms;
+    if (res > 48) CHECK(previous / e > 3.3);
+    previous = e;
+  }
+  const TestSurface j = torus(3, 1, 192, 64, 0.3, 7);
+  const Errors ej = errors(j, meyer2003(j.mesh.positions, j.mesh.triangles));
+  CHECK(ej.k1Rms > 0.1);  // CURVATURE.md: 0.199 for (H, K); measured 0.153 here
+  CHECK(ej.k1Rms < 0.17); // a regression guard
+  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
+  const Curvature a = meyer2003(t.mesh.positions, t.mesh.triangles);
+  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
+  const Curvature b = meyer2003(t.mesh.positions, t.mesh.triangles);
+  for (std::size_t i = 0; i < a.k1.size(); ++i) {
+    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
+    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
+  }
+}

@@ -42,8 +42,13 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
 Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings = 2,
                      NormalWeighting weighting = NormalWeighting::Max1999);
 
-/// The estimator of that name: "taubin1995", "rusinkiewicz2004" or "quadric" (2-ring); throws
-/// nprt::Error otherwise.
+/// Meyer et al. 2003 (see curvature_meyer.cpp): cotangent mean curvature and angle-deficit
+/// Gaussian curvature over mixed Voronoi areas; directions from a fit of the edge curvatures.
+Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                    NormalWeighting weighting = NormalWeighting::Max1999);
+
+/// The estimator of that name: "taubin1995", "rusinkiewicz2004", "meyer2003" or "quadric" (2-ring);
+/// throws nprt::Error otherwise.
 Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
                             const std::vector<Triangle>& triangles, NormalWeighting weighting);
 
