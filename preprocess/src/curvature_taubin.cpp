@@ -41,6 +41,14 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
   c.valid.assign(nv, 0);
   c.normal = vertexNormals(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
+  std::vector<double> faceArea(triangles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      const Triangle& t = triangles[f];
+      faceArea[f] = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
+                                                 glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
+    }
+  });
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 512), [&](const auto& range) {
     struct Neighbour {
@@ -55,8 +63,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       ring.clear();
       for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) {
         const Triangle& t = triangles[vt.items[k]];
-        const double area = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
-                                                         glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
+        const double area = faceArea[vt.items[k]];
         for (Index v : t) {
           if (v == i) continue;
           auto it = std::find_if(ring.begin(), ring.end(), [v](const Neighbour& nb) { return nb.v == v; });
@@ -94,9 +101,18 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       const glm::dvec3 q2 = Q[1], q3 = Q[2];
       const double m11 = glm::dot(q2, M * q2), m12 = glm::dot(q2, M * q3), m22 = glm::dot(q3, M * q3);
 
-      // Step 6: Givens rotation diagonalising the minor.
-      const double theta = 0.5 * std::atan2(2.0 * m12, m11 - m22);
-      const double cs = std::cos(theta), sn = std::sin(theta);
+      // Step 6: Givens rotation diagonalising the minor, theta = atan2(2 m12, m11 - m22) / 2, with
+      // cos and sin of theta from those of 2 theta by the half-angle formulas (no trigonometric
+      // calls; the division is by whichever of cos, sin is >= 1/sqrt(2), never by m12).
+      const double cs2num = m11 - m22, sn2num = 2.0 * m12, rr = std::sqrt(cs2num * cs2num + sn2num * sn2num);
+      double cs = 1.0, sn = 0.0; // theta = 0 where the minor is already a multiple of I (umbilic)
+      if (rr > 0) {
+        const double c2 = cs2num / rr, s2 = sn2num / rr;
+        if (c2 >= 0)
+          cs = std::sqrt(0.5 * (1 + c2)), sn = s2 / (2 * cs);
+        else
+          sn = std::copysign(std::sqrt(0.5 * (1 - c2)), s2), cs = s2 / (2 * sn);
+      }
       const double a11 = cs * cs * m11 + 2 * cs * sn * m12 + sn * sn * m22;
       const double a22 = sn * sn * m11 - 2 * cs * sn * m12 + cs * cs * m22;
       glm::dvec3 d1 = cs * q2 + sn * q3, d2 = -sn * q2 + cs * q3;
