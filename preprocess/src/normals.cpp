@@ -18,10 +18,17 @@ NormalWeighting parseNormalWeighting(std::string_view name) {
 
 std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                                      NormalWeighting weighting) {
-  std::vector<glm::dvec3> sum(positions.size(), glm::dvec3(0.0)), area(positions.size(), glm::dvec3(0.0));
+  // The area-weighted sum is also every weighting's fallback; for Area itself it is the result.
+  const bool needFallback = weighting != NormalWeighting::Area;
+  std::vector<glm::dvec3> sum(positions.size(), glm::dvec3(0.0)),
+      area(needFallback ? positions.size() : 0, glm::dvec3(0.0));
   for (const Triangle& t : triangles) {
     const glm::dvec3 p[3] = {glm::dvec3(positions[t[0]]), glm::dvec3(positions[t[1]]), glm::dvec3(positions[t[2]])};
     const glm::dvec3 faceCross = glm::cross(p[1] - p[0], p[2] - p[0]);
+    if (!needFallback) {
+      for (int k = 0; k < 3; ++k) sum[t[k]] += faceCross;
+      continue;
+    }
     for (int k = 0; k < 3; ++k) {
       const glm::dvec3 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
       area[t[k]] += faceCross;
@@ -45,7 +52,7 @@ std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, co
   std::vector<glm::vec3> n(positions.size());
   for (std::size_t v = 0; v < n.size(); ++v) {
     glm::dvec3 s = sum[v];
-    if (!(glm::dot(s, s) > 0) || !std::isfinite(glm::dot(s, s))) s = area[v];
+    if (needFallback && (!(glm::dot(s, s) > 0) || !std::isfinite(glm::dot(s, s)))) s = area[v];
     n[v] = glm::dot(s, s) > 0 ? glm::vec3(glm::normalize(s)) : glm::vec3(0, 0, 1);
   }
   return n;
