@@ -99,11 +99,7 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
       if (std::abs(det) > 1e-300) p = (r0 * A11 - r1 * A01) / det, q = (A00 * r1 - A01 * r0) / det;
       const double theta = 0.5 * std::atan2(2 * q, p - (2 * H - p)); // eigenvector of the larger eigenvalue
       const glm::dvec3 d1 = std::cos(theta) * u + std::sin(theta) * v;
-      if (!std::isfinite(k1) || !std::isfinite(k2) || !std::isfinite(theta)) continue;
-      c.k1[i] = static_cast<float>(k1), c.k2[i] = static_cast<float>(k2);
-      c.t1[i] = glm::vec3(glm::normalize(d1));
-      c.t2[i] = glm::cross(c.normal[i], c.t1[i]);
-      c.valid[i] = 1;
+      storeEstimate(c, i, k1, k2, d1);
     }
   });
   return c;

@@ -115,11 +115,7 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
       if (!(glm::length(e) > 1e-12)) e = std::abs(s11 - l2) < std::abs(s22 - l2) ? glm::dvec2(1, 0) : glm::dvec2(0, 1);
       glm::dvec3 d1 = e.x * (u + fx * n) + e.y * (v + fy * n);
       d1 -= glm::dot(d1, n) * n; // into the vertex's tangent plane (the conventions' frame)
-      if (!(glm::length(d1) > 0) || !std::isfinite(k1) || !std::isfinite(k2)) continue;
-      c.k1[i] = static_cast<float>(k1), c.k2[i] = static_cast<float>(k2);
-      c.t1[i] = glm::vec3(glm::normalize(d1));
-      c.t2[i] = glm::cross(c.normal[i], c.t1[i]);
-      c.valid[i] = 1;
+      storeEstimate(c, i, k1, k2, d1);
     }
   });
   return c;

@@ -149,11 +149,7 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
       double k2 = sn * sn * ku - 2 * cs * sn * kuv + cs * cs * kv;
       V3 d1 = cs * pu[i] + sn * pv[i];
       if (k1 < k2) std::swap(k1, k2), d1 = -sn * pu[i] + cs * pv[i];
-      if (!std::isfinite(k1) || !std::isfinite(k2)) continue;
-      c.k1[i] = static_cast<float>(k1), c.k2[i] = static_cast<float>(k2);
-      c.t1[i] = glm::vec3(glm::normalize(d1));
-      c.t2[i] = glm::cross(c.normal[i], c.t1[i]);
-      c.valid[i] = 1;
+      storeEstimate(c, i, k1, k2, d1);
     }
   });
   return c;

@@ -22,6 +22,16 @@ VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Trian
   return vt;
 }
 
+bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1) {
+  const double len = glm::length(d1);
+  if (!std::isfinite(k1) || !std::isfinite(k2) || !(len > 0) || !std::isfinite(len)) return false;
+  c.k1[i] = static_cast<float>(k1), c.k2[i] = static_cast<float>(k2);
+  c.t1[i] = glm::vec3(d1 / len);
+  c.t2[i] = glm::cross(c.normal[i], c.t1[i]);
+  c.valid[i] = 1;
+  return true;
+}
+
 void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
   // The axis least aligned with n, projected: never degenerate for a unit n.
   const glm::vec3 a =
@@ -120,12 +130,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       // Step 7: principal curvatures from the eigenvalues, ordered k1 >= k2.
       double k1 = 3 * a11 - a22, k2 = 3 * a22 - a11;
       if (k1 < k2) std::swap(k1, k2), std::swap(d1, d2);
-      if (!std::isfinite(k1) || !std::isfinite(k2)) continue;
-      c.k1[i] = static_cast<float>(k1);
-      c.k2[i] = static_cast<float>(k2);
-      c.t1[i] = glm::vec3(glm::normalize(d1));
-      c.t2[i] = glm::cross(c.normal[i], c.t1[i]); // right-handed (T1, T2, n)
-      c.valid[i] = 1;
+      storeEstimate(c, i, k1, k2, d1);
     }
   });
   return c;

@@ -62,4 +62,9 @@ VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Trian
 /// An orthonormal tangent frame (t1, t2) with (t1, t2, n) right-handed, for any unit n.
 void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2);
 
+/// Stores an estimate for vertex i under the conventions: k1 >= k2 given, T1 = d1 normalised,
+/// T2 = n x T1 (right-handed); false (and nothing stored: the vertex stays invalid) when any
+/// value is not finite or d1 vanishes.
+bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1);
+
 } // namespace nprt::preprocess
