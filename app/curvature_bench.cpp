@@ -1,5 +1,6 @@
 // `nprt curvature-bench`: every estimator on every test surface, family and resolution, against
-// the exact curvature (CURVATURE.md, "Metrics"). Writes results.csv, results.json and table.md.
+// the exact curvature (CURVATURE.md, "Metrics"). Writes results.csv, results.json, table.md and
+// the plots error_vs_edge.png, error_vs_noise.png and speed.png.
 //   k1, k2: RMS of (estimate - truth) over interior vertices, divided by the surface's curvature
 //           scale (1/r for sphere, cylinder and torus);
 //   T1:     angle to the true direction modulo 180 degrees, median, 95th percentile and share
@@ -8,6 +9,7 @@
 
 #include "commands.hpp"
 #include "image_io.hpp"
+#include "plot.hpp"
 #include "system_info.hpp"
 
 #include "nprt/preprocess/curvature.hpp"
@@ -17,6 +19,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -202,6 +205,40 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
          << " M |\n";
 
   const std::filesystem::path dir = o.out;
+  // Plots: k1 error against edge length (regular torus; the slope is the convergence order),
+  // against normal noise (finest torus), and speed.
+  const std::array<std::array<float, 3>, 5> colours = {
+      {{0.85F, 0.1F, 0.1F}, {0.95F, 0.6F, 0.1F}, {0.1F, 0.5F, 0.1F}, {0.5F, 0.2F, 0.7F}, {0.1F, 0.3F, 0.9F}}};
+  std::vector<Series> byEdge, byNoise;
+  std::vector<std::pair<std::string, double>> speed;
+  for (std::size_t k = 0; k < estimators.size(); ++k) {
+    const Estimator& e = estimators[k];
+    const std::string normals = e.normals == NormalWeighting::Area ? "area" : "max1999";
+    std::string label = e.name;
+    label.append(" (").append(normals).append(")");
+    Series se{label, colours[k], {}}, sn = se;
+    for (const auto& r : results) {
+      if (r["estimator"] != e.name || r["normals"] != normals || r["surface"] != "torus") continue;
+      const std::string family = r["family"].get<std::string>();
+      if (family == "regular") se.points.emplace_back(r["mean_edge"].get<double>(), r["k1_rms"].get<double>());
+      if (r["resolution"] == finest && family.rfind("noise", 0) == 0)
+        sn.points.emplace_back(std::stod(family.substr(6)) / 100.0, r["k1_rms"].get<double>());
+      if (r["vertices_per_s_1"].get<double>() > 0) {
+        speed.emplace_back(std::string(label).append(", 1 thread"), r["vertices_per_s_1"].get<double>() / 1e6);
+        speed.emplace_back(std::string(label).append(", ").append(std::to_string(threads)).append(" threads"),
+                           r["vertices_per_s_all"].get<double>() / 1e6);
+      }
+    }
+    std::sort(se.points.begin(), se.points.end());
+    std::sort(sn.points.begin(), sn.points.end());
+    byEdge.push_back(se);
+    byNoise.push_back(sn);
+  }
+  writeLogLogPlot(dir / "error_vs_edge.png", "k1 RMS error / (1/r), regular torus", "mean edge length", "k1 RMS",
+                  byEdge);
+  writeLogLogPlot(dir / "error_vs_noise.png", "k1 RMS error / (1/r), torus with normal noise",
+                  "noise / mean edge length", "k1 RMS", byNoise);
+  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus", "million vertices per second", speed);
   writeText(dir / "results.csv", csv);
   writeText(dir / "results.json", results.dump(2) + "\n");
   writeText(dir / "table.md", md.str());

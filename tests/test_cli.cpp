@@ -126,4 +126,6 @@ TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]"
   const auto j = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
   CHECK(j.size() == static_cast<std::size_t>(rows));
   CHECK(std::ifstream(dir + "/table.md").good());
+  for (const char* plot : {"error_vs_edge.png", "error_vs_noise.png", "speed.png"})
+    CHECK(std::filesystem::file_size(dir + "/" + plot) > 1000);
 }

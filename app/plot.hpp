@@ -1,0 +1,26 @@
+#pragma once
+// Small plots as PNG with OpenImageIO's ImageBufAlgo (render_line, render_box, render_text;
+// DejaVu Sans from fonts-dejavu-core): log-log line charts and horizontal bar charts.
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace nprt::app {
+
+struct Series {
+  std::string name;
+  std::array<float, 3> colour;
+  std::vector<std::pair<double, double>> points; ///< (x, y), both > 0 on log axes
+};
+
+/// A log-log chart with decade grid lines, labelled axes and a legend; written atomically.
+void writeLogLogPlot(const std::filesystem::path& path, const std::string& title, const std::string& xLabel,
+                     const std::string& yLabel, const std::vector<Series>& series);
+
+/// Horizontal bars (label, value) on a linear axis from 0.
+void writeBarPlot(const std::filesystem::path& path, const std::string& title, const std::string& xLabel,
+                  const std::vector<std::pair<std::string, double>>& bars);
+
+} // namespace nprt::app
