@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 using namespace nprt::preprocess;
 
@@ -31,6 +33,20 @@ void checkConventions(const Curvature& c) {
 
 double angleDeg(glm::vec3 a, glm::vec3 b) { // modulo 180 degrees
   return std::acos(std::min(1.0, static_cast<double>(std::abs(glm::dot(a, b))))) * 180.0 / 3.14159265358979;
+}
+
+// Flipping the winding flips the normals: k1, k2 become -k2, -k1, and T1 becomes the old T2
+// (checked where k1 - k2 exceeds `directionGap`, if given).
+template <class Estimate>
+void checkFlippedWinding(TestSurface t, Estimate estimate, std::optional<float> directionGap) {
+  const Curvature a = estimate(t.mesh);
+  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
+  const Curvature b = estimate(t.mesh);
+  for (std::size_t i = 0; i < a.k1.size(); ++i) {
+    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
+    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
+    if (directionGap && a.k1[i] - a.k2[i] > *directionGap) CHECK(angleDeg(b.t1[i], a.t2[i]) < 0.1);
+  }
 }
 } // namespace
 
@@ -95,15 +111,9 @@ TEST_CASE("Taubin on an open cylinder: boundary vertices estimated, no NaN", "[p
 }
 
 TEST_CASE("Taubin: flipping the winding negates and swaps k1 and k2", "[preprocess][curvature]") {
-  TestSurface t = torus(3, 1, 48, 16);
-  const Curvature a = taubin1995(t.mesh.positions, t.mesh.triangles);
-  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
-  const Curvature b = taubin1995(t.mesh.positions, t.mesh.triangles);
-  for (std::size_t i = 0; i < a.k1.size(); ++i) {
-    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
-    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
-    CHECK(angleDeg(b.t1[i], a.t2[i]) < 0.1);
-  }
+  checkFlippedWinding(
+      torus(3, 1, 48, 16), [](const Mesh& m) { return taubin1995(m.positions, m.triangles); },
+      -std::numeric_limits<float>::infinity());
 }
 
 TEST_CASE("Taubin: valence-3 vertices, isolated vertices and degenerate faces", "[preprocess][curvature]") {
@@ -182,15 +192,8 @@ TEST_CASE("Curvature on a tangentially jittered torus: the figures of CURVATURE.
 }
 
 TEST_CASE("Rusinkiewicz 2004: flipped winding, valence 3, boundaries, no NaN", "[preprocess][curvature]") {
-  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
-  const Curvature a = rusinkiewicz2004(t.mesh.positions, t.mesh.triangles);
-  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
-  const Curvature b = rusinkiewicz2004(t.mesh.positions, t.mesh.triangles);
-  for (std::size_t i = 0; i < a.k1.size(); ++i) {
-    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
-    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
-    if (a.k1[i] - a.k2[i] > 0.05F) CHECK(angleDeg(b.t1[i], a.t2[i]) < 0.1);
-  }
+  checkFlippedWinding(
+      torus(3, 1, 48, 16, 0.2, 3), [](const Mesh& m) { return rusinkiewicz2004(m.positions, m.triangles); }, 0.05F);
   const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {5, 5, 5}, {2, 2, 2}};
   const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 5, 0}};
   const Curvature c = rusinkiewicz2004(p, tri);
@@ -231,14 +234,8 @@ TEST_CASE("Quadric fit: sphere, flipped winding, low valence, no NaN", "[preproc
     CHECK(c.k1[i] * 2 == Approx(1.0).margin(0.03)); // measured 2.3% at worst at this resolution
     CHECK(c.k2[i] * 2 == Approx(1.0).margin(0.03));
   }
-  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
-  const Curvature a = quadricFit(t.mesh.positions, t.mesh.triangles, 2);
-  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
-  const Curvature b = quadricFit(t.mesh.positions, t.mesh.triangles, 2);
-  for (std::size_t i = 0; i < a.k1.size(); ++i) {
-    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
-    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
-  }
+  checkFlippedWinding(
+      torus(3, 1, 48, 16, 0.2, 3), [](const Mesh& m) { return quadricFit(m.positions, m.triangles, 2); }, std::nullopt);
   // A tetrahedron: its 2-ring is still the 3 other vertices, fewer than the 5 a fit needs.
   const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
   const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
@@ -268,12 +265,6 @@ TEST_CASE("Meyer 2003: exact on spheres, converges on a regular torus, not on a 
   const Errors ej = errors(j, meyer2003(j.mesh.positions, j.mesh.triangles));
   CHECK(ej.k1Rms > 0.1);  // CURVATURE.md: 0.199 for (H, K); measured 0.153 here
   CHECK(ej.k1Rms < 0.17); // a regression guard
-  TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
-  const Curvature a = meyer2003(t.mesh.positions, t.mesh.triangles);
-  for (Triangle& tr : t.mesh.triangles) std::swap(tr[1], tr[2]);
-  const Curvature b = meyer2003(t.mesh.positions, t.mesh.triangles);
-  for (std::size_t i = 0; i < a.k1.size(); ++i) {
-    CHECK(b.k1[i] == Approx(-a.k2[i]).margin(1e-4));
-    CHECK(b.k2[i] == Approx(-a.k1[i]).margin(1e-4));
-  }
+  checkFlippedWinding(
+      torus(3, 1, 48, 16, 0.2, 3), [](const Mesh& m) { return meyer2003(m.positions, m.triangles); }, std::nullopt);
 }

@@ -23,9 +23,7 @@ namespace nprt::preprocess {
 Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                     NormalWeighting weighting) {
   const std::size_t nv = positions.size();
-  Curvature c;
-  c.normal = vertexNormals(positions, triangles, weighting);
-  c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
+  Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
   const Connectivity conn(nv, triangles);
 
@@ -36,9 +34,7 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
     };
     std::vector<Neighbour> ring;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      glm::vec3 ta, tb;
-      tangentFrame(c.normal[i], ta, tb);
-      c.t1[i] = ta, c.t2[i] = tb;
+      const glm::vec3 ta = c.t1[i], tb = c.t2[i]; // the default frame, the fit's axes
       const glm::dvec3 xi(positions[i]), n(c.normal[i]);
       double area = 0, angleSum = 0;
       glm::dvec3 K(0.0);

@@ -48,9 +48,7 @@ bool solve5(double A[5][5], double b[5], double x[5]) {
 Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings,
                      NormalWeighting weighting) {
   const std::size_t nv = positions.size();
-  Curvature c;
-  c.normal = vertexNormals(positions, triangles, weighting);
-  c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
+  Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
 
   // Visit stamps, one array per worker thread, so that finding a k-ring costs its size, not O(V).
@@ -66,9 +64,7 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
     auto& seen = sc.seen;
     std::uint32_t& stamp = sc.stamp;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      glm::vec3 a, b;
-      tangentFrame(c.normal[i], a, b);
-      c.t1[i] = a, c.t2[i] = b;
+      const glm::vec3 a = c.t1[i], b = c.t2[i]; // the default frame, the fit's axes
       // The k-ring by breadth-first search over the triangles around each vertex.
       ++stamp;
       ring.clear();

@@ -63,17 +63,11 @@ void cornerAreas(const V3 p[3], double area[3]) {
 Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                            NormalWeighting weighting) {
   const std::size_t nv = positions.size(), nf = triangles.size();
-  Curvature c;
-  c.normal = vertexNormals(positions, triangles, weighting);
-  c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
+  Curvature c = unestimated(positions, triangles, weighting);
 
-  // Per vertex frame: any orthonormal (u, v) with u x v = n.
+  // Per vertex frame: any orthonormal (u, v) with u x v = n (the default frame).
   std::vector<V3> pu(nv), pv(nv);
-  for (std::size_t i = 0; i < nv; ++i) {
-    glm::vec3 a, b;
-    tangentFrame(c.normal[i], a, b);
-    pu[i] = V3(a), pv[i] = V3(b);
-  }
+  for (std::size_t i = 0; i < nv; ++i) pu[i] = V3(c.t1[i]), pv[i] = V3(c.t2[i]);
 
   // Per face: II in the face frame (e0 direction, n x e0), and the corner weights.
   struct FaceFit {
@@ -137,9 +131,6 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
         kv += w * (fit.ku * u2 * u2 + 2 * fit.kuv * u2 * v2 + fit.kv * v2 * v2);
         wsum += w;
       }
-      glm::vec3 a, b;
-      tangentFrame(c.normal[i], a, b);
-      c.t1[i] = a, c.t2[i] = b;
       if (!(wsum > 0)) continue;
       ku /= wsum, kuv /= wsum, kv /= wsum;
       // Eigen-decomposition of [[ku, kuv], [kuv, kv]] by one rotation (no division by kuv).

@@ -32,6 +32,16 @@ bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm:
   return true;
 }
 
+Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                      NormalWeighting weighting) {
+  const std::size_t nv = positions.size();
+  Curvature c;
+  c.normal = vertexNormals(positions, triangles, weighting);
+  c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
+  for (std::size_t i = 0; i < nv; ++i) tangentFrame(c.normal[i], c.t1[i], c.t2[i]);
+  return c;
+}
+
 void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
   // The axis least aligned with n, projected: never degenerate for a unit n.
   const glm::vec3 a =
@@ -43,13 +53,7 @@ void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
 Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                      NormalWeighting weighting) {
   const std::size_t nv = positions.size();
-  Curvature c;
-  c.k1.assign(nv, 0.0F);
-  c.k2.assign(nv, 0.0F);
-  c.t1.resize(nv);
-  c.t2.resize(nv);
-  c.valid.assign(nv, 0);
-  c.normal = vertexNormals(positions, triangles, weighting);
+  Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
   std::vector<double> faceArea(triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
@@ -85,9 +89,6 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       }
       double wsum = 0;
       for (const Neighbour& nb : ring) wsum += nb.w;
-      glm::vec3 t1, t2;
-      tangentFrame(c.normal[i], t1, t2);
-      c.t1[i] = t1, c.t2[i] = t2;
       if (ring.size() < 2 || !(wsum > 0)) continue;
 
       // Steps 2 and 4: M = sum w_ij kappa_ij T_ij T_ij^T.

@@ -62,6 +62,11 @@ VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Trian
 /// An orthonormal tangent frame (t1, t2) with (t1, t2, n) right-handed, for any unit n.
 void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2);
 
+/// The starting point of every estimator: the vertex normals of `weighting`, k1 = k2 = 0, (T1, T2)
+/// a tangent frame of each normal, every vertex invalid until an estimate is stored.
+Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                      NormalWeighting weighting);
+
 /// Stores an estimate for vertex i under the conventions: k1 >= k2 given, T1 = d1 normalised,
 /// T2 = n x T1 (right-handed); false (and nothing stored: the vertex stays invalid) when any
 /// value is not finite or d1 vanishes.
