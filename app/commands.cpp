@@ -8,6 +8,37 @@
 
 namespace nprt::app {
 
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what) {
+  std::vector<std::string> names;
+  std::string list;
+  for (std::string_view n : preprocess::estimatorNames()) {
+    names.emplace_back(n);
+    list.append(list.empty() ? "" : " | ").append(n);
+  }
+  cmd->add_option("--estimator", e.name, what + "curvature estimator: " + list)
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+  cmd->add_option("--normals", e.normals,
+                  what + "vertex normal weighting: area | angle | max1999 | auto (area for taubin1995, else max1999)")
+      ->check(CLI::IsMember({"auto", "area", "angle", "max1999"}))
+      ->capture_default_str();
+  cmd->add_option("--rings", e.rings, what + "quadric, cgal-jet, normal-cycle: neighbourhood in rings of edges")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  cmd->add_option("--degree", e.degree, what + "cgal-jet: degree of the fitted jet")
+      ->check(CLI::Range(2, 4))
+      ->capture_default_str();
+}
+
+preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e) {
+  preprocess::EstimatorOptions o;
+  o.normals =
+      e.normals == "auto" ? preprocess::defaultNormalWeighting(e.name) : preprocess::parseNormalWeighting(e.normals);
+  o.rings = e.rings;
+  o.degree = e.degree;
+  return o;
+}
+
 namespace {
 void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
@@ -44,10 +75,7 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(CLI::Range(1e-3F, 1e3F))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
-  cmd->add_option("--estimator", s.estimator,
-                  "pencil: curvature estimator for T1: taubin1995 | rusinkiewicz2004 | meyer2003 | quadric")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "meyer2003", "quadric"}))
-      ->capture_default_str();
+  addEstimatorOptions(cmd, s.estimator, "pencil: ");
 }
 
 std::pair<float, float> parsePair(const std::string& text, const char* what) {
@@ -79,7 +107,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.creaseDegrees = a.creaseAngle;
   o.hatchScale = a.hatchScale;
   o.seed = a.seed;
-  o.estimator = a.estimator;
+  o.estimator = a.estimator.name;
+  o.estimatorOptions = estimatorOptions(a.estimator);
   const bool npr = o.style == shading::Style::ThreeTone || o.style == shading::Style::Pencil;
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines != "none") {
@@ -136,13 +165,7 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
-  c.curvatureCmd
-      ->add_option("--estimator", c.curvature.estimator, "taubin1995 | rusinkiewicz2004 | meyer2003 | quadric")
-      ->check(CLI::IsMember({"taubin1995", "rusinkiewicz2004", "meyer2003", "quadric"}))
-      ->capture_default_str();
-  c.curvatureCmd->add_option("--normals", c.curvature.normals, "vertex normal weighting: area | angle | max1999")
-      ->check(CLI::IsMember({"area", "angle", "max1999"}))
-      ->capture_default_str();
+  addEstimatorOptions(c.curvatureCmd, c.curvature.estimator, "");
   c.curvatureCmd->add_option("--out", c.curvature.out, "CSV file: vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid")
       ->required();
 

@@ -15,6 +15,15 @@ struct InfoOptions {
   bool json = false;
 };
 
+/// A curvature estimator and its parameters (`render --style pencil`, `curvature`).
+struct EstimatorArgs {
+  std::string name = "taubin1995";
+  std::string normals = "auto"; ///< area | angle | max1999 | auto (area for Taubin, else Max 1999)
+  int rings = 2, degree = 2;
+};
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what);
+preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e);
+
 /// What `render` and `compare` share: the scene.
 struct SceneArgs {
   std::string mesh;
@@ -31,7 +40,7 @@ struct SceneArgs {
   float hatchScale = 1.0F;
   std::uint64_t seed = 1;
   std::string lineVisibility = "depth";
-  std::string estimator = "taubin1995";
+  EstimatorArgs estimator;
 };
 
 struct RenderOptions {
@@ -48,8 +57,7 @@ struct CompareOptions {
 
 struct CurvatureOptions {
   std::string mesh;
-  std::string estimator = "taubin1995";
-  std::string normals = "area";
+  EstimatorArgs estimator;
   std::string out;
 };
 

@@ -15,8 +15,8 @@ namespace nprt::app {
 int runCurvature(const CurvatureOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
   const preprocess::Mesh mesh = preprocess::readMesh(path);
-  const preprocess::Curvature c = preprocess::estimateCurvature(o.estimator, mesh.positions, mesh.triangles,
-                                                                preprocess::parseNormalWeighting(o.normals));
+  const preprocess::EstimatorOptions e = estimatorOptions(o.estimator);
+  const preprocess::Curvature c = preprocess::estimateCurvature(o.estimator.name, mesh.positions, mesh.triangles, e);
   std::string csv = "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid\n";
   char line[256];
   for (std::size_t v = 0; v < c.k1.size(); ++v) {
@@ -25,8 +25,8 @@ int runCurvature(const CurvatureOptions& o) {
     csv += line;
   }
   writeText(o.out, csv);
-  std::cerr << "nprt: curvature of " << path.string() << " (" << c.k1.size() << " vertices), " << o.estimator << ", "
-            << o.normals << " normals -> " << o.out << '\n';
+  std::cerr << "nprt: curvature of " << path.string() << " (" << c.k1.size() << " vertices), " << o.estimator.name
+            << ", " << preprocess::normalWeightingName(e.normals) << " normals -> " << o.out << '\n';
   return 0;
 }
 

@@ -97,7 +97,7 @@ double verticesPerSecond(const std::string& estimator, NormalWeighting normals, 
   std::vector<double> s;
   for (int r = 0; r < 3; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    arena.execute([&] { (void)estimateCurvature(estimator, t.mesh.positions, t.mesh.triangles, normals); });
+    arena.execute([&] { (void)estimateCurvature(estimator, t.mesh.positions, t.mesh.triangles, {normals}); });
     s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(s.begin(), s.end());
@@ -124,7 +124,7 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
   for (const Case& c : all) {
     const TestSurface t = c.make();
     for (const Estimator& e : estimators) {
-      const Curvature k = estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, e.normals);
+      const Curvature k = estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, {e.normals});
       const Metrics m = measure(t, k);
       // Speed once per estimator, on the finest regular torus.
       double v1 = 0, vn = 0;

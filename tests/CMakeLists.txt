@@ -12,7 +12,7 @@ function(nprt_test name label)
 endfunction()
 
 nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_normals.cpp test_curvature.cpp
-          test_hatch_features.cpp)
+          test_hatch_features.cpp test_surfaces.cpp)
 target_link_libraries(test_preprocess PRIVATE nprt::preprocess)
 
 # The command line, end to end.
@@ -22,7 +22,7 @@ add_dependencies(test_cli nprt)
 
 nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.cpp test_raster_texture.cpp
           test_raster_lines.cpp)
-target_link_libraries(test_raster PRIVATE nprt::raster)
+target_link_libraries(test_raster PRIVATE nprt::raster nprt::preprocess) # preprocess: SplitMix64
 
 nprt_test(test_gl gl test_gl.cpp)
 target_link_libraries(test_gl PRIVATE nprt::reference)

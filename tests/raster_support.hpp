@@ -1,6 +1,7 @@
 #pragma once
 // Shaders and helpers for the raster tests: positions given directly in clip space or window space.
 
+#include "nprt/preprocess/random.hpp"
 #include "nprt/raster/draw.hpp"
 
 #include <glm/glm.hpp>
@@ -54,17 +55,6 @@ inline std::vector<int> coverageCounts(int w, int h, const std::vector<glm::vec4
   return counts;
 }
 
-/// SplitMix64: a portable, seeded generator with an explicit mapping to [0, 1).
-struct Rng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-};
+using Rng = preprocess::SplitMix64;
 
 } // namespace nprt::test

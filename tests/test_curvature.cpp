@@ -1,4 +1,4 @@
-// Taubin 1995 against surfaces of known curvature, and the conventions of CURVATURE.md.
+// Every estimator against surfaces of known curvature, and the conventions of CURVATURE.md.
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/error.hpp"
@@ -31,8 +31,9 @@ void checkConventions(const Curvature& c) {
   CHECK(bad == 0);
 }
 
-double angleDeg(glm::vec3 a, glm::vec3 b) { // modulo 180 degrees
-  return std::acos(std::min(1.0, static_cast<double>(std::abs(glm::dot(a, b))))) * 180.0 / 3.14159265358979;
+double angleDeg(glm::vec3 a, glm::vec3 b) { // modulo 180 degrees; atan2 stays accurate for small angles
+  const glm::dvec3 x(a), y(b);
+  return std::atan2(glm::length(glm::cross(x, y)), std::abs(glm::dot(x, y))) * 180.0 / 3.14159265358979;
 }
 
 // Flipping the winding flips the normals: k1, k2 become -k2, -k1, and T1 becomes the old T2
@@ -202,7 +203,7 @@ TEST_CASE("Rusinkiewicz 2004: flipped winding, valence 3, boundaries, no NaN", "
   CHECK_FALSE(c.valid[4]);
   const TestSurface cy = cylinder(1, 4, 48, 24);
   checkConventions(rusinkiewicz2004(cy.mesh.positions, cy.mesh.triangles));
-  CHECK_THROWS_AS(estimateCurvature("nonsense", p, tri, NormalWeighting::Area), nprt::Error);
+  CHECK_THROWS_AS(estimateCurvature("nonsense", p, tri, {NormalWeighting::Area}), nprt::Error);
 }
 
 TEST_CASE("Quadric fit (2-ring): the issue's targets on a 12k-vertex jittered torus, 4x convergence",
@@ -267,4 +268,106 @@ TEST_CASE("Meyer 2003: exact on spheres, converges on a regular torus, not on a 
   CHECK(ej.k1Rms < 0.17); // a regression guard
   checkFlippedWinding(
       torus(3, 1, 48, 16, 0.2, 3), [](const Mesh& m) { return meyer2003(m.positions, m.triangles); }, std::nullopt);
+}
+
+namespace {
+// What every estimator must survive: a tetrahedron (valence 3), an unused vertex and a zero-area
+// triangle, and an open cylinder's boundary: the conventions hold, nothing is NaN, the unused
+// vertex is flagged.
+template <class Estimate> void checkRobustness(Estimate estimate) {
+  const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {5, 5, 5}, {2, 2, 2}};
+  const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 5, 0}};
+  const Curvature c = estimate(Mesh{p, tri, {}});
+  checkConventions(c);
+  CHECK_FALSE(c.valid[4]);
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature cc = estimate(cy.mesh);
+  checkConventions(cc);
+  int boundaryValid = 0;
+  for (std::size_t i = 0; i < cc.k1.size(); ++i) boundaryValid += cy.boundary[i] && cc.valid[i];
+  CHECK(boundaryValid == 2 * 48); // the rims are estimated too
+}
+} // namespace
+
+TEST_CASE("CGAL jet fitting: our conventions on CGAL's Monge form, CURVATURE.md's figures", "[preprocess][curvature]") {
+  auto jet = [](int degree, int rings) {
+    return [=](const Mesh& m) { return cgalJetFitting(m.positions, m.triangles, degree, rings); };
+  };
+  const TestSurface s = sphere(2.0, 3);
+  const Curvature cs = jet(2, 2)(s.mesh);
+  checkConventions(cs);
+  double worst = 0;
+  for (std::size_t i = 0; i < cs.k1.size(); ++i) {
+    CHECK(cs.valid[i]);
+    worst = std::max({worst, std::abs(cs.k1[i] * 2.0 - 1), std::abs(cs.k2[i] * 2.0 - 1)});
+  }
+  CHECK(worst < 0.032); // convex positive (CGAL's own sign is the opposite); measured 2.9% at worst
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  CHECK(errors(cy, jet(2, 2)(cy.mesh)).k1Rms < 0.022); // measured 0.019
+  // CURVATURE.md on the 12k jittered torus: d = 2 2-ring 0.011 / 0.18 / 0.64, d = 4 3-ring
+  // 0.0006 / 0.01 / 0.04. Measured here: 0.0114 / 0.186 / 0.631 and 0.00065 / 0.015 / 0.040.
+  const TestSurface t = torus(3, 1, 192, 64, 0.3, 7);
+  const Errors e2 = errors(t, jet(2, 2)(t.mesh)), e4 = errors(t, jet(4, 3)(t.mesh));
+  INFO("d2: " << e2.k1Rms << " " << e2.t1Median << " " << e2.t1P95 << "; d4: " << e4.k1Rms << " " << e4.t1Median << " "
+              << e4.t1P95);
+  CHECK(e2.k1Rms < 0.0125);
+  CHECK(e2.t1Median < 0.21);
+  CHECK(e2.t1P95 < 0.7);
+  CHECK(e4.k1Rms < 0.0008);
+  CHECK(e4.t1Median < 0.02);
+  CHECK(e4.t1P95 < 0.05);
+  checkFlippedWinding(torus(3, 1, 48, 16, 0.2, 3), jet(2, 2), 0.05F);
+  checkRobustness(jet(2, 2));
+  checkRobustness(jet(4, 3));
+  CHECK_THROWS_AS(cgalJetFitting(s.mesh.positions, s.mesh.triangles, 5, 3), nprt::Error);
+}
+
+TEST_CASE("Normal cycle (Cohen-Steiner & Morvan 2003): cylinder, sphere, second order on a regular torus",
+          "[preprocess][curvature]") {
+  auto nc = [](int rings) { return [=](const Mesh& m) { return normalCycle(m.positions, m.triangles, rings); }; };
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature cc = nc(1)(cy.mesh);
+  checkConventions(cc);
+  // Only the edges along the axis are bent, each by 2 pi / 48: the tensor is 1/r across them up
+  // to the disk's area (the triangles are not Voronoi regions); measured 7.1e-4.
+  const Errors ec = errors(cy, cc);
+  CHECK(ec.k1Rms < 1e-3);
+  CHECK(ec.t1P95 < 0.05);
+  const TestSurface s = sphere(2.0, 3);
+  const Curvature cs = nc(1)(s.mesh);
+  for (std::size_t i = 0; i < cs.k1.size(); ++i) {
+    CHECK(cs.k1[i] * 2 == Approx(1).margin(0.04)); // measured 0.964 .. 1.038
+    CHECK(cs.k2[i] * 2 == Approx(1).margin(0.04));
+  }
+  double previous = 1; // measured 0.0038, 0.00097, 0.00024: 3.9x and 4.0x
+  for (int res : {48, 96, 192}) {
+    const TestSurface t = torus(3, 1, res, res / 3);
+    const double e = errors(t, nc(1)(t.mesh)).k1Rms;
+    if (res > 48) CHECK(previous / e > 3.5);
+    previous = e;
+  }
+  // It does not converge on a jittered torus: measured 0.075 / 1.67 / 5.3 (1-ring).
+  const TestSurface j = torus(3, 1, 192, 64, 0.3, 7);
+  const Errors ej = errors(j, nc(1)(j.mesh));
+  CHECK(ej.k1Rms > 0.05);
+  CHECK(ej.k1Rms < 0.085);
+  CHECK(ej.t1Median < 1.9);
+  checkFlippedWinding(torus(3, 1, 48, 16, 0.2, 3), nc(1), 0.05F);
+  checkFlippedWinding(torus(3, 1, 48, 16, 0.2, 3), nc(2), 0.05F);
+  checkRobustness(nc(1));
+  checkRobustness(nc(3));
+}
+
+TEST_CASE("Every estimator by name: the registry, its options, the same conventions", "[preprocess][curvature]") {
+  const TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
+  for (std::string_view name : estimatorNames()) {
+    INFO(name);
+    const Curvature c = estimateCurvature(name, t.mesh.positions, t.mesh.triangles, {});
+    checkConventions(c);
+    for (std::size_t i = 0; i < c.k1.size(); ++i) CHECK(c.k1[i] > 0); // 1/r everywhere
+  }
+  CHECK_THROWS_AS(estimateCurvature("quadric", t.mesh.positions, t.mesh.triangles, {NormalWeighting::Area, 0}),
+                  nprt::Error);
+  CHECK_THROWS_AS(estimateCurvature("cgal-jet", t.mesh.positions, t.mesh.triangles, {NormalWeighting::Area, 2, 1}),
+                  nprt::Error);
 }

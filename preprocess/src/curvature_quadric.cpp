@@ -7,6 +7,8 @@
 
 #include "nprt/preprocess/curvature.hpp"
 
+#include "k_ring.hpp"
+
 #include <glm/glm.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -51,33 +53,12 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
   Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
 
-  // Visit stamps, one array per worker thread, so that finding a k-ring costs its size, not O(V).
-  struct Scratch {
-    std::vector<std::uint32_t> seen;
-    std::uint32_t stamp = 0;
-  };
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::enumerable_thread_specific<KRing> perThread;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const auto& range) {
-    std::vector<Index> ring, frontier, next;
-    Scratch& sc = scratch.local();
-    if (sc.seen.size() != nv) sc.seen.assign(nv, 0);
-    auto& seen = sc.seen;
-    std::uint32_t& stamp = sc.stamp;
+    KRing& kring = perThread.local();
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const glm::vec3 a = c.t1[i], b = c.t2[i]; // the default frame, the fit's axes
-      // The k-ring by breadth-first search over the triangles around each vertex.
-      ++stamp;
-      ring.clear();
-      frontier.assign(1, static_cast<Index>(i));
-      seen[i] = stamp;
-      for (int k = 0; k < rings; ++k) {
-        next.clear();
-        for (Index v : frontier)
-          for (Index t = vt.offsets[v]; t < vt.offsets[v + 1]; ++t)
-            for (Index w : triangles[vt.items[t]])
-              if (seen[w] != stamp) seen[w] = stamp, next.push_back(w), ring.push_back(w);
-        frontier.swap(next);
-      }
+      const std::vector<Index>& ring = kring.find(vt, triangles, static_cast<Index>(i), rings);
       if (ring.size() < 5) continue;
       const glm::dvec3 n(c.normal[i]), u(a), v(b), o(positions[i]);
       double A[5][5] = {}, rhs[5] = {};
@@ -110,8 +91,12 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
       glm::dvec2 e = std::abs(s12) > std::abs(s21) ? glm::dvec2(s12, l2 - s11) : glm::dvec2(l2 - s22, s21);
       if (!(glm::length(e) > 1e-12)) e = std::abs(s11 - l2) < std::abs(s22 - l2) ? glm::dvec2(1, 0) : glm::dvec2(0, 1);
       glm::dvec3 d1 = e.x * (u + fx * n) + e.y * (v + fy * n);
-      d1 -= glm::dot(d1, n) * n; // into the vertex's tangent plane (the conventions' frame)
-      storeEstimate(c, i, k1, k2, d1);
+      // The fitted surface's normal (-fx, -fy, 1) in the frame is the estimate's normal, and d1 is
+      // tangent to it: projecting d1 into the vertex normal's plane instead would add that normal's
+      // error to T1.
+      const glm::vec3 previous = c.normal[i];
+      c.normal[i] = glm::vec3(glm::normalize(n - fx * u - fy * v));
+      if (!storeEstimate(c, i, k1, k2, d1)) c.normal[i] = previous;
     }
   });
   return c;

@@ -8,8 +8,6 @@
 
 #include "nprt/preprocess/curvature.hpp"
 
-#include "nprt/preprocess/error.hpp"
-
 #include <glm/glm.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -144,16 +142,6 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
     }
   });
   return c;
-}
-
-Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
-                            const std::vector<Triangle>& triangles, NormalWeighting weighting) {
-  if (estimator == "taubin1995") return taubin1995(positions, triangles, weighting);
-  if (estimator == "rusinkiewicz2004") return rusinkiewicz2004(positions, triangles, weighting);
-  if (estimator == "meyer2003") return meyer2003(positions, triangles, weighting);
-  if (estimator == "quadric") return quadricFit(positions, triangles, 2, weighting);
-  throw Error("expected an estimator taubin1995, rusinkiewicz2004, meyer2003 or quadric, found '" +
-              std::string(estimator) + "'");
 }
 
 } // namespace nprt::preprocess

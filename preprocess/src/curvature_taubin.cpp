@@ -9,47 +9,6 @@
 
 namespace nprt::preprocess {
 
-VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Triangle>& triangles) {
-  VertexTriangles vt;
-  vt.offsets.assign(vertexCount + 1, 0);
-  for (const Triangle& t : triangles)
-    for (Index v : t) ++vt.offsets[v + 1];
-  for (std::size_t v = 0; v < vertexCount; ++v) vt.offsets[v + 1] += vt.offsets[v];
-  vt.items.resize(vt.offsets[vertexCount]);
-  std::vector<Index> fill(vt.offsets.begin(), vt.offsets.end() - 1);
-  for (Index f = 0; f < triangles.size(); ++f)
-    for (Index v : triangles[f]) vt.items[fill[v]++] = f;
-  return vt;
-}
-
-bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1) {
-  const double len = glm::length(d1);
-  if (!std::isfinite(k1) || !std::isfinite(k2) || !(len > 0) || !std::isfinite(len)) return false;
-  c.k1[i] = static_cast<float>(k1), c.k2[i] = static_cast<float>(k2);
-  c.t1[i] = glm::vec3(d1 / len);
-  c.t2[i] = glm::cross(c.normal[i], c.t1[i]);
-  c.valid[i] = 1;
-  return true;
-}
-
-Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                      NormalWeighting weighting) {
-  const std::size_t nv = positions.size();
-  Curvature c;
-  c.normal = vertexNormals(positions, triangles, weighting);
-  c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
-  for (std::size_t i = 0; i < nv; ++i) tangentFrame(c.normal[i], c.t1[i], c.t2[i]);
-  return c;
-}
-
-void tangentFrame(const glm::vec3& n, glm::vec3& t1, glm::vec3& t2) {
-  // The axis least aligned with n, projected: never degenerate for a unit n.
-  const glm::vec3 a =
-      std::abs(n.x) < 0.57F ? glm::vec3(1, 0, 0) : (std::abs(n.y) < 0.57F ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
-  t1 = glm::normalize(a - glm::dot(a, n) * n);
-  t2 = glm::cross(n, t1);
-}
-
 Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                      NormalWeighting weighting) {
   const std::size_t nv = positions.size();

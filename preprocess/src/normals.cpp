@@ -16,6 +16,10 @@ NormalWeighting parseNormalWeighting(std::string_view name) {
   throw Error("expected a normal weighting area, angle or max1999, found '" + std::string(name) + "'");
 }
 
+const char* normalWeightingName(NormalWeighting w) {
+  return w == NormalWeighting::Area ? "area" : w == NormalWeighting::Angle ? "angle" : "max1999";
+}
+
 std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                                      NormalWeighting weighting) {
   // The area-weighted sum is also every weighting's fallback; for Area itself it is the result.

@@ -1,16 +1,25 @@
 #include "nprt/preprocess/surfaces.hpp"
 
+#include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/error.hpp"
+#include "nprt/preprocess/random.hpp"
+#include "triangulate.hpp"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <string>
 
 namespace nprt::preprocess {
 
 namespace {
+using V3 = glm::dvec3;
 constexpr double kPi = std::numbers::pi;
+constexpr double kJitter = 0.3; // of a grid step, CURVATURE.md's "reference figures"
 
 void resize(TestSurface& s, std::size_t n) {
   s.k1.resize(n), s.k2.resize(n), s.t1.resize(n), s.t2.resize(n), s.normal.resize(n);
@@ -27,14 +36,42 @@ void gridTriangles(Mesh& m, int ni, int nj, bool wrapI, bool wrapJ) {
       m.triangles.push_back({a, c, d});
     }
 }
-} // namespace
 
-TestSurface sphere(double r, int levels) {
-  TestSurface s;
-  s.name = "sphere";
+// Stores vertex k's exact curvature from its shape operator, the symmetric form
+// [[p, q], [q, r]] of k(t) in the orthonormal tangent frame (e1, e2) of the unit normal n.
+void storePrincipal(TestSurface& s, std::size_t k, const V3& n, const V3& e1, const V3& e2, double p, double q,
+                    double r) {
+  const double mid = (p + r) / 2, half = std::sqrt((p - r) * (p - r) / 4 + q * q);
+  const glm::dvec2 u(q, mid + half - p), w(mid + half - r, q); // the eigenvector of k1, two forms
+  glm::dvec2 e = glm::dot(u, u) > glm::dot(w, w) ? u : w;
+  if (!(glm::dot(e, e) > 0)) e = glm::dvec2(1, 0);
+  const V3 t1 = glm::normalize(e.x * e1 + e.y * e2);
+  s.normal[k] = glm::vec3(n);
+  s.k1[k] = static_cast<float>(mid + half), s.k2[k] = static_cast<float>(mid - half);
+  s.t1[k] = glm::vec3(t1), s.t2[k] = glm::vec3(glm::cross(n, t1));
+  s.umbilic[k] = half <= 1e-9 * (std::abs(mid) + 1e-12);
+}
+
+V3 anyTangent(const V3& n) {
+  const V3 a = std::abs(n.x) < 0.57 ? V3(1, 0, 0) : V3(0, 1, 0);
+  return glm::normalize(a - glm::dot(a, n) * n);
+}
+
+// RMS |k| over interior vertices: the scale of a surface without one radius (CURVATURE.md).
+float rmsCurvature(const TestSurface& s) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.k1.size(); ++i)
+    if (!s.boundary[i]) sum += (double(s.k1[i]) * s.k1[i] + double(s.k2[i]) * s.k2[i]) / 2, ++n;
+  return static_cast<float>(std::sqrt(sum / static_cast<double>(std::max<std::size_t>(n, 1))));
+}
+
+// Unit-sphere vertices and triangles: the subdivided icosahedron, jittered on the sphere, or as
+// many uniform random points with their convex hull.
+Mesh unitSphere(int levels, Sampling sampling, std::uint64_t seed) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<glm::dvec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                               {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<V3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Triangle> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
                              {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
@@ -56,78 +93,228 @@ TestSurface sphere(double r, int levels) {
     }
     f = std::move(g);
   }
-  resize(s, p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    s.mesh.positions.emplace_back(p[i] * r);
-    s.normal[i] = glm::vec3(p[i]);
-    s.k1[i] = s.k2[i] = static_cast<float>(1 / r);
-    s.umbilic[i] = 1;
-    glm::dvec3 a = std::abs(p[i].x) < 0.57 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-    s.t1[i] = glm::vec3(glm::normalize(a - glm::dot(a, p[i]) * p[i]));
-    s.t2[i] = glm::cross(s.normal[i], s.t1[i]);
+  SplitMix64 random{seed};
+  Mesh m;
+  if (sampling == Sampling::Irregular) {
+    for (V3& q : p) { // uniform on the sphere: z uniform in [-1, 1] (Archimedes), longitude uniform
+      const double z = random.uniform(-1, 1), phi = random.uniform(0, 2 * kPi), rho = std::sqrt(1 - z * z);
+      q = V3(rho * std::cos(phi), rho * std::sin(phi), z);
+    }
+    f = sphereHull(p);
+  } else if (sampling == Sampling::Jittered) {
+    Mesh grid;
+    grid.positions.assign(p.begin(), p.end());
+    grid.triangles = f;
+    const double step = meanEdgeLength(grid);
+    for (V3& q : p) {
+      const V3 a = anyTangent(q), b = glm::cross(q, a);
+      const double du = random.uniform(-1, 1), dv = random.uniform(-1, 1);
+      q = glm::normalize(q + kJitter * step * (du * a + dv * b));
+    }
   }
-  s.mesh.triangles = std::move(f);
+  for (const V3& q : p) m.positions.emplace_back(q);
+  m.triangles = std::move(f);
+  return m;
+}
+
+// z = f(x, y) over [-1, 1]^2 with its derivatives (fx, fy, fxx, fxy, fyy).
+struct MongeDerivatives {
+  double f, fx, fy, fxx, fxy, fyy;
+};
+using MongeFunction = std::function<MongeDerivatives(double, double)>;
+
+TestSurface mongePatch(std::string name, int n, Sampling sampling, std::uint64_t seed, const MongeFunction& f) {
+  TestSurface s;
+  s.name = std::move(name);
+  const double step = 2.0 / (n - 1);
+  std::vector<glm::dvec2> xy;
+  std::vector<std::uint8_t> onBoundary;
+  SplitMix64 random{seed};
+  if (sampling == Sampling::Irregular) { // the square's boundary evenly, the inside at random
+    for (int side = 0; side < 4; ++side)
+      for (int i = 0; i < n - 1; ++i) {
+        const double a = -1 + step * i;
+        const glm::dvec2 q = side == 0   ? glm::dvec2(a, -1)
+                             : side == 1 ? glm::dvec2(1, a)
+                             : side == 2 ? glm::dvec2(-a, 1)
+                                         : glm::dvec2(-1, -a);
+        xy.push_back(q), onBoundary.push_back(1);
+      }
+    while (xy.size() < static_cast<std::size_t>(n) * n) {
+      const double x = random.uniform(-1, 1), y = random.uniform(-1, 1);
+      if (std::abs(x) < 1 - 0.25 * step && std::abs(y) < 1 - 0.25 * step)
+        xy.emplace_back(x, y), onBoundary.push_back(0);
+    }
+    s.mesh.triangles = delaunayPlane(xy, 0, 0);
+  } else {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const bool edge = i == 0 || j == 0 || i == n - 1 || j == n - 1;
+        double x = -1 + step * i, y = -1 + step * j;
+        if (sampling == Sampling::Jittered && !edge) {
+          x += kJitter * step * random.uniform(-1, 1);
+          y += kJitter * step * random.uniform(-1, 1);
+        }
+        xy.emplace_back(x, y), onBoundary.push_back(edge);
+      }
+    gridTriangles(s.mesh, n, n, false, false);
+  }
+  resize(s, xy.size());
+  for (std::size_t k = 0; k < xy.size(); ++k) {
+    const MongeDerivatives d = f(xy[k].x, xy[k].y);
+    s.mesh.positions.emplace_back(xy[k].x, xy[k].y, d.f);
+    s.boundary[k] = onBoundary[k];
+    // Tangents X_x = (1, 0, fx), X_y = (0, 1, fy); normal (-fx, -fy, 1) / W (up: counter-clockwise).
+    const V3 Xx(1, 0, d.fx), Xy(0, 1, d.fy);
+    const double W = std::sqrt(1 + d.fx * d.fx + d.fy * d.fy);
+    const V3 nrm = V3(-d.fx, -d.fy, 1) / W;
+    const double L = d.fxx / W, M = d.fxy / W, N = d.fyy / W; // II in the (X_x, X_y) basis
+    // The orthonormal frame in parameter coordinates: c = I^-1 (X_x . e, X_y . e).
+    const V3 e1 = glm::normalize(Xx), e2 = glm::cross(nrm, e1);
+    const double E = glm::dot(Xx, Xx), F = glm::dot(Xx, Xy), G = glm::dot(Xy, Xy), det = E * G - F * F;
+    auto coords = [&](const V3& e) {
+      const double a = glm::dot(Xx, e), b = glm::dot(Xy, e);
+      return glm::dvec2((G * a - F * b) / det, (E * b - F * a) / det);
+    };
+    const glm::dvec2 c1 = coords(e1), c2 = coords(e2);
+    auto II = [&](const glm::dvec2& a, const glm::dvec2& b) {
+      return a.x * (L * b.x + M * b.y) + a.y * (M * b.x + N * b.y);
+    };
+    // II measures bending towards the normal; convex (bending away) is positive: k = -II.
+    storePrincipal(s, k, nrm, e1, e2, -II(c1, c1), -II(c1, c2), -II(c2, c2));
+  }
+  s.curvatureScale = rmsCurvature(s);
+  return s;
+}
+
+} // namespace
+
+Sampling parseSampling(std::string_view name) {
+  if (name == "regular") return Sampling::Regular;
+  if (name == "jittered") return Sampling::Jittered;
+  if (name == "irregular") return Sampling::Irregular;
+  throw Error("expected a sampling regular, jittered or irregular, found '" + std::string(name) + "'");
+}
+
+const char* samplingName(Sampling s) {
+  return s == Sampling::Regular ? "regular" : s == Sampling::Jittered ? "jittered" : "irregular";
+}
+
+TestSurface sphere(double r, int levels, Sampling sampling, std::uint64_t seed) {
+  TestSurface s;
+  s.name = "sphere";
+  const Mesh unit = unitSphere(levels, sampling, seed);
+  resize(s, unit.positions.size());
+  for (std::size_t i = 0; i < unit.positions.size(); ++i) {
+    const V3 q = glm::normalize(V3(unit.positions[i]));
+    s.mesh.positions.emplace_back(q * r);
+    const V3 a = anyTangent(q);
+    storePrincipal(s, i, q, a, glm::cross(q, a), 1 / r, 0, 1 / r);
+    s.umbilic[i] = 1;
+  }
+  s.mesh.triangles = unit.triangles;
   s.curvatureScale = static_cast<float>(1 / r);
   return s;
 }
 
-TestSurface cylinder(double r, double h, int around, int along) {
+TestSurface ellipsoid(double a, double b, double c, int levels, Sampling sampling, std::uint64_t seed) {
+  TestSurface s;
+  s.name = "ellipsoid";
+  const Mesh unit = unitSphere(levels, sampling, seed);
+  resize(s, unit.positions.size());
+  const V3 hessian(2 / (a * a), 2 / (b * b), 2 / (c * c)); // of F = x^2/a^2 + y^2/b^2 + z^2/c^2 - 1
+  for (std::size_t i = 0; i < unit.positions.size(); ++i) {
+    const V3 q = glm::normalize(V3(unit.positions[i]));
+    const V3 p(a * q.x, b * q.y, c * q.z);
+    s.mesh.positions.emplace_back(p);
+    // On F = 0 with n = grad F / |grad F|: k(t) = t^T Hess(F) t / |grad F| (convex positive).
+    const V3 grad = hessian * p;
+    const double g = glm::length(grad);
+    const V3 n = grad / g, e1 = anyTangent(n), e2 = glm::cross(n, e1);
+    auto form = [&](const V3& x, const V3& y) { return glm::dot(x, hessian * y) / g; };
+    storePrincipal(s, i, n, e1, e2, form(e1, e1), form(e1, e2), form(e2, e2));
+  }
+  s.mesh.triangles = unit.triangles;
+  s.curvatureScale = rmsCurvature(s);
+  return s;
+}
+
+TestSurface cylinder(double r, double h, int around, int along, Sampling sampling, std::uint64_t seed) {
   TestSurface s;
   s.name = "cylinder";
-  const int nj = along + 1;
-  resize(s, static_cast<std::size_t>(around) * nj);
-  for (int j = 0; j < nj; ++j)
-    for (int i = 0; i < around; ++i) {
-      const double u = 2 * kPi * i / around, z = h * (static_cast<double>(j) / along - 0.5);
-      const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * around;
-      s.mesh.positions.emplace_back(r * std::cos(u), r * std::sin(u), z);
-      s.normal[k] = glm::vec3(std::cos(u), std::sin(u), 0);
-      s.k1[k] = static_cast<float>(1 / r); // around the axis
-      s.t1[k] = glm::vec3(-std::sin(u), std::cos(u), 0);
-      s.k2[k] = 0.0F; // along the axis
-      s.t2[k] = glm::vec3(0, 0, 1);
-      s.boundary[k] = j == 0 || j == along;
+  std::vector<glm::dvec2> uz; // (u, z)
+  std::vector<std::uint8_t> onBoundary;
+  SplitMix64 random{seed};
+  const double du = 2 * kPi / around, dz = h / along;
+  if (sampling == Sampling::Irregular) { // the two rims evenly, the rest uniform in area
+    for (int j : {0, along})
+      for (int i = 0; i < around; ++i)
+        uz.emplace_back(du * i, h * (static_cast<double>(j) / along - 0.5)), onBoundary.push_back(1);
+    while (uz.size() < static_cast<std::size_t>(around) * (along + 1)) {
+      const double u = random.uniform(0, 2 * kPi), z = random.uniform(-h / 2, h / 2);
+      if (std::abs(z) < h / 2 - 0.25 * dz) uz.emplace_back(u, z), onBoundary.push_back(0);
     }
-  gridTriangles(s.mesh, around, nj, true, false);
+    std::vector<glm::dvec2> plane;
+    for (const auto& q : uz) plane.emplace_back(r * q.x, q.y); // arc length around
+    s.mesh.triangles = delaunayPlane(plane, 2 * kPi * r, 0);
+  } else {
+    for (int j = 0; j <= along; ++j)
+      for (int i = 0; i < around; ++i) {
+        const bool rim = j == 0 || j == along;
+        double u = du * i, z = h * (static_cast<double>(j) / along - 0.5);
+        if (sampling == Sampling::Jittered) {
+          u += kJitter * du * random.uniform(-1, 1);
+          if (!rim) z += kJitter * dz * random.uniform(-1, 1);
+        }
+        uz.emplace_back(u, z), onBoundary.push_back(rim);
+      }
+    gridTriangles(s.mesh, around, along + 1, true, false);
+  }
+  resize(s, uz.size());
+  for (std::size_t k = 0; k < uz.size(); ++k) {
+    const double u = uz[k].x;
+    s.mesh.positions.emplace_back(r * std::cos(u), r * std::sin(u), uz[k].y);
+    const V3 n(std::cos(u), std::sin(u), 0), around3(-std::sin(u), std::cos(u), 0), axis(0, 0, 1);
+    storePrincipal(s, k, n, around3, axis, 1 / r, 0, 0); // 1/r around the axis, 0 along it
+    s.boundary[k] = onBoundary[k];
+  }
   s.curvatureScale = static_cast<float>(1 / r);
   return s;
 }
 
-double meanEdgeLength(const Mesh& m) {
-  double sum = 0;
-  std::size_t n = 0;
-  for (const Triangle& t : m.triangles)
-    for (int k = 0; k < 3; ++k, ++n)
-      sum += glm::length(glm::dvec3(m.positions[t[k]]) - glm::dvec3(m.positions[t[(k + 1) % 3]]));
-  return n ? sum / static_cast<double>(n) : 0.0;
-}
-
-void addNormalNoise(TestSurface& s, double fraction, std::uint64_t seed) {
-  const double amplitude = fraction * meanEdgeLength(s.mesh);
-  std::uint64_t state = seed;
-  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    const double u = static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0; // [-1, 1)
-    s.mesh.positions[i] += static_cast<float>(amplitude * u) * s.normal[i];
+TestSurface torus(double R, double r, int nu, int nv, Sampling sampling, std::uint64_t seed) {
+  if (sampling != Sampling::Irregular) return torus(R, r, nu, nv, sampling == Sampling::Jittered ? kJitter : 0.0, seed);
+  TestSurface s;
+  s.name = "torus-irregular";
+  SplitMix64 random{seed};
+  std::vector<glm::dvec2> uv, plane;
+  while (uv.size() < static_cast<std::size_t>(nu) * nv) {
+    // Uniform in area: the area element is (R + r cos v) r du dv; v by rejection.
+    const double u = random.uniform(0, 2 * kPi), v = random.uniform(0, 2 * kPi);
+    if (random.uniform() * (R + r) < R + r * std::cos(v)) uv.emplace_back(u, v), plane.emplace_back(R * u, r * v);
   }
+  s.mesh.triangles = delaunayPlane(plane, 2 * kPi * R, 2 * kPi * r);
+  resize(s, uv.size());
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    const double u = uv[k].x, v = uv[k].y;
+    s.mesh.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                                  r * std::sin(v));
+    const V3 n(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
+    const V3 meridian(-std::sin(v) * std::cos(u), -std::sin(v) * std::sin(u), std::cos(v));
+    storePrincipal(s, k, n, meridian, glm::cross(n, meridian), 1 / r, 0, std::cos(v) / (R + r * std::cos(v)));
+  }
+  s.curvatureScale = static_cast<float>(1 / r);
+  return s;
 }
 
 TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64_t seed) {
   TestSurface s;
   s.name = jitter > 0 ? "torus-jittered" : "torus";
   resize(s, static_cast<std::size_t>(nu) * nv);
-  std::uint64_t state = seed;
-  auto uniform = [&] { // SplitMix64 -> [-1, 1), an explicit, portable mapping
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1.0;
-  };
+  SplitMix64 random{seed};
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
-      const double du = jitter * uniform(), dv = jitter * uniform();
+      const double du = jitter * random.uniform(-1, 1), dv = jitter * random.uniform(-1, 1);
       const double u = 2 * kPi * (i + du) / nu, v = 2 * kPi * (j + dv) / nv;
       const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nu;
       s.mesh.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
@@ -143,6 +330,96 @@ TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64
   gridTriangles(s.mesh, nu, nv, true, true);
   s.curvatureScale = static_cast<float>(1 / r);
   return s;
+}
+
+TestSurface hyperbolicParaboloid(int n, Sampling sampling, std::uint64_t seed) {
+  return mongePatch("hyperbolic-paraboloid", n, sampling, seed,
+                    [](double x, double y) { return MongeDerivatives{(x * x - y * y) / 2, x, -y, 1, 0, -1}; });
+}
+
+TestSurface monkeySaddle(int n, Sampling sampling, std::uint64_t seed) {
+  return mongePatch("monkey-saddle", n, sampling, seed, [](double x, double y) {
+    return MongeDerivatives{x * x * x - 3 * x * y * y, 3 * x * x - 3 * y * y, -6 * x * y, 6 * x, -6 * y, -6 * x};
+  });
+}
+
+const std::vector<std::string_view>& testSurfaceNames() {
+  static const std::vector<std::string_view> names = {
+      "sphere", "ellipsoid", "cylinder", "torus", "hyperbolic-paraboloid", "monkey-saddle"};
+  return names;
+}
+
+TestSurface testSurface(std::string_view name, int level, Sampling sampling, std::uint64_t seed) {
+  const int s = 1 << level;
+  TestSurface t;
+  if (name == "sphere")
+    t = sphere(1.0, 3 + level, sampling, seed); // 642 .. 10,242 vertices
+  else if (name == "ellipsoid")
+    t = ellipsoid(2, 1.5, 1, 3 + level, sampling, seed); // the same
+  else if (name == "cylinder")
+    t = cylinder(1, 4, 48 * s, 16 * s, sampling, seed); // 816 .. 12,480
+  else if (name == "torus")
+    t = torus(3, 1, 48 * s, 16 * s, sampling, seed); // 768 .. 12,288
+  else if (name == "hyperbolic-paraboloid")
+    t = hyperbolicParaboloid(32 * s + 1, sampling, seed); // 1,089 .. 16,641
+  else if (name == "monkey-saddle")
+    t = monkeySaddle(32 * s + 1, sampling, seed);
+  else
+    throw Error("expected a test surface sphere, ellipsoid, cylinder, torus, hyperbolic-paraboloid or monkey-saddle, "
+                "found '" +
+                std::string(name) + "'");
+  t.name = std::string(name);
+  return t;
+}
+
+double meanEdgeLength(const Mesh& m) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k, ++n)
+      sum += glm::length(glm::dvec3(m.positions[t[k]]) - glm::dvec3(m.positions[t[(k + 1) % 3]]));
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+void addNormalNoise(TestSurface& s, double fraction, std::uint64_t seed) {
+  const double amplitude = fraction * meanEdgeLength(s.mesh);
+  SplitMix64 random{seed};
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i)
+    s.mesh.positions[i] += static_cast<float>(amplitude * random.uniform(-1, 1)) * s.normal[i];
+}
+
+CurvatureError curvatureError(const TestSurface& t, const Curvature& c) {
+  CurvatureError e;
+  double s1 = 0, s2 = 0, sb = 0;
+  std::size_t n = 0, nb = 0;
+  std::vector<double> angles;
+  for (std::size_t i = 0; i < c.k1.size(); ++i) {
+    e.invalid += !c.valid[i];
+    const double d1 = double(c.k1[i]) - t.k1[i], d2 = double(c.k2[i]) - t.k2[i];
+    if (t.boundary[i]) {
+      sb += d1 * d1, ++nb;
+      continue;
+    }
+    s1 += d1 * d1, s2 += d2 * d2, ++n;
+    if (!t.umbilic[i] && std::abs(t.k1[i] - t.k2[i]) > 0.05F * t.curvatureScale) {
+      // atan2(|a x b|, |a . b|): accurate for small angles, where acos(a . b) in float is not.
+      const V3 a(c.t1[i]), b(t.t1[i]);
+      angles.push_back(std::atan2(glm::length(glm::cross(a, b)), std::abs(glm::dot(a, b))) * 180.0 / kPi);
+    }
+  }
+  auto rms = [&](double sum, std::size_t count) {
+    return count ? std::sqrt(sum / static_cast<double>(count)) / t.curvatureScale : 0.0;
+  };
+  e.k1Rms = rms(s1, n), e.k2Rms = rms(s2, n), e.k1RmsBoundary = rms(sb, nb);
+  std::sort(angles.begin(), angles.end());
+  e.directionSamples = angles.size();
+  if (!angles.empty()) {
+    e.t1Median = angles[angles.size() / 2];
+    e.t1P95 = angles[std::min(angles.size() - 1, angles.size() * 95 / 100)];
+    e.t1Above10 = static_cast<double>(std::count_if(angles.begin(), angles.end(), [](double a) { return a > 10; })) /
+                  static_cast<double>(angles.size());
+  }
+  return e;
 }
 
 } // namespace nprt::preprocess

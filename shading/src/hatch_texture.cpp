@@ -1,19 +1,12 @@
 #include "nprt/shading/hatch_texture.hpp"
 
+#include "nprt/preprocess/random.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <vector>
 
 namespace nprt::shading {
-
-namespace {
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-} // namespace
 
 int hatchLinesInLayer(int k, int size) { return std::min(size, 16 * k * (k + 1)); }
 
@@ -21,10 +14,10 @@ raster::Texture makeHatchTexture(const HatchTextureParams& p) {
   const int S = p.size, L = p.layers;
   std::vector<int> rows(static_cast<std::size_t>(S));
   std::iota(rows.begin(), rows.end(), 0);
-  std::uint64_t state = p.seed;
+  preprocess::SplitMix64 random{p.seed};
   for (int i = S - 1; i > 0; --i) // Fisher-Yates, explicit mapping to [0, i]
     std::swap(rows[static_cast<std::size_t>(i)],
-              rows[static_cast<std::size_t>(splitmix64(state) % static_cast<std::uint64_t>(i + 1))]);
+              rows[static_cast<std::size_t>(random.next() % static_cast<std::uint64_t>(i + 1))]);
   std::vector<std::uint8_t> texels(static_cast<std::size_t>(S) * S * L, 255);
   for (int z = 0; z < L; ++z) {
     const int k = L - 1 - z; // steps darker than the lightest layer

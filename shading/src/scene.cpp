@@ -68,9 +68,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (o.style == Style::Pencil) {
-    const preprocess::Curvature c = preprocess::estimateCurvature(
-        o.estimator, s.positions, mesh.triangles,
-        o.estimator == "taubin1995" ? preprocess::NormalWeighting::Area : preprocess::NormalWeighting::Max1999);
+    const preprocess::Curvature c =
+        preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
     const auto fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);
     std::vector<glm::vec3> pos, nrm;
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f)

@@ -47,10 +47,36 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
 Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                     NormalWeighting weighting = NormalWeighting::Max1999);
 
-/// The estimator of that name: "taubin1995", "rusinkiewicz2004", "meyer2003" or "quadric" (2-ring);
-/// throws nprt::Error otherwise.
+/// CGAL's Monge_via_jet_fitting (Cazals & Pouget 2003; Debian's libcgal-dev), the peer the
+/// benchmark times ours against: a jet of `degree` (2..4) fitted to the vertex and its
+/// `rings`-ring, its Monge form oriented by our vertex normal. A vertex with fewer than
+/// (degree + 1)(degree + 2) / 2 points is invalid; throws nprt::Error for a degree outside 2..4.
+Curvature cgalJetFitting(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                         int degree = 2, int rings = 2, NormalWeighting weighting = NormalWeighting::Max1999);
+
+/// Cohen-Steiner & Morvan 2003 (see curvature_normal_cycle.cpp): the normal-cycle tensor
+/// sum over edges of beta(e) |e n B| e e^T / area(B), B the `rings`-ring disk.
+Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings = 1,
+                      NormalWeighting weighting = NormalWeighting::Max1999);
+
+/// Parameters of estimateCurvature; each estimator reads those it has.
+struct EstimatorOptions {
+  NormalWeighting normals = NormalWeighting::Max1999;
+  int rings = 2;  ///< quadric, cgal-jet, normal-cycle: the neighbourhood
+  int degree = 2; ///< cgal-jet: the jet's degree, 2..4
+};
+
+/// The normal weighting an estimator is run with unless told: area for Taubin (the report's
+/// choice), Max 1999 for the others (CURVATURE.md: much better on irregular meshes).
+NormalWeighting defaultNormalWeighting(std::string_view estimator);
+
+/// The estimator names estimateCurvature knows, in a fixed order.
+const std::vector<std::string_view>& estimatorNames();
+
+/// The estimator of that name (one of estimatorNames()); throws nprt::Error otherwise, and for
+/// options out of range (rings < 1, degree outside 2..4).
 Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
-                            const std::vector<Triangle>& triangles, NormalWeighting weighting);
+                            const std::vector<Triangle>& triangles, const EstimatorOptions& options);
 
 /// Vertex -> incident triangles as compressed rows: triangles of v are
 /// items[offsets[v]] .. items[offsets[v + 1] - 1], in increasing order.

@@ -18,6 +18,8 @@ enum class NormalWeighting { Area, Angle, Max1999 };
 
 /// Parses "area", "angle" or "max1999"; throws nprt::Error otherwise.
 NormalWeighting parseNormalWeighting(std::string_view name);
+/// "area", "angle" or "max1999".
+const char* normalWeightingName(NormalWeighting w);
 
 /// #V unit normals of `positions` (#V) over `triangles` (#F), counter-clockwise = outward.
 std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,

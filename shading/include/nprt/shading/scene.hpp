@@ -3,6 +3,7 @@
 // to the unit sphere), camera, style and its parameters, fixed-function state. Both backends take
 // the same Scene, so the cross-check compares like with like.
 
+#include "nprt/preprocess/curvature.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/texture.hpp"
@@ -44,6 +45,7 @@ struct SceneOptions {
   // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
   float hatchScale = 1.0F;
   std::string estimator = "taubin1995"; ///< principal directions for the strokes (the report: Taubin)
+  preprocess::EstimatorOptions estimatorOptions{preprocess::NormalWeighting::Area}; ///< its normals, rings, degree
   std::uint64_t seed = 1;
   int hatchSize = 512, hatchLayers = 6;
 };
