@@ -277,7 +277,9 @@ namespace {
 template <class Estimate> void checkRobustness(Estimate estimate) {
   const std::vector<glm::vec3> p{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {5, 5, 5}, {2, 2, 2}};
   const std::vector<Triangle> tri{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 5, 0}};
-  const Curvature c = estimate(Mesh{p, tri, {}});
+  Mesh m;
+  m.positions = p, m.triangles = tri;
+  const Curvature c = estimate(m);
   checkConventions(c);
   CHECK_FALSE(c.valid[4]);
   const TestSurface cy = cylinder(1, 4, 48, 24);
