@@ -1,11 +1,15 @@
 // `nprt curvature-bench`: every estimator on every test surface, family and resolution, against
-// the exact curvature (CURVATURE.md, "Metrics"). Writes results.csv, results.json, table.md and
-// the plots error_vs_edge.png, error_vs_noise.png and speed.png.
-//   k1, k2: RMS of (estimate - truth) over interior vertices, divided by the surface's curvature
-//           scale (1/r for sphere, cylinder and torus);
-//   T1:     angle to the true direction modulo 180 degrees, median, 95th percentile and share
-//           above 10 degrees, where |k1 - k2| > 5% of the scale (not at umbilics);
-//   speed:  vertices per second on 1 and on all threads (median of 3 runs).
+// the exact curvature (CURVATURE.md, "Metrics"), CGAL's jet fitting among them as the peer.
+// Writes results.csv, results.json, table.md, the plots error_vs_edge.png (regular and jittered
+// torus), error_vs_noise.png, speed.png, and horse_pencil_estimators.png (the pencil style with
+// each estimator's T1, side by side).
+//   k1, k2: RMS of (estimate - truth) over interior vertices / the surface's scale (1/r for
+//           sphere, cylinder and torus; RMS |k| over interior vertices for the others); the
+//           boundary's k1 RMS separately;
+//   T1:     angle to the true direction modulo 180 degrees: median, 95th percentile and share
+//           above 10 degrees, where |k1 - k2| > 5% of the scale (not at or near umbilics);
+//   speed:  vertices per second on 1 and on all threads (median of 3 runs, normals included),
+//           on the finest regular torus, and as a ratio to CGAL's d = 2 jet.
 
 #include "commands.hpp"
 #include "image_io.hpp"
@@ -13,6 +17,8 @@
 #include "system_info.hpp"
 
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/error.hpp"
+#include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/preprocess/surfaces.hpp"
 
 #include <nlohmann/json.hpp>
@@ -22,227 +28,325 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <functional>
+#include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
-#include <thread>
 
 namespace nprt::app {
 
 namespace {
 using namespace preprocess;
+using Json = nlohmann::ordered_json;
 
-struct Case {
-  std::string surface, family;
-  int resolution; // 0, 1, 2: each halves the edge length
-  std::function<TestSurface()> make;
+struct Estimator {
+  std::string label; ///< unique: name and parameters
+  std::string name;
+  EstimatorOptions options;
 };
 
-std::vector<Case> cases(bool quick) {
-  std::vector<Case> out;
-  const int levels = quick ? 2 : 3;
-  for (int l = 0; l < levels; ++l) {
-    const int s = 1 << l;
-    out.push_back({"sphere", "regular", l, [l] { return sphere(1.0, 2 + l); }});
-    out.push_back({"cylinder", "regular", l, [s] { return cylinder(1.0, 4.0, 24 * s, 12 * s); }});
-    out.push_back({"torus", "regular", l, [s] { return torus(3, 1, 48 * s, 16 * s); }});
-    out.push_back({"torus", "jittered", l, [s] { return torus(3, 1, 48 * s, 16 * s, 0.3, 7); }});
-    for (double noise : {0.001, 0.01, 0.1}) {
-      std::ostringstream name;
-      name << "noise " << noise * 100 << "%";
-      out.push_back({"torus", name.str(), l, [s, noise] {
-                       TestSurface t = torus(3, 1, 48 * s, 16 * s);
-                       addNormalNoise(t, noise, 11);
-                       return t;
-                     }});
-    }
-  }
-  return out;
+std::vector<Estimator> estimators() {
+  using W = NormalWeighting;
+  return {{"taubin1995 (area)", "taubin1995", {W::Area}},
+          {"rusinkiewicz2004 (area)", "rusinkiewicz2004", {W::Area}},
+          {"rusinkiewicz2004 (angle)", "rusinkiewicz2004", {W::Angle}},
+          {"rusinkiewicz2004 (max1999)", "rusinkiewicz2004", {W::Max1999}},
+          {"meyer2003 (max1999)", "meyer2003", {W::Max1999}},
+          {"quadric 2-ring", "quadric", {W::Max1999, 2}},
+          {"normal-cycle 1-ring", "normal-cycle", {W::Max1999, 1}},
+          {"cgal-jet d2 2-ring", "cgal-jet", {W::Max1999, 2, 2}},
+          {"cgal-jet d4 3-ring", "cgal-jet", {W::Max1999, 3, 4}}};
 }
+constexpr const char* kPeer = "cgal-jet d2 2-ring";
 
-struct Metrics {
-  double k1Rms = 0, k2Rms = 0, t1Median = 0, t1P95 = 0, t1Above10 = 0, edge = 0;
-  std::size_t invalid = 0, directionSamples = 0;
+// Families: the three samplings, and normal noise (on the regular mesh) at 0.1%, 1%, 10% of the
+// mean edge length.
+struct Family {
+  std::string name;
+  Sampling sampling;
+  double noise;
 };
-
-Metrics measure(const TestSurface& t, const Curvature& c) {
-  Metrics m;
-  double s1 = 0, s2 = 0;
-  std::size_t n = 0;
-  std::vector<double> ang;
-  for (std::size_t i = 0; i < c.k1.size(); ++i) {
-    m.invalid += !c.valid[i];
-    if (t.boundary[i]) continue;
-    s1 += std::pow(c.k1[i] - t.k1[i], 2), s2 += std::pow(c.k2[i] - t.k2[i], 2), ++n;
-    if (!t.umbilic[i] && std::abs(t.k1[i] - t.k2[i]) > 0.05F * t.curvatureScale)
-      ang.push_back(std::acos(std::min(1.0, static_cast<double>(std::abs(glm::dot(c.t1[i], t.t1[i]))))) * 180.0 /
-                    3.141592653589793);
-  }
-  m.k1Rms = std::sqrt(s1 / static_cast<double>(std::max<std::size_t>(n, 1))) / t.curvatureScale;
-  m.k2Rms = std::sqrt(s2 / static_cast<double>(std::max<std::size_t>(n, 1))) / t.curvatureScale;
-  std::sort(ang.begin(), ang.end());
-  m.directionSamples = ang.size();
-  if (!ang.empty()) {
-    m.t1Median = ang[ang.size() / 2];
-    m.t1P95 = ang[std::min(ang.size() - 1, ang.size() * 95 / 100)];
-    m.t1Above10 = static_cast<double>(std::count_if(ang.begin(), ang.end(), [](double a) { return a > 10; })) /
-                  static_cast<double>(ang.size());
-  }
-  m.edge = meanEdgeLength(t.mesh);
-  return m;
+const std::vector<Family>& families() {
+  static const std::vector<Family> f = {{"regular", Sampling::Regular, 0},     {"jittered", Sampling::Jittered, 0},
+                                        {"irregular", Sampling::Irregular, 0}, {"noise 0.1%", Sampling::Regular, 0.001},
+                                        {"noise 1%", Sampling::Regular, 0.01}, {"noise 10%", Sampling::Regular, 0.1}};
+  return f;
 }
 
-double verticesPerSecond(const std::string& estimator, NormalWeighting normals, const TestSurface& t, int threads) {
+double verticesPerSecond(const Estimator& e, const TestSurface& t, int threads) {
   tbb::task_arena arena(threads);
   std::vector<double> s;
   for (int r = 0; r < 3; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    arena.execute([&] { (void)estimateCurvature(estimator, t.mesh.positions, t.mesh.triangles, {normals}); });
+    arena.execute([&] { (void)estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, e.options); });
     s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(s.begin(), s.end());
   return static_cast<double>(t.mesh.positions.size()) / s[1];
 }
+
+const Json* find(const Json& results, const std::string& estimator, const std::string& surface,
+                 const std::string& family, int level) {
+  for (const Json& r : results)
+    if (r["estimator"] == estimator && r["surface"] == surface && r["family"] == family && r["level"] == level)
+      return &r;
+  return nullptr;
+}
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+// Three significant digits: errors span 1e-5 .. 10.
+std::string sig(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+// T1 only where directions are defined (not on the all-umbilic sphere).
+std::string angle(const Json& r, const char* key) {
+  return r["direction_samples"].get<std::size_t>() > 0 ? fixed(r[key].get<double>(), 2) : "-";
+}
+
+std::string tableMarkdown(const Json& results, const std::vector<Estimator>& est, int finest, int threads, bool quick) {
+  std::ostringstream md;
+  md << "# Curvature estimators against exact curvature\n\n"
+     << "`nprt curvature-bench" << (quick ? " --quick" : "") << "` on " << cpuModel() << ", " << threads
+     << " threads.\n\n"
+     << "k1, k2: RMS error over interior vertices divided by the surface's scale (1/r for the sphere, cylinder "
+        "and torus, RMS |k| over interior vertices for the ellipsoid and the Monge patches). T1: degrees modulo 180, "
+        "where |k1 - k2| > 5% of the scale. Surfaces: sphere r = 1, ellipsoid (2, 1.5, 1), open cylinder r = 1, "
+        "h = 4, torus R = 3, r = 1, hyperbolic paraboloid z = (x^2 - y^2)/2 and monkey saddle z = x^3 - 3xy^2 over "
+        "[-1, 1]^2. Families: regular grid or subdivision; jittered, every vertex moved on the surface by up to "
+        "0.3 grid steps; irregular, as many random points Delaunay-triangulated (CGAL); noise along the normal "
+        "x mean edge length. Seeded: the same tables on every run.\n";
+  // The headline: CURVATURE.md's reference case.
+  const std::string headline = "torus";
+  md << "\n## Headline: the jittered torus, " << (quick ? "3,072" : "12,288") << " vertices (CURVATURE.md's case)\n\n"
+     << "| estimator | k1 RMS | k2 RMS | T1 median | T1 p95 | T1 > 10 deg | M vertices/s, 1 thread | x " << kPeer
+     << " |\n|---|---|---|---|---|---|---|---|\n";
+  double peer = 0;
+  for (const Json& r : results)
+    if (r["estimator"] == kPeer && r["vertices_per_s_1"].get<double>() > 0) peer = r["vertices_per_s_1"].get<double>();
+  for (const Estimator& e : est) {
+    const Json* r = find(results, e.label, headline, "jittered", finest);
+    double speed = 0;
+    for (const Json& s : results)
+      if (s["estimator"] == e.label && s["vertices_per_s_1"].get<double>() > 0)
+        speed = s["vertices_per_s_1"].get<double>();
+    if (!r) continue;
+    md << "| " << e.label << " | " << sig((*r)["k1_rms"]) << " | " << sig((*r)["k2_rms"]) << " | "
+       << angle(*r, "t1_median_deg") << " | " << angle(*r, "t1_p95_deg") << " | "
+       << fixed(100 * (*r)["t1_above10"].get<double>(), 1) << "% | " << fixed(speed / 1e6, 3) << " | "
+       << (peer > 0 ? fixed(speed / peer, 1) : "-") << " |\n";
+  }
+  // Per surface: estimators x families at the finest level.
+  for (std::string_view surface : testSurfaceNames()) {
+    const Json* any = find(results, est[0].label, std::string(surface), "regular", finest);
+    if (!any) continue;
+    md << "\n## " << surface << ", " << (*any)["vertices"].get<std::size_t>() << " vertices (scale "
+       << fixed((*any)["curvature_scale"], 3) << "): k1 RMS / T1 median (degrees)\n\n| estimator |";
+    for (const Family& f : families()) md << ' ' << f.name << " |";
+    md << " boundary k1 (regular) |\n|---|";
+    for (std::size_t k = 0; k <= families().size(); ++k) md << "---|";
+    md << '\n';
+    for (const Estimator& e : est) {
+      md << "| " << e.label << " |";
+      for (const Family& f : families()) {
+        const Json* r = find(results, e.label, std::string(surface), f.name, finest);
+        md << ' ' << (r ? sig((*r)["k1_rms"]) + " / " + angle(*r, "t1_median_deg") : "-") << " |";
+      }
+      const Json* r = find(results, e.label, std::string(surface), "regular", finest);
+      md << ' ' << (r && (*r)["boundary_vertices"].get<std::size_t>() > 0 ? sig((*r)["k1_rms_boundary"]) : "-")
+         << " |\n";
+    }
+  }
+  // Convergence: the k1 error's fall when the edge halves, regular and jittered.
+  for (const char* family : {"regular", "jittered"}) {
+    md << "\n## Convergence, " << family << ": k1 RMS at the finest level (its fall over the last halving)\n\n"
+       << "| estimator |";
+    for (std::string_view s : testSurfaceNames()) md << ' ' << s << " |";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < testSurfaceNames().size(); ++k) md << "---|";
+    md << '\n';
+    for (const Estimator& e : est) {
+      md << "| " << e.label << " |";
+      for (std::string_view s : testSurfaceNames()) {
+        const Json* a = find(results, e.label, std::string(s), family, finest - 1);
+        const Json* b = find(results, e.label, std::string(s), family, finest);
+        if (!a || !b) {
+          md << " - |";
+          continue;
+        }
+        const double ka = (*a)["k1_rms"], kb = (*b)["k1_rms"];
+        // Below 1e-5 the estimate is exact up to float rounding: no ratio.
+        md << ' ' << sig(kb) << (kb > 1e-5 ? " (" + fixed(ka / kb, 1) + "x)" : " (exact)") << " |";
+      }
+      md << '\n';
+    }
+  }
+  md << "\n## Speed (finest regular torus, normals included, median of 3)\n\n| estimator | M vertices/s, 1 thread | "
+        "M vertices/s, "
+     << threads << " threads | x " << kPeer << " (1 thread) |\n|---|---|---|---|\n";
+  for (const Json& r : results)
+    if (r["vertices_per_s_1"].get<double>() > 0)
+      md << "| " << r["estimator"].get<std::string>() << " | " << fixed(r["vertices_per_s_1"].get<double>() / 1e6, 3)
+         << " | " << fixed(r["vertices_per_s_all"].get<double>() / 1e6, 3) << " | "
+         << (peer > 0 ? fixed(r["vertices_per_s_1"].get<double>() / peer, 1) : "-") << " |\n";
+  return md.str();
+}
+
+// The horse in the pencil style with each estimator's T1 (the visual consequence of the choice).
+void writeHorseMontage(const std::filesystem::path& path, const std::vector<Estimator>& est, bool quick) {
+  SceneArgs a;
+  a.mesh = "horse";
+  a.up = "z";
+  a.view = "90,10";
+  a.style = "pencil";
+  a.distance = 1.5F; // the torso, where the strokes' directions show
+  a.width = quick ? 240 : 640;
+  a.height = quick ? 180 : 480;
+  try {
+    (void)resolveMesh(a.mesh);
+  } catch (const Error&) {
+    std::cerr << "nprt: curvature-bench: no horse mesh found (NPRT_MODEL_PATH); the side-by-side renders are skipped\n";
+    return;
+  }
+  std::vector<raster::Framebuffer> images;
+  std::vector<std::string> labels;
+  for (const Estimator& e : est) {
+    if (e.label == "rusinkiewicz2004 (area)" || e.label == "rusinkiewicz2004 (angle)") continue; // one of each
+    a.estimator.name = e.name;
+    a.estimator.normals = normalWeightingName(e.options.normals);
+    a.estimator.rings = e.options.rings;
+    a.estimator.degree = e.options.degree;
+    images.push_back(shading::renderCpu(loadScene(a).scene));
+    labels.push_back(e.label);
+  }
+  std::vector<Tile> tiles;
+  for (std::size_t k = 0; k < images.size(); ++k) tiles.push_back({labels[k], &images[k]});
+  writeMontage(path,
+               "Pencil style, strokes along each estimator's T1 (horse, CPU renderer, view 90,10, distance 1.5, " +
+                   std::to_string(a.width) + "x" + std::to_string(a.height) + ")",
+               tiles, 4);
+}
 } // namespace
 
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
-  struct Estimator {
-    std::string name;
-    NormalWeighting normals;
-  };
-  const std::vector<Estimator> estimators = {{"taubin1995", NormalWeighting::Area},
-                                             {"rusinkiewicz2004", NormalWeighting::Area},
-                                             {"rusinkiewicz2004", NormalWeighting::Max1999},
-                                             {"meyer2003", NormalWeighting::Max1999},
-                                             {"quadric", NormalWeighting::Max1999}};
-  const auto all = cases(o.quick);
-  nlohmann::ordered_json results = nlohmann::ordered_json::array();
-  std::string csv = "estimator,normals,surface,family,resolution,vertices,mean_edge,k1_rms,k2_rms,t1_median_deg,"
-                    "t1_p95_deg,t1_above10,invalid,vertices_per_s_1,vertices_per_s_all\n";
+  const std::vector<Estimator> est = estimators();
+  const int levels = o.quick ? 2 : 3, finest = levels - 1;
+  Json results = Json::array();
+  std::string csv = "estimator,name,normals,rings,degree,surface,family,level,vertices,mean_edge,curvature_scale,"
+                    "k1_rms,k2_rms,k1_rms_boundary,t1_median_deg,t1_p95_deg,t1_above10,direction_samples,invalid,"
+                    "vertices_per_s_1,vertices_per_s_all\n";
   std::size_t done = 0;
-  const std::size_t total = all.size() * estimators.size();
-  for (const Case& c : all) {
-    const TestSurface t = c.make();
-    for (const Estimator& e : estimators) {
-      const Curvature k = estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, {e.normals});
-      const Metrics m = measure(t, k);
-      // Speed once per estimator, on the finest regular torus.
-      double v1 = 0, vn = 0;
-      if (c.surface == "torus" && c.family == "regular" && c.resolution == (o.quick ? 1 : 2)) {
-        v1 = verticesPerSecond(e.name, e.normals, t, 1);
-        vn = verticesPerSecond(e.name, e.normals, t, threads);
+  const std::size_t total = testSurfaceNames().size() * families().size() * static_cast<std::size_t>(levels);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::string_view surface : testSurfaceNames())
+    for (int level = 0; level < levels; ++level)
+      for (const Family& f : families()) {
+        TestSurface t = testSurface(surface, level, f.sampling, 7);
+        if (f.noise > 0) addNormalNoise(t, f.noise, 11);
+        std::size_t boundary = 0;
+        for (auto b : t.boundary) boundary += b;
+        for (const Estimator& e : est) {
+          const Curvature k = estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, e.options);
+          const CurvatureError m = curvatureError(t, k);
+          double v1 = 0, vn = 0; // speed once per estimator, on the finest regular torus
+          if (surface == "torus" && f.name == "regular" && level == finest) {
+            v1 = verticesPerSecond(e, t, 1);
+            vn = verticesPerSecond(e, t, threads);
+          }
+          const double edge = meanEdgeLength(t.mesh);
+          Json r = {{"estimator", e.label},
+                    {"name", e.name},
+                    {"normals", normalWeightingName(e.options.normals)},
+                    {"rings", e.options.rings},
+                    {"degree", e.options.degree},
+                    {"surface", std::string(surface)},
+                    {"family", f.name},
+                    {"level", level},
+                    {"vertices", t.mesh.positions.size()},
+                    {"boundary_vertices", boundary},
+                    {"mean_edge", edge},
+                    {"curvature_scale", t.curvatureScale},
+                    {"k1_rms", m.k1Rms},
+                    {"k2_rms", m.k2Rms},
+                    {"k1_rms_boundary", m.k1RmsBoundary},
+                    {"t1_median_deg", m.t1Median},
+                    {"t1_p95_deg", m.t1P95},
+                    {"t1_above10", m.t1Above10},
+                    {"direction_samples", m.directionSamples},
+                    {"invalid", m.invalid},
+                    {"vertices_per_s_1", v1},
+                    {"vertices_per_s_all", vn}};
+          std::ostringstream row;
+          row.precision(9);
+          row << '"' << e.label << "\"," << e.name << ',' << normalWeightingName(e.options.normals) << ','
+              << e.options.rings << ',' << e.options.degree << ',' << surface << ',' << f.name << ',' << level << ','
+              << t.mesh.positions.size() << ',' << edge << ',' << t.curvatureScale << ',' << m.k1Rms << ',' << m.k2Rms
+              << ',' << m.k1RmsBoundary << ',' << m.t1Median << ',' << m.t1P95 << ',' << m.t1Above10 << ','
+              << m.directionSamples << ',' << m.invalid << ',' << v1 << ',' << vn << '\n';
+          csv += row.str();
+          results.push_back(std::move(r));
+        }
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << "\rnprt: curvature-bench " << ++done << "/" << total << " meshes (" << surface << ", level "
+                  << level << ", " << f.name << "), " << fixed(s, 1) << " s          " << std::flush;
       }
-      const char* normals = e.normals == NormalWeighting::Area ? "area" : "max1999";
-      std::ostringstream row;
-      row << e.name << ',' << normals << ',' << c.surface << ',' << c.family << ',' << c.resolution << ','
-          << t.mesh.positions.size() << ',' << m.edge << ',' << m.k1Rms << ',' << m.k2Rms << ',' << m.t1Median << ','
-          << m.t1P95 << ',' << m.t1Above10 << ',' << m.invalid << ',' << v1 << ',' << vn << '\n';
-      csv += row.str();
-      results.push_back({{"estimator", e.name},
-                         {"normals", normals},
-                         {"surface", c.surface},
-                         {"family", c.family},
-                         {"resolution", c.resolution},
-                         {"vertices", t.mesh.positions.size()},
-                         {"mean_edge", m.edge},
-                         {"k1_rms", m.k1Rms},
-                         {"k2_rms", m.k2Rms},
-                         {"t1_median_deg", m.t1Median},
-                         {"t1_p95_deg", m.t1P95},
-                         {"t1_above10", m.t1Above10},
-                         {"invalid", m.invalid},
-                         {"vertices_per_s_1", v1},
-                         {"vertices_per_s_all", vn}});
-      std::cerr << "\rnprt: curvature-bench " << ++done << "/" << total << std::flush;
-    }
-  }
   std::cerr << '\n';
 
-  // table.md: the finest resolution of each surface and family, every estimator.
-  std::ostringstream md;
-  md << "# Curvature estimators against exact curvature\n\n"
-     << "`nprt curvature-bench" << (o.quick ? " --quick" : "") << "` on " << cpuModel() << ", " << threads
-     << " threads. k1, k2: RMS error / (1/r) over interior vertices; T1: degrees modulo 180 where |k1 - k2| > 5% of "
-        "1/r.\n"
-     << "Torus R = 3, r = 1; jittered: up to 0.3 grid steps on the surface; noise: along the normal, x mean edge "
-        "length.\n\n"
-     << "| surface, family, vertices | estimator | normals | k1 RMS | k2 RMS | T1 median | T1 p95 | T1 > 10 deg |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
-  const int finest = o.quick ? 1 : 2;
-  for (const auto& r : results)
-    if (r["resolution"] == finest) {
-      char line[512];
-      std::snprintf(line, sizeof line, "| %s, %s, %zu | %s | %s | %.4f | %.4f | %.2f | %.2f | %.1f%% |\n",
-                    r["surface"].get<std::string>().c_str(), r["family"].get<std::string>().c_str(),
-                    r["vertices"].get<std::size_t>(), r["estimator"].get<std::string>().c_str(),
-                    r["normals"].get<std::string>().c_str(), r["k1_rms"].get<double>(), r["k2_rms"].get<double>(),
-                    r["t1_median_deg"].get<double>(), r["t1_p95_deg"].get<double>(),
-                    100 * r["t1_above10"].get<double>());
-      md << line;
-    }
-  md << "\n## Convergence on the regular torus (k1 RMS as the edge halves)\n\n| estimator | normals |";
-  for (int l = 0; l <= finest; ++l) md << " level " << l << " |";
-  md << " last ratio |\n|---|---|";
-  for (int l = 0; l <= finest + 1; ++l) md << "---|";
-  md << '\n';
-  for (const Estimator& e : estimators) {
-    const char* normals = e.normals == NormalWeighting::Area ? "area" : "max1999";
-    std::vector<double> k;
-    for (const auto& r : results)
-      if (r["estimator"] == e.name && r["normals"] == normals && r["surface"] == "torus" && r["family"] == "regular")
-        k.push_back(r["k1_rms"].get<double>());
-    md << "| " << e.name << " | " << normals << " |";
-    for (double v : k) md << ' ' << v << " |";
-    md << ' ' << (k.size() >= 2 ? k[k.size() - 2] / k.back() : 0.0) << " |\n";
-  }
-  md << "\n## Speed (finest regular torus, normals included)\n\n| estimator | normals | vertices/s, 1 thread | "
-        "vertices/s, "
-     << threads << " threads |\n|---|---|---|---|\n";
-  for (const auto& r : results)
-    if (r["vertices_per_s_1"].get<double>() > 0)
-      md << "| " << r["estimator"].get<std::string>() << " | " << r["normals"].get<std::string>() << " | "
-         << r["vertices_per_s_1"].get<double>() / 1e6 << " M | " << r["vertices_per_s_all"].get<double>() / 1e6
-         << " M |\n";
-
   const std::filesystem::path dir = o.out;
-  // Plots: k1 error against edge length (regular torus; the slope is the convergence order),
-  // against normal noise (finest torus), and speed.
-  const std::array<std::array<float, 3>, 5> colours = {
-      {{0.85F, 0.1F, 0.1F}, {0.95F, 0.6F, 0.1F}, {0.1F, 0.5F, 0.1F}, {0.5F, 0.2F, 0.7F}, {0.1F, 0.3F, 0.9F}}};
-  std::vector<Series> byEdge, byNoise;
+  // Plots: k1 error against edge length on the regular and the jittered torus (the slope is the
+  // order: 2 for a consistent second-order estimator, 0 for one that does not converge), against
+  // normal noise on the finest torus, and speed.
+  const std::array<std::array<float, 3>, 9> colours = {{{0.85F, 0.1F, 0.1F},
+                                                        {0.95F, 0.6F, 0.1F},
+                                                        {0.75F, 0.75F, 0.0F},
+                                                        {0.1F, 0.55F, 0.1F},
+                                                        {0.5F, 0.2F, 0.7F},
+                                                        {0.1F, 0.3F, 0.9F},
+                                                        {0.0F, 0.7F, 0.7F},
+                                                        {0.4F, 0.4F, 0.4F},
+                                                        {0.0F, 0.0F, 0.0F}}};
+  std::vector<Series> regular, jittered, noise;
   std::vector<std::pair<std::string, double>> speed;
-  for (std::size_t k = 0; k < estimators.size(); ++k) {
-    const Estimator& e = estimators[k];
-    const std::string normals = e.normals == NormalWeighting::Area ? "area" : "max1999";
-    std::string label = e.name;
-    label.append(" (").append(normals).append(")");
-    Series se{label, colours[k], {}}, sn = se;
-    for (const auto& r : results) {
-      if (r["estimator"] != e.name || r["normals"] != normals || r["surface"] != "torus") continue;
-      const std::string family = r["family"].get<std::string>();
-      if (family == "regular") se.points.emplace_back(r["mean_edge"].get<double>(), r["k1_rms"].get<double>());
-      if (r["resolution"] == finest && family.rfind("noise", 0) == 0)
-        sn.points.emplace_back(std::stod(family.substr(6)) / 100.0, r["k1_rms"].get<double>());
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    Series sr{est[k].label, colours[k % colours.size()], {}}, sj = sr, sn = sr;
+    for (const Json& r : results) {
+      if (r["estimator"] != est[k].label || r["surface"] != "torus") continue;
+      const std::string family = r["family"];
+      const double k1 = std::max(r["k1_rms"].get<double>(), 1e-9);
+      if (family == "regular") sr.points.emplace_back(r["mean_edge"].get<double>(), k1);
+      if (family == "jittered") sj.points.emplace_back(r["mean_edge"].get<double>(), k1);
+      if (r["level"] == finest && family.rfind("noise", 0) == 0)
+        sn.points.emplace_back(std::stod(family.substr(6)) / 100.0, k1);
       if (r["vertices_per_s_1"].get<double>() > 0) {
-        speed.emplace_back(std::string(label).append(", 1 thread"), r["vertices_per_s_1"].get<double>() / 1e6);
-        speed.emplace_back(std::string(label).append(", ").append(std::to_string(threads)).append(" threads"),
+        speed.emplace_back(est[k].label + ", 1 thread", r["vertices_per_s_1"].get<double>() / 1e6);
+        speed.emplace_back(est[k].label + ", " + std::to_string(threads) + " threads",
                            r["vertices_per_s_all"].get<double>() / 1e6);
       }
     }
-    std::sort(se.points.begin(), se.points.end());
-    std::sort(sn.points.begin(), sn.points.end());
-    byEdge.push_back(se);
-    byNoise.push_back(sn);
+    for (Series* s : {&sr, &sj, &sn}) std::sort(s->points.begin(), s->points.end());
+    regular.push_back(sr), jittered.push_back(sj), noise.push_back(sn);
   }
   writeLogLogPlot(dir / "error_vs_edge.png", "k1 RMS error / (1/r), regular torus", "mean edge length", "k1 RMS",
-                  byEdge);
+                  regular);
+  writeLogLogPlot(dir / "error_vs_edge_jittered.png", "k1 RMS error / (1/r), jittered torus", "mean edge length",
+                  "k1 RMS", jittered);
   writeLogLogPlot(dir / "error_vs_noise.png", "k1 RMS error / (1/r), torus with normal noise",
-                  "noise / mean edge length", "k1 RMS", byNoise);
-  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus", "million vertices per second", speed);
+                  "noise / mean edge length", "k1 RMS", noise);
+  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus (" + std::to_string(threads) + " threads)",
+               "million vertices per second (log scale)", speed, true);
+  std::cerr << "nprt: curvature-bench: rendering the horse with each estimator\n";
+  writeHorseMontage(dir / "horse_pencil_estimators.png", est, o.quick);
   writeText(dir / "results.csv", csv);
-  writeText(dir / "results.json", results.dump(2) + "\n");
-  writeText(dir / "table.md", md.str());
-  std::cout << md.str();
+  writeText(dir / "results.json", results.dump(1) + "\n");
+  const std::string md = tableMarkdown(results, est, finest, threads, o.quick);
+  writeText(dir / "table.md", md);
+  std::cout << md;
   return 0;
 }
 

@@ -86,25 +86,63 @@ void writeLogLogPlot(const std::filesystem::path& path, const std::string& title
 }
 
 void writeBarPlot(const std::filesystem::path& path, const std::string& title, const std::string& xLabel,
-                  const std::vector<std::pair<std::string, double>>& bars) {
-  double vmax = 0;
-  for (const auto& b : bars) vmax = std::max(vmax, b.second);
+                  const std::vector<std::pair<std::string, double>>& bars, bool logarithmic) {
+  double vmin = 1e300, vmax = 0;
+  for (const auto& b : bars)
+    if (b.second > 0) vmin = std::min(vmin, b.second), vmax = std::max(vmax, b.second);
   if (!(vmax > 0)) return;
-  const int left = 300, pw = kW - left - 60, barH = 26, h = kTop + static_cast<int>(bars.size()) * (barH + 10) + 70;
+  const int left = 300, pw = kW - left - 80, barH = 22, h = kTop + static_cast<int>(bars.size()) * (barH + 8) + 80;
+  // Log axis: from the decade below the smallest value to the one above the largest.
+  const int e0 = static_cast<int>(std::floor(std::log10(vmin))), e1 = static_cast<int>(std::ceil(std::log10(vmax)));
+  auto length = [&](double v) {
+    if (!(v > 0)) return 0;
+    return logarithmic ? static_cast<int>(pw * (std::log10(v) - e0) / std::max(1, e1 - e0))
+                       : static_cast<int>(pw * v / vmax);
+  };
   OIIO::ImageBuf img(OIIO::ImageSpec(kW, h, 3, OIIO::TypeDesc::UINT8));
   IBA::fill(img, {1.0F, 1.0F, 1.0F});
   text(img, kW / 2, 28, title, 20, IBA::TextAlignX::Center);
+  const int bottom = kTop + static_cast<int>(bars.size()) * (barH + 8);
+  if (logarithmic)
+    for (int e = e0; e <= e1; ++e) {
+      const int x = left + length(std::pow(10.0, e));
+      IBA::render_line(img, x, kTop - 5, x, bottom, kGrey);
+      text(img, x, bottom + 14, decade(e), 13, IBA::TextAlignX::Center);
+    }
   const float bar[3] = {0.25F, 0.45F, 0.75F};
   int y = kTop;
   for (const auto& [label, v] : bars) {
-    IBA::render_box(img, left, y, left + static_cast<int>(pw * v / vmax), y + barH, bar, true);
-    text(img, left - 8, y + barH / 2, label, 14, IBA::TextAlignX::Right);
+    IBA::render_box(img, left, y, left + length(v), y + barH, bar, true);
+    text(img, left - 8, y + barH / 2, label, 13, IBA::TextAlignX::Right);
     char b[32];
-    std::snprintf(b, sizeof b, "%.2f", v);
-    text(img, left + static_cast<int>(pw * v / vmax) + 6, y + barH / 2, b, 13);
-    y += barH + 10;
+    std::snprintf(b, sizeof b, v < 0.1 ? "%.3g" : "%.2f", v);
+    text(img, left + length(v) + 6, y + barH / 2, b, 12);
+    y += barH + 8;
   }
   text(img, left + pw / 2, h - 25, xLabel, 16, IBA::TextAlignX::Center);
+  save(img, path);
+}
+
+void writeMontage(const std::filesystem::path& path, const std::string& title, const std::vector<Tile>& tiles,
+                  int columns) {
+  if (tiles.empty()) return;
+  const int tw = tiles[0].image->width(), th = tiles[0].image->height(), label = 30, head = 50;
+  const int rows = (static_cast<int>(tiles.size()) + columns - 1) / columns;
+  const int w = columns * tw, h = head + rows * (th + label);
+  OIIO::ImageBuf img(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::UINT8));
+  IBA::fill(img, {1.0F, 1.0F, 1.0F});
+  text(img, w / 2, head / 2, title, 18, IBA::TextAlignX::Center);
+  for (std::size_t k = 0; k < tiles.size(); ++k) {
+    const raster::Framebuffer& fb = *tiles[k].image;
+    const int x0 = static_cast<int>(k % columns) * tw, y0 = head + static_cast<int>(k / columns) * (th + label);
+    text(img, x0 + tw / 2, y0 + label / 2, tiles[k].label, 15, IBA::TextAlignX::Center);
+    for (int y = 0; y < std::min(th, fb.height()); ++y)
+      for (int x = 0; x < std::min(tw, fb.width()); ++x) {
+        const raster::Rgba8 p = fb.colours()[static_cast<std::size_t>(fb.height() - 1 - y) * fb.width() + x];
+        const float rgb[3] = {p[0] / 255.0F, p[1] / 255.0F, p[2] / 255.0F}; // the framebuffer is bottom row first
+        img.setpixel(x0 + x, y0 + label + y, rgb, 3);
+      }
+  }
   save(img, path);
 }
 

@@ -2,6 +2,8 @@
 // Small plots as PNG with OpenImageIO's ImageBufAlgo (render_line, render_box, render_text;
 // DejaVu Sans from fonts-dejavu-core): log-log line charts and horizontal bar charts.
 
+#include "nprt/raster/framebuffer.hpp"
+
 #include <array>
 #include <filesystem>
 #include <string>
@@ -19,8 +21,17 @@ struct Series {
 void writeLogLogPlot(const std::filesystem::path& path, const std::string& title, const std::string& xLabel,
                      const std::string& yLabel, const std::vector<Series>& series);
 
-/// Horizontal bars (label, value) on a linear axis from 0.
+/// Horizontal bars (label, value) on a linear axis from 0, or on a log axis with decade grid
+/// lines (for values spanning decades, like estimator speeds).
 void writeBarPlot(const std::filesystem::path& path, const std::string& title, const std::string& xLabel,
-                  const std::vector<std::pair<std::string, double>>& bars);
+                  const std::vector<std::pair<std::string, double>>& bars, bool logarithmic = false);
+
+/// Images side by side, `columns` per row, each with its label above it, under a title.
+struct Tile {
+  std::string label;
+  const raster::Framebuffer* image;
+};
+void writeMontage(const std::filesystem::path& path, const std::string& title, const std::vector<Tile>& tiles,
+                  int columns);
 
 } // namespace nprt::app

@@ -95,22 +95,31 @@ TEST_CASE("nprt compare without OpenGL says why in one line and exits 1", "[cli]
   CHECK(std::count(out.begin(), out.end(), '\n') == 1);
 }
 
-TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN", "[cli]") {
+TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN, for every estimator", "[cli]") {
   const std::string out = std::string(NPRT_BINARY_DIR) + "/eight-curvature.csv";
-  REQUIRE(runNprt("curvature --mesh " + (nprt::test::sharedMeshes() / "eight.off").string() +
-                  " --normals max1999 --out " + out)
-              .status == 0);
-  std::ifstream f(out);
-  std::string line;
-  std::getline(f, line);
-  CHECK(line == "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid");
-  int rows = 0;
-  while (std::getline(f, line)) {
-    ++rows;
-    CHECK(line.find("nan") == std::string::npos);
-    CHECK(std::count(line.begin(), line.end(), ',') == 9);
+  for (const char* estimator : {"taubin1995", "rusinkiewicz2004", "meyer2003", "quadric --rings 3",
+                                "cgal-jet --degree 4 --rings 3", "normal-cycle --rings 2"}) {
+    INFO(estimator);
+    REQUIRE(runNprt("curvature --mesh " + (nprt::test::sharedMeshes() / "eight.off").string() + " --estimator " +
+                    estimator + " --normals max1999 --out " + out)
+                .status == 0);
+    std::ifstream f(out);
+    std::string line;
+    std::getline(f, line);
+    CHECK(line == "vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid");
+    int rows = 0, valid = 0;
+    while (std::getline(f, line)) {
+      ++rows;
+      CHECK(line.find("nan") == std::string::npos);
+      CHECK(std::count(line.begin(), line.end(), ',') == 9);
+      valid += line.back() == '1';
+    }
+    CHECK(rows == 315); // eight.off's vertices
+    CHECK(valid == 315);
   }
-  CHECK(rows == 315); // eight.off's vertices
+  // Out-of-range options: CLI11's one-line error, exit 2 (nothing written).
+  CHECK(runNprt("curvature --mesh eight --estimator cgal-jet --degree 5 --out " + out).status == 2);
+  CHECK(runNprt("curvature --mesh eight --estimator quadric --rings 0 --out " + out).status == 2);
 }
 
 TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]") {
@@ -119,13 +128,15 @@ TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]"
   std::ifstream csv(dir + "/results.csv");
   std::string header;
   std::getline(csv, header);
-  CHECK(header.rfind("estimator,normals,surface,family,resolution,vertices,mean_edge,k1_rms", 0) == 0);
-  int rows = 0;
-  for (std::string line; std::getline(csv, line);) ++rows;
-  CHECK(rows == 5 * 2 * 7); // estimators x resolutions x (surface, family) cases
+  CHECK(header.rfind("estimator,name,normals,rings,degree,surface,family,level,vertices,mean_edge", 0) == 0);
+  int rows = 0, nan = 0;
+  for (std::string line; std::getline(csv, line);) ++rows, nan += line.find("nan") != std::string::npos;
+  CHECK(rows == 9 * 6 * 2 * 6); // estimators x surfaces x levels x families
+  CHECK(nan == 0);
   const auto j = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
   CHECK(j.size() == static_cast<std::size_t>(rows));
   CHECK(std::ifstream(dir + "/table.md").good());
-  for (const char* plot : {"error_vs_edge.png", "error_vs_noise.png", "speed.png"})
+  for (const char* plot : {"error_vs_edge.png", "error_vs_edge_jittered.png", "error_vs_noise.png", "speed.png",
+                           "horse_pencil_estimators.png"})
     CHECK(std::filesystem::file_size(dir + "/" + plot) > 1000);
 }
