@@ -362,11 +362,21 @@ TEST_CASE("Normal cycle (Cohen-Steiner & Morvan 2003): cylinder, sphere, second 
 
 TEST_CASE("Every estimator by name: the registry, its options, the same conventions", "[preprocess][curvature]") {
   const TestSurface t = torus(3, 1, 48, 16, 0.2, 3);
+  // Skinny triangles (aspect 20:1 on a cylinder of 64 x 2 quads): users of other libraries report
+  // sign flips on convex regions and swapped k1 / k2 there.
+  const TestSurface skinny = cylinder(1, 4, 64, 2);
   for (std::string_view name : estimatorNames()) {
     INFO(name);
     const Curvature c = estimateCurvature(name, t.mesh.positions, t.mesh.triangles, {});
     checkConventions(c);
     for (std::size_t i = 0; i < c.k1.size(); ++i) CHECK(c.k1[i] > 0); // 1/r everywhere
+    checkRobustness([&](const Mesh& m) { return estimateCurvature(name, m.positions, m.triangles, {}); });
+    const Curvature k = estimateCurvature(name, skinny.mesh.positions, skinny.mesh.triangles, {});
+    checkConventions(k);
+    int wrong = 0;
+    for (std::size_t i = 0; i < k.k1.size(); ++i)
+      if (!skinny.boundary[i]) wrong += !(k.k1[i] > 0.5F && angleDeg(k.t1[i], skinny.t1[i]) < 10);
+    CHECK(wrong == 0);
   }
   CHECK_THROWS_AS(estimateCurvature("quadric", t.mesh.positions, t.mesh.triangles, {NormalWeighting::Area, 0}),
                   nprt::Error);
