@@ -206,8 +206,8 @@ void writeHorseMontage(const std::filesystem::path& path, const std::vector<Esti
   a.view = "90,10";
   a.style = "pencil";
   a.distance = 1.5F; // the torso, where the strokes' directions show
-  a.width = quick ? 240 : 640;
-  a.height = quick ? 180 : 480;
+  a.width = quick ? 240 : 480;
+  a.height = quick ? 180 : 360;
   try {
     (void)resolveMesh(a.mesh);
   } catch (const Error&) {

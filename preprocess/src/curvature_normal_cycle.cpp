@@ -36,25 +36,25 @@ Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector
   // carries half of it) and the unit direction.
   std::vector<double> area(nf), halfWeight(3 * nf);
   std::vector<V3> normal(nf), direction(3 * nf);
-  for (std::size_t f = 0; f < nf; ++f) {
+  tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
     const V3 x = glm::cross(p(triangles[f][1]) - p(triangles[f][0]), p(triangles[f][2]) - p(triangles[f][0]));
     const double len = glm::length(x);
     area[f] = len / 2;
     normal[f] = len > 0 ? x / len : V3(0);
-  }
-  for (Index h = 0; h < 3 * nf; ++h) {
+  });
+  tbb::parallel_for(Index{0}, static_cast<Index>(3 * nf), [&](Index h) {
     const V3 e = p(mesh.to(h)) - p(mesh.from(h));
     const double len = glm::length(e);
     direction[h] = len > 0 ? e / len : V3(0);
     const Index t = mesh.twin(h);
-    if (t == Connectivity::kNone || len == 0) continue;
+    if (t == Connectivity::kNone || len == 0) return;
     const V3 a = normal[Connectivity::face(h)], b = normal[Connectivity::face(t)];
     const double beta = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
     // Convex when the twin's far corner lies below this face's plane.
     const Index far = mesh.from(Connectivity::prev(t));
     const double sign = glm::dot(a, p(far) - p(mesh.from(h))) <= 0 ? 1.0 : -1.0;
     halfWeight[h] = sign * beta * len / 2;
-  }
+  });
 
   struct Scratch {
     KRing kring;
