@@ -17,6 +17,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
 set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
+# CTest first: CGAL's config declares option(BUILD_TESTING ... OFF), which would otherwise win on
+# a fresh configure and silently drop every test.
+include(CTest)
+
 include(cmake/nprt_options.cmake)
 include(cmake/nprt_dependencies.cmake)
 
@@ -27,7 +31,6 @@ add_subdirectory(reference)
 add_subdirectory(app)
 add_subdirectory(bench)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

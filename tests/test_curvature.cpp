@@ -235,6 +235,12 @@ TEST_CASE("Quadric fit: sphere, flipped winding, low valence, no NaN", "[preproc
     CHECK(c.k1[i] * 2 == Approx(1.0).margin(0.03)); // measured 2.3% at worst at this resolution
     CHECK(c.k2[i] * 2 == Approx(1.0).margin(0.03));
   }
+  const TestSurface cy = cylinder(1, 4, 48, 24);
+  const Curvature cc = quadricFit(cy.mesh.positions, cy.mesh.triangles, 2);
+  checkConventions(cc);
+  const Errors ec = errors(cy, cc);
+  CHECK(ec.k1Rms < 0.018); // measured 0.0163: a paraboloid, not a circle, over the 2-ring
+  CHECK(ec.t1P95 < 0.1);
   checkFlippedWinding(
       torus(3, 1, 48, 16, 0.2, 3), [](const Mesh& m) { return quadricFit(m.positions, m.triangles, 2); }, std::nullopt);
   // A tetrahedron: its 2-ring is still the 3 other vertices, fewer than the 5 a fit needs.
