@@ -160,6 +160,9 @@ void addCommands(CLI::App& app, Commands& c) {
       ->check(CLI::IsMember({"cpu", "gl"}))
       ->capture_default_str();
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
+  c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
+                          "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
+                          "pipeline, every primitive there with each stage's values");
   addCompare(app, c);
 
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");

@@ -47,7 +47,16 @@ struct RenderOptions {
   SceneArgs scene;
   std::string backend = "cpu";
   std::string out;
+  std::string debugPixel; ///< "X,Y" (image coordinates, top left origin): print that pixel's history
 };
+
+/// "X,Y" -> (X, Y); throws nprt::Error otherwise.
+std::pair<int, int> parsePixel(const std::string& text);
+/// Throws nprt::Error unless (x, y) is a pixel of the scene's image.
+void checkDebugPixel(const shading::Scene& scene, int x, int y);
+/// Prints the history of image pixel (x, y) through the CPU pipeline (debug_pixel.cpp) and
+/// checks that its replay ends as `full` (the CPU render of `scene`) has it; 1 if not.
+int debugPixel(const shading::Scene& scene, const raster::Framebuffer& full, int x, int y);
 
 struct CompareOptions {
   SceneArgs scene;

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 namespace nprt::app {
 
@@ -18,6 +19,9 @@ int runRender(const RenderOptions& o, int threads) {
   const LoadedScene loaded = loadScene(o.scene);
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
+  // Parsed first, so that a malformed value fails before the render.
+  const std::pair<int, int> pixel = o.debugPixel.empty() ? std::pair{0, 0} : parsePixel(o.debugPixel);
+  if (!o.debugPixel.empty()) checkDebugPixel(scene, pixel.first, pixel.second); // before anything is written
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
@@ -27,7 +31,14 @@ int runRender(const RenderOptions& o, int threads) {
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
             << o.backend << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
-  return 0;
+  if (o.debugPixel.empty()) return 0;
+  // The trace is the CPU pipeline's; with --backend gl, GL's pixel is printed beside it.
+  const int status = debugPixel(scene, gl ? shading::renderCpu(scene) : fb, pixel.first, pixel.second);
+  if (gl) {
+    const raster::Rgba8 c = fb.colours()[fb.index(pixel.first, scene.height - 1 - pixel.second)];
+    std::cout << "gl: colour (" << int(c[0]) << ", " << int(c[1]) << ", " << int(c[2]) << ", " << int(c[3]) << ")\n";
+  }
+  return status;
 }
 
 } // namespace nprt::app

@@ -140,3 +140,23 @@ TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]"
                            "horse_pencil_estimators.png"})
     CHECK(std::filesystem::file_size(dir + "/" + plot) > 1000);
 }
+
+TEST_CASE("nprt render --debug-pixel prints the pixel's history and checks it against the render", "[cli]") {
+  const std::string out = std::string(NPRT_BINARY_DIR) + "/debug-pixel.png";
+  const std::string scene = "render --mesh horse --up z --view 90,10 --style three-tone --width 160 --height 120 ";
+  const Run r = runNprt(scene + "--debug-pixel 80,60 --out " + out);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("nprt: pixel (80, 60) of the image = window (80, 59)") == 0);
+  CHECK(r.out.find("draw 0: three-tone triangles") != std::string::npos);
+  CHECK(r.out.find("edge functions at the centre") != std::string::npos);
+  CHECK(r.out.find("the same colour, depth and primitive id as the full render") != std::string::npos);
+  const std::string never = std::string(NPRT_BINARY_DIR) + "/debug-pixel-bad.png";
+  std::filesystem::remove(never);
+  for (const char* bad : {"80", "80,x", "160,0", "-1,5"}) {
+    INFO(bad);
+    const Run b = runNprt(scene + "--debug-pixel " + bad + " --out " + never, true);
+    CHECK(b.status == 1);
+    CHECK(b.out.find("nprt: error: --debug-pixel: expected") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(never)); // checked before the render: nothing written
+  }
+}

@@ -1,12 +1,14 @@
 // The styles: the hatch texture's construction, three-tone's three tones, pencil's monotone tone,
-// and lines drawn where the feature edges are.
+// lines drawn where the feature edges are, and the pixel trace of --debug-pixel.
 
 #include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/raster/trace.hpp"
 #include "nprt/shading/hatch_texture.hpp"
 #include "scene_support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <set>
 
 using namespace nprt;
@@ -91,4 +93,61 @@ TEST_CASE("Lines: boundary lines trace the open mesh's border; line colour only 
   std::size_t black = 0;
   for (const auto& c : fb.colours()) black += c == raster::Rgba8{0, 0, 0, 255};
   CHECK(black > 200); // a closed border line around the patch, 2 px wide
+}
+
+TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full render, each stage consistent",
+          "[shading][trace]") {
+  shading::SceneOptions o;
+  o.width = 160, o.height = 120;
+  o.style = shading::Style::Pencil;
+  o.silhouettes = o.creases = o.boundaries = true;
+  o.camera.up = shading::UpAxis::Z, o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+  const shading::Scene horse = shading::makeScene(sharedMesh("horse"), o);
+  const shading::Scene soup = soupScene(5, shading::Style::Normals, 96, 72, 400);
+  for (const shading::Scene* s : {&horse, &soup}) {
+    const raster::Framebuffer full = shading::renderCpu(*s);
+    Rng rng{17};
+    int replays = 0;
+    for (int k = 0; k < 120; ++k) {
+      raster::PixelTrace trace;
+      trace.x = static_cast<int>(rng.uniform(0, s->width)), trace.y = static_cast<int>(rng.uniform(0, s->height));
+      raster::Framebuffer replay(s->width, s->height, raster::DepthFormat::D24, true);
+      shading::renderCpu(*s, replay, &trace);
+      const std::size_t i = full.index(trace.x, trace.y);
+      INFO("pixel " << trace.x << ", " << trace.y);
+      CHECK(replay.colours()[i] == full.colours()[i]);
+      CHECK(replay.depthStorage()[i] == full.depthStorage()[i]);
+      CHECK(replay.primitiveIdStorage()[i] == full.primitiveIdStorage()[i]);
+      // Coverage is the edge functions' signs; the last fragment written is the pixel's final one.
+      const raster::TracedFragment* last = nullptr;
+      for (const raster::TracedFragment& f : trace.fragments) {
+        const bool inside = f.edge[0] >= 0 && f.edge[1] >= 0 && f.edge[2] >= 0 && f.edge[3] >= 0;
+        CHECK(f.covered == inside);
+        if (f.covered) CHECK(f.barycentric[0] + f.barycentric[1] + f.barycentric[2] == Approx(1).margin(1e-5));
+        if (f.kept) last = &f;
+      }
+      if (last) {
+        CHECK(last->written == full.colours()[i]);
+        CHECK(last->primitiveId == full.primitiveIdStorage()[i]);
+      }
+      ++replays;
+    }
+    CHECK(replays == 120);
+  }
+  // A pixel of a silhouette line: its last fragment written is the line's.
+  const raster::Framebuffer full = shading::renderCpu(horse);
+  std::size_t onLine = 0;
+  while (onLine < full.colours().size() && full.colours()[onLine] != raster::Rgba8{0, 0, 0, 255}) ++onLine;
+  REQUIRE(onLine < full.colours().size());
+  raster::PixelTrace trace;
+  trace.x = static_cast<int>(onLine % horse.width), trace.y = static_cast<int>(onLine / horse.width);
+  raster::Framebuffer replay(horse.width, horse.height, raster::DepthFormat::D24, true);
+  shading::renderCpu(horse, replay, &trace);
+  CHECK(trace.draws == 2);
+  REQUIRE_FALSE(trace.fragments.empty());
+  const auto last =
+      std::find_if(trace.fragments.rbegin(), trace.fragments.rend(), [](const auto& f) { return f.kept; });
+  REQUIRE(last != trace.fragments.rend());
+  CHECK(last->line);
+  CHECK(replay.colours()[onLine] == raster::Rgba8{0, 0, 0, 255});
 }

@@ -41,9 +41,10 @@ template <class Colour> struct LitShader : LitVertexStage {
   }
 };
 
-template <class Colour> void drawLit(raster::Framebuffer& fb, const Scene& s, Colour c) {
+template <class Colour>
+void drawLit(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state, Colour c) {
   LitShader<Colour> shader{{&s, Transforms(s)}, c};
-  raster::drawTriangles(fb, s.state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
 }
 
 /// Pencil: the lit varyings plus the three hatch coordinate sets (6).
@@ -81,12 +82,12 @@ struct LineShader {
   }
 };
 
-void drawSceneLines(raster::Framebuffer& fb, const Scene& s) {
+void drawSceneLines(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
   if (s.linePoints.empty()) return;
   std::vector<std::uint32_t> idx(s.linePoints.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
   const LineShader shader{&s, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
-  raster::drawLines(fb, s.lineState, shader, static_cast<std::uint32_t>(idx.size()), idx);
+  raster::drawLines(fb, state, shader, static_cast<std::uint32_t>(idx.size()), idx);
 }
 
 } // namespace
@@ -102,37 +103,39 @@ raster::Framebuffer renderCpu(const Scene& s) {
   return fb;
 }
 
-void renderCpu(const Scene& s, raster::Framebuffer& fb) {
+void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace) {
+  raster::DrawState mesh = s.state, lines = s.lineState;
+  mesh.trace = lines.trace = trace;
   const glm::vec4 bg = glm::clamp(s.background, 0.0F, 1.0F);
   fb.clear({raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)});
   using Q = raster::FragmentQuad<6>;
   switch (s.style) {
   case Style::Normals:
-    drawLit(fb, s, [](glm::vec3 n, glm::vec3, const Q&, int) { return glsl::normalsColour(n); });
+    drawLit(fb, s, mesh, [](glm::vec3 n, glm::vec3, const Q&, int) { return glsl::normalsColour(n); });
     break;
   case Style::Depth:
-    drawLit(fb, s, [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::depthColour(q.fragDepth[l]); });
+    drawLit(fb, s, mesh, [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::depthColour(q.fragDepth[l]); });
     break;
   case Style::PrimitiveId:
-    drawLit(fb, s, [](glm::vec3, glm::vec3, const Q& q, int) { return glsl::primitiveIdColour(q.primitiveId); });
+    drawLit(fb, s, mesh, [](glm::vec3, glm::vec3, const Q& q, int) { return glsl::primitiveIdColour(q.primitiveId); });
     break;
   case Style::Flat: {
     const glm::vec4 c(s.diffuse, 1.0F);
-    drawLit(fb, s, [c](glm::vec3, glm::vec3, const Q&, int) { return c; });
+    drawLit(fb, s, mesh, [c](glm::vec3, glm::vec3, const Q&, int) { return c; });
     break;
   }
   case Style::ThreeTone: {
     const glm::vec3 d = s.diffuse;
-    drawLit(fb, s, [d](glm::vec3 n, glm::vec3 l, const Q&, int) { return glsl::threeTone(n, l, d); });
+    drawLit(fb, s, mesh, [d](glm::vec3 n, glm::vec3 l, const Q&, int) { return glsl::threeTone(n, l, d); });
     break;
   }
   case Style::Pencil: {
     const PencilShader shader{{&s, Transforms(s)}, {s.hatchTexture.get(), s.hatchSampler}};
-    raster::drawTriangles(fb, s.state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+    raster::drawTriangles(fb, mesh, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
     break;
   }
   }
-  drawSceneLines(fb, s);
+  drawSceneLines(fb, s, lines);
 }
 
 } // namespace nprt::shading

@@ -105,6 +105,33 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
     }
   });
 
+  // Debugging: only the traced pixel, every primitive in submission order (trace.hpp).
+  if (state.trace) {
+    PixelTrace& tr = *state.trace;
+    const std::size_t first = tr.fragments.size();
+    const Tile pixel{tr.x, tr.y, tr.x + 1, tr.y + 1};
+    if (tr.x >= 0 && tr.y >= 0 && tr.x < vp.width && tr.y < vp.height)
+      for (std::size_t ch = 0; ch < chunks; ++ch)
+        for (const SetupTriangle<N>& s : setups[ch])
+          if (s.minX <= tr.x && tr.x <= s.maxX && s.minY <= tr.y && tr.y <= s.maxY)
+            rasterizeTriangle<Shader, true>(s, pixel, state, shader, fb, &tr);
+    for (std::size_t k = first; k < tr.fragments.size(); ++k) { // the primitive's own vertices
+      TracedFragment& f = tr.fragments[k];
+      f.line = topology == Topology::Lines;
+      f.vertexCount = static_cast<int>(perPrim);
+      const std::uint32_t* idx = &indices[perPrim * (f.primitiveId - state.primitiveIdBase)];
+      for (std::size_t v = 0; v < perPrim; ++v) {
+        f.vertex[v] = idx[v];
+        f.clip[v] = verts[idx[v]].position;
+        const WindowVertex w = toWindow(f.clip[v], vp);
+        f.window[v] = {w.x, w.y, w.z};
+        f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
+      }
+    }
+    ++tr.draws;
+    return;
+  }
+
   // 3. Binning.
   const int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
   auto& bins = buf.bins;

@@ -8,12 +8,14 @@
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
+#include "nprt/raster/trace.hpp"
 
 #include <glm/common.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace nprt::raster {
 
@@ -47,8 +49,11 @@ inline std::uint32_t depthValue(bool d32f, double z) {
   return bits;
 }
 
-template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& tile,
-                                               const DrawState& state, const Shader& shader, Framebuffer& fb) {
+/// kTrace: the tile is the one pixel of `trace`; every quad lane there is recorded (trace.hpp).
+/// The normal path compiles without a trace of it.
+template <class Shader, bool kTrace = false>
+void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& tile, const DrawState& state,
+                       const Shader& shader, Framebuffer& fb, PixelTrace* trace = nullptr) {
   constexpr int N = Shader::kVaryings;
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
   const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
@@ -80,6 +85,15 @@ template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVary
       }
       const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
       cover &= rowMask & colMask;
+      [[maybe_unused]] int traced = -1;                                    // the traced pixel's lane
+      [[maybe_unused]] std::conditional_t<kTrace, TracedFragment, Tile> f; // nothing to build without a trace
+      if constexpr (kTrace) {
+        traced = (trace->y - qy) * 2 + (trace->x - qx);
+        f.draw = trace->draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
+        for (int e = 0; e < 4; ++e) f.edge[e] = t.edge[e].c + t.edge[e].stepX * trace->x + t.edge[e].stepY * trace->y;
+        f.covered = (cover >> traced) & 1;
+        if (!f.covered) trace->fragments.push_back(f);
+      }
       if (!cover) continue;
 
       // Barycentrics at the four pixel centres (helper lanes too, for derivatives).
@@ -121,6 +135,18 @@ template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVary
       q.coverage = cover;
       glm::vec4 out[4];
       const std::uint8_t keep = shader.fragment(q, out) & pass;
+      if constexpr (kTrace) {
+        const int lane = traced;
+        const float p0 = l[0][lane] * t.invW[0], p1 = l[1][lane] * t.invW[1], p2 = l[2][lane] * t.invW[2];
+        const float inv = 1.0F / (p0 + p1 + p2);
+        f.barycentric = {l[0][lane], l[1][lane], l[2][lane]};
+        f.perspective = {p0 * inv, p1 * inv, p2 * inv};
+        for (int k = 0; k < N; ++k) f.varyings.push_back(q.varying[k][lane]);
+        f.z = zd[lane], f.depth = zv[lane], f.stored = depth[fb.index(trace->x, trace->y)];
+        f.depthPass = (pass >> lane) & 1;
+        f.shaded = out[lane];
+        f.kept = (keep >> lane) & 1;
+      }
       for (int lane = 0; lane < 4; ++lane) {
         if (!(keep & (1u << lane))) continue;
         const std::size_t i = fb.index(qx + (lane & 1), qy + (lane >> 1));
@@ -136,6 +162,10 @@ template <class Shader> void rasterizeTriangle(const SetupTriangle<Shader::kVary
           colour[i] = {toUnorm8(c.r), toUnorm8(c.g), toUnorm8(c.b), toUnorm8(c.a)};
         }
         if (writePrim) prim[i] = t.primitiveId;
+      }
+      if constexpr (kTrace) {
+        f.written = colour[fb.index(trace->x, trace->y)];
+        trace->fragments.push_back(std::move(f));
       }
     }
     for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edge[e].stepY;

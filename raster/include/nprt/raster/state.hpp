@@ -5,6 +5,8 @@
 
 namespace nprt::raster {
 
+struct PixelTrace;
+
 enum class CullMode { None, Back, Front };
 enum class DepthFunc { Less, LEqual, Always };
 
@@ -23,6 +25,9 @@ struct DrawState {
   float lineWidth = 1.0F;
   /// Added to the index of each primitive to give gl_PrimitiveID.
   std::uint32_t primitiveIdBase = 0;
+  /// Debugging (trace.hpp): when set, the draw touches only the pixel (trace->x, trace->y) and
+  /// records each of its fragments there.
+  PixelTrace* trace = nullptr;
 };
 
 } // namespace nprt::raster

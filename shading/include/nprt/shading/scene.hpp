@@ -83,7 +83,9 @@ raster::Rgba8 primitiveIdRgba8(std::uint32_t id);
 
 /// Renders with the CPU rasterizer: colour, D24 depth and primitive ids.
 raster::Framebuffer renderCpu(const Scene& scene);
-/// The same into an existing framebuffer of the scene's size (cleared first).
-void renderCpu(const Scene& scene, raster::Framebuffer& fb);
+/// The same into an existing framebuffer of the scene's size (cleared first). With a trace, only
+/// its pixel is rendered, every fragment there recorded (raster/trace.hpp): the same values at
+/// that pixel as the full render.
+void renderCpu(const Scene& scene, raster::Framebuffer& fb, raster::PixelTrace* trace = nullptr);
 
 } // namespace nprt::shading
