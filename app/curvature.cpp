@@ -6,6 +6,7 @@
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -25,6 +26,10 @@ int runCurvature(const CurvatureOptions& o) {
     csv += line;
   }
   writeText(o.out, csv);
+  const auto invalid = std::count(c.valid.begin(), c.valid.end(), std::uint8_t{0});
+  if (invalid > 0)
+    std::cerr << "nprt: " << invalid << " of " << c.k1.size()
+              << " vertices not estimated (valid = 0: too few neighbours for the fit, or a degenerate one-ring)\n";
   std::cerr << "nprt: curvature of " << path.string() << " (" << c.k1.size() << " vertices), " << o.estimator.name
             << ", " << preprocess::normalWeightingName(e.normals) << " normals -> " << o.out << '\n';
   return 0;
