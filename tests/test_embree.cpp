@@ -66,8 +66,9 @@ TEST_CASE("Line visibility: Embree ray casts agree with the depth buffer", "[emb
     INFO(mesh << ": " << st.visiblePieces << " of " << st.pieces << " pieces visible; line pixels IoU " << iou);
     CHECK(st.visiblePieces > 0);
     CHECK(st.visiblePieces < st.pieces);
-    // Measured 0.81 (horse), 0.84 (camel), 0.97 (fandisk), the same for tolerances from 1e-3 to
-    // 1e-2: the two methods differ where silhouettes graze the surface. A regression guard.
-    CHECK(iou > 0.78);
+    // Measured 0.967 (horse), 0.987 (camel), 0.982 (fandisk) with the mesh's polygon offset factor
+    // 1.5 x the line width (scene.cpp); 0.815 / 0.835 / 0.974 with factor 1, where the inner half
+    // of the 2-pixel silhouette lines failed the depth test. A regression guard.
+    CHECK(iou > 0.95);
   }
 }

@@ -59,7 +59,13 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
         s.linePoints.push_back(s.positions[fe.vertices[e][0]]);
         s.linePoints.push_back(s.positions[fe.vertices[e][1]]);
       }
-    s.state.offsetFactor = 1.0F, s.state.offsetUnits = 1.0F;
+    // The mesh is pushed back by glPolygonOffset(1.5 w, 1) for lines w pixels wide. The inner half
+    // of a wide silhouette line lies over front faces that, near the contour, rise towards the eye
+    // faster than one pixel's worth of slope: with factor 1 the depth test hid 19% of the horse's
+    // line pixels that Embree's ray casts of the centre line see (IoU 0.815, camel 0.835); with
+    // 1.5 w the two agree on 0.967 / 0.987 / 0.982 (horse, camel, fandisk; test_embree), and
+    // factors above it start to show lines through thin parts.
+    s.state.offsetFactor = 1.5F * o.lineWidth, s.state.offsetUnits = 1.0F;
     s.lineState.depthFunc = raster::DepthFunc::LEqual;
     s.lineState.depthWrite = false;
     s.lineState.lineWidth = o.lineWidth;

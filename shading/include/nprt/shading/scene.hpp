@@ -69,7 +69,7 @@ struct Scene {
   raster::Sampler hatchSampler;
 
   // Lines, drawn after the mesh: 2 model-space points per segment. Visibility by the depth buffer:
-  // the mesh is drawn with polygon offset (1, 1) and the lines with LEQUAL, no depth writes (as
+  // the mesh is drawn with polygon offset (1.5 x line width, 1) and the lines with LEQUAL, no depth writes (as
   // rtsc does); reference/line_visibility.hpp offers Embree ray casts instead.
   std::vector<glm::vec3> linePoints;
   raster::DrawState lineState;
