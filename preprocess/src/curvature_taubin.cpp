@@ -12,14 +12,26 @@ namespace nprt::preprocess {
 Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                      NormalWeighting weighting) {
   const std::size_t nv = positions.size();
-  Curvature c = unestimated(positions, triangles, weighting);
+  // With area-weighted normals (the report's choice) the normal is gathered per vertex below from
+  // the face cross products computed here for the weights anyway: the same sums in the same
+  // (increasing triangle) order as vertexNormals, so the same normals, without a serial pass.
+  const bool gatherNormals = weighting == NormalWeighting::Area;
+  Curvature c;
+  if (gatherNormals) {
+    c.normal.resize(nv), c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv);
+    c.valid.assign(nv, 0);
+  } else {
+    c = unestimated(positions, triangles, weighting);
+  }
   const VertexTriangles vt = vertexTriangles(nv, triangles);
+  std::vector<glm::dvec3> faceCross(triangles.size());
   std::vector<double> faceArea(triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
-      faceArea[f] = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
-                                                 glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
+      faceCross[f] = glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
+                                glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]]));
+      faceArea[f] = 0.5 * glm::length(faceCross[f]);
     }
   });
 
@@ -30,6 +42,11 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
     };
     std::vector<Neighbour> ring;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      if (gatherNormals) {
+        glm::dvec3 sum(0.0);
+        for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) sum += faceCross[vt.items[k]];
+        c.normal[i] = glm::dot(sum, sum) > 0 ? glm::vec3(glm::normalize(sum)) : glm::vec3(0, 0, 1);
+      }
       const glm::dvec3 n(c.normal[i]);
       const glm::dvec3 vi(positions[i]);
       // Step 3: w_ij proportional to the summed area of the triangles on edge ij.
@@ -48,28 +65,32 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       }
       double wsum = 0;
       for (const Neighbour& nb : ring) wsum += nb.w;
-      if (ring.size() < 2 || !(wsum > 0)) continue;
+      if (ring.size() < 2 || !(wsum > 0)) {
+        if (gatherNormals) tangentFrame(c.normal[i], c.t1[i], c.t2[i]); // the frame of an invalid vertex
+        continue;
+      }
 
-      // Steps 2 and 4: M = sum w_ij kappa_ij T_ij T_ij^T.
-      glm::dmat3 M(0.0);
+      // Step 5 first: the Householder reflection Q mapping E1 to +-n; its columns 2, 3 span the
+      // tangent plane, and only the minor of Q^T M Q on them is needed.
+      const glm::dvec3 e1(1, 0, 0);
+      const double lm = glm::length(e1 - n), lp = glm::length(e1 + n);
+      const glm::dvec3 W = lm > lp ? (e1 - n) / lm : (e1 + n) / lp;
+      const glm::dvec3 q2 = glm::dvec3(0, 1, 0) - 2.0 * W.y * W, q3 = glm::dvec3(0, 0, 1) - 2.0 * W.z * W;
+
+      // Steps 2 and 4: M = sum w_ij kappa_ij T_ij T_ij^T, accumulated directly as its minor
+      // m_ab = q_a^T M q_b = sum w_ij kappa_ij (T_ij . q_a)(T_ij . q_b) (M itself is never needed).
+      double m11 = 0, m12 = 0, m22 = 0;
       for (const Neighbour& nb : ring) {
         const glm::dvec3 d = glm::dvec3(positions[nb.v]) - vi;
         const double len2 = glm::dot(d, d);
         const glm::dvec3 tp = d - glm::dot(d, n) * n;
         const double tl = glm::length(tp);
         if (!(len2 > 0) || !(tl > 0)) continue;
-        const glm::dvec3 T = tp / tl;
         const double kappa = 2.0 * glm::dot(n, -d) / len2; // 2 n.(v_i - v_j) / |v_j - v_i|^2: convex positive
-        M += (nb.w / wsum) * kappa * glm::outerProduct(T, T);
+        const double a = glm::dot(tp, q2) / tl, b = glm::dot(tp, q3) / tl; // T_ij in the tangent frame
+        const double wk = (nb.w / wsum) * kappa;
+        m11 += wk * a * a, m12 += wk * a * b, m22 += wk * b * b;
       }
-
-      // Step 5: Householder reflection Q mapping E1 to +-n; its columns 2, 3 span the tangent plane.
-      const glm::dvec3 e1(1, 0, 0);
-      const double lm = glm::length(e1 - n), lp = glm::length(e1 + n);
-      const glm::dvec3 W = lm > lp ? (e1 - n) / lm : (e1 + n) / lp;
-      const glm::dmat3 Q = glm::dmat3(1.0) - 2.0 * glm::outerProduct(W, W);
-      const glm::dvec3 q2 = Q[1], q3 = Q[2];
-      const double m11 = glm::dot(q2, M * q2), m12 = glm::dot(q2, M * q3), m22 = glm::dot(q3, M * q3);
 
       // Step 6: Givens rotation diagonalising the minor, theta = atan2(2 m12, m11 - m22) / 2, with
       // cos and sin of theta from those of 2 theta by the half-angle formulas (no trigonometric
@@ -90,7 +111,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       // Step 7: principal curvatures from the eigenvalues, ordered k1 >= k2.
       double k1 = 3 * a11 - a22, k2 = 3 * a22 - a11;
       if (k1 < k2) std::swap(k1, k2), std::swap(d1, d2);
-      storeEstimate(c, i, k1, k2, d1);
+      if (!storeEstimate(c, i, k1, k2, d1) && gatherNormals) tangentFrame(c.normal[i], c.t1[i], c.t2[i]);
     }
   });
   return c;
