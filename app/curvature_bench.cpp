@@ -124,7 +124,9 @@ std::string tableMarkdown(const Json& results, const std::vector<Estimator>& est
         "x mean edge length. Seeded: the same tables on every run.\n";
   // The headline: CURVATURE.md's reference case.
   const std::string headline = "torus";
-  md << "\n## Headline: the jittered torus, " << (quick ? "3,072" : "12,288") << " vertices (CURVATURE.md's case)\n\n"
+  const Json* head = find(results, est[0].label, headline, "jittered", finest);
+  md << "\n## Headline: the jittered torus, " << (head ? (*head)["vertices"].get<std::size_t>() : 0)
+     << " vertices (CURVATURE.md's case at full size)\n\n"
      << "| estimator | k1 RMS | k2 RMS | T1 median | T1 p95 | T1 > 10 deg | M vertices/s, 1 thread | x " << kPeer
      << " |\n|---|---|---|---|---|---|---|---|\n";
   double peer = 0;

@@ -45,7 +45,9 @@ struct SceneOptions {
   // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
   float hatchScale = 1.0F;
   std::string estimator = "taubin1995"; ///< principal directions for the strokes (the report: Taubin)
-  preprocess::EstimatorOptions estimatorOptions{preprocess::NormalWeighting::Area}; ///< its normals, rings, degree
+  /// Its normals, rings and degree: area normals by default, the report's (and Taubin's) choice;
+  /// the other estimators want Max 1999 (preprocess::defaultNormalWeighting).
+  preprocess::EstimatorOptions estimatorOptions{preprocess::NormalWeighting::Area};
   std::uint64_t seed = 1;
   int hatchSize = 512, hatchLayers = 6;
 };
