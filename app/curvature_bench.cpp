@@ -126,7 +126,7 @@ std::string tableMarkdown(const Json& results, const std::vector<Estimator>& est
   const std::string headline = "torus";
   const Json* head = find(results, est[0].label, headline, "jittered", finest);
   md << "\n## Headline: the jittered torus, " << (head ? (*head)["vertices"].get<std::size_t>() : 0)
-     << " vertices (CURVATURE.md's case at full size)\n\n"
+     << " vertices (CURVATURE.md's case; 12,288 at the full run's finest level)\n\n"
      << "| estimator | k1 RMS | k2 RMS | T1 median | T1 p95 | T1 > 10 deg | M vertices/s, 1 thread | x " << kPeer
      << " |\n|---|---|---|---|---|---|---|---|\n";
   double peer = 0;
