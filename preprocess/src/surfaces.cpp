@@ -57,6 +57,42 @@ V3 anyTangent(const V3& n) {
   return glm::normalize(a - glm::dot(a, n) * n);
 }
 
+// A jittered grid must stay an embedding of the surface: where the jitter folds a triangle
+// (`folded` says so from the current offsets), the offsets of its corners are halved, round after
+// round, until no triangle is folded; at worst the regular grid comes back. Up to 0.3 grid steps
+// per parameter, two or three corners moving towards each other can cross an edge of a
+// right-angled grid triangle (altitude 1/sqrt 2 of a step).
+template <class Folded>
+void unfoldJitter(std::vector<glm::dvec2>& offset, const std::vector<Triangle>& triangles, Folded folded) {
+  std::vector<std::uint8_t> halve(offset.size());
+  for (int round = 0; round < 64; ++round) {
+    std::fill(halve.begin(), halve.end(), 0);
+    bool any = false;
+    for (const Triangle& t : triangles)
+      if (folded(t)) {
+        any = true;
+        for (Index v : t) halve[v] = 1;
+      }
+    if (!any) return;
+    for (std::size_t v = 0; v < offset.size(); ++v)
+      if (halve[v]) offset[v] *= 0.5;
+  }
+  std::fill(offset.begin(), offset.end(), glm::dvec2(0.0));
+}
+
+// Folded in a parameter plane: non-positive area, edges taken modulo the period of a closed axis.
+bool foldedInPlane(const Triangle& t, const std::vector<glm::dvec2>& grid, const std::vector<glm::dvec2>& offset,
+                   glm::dvec2 period) {
+  auto edge = [&](Index a, Index b) {
+    glm::dvec2 d = (grid[b] + offset[b]) - (grid[a] + offset[a]);
+    for (int k = 0; k < 2; ++k)
+      if (period[k] > 0) d[k] -= period[k] * std::round(d[k] / period[k]);
+    return d;
+  };
+  const glm::dvec2 e1 = edge(t[0], t[1]), e2 = edge(t[0], t[2]);
+  return e1.x * e2.y - e1.y * e2.x <= 0;
+}
+
 // RMS |k| over interior vertices: the scale of a surface without one radius (CURVATURE.md).
 float rmsCurvature(const TestSurface& s) {
   double sum = 0;
@@ -106,11 +142,18 @@ Mesh unitSphere(int levels, Sampling sampling, std::uint64_t seed) {
     grid.positions.assign(p.begin(), p.end());
     grid.triangles = f;
     const double step = meanEdgeLength(grid);
-    for (V3& q : p) {
-      const V3 a = anyTangent(q), b = glm::cross(q, a);
-      const double du = random.uniform(-1, 1), dv = random.uniform(-1, 1);
-      q = glm::normalize(q + kJitter * step * (du * a + dv * b));
-    }
+    std::vector<glm::dvec2> offset(p.size());
+    for (auto& o : offset) o.x = random.uniform(-1, 1), o.y = random.uniform(-1, 1);
+    const std::vector<V3> base = p;
+    auto moved = [&](Index v) {
+      const V3 a = anyTangent(base[v]), b = glm::cross(base[v], a);
+      return glm::normalize(base[v] + kJitter * step * (offset[v].x * a + offset[v].y * b));
+    };
+    unfoldJitter(offset, f, [&](const Triangle& t) { // folded: its normal points into the sphere
+      const V3 a = moved(t[0]), b = moved(t[1]), c = moved(t[2]);
+      return glm::dot(glm::cross(b - a, c - a), a + b + c) <= 0;
+    });
+    for (Index v = 0; v < p.size(); ++v) p[v] = moved(v);
   }
   for (const V3& q : p) m.positions.emplace_back(q);
   m.triangles = std::move(f);
@@ -147,17 +190,21 @@ TestSurface mongePatch(std::string name, int n, Sampling sampling, std::uint64_t
     }
     s.mesh.triangles = delaunayPlane(xy, 0, 0);
   } else {
+    std::vector<glm::dvec2> offset;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const bool edge = i == 0 || j == 0 || i == n - 1 || j == n - 1;
-        double x = -1 + step * i, y = -1 + step * j;
+        xy.emplace_back(-1 + step * i, -1 + step * j), onBoundary.push_back(edge);
+        offset.emplace_back(0.0, 0.0);
         if (sampling == Sampling::Jittered && !edge) {
-          x += kJitter * step * random.uniform(-1, 1);
-          y += kJitter * step * random.uniform(-1, 1);
+          offset.back().x = kJitter * step * random.uniform(-1, 1);
+          offset.back().y = kJitter * step * random.uniform(-1, 1);
         }
-        xy.emplace_back(x, y), onBoundary.push_back(edge);
       }
     gridTriangles(s.mesh, n, n, false, false);
+    unfoldJitter(offset, s.mesh.triangles,
+                 [&](const Triangle& t) { return foldedInPlane(t, xy, offset, glm::dvec2(0.0)); });
+    for (std::size_t k = 0; k < xy.size(); ++k) xy[k] += offset[k];
   }
   resize(s, xy.size());
   for (std::size_t k = 0; k < xy.size(); ++k) {
@@ -258,17 +305,21 @@ TestSurface cylinder(double r, double h, int around, int along, Sampling samplin
     for (const auto& q : uz) plane.emplace_back(r * q.x, q.y); // arc length around
     s.mesh.triangles = delaunayPlane(plane, 2 * kPi * r, 0);
   } else {
+    std::vector<glm::dvec2> offset;
     for (int j = 0; j <= along; ++j)
       for (int i = 0; i < around; ++i) {
         const bool rim = j == 0 || j == along;
-        double u = du * i, z = h * (static_cast<double>(j) / along - 0.5);
+        uz.emplace_back(du * i, h * (static_cast<double>(j) / along - 0.5)), onBoundary.push_back(rim);
+        offset.emplace_back(0.0, 0.0);
         if (sampling == Sampling::Jittered) {
-          u += kJitter * du * random.uniform(-1, 1);
-          if (!rim) z += kJitter * dz * random.uniform(-1, 1);
+          offset.back().x = kJitter * du * random.uniform(-1, 1);
+          if (!rim) offset.back().y = kJitter * dz * random.uniform(-1, 1);
         }
-        uz.emplace_back(u, z), onBoundary.push_back(rim);
       }
     gridTriangles(s.mesh, around, along + 1, true, false);
+    unfoldJitter(offset, s.mesh.triangles,
+                 [&](const Triangle& t) { return foldedInPlane(t, uz, offset, glm::dvec2(2 * kPi, 0.0)); });
+    for (std::size_t k = 0; k < uz.size(); ++k) uz[k] += offset[k];
   }
   resize(s, uz.size());
   for (std::size_t k = 0; k < uz.size(); ++k) {
@@ -312,11 +363,19 @@ TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64
   s.name = jitter > 0 ? "torus-jittered" : "torus";
   resize(s, static_cast<std::size_t>(nu) * nv);
   SplitMix64 random{seed};
+  std::vector<glm::dvec2> grid, offset; // in grid steps
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
+      grid.emplace_back(i, j);
       const double du = jitter * random.uniform(-1, 1), dv = jitter * random.uniform(-1, 1);
-      const double u = 2 * kPi * (i + du) / nu, v = 2 * kPi * (j + dv) / nv;
+      offset.emplace_back(du, dv);
+    }
+  gridTriangles(s.mesh, nu, nv, true, true);
+  unfoldJitter(offset, s.mesh.triangles, [&](const Triangle& t) { return foldedInPlane(t, grid, offset, {nu, nv}); });
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
       const std::size_t k = static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nu;
+      const double u = 2 * kPi * (i + offset[k].x) / nu, v = 2 * kPi * (j + offset[k].y) / nv;
       s.mesh.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
                                     r * std::sin(v));
       s.normal[k] = glm::vec3(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
@@ -327,7 +386,6 @@ TestSurface torus(double R, double r, int nu, int nv, double jitter, std::uint64
       s.k2[k] = static_cast<float>(std::cos(v) / (R + r * std::cos(v)));
       s.t2[k] = glm::cross(s.normal[k], s.t1[k]);
     }
-  gridTriangles(s.mesh, nu, nv, true, true);
   s.curvatureScale = static_cast<float>(1 / r);
   return s;
 }
