@@ -6,7 +6,8 @@
 //
 // Families (CURVATURE.md, "Metrics"), each seeded (SplitMix64) and the same on every platform:
 //   Regular    the surface's natural grid or subdivision;
-//   Jittered   every vertex moved on the surface by up to 0.3 of the grid step in each parameter;
+//   Jittered   every vertex moved on the surface by up to 0.3 of the grid step in each parameter
+//              (halved at the corners of a triangle it would fold, so the mesh stays an embedding);
 //   Irregular  as many random points (uniform in area where it matters), Delaunay-triangulated
 //              (in the parameter plane; the convex hull on a sphere), boundaries sampled evenly;
 //   noise      addNormalNoise on any of them.
