@@ -25,18 +25,27 @@ Connectivity::Connectivity(std::size_t vertexCount, const std::vector<Triangle>&
       vertexHalfEdge_(vertexCount, kNone), vertexFlags_(vertexCount, 0) {
   const auto nh = static_cast<Index>(twin_.size());
 
-  // Group half-edges by undirected edge: sort (min, max, h).
+  // Group half-edges by undirected edge, in the order (min, max, h): a counting sort by the
+  // smaller end vertex, then a sort of each vertex's few half-edges by the larger end (a full
+  // std::sort of all the keys took half of Meyer's and the normal cycle's time on the horse).
   struct Key {
     std::uint64_t edge;
     Index h;
   };
+  std::vector<Index> start(vertexCount + 1, 0);
+  for (Index h = 0; h < nh; ++h) ++start[std::min(from(h), to(h)) + 1];
+  for (std::size_t v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
   std::vector<Key> keys(nh);
-  for (Index h = 0; h < nh; ++h) {
-    const Index a = from(h), b = to(h);
-    keys[h] = {(std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), h};
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (Index h = 0; h < nh; ++h) { // increasing h within each bucket
+      const Index a = from(h), b = to(h);
+      keys[fill[std::min(a, b)]++] = {(std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), h};
+    }
   }
-  std::sort(keys.begin(), keys.end(),
-            [](const Key& x, const Key& y) { return x.edge != y.edge ? x.edge < y.edge : x.h < y.h; });
+  for (std::size_t v = 0; v < vertexCount; ++v)
+    std::stable_sort(keys.begin() + start[v], keys.begin() + start[v + 1],
+                     [](const Key& x, const Key& y) { return x.edge < y.edge; });
   for (std::size_t i = 0; i < keys.size();) {
     std::size_t j = i;
     while (j < keys.size() && keys[j].edge == keys[i].edge) ++j;
