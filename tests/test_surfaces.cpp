@@ -162,9 +162,12 @@ TEST_CASE("Sphere, cylinder and torus: every family is a mesh of the right topol
 
 TEST_CASE("The benchmark's meshes: every surface, family and level is a valid mesh of its topology",
           "[preprocess][surfaces]") {
-  const std::map<std::string_view, std::pair<int, std::size_t>> topology = {
-      {"sphere", {2, 0}}, {"ellipsoid", {2, 0}}, {"cylinder", {0, 2}}, {"torus", {0, 0}},
-      {"hyperbolic-paraboloid", {1, 1}}, {"monkey-saddle", {1, 1}}};
+  const std::map<std::string_view, std::pair<int, std::size_t>> topology = {{"sphere", {2, 0}},
+                                                                            {"ellipsoid", {2, 0}},
+                                                                            {"cylinder", {0, 2}},
+                                                                            {"torus", {0, 0}},
+                                                                            {"hyperbolic-paraboloid", {1, 1}},
+                                                                            {"monkey-saddle", {1, 1}}};
   for (std::string_view name : testSurfaceNames())
     for (int level = 0; level < 3; ++level)
       for (Sampling sampling : kAll) {
