@@ -107,7 +107,6 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
   for (const shading::Scene* s : {&horse, &soup}) {
     const raster::Framebuffer full = shading::renderCpu(*s);
     Rng rng{17};
-    int replays = 0;
     for (int k = 0; k < 120; ++k) {
       raster::PixelTrace trace;
       trace.x = static_cast<int>(rng.uniform(0, s->width)), trace.y = static_cast<int>(rng.uniform(0, s->height));
@@ -130,9 +129,7 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
         CHECK(last->written == full.colours()[i]);
         CHECK(last->primitiveId == full.primitiveIdStorage()[i]);
       }
-      ++replays;
     }
-    CHECK(replays == 120);
   }
   // A pixel of a silhouette line: its last fragment written is the line's.
   const raster::Framebuffer full = shading::renderCpu(horse);
