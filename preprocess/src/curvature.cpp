@@ -61,6 +61,15 @@ bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm:
   return true;
 }
 
+bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1, const glm::vec3& normal) {
+  if (!std::isfinite(normal.x) || !std::isfinite(normal.y) || !std::isfinite(normal.z)) return false;
+  const glm::vec3 vertexNormal = c.normal[i];
+  c.normal[i] = normal;
+  if (storeEstimate(c, i, k1, k2, d1)) return true;
+  c.normal[i] = vertexNormal; // invalid: the vertex normal and its frame stay
+  return false;
+}
+
 Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                       NormalWeighting weighting) {
   const std::size_t nv = positions.size();

@@ -51,11 +51,8 @@ Curvature cgalJetFitting(const std::vector<glm::vec3>& positions, const std::vec
       monge.comply_wrt_given_normal(Kernel::Vector_3(n.x, n.y, n.z));
       // The jet's own normal and directions (orthonormal, CGAL's): the frame of this estimate.
       const Kernel::Vector_3 jn = monge.normal_direction(), dmin = monge.minimal_principal_direction();
-      const glm::vec3 previous = c.normal[i];
-      c.normal[i] = glm::normalize(glm::vec3(jn.x(), jn.y(), jn.z()));
-      if (!storeEstimate(c, i, -monge.principal_curvatures(1), -monge.principal_curvatures(0),
-                         glm::dvec3(dmin.x(), dmin.y(), dmin.z())))
-        c.normal[i] = previous; // not finite: keep the vertex normal and its frame
+      storeEstimate(c, i, -monge.principal_curvatures(1), -monge.principal_curvatures(0),
+                    glm::dvec3(dmin.x(), dmin.y(), dmin.z()), glm::normalize(glm::vec3(jn.x(), jn.y(), jn.z())));
     }
   });
   return c;

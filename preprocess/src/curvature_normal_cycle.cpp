@@ -13,6 +13,7 @@
 
 #include "k_ring.hpp"
 #include "nprt/preprocess/connectivity.hpp"
+#include "symmetric2.hpp"
 
 #include <glm/glm.hpp>
 #include <tbb/blocked_range.h>
@@ -96,14 +97,9 @@ Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector
         return sum / A;
       };
       const double m11 = form(a, a), m12 = form(a, b), m22 = form(b, b);
-      const double mid = (m11 + m22) / 2, half = std::sqrt((m11 - m22) * (m11 - m22) / 4 + m12 * m12);
-      const double l1 = mid + half, l2 = mid - half;
-      // Eigenvector of l1 (the least-curved direction): the longer of its two forms.
-      const glm::dvec2 u(m12, l1 - m11), w(l1 - m22, m12);
-      glm::dvec2 e = glm::dot(u, u) > glm::dot(w, w) ? u : w;
-      if (!(glm::dot(e, e) > 0)) e = glm::dvec2(1, 0); // umbilic: any direction
-      const V3 least = e.x * a + e.y * b;
-      storeEstimate(c, i, l1, l2, glm::cross(n, least)); // T1 orthogonal to the least-curved edge direction
+      const Symmetric2Eigen eig = symmetricEigen2(m11, m12, m22); // e1: the least-curved direction
+      const V3 least = eig.e1.x * a + eig.e1.y * b;
+      storeEstimate(c, i, eig.l1, eig.l2, glm::cross(n, least)); // T1 orthogonal to the least-curved edge direction
     }
   });
   return c;

@@ -94,9 +94,7 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
       // The fitted surface's normal (-fx, -fy, 1) in the frame is the estimate's normal, and d1 is
       // tangent to it: projecting d1 into the vertex normal's plane instead would add that normal's
       // error to T1.
-      const glm::vec3 previous = c.normal[i];
-      c.normal[i] = glm::vec3(glm::normalize(n - fx * u - fy * v));
-      if (!storeEstimate(c, i, k1, k2, d1)) c.normal[i] = previous;
+      storeEstimate(c, i, k1, k2, d1, glm::vec3(glm::normalize(n - fx * u - fy * v)));
     }
   });
   return c;

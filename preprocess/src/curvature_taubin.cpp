@@ -12,26 +12,14 @@ namespace nprt::preprocess {
 Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                      NormalWeighting weighting) {
   const std::size_t nv = positions.size();
-  // With area-weighted normals (the report's choice) the normal is gathered per vertex below from
-  // the face cross products computed here for the weights anyway: the same sums in the same
-  // (increasing triangle) order as vertexNormals, so the same normals, without a serial pass.
-  const bool gatherNormals = weighting == NormalWeighting::Area;
-  Curvature c;
-  if (gatherNormals) {
-    c.normal.resize(nv), c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv);
-    c.valid.assign(nv, 0);
-  } else {
-    c = unestimated(positions, triangles, weighting);
-  }
+  Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
-  std::vector<glm::dvec3> faceCross(triangles.size());
   std::vector<double> faceArea(triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
-      faceCross[f] = glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
-                                glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]]));
-      faceArea[f] = 0.5 * glm::length(faceCross[f]);
+      faceArea[f] = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
+                                                 glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
     }
   });
 
@@ -42,11 +30,6 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
     };
     std::vector<Neighbour> ring;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      if (gatherNormals) {
-        glm::dvec3 sum(0.0);
-        for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) sum += faceCross[vt.items[k]];
-        c.normal[i] = glm::dot(sum, sum) > 0 ? glm::vec3(glm::normalize(sum)) : glm::vec3(0, 0, 1);
-      }
       const glm::dvec3 n(c.normal[i]);
       const glm::dvec3 vi(positions[i]);
       // Step 3: w_ij proportional to the summed area of the triangles on edge ij.
@@ -65,10 +48,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       }
       double wsum = 0;
       for (const Neighbour& nb : ring) wsum += nb.w;
-      if (ring.size() < 2 || !(wsum > 0)) {
-        if (gatherNormals) tangentFrame(c.normal[i], c.t1[i], c.t2[i]); // the frame of an invalid vertex
-        continue;
-      }
+      if (ring.size() < 2 || !(wsum > 0)) continue;
 
       // Step 5 first: the Householder reflection Q mapping E1 to +-n; its columns 2, 3 span the
       // tangent plane, and only the minor of Q^T M Q on them is needed.
@@ -111,7 +91,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
       // Step 7: principal curvatures from the eigenvalues, ordered k1 >= k2.
       double k1 = 3 * a11 - a22, k2 = 3 * a22 - a11;
       if (k1 < k2) std::swap(k1, k2), std::swap(d1, d2);
-      if (!storeEstimate(c, i, k1, k2, d1) && gatherNormals) tangentFrame(c.normal[i], c.t1[i], c.t2[i]);
+      storeEstimate(c, i, k1, k2, d1);
     }
   });
   return c;

@@ -3,6 +3,7 @@
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/random.hpp"
+#include "symmetric2.hpp"
 #include "triangulate.hpp"
 
 #include <glm/glm.hpp>
@@ -41,15 +42,12 @@ void gridTriangles(Mesh& m, int ni, int nj, bool wrapI, bool wrapJ) {
 // [[p, q], [q, r]] of k(t) in the orthonormal tangent frame (e1, e2) of the unit normal n.
 void storePrincipal(TestSurface& s, std::size_t k, const V3& n, const V3& e1, const V3& e2, double p, double q,
                     double r) {
-  const double mid = (p + r) / 2, half = std::sqrt((p - r) * (p - r) / 4 + q * q);
-  const glm::dvec2 u(q, mid + half - p), w(mid + half - r, q); // the eigenvector of k1, two forms
-  glm::dvec2 e = glm::dot(u, u) > glm::dot(w, w) ? u : w;
-  if (!(glm::dot(e, e) > 0)) e = glm::dvec2(1, 0);
-  const V3 t1 = glm::normalize(e.x * e1 + e.y * e2);
+  const Symmetric2Eigen eig = symmetricEigen2(p, q, r);
+  const V3 t1 = glm::normalize(eig.e1.x * e1 + eig.e1.y * e2);
   s.normal[k] = glm::vec3(n);
-  s.k1[k] = static_cast<float>(mid + half), s.k2[k] = static_cast<float>(mid - half);
+  s.k1[k] = static_cast<float>(eig.l1), s.k2[k] = static_cast<float>(eig.l2);
   s.t1[k] = glm::vec3(t1), s.t2[k] = glm::vec3(glm::cross(n, t1));
-  s.umbilic[k] = half <= 1e-9 * (std::abs(mid) + 1e-12);
+  s.umbilic[k] = eig.half <= 1e-9 * (std::abs((p + r) / 2) + 1e-12);
 }
 
 V3 anyTangent(const V3& n) {

@@ -97,5 +97,8 @@ Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector
 /// T2 = n x T1 (right-handed); false (and nothing stored: the vertex stays invalid) when any
 /// value is not finite or d1 vanishes.
 bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1);
+/// The same for an estimator that fits its own normal (quadric, CGAL's jet): that unit normal
+/// replaces the vertex normal, with the rest, only when every value is finite.
+bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1, const glm::vec3& normal);
 
 } // namespace nprt::preprocess

@@ -49,6 +49,8 @@ inline std::uint32_t depthValue(bool d32f, double z) {
   return bits;
 }
 
+struct NoTrace {};
+
 /// kTrace: the tile is the one pixel of `trace`; every quad lane there is recorded (trace.hpp).
 /// The normal path compiles without a trace of it.
 template <class Shader, bool kTrace = false>
@@ -85,8 +87,8 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
       }
       const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
       cover &= rowMask & colMask;
-      [[maybe_unused]] int traced = -1;                                    // the traced pixel's lane
-      [[maybe_unused]] std::conditional_t<kTrace, TracedFragment, Tile> f; // nothing to build without a trace
+      [[maybe_unused]] int traced = -1;                                       // the traced pixel's lane
+      [[maybe_unused]] std::conditional_t<kTrace, TracedFragment, NoTrace> f; // nothing to build without a trace
       if constexpr (kTrace) {
         traced = (trace->y - qy) * 2 + (trace->x - qx);
         f.draw = trace->draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
