@@ -30,3 +30,7 @@ nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
 nprt_test(test_shading shading test_shading.cpp)
 target_link_libraries(test_shading PRIVATE nprt::shading)
+
+# Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.
+nprt_test(test_reliability reliability test_reliability.cpp)
+target_link_libraries(test_reliability PRIVATE nprt::preprocess)

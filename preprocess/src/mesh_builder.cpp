@@ -14,6 +14,15 @@ void MeshBuilder::vertex(double x, double y, double z, std::size_t line) {
     throw FileError(mesh_.source, line,
                     "expected finite vertex coordinates (single precision), vertex " +
                         std::to_string(mesh_.positions.size()));
+  // Subnormal coordinates lose precision in every product (a face normal of 1e-42 sized edges is
+  // 0 or denormal): curvature came out -inf, marked valid. Refused rather than flushed, since
+  // flushing to zero would silently collapse the mesh.
+  for (int c = 0; c < 3; ++c)
+    if (std::fpclassify(p[c]) == FP_SUBNORMAL)
+      throw FileError(mesh_.source, line,
+                      "expected vertex coordinates that are zero or normal single-precision numbers (magnitude >= "
+                      "1.18e-38), vertex " +
+                          std::to_string(mesh_.positions.size()));
   mesh_.positions.push_back(p);
 }
 

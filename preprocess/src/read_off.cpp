@@ -38,7 +38,7 @@ Mesh readOff(std::string_view bytes, const std::string& file) {
   // Nothing is reserved from the counts, so memory stays bounded by the file's size anyway; this
   // only says early and clearly that the counts are impossible (every line takes 2 bytes or more).
   const std::size_t room = in.remaining() + 1;
-  if (static_cast<double>(nv + nf) * 2 > static_cast<double>(room))
+  if ((static_cast<double>(nv) + static_cast<double>(nf)) * 2 > static_cast<double>(room)) // no int64 overflow
     in.fail("the header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
             " faces, more than the remaining " + std::to_string(room) + " bytes can hold");
 

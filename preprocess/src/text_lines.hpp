@@ -39,6 +39,8 @@ public:
   const std::vector<std::string_view>& tokens() const { return tokens_; }
   std::size_t line() const { return lineNo_; }
   const std::string& file() const { return file_; }
+  /// Byte offset of the line after the current one (may pass the end by one).
+  std::size_t offset() const { return pos_; }
   /// Bytes not yet read: a bound on how many more lines can follow.
   std::size_t remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
 
