@@ -34,3 +34,14 @@ target_link_libraries(test_shading PRIVATE nprt::shading)
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.
 nprt_test(test_reliability reliability test_reliability.cpp)
 target_link_libraries(test_reliability PRIVATE nprt::preprocess)
+
+# Hashes of every style's buffers on three meshes, two sizes, three views: output that speed work
+# and refactoring must not change, at several thread counts (a regression guard).
+add_executable(nprt_render_hashes render_hashes.cpp)
+target_link_libraries(nprt_render_hashes PRIVATE nprt_options nprt::shading TBB::tbb)
+target_compile_definitions(nprt_render_hashes PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(threads 1 2 3 7)
+  add_test(NAME "render hashes unchanged, ${threads} threads"
+           COMMAND nprt_render_hashes --threads ${threads} --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/render_hashes.txt)
+  set_tests_properties("render hashes unchanged, ${threads} threads" PROPERTIES LABELS "raster;golden")
+endforeach()
