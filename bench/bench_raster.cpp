@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -52,8 +53,9 @@ std::string cpuModel() {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string meshName = "horse", jsonPath;
+  std::string meshName = "horse", jsonPath, only;
   int frames = 15;
+  bool noGl = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--mesh"))
       meshName = argv[i + 1];
@@ -61,6 +63,10 @@ int main(int argc, char** argv) {
       frames = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--json"))
       jsonPath = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--pass"))
+      only = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--gl"))
+      noGl = !std::strcmp(argv[i + 1], "no");
   }
   const preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
   const int maxThreads = static_cast<int>(std::thread::hardware_concurrency());
@@ -71,7 +77,9 @@ int main(int argc, char** argv) {
   };
   const Pass passes[] = {{"depth-only", shading::Style::Flat, false},
                          {"flat", shading::Style::Flat, true},
-                         {"normals", shading::Style::Normals, true}};
+                         {"normals", shading::Style::Normals, true},
+                         {"three-tone", shading::Style::ThreeTone, true},
+                         {"pencil", shading::Style::Pencil, true}};
   auto sceneFor = [&](const Pass& p) {
     shading::SceneOptions o;
     o.width = 1920, o.height = 1080;
@@ -87,6 +95,7 @@ int main(int argc, char** argv) {
   std::map<std::pair<std::string, int>, double> glMs;
   std::string glRenderer = "none";
   for (int threads : {1, maxThreads}) {
+    if (noGl) break;
     int fd[2];
     if (pipe(fd) != 0) break;
     const pid_t pid = fork();
@@ -143,11 +152,18 @@ int main(int argc, char** argv) {
   report["peer"] = glRenderer;
   std::cout << "| pass | threads | nprt CPU ms/frame | llvmpipe ms/frame | llvmpipe / nprt |\n|---|---|---|---|---|\n";
   for (const Pass& p : passes) {
+    if (!only.empty() && only != p.name) continue;
     const shading::Scene scene = sceneFor(p);
     for (int threads : {1, maxThreads}) {
       tbb::task_arena arena(threads);
       raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
       const double ms = medianMs(frames, [&] { arena.execute([&] { shading::renderCpu(scene, fb); }); });
+      raster::DrawStats st;
+      for (int f = 0; f < frames; ++f) arena.execute([&] { shading::renderCpu(scene, fb, nullptr, &st); });
+      std::printf("  vertex %.2f setup %.2f raster %.2f | frags %.0f passed %.0f shaded %.0f setUp %.0f binned %.0f\n",
+                  st.vertexMs / frames, st.setupMs / frames, st.rasterMs / frames, double(st.fragments) / frames,
+                  double(st.depthPassed) / frames, double(st.shaded) / frames, double(st.setUp) / frames,
+                  double(st.binned) / frames);
       const auto it = glMs.find({p.name, threads});
       const double gl = it == glMs.end() ? 0.0 : it->second;
       std::cout << "| " << p.name << " | " << threads << " | " << ms << " | " << (gl > 0 ? std::to_string(gl) : "-")

@@ -32,6 +32,7 @@ struct LitVertexStage {
 
 template <class Colour> struct LitShader : LitVertexStage {
   static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
   Colour colour;
   std::uint8_t fragment(const raster::FragmentQuad<6>& q, glm::vec4 (&out)[4]) const {
     for (int l = 0; l < 4; ++l)
@@ -51,6 +52,7 @@ void drawLit(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& s
 struct PencilShader {
   static constexpr int kVaryings = 12;
   static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
   LitVertexStage lit;
   glsl::sampler3D hatch;
   void vertex(std::uint32_t i, glm::vec4& glPosition, float* v) const {
@@ -70,6 +72,7 @@ struct PencilShader {
 struct LineShader {
   static constexpr int kVaryings = 0;
   static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
   const Scene* scene;
   glm::mat4 mvp;
   glm::vec4 colour;
@@ -103,11 +106,14 @@ raster::Framebuffer renderCpu(const Scene& s) {
   return fb;
 }
 
-void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace) {
+void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
   raster::DrawState mesh = s.state, lines = s.lineState;
   mesh.trace = lines.trace = trace;
+  mesh.stats = lines.stats = stats;
   const glm::vec4 bg = glm::clamp(s.background, 0.0F, 1.0F);
-  fb.clear({raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)});
+  const raster::ClearValues clear{
+      {raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)}};
+  mesh.clear = &clear; // the mesh's draw clears each tile before rasterizing it
   using Q = raster::FragmentQuad<6>;
   switch (s.style) {
   case Style::Normals:
@@ -117,7 +123,8 @@ void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trac
     drawLit(fb, s, mesh, [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::depthColour(q.fragDepth[l]); });
     break;
   case Style::PrimitiveId:
-    drawLit(fb, s, mesh, [](glm::vec3, glm::vec3, const Q& q, int) { return glsl::primitiveIdColour(q.primitiveId); });
+    drawLit(fb, s, mesh,
+            [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::primitiveIdColour(q.primitiveId[l]); });
     break;
   case Style::Flat: {
     const glm::vec4 c(s.diffuse, 1.0F);

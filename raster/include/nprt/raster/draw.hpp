@@ -1,13 +1,16 @@
 #pragma once
 // glDrawElements(GL_TRIANGLES / GL_LINES) on the CPU: the pipeline, stage by stage.
-//   1. vertex stage     every vertex once, in parallel (a pure function of the vertex id)
-//   2. primitive stage  chunks of primitives in parallel: clip (clip.hpp), set up (setup.hpp);
-//                       chunk results are concatenated in submission order
-//   3. binning          each set-up primitive into the 64x64 tiles its bounding box touches, in order
-//   4. rasterization    tiles in parallel; within a tile, triangles in submission order
-//                       (rasterize.hpp)
+//   1. vertex stage     every vertex once, in parallel (a pure function of the vertex id), then its
+//                       perspective division, viewport transform and snapping (setup.hpp), once
+//   2. primitive stage  chunks of primitives in parallel: clip (clip.hpp), set up (setup.hpp), and
+//                       bin into the 64x64 tiles each one's bounds touch, per chunk
+//   3. rasterization    tiles in parallel; within a tile, primitives in submission order (chunk by
+//                       chunk, in order within each): through a visibility buffer where the shader
+//                       allows it (visibility.hpp), else fragment by fragment (rasterize.hpp)
 // Every pixel is written by one tile, and within it in submission order, so the image is
 // bit-identical for every thread count and every run (ARCHITECTURE.md, "Threads and determinism").
+// A clear given in DrawState is done by each tile just before it rasterizes (llvmpipe bins the
+// clear as a tile command too, lp_rast_clear_color): the tile's memory is written once, hot.
 
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/framebuffer.hpp"
@@ -15,25 +18,31 @@
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
 #include "nprt/raster/state.hpp"
+#include "nprt/raster/stats.hpp"
+#include "nprt/raster/visibility.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <bit>
+#include <chrono>
 #include <span>
 #include <vector>
 
 namespace nprt::raster {
-
-inline constexpr int kTileSize = 64;
 
 /// The buffers of a draw call, kept between calls (per thread and varying count) so that a frame
 /// allocates nothing once warm: fresh pages cost more than the rasterization itself (measured on
 /// this machine: 30% of a frame in the kernel's page-fault path before this).
 template <int N> struct DrawBuffers {
   std::vector<ClipVertex<N>> verts;
+  std::vector<ProjectedVertex> projected;
   std::vector<std::uint32_t> outcodes;
-  std::vector<std::vector<SetupTriangle<N>>> setups;      ///< per chunk of primitives
-  std::vector<std::vector<const SetupTriangle<N>*>> bins; ///< per tile
+  struct Chunk {
+    std::vector<SetupTriangle<N>> setups;
+    std::vector<std::vector<std::uint32_t>> bins; ///< per tile: indices into setups, in order
+  };
+  std::vector<Chunk> chunks;
 
   static DrawBuffers& forThisThread() {
     thread_local DrawBuffers buffers;
@@ -41,7 +50,60 @@ template <int N> struct DrawBuffers {
   }
 };
 
+/// Per-thread list of one tile's primitives, gathered from the chunks' bins.
+template <int N> std::vector<const SetupTriangle<N>*>& tilePrimitives() {
+  thread_local std::vector<const SetupTriangle<N>*> list;
+  return list;
+}
+
 enum class Topology { Triangles, Lines };
+
+namespace detail {
+
+/// Clears the tile's pixels to the DrawState's clear values.
+inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c) {
+  const std::uint32_t depth =
+      fb.depthFormat() == DepthFormat::D24 ? depthToD24(c.depth) : std::bit_cast<std::uint32_t>(c.depth);
+  const bool prim = fb.hasPrimitiveIds();
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    const std::size_t row = fb.index(tile.x0, y), n = static_cast<std::size_t>(tile.x1 - tile.x0);
+    std::fill_n(fb.colours().data() + row, n, c.colour);
+    std::fill_n(fb.depthStorage().data() + row, n, depth);
+    if (prim) std::fill_n(fb.primitiveIdStorage().data() + row, n, kNoPrimitive);
+  }
+}
+
+/// The pixel trace (trace.hpp): only its pixel, every primitive in submission order.
+template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state, const Shader& shader,
+                                        Topology topology, std::span<const std::uint32_t> indices,
+                                        const DrawBuffers<Shader::kVaryings>& buf, std::size_t chunkCount,
+                                        const Viewport& vp) {
+  PixelTrace& tr = *state.trace;
+  const std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
+  const std::size_t first = tr.fragments.size();
+  const Tile pixel{tr.x, tr.y, tr.x + 1, tr.y + 1};
+  if (tr.x >= 0 && tr.y >= 0 && tr.x < vp.width && tr.y < vp.height)
+    for (std::size_t ch = 0; ch < chunkCount; ++ch)
+      for (const auto& s : buf.chunks[ch].setups)
+        if (s.minX <= tr.x && tr.x <= s.maxX && s.minY <= tr.y && tr.y <= s.maxY)
+          rasterizeTriangle<Shader, true>(s, pixel, state, shader, fb, &tr);
+  for (std::size_t k = first; k < tr.fragments.size(); ++k) { // the primitive's own vertices
+    TracedFragment& f = tr.fragments[k];
+    f.line = topology == Topology::Lines;
+    f.vertexCount = static_cast<int>(perPrim);
+    const std::uint32_t* idx = &indices[perPrim * (f.primitiveId - state.primitiveIdBase)];
+    for (std::size_t v = 0; v < perPrim; ++v) {
+      f.vertex[v] = idx[v];
+      f.clip[v] = buf.verts[idx[v]].position;
+      const WindowVertex w = toWindow(f.clip[v], vp);
+      f.window[v] = {w.x, w.y, w.z};
+      f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
+    }
+  }
+  ++tr.draws;
+}
+
+} // namespace detail
 
 /// glDrawElements(GL_TRIANGLES or GL_LINES, indices) with `shader` over vertices 0..vertexCount-1.
 /// An index out of range drops its primitive (GL leaves the result undefined).
@@ -49,38 +111,73 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
                                   std::uint32_t vertexCount, std::span<const std::uint32_t> indices) {
   constexpr int N = Shader::kVaryings;
   using Vertex = ClipVertex<N>;
+  using Clock = std::chrono::steady_clock;
   const Viewport vp{0, 0, fb.width(), fb.height()};
   const ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
   const std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
+  DrawStats* stats = state.stats;
+  auto lap = [stats, t = Clock::now()](double DrawStats::*field) mutable {
+    if (!stats) return;
+    const auto now = Clock::now();
+    stats->*field += std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+  };
 
   DrawBuffers<N>& buf = DrawBuffers<N>::forThisThread();
   auto& verts = buf.verts;
+  auto& projected = buf.projected;
   auto& outcodes = buf.outcodes;
   verts.resize(vertexCount);
+  projected.resize(vertexCount);
   outcodes.resize(vertexCount);
 
-  // 1. Vertex stage.
+  // 1. Vertex stage; vertices inside every clip plane are projected here, once.
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, vertexCount, 1024), [&](const auto& r) {
     for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
       shader.vertex(i, verts[i].position, verts[i].varying.data());
       outcodes[i] = planes.outcode(verts[i].position);
+      if (!outcodes[i]) projected[i] = project(verts[i].position, vp);
     }
   });
+  lap(&DrawStats::vertexMs);
 
-  // 2. Primitive stage, in chunks whose outputs keep submission order.
+  // 2. Primitive stage and binning, in chunks whose outputs keep submission order.
+  const int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
+  const std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
   const std::size_t primCount = indices.size() / perPrim;
-  constexpr std::size_t kChunk = 2048;
-  const std::size_t chunks = (primCount + kChunk - 1) / kChunk;
-  auto& setups = buf.setups;
-  if (setups.size() < chunks) setups.resize(chunks);
-  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
-    auto& out = setups[ch];
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunkCount = (primCount + kChunk - 1) / kChunk;
+  if (buf.chunks.size() < chunkCount) buf.chunks.resize(chunkCount);
+  const bool binning = !state.trace;
+  tbb::parallel_for(std::size_t{0}, chunkCount, [&](std::size_t ch) {
+    auto& out = buf.chunks[ch].setups;
+    auto& bins = buf.chunks[ch].bins;
     out.clear();
+    if (bins.size() < tileCount) bins.resize(tileCount);
+    for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
     const std::size_t end = std::min(primCount, (ch + 1) * kChunk);
-    SetupTriangle<N> s;
+    // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
+    auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
+    auto emit = [&](bool accepted) {
+      if (!accepted) {
+        out.pop_back();
+        return;
+      }
+      const SetupTriangle<N>& s = out.back();
+      if (binning)
+        for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
+          for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
+            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
+    };
     for (std::size_t t = ch * kChunk; t < end; ++t) {
       const std::uint32_t* idx = &indices[perPrim * t];
+      if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
+        for (std::size_t k = 0; k < perPrim; ++k)
+          if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
+            __builtin_prefetch(&verts[i]);
+            __builtin_prefetch(&projected[i]);
+          }
       bool valid = true;
       std::uint32_t all = ~0u, any = 0;
       for (std::size_t k = 0; k < perPrim; ++k) {
@@ -94,63 +191,62 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
       if (topology == Topology::Lines) {
         Vertex a = verts[idx[0]], b = verts[idx[1]];
         if (any && !clipLine(a, b, any, planes)) continue;
-        if (setupLine(a, b, vp, state, d32f, primId, s)) out.push_back(s);
+        emit(setupLine(a, b, vp, state, d32f, primId, next()));
       } else if (!any) {
-        if (setupTriangle(verts[idx[0]], verts[idx[1]], verts[idx[2]], vp, state, d32f, primId, s)) out.push_back(s);
+        emit(setupTriangle(projected[idx[0]], projected[idx[1]], projected[idx[2]], verts[idx[0]], verts[idx[1]],
+                           verts[idx[2]], vp, state, d32f, primId, next()));
       } else {
         const ClipPolygon<N> poly = clipTriangle(verts[idx[0]], verts[idx[1]], verts[idx[2]], any, planes);
         for (int k = 1; k + 1 < poly.count; ++k)
-          if (setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, s)) out.push_back(s);
+          emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
       }
     }
   });
+  lap(&DrawStats::setupMs);
 
-  // Debugging: only the traced pixel, every primitive in submission order (trace.hpp).
   if (state.trace) {
-    PixelTrace& tr = *state.trace;
-    const std::size_t first = tr.fragments.size();
-    const Tile pixel{tr.x, tr.y, tr.x + 1, tr.y + 1};
-    if (tr.x >= 0 && tr.y >= 0 && tr.x < vp.width && tr.y < vp.height)
-      for (std::size_t ch = 0; ch < chunks; ++ch)
-        for (const SetupTriangle<N>& s : setups[ch])
-          if (s.minX <= tr.x && tr.x <= s.maxX && s.minY <= tr.y && tr.y <= s.maxY)
-            rasterizeTriangle<Shader, true>(s, pixel, state, shader, fb, &tr);
-    for (std::size_t k = first; k < tr.fragments.size(); ++k) { // the primitive's own vertices
-      TracedFragment& f = tr.fragments[k];
-      f.line = topology == Topology::Lines;
-      f.vertexCount = static_cast<int>(perPrim);
-      const std::uint32_t* idx = &indices[perPrim * (f.primitiveId - state.primitiveIdBase)];
-      for (std::size_t v = 0; v < perPrim; ++v) {
-        f.vertex[v] = idx[v];
-        f.clip[v] = verts[idx[v]].position;
-        const WindowVertex w = toWindow(f.clip[v], vp);
-        f.window[v] = {w.x, w.y, w.z};
-        f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
-      }
-    }
-    ++tr.draws;
+    if (state.clear) fb.clear(state.clear->colour, state.clear->depth);
+    detail::tracePixel(fb, state, shader, topology, indices, buf, chunkCount, vp);
     return;
   }
+  if (stats) {
+    ++stats->draws;
+    stats->vertices += vertexCount;
+    stats->primitives += primCount;
+    for (std::size_t ch = 0; ch < chunkCount; ++ch) {
+      stats->setUp += buf.chunks[ch].setups.size();
+      for (std::size_t b = 0; b < tileCount; ++b) stats->binned += buf.chunks[ch].bins[b].size();
+    }
+  }
 
-  // 3. Binning.
-  const int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
-  auto& bins = buf.bins;
-  const std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
-  if (bins.size() < tileCount) bins.resize(tileCount);
-  for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
-  for (std::size_t ch = 0; ch < chunks; ++ch)
-    for (const SetupTriangle<N>& s : setups[ch])
-      for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
-        for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
-          bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(&s);
-
-  // 4. Rasterization, one tile per task.
+  // 3. Rasterization, one tile per task.
+  const bool visibleOnly = shadesVisibleOnly<Shader>() && !state.blend && topology == Topology::Triangles;
   tbb::parallel_for(std::size_t{0}, tileCount, [&](std::size_t b) {
     const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
     const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
                     std::min((ty + 1) * kTileSize, vp.height)};
-    for (const SetupTriangle<N>* s : bins[b]) rasterizeTriangle(*s, tile, state, shader, fb);
+    if (state.clear) detail::clearTile(fb, tile, *state.clear);
+    auto& prims = tilePrimitives<N>();
+    prims.clear();
+    for (std::size_t ch = 0; ch < chunkCount; ++ch) {
+      const auto& chunk = buf.chunks[ch];
+      for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
+    }
+    if constexpr (shadesVisibleOnly<Shader>()) {
+      if (visibleOnly) {
+        TileCounts counts;
+        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
+        if (stats) {
+          stats->fragments += counts.fragments;
+          stats->depthPassed += counts.depthPassed;
+          stats->shaded += counts.shaded;
+        }
+        return;
+      }
+    }
+    for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
   });
+  lap(&DrawStats::rasterMs);
 }
 
 template <class Shader> void drawTriangles(Framebuffer& fb, const DrawState& state, const Shader& shader,

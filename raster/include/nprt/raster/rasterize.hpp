@@ -68,12 +68,11 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
   const bool writePrim = !prim.empty();
 
   FragmentQuad<N> q;
-  q.primitiveId = t.primitiveId;
-  q.frontFacing = t.frontFacing;
+  for (int lane = 0; lane < 4; ++lane) q.primitiveId[lane] = t.primitiveId, q.frontFacing[lane] = t.frontFacing;
   // Edge functions stepped exactly in 64-bit integers: at the quad's lower-left pixel, plus one
   // step in x and/or y for the other lanes.
   std::int64_t rowE[4];
-  for (int e = 0; e < 4; ++e) rowE[e] = t.edge[e].c + t.edge[e].stepX * qx0 + t.edge[e].stepY * qy0;
+  for (int e = 0; e < 4; ++e) rowE[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * qx0 + t.edgeAt(e).stepY * qy0;
   for (int qy = qy0; qy < y1; qy += 2) {
     // Lanes outside the clipped box (tile, viewport, bounding box) are never covered.
     const std::uint8_t rowMask = static_cast<std::uint8_t>((qy >= y0 ? 0x3 : 0) | (qy + 1 < y1 ? 0xC : 0));
@@ -81,9 +80,9 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
     for (int qx = qx0; qx < x1; qx += 2) {
       std::uint8_t cover = 0xF;
       for (int e = 0; e < 4; ++e) {
-        const std::int64_t a = E[e], b = a + t.edge[e].stepX, c = a + t.edge[e].stepY, d = c + t.edge[e].stepX;
+        const std::int64_t a = E[e], b = a + t.edgeAt(e).stepX, c = a + t.edgeAt(e).stepY, d = c + t.edgeAt(e).stepX;
         cover &= static_cast<std::uint8_t>((a >= 0) | (b >= 0) << 1 | (c >= 0) << 2 | (d >= 0) << 3);
-        E[e] += 2 * t.edge[e].stepX;
+        E[e] += 2 * t.edgeAt(e).stepX;
       }
       const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
       cover &= rowMask & colMask;
@@ -92,7 +91,8 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
       if constexpr (kTrace) {
         traced = (trace->y - qy) * 2 + (trace->x - qx);
         f.draw = trace->draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
-        for (int e = 0; e < 4; ++e) f.edge[e] = t.edge[e].c + t.edge[e].stepX * trace->x + t.edge[e].stepY * trace->y;
+        for (int e = 0; e < 4; ++e)
+          f.edge[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * trace->x + t.edgeAt(e).stepY * trace->y;
         f.covered = (cover >> traced) & 1;
         if (!f.covered) trace->fragments.push_back(f);
       }
@@ -130,9 +130,7 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
         const float p0 = l[0][lane] * t.invW[0], p1 = l[1][lane] * t.invW[1], p2 = l[2][lane] * t.invW[2];
         const float inv = 1.0F / (p0 + p1 + p2);
         const float w1 = p1 * inv, w2 = p2 * inv;
-        for (int k = 0; k < N; ++k)
-          q.varying[k][lane] =
-              t.varying[0][k] + w1 * (t.varying[1][k] - t.varying[0][k]) + w2 * (t.varying[2][k] - t.varying[0][k]);
+        for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w1 * t.d1[k] + w2 * t.d2[k];
       }
       q.coverage = cover;
       glm::vec4 out[4];
@@ -170,7 +168,7 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
         trace->fragments.push_back(std::move(f));
       }
     }
-    for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edge[e].stepY;
+    for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edgeAt(e).stepY;
   }
 }
 

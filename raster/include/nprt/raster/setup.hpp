@@ -45,20 +45,37 @@ struct Edge {
 };
 
 /// A primitive ready to rasterize: a triangle, or a line as the parallelogram llvmpipe draws.
-template <int N> struct SetupTriangle {
-  Edge edge[4];               ///< triangles use 3; the 4th is then always true (c = 0, steps 0)
+/// What coverage and depth read for every pixel of the bounds comes first, in two cache lines;
+/// what interpolation reads only where the primitive is visible follows.
+template <int N> struct alignas(64) SetupTriangle {
+  Edge edge[3];               ///< a triangle's edges; a line's first three
   int minX, minY, maxX, maxY; ///< inclusive pixel bounds, already clamped to the viewport
-  // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space).
-  float x0, y0;
-  float b1x, b1y, b2x, b2y;
-  float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
   /// Window-space depth z0 + dzdx (x - x0) + dzdy (y - y0) (+ polygon offset), evaluated in double
   /// so that the only error left is the final rounding to the depth format.
   double z0, dzdx, dzdy;
-  float varying[3][N > 0 ? N : 1];
+  float x0, y0;
   std::uint32_t primitiveId;
   bool frontFacing;
+  bool line; ///< a line's parallelogram: four edges
+  /// The snapped vertices span less than kSmallExtent in x and in y, so every edge function over
+  /// the primitive's bounds (and the 3 pixels a row of 4 lanes can overhang) fits an int32:
+  /// |E| <= 2 * 2^14 * (2^14 + 4 * 256) < 2^30.
+  bool small;
+
+  Edge lineEdge; ///< a line's fourth edge; for a triangle always true (c = 0, steps 0)
+  // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space).
+  float b1x, b1y, b2x, b2y;
+  float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
+  /// Varyings of vertex 0 and the differences v1 - v0, v2 - v0: interpolation computes
+  /// v0 + w1 (v1 - v0) + w2 (v2 - v0), and the differences are the same floats wherever taken.
+  float v0[N > 0 ? N : 1], d1[N > 0 ? N : 1], d2[N > 0 ? N : 1];
+
+  SetupTriangle() {} // left uninitialised: setup writes every field it keeps
+  const Edge& edgeAt(int e) const { return e < 3 ? edge[e] : lineEdge; }
 };
+
+/// Snapped extent (1/256 pixel) below which a primitive's edge functions fit 32 bits: 64 pixels.
+inline constexpr std::int64_t kSmallExtent = std::int64_t{1} << 14;
 
 struct WindowVertex {
   float x, y, z, invW;
@@ -80,6 +97,18 @@ inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
 /// Inside the guard band |windowCoord| < 2^14, so the product fits an int32 with room to spare.
 inline std::int64_t snap(float windowCoord) { return roundToInt((windowCoord - 0.5F) * static_cast<float>(kFixedOne)); }
 
+/// A vertex after the perspective division, the viewport transform and snapping: what triangle
+/// setup reads of it, computed once per vertex in the vertex stage rather than once per triangle.
+struct ProjectedVertex {
+  WindowVertex w;
+  std::int32_t X, Y; ///< snapped window position (inside the guard band: below 2^22 in magnitude)
+};
+
+inline ProjectedVertex project(const glm::vec4& clip, const Viewport& vp) {
+  const WindowVertex w = toWindow(clip, vp);
+  return {w, static_cast<std::int32_t>(snap(w.x)), static_cast<std::int32_t>(snap(w.y))};
+}
+
 inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int64_t yj) {
   const std::int64_t dx = xj - xi, dy = yj - yi;
   const bool owns = dy < 0 || (dy == 0 && dx > 0); // left or bottom edge (see above)
@@ -87,18 +116,22 @@ inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int
   return {dy * xi - dx * yi - (owns ? 0 : 1), -dy * kFixedOne, dx * kFixedOne};
 }
 
-inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-
 /// The pixels whose centres (256 px, 256 py) can lie in the hull of the fixed-point points: px from
-/// ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport. False when empty.
-template <class Setup>
-bool pixelBounds(std::span<const std::int64_t> X, std::span<const std::int64_t> Y, const Viewport& vp, Setup& out) {
-  const auto [minX, maxX] = std::minmax_element(X.begin(), X.end());
-  const auto [minY, maxY] = std::minmax_element(Y.begin(), Y.end());
-  out.minX = static_cast<int>(std::max<std::int64_t>(-floorDiv(-*minX, kFixedOne), vp.x));
-  out.maxX = static_cast<int>(std::min<std::int64_t>(floorDiv(*maxX, kFixedOne), vp.x + vp.width - 1));
-  out.minY = static_cast<int>(std::max<std::int64_t>(-floorDiv(-*minY, kFixedOne), vp.y));
-  out.maxY = static_cast<int>(std::min<std::int64_t>(floorDiv(*maxY, kFixedOne), vp.y + vp.height - 1));
+/// ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport (C++20's >> of a
+/// negative number is the arithmetic shift: floor division by 256). False when empty. Also sets
+/// `small` (kSmallExtent).
+template <std::size_t K, class Setup>
+bool pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewport& vp, Setup& out) {
+  std::int64_t minX = X[0], maxX = X[0], minY = Y[0], maxY = Y[0];
+  for (std::size_t i = 1; i < K; ++i) {
+    minX = std::min(minX, X[i]), maxX = std::max(maxX, X[i]);
+    minY = std::min(minY, Y[i]), maxY = std::max(maxY, Y[i]);
+  }
+  out.minX = static_cast<int>(std::max<std::int64_t>(-((-minX) >> kSubpixelBits), vp.x));
+  out.maxX = static_cast<int>(std::min<std::int64_t>(maxX >> kSubpixelBits, vp.x + vp.width - 1));
+  out.minY = static_cast<int>(std::max<std::int64_t>(-((-minY) >> kSubpixelBits), vp.y));
+  out.maxY = static_cast<int>(std::min<std::int64_t>(maxY >> kSubpixelBits, vp.y + vp.height - 1));
+  out.small = maxX - minX < kSmallExtent && maxY - minY < kSmallExtent;
   return out.minX <= out.maxX && out.minY <= out.maxY;
 }
 
@@ -112,20 +145,16 @@ inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
   return std::ldexp(1.0F, e - 1 - 23);
 }
 
-/// Sets up one triangle from clip-space vertices already inside the clip volume. Returns false
-/// when it is culled, has zero area after snapping, or covers no pixel centre of the viewport.
-template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+/// Sets up one triangle from vertices already inside the clip volume, projected (`pa`..`pc`),
+/// with their varyings (`a`..`c`). Returns false when it is culled, has zero area after snapping,
+/// or covers no pixel centre of the viewport.
+template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVertex& pb, const ProjectedVertex& pc,
+                                    const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                                     const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
                                     SetupTriangle<N>& out) {
-  const ClipVertex<N>* v[3] = {&a, &b, &c};
-  float xw[3], yw[3], zw[3], invW[3];
-  std::int64_t X[3], Y[3];
-  for (int i = 0; i < 3; ++i) {
-    const WindowVertex w = toWindow(v[i]->position, vp);
-    xw[i] = w.x, yw[i] = w.y, zw[i] = w.z, invW[i] = w.invW;
-    X[i] = snap(xw[i]);
-    Y[i] = snap(yw[i]);
-  }
+  const float xw[3] = {pa.w.x, pb.w.x, pc.w.x}, yw[3] = {pa.w.y, pb.w.y, pc.w.y}, zw[3] = {pa.w.z, pb.w.z, pc.w.z};
+  const float invW[3] = {pa.w.invW, pb.w.invW, pc.w.invW};
+  const std::int64_t X[3] = {pa.X, pb.X, pc.X}, Y[3] = {pa.Y, pb.Y, pc.Y};
   const std::int64_t det = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   if (det == 0) return false;
   const bool front = det > 0;
@@ -133,13 +162,14 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
   int o[3] = {0, 1, 2};
   if (!front) std::swap(o[1], o[2]); // make it counter-clockwise; the edge rules then apply as is
 
-  if (!pixelBounds(std::span<const std::int64_t>(X, 3), std::span<const std::int64_t>(Y, 3), vp, out)) return false;
+  if (!pixelBounds(X, Y, vp, out)) return false;
 
   for (int e = 0; e < 3; ++e) {
     const int i = o[e], j = o[(e + 1) % 3];
     out.edge[e] = makeEdge(X[i], Y[i], X[j], Y[j]);
   }
-  out.edge[3] = {0, 0, 0};
+  out.lineEdge = {0, 0, 0};
+  out.line = false;
 
   // Barycentric planes from the float positions, in the original vertex order (attributes follow
   // their vertices; only the edge functions care about orientation). Computed in double, stored
@@ -161,9 +191,11 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
     offset = state.offsetFactor * std::max(std::abs(dzdx), std::abs(dzdy)) +
              static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
   }
-  for (int i = 0; i < 3; ++i) {
-    out.invW[i] = invW[i];
-    for (int k = 0; k < N; ++k) out.varying[i][k] = v[i]->varying[k];
+  for (int i = 0; i < 3; ++i) out.invW[i] = invW[i];
+  for (int k = 0; k < N; ++k) {
+    out.v0[k] = a.varying[k];
+    out.d1[k] = b.varying[k] - a.varying[k];
+    out.d2[k] = c.varying[k] - a.varying[k];
   }
   out.z0 = zw[0] + offset;
   out.dzdx = dzdx;
@@ -171,6 +203,14 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
   out.primitiveId = primitiveId;
   out.frontFacing = front;
   return true;
+}
+
+/// The same from clip-space vertices (clipped ones, the pixel trace): projected here.
+template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                                    const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
+                                    SetupTriangle<N>& out) {
+  return setupTriangle(project(a.position, vp), project(b.position, vp), project(c.position, vp), a, b, c, vp, state,
+                       d32f, primitiveId, out);
 }
 
 } // namespace nprt::raster
@@ -289,9 +329,11 @@ template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, 
   if (area2 == 0) return false;
   int o[4] = {0, 1, 2, 3};
   if (area2 < 0) std::swap(o[1], o[3]);
-  for (int e = 0; e < 4; ++e) out.edge[e] = makeEdge(X[o[e]], Y[o[e]], X[o[(e + 1) % 4]], Y[o[(e + 1) % 4]]);
+  for (int e = 0; e < 3; ++e) out.edge[e] = makeEdge(X[o[e]], Y[o[e]], X[o[e + 1]], Y[o[e + 1]]);
+  out.lineEdge = makeEdge(X[o[3]], Y[o[3]], X[o[0]], Y[o[0]]);
+  out.line = true;
 
-  if (!pixelBounds(std::span<const std::int64_t>(X, 4), std::span<const std::int64_t>(Y, 4), vp, out)) return false;
+  if (!pixelBounds(X, Y, vp, out)) return false;
 
   // Interpolation along the major axis between the unmoved ends: l1 = (x - x0) / (x1 - x0).
   out.x0 = xw[0], out.y0 = yw[0];
@@ -299,10 +341,10 @@ template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, 
   out.b1x = xMajor ? 1.0F / dMajor : 0.0F;
   out.b1y = xMajor ? 0.0F : 1.0F / dMajor;
   out.b2x = out.b2y = 0.0F;
-  for (int i = 0; i < 3; ++i) {
-    const int src = i < 2 ? i : 1;
-    out.invW[i] = invW[src];
-    for (int k = 0; k < N; ++k) out.varying[i][k] = v[src]->varying[k];
+  for (int i = 0; i < 3; ++i) out.invW[i] = invW[i < 2 ? i : 1];
+  for (int k = 0; k < N; ++k) {
+    out.v0[k] = a.varying[k];
+    out.d1[k] = out.d2[k] = b.varying[k] - a.varying[k]; // l2 = 0: d2 never contributes
   }
   out.z0 = zw[0];
   out.dzdx = xMajor ? (double(zw[1]) - zw[0]) / dMajor : 0.0;

@@ -9,7 +9,7 @@
 // fragment() shades a 2x2 quad at once, helper lanes included, and returns the mask of lanes it
 // keeps (a cleared bit is GLSL's discard). Quads are how GL defines dFdx, dFdy and texture LOD
 // (GL 4.6 §8.14.1, §15.2.3): lanes 0 (x, y), 1 (x + 1, y), 2 (x, y + 1), 3 (x + 1, y + 1) in window
-// coordinates, x and y even.
+// coordinates, x and y even. (Or, for a shader with kNoSideEffects, four visible pixels.)
 
 #include <glm/vec4.hpp>
 
@@ -20,11 +20,24 @@ namespace nprt::raster {
 template <int N> struct FragmentQuad {
   float varying[N > 0 ? N : 1][4]; ///< perspective-correct varyings, [varying][lane]
   float fragCoordX[4], fragCoordY[4];
-  float fragDepth[4];        ///< window-space depth before the depth-buffer conversion
-  std::uint32_t primitiveId; ///< gl_PrimitiveID
-  bool frontFacing;          ///< gl_FrontFacing
-  std::uint8_t coverage;     ///< lanes inside the primitive; the others are helper lanes
+  float fragDepth[4];           ///< window-space depth before the depth-buffer conversion
+  std::uint32_t primitiveId[4]; ///< gl_PrimitiveID
+  bool frontFacing[4];          ///< gl_FrontFacing
+  std::uint8_t coverage;        ///< lanes inside the primitive; the others are helper lanes
 };
+
+/// A shader may declare `static constexpr bool kNoSideEffects = true`: its fragment stage writes
+/// nothing but its outputs and reads no derivatives, so a pixel's colour is the output of the last
+/// fragment written there. The rasterizer may then resolve visibility first and run the fragment
+/// stage once per visible pixel (a visibility buffer, rasterize.hpp) instead of on every fragment
+/// that passes the depth test at the time; the quad's lanes are then four independent pixels,
+/// possibly of different primitives. The image is the same bit for bit.
+template <class S> constexpr bool shadesVisibleOnly() {
+  if constexpr (requires { S::kNoSideEffects; })
+    return S::kNoSideEffects && !S::kMayDiscard;
+  else
+    return false;
+}
 
 /// Coarse derivatives within a quad (GLSL dFdx, dFdy): the same value for all four lanes.
 inline float dFdx(const float (&v)[4]) { return v[1] - v[0]; }

@@ -1,14 +1,23 @@
 #pragma once
 // Fixed-function state of a draw: what glEnable/glDepthFunc/glPolygonOffset/glCullFace set.
 
+#include "nprt/raster/framebuffer.hpp"
+
 #include <cstdint>
 
 namespace nprt::raster {
 
 struct PixelTrace;
+struct DrawStats;
 
 enum class CullMode { None, Back, Front };
 enum class DepthFunc { Less, LEqual, Always };
+
+/// glClearColor / glClearDepth values; primitive ids clear to kNoPrimitive.
+struct ClearValues {
+  Rgba8 colour{0, 0, 0, 0};
+  float depth = 1.0F;
+};
 
 struct DrawState {
   CullMode cull = CullMode::None; ///< front faces are counter-clockwise in window coordinates (GL_CCW)
@@ -28,6 +37,11 @@ struct DrawState {
   /// Debugging (trace.hpp): when set, the draw touches only the pixel (trace->x, trace->y) and
   /// records each of its fragments there.
   PixelTrace* trace = nullptr;
+  /// When set, the draw first clears the framebuffer to these values (glClear before the draw),
+  /// tile by tile as each tile is rasterized (draw.hpp).
+  const ClearValues* clear = nullptr;
+  /// When set, the draw adds its counters and stage times (stats.hpp).
+  DrawStats* stats = nullptr;
 };
 
 } // namespace nprt::raster

@@ -6,6 +6,7 @@
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
+#include "nprt/raster/stats.hpp"
 #include "nprt/raster/texture.hpp"
 #include "nprt/shading/camera.hpp"
 
@@ -88,6 +89,8 @@ raster::Framebuffer renderCpu(const Scene& scene);
 /// The same into an existing framebuffer of the scene's size (cleared first). With a trace, only
 /// its pixel is rendered, every fragment there recorded (raster/trace.hpp): the same values at
 /// that pixel as the full render.
-void renderCpu(const Scene& scene, raster::Framebuffer& fb, raster::PixelTrace* trace = nullptr);
+/// With stats, the draws' counters and stage times are added to it (raster/stats.hpp).
+void renderCpu(const Scene& scene, raster::Framebuffer& fb, raster::PixelTrace* trace = nullptr,
+               raster::DrawStats* stats = nullptr);
 
 } // namespace nprt::shading
