@@ -42,7 +42,7 @@ preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e) {
 namespace {
 void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
-  cmd->add_option("--style", s.style, "normals | depth | primid | flat | three-tone | pencil")->capture_default_str();
+  cmd->add_option("--style", s.style, shading::styleList())->capture_default_str();
   cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
@@ -60,7 +60,7 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
   cmd->add_option("--lines", s.lines,
-                  "none, or a comma list of silhouette, boundary, crease (auto: all three for three-tone and pencil)")
+                  "none, or a comma list of silhouette, boundary, crease (auto: all three for the NPR styles)")
       ->capture_default_str();
   cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
       ->check(CLI::Range(1.0F, 64.0F))
@@ -109,7 +109,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.seed = a.seed;
   o.estimator = a.estimator.name;
   o.estimatorOptions = estimatorOptions(a.estimator);
-  const bool npr = o.style == shading::Style::ThreeTone || o.style == shading::Style::Pencil;
+  const bool npr = shading::styleInfo(o.style).npr();
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines != "none") {
     std::size_t start = 0;

@@ -1,5 +1,5 @@
 # nprt::shading — the styles (written once for both backends: glsl/*.glsl), the Scene, the camera.
-add_library(nprt_shading src/camera.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp)
+add_library(nprt_shading src/camera.cpp src/styles.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp)
 add_library(nprt::shading ALIAS nprt_shading)
 target_include_directories(nprt_shading PUBLIC include)
 target_link_libraries(nprt_shading PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options)

@@ -70,13 +70,14 @@ TEST_CASE("GL: coverage identical on random triangle soups", "[gl]") {
   }
 }
 
-TEST_CASE("GL: shaded styles within one unit everywhere, identical on 99.9% of pixels", "[gl]") {
-  for (shading::Style style :
-       {shading::Style::Normals, shading::Style::Depth, shading::Style::Flat, shading::Style::ThreeTone})
+TEST_CASE("GL: every style of the table but hatching within one unit everywhere, identical on 99.9% of pixels",
+          "[gl]") {
+  for (const shading::StyleInfo& info : shading::styles())
     for (const char* mesh : {"horse", "camel", "fandisk"})
       for (auto view : {std::pair{90.0F, 10.0F}, std::pair{225.0F, 0.0F}, std::pair{315.0F, 60.0F}}) {
-        INFO(shading::styleName(style) << " " << mesh << " view " << view.first << "," << view.second);
-        const Result r = compareWithGl(meshScene(mesh, style, view, 240, 180));
+        if (info.hatching()) continue; // its own test below
+        INFO(info.name << " " << mesh << " view " << view.first << "," << view.second);
+        const Result r = compareWithGl(meshScene(mesh, info.style, view, 240, 180));
         CHECK(r.m.coverageMismatch == 0);
         // Pixels where the two pick different triangles (depth ties) may differ by more.
         CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);

@@ -53,7 +53,8 @@ TEST_CASE("Pencil: the tone darkens monotonically as n . l falls", "[shading][pe
     for (int j = 0; j < 128; ++j)
       for (int i = 0; i < 128; i += 4) {
         const glm::vec2 st((i + 0.5F) / 128, (j + 0.5F) / 128);
-        sum += shading::glsl::pencil(hatch, st, st + glm::vec2(0.25F, 0.5F), st + glm::vec2(0.5F, 0.25F), n, l).r;
+        const shading::glsl::Pencil v{n, l, st, st + glm::vec2(0.25F, 0.5F), st + glm::vec2(0.5F, 0.25F)};
+        sum += shading::glsl::pencilFragment(v, {}, {hatch}, {}).r;
       }
     const double mean = sum / (128.0 * 32.0);
     INFO("n.l = " << std::cos(angle));

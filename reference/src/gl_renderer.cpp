@@ -17,35 +17,38 @@ namespace nprt::reference {
 
 namespace {
 
-// The vertex stage of every lit style, GL's: clip position, normal-matrix normal, light vector;
-// for the pencil style also the three hatch coordinate sets.
-std::string vertexShader(bool hatch) {
-  return std::string("#version 450 core\n") + (hatch ? "#define HATCH 1\n" : "") + R"glsl(
+// A style's program from the table (styles.hpp): styles.glsl, then a main() that calls the
+// style's vertex function (and sets gl_Position = mvp * position, as the CPU backend does) or its
+// fragment function (and writes gl_PrimitiveID to the second attachment).
+std::string vertexShader(const shading::StyleInfo& st) {
+  return std::string("#version 450 core\n") + shading::kGlslStyles + R"glsl(
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
-uniform mat4 mvp;
-uniform mat4 modelView;
-uniform mat3 normalMatrix;
-uniform vec3 lightEye;
-out vec3 vNormal;
-out vec3 vLight;
-#ifdef HATCH
 layout(location = 2) in vec4 hatch01;
 layout(location = 3) in vec2 hatch2;
-out vec2 vSt0;
-out vec2 vSt1;
-out vec2 vSt2;
-#endif
+uniform mat4 mvp;
+uniform Uniforms u;
+out )glsl" +
+         std::string(st.varyings) + R"glsl( v;
 void main() {
-  vec4 p = vec4(position, 1.0);
-  gl_Position = mvp * p;
-  vNormal = normalMatrix * normal;
-  vLight = lightEye - vec3(modelView * p);
-#ifdef HATCH
-  vSt0 = hatch01.xy;
-  vSt1 = hatch01.zw;
-  vSt2 = hatch2;
-#endif
+  gl_Position = mvp * vec4(position, 1.0);
+  v = )glsl" +
+         std::string(st.vertex) + R"glsl(Vertex(Attributes(position, normal, hatch01.xy, hatch01.zw, hatch2), u);
+}
+)glsl";
+}
+
+std::string fragmentShader(const shading::StyleInfo& st) {
+  return std::string("#version 450 core\n") + shading::kGlslStyles + "\nin " + std::string(st.varyings) + R"glsl( v;
+uniform Uniforms u;
+uniform Textures textures;
+layout(location = 0) out vec4 fragColour;
+layout(location = 1) out uint primitiveId;
+void main() {
+  Fragment f = Fragment(gl_FragCoord.xyz, uint(gl_PrimitiveID), gl_FrontFacing);
+  fragColour = )glsl" +
+         std::string(st.fragment) + R"glsl(Fragment(v, u, textures, f);
+  primitiveId = uint(gl_PrimitiveID);
 }
 )glsl";
 }
@@ -65,24 +68,6 @@ void main() {
   primitiveId = uint(gl_PrimitiveID);
 }
 )glsl";
-
-std::string fragmentShader(shading::Style style) {
-  std::string body;
-  switch (style) {
-  case shading::Style::Normals: body = "fragColour = normalsColour(vNormal);"; break;
-  case shading::Style::Depth: body = "fragColour = depthColour(gl_FragCoord.z);"; break;
-  case shading::Style::PrimitiveId: body = "fragColour = primitiveIdColour(uint(gl_PrimitiveID));"; break;
-  case shading::Style::Flat: body = "fragColour = vec4(diffuse, 1.0);"; break;
-  case shading::Style::ThreeTone: body = "fragColour = threeTone(vNormal, vLight, diffuse);"; break;
-  case shading::Style::Pencil: body = "fragColour = pencil(hatchTexture, vSt0, vSt1, vSt2, vNormal, vLight);"; break;
-  }
-  return std::string("#version 450 core\n") + shading::kGlslStyles +
-         "\nin vec3 vNormal;\nin vec3 vLight;\nin vec2 vSt0;\nin vec2 vSt1;\nin vec2 vSt2;\nuniform vec3 diffuse;\n"
-         "uniform sampler3D hatchTexture;\n"
-         "layout(location = 0) out vec4 fragColour;\nlayout(location = 1) out uint primitiveId;\n"
-         "void main() {\n  " +
-         body + "\n  primitiveId = uint(gl_PrimitiveID);\n}\n";
-}
 
 GLuint compile(GLenum type, const std::string& src) {
   const GLuint s = glCreateShader(type);
@@ -222,8 +207,8 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, Gl
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.indices.size() * sizeof(std::uint32_t)),
                s.indices.data(), GL_STATIC_DRAW);
 
-  const bool pencil = s.style == shading::Style::Pencil;
-  if (pencil) {
+  const shading::StyleInfo& style = shading::styleInfo(s.style);
+  if (style.hatching()) {
     glBindBuffer(GL_ARRAY_BUFFER, vbo[3]);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.hatch.size() * sizeof(s.hatch[0])), s.hatch.data(),
                  GL_STATIC_DRAW);
@@ -253,16 +238,18 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, Gl
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, wrap(s.hatchSampler.wrapR));
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
   }
-  const GLuint prog = link(vertexShader(pencil), fragmentShader(s.style));
+  const GLuint prog = link(vertexShader(style), fragmentShader(style));
   glUseProgram(prog);
+  // styles.glsl's Uniforms and Textures, member by member (an unused one has location -1, which
+  // glUniform ignores).
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
   const glm::mat3 nm = shading::normalMatrix(s.camera.view);
   glUniformMatrix4fv(glGetUniformLocation(prog, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-  glUniformMatrix4fv(glGetUniformLocation(prog, "modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
-  glUniformMatrix3fv(glGetUniformLocation(prog, "normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
-  glUniform3fv(glGetUniformLocation(prog, "lightEye"), 1, glm::value_ptr(s.lightEye));
-  glUniform3fv(glGetUniformLocation(prog, "diffuse"), 1, glm::value_ptr(s.diffuse));
-  glUniform1i(glGetUniformLocation(prog, "hatchTexture"), 0);
+  glUniformMatrix4fv(glGetUniformLocation(prog, "u.modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
+  glUniformMatrix3fv(glGetUniformLocation(prog, "u.normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
+  glUniform3fv(glGetUniformLocation(prog, "u.lightEye"), 1, glm::value_ptr(s.lightEye));
+  glUniform3fv(glGetUniformLocation(prog, "u.diffuse"), 1, glm::value_ptr(s.diffuse));
+  glUniform1i(glGetUniformLocation(prog, "textures.hatch"), 0);
   if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
 
   GLuint lineProg = 0, lineVao = 0;

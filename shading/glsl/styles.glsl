@@ -1,43 +1,132 @@
-// The fragment-stage math of every style, written once (ARCHITECTURE.md, "One shader source, two
-// backends"): the GL backend compiles this file as GLSL 4.50; the CPU backend includes it as C++
-// over glm (src/style_math.hpp), where GLSL's names (vec3, normalize, dot, clamp) are glm's.
-// Keep to the common subset: float literals with an F suffix, no in/out qualifiers, no swizzles
-// on the left of an assignment.
+// Every style's math, written once (ARCHITECTURE.md, "One shader source, two backends"): the GL
+// backend compiles this file as GLSL 4.50; the CPU backend includes it as C++ over glm, one
+// fragment at a time (src/style_math.hpp), and, for its SIMD path, over 8-lane types whose
+// operations are glm's in the same order (src/style_math_wide.hpp), so both give the same bits.
+// The table in include/nprt/shading/styles.hpp names each style's functions.
+// Keep to the common subset:
+//  - float literals with an F suffix; no in/out qualifiers; no swizzles on the left of '='
+//  - no ?: on a value that varies per fragment: use mix(a, b, condition) (GLSL 4.50 §8.3)
+//  - vertex functions inside #ifndef NPRT_FRAGMENT_ONLY (the 8-lane build has fragments only)
+// A vertex function maps Attributes and Uniforms to the style's varyings; gl_Position is always
+// mvp * vec4(position, 1.0), done by the backends. A fragment function maps the interpolated
+// varyings (plus Uniforms, Textures and the fragment's built-ins) to gl_FragColor.
 
-// Debug styles.
-vec4 normalsColour(vec3 n) {
-  vec3 u = normalize(n);
-  return vec4(u * 0.5F + vec3(0.5F), 1.0F);
+struct Attributes {
+  vec3 position; // model space (the unit-sphere-normalised mesh)
+  vec3 normal;   // unit vertex normal
+  vec2 hatch0;   // the hatch coordinate sets at this corner (hatching styles; else 0)
+  vec2 hatch1;
+  vec2 hatch2;
+};
+
+struct Uniforms {
+  mat4 modelView;
+  mat3 normalMatrix; // transpose(inverse(mat3(modelView)))
+  vec3 lightEye;     // GL_LIGHT0's position in eye space (a point light, w = 1)
+  vec3 diffuse;      // the material's diffuse colour
+};
+
+struct Textures {
+  sampler3D hatch; // the report's hatch texture: LINEAR, REPEAT in s and t, CLAMP_TO_EDGE in p
+};
+
+struct Fragment {
+  vec3 coord;        // gl_FragCoord.xyz: window position of the pixel centre, depth in [0, 1]
+  uint primitiveId;  // gl_PrimitiveID
+  bool frontFacing;  // gl_FrontFacing
+};
+
+// The lit vertex stage (the report's, §II.A): the normal by the normal matrix, and the vector
+// from the vertex to the light, both in eye space.
+struct Lit {
+  vec3 normal;
+  vec3 light;
+};
+
+#ifndef NPRT_FRAGMENT_ONLY
+Lit litVertex(Attributes a, Uniforms u) {
+  Lit o;
+  o.normal = u.normalMatrix * a.normal;
+  o.light = u.lightEye - vec3(u.modelView * vec4(a.position, 1.0F));
+  return o;
+}
+#endif
+
+// Debug styles: the unit normal as a colour; window depth as grey; the primitive id + 1 in the 24
+// bits of RGB (black stays the background); the diffuse colour unlit.
+vec4 normalsFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  vec3 n = normalize(v.normal);
+  return vec4(n * 0.5F + vec3(0.5F), 1.0F);
 }
 
-vec4 depthColour(float z) { return vec4(z, z, z, 1.0F); }
+vec4 depthFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  return vec4(f.coord.z, f.coord.z, f.coord.z, 1.0F);
+}
 
-// id + 1 in the 24 bits of RGB, so that black stays the background.
 vec4 primitiveIdColour(uint id) {
-  uint v = id + 1u;
-  return vec4(float(v & 255u), float((v >> 8u) & 255u), float((v >> 16u) & 255u), 255.0F) / 255.0F;
+  uint c = id + 1u;
+  return vec4(float(c & 255u), float((c >> 8u) & 255u), float((c >> 16u) & 255u), 255.0F) / 255.0F;
+}
+
+vec4 primitiveIdFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  return primitiveIdColour(f.primitiveId);
+}
+
+vec4 flatFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  return vec4(u.diffuse, 1.0F);
 }
 
 // Three-tone shading (the report, §II.A): the diffuse term of the re-normalised interpolated
-// normal and light vector; below 0.15 the shadow tone, above 0.95 the highlight.
+// normal and light vector; below 0.15 the shadow tone (0.6 x diffuse), above 0.95 the highlight
+// (1.2 x), else the diffuse colour.
 const float kShadowBelow = 0.15F;
 const float kHighlightAbove = 0.95F;
 
-vec4 threeTone(vec3 n, vec3 l, vec3 diffuse) {
-  float d = dot(normalize(n), normalize(l));
-  float k = d < kShadowBelow ? 0.6F : (d > kHighlightAbove ? 1.2F : 1.0F);
-  return vec4(clamp(k * diffuse, 0.0F, 1.0F), 1.0F);
+vec4 threeToneFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  float d = dot(normalize(v.normal), normalize(v.light));
+  float k = mix(mix(1.0F, 1.2F, d > kHighlightAbove), 0.6F, d < kShadowBelow);
+  return vec4(clamp(k * u.diffuse, 0.0F, 1.0F), 1.0F);
 }
 
-// Pencil hatching (the report, §I.B.3 and §II.B.3): p = max(n . l, 0) picks the tone (the third
-// texture coordinate), and the three coordinate sets, one per source vertex of the face, give
-// three samples whose average is the colour. LINEAR filtering, REPEAT on s and t, CLAMP_TO_EDGE on
-// p (set on the sampler).
-vec4 pencil(sampler3D hatch, vec2 st0, vec2 st1, vec2 st2, vec3 n, vec3 l) {
-  float p = max(dot(normalize(n), normalize(l)), 0.0F);
-  float a = texture(hatch, vec3(st0, p)).r;
-  float b = texture(hatch, vec3(st1, p)).r;
-  float c = texture(hatch, vec3(st2, p)).r;
-  float v = (a + b + c) / 3.0F;
-  return vec4(v, v, v, 1.0F);
+// Pencil hatching (the report, §I.B.3 and §II.B.3): the lit varyings and the face's three hatch
+// coordinate sets at this corner; p = max(n . l, 0) picks the tone (the third texture coordinate),
+// and the three sets give three samples whose average is the colour.
+struct Pencil {
+  vec3 normal;
+  vec3 light;
+  vec2 st0;
+  vec2 st1;
+  vec2 st2;
+};
+
+#ifndef NPRT_FRAGMENT_ONLY
+Pencil pencilVertex(Attributes a, Uniforms u) {
+  Lit lit = litVertex(a, u);
+  Pencil o;
+  o.normal = lit.normal;
+  o.light = lit.light;
+  o.st0 = a.hatch0;
+  o.st1 = a.hatch1;
+  o.st2 = a.hatch2;
+  return o;
+}
+#endif
+
+vec4 pencilFragment(Pencil v, Uniforms u, Textures t, Fragment f) {
+  float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
+  float a = texture(t.hatch, vec3(v.st0, p)).r;
+  float b = texture(t.hatch, vec3(v.st1, p)).r;
+  float c = texture(t.hatch, vec3(v.st2, p)).r;
+  float m = (a + b + c) / 3.0F;
+  return vec4(m, m, m, 1.0F);
+}
+
+// Cool-to-warm shading (Gooch, Gooch, Shirley and Cohen 1998, eq. 2): k_cool = k_blue + alpha k_d,
+// k_warm = k_yellow + beta k_d, blended by (1 + n . l) / 2 (warm facing the light), with the
+// paper's b = y = 0.4, alpha = 0.2, beta = 0.6.
+vec4 goochFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  vec3 cool = vec3(0.0F, 0.0F, 0.4F) + 0.2F * u.diffuse;
+  vec3 warm = vec3(0.4F, 0.4F, 0.0F) + 0.6F * u.diffuse;
+  float w = (1.0F + dot(normalize(v.normal), normalize(v.light))) * 0.5F;
+  return vec4(clamp(mix(cool, warm, w), 0.0F, 1.0F), 1.0F);
 }

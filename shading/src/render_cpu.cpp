@@ -1,68 +1,63 @@
-// The CPU backend: each style as a raster shader (raster/shader.hpp), the fragment math from
-// glsl/styles.glsl. The vertex stage is GL's: eye-space position and normal-matrix normal.
+// The CPU backend: each style of the table (styles.hpp) as a raster shader (raster/shader.hpp)
+// whose vertex and fragment stages are the style's functions in glsl/styles.glsl, compiled as C++.
 
 #include "nprt/raster/draw.hpp"
 #include "nprt/shading/scene.hpp"
 #include "style_math.hpp"
 
+#include <cstring>
+
 namespace nprt::shading {
 
 namespace {
 
-struct Transforms {
-  glm::mat4 modelView, mvp;
-  glm::mat3 normal;
-  explicit Transforms(const Scene& s)
-      : modelView(s.camera.view), mvp(s.camera.projection * s.camera.view), normal(normalMatrix(s.camera.view)) {}
-};
-
-/// Varyings: eye-space normal (3) and eye-space light vector (3).
-struct LitVertexStage {
-  static constexpr int kVaryings = 6;
+/// What every style's shader reads of the scene: the attributes and the uniforms of styles.glsl.
+struct StyleInputs {
   const Scene* scene;
-  Transforms xf;
-  void vertex(std::uint32_t i, glm::vec4& glPosition, float* v) const {
-    const glm::vec4 p(scene->positions[i], 1.0F);
-    glPosition = xf.mvp * p;
-    const glm::vec3 n = xf.normal * scene->normals[i];
-    const glm::vec3 l = scene->lightEye - glm::vec3(xf.modelView * p);
-    v[0] = n.x, v[1] = n.y, v[2] = n.z, v[3] = l.x, v[4] = l.y, v[5] = l.z;
+  glm::mat4 mvp;
+  glsl::Uniforms uniforms;
+  glsl::Textures textures;
+
+  explicit StyleInputs(const Scene& s)
+      : scene(&s), mvp(s.camera.projection * s.camera.view), uniforms{s.camera.view, normalMatrix(s.camera.view),
+                                                                      s.lightEye, s.diffuse},
+        textures{{s.hatchTexture.get(), s.hatchSampler}} {}
+
+  glsl::Attributes attributes(std::uint32_t i) const {
+    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}};
+    if (!scene->hatch.empty()) {
+      const auto& h = scene->hatch[i];
+      a.hatch0 = {h[0], h[1]}, a.hatch1 = {h[2], h[3]}, a.hatch2 = {h[4], h[5]};
+    }
+    return a;
   }
 };
 
-template <class Colour> struct LitShader : LitVertexStage {
+/// A style as a raster shader: V is its varyings struct (floats only, interpolated as a flat
+/// array), Vertex and Fragment its functions in styles.glsl.
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
+          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment)>
+struct StyleShader {
+  static constexpr int kVaryings = static_cast<int>(sizeof(V) / sizeof(float));
+  static_assert(sizeof(V) == kVaryings * sizeof(float), "varyings are floats");
   static constexpr bool kMayDiscard = false;
   static constexpr bool kNoSideEffects = true;
-  Colour colour;
-  std::uint8_t fragment(const raster::FragmentQuad<6>& q, glm::vec4 (&out)[4]) const {
-    for (int l = 0; l < 4; ++l)
-      out[l] = colour(glm::vec3(q.varying[0][l], q.varying[1][l], q.varying[2][l]),
-                      glm::vec3(q.varying[3][l], q.varying[4][l], q.varying[5][l]), q, l);
-    return 0xF;
-  }
-};
+  StyleInputs in;
 
-template <class Colour>
-void drawLit(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state, Colour c) {
-  LitShader<Colour> shader{{&s, Transforms(s)}, c};
-  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
-}
-
-/// Pencil: the lit varyings plus the three hatch coordinate sets (6).
-struct PencilShader {
-  static constexpr int kVaryings = 12;
-  static constexpr bool kMayDiscard = false;
-  static constexpr bool kNoSideEffects = true;
-  LitVertexStage lit;
-  glsl::sampler3D hatch;
-  void vertex(std::uint32_t i, glm::vec4& glPosition, float* v) const {
-    lit.vertex(i, glPosition, v);
-    for (int k = 0; k < 6; ++k) v[6 + k] = lit.scene->hatch[i][k];
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float* varyings) const {
+    const glsl::Attributes a = in.attributes(i);
+    glPosition = in.mvp * glm::vec4(a.position, 1.0F);
+    const V v = Vertex(a, in.uniforms);
+    std::memcpy(varyings, &v, sizeof v);
   }
-  std::uint8_t fragment(const raster::FragmentQuad<12>& q, glm::vec4 (&out)[4]) const {
+  std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
     for (int l = 0; l < 4; ++l) {
-      auto v = [&](int k) { return q.varying[k][l]; };
-      out[l] = glsl::pencil(hatch, {v(6), v(7)}, {v(8), v(9)}, {v(10), v(11)}, {v(0), v(1), v(2)}, {v(3), v(4), v(5)});
+      float flat[kVaryings];
+      for (int k = 0; k < kVaryings; ++k) flat[k] = q.varying[k][l];
+      V v;
+      std::memcpy(&v, flat, sizeof v);
+      const glsl::Fragment f{{q.fragCoordX[l], q.fragCoordY[l], q.fragDepth[l]}, q.primitiveId[l], q.frontFacing[l]};
+      out[l] = Fragment(v, in.uniforms, in.textures, f);
     }
     return 0xF;
   }
@@ -93,6 +88,11 @@ void drawSceneLines(raster::Framebuffer& fb, const Scene& s, const raster::DrawS
   raster::drawLines(fb, state, shader, static_cast<std::uint32_t>(idx.size()), idx);
 }
 
+template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
+  const Shader shader{StyleInputs(s)};
+  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+}
+
 } // namespace
 
 raster::Rgba8 primitiveIdRgba8(std::uint32_t id) {
@@ -114,33 +114,13 @@ void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trac
   const raster::ClearValues clear{
       {raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)}};
   mesh.clear = &clear; // the mesh's draw clears each tile before rasterizing it
-  using Q = raster::FragmentQuad<6>;
   switch (s.style) {
-  case Style::Normals:
-    drawLit(fb, s, mesh, [](glm::vec3 n, glm::vec3, const Q&, int) { return glsl::normalsColour(n); });
+#define NPRT_STYLE_DRAW(e, name, varyings, vertex, fragment, flags)                                                    \
+  case Style::e:                                                                                                       \
+    drawMesh<StyleShader<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment>>(fb, s, mesh);                \
     break;
-  case Style::Depth:
-    drawLit(fb, s, mesh, [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::depthColour(q.fragDepth[l]); });
-    break;
-  case Style::PrimitiveId:
-    drawLit(fb, s, mesh,
-            [](glm::vec3, glm::vec3, const Q& q, int l) { return glsl::primitiveIdColour(q.primitiveId[l]); });
-    break;
-  case Style::Flat: {
-    const glm::vec4 c(s.diffuse, 1.0F);
-    drawLit(fb, s, mesh, [c](glm::vec3, glm::vec3, const Q&, int) { return c; });
-    break;
-  }
-  case Style::ThreeTone: {
-    const glm::vec3 d = s.diffuse;
-    drawLit(fb, s, mesh, [d](glm::vec3 n, glm::vec3 l, const Q&, int) { return glsl::threeTone(n, l, d); });
-    break;
-  }
-  case Style::Pencil: {
-    const PencilShader shader{{&s, Transforms(s)}, {s.hatchTexture.get(), s.hatchSampler}};
-    raster::drawTriangles(fb, mesh, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
-    break;
-  }
+    NPRT_STYLES(NPRT_STYLE_DRAW)
+#undef NPRT_STYLE_DRAW
   }
   drawSceneLines(fb, s, lines);
 }

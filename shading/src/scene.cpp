@@ -14,24 +14,6 @@
 
 namespace nprt::shading {
 
-Style parseStyle(std::string_view name) {
-  for (Style s : {Style::Normals, Style::Depth, Style::PrimitiveId, Style::Flat, Style::ThreeTone, Style::Pencil})
-    if (styleName(s) == name) return s;
-  throw Error("expected a style normals, depth, primid, flat, three-tone or pencil, found '" + std::string(name) + "'");
-}
-
-std::string_view styleName(Style s) {
-  switch (s) {
-  case Style::Normals: return "normals";
-  case Style::Depth: return "depth";
-  case Style::PrimitiveId: return "primid";
-  case Style::Flat: return "flat";
-  case Style::ThreeTone: return "three-tone";
-  case Style::Pencil: return "pencil";
-  }
-  return "?";
-}
-
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Scene s;
   s.width = o.width;
@@ -43,8 +25,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.camera = orbitCamera(o.camera, static_cast<float>(o.width) / static_cast<float>(o.height));
   s.style = o.style;
   s.state.cull = o.cull;
-  const bool npr = o.style == Style::ThreeTone || o.style == Style::Pencil;
-  s.background = npr ? glm::vec4(1.0F) : glm::vec4(0.0F);
+  s.background = styleInfo(o.style).npr() ? glm::vec4(1.0F) : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
   // The light: a point far out in the given direction from the eye's line of sight, in eye space.
   const float az = glm::radians(o.lightAzimuthDeg), el = glm::radians(o.lightElevationDeg);
@@ -73,7 +54,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   }
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
-  if (o.style == Style::Pencil) {
+  if (styleInfo(o.style).hatching()) {
     const preprocess::Curvature c =
         preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
     const auto fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);

@@ -14,7 +14,7 @@ using uint = unsigned int;
 /// A sampler3D uniform: the texture and its sampler state. Only non-mipmapped filtering with equal
 /// minification and magnification filters, where the level of detail cannot change the result.
 struct sampler3D {
-  const raster::Texture* texture;
+  const raster::Texture* texture = nullptr;
   raster::Sampler sampler;
 };
 inline vec4 texture(const sampler3D& s, vec3 str) {
@@ -22,9 +22,11 @@ inline vec4 texture(const sampler3D& s, vec3 str) {
 }
 
 // Internal linkage: every translation unit that includes this gets its own copy (GLSL functions
-// cannot be marked inline).
+// cannot be marked inline). GLSL passes every argument by value, and so does this C++; the
+// unused parameters of a style's signature are the table's (styles.hpp), not a mistake.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
 namespace {
 #include "../glsl/styles.glsl"
 } // namespace

@@ -9,6 +9,7 @@
 #include "nprt/raster/stats.hpp"
 #include "nprt/raster/texture.hpp"
 #include "nprt/shading/camera.hpp"
+#include "nprt/shading/styles.hpp"
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -24,11 +25,6 @@ struct Mesh;
 }
 
 namespace nprt::shading {
-
-enum class Style { Normals, Depth, PrimitiveId, Flat, ThreeTone, Pencil };
-
-Style parseStyle(std::string_view name); ///< throws nprt::Error on an unknown name
-std::string_view styleName(Style s);
 
 struct SceneOptions {
   int width = 800, height = 600;
