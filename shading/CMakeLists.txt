@@ -1,6 +1,13 @@
 # nprt::shading — the styles (written once for both backends: glsl/*.glsl), the Scene, the camera.
 add_library(nprt_shading src/camera.cpp src/styles.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp)
 add_library(nprt::shading ALIAS nprt_shading)
+# The CPU backend's second build for AVX2 + FMA (x86-64 only), chosen at run time (raster/simd.hpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(nprt_shading PRIVATE src/render_cpu_avx2.cpp)
+  target_compile_definitions(nprt_shading PRIVATE NPRT_HAVE_AVX2_BUILD=1)
+endif()
+# Same float operations in both builds: never contract a * b + c into an FMA behind our back.
+target_compile_options(nprt_shading PRIVATE -ffp-contract=off)
 target_include_directories(nprt_shading PUBLIC include)
 target_link_libraries(nprt_shading PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options)
 

@@ -9,6 +9,7 @@
 // With --check, compares with FILE and exits 1 naming every scene that differs.
 
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/raster/simd.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <tbb/global_control.h>
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
     }
   }
   std::cout << out.str();
+  std::cerr << "nprt_render_hashes: " << raster::simdName() << " path, "
+            << (threads > 0 ? std::to_string(threads) : std::string("all")) << " threads\n";
   if (check.empty()) return 0;
 
   // Scenes are compared by key (the first four fields), so --quick checks its subset.

@@ -2,6 +2,7 @@
 // lines drawn where the feature edges are, and the pixel trace of --debug-pixel.
 
 #include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/raster/simd.hpp"
 #include "nprt/raster/trace.hpp"
 #include "nprt/shading/hatch_texture.hpp"
 #include "scene_support.hpp"
@@ -148,4 +149,29 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
   REQUIRE(last != trace.fragments.rend());
   CHECK(last->line);
   CHECK(replay.colours()[onLine] == raster::Rgba8{0, 0, 0, 255});
+}
+
+TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "[shading][simd]") {
+  // An identity, not a golden image: the AVX2 build runs the same float operations in the same
+  // order. Where the CPU has no AVX2 both runs take the scalar path and the test holds trivially.
+  INFO("SIMD path here: " << raster::simdName());
+  for (const shading::StyleInfo& style : shading::styles())
+    for (int scene = 0; scene < 3; ++scene) {
+      INFO(style.name << " scene " << scene);
+      shading::SceneOptions o;
+      o.width = 257, o.height = 191; // odd sizes: partial tiles and lane batches
+      o.style = style.style;
+      o.silhouettes = o.creases = scene == 1;
+      o.camera.azimuthDeg = 40.0F * static_cast<float>(scene), o.camera.elevationDeg = 15;
+      const shading::Scene s = scene == 2 ? soupScene(9, style.style, 257, 191, 2000)
+                                          : shading::makeScene(sharedMesh(scene == 0 ? "bunny" : "fandisk"), o);
+      raster::setSimdEnabled(true);
+      const raster::Framebuffer simd = shading::renderCpu(s);
+      raster::setSimdEnabled(false);
+      const raster::Framebuffer scalar = shading::renderCpu(s);
+      raster::setSimdEnabled(true);
+      CHECK(simd.colours() == scalar.colours());
+      CHECK(simd.depthStorage() == scalar.depthStorage());
+      CHECK(simd.primitiveIdStorage() == scalar.primitiveIdStorage());
+    }
 }

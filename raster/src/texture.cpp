@@ -48,6 +48,17 @@ glm::vec4 Texture::fetch(int level, int i, int j, int k) const {
   return {p[0] / 255.0F, p[1] / 255.0F, p[2] / 255.0F, p[3] / 255.0F};
 }
 
+const std::vector<float>& Texture::redAsFloat() const {
+  std::call_once(red_->once, [this] {
+    const TextureLevel& l = levels_[0];
+    const std::size_t n = static_cast<std::size_t>(l.width) * l.height * l.depth;
+    const auto c = static_cast<std::size_t>(channels());
+    red_->red.resize(n);
+    for (std::size_t i = 0; i < n; ++i) red_->red[i] = l.texels[i * c] / 255.0F; // as fetch() divides
+  });
+  return red_->red;
+}
+
 int wrapCoord(Wrap w, int i, int size) {
   auto tmod = [](int a, int b) { return a - b * static_cast<int>(std::floor(static_cast<double>(a) / b)); };
   switch (w) {

@@ -1,34 +1,45 @@
 #pragma once
-// glsl/styles.glsl compiled as C++: the CPU backend runs the very source the GL backend runs.
-// GLSL's built-in types and functions are glm's; sampler3D and texture() are raster's sampler with
-// GL's semantics.
+// glsl/styles.glsl compiled as C++, one fragment at a time: the CPU backend runs the very source
+// the GL backend runs. GLSL's built-in types and functions are glm's; sampler3D and texture() are
+// raster's samplers with GL's semantics. Everything has internal linkage: the AVX2 translation
+// unit (render_cpu_avx2.cpp) compiles its own copy, and the two never meet at link time.
 
+#include "nprt/raster/sample_linear3d.hpp"
 #include "nprt/raster/texture.hpp"
 
 #include <glm/glm.hpp>
 
+#include <optional>
+
 namespace nprt::shading::glsl {
+namespace {
 using namespace glm;
 using uint = unsigned int;
 
-/// A sampler3D uniform: the texture and its sampler state. Only non-mipmapped filtering with equal
-/// minification and magnification filters, where the level of detail cannot change the result.
+/// A sampler3D uniform: the texture and its sampler state, and the specialised filter where it
+/// applies (sample_linear3d.hpp). Only non-mipmapped filtering with equal minification and
+/// magnification filters, where the level of detail cannot change the result.
 struct sampler3D {
   const raster::Texture* texture = nullptr;
   raster::Sampler sampler;
+  std::optional<raster::LinearSampler3D> linear;
+
+  sampler3D() = default;
+  sampler3D(const raster::Texture* t, const raster::Sampler& s)
+      : texture(t), sampler(s), linear(t ? raster::LinearSampler3D::of(*t, s) : std::nullopt) {}
 };
-inline vec4 texture(const sampler3D& s, vec3 str) {
+
+vec4 texture(const sampler3D& s, vec3 str) {
+  if (s.linear) return s.linear->sample(str);
   return raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear, str);
 }
 
-// Internal linkage: every translation unit that includes this gets its own copy (GLSL functions
-// cannot be marked inline). GLSL passes every argument by value, and so does this C++; the
-// unused parameters of a style's signature are the table's (styles.hpp), not a mistake.
+// GLSL passes every argument by value, and so does this C++; the unused parameters of a style's
+// signature are the table's (styles.hpp), not a mistake.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wunused-parameter"
-namespace {
 #include "../glsl/styles.glsl"
-} // namespace
 #pragma GCC diagnostic pop
+} // namespace
 } // namespace nprt::shading::glsl

@@ -8,6 +8,7 @@
 // vertex towards the outside one, so that two triangles sharing a clipped edge get bit-identical
 // new vertices (watertight after clipping).
 
+#include "nprt/raster/isa.hpp"
 #include <glm/vec4.hpp>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <cstdint>
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 template <int N> struct ClipVertex {
   glm::vec4 position;
@@ -139,4 +141,5 @@ template <int N> bool clipLine(ClipVertex<N>& a, ClipVertex<N>& b, std::uint32_t
   return true;
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

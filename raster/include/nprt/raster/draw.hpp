@@ -14,6 +14,7 @@
 
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/isa.hpp"
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
@@ -30,6 +31,7 @@
 #include <vector>
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 /// The buffers of a draw call, kept between calls (per thread and varying count) so that a frame
 /// allocates nothing once warm: fresh pages cost more than the rasterization itself (measured on
@@ -259,4 +261,5 @@ template <class Shader> void drawLines(Framebuffer& fb, const DrawState& state, 
   draw(fb, state, shader, Topology::Lines, vertexCount, indices);
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

@@ -5,6 +5,7 @@
 // the fragment shader on the quad, then colour (round to nearest), depth and primitive id.
 
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
@@ -18,6 +19,7 @@
 #include <type_traits>
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 struct Tile {
   int x0, y0, x1, y1; ///< pixel bounds, x1 and y1 exclusive
@@ -172,4 +174,5 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
   }
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

@@ -3,6 +3,7 @@
 // MXCSR), the conversion llvmpipe uses for snapping and for unorm output. std::nearbyint is a
 // library call on baseline x86-64 (roundss needs SSE4.1), too slow for every pixel.
 
+#include "nprt/raster/isa.hpp"
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -12,6 +13,7 @@
 #endif
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 inline std::int32_t roundToInt(float x) {
 #if defined(__SSE2__)
@@ -56,4 +58,5 @@ inline float fusedMultiplyAdd(float a, float b, float c) {
 #endif
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

@@ -18,6 +18,7 @@
 //    does; only coverage uses the snapped ones.
 
 #include "nprt/raster/clip.hpp"
+#include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/state.hpp"
 
@@ -30,6 +31,7 @@
 #include <cstdint>
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 inline constexpr int kSubpixelBits = 8;
 inline constexpr std::int64_t kFixedOne = 1 << kSubpixelBits;
@@ -213,9 +215,11 @@ template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>&
                        d32f, primitiveId, out);
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 /// Sets up a line segment from clip-space vertices inside the clip volume, as llvmpipe's
 /// lp_setup_line.c does for non-smooth, non-multisampled lines (GL 4.6 §14.5): a parallelogram
@@ -354,4 +358,5 @@ template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, 
   return true;
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

@@ -13,6 +13,8 @@
 #include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace nprt::raster {
@@ -60,10 +62,19 @@ public:
   /// Texel (i, j, k) of a level as float RGBA; R8 gives (r, 0, 0, 1) as GL does.
   glm::vec4 fetch(int level, int i, int j, int k) const;
 
+  /// Level 0's first channel as the floats fetch() gives (texel / 255), one per texel, made on
+  /// the first call (thread-safe): what the specialised samplers read (sample_linear3d.hpp).
+  const std::vector<float>& redAsFloat() const;
+
 private:
   TextureTarget target_;
   TextureFormat format_;
   std::vector<TextureLevel> levels_;
+  struct RedCache {
+    std::once_flag once;
+    std::vector<float> red;
+  };
+  std::shared_ptr<RedCache> red_ = std::make_shared<RedCache>(); // level 0 never changes: copies share it
 };
 
 /// wrap() of GL 4.6 Table 8.20 on an integer texel coordinate.

@@ -13,6 +13,7 @@
 // pixels of a row at a time; larger ones on the exact 64-bit functions, pixel by pixel.
 
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/isa.hpp"
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
@@ -23,6 +24,7 @@
 #include <span>
 
 namespace nprt::raster {
+inline namespace NPRT_ISA {
 
 inline constexpr int kTileSize = 64;
 
@@ -122,7 +124,8 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
 
 /// One lane of pass 2: the interpolants of primitive t at pixel (px, py), as rasterize.hpp
 /// computes them for a quad lane.
-template <int N> void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentQuad<N>& q, int lane) {
+template <int N, int L>
+void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentLanes<N, L>& q, int lane) {
   const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
   const float dx = fx - t.x0, dy = fy - t.y0;
   const float l1 = t.b1x * dx + t.b1y * dy, l2 = t.b2x * dx + t.b2y * dy;
@@ -157,24 +160,10 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     detail::resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
   }
 
-  // Pass 2: the written pixels, four at a time.
+  // Pass 2: the written pixels, kLanes at a time.
   Rgba8* colour = fb.colours().data();
   std::uint32_t* prim = fb.primitiveIdStorage().empty() ? nullptr : fb.primitiveIdStorage().data();
   const int width = fb.width();
-  FragmentQuad<N> q;
-  std::size_t at[4];
-  int lanes = 0;
-  auto flush = [&] {
-    q.coverage = static_cast<std::uint8_t>((1u << lanes) - 1u);
-    glm::vec4 out[4];
-    (void)shader.fragment(q, out);
-    for (int l = 0; l < lanes; ++l) {
-      colour[at[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
-      if (prim) prim[at[l]] = q.primitiveId[l];
-    }
-    counts.shaded += static_cast<std::uint64_t>(lanes);
-    lanes = 0;
-  };
   if (!state.colourWrite) { // primitive ids only: nothing to interpolate
     for (int w = 0; w < vis.count; ++w) {
       const int local = vis.written[w];
@@ -185,6 +174,33 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     }
     return;
   }
+  constexpr int L = shaderLanes<Shader>();
+  FragmentLanes<N, L> q;
+  std::size_t at[L];
+  int lanes = 0;
+  auto flush = [&] {
+    // Unused lanes repeat lane 0, so the shader sees only real fragments.
+    for (int l = lanes; l < L; ++l) {
+      for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
+      q.fragCoordX[l] = q.fragCoordX[0], q.fragCoordY[l] = q.fragCoordY[0], q.fragDepth[l] = q.fragDepth[0];
+      q.primitiveId[l] = q.primitiveId[0], q.frontFacing[l] = q.frontFacing[0];
+    }
+    q.coverage = static_cast<std::uint8_t>((1u << lanes) - 1u);
+    if constexpr (L == 8) {
+      Rgba8 out[8];
+      shader.fragment8(q, out);
+      for (int l = 0; l < lanes; ++l) colour[at[l]] = out[l];
+    } else {
+      glm::vec4 out[4];
+      (void)shader.fragment(q, out);
+      for (int l = 0; l < lanes; ++l)
+        colour[at[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
+    }
+    if (prim)
+      for (int l = 0; l < lanes; ++l) prim[at[l]] = q.primitiveId[l];
+    counts.shaded += static_cast<std::uint64_t>(lanes);
+    lanes = 0;
+  };
   for (int w = 0; w < vis.count; ++w) {
     if (w + 8 < vis.count) { // the interpolation half of the owner's record (setup.hpp)
       const char* ahead = reinterpret_cast<const char*>(prims[vis.owner[vis.written[w + 8]]]);
@@ -196,17 +212,10 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     detail::interpolateLane(*prims[vis.owner[local]], px, py, q, lanes);
     vis.owner[local] = TileVisibility::kNone;
     at[lanes++] = static_cast<std::size_t>(py) * width + px;
-    if (lanes == 4) flush();
+    if (lanes == L) flush();
   }
-  if (lanes > 0) {
-    // Unused lanes repeat lane 0, so the shader sees only real fragments.
-    for (int l = lanes; l < 4; ++l) {
-      for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
-      q.fragCoordX[l] = q.fragCoordX[0], q.fragCoordY[l] = q.fragCoordY[0], q.fragDepth[l] = q.fragDepth[0];
-      q.primitiveId[l] = q.primitiveId[0], q.frontFacing[l] = q.frontFacing[0];
-    }
-    flush();
-  }
+  if (lanes > 0) flush();
 }
 
+} // namespace NPRT_ISA
 } // namespace nprt::raster

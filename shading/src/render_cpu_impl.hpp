@@ -1,0 +1,190 @@
+// Included by exactly one translation unit per instruction set (render_cpu.cpp, render_cpu_avx2.cpp).
+// The CPU backend: each style of the table (styles.hpp) as a raster shader (raster/shader.hpp)
+// whose vertex and fragment stages are the style's functions in glsl/styles.glsl, compiled as C++.
+// Compiled twice (isa.hpp): render_cpu.cpp for baseline x86-64, render_cpu_avx2.cpp for AVX2,
+// whose fragment stage runs eight lanes at once through style_math_wide.hpp.
+
+#include "nprt/raster/draw.hpp"
+#include "nprt/shading/scene.hpp"
+#include "style_math.hpp"
+#if defined(NPRT_BUILD_AVX2)
+#include "style_math_wide.hpp"
+#endif
+
+#include <cstring>
+
+namespace nprt::shading {
+inline namespace NPRT_ISA {
+
+namespace {
+
+/// What every style's shader reads of the scene: the attributes and the uniforms of styles.glsl.
+struct StyleInputs {
+  const Scene* scene;
+  glm::mat4 mvp;
+  glsl::Uniforms uniforms;
+  glsl::Textures textures;
+
+  explicit StyleInputs(const Scene& s)
+      : scene(&s), mvp(s.camera.projection * s.camera.view), uniforms{s.camera.view, normalMatrix(s.camera.view),
+                                                                      s.lightEye, s.diffuse},
+        textures{{s.hatchTexture.get(), s.hatchSampler}} {}
+
+  glsl::Attributes attributes(std::uint32_t i) const {
+    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}};
+    if (!scene->hatch.empty()) {
+      const auto& h = scene->hatch[i];
+      a.hatch0 = {h[0], h[1]}, a.hatch1 = {h[2], h[3]}, a.hatch2 = {h[4], h[5]};
+    }
+    return a;
+  }
+};
+
+/// A style as a raster shader: V is its varyings struct (floats only, interpolated as a flat
+/// array), Vertex and Fragment its functions in styles.glsl.
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
+          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment)>
+struct StyleShader {
+  static constexpr int kVaryings = static_cast<int>(sizeof(V) / sizeof(float));
+  static_assert(sizeof(V) == kVaryings * sizeof(float), "varyings are floats");
+  static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
+  StyleInputs in;
+
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float* varyings) const {
+    const glsl::Attributes a = in.attributes(i);
+    glPosition = in.mvp * glm::vec4(a.position, 1.0F);
+    const V v = Vertex(a, in.uniforms);
+    std::memcpy(varyings, &v, sizeof v);
+  }
+  std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
+    for (int l = 0; l < 4; ++l) {
+      float flat[kVaryings];
+      for (int k = 0; k < kVaryings; ++k) flat[k] = q.varying[k][l];
+      V v;
+      std::memcpy(&v, flat, sizeof v);
+      const glsl::Fragment f{{q.fragCoordX[l], q.fragCoordY[l], q.fragDepth[l]}, q.primitiveId[l], q.frontFacing[l]};
+      out[l] = Fragment(v, in.uniforms, in.textures, f);
+    }
+    return 0xF;
+  }
+};
+
+#if defined(NPRT_BUILD_AVX2)
+/// toUnorm8 (rasterize.hpp) on eight lanes: clamp to [0, 1] as std::clamp does (NaN stays NaN),
+/// times 255, round to nearest even (cvtps2dq, as cvtss2si), clamp to [0, 255] (NaN -> 0).
+inline __m256i unorm8(__m256 c) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0F);
+  c = _mm256_blendv_ps(c, zero, _mm256_cmp_ps(c, zero, _CMP_LT_OQ));
+  c = _mm256_blendv_ps(c, one, _mm256_cmp_ps(one, c, _CMP_LT_OQ));
+  const __m256i r = _mm256_cvtps_epi32(_mm256_mul_ps(c, _mm256_set1_ps(255.0F)));
+  return _mm256_min_epi32(_mm256_max_epi32(r, _mm256_setzero_si256()), _mm256_set1_epi32(255));
+}
+
+/// The style's shader with its fragment stage over eight lanes (style_math_wide.hpp): W is the
+/// 8-lane twin of the varyings struct, laid out as the lanes' [varying][lane] floats.
+template <class Base, class W, glsl8::vec4 (*Wide)(W, glsl8::Uniforms, glsl8::Textures, glsl8::Fragment)>
+struct WideStyleShader : Base {
+  static constexpr int kLanes = 8;
+  static_assert(sizeof(W) == sizeof(float) * 8 * Base::kVaryings, "the 8-lane varyings are [varying][lane]");
+  glsl8::Uniforms uniforms;
+  glsl8::Textures textures;
+
+  explicit WideStyleShader(const Base& b)
+      : Base(b), uniforms{b.in.uniforms.modelView, b.in.uniforms.normalMatrix, b.in.uniforms.lightEye,
+                          b.in.uniforms.diffuse},
+        textures{{b.in.textures.hatch.texture, b.in.textures.hatch.sampler, b.in.textures.hatch.linear}} {}
+
+  void fragment8(const raster::FragmentLanes<Base::kVaryings, 8>& q, raster::Rgba8 (&out)[8]) const {
+    W v;
+    std::memcpy(&v, q.varying, sizeof v);
+    const __m128i facing = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q.frontFacing));
+    const glsl8::Fragment f{
+        {glsl8::Float(_mm256_load_ps(q.fragCoordX)), glsl8::Float(_mm256_load_ps(q.fragCoordY)),
+         glsl8::Float(_mm256_load_ps(q.fragDepth))},
+        glsl8::UInt(_mm256_load_si256(reinterpret_cast<const __m256i*>(q.primitiveId))),
+        {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_cvtepu8_epi32(facing), _mm256_setzero_si256()))}};
+    const glsl8::vec4 c = Wide(v, uniforms, textures, f);
+    const __m256i rgba =
+        _mm256_or_si256(_mm256_or_si256(unorm8(c.x.v), _mm256_slli_epi32(unorm8(c.y.v), 8)),
+                        _mm256_or_si256(_mm256_slli_epi32(unorm8(c.z.v), 16), _mm256_slli_epi32(unorm8(c.w.v), 24)));
+    static_assert(sizeof(out) == sizeof(rgba)); // r in the lowest byte: RGBA8 in memory order (little endian)
+    std::memcpy(out, &rgba, sizeof out);
+  }
+};
+#endif
+
+/// Lines: a constant colour.
+struct LineShader {
+  static constexpr int kVaryings = 0;
+  static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
+  const Scene* scene;
+  glm::mat4 mvp;
+  glm::vec4 colour;
+  void vertex(std::uint32_t i, glm::vec4& glPosition, float*) const {
+    glPosition = mvp * glm::vec4(scene->linePoints[i], 1.0F);
+  }
+  std::uint8_t fragment(const raster::FragmentQuad<0>&, glm::vec4 (&out)[4]) const {
+    for (auto& o : out) o = colour;
+    return 0xF;
+  }
+};
+
+void drawSceneLines(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
+  if (s.linePoints.empty()) return;
+  std::vector<std::uint32_t> idx(s.linePoints.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
+  const LineShader shader{&s, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
+  raster::drawLines(fb, state, shader, static_cast<std::uint32_t>(idx.size()), idx);
+}
+
+template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
+  const Shader shader(typename Shader::Scalar{StyleInputs(s)});
+  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+}
+
+/// The shader of a style: with its 8-lane fragment stage in the AVX2 build.
+#if defined(NPRT_BUILD_AVX2)
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
+          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment), class W,
+          glsl8::vec4 (*Wide)(W, glsl8::Uniforms, glsl8::Textures, glsl8::Fragment)>
+struct ShaderFor : WideStyleShader<StyleShader<V, Vertex, Fragment>, W, Wide> {
+  using Scalar = StyleShader<V, Vertex, Fragment>;
+  explicit ShaderFor(const Scalar& s) : WideStyleShader<Scalar, W, Wide>(s) {}
+};
+#define NPRT_SHADER_FOR(varyings, vertex, fragment)                                                                    \
+  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, glsl8::varyings, glsl8::fragment##Fragment>
+#else
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
+          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment)>
+struct ShaderFor : StyleShader<V, Vertex, Fragment> {
+  using Scalar = StyleShader<V, Vertex, Fragment>;
+  explicit ShaderFor(const Scalar& s) : Scalar(s) {}
+};
+#define NPRT_SHADER_FOR(varyings, vertex, fragment)                                                                    \
+  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment>
+#endif
+
+} // namespace
+
+/// This instruction set's renderCpu (render_cpu.cpp chooses; scene.hpp documents it).
+void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
+  raster::DrawState mesh = s.state, lines = s.lineState;
+  mesh.trace = lines.trace = trace;
+  mesh.stats = lines.stats = stats;
+  const glm::vec4 bg = glm::clamp(s.background, 0.0F, 1.0F);
+  const raster::ClearValues clear{
+      {raster::toUnorm8(bg.r), raster::toUnorm8(bg.g), raster::toUnorm8(bg.b), raster::toUnorm8(bg.a)}};
+  mesh.clear = &clear; // the mesh's draw clears each tile before rasterizing it
+  switch (s.style) {
+#define NPRT_STYLE_DRAW(e, name, varyings, vertex, fragment, flags)                                                    \
+  case Style::e: drawMesh<NPRT_SHADER_FOR(varyings, vertex, fragment)>(fb, s, mesh); break;
+    NPRT_STYLES(NPRT_STYLE_DRAW)
+#undef NPRT_STYLE_DRAW
+  }
+  drawSceneLines(fb, s, lines);
+}
+
+} // namespace NPRT_ISA
+} // namespace nprt::shading

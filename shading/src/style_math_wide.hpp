@@ -1,0 +1,184 @@
+#pragma once
+// glsl/styles.glsl's fragment functions compiled as C++ over eight lanes (AVX2), for the CPU
+// backend's SIMD path (render_cpu_avx2.cpp only). Each operation is the one glm performs, in the
+// same order (glm 0.9.9: dot = (x x' + y y') + z z', normalize = v * (1 / sqrt(dot(v, v))),
+// max(x, y) = x < y ? y : x, clamp = min(max(x, lo), hi), mix(x, y, a) = x (1 - a) + y a, and the
+// selecting mix(x, y, b) = b ? y : x), every one correctly rounded IEEE arithmetic: each lane
+// gets the bits the scalar build (style_math.hpp) gets. `float`, `uint` and `bool` in the GLSL
+// source name the 8-lane types here (macros around the #include, nothing after them).
+
+#include "nprt/raster/sample_linear3d.hpp"
+#include "nprt/raster/texture.hpp"
+
+#include <glm/glm.hpp>
+
+#include <immintrin.h>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+
+namespace nprt::shading::glsl8 {
+namespace {
+
+struct Bool {
+  __m256 m; ///< all ones where true
+};
+
+// Constructors from scalars are constexpr (GCC's vector brace initialisation): the GLSL source's
+// constants at namespace scope are then constant-initialised, so no AVX instruction runs at
+// start-up on a machine without AVX2.
+struct Float {
+  __m256 v;
+  Float() = default;
+  constexpr Float(float x) : v{x, x, x, x, x, x, x, x} {} // NOLINT: GLSL's literals are floats
+  constexpr explicit Float(__m256 x) : v(x) {}
+  explicit Float(struct UInt u);
+};
+
+struct UInt {
+  __m256i v;
+  constexpr UInt(unsigned x) // NOLINT
+      : v{static_cast<long long>((std::uint64_t{x} << 32) | x), static_cast<long long>((std::uint64_t{x} << 32) | x),
+          static_cast<long long>((std::uint64_t{x} << 32) | x), static_cast<long long>((std::uint64_t{x} << 32) | x)} {}
+  constexpr explicit UInt(__m256i x) : v(x) {}
+};
+inline UInt operator+(UInt a, UInt b) { return UInt(_mm256_add_epi32(a.v, b.v)); }
+inline UInt operator&(UInt a, UInt b) { return UInt(_mm256_and_si256(a.v, b.v)); }
+inline UInt operator>>(UInt a, unsigned n) { return UInt(_mm256_srli_epi32(a.v, static_cast<int>(n))); }
+/// float(uint), correctly rounded as the scalar conversion: the high and low 16 bits are exact
+/// floats, and their sum is rounded once.
+inline Float::Float(UInt u) {
+  const __m256 hi = _mm256_cvtepi32_ps(_mm256_srli_epi32(u.v, 16));
+  const __m256 lo = _mm256_cvtepi32_ps(_mm256_and_si256(u.v, _mm256_set1_epi32(0xFFFF)));
+  v = _mm256_add_ps(_mm256_mul_ps(hi, _mm256_set1_ps(65536.0F)), lo);
+}
+
+inline Float operator+(Float a, Float b) { return Float(_mm256_add_ps(a.v, b.v)); }
+inline Float operator-(Float a, Float b) { return Float(_mm256_sub_ps(a.v, b.v)); }
+inline Float operator*(Float a, Float b) { return Float(_mm256_mul_ps(a.v, b.v)); }
+inline Float operator/(Float a, Float b) { return Float(_mm256_div_ps(a.v, b.v)); }
+inline Float operator-(Float a) { return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0F))); }
+inline Bool operator<(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
+inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
+inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
+inline Bool operator>=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
+/// b ? y : x, lane by lane.
+inline Float select(Float x, Float y, Bool b) { return Float(_mm256_blendv_ps(x.v, y.v, b.m)); }
+
+struct Vec2 {
+  Float x, y;
+  Vec2() = default;
+  Vec2(Float a, Float b) : x(a), y(b) {}
+};
+
+struct Vec3 {
+  union {
+    Float x, r;
+  };
+  union {
+    Float y, g;
+  };
+  union {
+    Float z, b;
+  };
+  Vec3() = default;
+  explicit Vec3(Float s) : x(s), y(s), z(s) {} // vec3(0.5F)
+  Vec3(Float a, Float b_, Float c) : x(a), y(b_), z(c) {}
+  Vec3(Vec2 v, Float c) : x(v.x), y(v.y), z(c) {}
+  Vec3(glm::vec3 u) : x(u.x), y(u.y), z(u.z) {} // NOLINT: a uniform broadcast
+};
+
+struct Vec4 {
+  union {
+    Float x, r;
+  };
+  union {
+    Float y, g;
+  };
+  union {
+    Float z, b;
+  };
+  union {
+    Float w, a;
+  };
+  Vec4() = default;
+  Vec4(Float s0, Float s1, Float s2, Float s3) : x(s0), y(s1), z(s2), w(s3) {}
+  Vec4(Vec3 v, Float s) : x(v.x), y(v.y), z(v.z), w(s) {}
+};
+
+// Component-wise arithmetic, as glm's vector operators.
+inline Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3 operator*(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+inline Vec3 operator*(Vec3 a, Float s) { return {a.x * s, a.y * s, a.z * s}; }
+inline Vec3 operator*(Float s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
+inline Vec3 operator*(Vec3 a, float s) { return a * Float(s); }
+inline Vec3 operator*(float s, Vec3 a) { return Float(s) * a; }
+inline Vec4 operator/(Vec4 a, Float s) { return {a.x / s, a.y / s, a.z / s, a.w / s}; }
+inline Vec4 operator/(Vec4 a, float s) { return a / Float(s); }
+
+inline Float sqrt(Float x) { return Float(_mm256_sqrt_ps(x.v)); }
+inline Float inversesqrt(Float x) { return Float(1.0F) / sqrt(x); }
+inline Float dot(Vec3 a, Vec3 b) {
+  const Vec3 t = a * b;
+  return t.x + t.y + t.z;
+}
+inline Vec3 normalize(Vec3 v) { return v * inversesqrt(dot(v, v)); }
+inline Float max(Float x, Float y) { return select(x, y, x < y); }
+inline Float min(Float x, Float y) { return select(x, y, y < x); }
+inline Float clamp(Float x, Float lo, Float hi) { return min(max(x, lo), hi); }
+inline Vec3 clamp(Vec3 v, Float lo, Float hi) { return {clamp(v.x, lo, hi), clamp(v.y, lo, hi), clamp(v.z, lo, hi)}; }
+inline Float mix(Float x, Float y, Bool b) { return select(x, y, b); }
+inline Vec3 mix(Vec3 x, Vec3 y, Float a) {
+  const Float na = Float(1.0F) - a;
+  return {x.x * na + y.x * a, x.y * na + y.y * a, x.z * na + y.z * a};
+}
+
+/// A sampler3D uniform, as style_math.hpp's, over eight lanes: the specialised filter where it
+/// applies, else sampleLevel lane by lane.
+struct sampler3D {
+  const raster::Texture* texture = nullptr;
+  raster::Sampler sampler;
+  std::optional<raster::LinearSampler3D> linear;
+};
+
+inline Vec4 texture(const sampler3D& s, Vec3 str) {
+  if (s.linear) {
+    __m256 c[4];
+    s.linear->sample8(str.x.v, str.y.v, str.z.v, c);
+    return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
+  }
+  alignas(32) float x[8], y[8], z[8], c[4][8];
+  _mm256_store_ps(x, str.x.v), _mm256_store_ps(y, str.y.v), _mm256_store_ps(z, str.z.v);
+  for (int l = 0; l < 8; ++l) {
+    const glm::vec4 t = raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear,
+                                            glm::vec3(x[l], y[l], z[l]));
+    for (int k = 0; k < 4; ++k) c[k][l] = t[k];
+  }
+  return {Float(_mm256_load_ps(c[0])), Float(_mm256_load_ps(c[1])), Float(_mm256_load_ps(c[2])),
+          Float(_mm256_load_ps(c[3]))};
+}
+
+using vec2 = Vec2;
+using vec3 = Vec3;
+using vec4 = Vec4;
+using mat3 = glm::mat3; // uniforms only: the fragment functions never multiply by them
+using mat4 = glm::mat4;
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#define NPRT_FRAGMENT_ONLY 1
+#define float Float
+#define uint UInt
+#define bool Bool
+#include "../glsl/styles.glsl"
+#undef bool
+#undef uint
+#undef float
+#undef NPRT_FRAGMENT_ONLY
+#pragma GCC diagnostic pop
+
+} // namespace
+} // namespace nprt::shading::glsl8
