@@ -19,7 +19,11 @@
 #include "nprt/raster/shader.hpp"
 
 #include <emmintrin.h>
+#if defined(NPRT_BUILD_AVX2)
+#include <immintrin.h>
+#endif
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 
@@ -28,15 +32,19 @@ inline namespace NPRT_ISA {
 
 inline constexpr int kTileSize = 64;
 
-/// Per-thread scratch of one tile: who owns each pixel, and the pixels written, in the order they
-/// were first written (pass 2 visits only those, and resets only those).
+/// Per-thread scratch of one tile: who owns each pixel (kNone: no fragment written), and the
+/// bounds of the pixels written (pass 2 scans only those, and resets what it scans).
 struct TileVisibility {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  std::uint32_t owner[kTileSize * kTileSize];
-  std::uint16_t written[kTileSize * kTileSize];
-  int count = 0;
+  alignas(32) std::uint32_t owner[kTileSize * kTileSize];
+  int minX, minY, maxX, maxY; ///< tile-local bounds of the written pixels; empty when minX > maxX
   TileVisibility() {
     for (std::uint32_t& o : owner) o = kNone;
+    reset();
+  }
+  void reset() { minX = minY = kTileSize, maxX = maxY = -1; }
+  void touch(int x0, int y0, int x1, int y1) { // tile-local, inclusive
+    minX = std::min(minX, x0), minY = std::min(minY, y0), maxX = std::max(maxX, x1), maxY = std::max(maxY, y1);
   }
   static TileVisibility& forThisThread() {
     thread_local TileVisibility v;
@@ -51,6 +59,89 @@ struct TileCounts {
 
 namespace detail {
 
+#if defined(NPRT_BUILD_AVX2)
+/// Pass 1 of a small primitive into a D24 buffer, eight pixels of a row at a time: the same
+/// coverage, depth values and tests as the scalar path below, without a branch per pixel.
+/// Depth per lane: (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, clamped to [0, 1] as
+/// std::clamp does, times 2^24 - 1, rounded to nearest even (cvtpd2dq, as cvtsd2si); NaN -> 0.
+template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
+                                      const DrawState& state, Framebuffer& fb, TileVisibility& vis, TileCounts& counts,
+                                      int x0, int x1, int y0, int y1) {
+  std::uint32_t* depth = fb.depthStorage().data();
+  const int width = fb.width();
+  const int edges = t.line ? 4 : 3;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256i row[4], step8[4], stepY[4];
+  for (int e = 0; e < edges; ++e) {
+    const Edge& g = t.edgeAt(e);
+    const auto sx = static_cast<std::int32_t>(g.stepX);
+    row[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)),
+                              _mm256_mullo_epi32(lane, _mm256_set1_epi32(sx)));
+    step8[e] = _mm256_set1_epi32(8 * sx);
+    stepY[e] = _mm256_set1_epi32(static_cast<std::int32_t>(g.stepY));
+  }
+  const bool test = state.depthTest, write = state.depthTest && state.depthWrite;
+  const bool lequal = state.depthFunc == DepthFunc::LEqual, always = state.depthFunc == DepthFunc::Always;
+  const __m256d z0 = _mm256_set1_pd(t.z0), dzdx = _mm256_set1_pd(t.dzdx), tx0 = _mm256_set1_pd(t.x0);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(16777215.0);
+  const std::uint32_t indexBits = index;
+  int touchedMinX = kTileSize, touchedMaxX = -1, touchedMinY = kTileSize, touchedMaxY = -1;
+  for (int px = x0; px < x1; px += 8) {
+    // The x term of depth for these 8 columns: fx = px + lane + 0.5 exactly in float.
+    const __m256 fx =
+        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px), lane)), _mm256_set1_ps(0.5F));
+    const __m256d zxLo =
+        _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fx)), tx0)));
+    const __m256d zxHi =
+        _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(fx, 1)), tx0)));
+    const int n = std::min(8, x1 - px);
+    const __m256i inRow = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), lane);
+    __m256i E[4];
+    for (int e = 0; e < edges; ++e) E[e] = row[e];
+    for (int py = y0; py < y1; ++py) {
+      __m256i any = _mm256_or_si256(_mm256_or_si256(E[0], E[1]), E[2]);
+      if (edges == 4) any = _mm256_or_si256(any, E[3]);
+      const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inRow); // all >= 0, inside the row
+      for (int e = 0; e < edges; ++e) E[e] = _mm256_add_epi32(E[e], stepY[e]);
+      const int coverBits = _mm256_movemask_ps(_mm256_castsi256_ps(cover));
+      if (!coverBits) continue;
+      const double zyScalar = t.dzdy * (double(static_cast<float>(py) + 0.5F) - t.y0);
+      const __m256d zy = _mm256_set1_pd(zyScalar);
+      auto d24 = [&](__m256d zx) {
+        __m256d z = _mm256_add_pd(zx, zy);
+        const __m256d nan = _mm256_cmp_pd(z, z, _CMP_UNORD_Q);
+        z = _mm256_blendv_pd(z, zero, _mm256_cmp_pd(z, zero, _CMP_LT_OQ));
+        z = _mm256_blendv_pd(z, one, _mm256_cmp_pd(one, z, _CMP_LT_OQ));
+        return _mm_andnot_si128(_mm_castps_si128(_mm256_cvtpd_ps(nan)), _mm256_cvtpd_epi32(_mm256_mul_pd(z, scale)));
+      };
+      const __m256i zv = _mm256_set_m128i(d24(zxHi), d24(zxLo));
+      std::uint32_t* d = depth + static_cast<std::size_t>(py) * width + px;
+      __m256i pass = cover;
+      if (test && !always) {
+        const __m256i stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d), cover);
+        // D24 values are below 2^24: signed compares are exact.
+        const __m256i ok = lequal ? _mm256_andnot_si256(_mm256_cmpgt_epi32(zv, stored), _mm256_set1_epi32(-1))
+                                  : _mm256_cmpgt_epi32(stored, zv);
+        pass = _mm256_and_si256(pass, ok);
+      }
+      const int passBits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
+      counts.fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
+      counts.depthPassed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
+      if (!passBits) continue;
+      if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
+      std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
+      _mm256_maskstore_epi32(reinterpret_cast<int*>(o), pass, _mm256_set1_epi32(static_cast<int>(indexBits)));
+      const int lx = px - tile.x0 + __builtin_ctz(static_cast<unsigned>(passBits));
+      const int hx = px - tile.x0 + 31 - __builtin_clz(static_cast<unsigned>(passBits));
+      touchedMinX = std::min(touchedMinX, lx), touchedMaxX = std::max(touchedMaxX, hx);
+      touchedMinY = std::min(touchedMinY, py - tile.y0), touchedMaxY = std::max(touchedMaxY, py - tile.y0);
+    }
+    for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], step8[e]);
+  }
+  if (touchedMaxX >= 0) vis.touch(touchedMinX, touchedMinY, touchedMaxX, touchedMaxY);
+}
+#endif
+
 /// Pass 1 for one primitive of index `index` in the tile's list: coverage, depth test, depth
 /// write, and ownership of the pixels it writes.
 template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
@@ -60,6 +151,9 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
   const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
   if (x0 >= x1 || y0 >= y1) return;
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
+#if defined(NPRT_BUILD_AVX2)
+  if (t.small && !d32f) return resolveSmallD24(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+#endif
   std::uint32_t* depth = fb.depthStorage().data();
   const int width = fb.width();
 
@@ -75,9 +169,8 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
     if (state.depthTest && !depthPasses(state.depthFunc, d32f, zv, depth[i])) return;
     ++counts.depthPassed;
     if (state.depthTest && state.depthWrite) depth[i] = zv;
-    const int local = (py - tile.y0) * kTileSize + (px - tile.x0);
-    if (vis.owner[local] == TileVisibility::kNone) vis.written[vis.count++] = static_cast<std::uint16_t>(local);
-    vis.owner[local] = index;
+    vis.owner[(py - tile.y0) * kTileSize + (px - tile.x0)] = index;
+    vis.touch(px - tile.x0, py - tile.y0, px - tile.x0, py - tile.y0);
   };
 
   const int edges = t.line ? 4 : 3;
@@ -151,7 +244,7 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
   constexpr int N = Shader::kVaryings;
   static_assert(shadesVisibleOnly<Shader>());
   TileVisibility& vis = TileVisibility::forThisThread();
-  vis.count = 0;
+  vis.reset();
   for (std::size_t k = 0; k < prims.size(); ++k) {
     if (k + 6 < prims.size()) {
       __builtin_prefetch(prims[k + 6]);
@@ -159,21 +252,12 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     }
     detail::resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
   }
+  if (vis.maxX < 0) return;
 
-  // Pass 2: the written pixels, kLanes at a time.
+  // Pass 2: the written pixels (scanned row by row within their bounds), kLanes at a time.
   Rgba8* colour = fb.colours().data();
   std::uint32_t* prim = fb.primitiveIdStorage().empty() ? nullptr : fb.primitiveIdStorage().data();
   const int width = fb.width();
-  if (!state.colourWrite) { // primitive ids only: nothing to interpolate
-    for (int w = 0; w < vis.count; ++w) {
-      const int local = vis.written[w];
-      if (prim)
-        prim[static_cast<std::size_t>(tile.y0 + local / kTileSize) * width + tile.x0 + local % kTileSize] =
-            prims[vis.owner[local]]->primitiveId;
-      vis.owner[local] = TileVisibility::kNone;
-    }
-    return;
-  }
   constexpr int L = shaderLanes<Shader>();
   FragmentLanes<N, L> q;
   std::size_t at[L];
@@ -196,23 +280,25 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
       for (int l = 0; l < lanes; ++l)
         colour[at[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
     }
-    if (prim)
-      for (int l = 0; l < lanes; ++l) prim[at[l]] = q.primitiveId[l];
     counts.shaded += static_cast<std::uint64_t>(lanes);
     lanes = 0;
   };
-  for (int w = 0; w < vis.count; ++w) {
-    if (w + 8 < vis.count) { // the interpolation half of the owner's record (setup.hpp)
-      const char* ahead = reinterpret_cast<const char*>(prims[vis.owner[vis.written[w + 8]]]);
-      __builtin_prefetch(ahead + 128);
-      __builtin_prefetch(ahead + 192);
+  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+    std::uint32_t* owners = vis.owner + ly * kTileSize;
+    const int py = tile.y0 + ly;
+    for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
+      const std::uint32_t k = owners[lx];
+      if (k == TileVisibility::kNone) continue;
+      owners[lx] = TileVisibility::kNone;
+      const int px = tile.x0 + lx;
+      const std::size_t i = static_cast<std::size_t>(py) * width + px;
+      const SetupTriangle<N>& t = *prims[k];
+      if (prim) prim[i] = t.primitiveId;
+      if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
+      detail::interpolateLane(t, px, py, q, lanes);
+      at[lanes++] = i;
+      if (lanes == L) flush();
     }
-    const int local = vis.written[w];
-    const int px = tile.x0 + local % kTileSize, py = tile.y0 + local / kTileSize;
-    detail::interpolateLane(*prims[vis.owner[local]], px, py, q, lanes);
-    vis.owner[local] = TileVisibility::kNone;
-    at[lanes++] = static_cast<std::size_t>(py) * width + px;
-    if (lanes == L) flush();
   }
   if (lanes > 0) flush();
 }
