@@ -14,6 +14,25 @@
 
 namespace nprt::shading {
 
+void updateLines(Scene& s) {
+  s.linePoints.clear();
+  if (!s.lineSource) return;
+  const LineSource& l = *s.lineSource;
+  const std::vector<std::uint8_t> sil =
+      l.silhouettes ? preprocess::silhouetteEdges(l.edges, l.positions, l.triangles, s.camera.eye)
+                    : std::vector<std::uint8_t>(l.edges.vertices.size(), 0);
+  for (std::size_t e = 0; e < l.edges.vertices.size(); ++e)
+    if (sil[e] || (l.boundaries && l.edges.boundary[e]) || (l.creases && l.edges.crease[e])) {
+      s.linePoints.push_back(l.positions[l.edges.vertices[e][0]]);
+      s.linePoints.push_back(l.positions[l.edges.vertices[e][1]]);
+    }
+}
+
+void setCamera(Scene& s, const Camera& camera) {
+  s.camera = camera;
+  updateLines(s);
+}
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Scene s;
   s.width = o.width;
@@ -33,13 +52,13 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
 
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
   if (o.silhouettes || o.boundaries || o.creases) {
-    const preprocess::FeatureEdges fe = preprocess::featureEdges(s.positions, mesh.triangles, o.creaseDegrees);
-    const auto sil = preprocess::silhouetteEdges(fe, s.positions, mesh.triangles, s.camera.eye);
-    for (std::size_t e = 0; e < fe.vertices.size(); ++e)
-      if ((o.silhouettes && sil[e]) || (o.boundaries && fe.boundary[e]) || (o.creases && fe.crease[e])) {
-        s.linePoints.push_back(s.positions[fe.vertices[e][0]]);
-        s.linePoints.push_back(s.positions[fe.vertices[e][1]]);
-      }
+    auto source = std::make_shared<LineSource>();
+    source->positions = s.positions;
+    source->triangles = mesh.triangles;
+    source->edges = preprocess::featureEdges(s.positions, mesh.triangles, o.creaseDegrees);
+    source->silhouettes = o.silhouettes, source->boundaries = o.boundaries, source->creases = o.creases;
+    s.lineSource = std::move(source);
+    updateLines(s);
     // The mesh is pushed back by glPolygonOffset(1.5 w, 1) for lines w pixels wide. The inner half
     // of a wide silhouette line lies over front faces that, near the contour, rise towards the eye
     // faster than one pixel's worth of slope: with factor 1 the depth test hid 19% of the horse's

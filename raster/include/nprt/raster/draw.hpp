@@ -22,6 +22,7 @@
 #include "nprt/raster/stats.hpp"
 #include "nprt/raster/visibility.hpp"
 
+#include <emmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -63,15 +64,32 @@ enum class Topology { Triangles, Lines };
 namespace detail {
 
 /// Clears the tile's pixels to the DrawState's clear values.
-inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c) {
+/// Fills n 32-bit words. `streaming`: with non-temporal stores, which skip reading the lines
+/// into the cache first: for a tile nothing will be drawn into, whose memory is written once.
+inline void fill32(std::uint32_t* p, std::size_t n, std::uint32_t v, bool streaming) {
+  if (!streaming) {
+    std::fill_n(p, n, v);
+    return;
+  }
+  std::size_t i = 0;
+  for (; i < n && (reinterpret_cast<std::uintptr_t>(p + i) & 15); ++i) p[i] = v;
+  const __m128i v4 = _mm_set1_epi32(static_cast<int>(v));
+  for (; i + 4 <= n; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(p + i), v4);
+  for (; i < n; ++i) p[i] = v;
+}
+
+/// Clears the tile's pixels to the DrawState's clear values.
+inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, bool streaming) {
   const std::uint32_t depth =
       fb.depthFormat() == DepthFormat::D24 ? depthToD24(c.depth) : std::bit_cast<std::uint32_t>(c.depth);
   const bool prim = fb.hasPrimitiveIds();
+  static_assert(sizeof(Rgba8) == 4);
+  const std::uint32_t colour = std::bit_cast<std::uint32_t>(c.colour);
   for (int y = tile.y0; y < tile.y1; ++y) {
     const std::size_t row = fb.index(tile.x0, y), n = static_cast<std::size_t>(tile.x1 - tile.x0);
-    std::fill_n(fb.colours().data() + row, n, c.colour);
-    std::fill_n(fb.depthStorage().data() + row, n, depth);
-    if (prim) std::fill_n(fb.primitiveIdStorage().data() + row, n, kNoPrimitive);
+    fill32(reinterpret_cast<std::uint32_t*>(fb.colours().data() + row), n, colour, streaming);
+    fill32(fb.depthStorage().data() + row, n, depth, streaming);
+    if (prim) fill32(fb.primitiveIdStorage().data() + row, n, kNoPrimitive, streaming);
   }
 }
 
@@ -227,27 +245,37 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
     const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
     const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
                     std::min((ty + 1) * kTileSize, vp.height)};
-    if (state.clear) detail::clearTile(fb, tile, *state.clear);
     auto& prims = tilePrimitives<N>();
     prims.clear();
     for (std::size_t ch = 0; ch < chunkCount; ++ch) {
       const auto& chunk = buf.chunks[ch];
       for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
     }
+    if (state.clear) {
+      const auto c0 = stats ? nowNs() : 0;
+      detail::clearTile(fb, tile, *state.clear, prims.empty());
+      if (stats) stats->clearNs += nowNs() - c0;
+    }
     if constexpr (shadesVisibleOnly<Shader>()) {
       if (visibleOnly) {
         TileCounts counts;
+        counts.timed = stats != nullptr;
         rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
         if (stats) {
           stats->fragments += counts.fragments;
           stats->depthPassed += counts.depthPassed;
           stats->shaded += counts.shaded;
+          stats->coverageNs += counts.coverageNs;
+          stats->shadingNs += counts.shadingNs;
         }
         return;
       }
     }
+    const auto r0 = stats ? nowNs() : 0;
     for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
+    if (stats) stats->coverageNs += nowNs() - r0;
   });
+  _mm_sfence(); // the streaming stores are visible before anyone reads the framebuffer
   lap(&DrawStats::rasterMs);
 }
 

@@ -24,6 +24,7 @@
 #endif
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <span>
 
@@ -55,7 +56,15 @@ struct TileVisibility {
 /// Per-tile counts of the fragment work (stats.hpp).
 struct TileCounts {
   std::uint64_t fragments = 0, depthPassed = 0, shaded = 0;
+  bool timed = false; ///< measure the two passes (DrawStats asked for)
+  std::uint64_t coverageNs = 0, shadingNs = 0;
 };
+
+inline std::uint64_t nowNs() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
+}
 
 namespace detail {
 
@@ -64,12 +73,12 @@ namespace detail {
 /// coverage, depth values and tests as the scalar path below, without a branch per pixel.
 /// Depth per lane: (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, clamped to [0, 1] as
 /// std::clamp does, times 2^24 - 1, rounded to nearest even (cvtpd2dq, as cvtsd2si); NaN -> 0.
-template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
-                                      const DrawState& state, Framebuffer& fb, TileVisibility& vis, TileCounts& counts,
-                                      int x0, int x1, int y0, int y1) {
+template <int kEdges, int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
+                                                  const DrawState& state, Framebuffer& fb, TileVisibility& vis,
+                                                  TileCounts& counts, int x0, int x1, int y0, int y1) {
   std::uint32_t* depth = fb.depthStorage().data();
   const int width = fb.width();
-  const int edges = t.line ? 4 : 3;
+  constexpr int edges = kEdges; // a template parameter, so that the edge registers stay registers
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m256i row[4], step8[4], stepY[4];
   for (int e = 0; e < edges; ++e) {
@@ -86,6 +95,7 @@ template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t i
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(16777215.0);
   const std::uint32_t indexBits = index;
   int touchedMinX = kTileSize, touchedMaxX = -1, touchedMinY = kTileSize, touchedMaxY = -1;
+  std::uint64_t fragments = 0, passed = 0;
   for (int px = x0; px < x1; px += 8) {
     // The x term of depth for these 8 columns: fx = px + lane + 0.5 exactly in float.
     const __m256 fx =
@@ -100,7 +110,7 @@ template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t i
     for (int e = 0; e < edges; ++e) E[e] = row[e];
     for (int py = y0; py < y1; ++py) {
       __m256i any = _mm256_or_si256(_mm256_or_si256(E[0], E[1]), E[2]);
-      if (edges == 4) any = _mm256_or_si256(any, E[3]);
+      if constexpr (edges == 4) any = _mm256_or_si256(any, E[3]);
       const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inRow); // all >= 0, inside the row
       for (int e = 0; e < edges; ++e) E[e] = _mm256_add_epi32(E[e], stepY[e]);
       const int coverBits = _mm256_movemask_ps(_mm256_castsi256_ps(cover));
@@ -125,8 +135,8 @@ template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t i
         pass = _mm256_and_si256(pass, ok);
       }
       const int passBits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
-      counts.fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
-      counts.depthPassed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
+      fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
+      passed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
       if (!passBits) continue;
       if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
       std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
@@ -138,6 +148,7 @@ template <int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t i
     }
     for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], step8[e]);
   }
+  counts.fragments += fragments, counts.depthPassed += passed;
   if (touchedMaxX >= 0) vis.touch(touchedMinX, touchedMinY, touchedMaxX, touchedMaxY);
 }
 #endif
@@ -152,7 +163,10 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
   if (x0 >= x1 || y0 >= y1) return;
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
 #if defined(NPRT_BUILD_AVX2)
-  if (t.small && !d32f) return resolveSmallD24(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+  if (t.small && !d32f) {
+    if (t.line) return resolveSmallD24<4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    return resolveSmallD24<3>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+  }
 #endif
   std::uint32_t* depth = fb.depthStorage().data();
   const int width = fb.width();
@@ -244,6 +258,7 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
   constexpr int N = Shader::kVaryings;
   static_assert(shadesVisibleOnly<Shader>());
   TileVisibility& vis = TileVisibility::forThisThread();
+  const std::uint64_t t0 = counts.timed ? nowNs() : 0;
   vis.reset();
   for (std::size_t k = 0; k < prims.size(); ++k) {
     if (k + 6 < prims.size()) {
@@ -252,6 +267,8 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     }
     detail::resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
   }
+  const std::uint64_t t1 = counts.timed ? nowNs() : 0;
+  counts.coverageNs += t1 - t0;
   if (vis.maxX < 0) return;
 
   // Pass 2: the written pixels (scanned row by row within their bounds), kLanes at a time.
@@ -283,10 +300,17 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     counts.shaded += static_cast<std::uint64_t>(lanes);
     lanes = 0;
   };
+  // Groups of 4 owners (aligned) with no pixel written are skipped whole.
+  const __m128i none = _mm_set1_epi32(-1);
   for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
     std::uint32_t* owners = vis.owner + ly * kTileSize;
     const int py = tile.y0 + ly;
     for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
+      if ((lx & 3) == 0 && _mm_movemask_epi8(_mm_cmpeq_epi32(
+                               _mm_load_si128(reinterpret_cast<const __m128i*>(owners + lx)), none)) == 0xFFFF) {
+        lx += 3;
+        continue;
+      }
       const std::uint32_t k = owners[lx];
       if (k == TileVisibility::kNone) continue;
       owners[lx] = TileVisibility::kNone;
@@ -301,6 +325,7 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
     }
   }
   if (lanes > 0) flush();
+  if (counts.timed) counts.shadingNs += nowNs() - t1;
 }
 
 } // namespace NPRT_ISA

@@ -4,6 +4,8 @@
 // the same Scene, so the cross-check compares like with like.
 
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/mesh.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/stats.hpp"
@@ -49,6 +51,15 @@ struct SceneOptions {
   int hatchSize = 512, hatchLayers = 6;
 };
 
+/// What a scene's lines are drawn from: the normalised mesh, its feature edges (found once), and
+/// which kinds to draw. Silhouettes depend on the eye; updateLines() picks them for scene.camera.
+struct LineSource {
+  std::vector<glm::vec3> positions;
+  std::vector<preprocess::Triangle> triangles;
+  preprocess::FeatureEdges edges;
+  bool silhouettes = false, boundaries = false, creases = false;
+};
+
 struct Scene {
   int width = 0, height = 0;
   std::vector<glm::vec3> positions;   ///< #V, model space = the unit-sphere-normalised mesh
@@ -71,11 +82,19 @@ struct Scene {
   // the mesh is drawn with polygon offset (1.5 x line width, 1) and the lines with LEQUAL, no depth writes (as
   // rtsc does); reference/line_visibility.hpp offers Embree ray casts instead.
   std::vector<glm::vec3> linePoints;
+  std::shared_ptr<const LineSource> lineSource; ///< null when the scene has no lines
   raster::DrawState lineState;
   glm::vec3 lineColour{0.0F};
 };
 
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
+
+/// The line segments for the scene's eye (silhouettes change with it; boundaries and creases do
+/// not): what a new view costs besides the render itself. Ray-cast line visibility
+/// (reference/line_visibility.hpp), if wanted, is applied after this.
+void updateLines(Scene& scene);
+/// A new camera (a new view of the same scene): sets it and updates the lines.
+void setCamera(Scene& scene, const Camera& camera);
 
 /// The primid style's colour of a primitive id, as unorm8 (the id + 1 in RGB).
 raster::Rgba8 primitiveIdRgba8(std::uint32_t id);
