@@ -29,6 +29,7 @@ add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(reference)
 add_subdirectory(app)
+add_subdirectory(viewer)
 add_subdirectory(bench)
 
 if(BUILD_TESTING)

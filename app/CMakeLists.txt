@@ -1,4 +1,10 @@
-add_executable(nprt main.cpp commands.cpp info.cpp render.cpp compare.cpp curvature.cpp curvature_bench.cpp debug_pixel.cpp plot.cpp image_io.cpp)
-target_link_libraries(nprt PRIVATE nprt_options nprt::preprocess nprt::shading nprt::reference CLI11::CLI11
-                                   nlohmann_json::nlohmann_json TBB::tbb PkgConfig::OIIO)
+# Image files at the edge (OpenImageIO): the command line's and the viewer's.
+add_library(nprt_image_io STATIC image_io.cpp)
+target_include_directories(nprt_image_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nprt_image_io PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options PkgConfig::OIIO)
+
+add_executable(nprt main.cpp commands.cpp info.cpp render.cpp compare.cpp curvature.cpp curvature_bench.cpp debug_pixel.cpp
+                    plot.cpp view.cpp)
+target_link_libraries(nprt PRIVATE nprt_options nprt::preprocess nprt::shading nprt::reference nprt::viewer nprt_image_io
+                                   CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb PkgConfig::OIIO)
 target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")

@@ -46,6 +46,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
+  cmd->add_option("--pose", s.pose,
+                  "EX,EY,EZ,YAW,PITCH,SPIN: a free camera (eye, yaw and pitch of the view direction, the model's "
+                  "spin, degrees), as `nprt view` prints it; overrides --view and --distance");
   cmd->add_option("--distance", s.distance, "eye distance from the centre (unit-sphere model; 0: frame it)")
       ->check(CLI::Range(0.0F, 1e6F));
   cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
@@ -92,6 +95,22 @@ std::pair<float, float> parsePair(const std::string& text, const char* what) {
 }
 } // namespace
 
+shading::Pose parsePose(const std::string& text) {
+  float v[6];
+  std::size_t start = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t end = i < 5 ? text.find(',', start) : text.size();
+    if (end == std::string::npos)
+      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+    const std::string_view part = std::string_view(text).substr(start, end - start);
+    auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v[i]);
+    if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i]))
+      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+    start = end + 1;
+  }
+  return {{v[0], v[1], v[2]}, v[3], v[4], v[5]};
+}
+
 shading::SceneOptions sceneOptions(const SceneArgs& a) {
   shading::SceneOptions o;
   o.width = a.width;
@@ -99,6 +118,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.style = shading::parseStyle(a.style);
   std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = parsePair(a.view, "--view");
   std::tie(o.lightAzimuthDeg, o.lightElevationDeg) = parsePair(a.light, "--light");
+  if (!a.pose.empty()) o.pose = parsePose(a.pose);
   o.camera.distance = a.distance;
   o.camera.fovDeg = a.fov;
   o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
@@ -165,6 +185,20 @@ void addCommands(CLI::App& app, Commands& c) {
                           "pipeline, every primitive there with each stage's values");
   addCompare(app, c);
 
+  c.viewCmd = app.add_subcommand("view", "the interactive viewer (a window: X11, OpenGL 4.5); H in it lists the keys");
+  addSceneOptions(c.viewCmd, c.view.scene);
+  c.view.scene.width = 1280, c.view.scene.height = 720;
+  c.viewCmd->get_option("--width")->default_str("1280");
+  c.viewCmd->get_option("--height")->default_str("720");
+  c.viewCmd->add_option("--backend", c.view.backend, "cpu | gl (B switches it live)")
+      ->check(CLI::IsMember({"cpu", "gl"}))
+      ->capture_default_str();
+  c.viewCmd->add_option("--replay", c.view.replay, "a timed script of input events, replayed on a fixed clock (60 Hz)");
+  c.viewCmd->add_option("--record", c.view.record, "write the live run's input events in the replay format");
+  c.viewCmd->add_option("--frames", c.view.frames, "with --replay: render this many frames, then quit")
+      ->check(CLI::Range(1, 1000000));
+  c.viewCmd->add_option("--out-dir", c.view.outDir, "with --frames: each frame as frame-NNNN.png, poses in poses.txt");
+
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
@@ -183,6 +217,7 @@ int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
   if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
+  if (c.viewCmd->parsed()) return runView(c.view, threads);
   if (c.curvatureBenchCmd->parsed()) return runCurvatureBench(c.curvatureBench, threads);
   return 2;
 }

@@ -30,6 +30,7 @@ struct SceneArgs {
   std::string style = "normals";
   int width = 800, height = 600;
   std::string view = "0,0";
+  std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
   std::string up = "y";
   std::string cull = "none";
@@ -75,6 +76,13 @@ struct CurvatureBenchOptions {
   std::string out;
 };
 
+struct ViewOptions {
+  SceneArgs scene;
+  std::string backend = "cpu";
+  std::string replay, record, outDir;
+  int frames = 0;
+};
+
 struct Commands {
   InfoOptions info;
   RenderOptions render;
@@ -86,6 +94,8 @@ struct Commands {
   CLI::App* infoCmd = nullptr;
   CLI::App* renderCmd = nullptr;
   CLI::App* compareCmd = nullptr;
+  ViewOptions view;
+  CLI::App* viewCmd = nullptr;
 };
 
 void addCommands(CLI::App& app, Commands& c);
@@ -94,8 +104,12 @@ int runCommand(const CLI::App& app, const Commands& c, int threads);
 int runInfo(const InfoOptions& o);
 int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
+int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
+
+/// "EX,EY,EZ,YAW,PITCH,SPIN" -> a pose; throws nprt::Error otherwise.
+shading::Pose parsePose(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

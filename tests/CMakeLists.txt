@@ -50,3 +50,12 @@ add_test(NAME "render hashes unchanged, scalar path (NPRT_SIMD=off), 2 threads"
          COMMAND nprt_render_hashes --threads 2 --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/render_hashes.txt)
 set_tests_properties("render hashes unchanged, scalar path (NPRT_SIMD=off), 2 threads"
                      PROPERTIES LABELS "raster;golden" ENVIRONMENT "NPRT_SIMD=off")
+
+# The viewer: its controls and replay format here; the window in a real X server (Xvfb started
+# by the test, xdotool, ImageMagick) by viewer_x11.py, with Debian's own python3.
+nprt_test(test_viewer viewer test_viewer.cpp)
+target_link_libraries(test_viewer PRIVATE nprt_viewer_input)
+add_test(NAME "nprt view in Xvfb: input through the X server, the window read back from it"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_x11.py $<TARGET_FILE:nprt>)
+set_tests_properties("nprt view in Xvfb: input through the X server, the window read back from it"
+                     PROPERTIES LABELS "viewer" TIMEOUT 900)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -148,10 +149,11 @@ void applyState(const raster::DrawState& st) {
   glLineWidth(st.lineWidth);
 }
 
-/// An FBO of the scene's size with the three attachments; deleted with the object.
+/// An FBO with the three attachments; deleted with the object.
 struct Fbo {
   GLuint fbo = 0, colour = 0, depth = 0, prim = 0;
-  Fbo(int w, int h) {
+  int width = 0, height = 0;
+  Fbo(int w, int h) : width(w), height(h) {
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     auto rb = [&](GLenum format, GLenum attachment) {
@@ -176,40 +178,74 @@ struct Fbo {
     glDeleteRenderbuffers(1, &depth);
     glDeleteFramebuffers(1, &fbo);
   }
+  Fbo(const Fbo&) = delete;
+  Fbo& operator=(const Fbo&) = delete;
+};
+
+/// A linked program, deleted with the object.
+struct Program {
+  GLuint id = 0;
+  Program() = default;
+  Program(const std::string& vs, const std::string& fs) : id(link(vs, fs)) {}
+  ~Program() {
+    if (id) glDeleteProgram(id);
+  }
+  Program(const Program&) = delete;
+  Program& operator=(const Program&) = delete;
+  GLint at(const char* name) const { return glGetUniformLocation(id, name); }
 };
 
 } // namespace
 
-raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, GlTiming* timing) {
+struct GlRenderer::Impl {
+  GLuint vao = 0, lineVao = 0, markerVao = 0, vbo[7] = {}, tex = 0;
+  std::size_t indexCount = 0;
+  std::unique_ptr<Program> program, lineProgram;
+  std::unique_ptr<Fbo> fbo;
+
+  Impl() {
+    glGenVertexArrays(1, &vao);
+    glGenVertexArrays(1, &lineVao);
+    glGenVertexArrays(1, &markerVao);
+    glGenBuffers(7, vbo);
+  }
+  ~Impl() {
+    program.reset(), lineProgram.reset(), fbo.reset();
+    if (tex) glDeleteTextures(1, &tex);
+    glDeleteBuffers(7, vbo);
+    glDeleteVertexArrays(1, &markerVao);
+    glDeleteVertexArrays(1, &lineVao);
+    glDeleteVertexArrays(1, &vao);
+  }
+};
+
+GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) { check("creating the renderer's objects"); }
+GlRenderer::~GlRenderer() = default;
+
+void GlRenderer::upload(const shading::Scene& s) {
   while (glGetError() != GL_NO_ERROR) {
   }
-  Fbo fbo(s.width, s.height);
-  glViewport(0, 0, s.width, s.height);
-  glDepthRange(0.0, 1.0);
-  glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
-  glDisable(GL_MULTISAMPLE);
-
-  GLuint vao = 0, vbo[5] = {}, tex = 0;
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  glGenBuffers(5, vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo[0]);
+  if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
+  Impl& g = *impl_;
+  glBindVertexArray(g.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo[0]);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.positions.size() * sizeof(glm::vec3)), s.positions.data(),
                GL_STATIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glEnableVertexAttribArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo[1]);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo[1]);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.normals.size() * sizeof(glm::vec3)), s.normals.data(),
                GL_STATIC_DRAW);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glEnableVertexAttribArray(1);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, vbo[2]);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.vbo[2]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.indices.size() * sizeof(std::uint32_t)),
                s.indices.data(), GL_STATIC_DRAW);
+  g.indexCount = s.indices.size();
 
   const shading::StyleInfo& style = shading::styleInfo(s.style);
   if (style.hatching()) {
-    glBindBuffer(GL_ARRAY_BUFFER, vbo[3]);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[3]);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.hatch.size() * sizeof(s.hatch[0])), s.hatch.data(),
                  GL_STATIC_DRAW);
     glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(s.hatch[0]), nullptr);
@@ -220,9 +256,9 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, Gl
     // The same texels and sampler state as the CPU backend's.
     const raster::Texture& t = *s.hatchTexture;
     const raster::TextureLevel& l = t.level(0);
-    glGenTextures(1, &tex);
+    if (!g.tex) glGenTextures(1, &g.tex);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_3D, tex);
+    glBindTexture(GL_TEXTURE_3D, g.tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, l.width, l.height, l.depth, 0, GL_RED, GL_UNSIGNED_BYTE, l.texels.data());
     auto wrap = [](raster::Wrap w) {
@@ -237,91 +273,134 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, Gl
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, wrap(s.hatchSampler.wrapT));
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, wrap(s.hatchSampler.wrapR));
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  } else {
+    glDisableVertexAttribArray(2);
+    glDisableVertexAttribArray(3);
   }
-  const GLuint prog = link(vertexShader(style), fragmentShader(style));
-  glUseProgram(prog);
+  g.program = std::make_unique<Program>(vertexShader(style), fragmentShader(style));
+  if (!g.lineProgram) g.lineProgram = std::make_unique<Program>(kLineVertexShader, kLineFragmentShader);
+  check("upload");
+}
+
+void GlRenderer::draw(const shading::Scene& s) {
+  Impl& g = *impl_;
+  if (!g.program) throw Error("GlRenderer::draw before upload");
+  if (!g.fbo || g.fbo->width != s.width || g.fbo->height != s.height) {
+    g.fbo.reset();
+    g.fbo = std::make_unique<Fbo>(s.width, s.height);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo->fbo);
+  glViewport(0, 0, s.width, s.height);
+  glDepthRange(0.0, 1.0);
+  glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
+  glDisable(GL_MULTISAMPLE);
+
   // styles.glsl's Uniforms and Textures, member by member (an unused one has location -1, which
   // glUniform ignores).
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
   const glm::mat3 nm = shading::normalMatrix(s.camera.view);
-  glUniformMatrix4fv(glGetUniformLocation(prog, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-  glUniformMatrix4fv(glGetUniformLocation(prog, "u.modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
-  glUniformMatrix3fv(glGetUniformLocation(prog, "u.normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
-  glUniform3fv(glGetUniformLocation(prog, "u.lightEye"), 1, glm::value_ptr(s.lightEye));
-  glUniform3fv(glGetUniformLocation(prog, "u.diffuse"), 1, glm::value_ptr(s.diffuse));
-  glUniform1i(glGetUniformLocation(prog, "textures.hatch"), 0);
-  if (s.state.primitiveIdBase != 0) throw Error("the GL backend draws with primitiveIdBase 0 only");
-
-  GLuint lineProg = 0, lineVao = 0;
+  const Program& p = *g.program;
+  glUseProgram(p.id);
+  glUniformMatrix4fv(p.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniformMatrix4fv(p.at("u.modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
+  glUniformMatrix3fv(p.at("u.normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
+  glUniform3fv(p.at("u.lightEye"), 1, glm::value_ptr(s.lightEye));
+  glUniform3fv(p.at("u.diffuse"), 1, glm::value_ptr(s.diffuse));
+  glUniform1i(p.at("textures.hatch"), 0);
+  if (g.tex) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_3D, g.tex);
+  }
   if (!s.linePoints.empty()) {
-    glGenVertexArrays(1, &lineVao);
-    glBindVertexArray(lineVao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo[4]);
+    glBindVertexArray(g.lineVao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[4]);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.linePoints.size() * sizeof(glm::vec3)), s.linePoints.data(),
-                 GL_STATIC_DRAW);
+                 GL_STREAM_DRAW);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
     glEnableVertexAttribArray(0);
-    lineProg = link(kLineVertexShader, kLineFragmentShader);
-    glUseProgram(lineProg);
-    glUniformMatrix4fv(glGetUniformLocation(lineProg, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-    glUniform3fv(glGetUniformLocation(lineProg, "lineColour"), 1, glm::value_ptr(s.lineColour));
+    const Program& lp = *g.lineProgram;
+    glUseProgram(lp.id);
+    glUniformMatrix4fv(lp.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniform3fv(lp.at("lineColour"), 1, glm::value_ptr(s.lineColour));
   }
 
   // One frame: clear (background, no primitive = 0xFFFFFFFF, depth 1), the mesh, the lines.
-  const auto frame = [&] {
-    glDepthMask(GL_TRUE);
-    glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    const glm::vec4 bg = s.background;
-    glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-    const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
-    glClearBufferuiv(GL_COLOR, 1, none);
-    const GLfloat one = 1.0F;
-    glClearBufferfv(GL_DEPTH, 0, &one);
-    glBindVertexArray(vao);
-    glUseProgram(prog);
-    applyState(s.state);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.indices.size()), GL_UNSIGNED_INT, nullptr);
-    if (lineProg) {
-      glBindVertexArray(lineVao);
-      glUseProgram(lineProg);
-      applyState(s.lineState);
-      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
-    }
-  };
-  frame();
-  glFinish();
+  glDepthMask(GL_TRUE);
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  const glm::vec4 bg = s.background;
+  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+  const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 1, none);
+  const GLfloat one = 1.0F;
+  glClearBufferfv(GL_DEPTH, 0, &one);
+  glBindVertexArray(g.vao);
+  glUseProgram(p.id);
+  applyState(s.state);
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indexCount), GL_UNSIGNED_INT, nullptr);
+  if (!s.linePoints.empty()) {
+    glBindVertexArray(g.lineVao);
+    glUseProgram(g.lineProgram->id);
+    applyState(s.lineState);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
+  }
+  if (s.marker) { // the light's sphere, in the lines' constant-colour program, with the mesh's depth test
+    glBindVertexArray(g.markerVao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[5]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.marker->positions.size() * sizeof(glm::vec3)),
+                 s.marker->positions.data(), GL_STREAM_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.vbo[6]);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.marker->indices.size() * sizeof(std::uint32_t)),
+                 s.marker->indices.data(), GL_STREAM_DRAW);
+    const Program& lp = *g.lineProgram;
+    glUseProgram(lp.id);
+    glUniformMatrix4fv(lp.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniform3fv(lp.at("lineColour"), 1, glm::value_ptr(s.marker->colour));
+    raster::DrawState st = s.state;
+    st.offsetFactor = st.offsetUnits = 0.0F;
+    applyState(st);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.marker->indices.size()), GL_UNSIGNED_INT, nullptr);
+  }
   check("draw");
+}
+
+raster::Framebuffer GlRenderer::readBack() const {
+  const Fbo& f = *impl_->fbo;
+  // Bottom row first, as the CPU framebuffer stores it.
+  raster::Framebuffer fb(f.width, f.height, raster::DepthFormat::D24, true);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, f.fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, f.width, f.height, GL_RGBA, GL_UNSIGNED_BYTE, fb.colours().data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, f.width, f.height, GL_RED_INTEGER, GL_UNSIGNED_INT, fb.primitiveIdStorage().data());
+  std::vector<float> depth(static_cast<std::size_t>(f.width) * f.height);
+  glReadPixels(0, 0, f.width, f.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+  for (std::size_t i = 0; i < depth.size(); ++i) fb.depthStorage()[i] = raster::depthToD24(depth[i]);
+  check("read back");
+  return fb;
+}
+
+unsigned GlRenderer::framebuffer() const { return impl_->fbo ? impl_->fbo->fbo : 0; }
+
+raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, GlTiming* timing) {
+  GlRenderer r;
+  r.upload(s);
+  r.draw(s);
+  glFinish();
   if (timing && timing->frames > 0) {
     std::vector<double> ms;
     for (int i = 0; i < timing->frames; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
-      frame();
+      r.draw(s);
       glFinish();
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     std::sort(ms.begin(), ms.end());
     timing->medianMs = ms[ms.size() / 2];
   }
-
-  // Read back, bottom row first as the CPU framebuffer stores it.
-  raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, fb.colours().data());
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, s.width, s.height, GL_RED_INTEGER, GL_UNSIGNED_INT, fb.primitiveIdStorage().data());
-  std::vector<float> depth(static_cast<std::size_t>(s.width) * s.height);
-  glReadPixels(0, 0, s.width, s.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-  for (std::size_t i = 0; i < depth.size(); ++i) fb.depthStorage()[i] = raster::depthToD24(depth[i]);
-  check("read back");
-
-  glDeleteProgram(prog);
-  if (lineProg) glDeleteProgram(lineProg);
-  if (lineVao) glDeleteVertexArrays(1, &lineVao);
-  if (tex) glDeleteTextures(1, &tex);
-  glDeleteBuffers(5, vbo);
-  glDeleteVertexArrays(1, &vao);
-  return fb;
+  return r.readBack();
 }
 
 } // namespace nprt::reference

@@ -8,18 +8,63 @@
 
 namespace nprt::shading {
 
-Camera orbitCamera(const CameraParams& p, float aspect) {
+Frame frameOf(UpAxis up) {
   // Front (azimuth 0) and right (azimuth 90) directions in the plane orthogonal to up.
-  glm::vec3 up{0, 1, 0}, front{0, 0, 1}, right{1, 0, 0};
-  switch (p.up) {
-  case UpAxis::X: up = {1, 0, 0}, front = {0, 0, 1}, right = {0, 1, 0}; break;
-  case UpAxis::Y: up = {0, 1, 0}, front = {0, 0, 1}, right = {1, 0, 0}; break;
-  case UpAxis::Z: up = {0, 0, 1}, front = {0, -1, 0}, right = {1, 0, 0}; break;
+  switch (up) {
+  case UpAxis::X: return {{1, 0, 0}, {0, 0, 1}, {0, 1, 0}};
+  case UpAxis::Z: return {{0, 0, 1}, {0, -1, 0}, {1, 0, 0}};
+  case UpAxis::Y: break;
   }
+  return {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}};
+}
+
+glm::vec3 directionOf(UpAxis upAxis, float yawDeg, float pitchDeg) {
+  const auto [up, front, right] = frameOf(upAxis);
+  const float az = glm::radians(yawDeg), el = glm::radians(pitchDeg);
+  return std::cos(el) * (std::cos(az) * front + std::sin(az) * right) + std::sin(el) * up;
+}
+
+namespace {
+float framingDistance(const CameraParams& p, float aspect) {
   const float fov = glm::radians(p.fovDeg);
   // The unit sphere fits the smaller of the two fields of view with a 10% margin.
   const float halfMin = std::min(fov / 2, std::atan(std::tan(fov / 2) * aspect));
-  const float distance = p.distance > 0 ? p.distance : 1.1F / std::sin(halfMin);
+  return p.distance > 0 ? p.distance : 1.1F / std::sin(halfMin);
+}
+} // namespace
+
+Camera poseCamera(const Pose& pose, UpAxis upAxis, float fovDeg, float aspect) {
+  const Frame f = frameOf(upAxis);
+  const glm::mat4 spin = glm::rotate(glm::mat4(1.0F), glm::radians(pose.spinDeg), f.up);
+  const glm::vec3 forward = directionOf(upAxis, pose.yawDeg, pose.pitchDeg);
+  const float distance = glm::length(pose.eye);
+  Camera c;
+  c.near = std::max({distance - 1.05F, 0.01F * distance, 0.005F});
+  c.far = distance + 1.05F;
+  // Looking straight up or down: the front direction is the up vector there (as orbitCamera).
+  const float el = glm::radians(pose.pitchDeg);
+  const glm::vec3 camUp = std::abs(std::cos(el)) < 1e-4F ? std::copysign(1.0F, std::sin(el)) * f.front : f.up;
+  // The model matrix is the spin: modelView = lookAt * spin, and the eye in the model's own frame
+  // (for silhouettes) is inverse(spin) * eye.
+  c.view = glm::lookAt(pose.eye, pose.eye + forward, camUp) * spin;
+  c.eye = glm::vec3(glm::inverse(spin) * glm::vec4(pose.eye, 1.0F));
+  c.projection = glm::perspective(glm::radians(fovDeg), aspect, c.near, c.far);
+  return c;
+}
+
+Pose orbitPose(const CameraParams& p, float aspect) {
+  // The orbit eye looks at the centre: yaw and pitch are the opposite direction's.
+  Pose pose;
+  pose.eye = framingDistance(p, aspect) * directionOf(p.up, p.azimuthDeg, p.elevationDeg);
+  pose.yawDeg = p.azimuthDeg + 180.0F;
+  pose.pitchDeg = -p.elevationDeg;
+  return pose;
+}
+
+Camera orbitCamera(const CameraParams& p, float aspect) {
+  const auto [up, front, right] = frameOf(p.up);
+  const float fov = glm::radians(p.fovDeg);
+  const float distance = framingDistance(p, aspect);
   const float az = glm::radians(p.azimuthDeg), el = glm::radians(p.elevationDeg);
   const glm::vec3 dir = std::cos(el) * (std::cos(az) * front + std::sin(az) * right) + std::sin(el) * up;
   Camera c;

@@ -114,16 +114,16 @@ struct WideStyleShader : Base {
 };
 #endif
 
-/// Lines: a constant colour.
-struct LineShader {
+/// Lines and the light's marker: model-space points in a constant colour.
+struct ColourShader {
   static constexpr int kVaryings = 0;
   static constexpr bool kMayDiscard = false;
   static constexpr bool kNoSideEffects = true;
-  const Scene* scene;
+  const std::vector<glm::vec3>* points;
   glm::mat4 mvp;
   glm::vec4 colour;
   void vertex(std::uint32_t i, glm::vec4& glPosition, float*) const {
-    glPosition = mvp * glm::vec4(scene->linePoints[i], 1.0F);
+    glPosition = mvp * glm::vec4((*points)[i], 1.0F);
   }
   std::uint8_t fragment(const raster::FragmentQuad<0>&, glm::vec4 (&out)[4]) const {
     for (auto& o : out) o = colour;
@@ -135,8 +135,16 @@ void drawSceneLines(raster::Framebuffer& fb, const Scene& s, const raster::DrawS
   if (s.linePoints.empty()) return;
   std::vector<std::uint32_t> idx(s.linePoints.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
-  const LineShader shader{&s, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
+  const ColourShader shader{&s.linePoints, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
   raster::drawLines(fb, state, shader, static_cast<std::uint32_t>(idx.size()), idx);
+}
+
+void drawMarker(raster::Framebuffer& fb, const Scene& s, raster::DrawState state) {
+  if (!s.marker) return;
+  state.offsetFactor = state.offsetUnits = 0.0F;
+  const ColourShader shader{&s.marker->positions, s.camera.projection * s.camera.view,
+                            glm::vec4(s.marker->colour, 1.0F)};
+  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.marker->positions.size()), s.marker->indices);
 }
 
 template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
@@ -184,6 +192,8 @@ void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* t
 #undef NPRT_STYLE_DRAW
   }
   drawSceneLines(fb, s, lines);
+  mesh.clear = nullptr;
+  drawMarker(fb, s, mesh);
 }
 
 } // namespace NPRT_ISA

@@ -41,7 +41,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.normals = preprocess::vertexNormals(s.positions, mesh.triangles, preprocess::NormalWeighting::Area);
   s.indices.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
-  s.camera = orbitCamera(o.camera, static_cast<float>(o.width) / static_cast<float>(o.height));
+  const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
+  s.camera = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
   s.style = o.style;
   s.state.cull = o.cull;
   s.background = styleInfo(o.style).npr() ? glm::vec4(1.0F) : glm::vec4(0.0F);

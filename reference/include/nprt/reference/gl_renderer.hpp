@@ -6,6 +6,8 @@
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/shading/scene.hpp"
 
+#include <memory>
+
 namespace nprt::reference {
 
 class GlContext;
@@ -14,6 +16,31 @@ class GlContext;
 struct GlTiming {
   int frames = 0;
   double medianMs = 0;
+};
+
+/// The GL backend as an object, for callers that draw many frames (the viewer): the scene's
+/// buffers, hatch texture and programs made once by upload(), frames drawn by draw() into the
+/// renderer's FBO with the scene's current camera, light and lines. Needs a current OpenGL 4.5
+/// core context (GlContext, or a window's); every GL object is released with the renderer.
+class GlRenderer {
+public:
+  GlRenderer();
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  /// The mesh, the style's program and texture (again when the mesh, style or estimator changes).
+  void upload(const shading::Scene& scene);
+  /// One frame at scene.width x scene.height into the FBO; throws nprt::Error on a GL failure.
+  void draw(const shading::Scene& scene);
+  /// The last frame: colour, D24 depth and primitive ids, bottom row first.
+  raster::Framebuffer readBack() const;
+  /// The FBO's name (for glBlitFramebuffer), 0 before the first draw.
+  unsigned framebuffer() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Renders `scene` with the current context. Throws nprt::Error on a GL failure.

@@ -30,6 +30,33 @@ struct Camera {
 /// The camera for a viewport of aspect width / height.
 Camera orbitCamera(const CameraParams& p, float aspect);
 
+/// A free camera, the viewer's (and `nprt render --pose`): the eye's position in the model's
+/// frame, where it looks (yaw about the up axis from the front direction towards the right one,
+/// pitch above the equator, degrees, as the orbit camera's azimuth and elevation), and the model's
+/// spin about its up axis (degrees), its model matrix. The light is fixed to the eye (eye space),
+/// so the spin goes into the view (model-view) matrix, and Camera::eye is the
+/// eye in the model's own frame (what silhouettes are found for).
+struct Pose {
+  glm::vec3 eye{0.0F};
+  float yawDeg = 0.0F, pitchDeg = 0.0F, spinDeg = 0.0F;
+};
+
+/// The up, front and right directions of an up axis (front: azimuth 0; right: azimuth 90).
+struct Frame {
+  glm::vec3 up, front, right;
+};
+Frame frameOf(UpAxis up);
+
+/// The unit direction of yaw / pitch (the orbit camera's formula for azimuth / elevation).
+glm::vec3 directionOf(UpAxis up, float yawDeg, float pitchDeg);
+
+/// The camera of a pose. Near and far hug the unit sphere as the orbit camera's do; near never
+/// below 1% of the eye's distance, nor below 0.005 when the eye is inside the model's sphere.
+Camera poseCamera(const Pose& pose, UpAxis up, float fovDeg, float aspect);
+
+/// The pose that looks as orbitCamera(p, aspect) does: the start of the viewer.
+Pose orbitPose(const CameraParams& p, float aspect);
+
 /// GL's normal matrix, transpose(inverse(mat3(modelView))).
 glm::mat3 normalMatrix(const glm::mat4& modelView);
 

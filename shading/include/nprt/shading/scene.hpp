@@ -18,6 +18,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +32,9 @@ namespace nprt::shading {
 struct SceneOptions {
   int width = 800, height = 600;
   CameraParams camera;
+  /// When set, the camera is this free pose (the viewer's; `render --pose`) rather than the orbit
+  /// camera of `camera` (whose up axis and field of view still apply).
+  std::optional<Pose> pose;
   Style style = Style::Normals;
   raster::CullMode cull = raster::CullMode::None;
   glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
@@ -60,6 +64,15 @@ struct LineSource {
   bool silhouettes = false, boundaries = false, creases = false;
 };
 
+/// A small sphere where the light is (the viewer shows one, as the report's `lights` and `sphere`
+/// modules do): model-space triangles drawn by both backends after the lines, depth-tested, in one
+/// flat colour.
+struct Marker {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;
+  glm::vec3 colour{1.0F, 0.85F, 0.2F};
+};
+
 struct Scene {
   int width = 0, height = 0;
   std::vector<glm::vec3> positions;   ///< #V, model space = the unit-sphere-normalised mesh
@@ -85,6 +98,8 @@ struct Scene {
   std::shared_ptr<const LineSource> lineSource; ///< null when the scene has no lines
   raster::DrawState lineState;
   glm::vec3 lineColour{0.0F};
+
+  std::optional<Marker> marker; ///< drawn last when set
 };
 
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);

@@ -1,0 +1,21 @@
+// `nprt view`: the interactive viewer (viewer/), started with `nprt render`'s scene options.
+
+#include "commands.hpp"
+
+#include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/viewer/viewer.hpp"
+
+namespace nprt::app {
+
+int runView(const ViewOptions& o, int threads) {
+  viewer::ViewerOptions v;
+  v.scene = sceneOptions(o.scene);
+  v.mesh = preprocess::resolveMesh(o.scene.mesh);
+  v.embreeLines = o.scene.lineVisibility == "embree";
+  v.backend = o.backend;
+  v.replay = o.replay, v.record = o.record, v.frames = o.frames, v.outDir = o.outDir;
+  v.threads = threads;
+  return viewer::runViewer(v);
+}
+
+} // namespace nprt::app
