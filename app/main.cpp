@@ -5,6 +5,7 @@
 #include "commands.hpp"
 
 #include "nprt/preprocess/error.hpp"
+#include "nprt/raster/simd.hpp"
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -25,6 +26,12 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
+  std::string simd = "on";
+  app.add_option("--simd", simd,
+                 "on: the CPU backend's AVX2 path where the CPU has it; off: the scalar path (the same bits; also "
+                 "NPRT_SIMD=off)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
 
   nprt::app::Commands commands;
   nprt::app::addCommands(app, commands);
@@ -35,6 +42,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (simd == "off") nprt::raster::setSimdEnabled(false);
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0)
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -4,6 +4,7 @@
 #include "image_io.hpp"
 
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/raster/simd.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -30,7 +31,9 @@ int runRender(const RenderOptions& o, int threads) {
   writeImage(o.out, fb);
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
-            << o.backend << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
+            << o.backend
+            << (o.backend == "cpu" ? std::string(" (") + std::string(raster::simdName()) + ")" : std::string()) << ", "
+            << threads << " threads, " << ms << " ms -> " << o.out << '\n';
   if (o.debugPixel.empty()) return 0;
   // The trace is the CPU pipeline's; with --backend gl, GL's pixel is printed beside it.
   const int status = debugPixel(scene, gl ? shading::renderCpu(scene) : fb, pixel.first, pixel.second);
