@@ -180,6 +180,8 @@ std::map<std::string, double> llvmpipeRun(const preprocess::Mesh& mesh, const st
     try {
       reference::GlContext gl;
       o << "renderer " << gl.renderer() << "\n";
+      // A first frame untimed: llvmpipe compiles its shaders and starts its threads on it.
+      if (!settings.empty() && !passes.empty()) (void)reference::renderGl(gl, sceneFor(mesh, passes[0], settings[0]));
       for (const Setting& s : settings)
         for (const Pass& p : passes) {
           reference::GlTiming t{frames, 0};

@@ -14,10 +14,19 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 SERIES = [("flat", "nprt flat", "tab:blue", "o"), ("pencil", "nprt pencil", "tab:orange", "s"),
           ("llvmpipe_pencil", "llvmpipe pencil", "tab:gray", "^")]
+
+
+def plain(v, _pos=None):
+    """Tick labels as plain numbers: 0.2, 5, 1.5M (no offset, no exponent)."""
+    if v >= 1e6:
+        return "%gM" % (v / 1e6)
+    if v >= 1e3:
+        return "%gk" % (v / 1e3)
+    return "%g" % v
 
 
 def plot(rows, x, xlabel, title, out):
@@ -31,14 +40,14 @@ def plot(rows, x, xlabel, title, out):
     ax.set_yscale("log")
     for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-        axis.set_major_formatter(ScalarFormatter())
+        axis.set_major_formatter(FuncFormatter(plain))
         axis.set_minor_formatter(NullFormatter())
     ax.set_xlim(min(xs) / 1.3, max(xs) * 1.3)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("ms per frame")
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="major", alpha=0.3)
-    ax.legend(loc="upper left", frameon=False)
+    ax.legend(loc="best", frameon=True, framealpha=0.9)
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(f"{out}.{ext}")

@@ -172,6 +172,19 @@ template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVe
   }
   out.lineEdge = {0, 0, 0};
   out.line = false;
+  // A triangle whose bounds hold at most 4 pixel centres and covers none of them produces no
+  // fragment: rejected here, before its planes are made and it is binned (most triangles of a
+  // dense mesh are like this; nothing drawn changes).
+  if ((out.maxX - out.minX + 1) * (out.maxY - out.minY + 1) <= 4) {
+    bool any = false;
+    for (int py = out.minY; py <= out.maxY && !any; ++py)
+      for (int px = out.minX; px <= out.maxX && !any; ++px) {
+        bool inside = true;
+        for (const Edge& g : out.edge) inside = inside && g.c + g.stepX * px + g.stepY * py >= 0;
+        any = inside;
+      }
+    if (!any) return false;
+  }
 
   // Barycentric planes from the float positions, in the original vertex order (attributes follow
   // their vertices; only the edge functions care about orientation). Computed in double, stored
