@@ -2,9 +2,14 @@
 
 #include "nprt/preprocess/error.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include <fstream>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace nprt::app {
@@ -12,7 +17,8 @@ namespace nprt::app {
 namespace fs = std::filesystem;
 
 namespace {
-// A sibling temporary name that keeps the extension (OpenImageIO chooses the format by it).
+// A sibling temporary name that keeps the extension (OpenImageIO chooses the format by it):
+// `.NAME.tmpPID.EXT`, so that a killed run's leftovers can be told by name and removed (below).
 fs::path temporaryFor(const fs::path& path) {
   fs::path tmp = path;
   std::string name = ".";
@@ -21,44 +27,109 @@ fs::path temporaryFor(const fs::path& path) {
   return tmp;
 }
 
+[[noreturn]] void fail(const fs::path& path, const std::string& what) { throw FileError(path.string(), 0, what); }
+
+std::string reason(int err) { return std::strerror(err); }
+
+/// The folder exists (made if need be) and `path` is not itself a folder; stale temporaries of a
+/// killed earlier write to the same path (their process no longer runs) are removed.
+void prepare(const fs::path& path) {
+  std::error_code ec;
+  if (path.has_parent_path()) {
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) fail(path, "cannot create the folder " + path.parent_path().string() + ": " + ec.message());
+  }
+  if (fs::is_directory(path, ec)) fail(path, "cannot write: it is a folder");
+  std::string prefix = "."; // appended, not chained with +: GCC 12 warns falsely (-Wrestrict) on the chain
+  prefix.append(path.stem().string()).append(".tmp");
+  const std::string ext = path.extension().string();
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.size() <= prefix.size() + ext.size() || n.compare(0, prefix.size(), prefix) != 0 ||
+        n.compare(n.size() - ext.size(), ext.size(), ext) != 0)
+      continue;
+    const std::string pid = n.substr(prefix.size(), n.size() - prefix.size() - ext.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    const pid_t p = static_cast<pid_t>(std::stol(pid));
+    if (p != ::getpid() && ::kill(p, 0) != 0 && errno == ESRCH) fs::remove(it->path(), ec);
+  }
+}
+
+/// fsync of a file or folder by name; false (errno set) on failure.
+bool syncPath(const fs::path& p, bool directory) {
+  const int fd = ::open(p.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return ok;
+}
+
+/// The temporary is complete: flushed to the disk, renamed over `path`, the rename itself synced.
+/// On any failure the temporary is removed and the previous `path` is untouched.
 void commit(const fs::path& tmp, const fs::path& path) {
   std::error_code ec;
+  if (!syncPath(tmp, false)) {
+    const int err = errno;
+    fs::remove(tmp, ec);
+    fail(path, "cannot write: " + reason(err));
+  }
   fs::rename(tmp, path, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw FileError(path.string(), 0, std::string("cannot write: ").append(ec.message()));
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    fail(path, "cannot write: " + ec.message());
   }
+  (void)syncPath(path.has_parent_path() ? path.parent_path() : fs::path("."), true); // best effort: the rename
 }
 } // namespace
 
 void writeImage(const fs::path& path, int width, int height, const std::vector<raster::Rgba8>& pixels) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path tmp = temporaryFor(path);
+  // Encoded in memory, then written by writeBytes: an image library's own file writes need not
+  // report a failed write (OpenImageIO's PNG writer committed a 64 KiB truncated file on a full
+  // disk, with success), ours check every byte.
   auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw FileError(path.string(), 0, "expected an image file name OpenImageIO can write (.png, .exr, ...)");
-  const OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-  if (!out->open(tmp.string(), spec)) throw FileError(path.string(), 0, "cannot write: " + out->geterror());
+  if (!out) fail(path, "expected an image file name OpenImageIO can write (.png, .exr, ...)");
+  if (!out->supports("ioproxy")) fail(path, "expected an image format that can be encoded in memory (.png, .exr, ...)");
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+  out->set_ioproxy(&memory);
+  if (!out->open(path.string(), spec)) fail(path, "cannot encode: " + out->geterror());
   // Bottom row first in memory: start at the last row and step backwards.
   const auto stride = static_cast<OIIO::stride_t>(width) * 4;
   const auto* last =
       reinterpret_cast<const unsigned char*>(pixels.data()) + (static_cast<std::size_t>(height) - 1) * stride;
-  const bool ok = out->write_image(OIIO::TypeDesc::UINT8, last, 4, -stride);
-  out->close();
-  if (!ok) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw FileError(path.string(), 0, "cannot write: " + out->geterror());
-  }
-  commit(tmp, path);
+  const bool written = out->write_image(OIIO::TypeDesc::UINT8, last, 4, -stride);
+  if (!out->close() || !written) fail(path, "cannot encode: " + out->geterror());
+  writeBytes(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
-void writeText(const fs::path& path, const std::string& text) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text); }
+
+void writeBytes(const fs::path& path, std::string_view bytes) {
+  prepare(path);
   const fs::path tmp = temporaryFor(path);
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw FileError(path.string(), 0, "cannot write");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, "cannot write: " + reason(errno));
+  std::size_t done = 0;
+  int err = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && !err) err = errno;
+  if (err) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fail(path, "cannot write: " + reason(err));
   }
   commit(tmp, path);
 }

@@ -1,10 +1,12 @@
 #pragma once
-// Image files, with OpenImageIO, only here at the edge (ARCHITECTURE.md). Written to a temporary
-// name in the same folder and renamed, so that a failure never leaves a truncated file behind.
+// Image files, with OpenImageIO, only here at the edge (ARCHITECTURE.md), and every output file:
+// written to a temporary name in the same folder, checked to the last byte and renamed, so that a
+// failure (a full disk, a quota, an I/O error) never leaves a truncated file behind.
 
 #include "nprt/raster/framebuffer.hpp"
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace nprt::app {
@@ -18,5 +20,11 @@ inline void writeImage(const std::filesystem::path& path, const raster::Framebuf
 
 /// Writes `text` to `path` atomically.
 void writeText(const std::filesystem::path& path, const std::string& text);
+
+/// Writes `bytes` to `path`: into a sibling temporary (`.NAME.tmpPID.EXT`), every write checked,
+/// closed, fsync'ed, renamed over `path`, the folder synced. On any failure `path` keeps its old
+/// content, the temporary is removed, and nprt::FileError says `<path>: cannot write: <reason>`.
+/// Temporaries left by a killed earlier write to the same path are removed first.
+void writeBytes(const std::filesystem::path& path, std::string_view bytes);
 
 } // namespace nprt::app

@@ -55,5 +55,8 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "nprt: error: out of memory\n";
     return 1;
+  } catch (const std::exception& e) { // anything else (a filesystem error, a library's): one line, never an abort
+    std::cerr << "nprt: error: " << e.what() << '\n';
+    return 1;
   }
 }

@@ -34,6 +34,7 @@ target_link_libraries(test_shading PRIVATE nprt::shading)
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.
 nprt_test(test_reliability reliability test_reliability.cpp)
 target_link_libraries(test_reliability PRIVATE nprt::preprocess)
+add_dependencies(test_reliability nprt)
 
 # Hashes of every style's buffers on three meshes, two sizes, three views: output that speed work
 # and refactoring must not change, at several thread counts (a regression guard).

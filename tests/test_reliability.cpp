@@ -7,9 +7,17 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 using namespace nprt::preprocess;
 using Catch::Matchers::Contains;
@@ -98,4 +106,125 @@ TEST_CASE("Subnormal coordinates are refused with their file and line", "[reliab
   CHECK_THAT(errorOf("v 0 0 0\nv 0 0 -1e-40\nv 1 1 1\nf 1 2 3\n", "obj"), Contains("test.obj:2: expected vertex"));
   // The smallest normal float is accepted.
   CHECK_NOTHROW(readMeshFromMemory("OFF\n3 1 0\n0 0 0\n1.1754944e-38 0 0\n0 1 0\n3 0 1 2\n", "t.off", "off"));
+}
+
+// ---- Outputs: written to the end or not at all ------------------------------------------------
+
+namespace {
+struct Shell {
+  int status;
+  std::string out; ///< stdout and stderr
+};
+
+/// Runs a bash command line; `nprt` in it is the built binary.
+Shell shell(const std::string& line) {
+  const std::string nprt = std::string(NPRT_BINARY_DIR) + "/bin/nprt";
+  std::string cmd = line;
+  for (std::size_t at = cmd.find("nprt "); at != std::string::npos; at = cmd.find("nprt ", at + nprt.size()))
+    cmd.replace(at, 4, nprt);
+  const std::string full = "bash -c '" + cmd + "' 2>&1";
+  Shell r{0, {}};
+  FILE* p = popen(full.c_str(), "r");
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+std::vector<std::string> leftovers(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) names.push_back(e.path().filename());
+  return names;
+}
+
+std::filesystem::path scratch(const char* name) {
+  const auto d = std::filesystem::path(NPRT_BINARY_DIR) / "reliability" / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+} // namespace
+
+TEST_CASE("A full disk (a 64 KiB file-size limit) loses nothing: error, exit 1, the old file intact, no temporary",
+          "[reliability][output]") {
+  const auto dir = scratch("full");
+  // The good files first, then the same commands again with writes failing past 64 KiB (EFBIG,
+  // SIGXFSZ ignored as a full disk's ENOSPC would be: a failed write, not a signal).
+  const std::string render =
+      "nprt render --mesh camel --style pencil --width 1920 --height 1080 --out " + (dir / "big.png").string();
+  const std::string csv = "nprt curvature --mesh camel --out " + (dir / "k.csv").string();
+  REQUIRE(shell(render).status == 0);
+  REQUIRE(shell(csv).status == 0);
+  const std::string png = slurp(dir / "big.png"), text = slurp(dir / "k.csv");
+  REQUIRE(png.size() > 65536);
+  REQUIRE(text.size() > 65536);
+  for (const std::string& cmd : {render, csv}) {
+    INFO(cmd);
+    const Shell r = shell("trap \"\" XFSZ; ulimit -f 64; " + cmd);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Contains("nprt: error: ") && Contains("cannot write: File too large"));
+  }
+  CHECK(slurp(dir / "big.png") == png);
+  CHECK(slurp(dir / "k.csv") == text);
+  CHECK(leftovers(dir).empty());
+}
+
+TEST_CASE("Output paths that cannot be written give one line and exit 1 (not an abort)", "[reliability][output]") {
+  const auto dir = scratch("paths");
+  std::ofstream(dir / "file") << "x";
+  std::filesystem::create_directories(dir / "folder.png");
+  Shell r = shell("nprt render --mesh camel --out " + (dir / "file" / "sub" / "x.png").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("cannot create the folder") && Contains("Not a directory"));
+  r = shell("nprt render --mesh camel --out " + (dir / "folder.png").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("folder.png: cannot write: it is a folder"));
+  r = shell("nprt curvature --mesh camel --out " + (dir / "file" / "k.csv").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("nprt: error: "));
+}
+
+TEST_CASE("A killed run's temporary is removed by the next write to the same path; a live one's is kept",
+          "[reliability][output]") {
+  const auto dir = scratch("stale");
+  // A PID that surely ran and ended: a child's, waited for.
+  const Shell dead = shell("sleep 0 & p=$!; wait $p; echo $p");
+  const std::string deadPid = dead.out.substr(0, dead.out.find('\n'));
+  std::ofstream(dir / (".x.tmp" + deadPid + ".png")) << "partial";
+  std::ofstream(dir / (".x.tmp" + std::to_string(::getpid()) + ".png")) << "in progress"; // this test: alive
+  REQUIRE(shell("nprt render --mesh camel --width 64 --height 48 --out " + (dir / "x.png").string()).status == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / (".x.tmp" + deadPid + ".png")));
+  CHECK(std::filesystem::exists(dir / (".x.tmp" + std::to_string(::getpid()) + ".png")));
+}
+
+TEST_CASE("kill -9 at moments through a large render: the previous image intact every time", "[reliability][output]") {
+  const auto dir = scratch("kill");
+  const std::string out = (dir / "big.png").string();
+  const std::string cmd = "nprt render --mesh horse --up z --style pencil --width 4096 --height 4096 --out " + out;
+  REQUIRE(shell(cmd).status == 0);
+  const std::string before = slurp(out);
+  // Delays spread over the run (reading, preprocessing, rendering, encoding, renaming).
+  for (const char* delay : {"0.05", "0.3", "0.6", "0.9", "1.2", "1.6"}) {
+    INFO("killed after " << delay << " s");
+    (void)shell(cmd + " & p=$!; sleep " + delay + "; kill -9 $p; wait $p");
+    const std::string now = slurp(out);
+    CHECK(now == before); // the old image, or (killed after the rename) the same image again
+  }
+}
+
+TEST_CASE("A mesh path that is a device or a link to one is refused at once", "[reliability][io]") {
+  const auto dir = scratch("device");
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.off");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Shell r = shell("nprt info --mesh " + (dir / "zero.off").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("zero.off: expected a regular file"));
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)); // a hang guard, not a timing
 }

@@ -31,10 +31,16 @@ Mesh readMesh(const fs::path& path) {
   if (fs::is_directory(path, ec)) throw FileError(name, 0, "expected a mesh file, found a directory");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw FileError(name, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw FileError(name, 0, "read error");
-  const std::string bytes = std::move(ss).str();
+  // Only a regular file, and only as many bytes as it has: a link to /dev/zero or a pipe would
+  // otherwise be read for as long as it gives bytes (2.2 GB in 17 s before the magic check).
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::is_regular_file(st))
+    throw FileError(name, 0, "expected a regular file (not a device, pipe or socket)");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw FileError(name, 0, "cannot read its size: " + ec.message());
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  f.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (f.bad() || static_cast<std::uintmax_t>(f.gcount()) != size) throw FileError(name, 0, "read error");
   return readMeshFromMemory(bytes, name, path.extension().string());
 }
 

@@ -71,7 +71,7 @@ GlContext::GlContext() {
   try {
     create();
   } catch (...) {
-    this->~GlContext(); // the destructor does not run for a constructor that throws
+    release(); // the destructor does not run for a constructor that throws; its members are destroyed once
     throw;
   }
 }
@@ -114,9 +114,11 @@ void GlContext::create() {
     throw Error("no OpenGL context: eglMakeCurrent failed (" + eglErrorName() + ")");
 }
 
-GlContext::~GlContext() {
+GlContext::~GlContext() { release(); }
+
+void GlContext::release() {
   if (display_) {
-    // Terminated once: a second call (after a failed constructor) finds display_ cleared.
+    // Terminated once: a second call finds display_ cleared.
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
     eglTerminate(display_);

@@ -25,6 +25,7 @@ public:
 
 private:
   void create();
+  void release(); ///< the EGL context and display, once
   void* display_ = nullptr;
   void* context_ = nullptr;
   std::string platform_;
