@@ -108,9 +108,9 @@ class Viewer:
         return self.proc.returncode
 
 
-def render(tmp, name, pose, style, *extra):
+def render(tmp, name, pose, style, *extra, size=(W, H)):
     path = os.path.join(tmp, name)
-    r = run([NPRT, "render", "--mesh", MESH, "--width", str(W), "--height", str(H), "--style", style, "--pose=" +
+    r = run([NPRT, "render", "--mesh", MESH, "--width", str(size[0]), "--height", str(size[1]), "--style", style, "--pose=" +
              ",".join("%.9g" % v for v in pose), "--out", path] + list(extra))
     assert r.returncode == 0, r.stderr
     return path
@@ -213,7 +213,7 @@ class ViewerInX(unittest.TestCase):
         with open(script, "w") as f:
             f.write("0.0 key down o\n0.0 key up o\n0.0 key down w\n0.4 key up w\n0.4 mouse move 200 200\n0.45 mouse down left\n"
                     "0.6 mouse move 260 180\n0.65 mouse up left\n0.7 key down r\n0.72 key up r\n"
-                    "0.8 key down d\n1.0 key up d\n")
+                    "0.8 key down d\n1.0 key up d\n1.05 resize 400 300\n")
         out = os.path.join(self.tmp, "frames")
         r = run([NPRT, "view", "--mesh", MESH, "--width", str(W), "--height", str(H), "--style", "three-tone",
                  "--replay", script, "--frames", "66", "--out-dir", out], env=self.env, timeout=300)
@@ -221,11 +221,13 @@ class ViewerInX(unittest.TestCase):
         with open(os.path.join(out, "poses.txt")) as f:
             lines = f.read().split("\n")
         self.assertEqual(len([l for l in lines if l]), 66)
-        for i in (0, 30, 40, 65):
-            name, pose, style, backend, size, lines_on, light, estimator = lines[i].split()
-            self.assertEqual((backend, size), ("cpu", "%dx%d" % (W, H)))
+        for i in (0, 30, 40, 62, 65):
+            name, pose, style, backend, size, lines_on, light, estimator = lines[i].split()[:8]
+            # The resize at 1.05 s (frame 63) re-renders at the new size from the next frame on.
+            want = (W, H) if i <= 62 else (400, 300)
+            self.assertEqual((backend, size), ("cpu", "%dx%d" % want))
             expected = render(self.tmp, "replay-%d.png" % i, [float(x) for x in pose.split(",")], style,
-                              "--light", light)
+                              "--light", light, size=want)
             self.assertEqual(differing_pixels(os.path.join(out, name), expected), 0, lines[i])
         self.assertEqual(lines[65].split()[2], "pencil")  # R pressed at 0.7 s: three-tone -> pencil
 
