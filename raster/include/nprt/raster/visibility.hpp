@@ -10,7 +10,8 @@
 // no culling: 600,724 shaded lanes per frame before, 171,936 now, one per covered pixel).
 //
 // Coverage of small primitives (setup.hpp, kSmallExtent) runs on 32-bit edge functions, four
-// pixels of a row at a time; larger ones on the exact 64-bit functions, pixel by pixel.
+// pixels of a row at a time (eight, with the depth test, in the AVX2 build); larger ones on the
+// exact 64-bit functions, pixel by pixel. Pass 2 takes kLanes pixels at once (shader.hpp).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
