@@ -62,18 +62,17 @@ Pose orbitPose(const CameraParams& p, float aspect) {
 }
 
 Camera orbitCamera(const CameraParams& p, float aspect) {
-  const auto [up, front, right] = frameOf(p.up);
+  const Frame f = frameOf(p.up);
   const float fov = glm::radians(p.fovDeg);
   const float distance = framingDistance(p, aspect);
-  const float az = glm::radians(p.azimuthDeg), el = glm::radians(p.elevationDeg);
-  const glm::vec3 dir = std::cos(el) * (std::cos(az) * front + std::sin(az) * right) + std::sin(el) * up;
+  const float el = glm::radians(p.elevationDeg);
   Camera c;
-  c.eye = distance * dir;
+  c.eye = distance * directionOf(p.up, p.azimuthDeg, p.elevationDeg);
   // Near and far hug the unit sphere; near never below 1% of the distance (depth precision).
   c.near = std::max(distance - 1.05F, 0.01F * distance);
   c.far = distance + 1.05F;
   // Elevation of +-90 degrees looks along up: use front as the up vector there.
-  const glm::vec3 camUp = std::abs(std::cos(el)) < 1e-4F ? -std::copysign(1.0F, std::sin(el)) * front : up;
+  const glm::vec3 camUp = std::abs(std::cos(el)) < 1e-4F ? -std::copysign(1.0F, std::sin(el)) * f.front : f.up;
   c.view = glm::lookAt(c.eye, glm::vec3(0.0F), camUp);
   c.projection = glm::perspective(fov, aspect, c.near, c.far);
   return c;

@@ -14,6 +14,12 @@
 
 namespace nprt::shading {
 
+glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg) {
+  // A point far out in the given direction from the eye's line of sight, in eye space.
+  const float az = glm::radians(azimuthDeg), el = glm::radians(elevationDeg);
+  return 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+}
+
 void updateLines(Scene& s) {
   s.linePoints.clear();
   if (!s.lineSource) return;
@@ -47,9 +53,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.state.cull = o.cull;
   s.background = styleInfo(o.style).npr() ? glm::vec4(1.0F) : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
-  // The light: a point far out in the given direction from the eye's line of sight, in eye space.
-  const float az = glm::radians(o.lightAzimuthDeg), el = glm::radians(o.lightElevationDeg);
-  s.lightEye = 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+  s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);
 
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
   if (o.silhouettes || o.boundaries || o.creases) {

@@ -156,12 +156,6 @@ std::string fmtLight(float az, float el) {
   return b;
 }
 
-/// The light in eye space from its azimuth and elevation (as makeScene places it).
-glm::vec3 lightEye(float azDeg, float elDeg) {
-  const float az = glm::radians(azDeg), el = glm::radians(elDeg);
-  return 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
-}
-
 } // namespace
 
 int runViewer(const ViewerOptions& o) {
@@ -363,7 +357,7 @@ int runViewer(const ViewerOptions& o) {
     shading::Scene& scene = sceneNow();
     const int panel = split ? std::max(1, width / 3) : width;
     scene.width = panel, scene.height = height;
-    scene.lightEye = lightEye(controls.lightAzimuthDeg(), controls.lightElevationDeg());
+    scene.lightEye = shading::lightEyeFrom(controls.lightAzimuthDeg(), controls.lightElevationDeg());
     const auto t0 = std::chrono::steady_clock::now();
     shading::setCamera(scene, shading::poseCamera(controls.pose(), o.scene.camera.up, o.scene.camera.fovDeg,
                                                   static_cast<float>(panel) / static_cast<float>(height)));

@@ -104,6 +104,10 @@ struct Scene {
 
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 
+/// GL_LIGHT0's eye-space position for a light at azimuth, elevation (degrees) from the view
+/// direction (SceneOptions::lightAzimuthDeg): makeScene's, and the viewer's as the light is dragged.
+glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg);
+
 /// The line segments for the scene's eye (silhouettes change with it; boundaries and creases do
 /// not): what a new view costs besides the render itself. Ray-cast line visibility
 /// (reference/line_visibility.hpp), if wanted, is applied after this.
