@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(nprt VERSION 0.1.0 LANGUAGES CXX)
 
-# Modules link one way only (ARCHITECTURE.md): raster and preprocess know nothing of each other;
+# Modules link one way only (ARCHITECTURE.md): core (errors, randomness, the scheduler) is below
+# everything; raster and preprocess know nothing of each other;
 # shading sits on both; reference on shading; app, tests and bench may link anything. Each module
 # exposes only its own include/ folder, so a wrong include fails to compile.
 
@@ -15,7 +16,8 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
-set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (or thread)")
+option(NPRT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; see scripts/fuzz)" OFF)
 
 # CTest first: CGAL's config declares option(BUILD_TESTING ... OFF), which would otherwise win on
 # a fresh configure and silently drop every test.
@@ -24,6 +26,7 @@ include(CTest)
 include(cmake/nprt_options.cmake)
 include(cmake/nprt_dependencies.cmake)
 
+add_subdirectory(core)
 add_subdirectory(preprocess)
 add_subdirectory(raster)
 add_subdirectory(shading)
@@ -34,4 +37,8 @@ add_subdirectory(bench)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(NPRT_FUZZ)
+  enable_testing() # its short runs are tests even where BUILD_TESTING is off
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,6 +1,8 @@
 #pragma once
 // Subcommands of `nprt`: each has an options struct, filled by CLI11, and a run function.
 
+#include "scene_args.hpp"
+
 #include "nprt/shading/scene.hpp"
 
 #include <CLI/CLI.hpp>
@@ -13,35 +15,6 @@ namespace nprt::app {
 struct InfoOptions {
   std::string mesh;
   bool json = false;
-};
-
-/// A curvature estimator and its parameters (`render --style pencil`, `curvature`).
-struct EstimatorArgs {
-  std::string name = "taubin1995";
-  std::string normals = "auto"; ///< area | angle | max1999 | auto (area for Taubin, else Max 1999)
-  int rings = 2, degree = 2;
-};
-void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what);
-preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e);
-
-/// What `render` and `compare` share: the scene.
-struct SceneArgs {
-  std::string mesh;
-  std::string style = "normals";
-  int width = 800, height = 600;
-  std::string view = "0,0";
-  std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
-  float distance = 0, fov = 35;
-  std::string up = "y";
-  std::string cull = "none";
-  std::string light = "-30,30";
-  std::string lines = "auto";
-  float lineWidth = 2.0F;
-  float creaseAngle = 40.0F;
-  float hatchScale = 1.0F;
-  std::uint64_t seed = 1;
-  std::string lineVisibility = "depth";
-  EstimatorArgs estimator;
 };
 
 struct RenderOptions {
@@ -107,12 +80,6 @@ int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
-
-/// "EX,EY,EZ,YAW,PITCH,SPIN" -> a pose; throws nprt::Error otherwise.
-shading::Pose parsePose(const std::string& text);
-
-/// The scene options from the command line; throws nprt::Error on a malformed value.
-shading::SceneOptions sceneOptions(const SceneArgs& a);
 
 /// The mesh found, read and made into a scene, with Embree line visibility when asked for.
 struct LoadedScene {

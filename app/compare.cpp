@@ -5,7 +5,7 @@
 #include "image_io.hpp"
 #include "system_info.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/embree_visibility.hpp"

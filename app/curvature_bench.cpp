@@ -16,13 +16,13 @@
 #include "plot.hpp"
 #include "system_info.hpp"
 
+#include "nprt/core/error.hpp"
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/preprocess/surfaces.hpp"
 
 #include <nlohmann/json.hpp>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -74,11 +74,11 @@ const std::vector<Family>& families() {
 }
 
 double verticesPerSecond(const Estimator& e, const TestSurface& t, int threads) {
-  tbb::task_arena arena(threads);
   std::vector<double> s;
   for (int r = 0; r < 3; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    arena.execute([&] { (void)estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, e.options); });
+    parallel::withThreads(threads,
+                          [&] { (void)estimateCurvature(e.name, t.mesh.positions, t.mesh.triangles, e.options); });
     s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(s.begin(), s.end());

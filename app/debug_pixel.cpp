@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/trace.hpp"
 

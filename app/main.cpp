@@ -4,14 +4,15 @@
 
 #include "commands.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
+#include "nprt/core/parallel.hpp"
 #include "nprt/raster/simd.hpp"
 
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #ifndef NPRT_VERSION
@@ -43,10 +44,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (simd == "off") nprt::raster::setSimdEnabled(false);
-    std::unique_ptr<tbb::global_control> limit;
-    if (threads > 0)
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<std::size_t>(threads));
+    std::optional<nprt::parallel::ThreadLimit> limit;
+    if (threads > 0) limit.emplace(threads);
     return nprt::app::runCommand(app, commands,
                                  threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
   } catch (const nprt::Error& e) {

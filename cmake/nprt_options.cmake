@@ -4,10 +4,16 @@ target_compile_options(nprt_options INTERFACE -Wall -Wextra -Wpedantic)
 if(NPRT_WERROR)
   target_compile_options(nprt_options INTERFACE -Werror)
 endif()
-if(NPRT_SANITIZE)
-  target_compile_options(nprt_options INTERFACE -fsanitize=${NPRT_SANITIZE} -fno-omit-frame-pointer
+# Fuzz builds: every target instrumented for libFuzzer's coverage; the harnesses add its main.
+set(nprt_sanitizers "${NPRT_SANITIZE}")
+if(NPRT_FUZZ)
+  list(APPEND nprt_sanitizers fuzzer-no-link)
+  list(JOIN nprt_sanitizers "," nprt_sanitizers)
+endif()
+if(nprt_sanitizers)
+  target_compile_options(nprt_options INTERFACE -fsanitize=${nprt_sanitizers} -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=all)
-  target_link_options(nprt_options INTERFACE -fsanitize=${NPRT_SANITIZE})
+  target_link_options(nprt_options INTERFACE -fsanitize=${nprt_sanitizers})
 endif()
 # Release builds: the rasterizer is written to vectorise on the baseline ISA; -march is left to the
 # user (a binary built here must run on CI's machine and on the device machine alike).

@@ -1,12 +1,13 @@
 # nprt::preprocess — meshes in, plain arrays out: I/O, connectivity, normals (ARCHITECTURE.md).
+
+# The mesh readers alone (mesh_io.hpp): what the reader fuzzers (tests/fuzz) link.
+add_library(nprt_mesh_io STATIC src/mesh.cpp src/mesh_builder.cpp src/mesh_io.cpp src/read_off.cpp src/read_obj.cpp
+                                src/read_ply.cpp src/read_stl.cpp)
+target_include_directories(nprt_mesh_io PUBLIC include)
+target_link_libraries(nprt_mesh_io PUBLIC nprt::core glm::glm PRIVATE nprt_options)
+target_compile_definitions(nprt_mesh_io PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_library(nprt_preprocess
-  src/mesh.cpp
-  src/mesh_builder.cpp
-  src/mesh_io.cpp
-  src/read_off.cpp
-  src/read_obj.cpp
-  src/read_ply.cpp
-  src/read_stl.cpp
   src/connectivity.cpp
   src/normals.cpp
   src/mesh_info.cpp
@@ -24,7 +25,7 @@ add_library(nprt_preprocess
 )
 add_library(nprt::preprocess ALIAS nprt_preprocess)
 target_include_directories(nprt_preprocess PUBLIC include)
-target_link_libraries(nprt_preprocess PUBLIC glm::glm PRIVATE nprt_options TBB::tbb)
+target_link_libraries(nprt_preprocess PUBLIC nprt_mesh_io nprt::core glm::glm PRIVATE nprt_options)
 target_compile_definitions(nprt_preprocess PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # CGAL (libcgal-dev, header-only) with Eigen (libeigen3-dev) for its jet fitting: the curvature

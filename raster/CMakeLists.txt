@@ -3,4 +3,4 @@
 add_library(nprt_raster src/framebuffer.cpp src/texture.cpp src/simd.cpp)
 add_library(nprt::raster ALIAS nprt_raster)
 target_include_directories(nprt_raster PUBLIC include)
-target_link_libraries(nprt_raster PUBLIC glm::glm TBB::tbb PRIVATE nprt_options)
+target_link_libraries(nprt_raster PUBLIC nprt::core glm::glm PRIVATE nprt_options)

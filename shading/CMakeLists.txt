@@ -2,7 +2,9 @@
 add_library(nprt_shading src/camera.cpp src/styles.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp)
 add_library(nprt::shading ALIAS nprt_shading)
 # The CPU backend's second build for AVX2 + FMA (x86-64 only), chosen at run time (raster/simd.hpp).
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# It switches the target with GCC's `#pragma GCC target`; a clang build (the fuzzers) keeps the
+# baseline path alone, which gives the same bits.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_sources(nprt_shading PRIVATE src/render_cpu_avx2.cpp)
   target_compile_definitions(nprt_shading PRIVATE NPRT_HAVE_AVX2_BUILD=1)
 endif()

@@ -1,7 +1,7 @@
 #pragma once
 // Shaders and helpers for the raster tests: positions given directly in clip space or window space.
 
-#include "nprt/preprocess/random.hpp"
+#include "nprt/core/random.hpp"
 #include "nprt/raster/draw.hpp"
 
 #include <glm/glm.hpp>
@@ -55,6 +55,6 @@ inline std::vector<int> coverageCounts(int w, int h, const std::vector<glm::vec4
   return counts;
 }
 
-using Rng = preprocess::SplitMix64;
+using Rng = SplitMix64;
 
 } // namespace nprt::test

@@ -8,11 +8,10 @@
 // Prints one line per scene: "mesh style size view colour depth primid" (64-bit FNV-1a, hex).
 // With --check, compares with FILE and exits 1 naming every scene that differs.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/shading/scene.hpp"
-
-#include <tbb/global_control.h>
 
 #include <cstdio>
 #include <cstring>
@@ -56,8 +55,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  std::optional<parallel::ThreadLimit> limit;
+  if (threads > 0) limit.emplace(threads);
 
   struct Variant {
     shading::Style style;

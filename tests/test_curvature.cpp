@@ -1,7 +1,7 @@
 // Every estimator against surfaces of known curvature, and the conventions of CURVATURE.md.
 
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/surfaces.hpp"
 
 #include <catch2/catch.hpp>

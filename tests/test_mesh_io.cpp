@@ -1,7 +1,7 @@
 // Mesh readers: awkward but valid files load with their counts; every malformed file is rejected
 // with file:line and what was expected, quickly and without a large allocation.
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include <catch2/catch.hpp>

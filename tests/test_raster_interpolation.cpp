@@ -3,9 +3,10 @@
 
 #include "raster_support.hpp"
 
+#include "nprt/core/parallel.hpp"
+
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
-#include <tbb/task_arena.h>
 
 #include <cmath>
 
@@ -173,9 +174,9 @@ TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across ru
   auto render = [&](int threads) {
     raster::Framebuffer fb(w, h, raster::DepthFormat::D24, true);
     ClipShader<3> s{&pos, &var};
-    tbb::task_arena arena(threads);
-    arena.execute(
-        [&] { raster::drawTriangles(fb, raster::DrawState{}, s, static_cast<std::uint32_t>(pos.size()), idx); });
+    parallel::withThreads(threads, [&] {
+      raster::drawTriangles(fb, raster::DrawState{}, s, static_cast<std::uint32_t>(pos.size()), idx);
+    });
     return std::pair{fb.colours(), fb.primitiveIdStorage()};
   };
   const auto reference = render(1);

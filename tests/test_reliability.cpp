@@ -2,7 +2,7 @@
 // here failed before its fix (a heap read out of bounds under ASan, undefined behaviour under
 // UBSan, an unbounded loop, or a wrong answer) and must now give one clear error, fast.
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
 // The viewer's controls and replay format, without a window (the window itself: viewer_x11.py).
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/viewer/controls.hpp"
 #include "nprt/viewer/replay.hpp"
 

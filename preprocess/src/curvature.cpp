@@ -4,7 +4,7 @@
 
 #include "nprt/preprocess/curvature.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <glm/glm.hpp>
 

@@ -8,17 +8,15 @@
 // jet's (so are T1 and T2): projecting CGAL's directions into the tangent plane of our vertex
 // normal would add that normal's error (0.1-0.3 degrees on a jittered torus) to every T1.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include "k_ring.hpp"
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Simple_cartesian.h>
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <string>
 
@@ -34,8 +32,8 @@ Curvature cgalJetFitting(const std::vector<glm::vec3>& positions, const std::vec
   const VertexTriangles vt = vertexTriangles(nv, triangles);
   // CGAL's precondition (checked here: CGAL's own checks are off in a release build).
   const std::size_t needed = static_cast<std::size_t>((degree + 1) * (degree + 2) / 2);
-  tbb::enumerable_thread_specific<KRing> perThread;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 64), [&](const auto& range) {
+  parallel::PerThread<KRing> perThread;
+  parallel::forRange<std::size_t>(0, nv, 64, [&](const auto& range) {
     KRing& kring = perThread.local();
     std::vector<Kernel::Point_3> points;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {

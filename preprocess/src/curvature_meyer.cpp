@@ -6,13 +6,12 @@
 // fit of the normal curvatures of the edges, 2 n . (x_i - x_j) / |x_j - x_i|^2, by a tangent
 // tensor of trace 2H (CURVATURE.md); its eigenvectors give T1 and T2.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include "nprt/preprocess/connectivity.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,7 +26,7 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
   const VertexTriangles vt = vertexTriangles(nv, triangles);
   const Connectivity conn(nv, triangles);
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 512), [&](const auto& range) {
+  parallel::forRange<std::size_t>(0, nv, 512, [&](const auto& range) {
     struct Neighbour {
       Index v;
       double cotSum, area;
@@ -61,7 +60,7 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
         // The cotangent weights: edge ij is opposite corner l, edge il opposite corner j.
         K += cotL * (xi - xj) + cotJ * (xi - xl);
         for (auto [v, cot] : {std::pair{j, cotL}, std::pair{l, cotJ}}) {
-          auto it = std::find_if(ring.begin(), ring.end(), [v](const Neighbour& nb) { return nb.v == v; });
+          auto it = std::find_if(ring.begin(), ring.end(), [w = v](const Neighbour& nb) { return nb.v == w; });
           if (it == ring.end())
             ring.push_back({v, cot, triArea});
           else

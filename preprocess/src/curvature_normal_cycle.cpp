@@ -9,6 +9,7 @@
 // (`rings` = 1: its one-ring): an edge between two triangles of B counts fully, a rim edge half.
 // A boundary edge has no second face: beta = 0.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include "k_ring.hpp"
@@ -16,9 +17,6 @@
 #include "symmetric2.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -37,13 +35,13 @@ Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector
   // carries half of it) and the unit direction.
   std::vector<double> area(nf), halfWeight(3 * nf);
   std::vector<V3> normal(nf), direction(3 * nf);
-  tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
+  parallel::forEach(std::size_t{0}, nf, [&](std::size_t f) {
     const V3 x = glm::cross(p(triangles[f][1]) - p(triangles[f][0]), p(triangles[f][2]) - p(triangles[f][0]));
     const double len = glm::length(x);
     area[f] = len / 2;
     normal[f] = len > 0 ? x / len : V3(0);
   });
-  tbb::parallel_for(Index{0}, static_cast<Index>(3 * nf), [&](Index h) {
+  parallel::forEach(Index{0}, static_cast<Index>(3 * nf), [&](Index h) {
     const V3 e = p(mesh.to(h)) - p(mesh.from(h));
     const double len = glm::length(e);
     direction[h] = len > 0 ? e / len : V3(0);
@@ -62,8 +60,8 @@ Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector
     std::vector<std::uint32_t> faceStamp;
     std::uint32_t stamp = 0;
   };
-  tbb::enumerable_thread_specific<Scratch> perThread;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const auto& range) {
+  parallel::PerThread<Scratch> perThread;
+  parallel::forRange<std::size_t>(0, nv, 256, [&](const auto& range) {
     Scratch& s = perThread.local();
     if (s.faceStamp.size() != nf) s.faceStamp.assign(nf, 0);
     std::vector<Index> centre(1);

@@ -5,14 +5,12 @@
 // curvatures and directions. z runs along the outward normal, so a convex surface bends to
 // negative z: the curvatures are the negated eigenvalues, making convex positive.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include "k_ring.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -53,8 +51,8 @@ Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<
   Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
 
-  tbb::enumerable_thread_specific<KRing> perThread;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const auto& range) {
+  parallel::PerThread<KRing> perThread;
+  parallel::forRange<std::size_t>(0, nv, 256, [&](const auto& range) {
     KRing& kring = perThread.local();
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const glm::vec3 a = c.t1[i], b = c.t2[i]; // the default frame, the fit's axes

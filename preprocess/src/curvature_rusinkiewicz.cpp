@@ -6,11 +6,10 @@
 // directions are the eigen-decomposition of the averaged tensor. With outward normals dn = II dp
 // makes convex positive.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -75,7 +74,7 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
     bool ok = false;
   };
   std::vector<FaceFit> fits(nf);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1024), [&](const auto& r) {
+  parallel::forRange<std::size_t>(0, nf, 1024, [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
       const V3 p[3] = {V3(positions[t[0]]), V3(positions[t[1]]), V3(positions[t[2]])};
@@ -110,7 +109,7 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
 
   // Per vertex: the weighted average of its faces' tensors, rotated into its frame.
   const VertexTriangles vt = vertexTriangles(nv, triangles);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const auto& r) {
+  parallel::forRange<std::size_t>(0, nv, 1024, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       double ku = 0, kuv = 0, kv = 0, wsum = 0;
       for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) {

@@ -1,8 +1,7 @@
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +14,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
   Curvature c = unestimated(positions, triangles, weighting);
   const VertexTriangles vt = vertexTriangles(nv, triangles);
   std::vector<double> faceArea(triangles.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
+  parallel::forRange<std::size_t>(0, triangles.size(), 4096, [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
       faceArea[f] = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
@@ -23,7 +22,7 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
     }
   });
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 512), [&](const auto& range) {
+  parallel::forRange<std::size_t>(0, nv, 512, [&](const auto& range) {
     struct Neighbour {
       Index v;
       double w;

@@ -1,10 +1,9 @@
 #include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/core/parallel.hpp"
 
 #include "nprt/preprocess/connectivity.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -44,14 +43,14 @@ std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vect
                                           const std::vector<Triangle>& triangles, const glm::vec3& eye) {
   // Each face's side once (a viewer pays this every frame), then each edge compares its two.
   std::vector<std::uint8_t> facing(triangles.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 4096), [&](const auto& r) {
+  parallel::forRange<std::size_t>(0, triangles.size(), 4096, [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
       facing[f] = glm::dot(faceNormal(positions, t), glm::dvec3(eye) - glm::dvec3(positions[t[0]])) > 0;
     }
   });
   std::vector<std::uint8_t> s(e.vertices.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.size(), 8192), [&](const auto& r) {
+  parallel::forRange<std::size_t>(0, s.size(), 8192, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
       if (e.faces[i][1] != FeatureEdges::kNone) s[i] = facing[e.faces[i][0]] != facing[e.faces[i][1]];
   });

@@ -1,7 +1,7 @@
 #pragma once
 // The k-ring of a vertex by breadth-first search over the triangles around each vertex, with a
 // visit stamp per vertex so that one search costs the size of the ring, not O(V). One KRing per
-// worker thread (tbb::enumerable_thread_specific).
+// worker thread (parallel::PerThread).
 
 #include "nprt/preprocess/curvature.hpp"
 

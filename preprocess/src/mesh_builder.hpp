@@ -2,7 +2,7 @@
 // Shared back end of the readers: collects vertices and polygons, checks indices, triangulates as a
 // fan, drops degenerate triangles and counts duplicates (mesh_io.hpp states the rules).
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh.hpp"
 
 #include <cstdint>

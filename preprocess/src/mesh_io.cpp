@@ -1,6 +1,6 @@
 #include "nprt/preprocess/mesh_io.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "readers.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "nprt/preprocess/normals.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <glm/geometric.hpp>
 

@@ -1,8 +1,8 @@
 #include "nprt/preprocess/surfaces.hpp"
 
+#include "nprt/core/error.hpp"
+#include "nprt/core/random.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/error.hpp"
-#include "nprt/preprocess/random.hpp"
 #include "symmetric2.hpp"
 #include "triangulate.hpp"
 

@@ -2,7 +2,7 @@
 // Line-by-line tokenizer for the text formats: knows line numbers, strips '#' comments (OFF, OBJ),
 // treats CR as white space (CRLF files), and parses numbers with std::from_chars (locale-free).
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <charconv>
 #include <cmath>

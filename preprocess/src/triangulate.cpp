@@ -1,6 +1,6 @@
 #include "triangulate.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -1,5 +1,7 @@
 #include "nprt/raster/texture.hpp"
 
+#include "nprt/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -12,7 +14,7 @@ Texture::Texture(TextureTarget target, TextureFormat format, int width, int heig
   if (target == TextureTarget::Tex2D) depth = 1;
   if (width < 1 || height < 1 || depth < 1 ||
       texels.size() != static_cast<std::size_t>(width) * height * depth * channels())
-    throw std::invalid_argument("texture size does not match its texels");
+    throw Error("texture size does not match its texels");
   levels_.push_back({width, height, depth, std::move(texels)});
 }
 

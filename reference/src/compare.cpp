@@ -1,6 +1,6 @@
 #include "nprt/reference/compare.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>

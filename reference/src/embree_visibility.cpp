@@ -1,54 +1,108 @@
 #include "nprt/reference/embree_visibility.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
+#include "nprt/core/parallel.hpp"
 
 #include <embree3/rtcore.h>
 #include <glm/glm.hpp>
-#include <tbb/parallel_for.h>
 
 #include <cstring>
 #include <limits>
+#include <string>
 
 #include "nprt/raster/setup.hpp"
 
 namespace nprt::reference {
 
+// The device, scene and geometry, each released by its owner whatever throws; Embree's errors
+// reach us through the device's error callback (the first one is kept) and become nprt errors.
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  std::string error;
+
+  Impl() {
+#ifdef NPRT_PARALLEL_STD
+    // ThreadSanitizer builds (core/parallel.hpp): Embree's own TBB workers are invisible to TSan,
+    // so its BVH builds run on the calling thread; the ray casts stay on our (checked) threads.
+    device = rtcNewDevice("threads=1");
+#else
+    device = rtcNewDevice(nullptr);
+#endif
+    if (!device) throw Error("Embree: cannot create a device: " + describe(rtcGetDeviceError(nullptr)));
+    rtcSetDeviceErrorFunction(device, &Impl::onError, this);
+  }
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  /// Throws the first error Embree reported since the last check.
+  void check(const char* during) {
+    if (error.empty()) return;
+    const std::string message = "Embree: " + std::string(during) + ": " + error;
+    error.clear();
+    throw Error(message);
+  }
+
+  static std::string describe(RTCError code) {
+    switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+    }
+    return "error " + std::to_string(static_cast<int>(code));
+  }
+  static void onError(void* self, RTCError code, const char* message) {
+    auto& e = static_cast<Impl*>(self)->error;
+    if (e.empty()) e = describe(code) + (message && *message ? std::string(" (") + message + ")" : std::string());
+  }
+};
+
+/// Owns a geometry until it is attached to a scene.
+struct GeometryHandle {
+  RTCGeometry g;
+  ~GeometryHandle() {
+    if (g) rtcReleaseGeometry(g);
+  }
 };
 
 EmbreeScene::EmbreeScene(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices)
     : impl_(std::make_unique<Impl>()) {
-  impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw Error("Embree: rtcNewDevice failed");
   impl_->scene = rtcNewScene(impl_->device);
-  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  impl_->check("rtcNewScene");
+  const GeometryHandle geometry{rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE)};
+  impl_->check("rtcNewGeometry");
+  RTCGeometry g = geometry.g;
   auto* vb = static_cast<float*>(
       rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), positions.size()));
   auto* ib = static_cast<unsigned*>(
       rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
+  impl_->check("geometry buffers");
   if (!vb || !ib) throw Error("Embree: cannot allocate geometry buffers");
   std::memcpy(vb, positions.data(), positions.size() * sizeof(glm::vec3));
   std::memcpy(ib, indices.data(), indices.size() * sizeof(std::uint32_t));
   // Embree skips triangles with a NaN vertex (behind the eye in windowSpaceVertices).
   rtcCommitGeometry(g);
   rtcAttachGeometry(impl_->scene, g);
-  rtcReleaseGeometry(g);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST); // watertight traversal
   rtcCommitScene(impl_->scene);
+  impl_->check("building the BVH");
 }
 
-EmbreeScene::~EmbreeScene() {
-  if (impl_->scene) rtcReleaseScene(impl_->scene);
-  if (impl_->device) rtcReleaseDevice(impl_->device);
-}
+EmbreeScene::~EmbreeScene() = default;
 
 void EmbreeScene::firstHits(const std::vector<glm::vec3>& from, const std::vector<glm::vec3>& to,
                             std::vector<std::uint32_t>& ids) const {
   ids.assign(from.size(), raster::kNoPrimitive);
   constexpr std::size_t kPacket = 8;
-  tbb::parallel_for(std::size_t{0}, (from.size() + kPacket - 1) / kPacket, [&](std::size_t p) {
+  parallel::forEach(std::size_t{0}, (from.size() + kPacket - 1) / kPacket, [&](std::size_t p) {
     alignas(32) RTCRayHit8 rh;
     alignas(32) int valid[kPacket]; // rtcIntersect8 requires 32-byte alignment
     for (std::size_t k = 0; k < kPacket; ++k) {

@@ -1,6 +1,6 @@
 #include "nprt/reference/gl_context.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>

@@ -1,6 +1,6 @@
 #include "nprt/reference/gl_renderer.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/shading/glsl_sources.hpp"
 

@@ -1,6 +1,6 @@
 #include "nprt/shading/hatch_texture.hpp"
 
-#include "nprt/preprocess/random.hpp"
+#include "nprt/core/random.hpp"
 
 #include <algorithm>
 #include <numeric>
@@ -14,7 +14,7 @@ raster::Texture makeHatchTexture(const HatchTextureParams& p) {
   const int S = p.size, L = p.layers;
   std::vector<int> rows(static_cast<std::size_t>(S));
   std::iota(rows.begin(), rows.end(), 0);
-  preprocess::SplitMix64 random{p.seed};
+  SplitMix64 random{p.seed};
   for (int i = S - 1; i > 0; --i) // Fisher-Yates, explicit mapping to [0, i]
     std::swap(rows[static_cast<std::size_t>(i)],
               rows[static_cast<std::size_t>(random.next() % static_cast<std::uint64_t>(i + 1))]);

@@ -4,6 +4,7 @@
 // in both builds, and only the pipeline's own templates, in namespace avx2, use AVX2. None of
 // this runs unless raster::simdActive() found AVX2 and FMA at run time.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
@@ -13,8 +14,6 @@
 #include "nprt/shading/scene.hpp"
 
 #include <glm/glm.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <immintrin.h>
 

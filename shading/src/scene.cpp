@@ -1,7 +1,7 @@
 #include "nprt/shading/scene.hpp"
 
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
 #include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh.hpp"

@@ -1,6 +1,6 @@
 #include "nprt/shading/styles.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <string>
 

@@ -12,6 +12,7 @@
 // A clear given in DrawState is done by each tile just before it rasterizes (llvmpipe bins the
 // clear as a tile command too, lp_rast_clear_color): the tile's memory is written once, hot.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -23,8 +24,6 @@
 #include "nprt/raster/visibility.hpp"
 
 #include <emmintrin.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <bit>
 #include <chrono>
@@ -153,7 +152,7 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   outcodes.resize(vertexCount);
 
   // 1. Vertex stage; vertices inside every clip plane are projected here, once.
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, vertexCount, 1024), [&](const auto& r) {
+  parallel::forRange<std::uint32_t>(0, vertexCount, 1024, [&](const auto& r) {
     for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
       shader.vertex(i, verts[i].position, verts[i].varying.data());
       outcodes[i] = planes.outcode(verts[i].position);
@@ -170,7 +169,7 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   const std::size_t chunkCount = (primCount + kChunk - 1) / kChunk;
   if (buf.chunks.size() < chunkCount) buf.chunks.resize(chunkCount);
   const bool binning = !state.trace;
-  tbb::parallel_for(std::size_t{0}, chunkCount, [&](std::size_t ch) {
+  parallel::forEach(std::size_t{0}, chunkCount, [&](std::size_t ch) {
     auto& out = buf.chunks[ch].setups;
     auto& bins = buf.chunks[ch].bins;
     out.clear();
@@ -241,7 +240,7 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
 
   // 3. Rasterization, one tile per task.
   const bool visibleOnly = shadesVisibleOnly<Shader>() && !state.blend && topology == Topology::Triangles;
-  tbb::parallel_for(std::size_t{0}, tileCount, [&](std::size_t b) {
+  parallel::forEach(std::size_t{0}, tileCount, [&](std::size_t b) {
     const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
     const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
                     std::min((ty + 1) * kTileSize, vp.height)};

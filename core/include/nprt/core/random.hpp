@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace nprt::preprocess {
+namespace nprt {
 
 struct SplitMix64 {
   std::uint64_t state;
@@ -20,4 +20,4 @@ struct SplitMix64 {
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
 };
 
-} // namespace nprt::preprocess
+} // namespace nprt

@@ -1,0 +1,155 @@
+// The scene options of `render`, `compare` and `view`: declared for CLI11 and turned into
+// shading::SceneOptions, every malformed value an nprt::Error (fuzzed by tests/fuzz/fuzz_scene_options.cpp).
+
+#include "scene_args.hpp"
+
+#include "nprt/core/error.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace nprt::app {
+
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what) {
+  std::vector<std::string> names;
+  std::string list;
+  for (std::string_view n : preprocess::estimatorNames()) {
+    names.emplace_back(n);
+    list.append(list.empty() ? "" : " | ").append(n);
+  }
+  cmd->add_option("--estimator", e.name, what + "curvature estimator: " + list)
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+  cmd->add_option("--normals", e.normals,
+                  what + "vertex normal weighting: area | angle | max1999 | auto (area for taubin1995, else max1999)")
+      ->check(CLI::IsMember({"auto", "area", "angle", "max1999"}))
+      ->capture_default_str();
+  cmd->add_option("--rings", e.rings, what + "quadric, cgal-jet, normal-cycle: neighbourhood in rings of edges")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  cmd->add_option("--degree", e.degree, what + "cgal-jet: degree of the fitted jet")
+      ->check(CLI::Range(2, 4))
+      ->capture_default_str();
+}
+
+preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e) {
+  preprocess::EstimatorOptions o;
+  o.normals =
+      e.normals == "auto" ? preprocess::defaultNormalWeighting(e.name) : preprocess::parseNormalWeighting(e.normals);
+  o.rings = e.rings;
+  o.degree = e.degree;
+  return o;
+}
+
+void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
+  cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
+  cmd->add_option("--style", s.style, shading::styleList())->capture_default_str();
+  cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
+  cmd->add_option("--pose", s.pose,
+                  "EX,EY,EZ,YAW,PITCH,SPIN: a free camera (eye, yaw and pitch of the view direction, the model's "
+                  "spin, degrees), as `nprt view` prints it; overrides --view and --distance");
+  cmd->add_option("--distance", s.distance, "eye distance from the centre (unit-sphere model; 0: frame it)")
+      ->check(CLI::Range(0.0F, 1e6F));
+  cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
+      ->check(CLI::Range(1.0F, 170.0F))
+      ->capture_default_str();
+  cmd->add_option("--up", s.up, "the model's up axis: x | y | z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  cmd->add_option("--cull", s.cull, "face culling: none | back")
+      ->check(CLI::IsMember({"none", "back"}))
+      ->capture_default_str();
+  cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
+      ->capture_default_str();
+  cmd->add_option("--lines", s.lines,
+                  "none, or a comma list of silhouette, boundary, crease (auto: all three for the NPR styles)")
+      ->capture_default_str();
+  cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
+      ->check(CLI::Range(1.0F, 64.0F))
+      ->capture_default_str();
+  cmd->add_option("--crease-angle", s.creaseAngle, "crease threshold: degrees between face normals")
+      ->check(CLI::Range(0.0F, 180.0F))
+      ->capture_default_str();
+  cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
+      ->check(CLI::IsMember({"depth", "embree"}))
+      ->capture_default_str();
+  cmd->add_option("--hatch-scale", s.hatchScale, "pencil: texture repeats per unit length of the normalised model")
+      ->check(CLI::Range(1e-3F, 1e3F))
+      ->capture_default_str();
+  cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
+  addEstimatorOptions(cmd, s.estimator, "pencil: ");
+}
+
+namespace {
+std::pair<float, float> parsePair(const std::string& text, const char* what) {
+  const std::size_t comma = text.find(',');
+  float a = 0, b = 0;
+  auto parse = [&](std::string_view s, float& v) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
+  };
+  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), a) ||
+      !parse(std::string_view(text).substr(comma + 1), b))
+    throw Error(std::string(what) + ": expected two numbers AZ,EL, found '" + text + "'");
+  return {a, b};
+}
+} // namespace
+
+shading::Pose parsePose(const std::string& text) {
+  float v[6];
+  std::size_t start = 0;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t end = i < 5 ? text.find(',', start) : text.size();
+    if (end == std::string::npos)
+      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+    const std::string_view part = std::string_view(text).substr(start, end - start);
+    auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v[i]);
+    if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i]))
+      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+    start = end + 1;
+  }
+  return {{v[0], v[1], v[2]}, v[3], v[4], v[5]};
+}
+
+shading::SceneOptions sceneOptions(const SceneArgs& a) {
+  shading::SceneOptions o;
+  o.width = a.width;
+  o.height = a.height;
+  o.style = shading::parseStyle(a.style);
+  std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = parsePair(a.view, "--view");
+  std::tie(o.lightAzimuthDeg, o.lightElevationDeg) = parsePair(a.light, "--light");
+  if (!a.pose.empty()) o.pose = parsePose(a.pose);
+  o.camera.distance = a.distance;
+  o.camera.fovDeg = a.fov;
+  o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
+  o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
+  o.lineWidth = a.lineWidth;
+  o.creaseDegrees = a.creaseAngle;
+  o.hatchScale = a.hatchScale;
+  o.seed = a.seed;
+  o.estimator = a.estimator.name;
+  o.estimatorOptions = estimatorOptions(a.estimator);
+  const bool npr = shading::styleInfo(o.style).npr();
+  const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
+  if (lines != "none") {
+    std::size_t start = 0;
+    while (start <= lines.size()) {
+      const std::size_t end = std::min(lines.find(',', start), lines.size());
+      const std::string k = lines.substr(start, end - start);
+      if (k == "silhouette")
+        o.silhouettes = true;
+      else if (k == "boundary")
+        o.boundaries = true;
+      else if (k == "crease")
+        o.creases = true;
+      else
+        throw Error("--lines: expected none or a comma list of silhouette, boundary, crease, found '" + k + "'");
+      start = end + 1;
+    }
+  }
+  return o;
+}
+
+} // namespace nprt::app

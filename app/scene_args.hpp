@@ -1,0 +1,52 @@
+#pragma once
+// The scene's command-line options (render, compare, view), apart from the commands that use them,
+// so that the option fuzzer (tests/fuzz) runs the real parser without the rest of the app.
+
+#include "nprt/shading/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace nprt::app {
+
+/// A curvature estimator and its parameters (`render --style pencil`, `curvature`).
+struct EstimatorArgs {
+  std::string name = "taubin1995";
+  std::string normals = "auto"; ///< area | angle | max1999 | auto (area for Taubin, else Max 1999)
+  int rings = 2, degree = 2;
+};
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what);
+preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e);
+
+/// What `render`, `compare` and `view` share: the scene.
+struct SceneArgs {
+  std::string mesh;
+  std::string style = "normals";
+  int width = 800, height = 600;
+  std::string view = "0,0";
+  std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
+  float distance = 0, fov = 35;
+  std::string up = "y";
+  std::string cull = "none";
+  std::string light = "-30,30";
+  std::string lines = "auto";
+  float lineWidth = 2.0F;
+  float creaseAngle = 40.0F;
+  float hatchScale = 1.0F;
+  std::uint64_t seed = 1;
+  std::string lineVisibility = "depth";
+  EstimatorArgs estimator;
+};
+
+/// "EX,EY,EZ,YAW,PITCH,SPIN" -> a pose; throws nprt::Error otherwise.
+shading::Pose parsePose(const std::string& text);
+
+/// The scene options from the command line; throws nprt::Error on a malformed value.
+shading::SceneOptions sceneOptions(const SceneArgs& a);
+
+/// --mesh, --style, --width ... on `cmd`, into `s`.
+void addSceneOptions(CLI::App* cmd, SceneArgs& s);
+
+} // namespace nprt::app
