@@ -3,6 +3,7 @@
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/line_visibility.hpp"
+#include "nprt/shading/memory.hpp"
 
 #include <charconv>
 
@@ -16,11 +17,40 @@ void addCompare(CLI::App& app, Commands& c) {
       ->required();
 }
 
-LoadedScene loadScene(const SceneArgs& a) {
+std::uint64_t& memoryBudget() {
+  static std::uint64_t budget = 0;
+  return budget;
+}
+
+namespace {
+/// Throws, naming the estimate and its parts, when `need` is more than the budget (--max-memory).
+void checkMemory(const std::string& what, const shading::MemoryEstimate& need) {
+  const std::uint64_t budget = memoryBudget();
+  if (budget == 0 || need.total() <= budget) return;
+  throw Error(what + " needs about " + need.describe() + " (" + std::to_string(need.total()) +
+              " bytes), more than --max-memory " + shading::formatBytes(budget) +
+              "; give a larger --max-memory, a smaller image or a smaller mesh");
+}
+} // namespace
+
+LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
   const shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
   l.path = preprocess::resolveMesh(a.mesh);
+  // Reading holds the file's bytes and the mesh made of them (for every format at most as large
+  // again as the bytes, but binary STL's merge table: twice).
+  std::error_code ec;
+  const std::uint64_t fileBytes = std::filesystem::file_size(l.path, ec);
+  if (!ec) checkMemory("reading " + l.path.string(), {{{"file and mesh", 3 * fileBytes}}});
   const preprocess::Mesh mesh = preprocess::readMesh(l.path);
+  {
+    const std::uint64_t meshBytes =
+        mesh.positions.capacity() * sizeof(glm::vec3) + mesh.triangles.capacity() * sizeof(preprocess::Triangle);
+    const shading::MemoryEstimate need = shading::estimateRenderMemory(
+        mesh.positions.size(), mesh.triangles.size(), so, meshBytes, a.lineVisibility == "embree", framebuffers);
+    checkMemory("rendering " + l.path.string() + " at " + std::to_string(so.width) + "x" + std::to_string(so.height),
+                need);
+  }
   l.triangles = mesh.triangles.size();
   l.scene = shading::makeScene(mesh, so);
   if (a.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(l.scene);

@@ -87,6 +87,11 @@ struct LoadedScene {
   std::size_t triangles = 0;
   shading::Scene scene;
 };
-LoadedScene loadScene(const SceneArgs& a);
+/// Refuses (nprt::Error, with the estimate) a mesh or render that would need more memory than
+/// memoryBudget(); `framebuffers`: the images held at once (compare: 2).
+LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1);
+
+/// --max-memory in bytes (main sets it; default: shading::availableMemory()); 0 = no limit.
+std::uint64_t& memoryBudget();
 
 } // namespace nprt::app

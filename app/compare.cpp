@@ -54,7 +54,7 @@ std::string html(const nlohmann::ordered_json& j, const std::string& nameB) {
 } // namespace
 
 int runCompare(const CompareOptions& o, int threads) {
-  const LoadedScene loaded = loadScene(o.scene);
+  const LoadedScene loaded = loadScene(o.scene, 2);
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")

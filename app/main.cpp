@@ -7,6 +7,7 @@
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
 #include "nprt/raster/simd.hpp"
+#include "nprt/shading/memory.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +35,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
 
+  std::string maxMemory;
+  app.add_option("--max-memory", maxMemory,
+                 "refuse a render whose estimated memory is larger, with the estimate (512M, 2G, ...; default: "
+                 "this machine's memory, or its cgroup's limit)");
+
   nprt::app::Commands commands;
   nprt::app::addCommands(app, commands);
 
@@ -44,6 +50,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (simd == "off") nprt::raster::setSimdEnabled(false);
+    nprt::app::memoryBudget() =
+        maxMemory.empty() ? nprt::shading::availableMemory() : nprt::shading::parseBytes(maxMemory);
     std::optional<nprt::parallel::ThreadLimit> limit;
     if (threads > 0) limit.emplace(threads);
     return nprt::app::runCommand(app, commands,

@@ -188,6 +188,49 @@ TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across ru
   }
 }
 
+TEST_CASE("Batches: a draw split into batches of chunks gives the pixels of one whole draw", "[raster][threads]") {
+  // 20,000 overlapping triangles at random depths = 5 chunks of 4096: batches of 1, 2 and 3 chunks
+  // (setups and bins of one batch rasterized before the next) against the whole draw at once,
+  // with the clear done by the tiles (first batch only) and by the framebuffer before the draw.
+  Rng rng{77};
+  const int w = 256, h = 160;
+  std::vector<glm::vec4> pos;
+  std::vector<std::array<float, 3>> var;
+  std::vector<std::uint32_t> idx;
+  for (int t = 0; t < 20000; ++t) {
+    const double cx = rng.uniform(-20, w + 20), cy = rng.uniform(-20, h + 20), r = rng.uniform(0.3, 30);
+    for (int k = 0; k < 3; ++k) {
+      pos.push_back(fromWindow(cx + rng.uniform(-r, r), cy + rng.uniform(-r, r), rng.uniform(0, 1), w, h));
+      var.push_back(
+          {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())});
+      idx.push_back(static_cast<std::uint32_t>(idx.size()));
+    }
+  }
+  const raster::Rgba8 grey{90, 90, 90, 255};
+  const raster::ClearValues clearValues{grey, 1.0F};
+  auto render = [&](std::size_t batchChunks, bool tileClear) {
+    raster::Framebuffer fb(w, h, raster::DepthFormat::D24, true);
+    raster::DrawState state;
+    state.batchChunks = batchChunks;
+    if (tileClear)
+      state.clear = &clearValues;
+    else
+      fb.clear(grey, 1.0F);
+    ClipShader<3> s{&pos, &var};
+    raster::drawTriangles(fb, state, s, static_cast<std::uint32_t>(pos.size()), idx);
+    return std::tuple{fb.colours(), fb.depthStorage(), fb.primitiveIdStorage()};
+  };
+  const auto whole = render(64, false);
+  std::size_t drawn = 0;
+  for (auto id : std::get<2>(whole)) drawn += id != raster::kNoPrimitive;
+  REQUIRE(drawn > static_cast<std::size_t>(w * h) / 2); // most pixels covered
+  for (std::size_t batch : {1, 2, 3, 64})
+    for (bool tileClear : {false, true}) {
+      INFO(batch << " chunks a batch, clear by the " << (tileClear ? "tiles" : "framebuffer"));
+      CHECK(render(batch, tileClear) == whole);
+    }
+}
+
 namespace {
 struct Discarding : ClipShader<0> {
   static constexpr bool kMayDiscard = true;

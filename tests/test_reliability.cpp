@@ -228,3 +228,96 @@ TEST_CASE("A mesh path that is a device or a link to one is refused at once", "[
   CHECK_THAT(r.out, Contains("zero.off: expected a regular file"));
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)); // a hang guard, not a timing
 }
+
+namespace {
+/// The estimate (bytes) in a --max-memory refusal, or 0.
+std::uint64_t estimateIn(const std::string& message) {
+  const std::size_t end = message.find(" bytes), more than --max-memory");
+  if (end == std::string::npos) return 0;
+  const std::size_t start = message.rfind('(', end);
+  return std::stoull(message.substr(start + 1, end - start - 1));
+}
+
+/// Peak RSS (bytes) of `nprt ARGS` run alone (GNU time's maximum resident set size), and its status.
+std::pair<std::uint64_t, int> peakRss(const std::string& args) {
+  const Shell r = shell("/usr/bin/time -f RSS=%M nprt " + args + " >/dev/null");
+  const std::size_t at = r.out.rfind("RSS=");
+  return {at == std::string::npos ? 0 : std::stoull(r.out.substr(at + 4)) * 1024, r.status};
+}
+} // namespace
+
+TEST_CASE("Memory: a render is refused exactly when its estimate is over --max-memory, before anything is written",
+          "[reliability][memory]") {
+  const auto dir = scratch("memory");
+  const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/horse.off";
+  const std::uint64_t fileBytes = std::filesystem::file_size(mesh);
+  for (const char* style : {"normals", "three-tone", "pencil"}) {
+    INFO(style);
+    const std::string out = (dir / (std::string(style) + ".png")).string();
+    const std::string args = "render --mesh " + mesh + " --style " + style + " --width 1920 --height 1080 --out " + out;
+    // Reading is checked first (three times the file: bytes and mesh), then the render.
+    Shell r = shell("nprt " + args + " --max-memory 1");
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Contains("nprt: error: reading " + mesh + " needs about"));
+    r = shell("nprt " + args + " --max-memory " + std::to_string(3 * fileBytes));
+    CHECK(r.status == 1);
+    CHECK_THAT(r.out, Contains("nprt: error: rendering " + mesh + " at 1920x1080 needs about"));
+    const std::uint64_t estimate = estimateIn(r.out);
+    REQUIRE(estimate > 0);
+    CHECK(!std::filesystem::exists(out)); // refused before anything was written
+    CHECK(shell("nprt " + args + " --max-memory " + std::to_string(estimate - 1)).status == 1);
+    CHECK(shell("nprt " + args + " --max-memory " + std::to_string(estimate)).status == 0);
+    CHECK(std::filesystem::exists(out));
+  }
+  CHECK_THAT(shell("nprt info --mesh horse --max-memory 12X").out, Contains("--max-memory: expected a size"));
+}
+
+TEST_CASE("Memory: the estimate bounds what a render holds (peak RSS over a one-pixel render of a tetrahedron)",
+          "[reliability][memory]") {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  SUCCEED("not under a sanitizer: its shadow memory and quarantine are most of the RSS");
+#else
+  // The estimate counts the arrays the code allocates (memory.cpp); what it leaves out (the program,
+  // its libraries, thread stacks, the hatch texture's mipmaps) is the same for every mesh and size,
+  // so it is measured on a one-pixel render of a tetrahedron, with 16 MiB for the allocator's slack.
+  const auto dir = scratch("memory-rss");
+  const std::string tetra = (dir / "tetra.off").string();
+  std::ofstream(tetra) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/horse.off";
+  for (const char* style : {"normals", "three-tone", "pencil"}) {
+    INFO(style);
+    const auto [base, baseStatus] = peakRss("render --mesh " + tetra + " --style " + style +
+                                            " --width 1 --height 1 --out " + (dir / "t.png").string());
+    REQUIRE(baseStatus == 0);
+    const std::string args =
+        "render --mesh " + mesh + " --style " + style + " --width 1920 --height 1080 --out " + (dir / "h.png").string();
+    const std::uint64_t estimate =
+        estimateIn(shell("nprt " + args + " --max-memory " + std::to_string(3 * std::filesystem::file_size(mesh))).out);
+    REQUIRE(estimate > 0);
+    const auto [rss, status] = peakRss(args);
+    REQUIRE(status == 0);
+    INFO("peak RSS " << rss << ", one-pixel render " << base << ", estimate " << estimate);
+    CHECK(rss <= base + estimate + (std::uint64_t{16} << 20));
+  }
+#endif
+}
+
+TEST_CASE("Every input a fuzzer flagged (tests/fuzz/regressions) is refused with file and message, at once",
+          "[reliability][io][fuzz]") {
+  // Two PLY inputs the 30-minute campaign reported as slow (a timeout at 11 s, a slow unit) while
+  // the machine was loaded; each runs in 0.2 s under the same ASan build alone. Kept so that a
+  // reader change that makes them slow, or accepts them, shows here.
+  std::size_t seen = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(NPRT_SOURCE_DIR) + "/tests/fuzz/regressions")) {
+    const std::string path = entry.path().string(), ext = entry.path().extension().string().substr(1);
+    INFO(path);
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto t0 = std::chrono::steady_clock::now();
+    CHECK_THROWS_AS(readMeshFromMemory(bytes, path, ext), nprt::FileError);
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)); // a hang guard, not a timing
+    ++seen;
+  }
+  CHECK(seen >= 2);
+}

@@ -20,6 +20,10 @@ FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::ve
   const Connectivity c(positions.size(), triangles);
   FeatureEdges e;
   const double cosLimit = std::cos(creaseDegrees * 3.14159265358979323846 / 180.0);
+  // Sized once (at 6 M triangles each doubling would hold two copies of 150 MB for a moment).
+  std::size_t edgeCount = 0;
+  for (Index h = 0; h < c.halfEdgeCount(); ++h) edgeCount += c.twin(h) == Connectivity::kNone || c.twin(h) > h;
+  e.vertices.reserve(edgeCount), e.faces.reserve(edgeCount), e.boundary.reserve(edgeCount), e.crease.reserve(edgeCount);
   for (Index h = 0; h < c.halfEdgeCount(); ++h) {
     const Index t = c.twin(h);
     if (t != Connectivity::kNone && t < h) continue; // each interior edge once

@@ -18,6 +18,26 @@ raster::Rgba8 primitiveIdRgba8(std::uint32_t id) {
   return {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b), raster::toUnorm8(c.a)};
 }
 
+namespace detail {
+// memory.cpp's draw part: per vertex for indexed draws (draw.hpp's stage 1), and a batch of
+// setup records with their bins (DrawState::batchChunks chunks).
+std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles, bool arrays) {
+  using U = std::uint64_t;
+  const U batch = std::min<U>(triangles, U{raster::DrawState{}.batchChunks} * raster::kChunkPrimitives);
+  switch (style) {
+#define NPRT_STYLE_BYTES(e, name, varyings, vertex, fragment, flags)                                                   \
+  case Style::e: {                                                                                                     \
+    constexpr int n = static_cast<int>(sizeof(glsl::varyings) / sizeof(float));                                        \
+    const U perVertex = sizeof(raster::ClipVertex<n>) + sizeof(raster::ProjectedVertex) + sizeof(std::uint32_t);       \
+    return (arrays ? 0 : vertexCount * perVertex) + batch * (sizeof(raster::SetupTriangle<n>) + 2 * sizeof(U));        \
+  }
+    NPRT_STYLES(NPRT_STYLE_BYTES)
+#undef NPRT_STYLE_BYTES
+  }
+  return 0;
+}
+} // namespace detail
+
 raster::Framebuffer renderCpu(const Scene& s) {
   raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
   renderCpu(s, fb);

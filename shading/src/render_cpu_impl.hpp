@@ -133,10 +133,8 @@ struct ColourShader {
 
 void drawSceneLines(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
   if (s.linePoints.empty()) return;
-  std::vector<std::uint32_t> idx(s.linePoints.size());
-  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
   const ColourShader shader{&s.linePoints, s.camera.projection * s.camera.view, glm::vec4(s.lineColour, 1.0F)};
-  raster::drawLines(fb, state, shader, static_cast<std::uint32_t>(idx.size()), idx);
+  raster::drawLineArrays(fb, state, shader, static_cast<std::uint32_t>(s.linePoints.size())); // 2 points a segment
 }
 
 void drawMarker(raster::Framebuffer& fb, const Scene& s, raster::DrawState state) {
@@ -149,7 +147,12 @@ void drawMarker(raster::Framebuffer& fb, const Scene& s, raster::DrawState state
 
 template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, const raster::DrawState& state) {
   const Shader shader(typename Shader::Scalar{StyleInputs(s)});
-  raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
+  // A hatching style's vertices are per face corner, its indices 0 .. 3F - 1 (scene.hpp): a
+  // glDrawArrays, whose vertices are shaded where they are used and never stored for the draw.
+  if (styleInfo(s.style).hatching())
+    raster::drawTriangleArrays(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()));
+  else
+    raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);
 }
 
 /// The shader of a style: with its 8-lane fragment stage in the AVX2 build.

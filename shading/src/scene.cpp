@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <cstring>
 
 namespace nprt::shading {
 
@@ -79,17 +80,25 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (styleInfo(o.style).hatching()) {
-    const preprocess::Curvature c =
-        preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-    const auto fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);
-    std::vector<glm::vec3> pos, nrm;
+    // Each array is sized once and each temporary freed as soon as it is used: at 6 M triangles
+    // these are hundreds of megabytes each (README, "Resources").
+    std::vector<preprocess::FaceHatch> fh;
+    {
+      const preprocess::Curvature c =
+          preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
+      fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);
+    }
+    // fh[f][3k + set] is corner k's coordinate set `set`: corner k's six floats, in the order of
+    // Scene::hatch, so the faces' coordinates are the corners' vertex attributes as they stand.
+    static_assert(sizeof(preprocess::FaceHatch) == 3 * sizeof(std::array<float, 6>));
+    s.hatch.resize(3 * mesh.triangles.size());
+    if (!fh.empty()) std::memcpy(s.hatch.data(), fh.data(), fh.size() * sizeof(preprocess::FaceHatch));
+    fh = {};
+    std::vector<glm::vec3> pos(3 * mesh.triangles.size()), nrm(3 * mesh.triangles.size());
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        pos.push_back(s.positions[mesh.triangles[f][k]]);
-        nrm.push_back(s.normals[mesh.triangles[f][k]]);
-        std::array<float, 6> h{};
-        for (int set = 0; set < 3; ++set) h[2 * set] = fh[f][3 * k + set].x, h[2 * set + 1] = fh[f][3 * k + set].y;
-        s.hatch.push_back(h);
+      for (std::size_t k = 0; k < 3; ++k) {
+        pos[3 * f + k] = s.positions[mesh.triangles[f][k]];
+        nrm[3 * f + k] = s.normals[mesh.triangles[f][k]];
       }
     s.positions = std::move(pos);
     s.normals = std::move(nrm);

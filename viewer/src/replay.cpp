@@ -1,6 +1,6 @@
 #include "nprt/viewer/replay.hpp"
 
-#include "nprt/preprocess/error.hpp"
+#include "nprt/core/error.hpp"
 
 #include <charconv>
 #include <cmath>

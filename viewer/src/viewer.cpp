@@ -1,8 +1,8 @@
 #include "nprt/viewer/viewer.hpp"
 
 #include "image_io.hpp"
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/preprocess/surfaces.hpp"
 #include "nprt/reference/compare.hpp"

@@ -52,6 +52,18 @@ template <int N> struct DrawBuffers {
   }
 };
 
+/// A chunk's own vertices in a drawArrays call, shaded by the task that sets the chunk up.
+template <int N> struct ChunkVertices {
+  std::vector<ClipVertex<N>> verts;
+  std::vector<ProjectedVertex> projected;
+  std::vector<std::uint32_t> outcodes;
+
+  static ChunkVertices& forThisThread() {
+    thread_local ChunkVertices v;
+    return v;
+  }
+};
+
 /// Per-thread list of one tile's primitives, gathered from the chunks' bins.
 template <int N> std::vector<const SetupTriangle<N>*>& tilePrimitives() {
   thread_local std::vector<const SetupTriangle<N>*> list;
@@ -59,6 +71,9 @@ template <int N> std::vector<const SetupTriangle<N>*>& tilePrimitives() {
 }
 
 enum class Topology { Triangles, Lines };
+
+/// Primitives per chunk of the primitive stage (a task); DrawState::batchChunks chunks make a batch.
+inline constexpr std::size_t kChunkPrimitives = 4096;
 
 namespace detail {
 
@@ -75,6 +90,7 @@ inline void fill32(std::uint32_t* p, std::size_t n, std::uint32_t v, bool stream
   const __m128i v4 = _mm_set1_epi32(static_cast<int>(v));
   for (; i + 4 <= n; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(p + i), v4);
   for (; i < n; ++i) p[i] = v;
+  _mm_sfence(); // on this thread, before the tile is handed on: streaming stores are weakly ordered
 }
 
 /// Clears the tile's pixels to the DrawState's clear values.
@@ -94,7 +110,7 @@ inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, b
 
 /// The pixel trace (trace.hpp): only its pixel, every primitive in submission order.
 template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state, const Shader& shader,
-                                        Topology topology, std::span<const std::uint32_t> indices,
+                                        Topology topology, std::span<const std::uint32_t> indices, bool arrays,
                                         const DrawBuffers<Shader::kVaryings>& buf, std::size_t chunkCount,
                                         const Viewport& vp) {
   PixelTrace& tr = *state.trace;
@@ -110,10 +126,17 @@ template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state,
     TracedFragment& f = tr.fragments[k];
     f.line = topology == Topology::Lines;
     f.vertexCount = static_cast<int>(perPrim);
-    const std::uint32_t* idx = &indices[perPrim * (f.primitiveId - state.primitiveIdBase)];
+    const std::size_t t = f.primitiveId - state.primitiveIdBase;
     for (std::size_t v = 0; v < perPrim; ++v) {
-      f.vertex[v] = idx[v];
-      f.clip[v] = buf.verts[idx[v]].position;
+      const auto i = static_cast<std::uint32_t>(arrays ? perPrim * t + v : indices[perPrim * t + v]);
+      f.vertex[v] = i;
+      if (arrays) { // not kept by the draw: shaded again, the same pure function of the vertex id
+        ClipVertex<Shader::kVaryings> cv;
+        shader.vertex(i, cv.position, cv.varying.data());
+        f.clip[v] = cv.position;
+      } else {
+        f.clip[v] = buf.verts[i].position;
+      }
       const WindowVertex w = toWindow(f.clip[v], vp);
       f.window[v] = {w.x, w.y, w.z};
       f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
@@ -124,10 +147,12 @@ template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state,
 
 } // namespace detail
 
-/// glDrawElements(GL_TRIANGLES or GL_LINES, indices) with `shader` over vertices 0..vertexCount-1.
-/// An index out of range drops its primitive (GL leaves the result undefined).
+/// glDrawElements(GL_TRIANGLES or GL_LINES, indices) with `shader` over vertices 0..vertexCount-1,
+/// or, with `arrays`, glDrawArrays(mode, 0, vertexCount) (primitive t = the next perPrim vertices;
+/// `indices` unused). An index out of range drops its primitive (GL leaves the result undefined).
 template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const Shader& shader, Topology topology,
-                                  std::uint32_t vertexCount, std::span<const std::uint32_t> indices) {
+                                  std::uint32_t vertexCount, std::span<const std::uint32_t> indices,
+                                  bool arrays = false) {
   constexpr int N = Shader::kVaryings;
   using Vertex = ClipVertex<N>;
   using Clock = std::chrono::steady_clock;
@@ -147,140 +172,194 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   auto& verts = buf.verts;
   auto& projected = buf.projected;
   auto& outcodes = buf.outcodes;
-  verts.resize(vertexCount);
-  projected.resize(vertexCount);
-  outcodes.resize(vertexCount);
-
-  // 1. Vertex stage; vertices inside every clip plane are projected here, once.
-  parallel::forRange<std::uint32_t>(0, vertexCount, 1024, [&](const auto& r) {
-    for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
-      shader.vertex(i, verts[i].position, verts[i].varying.data());
-      outcodes[i] = planes.outcode(verts[i].position);
-      if (!outcodes[i]) projected[i] = project(verts[i].position, vp);
+  // The vertex stage for vertices [first, last): shaded, outcodes, and those inside every clip
+  // plane projected, once.
+  auto shadeVertices = [&](std::uint32_t first, std::uint32_t last, Vertex* v, ProjectedVertex* p, std::uint32_t* o) {
+    for (std::uint32_t i = first; i != last; ++i) {
+      Vertex& x = v[i - first];
+      shader.vertex(i, x.position, x.varying.data());
+      o[i - first] = planes.outcode(x.position);
+      if (!o[i - first]) p[i - first] = project(x.position, vp);
     }
-  });
+  };
+
+  // 1. Vertex stage, every vertex once, for indexed draws (a vertex is shared by several
+  // primitives). A drawArrays call shades each chunk's vertices in the task that sets up the
+  // chunk (stage 2) instead: the same values, no array of the whole draw's vertices (for the
+  // pencil style's per-corner vertices, 276 bytes a triangle), and still in cache when used.
+  if (!arrays) {
+    verts.resize(vertexCount);
+    projected.resize(vertexCount);
+    outcodes.resize(vertexCount);
+    parallel::forRange<std::uint32_t>(0, vertexCount, 1024, [&](const auto& r) {
+      shadeVertices(r.begin(), r.end(), verts.data() + r.begin(), projected.data() + r.begin(),
+                    outcodes.data() + r.begin());
+    });
+  }
   lap(&DrawStats::vertexMs);
 
   // 2. Primitive stage and binning, in chunks whose outputs keep submission order.
   const int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
   const std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
-  const std::size_t primCount = indices.size() / perPrim;
-  constexpr std::size_t kChunk = 4096;
-  const std::size_t chunkCount = (primCount + kChunk - 1) / kChunk;
-  if (buf.chunks.size() < chunkCount) buf.chunks.resize(chunkCount);
+  const std::size_t primCount = (arrays ? vertexCount : indices.size()) / perPrim;
+  const std::size_t chunkCount = (primCount + kChunkPrimitives - 1) / kChunkPrimitives;
+  // Batches of chunks, each set up, binned and rasterized before the next: the memory of setups
+  // and bins is bounded by a batch, not by the draw (llvmpipe flushes its scene when its bins
+  // fill, lp_scene.c, for the same reason). Tiles draw batch after batch, so each pixel still sees
+  // the primitives in submission order. A traced draw is one batch (a pixel's whole history).
+  const std::size_t batchChunks =
+      state.trace ? std::max<std::size_t>(chunkCount, 1) : std::max<std::size_t>(state.batchChunks, 1);
+  if (buf.chunks.size() < std::min(chunkCount, batchChunks)) buf.chunks.resize(std::min(chunkCount, batchChunks));
   const bool binning = !state.trace;
-  parallel::forEach(std::size_t{0}, chunkCount, [&](std::size_t ch) {
-    auto& out = buf.chunks[ch].setups;
-    auto& bins = buf.chunks[ch].bins;
-    out.clear();
-    if (bins.size() < tileCount) bins.resize(tileCount);
-    for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
-    const std::size_t end = std::min(primCount, (ch + 1) * kChunk);
-    // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
-    auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
-    auto emit = [&](bool accepted) {
-      if (!accepted) {
-        out.pop_back();
-        return;
-      }
-      const SetupTriangle<N>& s = out.back();
-      if (binning)
-        for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
-          for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
-            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
-    };
-    for (std::size_t t = ch * kChunk; t < end; ++t) {
-      const std::uint32_t* idx = &indices[perPrim * t];
-      if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
-        for (std::size_t k = 0; k < perPrim; ++k)
-          if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
-            __builtin_prefetch(&verts[i]);
-            __builtin_prefetch(&projected[i]);
-          }
-      bool valid = true;
-      std::uint32_t all = ~0u, any = 0;
-      for (std::size_t k = 0; k < perPrim; ++k) {
-        valid = valid && idx[k] < vertexCount;
-        if (!valid) break;
-        all &= outcodes[idx[k]];
-        any |= outcodes[idx[k]];
-      }
-      if (!valid || all) continue; // out of range, or all vertices outside one plane
-      const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
-      if (topology == Topology::Lines) {
-        Vertex a = verts[idx[0]], b = verts[idx[1]];
-        if (any && !clipLine(a, b, any, planes)) continue;
-        emit(setupLine(a, b, vp, state, d32f, primId, next()));
-      } else if (!any) {
-        emit(setupTriangle(projected[idx[0]], projected[idx[1]], projected[idx[2]], verts[idx[0]], verts[idx[1]],
-                           verts[idx[2]], vp, state, d32f, primId, next()));
-      } else {
-        const ClipPolygon<N> poly = clipTriangle(verts[idx[0]], verts[idx[1]], verts[idx[2]], any, planes);
-        for (int k = 1; k + 1 < poly.count; ++k)
-          emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
-      }
-    }
-  });
-  lap(&DrawStats::setupMs);
-
-  if (state.trace) {
-    if (state.clear) fb.clear(state.clear->colour, state.clear->depth);
-    detail::tracePixel(fb, state, shader, topology, indices, buf, chunkCount, vp);
-    return;
-  }
   if (stats) {
     ++stats->draws;
     stats->vertices += vertexCount;
     stats->primitives += primCount;
-    for (std::size_t ch = 0; ch < chunkCount; ++ch) {
-      stats->setUp += buf.chunks[ch].setups.size();
-      for (std::size_t b = 0; b < tileCount; ++b) stats->binned += buf.chunks[ch].bins[b].size();
-    }
   }
-
-  // 3. Rasterization, one tile per task.
-  const bool visibleOnly = shadesVisibleOnly<Shader>() && !state.blend && topology == Topology::Triangles;
-  parallel::forEach(std::size_t{0}, tileCount, [&](std::size_t b) {
-    const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
-    const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
-                    std::min((ty + 1) * kTileSize, vp.height)};
-    auto& prims = tilePrimitives<N>();
-    prims.clear();
-    for (std::size_t ch = 0; ch < chunkCount; ++ch) {
-      const auto& chunk = buf.chunks[ch];
-      for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
-    }
-    if (state.clear) {
-      const auto c0 = stats ? nowNs() : 0;
-      detail::clearTile(fb, tile, *state.clear, prims.empty());
-      if (stats) stats->clearNs += nowNs() - c0;
-    }
-    if constexpr (shadesVisibleOnly<Shader>()) {
-      if (visibleOnly) {
-        TileCounts counts;
-        counts.timed = stats != nullptr;
-        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
-        if (stats) {
-          stats->fragments += counts.fragments;
-          stats->depthPassed += counts.depthPassed;
-          stats->shaded += counts.shaded;
-          stats->coverageNs += counts.coverageNs;
-          stats->shadingNs += counts.shadingNs;
-        }
-        return;
+  for (std::size_t firstChunk = 0; firstChunk < chunkCount || firstChunk == 0; firstChunk += batchChunks) {
+    const std::size_t batchCount = std::min(batchChunks, chunkCount - firstChunk);
+    parallel::forEach(std::size_t{0}, batchCount, [&](std::size_t slot) {
+      const std::size_t ch = firstChunk + slot;
+      auto& out = buf.chunks[slot].setups;
+      auto& bins = buf.chunks[slot].bins;
+      out.clear();
+      if (bins.size() < tileCount) bins.resize(tileCount);
+      for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
+      const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
+      // This chunk's vertices: the draw's (indexed), or its own, shaded here (arrays); vertex i is
+      // at [i - base].
+      const Vertex* cv = verts.data();
+      const ProjectedVertex* cp = projected.data();
+      const std::uint32_t* co = outcodes.data();
+      std::uint32_t base = 0;
+      if (arrays) {
+        ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
+        base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
+        const auto last = static_cast<std::uint32_t>(end * perPrim);
+        local.verts.resize(last - base), local.projected.resize(last - base), local.outcodes.resize(last - base);
+        shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
+        cv = local.verts.data(), cp = local.projected.data(), co = local.outcodes.data();
       }
+      // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
+      auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
+      auto emit = [&](bool accepted) {
+        if (!accepted) {
+          out.pop_back();
+          return;
+        }
+        const SetupTriangle<N>& s = out.back();
+        if (binning)
+          for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
+            for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
+              bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
+      };
+      for (std::size_t t = ch * kChunkPrimitives; t < end; ++t) {
+        std::uint32_t sequential[3];
+        const std::uint32_t* idx = sequential;
+        if (arrays) {
+          for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
+        } else {
+          idx = &indices[perPrim * t];
+          if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
+            for (std::size_t k = 0; k < perPrim; ++k)
+              if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
+                __builtin_prefetch(&cv[i]);
+                __builtin_prefetch(&cp[i]);
+              }
+        }
+        // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws).
+        bool valid = true;
+        std::uint32_t all = ~0u, any = 0;
+        for (std::size_t k = 0; k < perPrim; ++k) {
+          valid = valid && (arrays || idx[k] < vertexCount);
+          if (!valid) break;
+          all &= co[idx[k]];
+          any |= co[idx[k]];
+        }
+        if (!valid || all) continue; // out of range, or all vertices outside one plane
+        const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
+        if (topology == Topology::Lines) {
+          Vertex a = cv[idx[0]], b = cv[idx[1]];
+          if (any && !clipLine(a, b, any, planes)) continue;
+          emit(setupLine(a, b, vp, state, d32f, primId, next()));
+        } else if (!any) {
+          emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], cv[idx[0]], cv[idx[1]], cv[idx[2]], vp, state, d32f,
+                             primId, next()));
+        } else {
+          const ClipPolygon<N> poly = clipTriangle(cv[idx[0]], cv[idx[1]], cv[idx[2]], any, planes);
+          for (int k = 1; k + 1 < poly.count; ++k)
+            emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+        }
+      }
+    });
+    lap(&DrawStats::setupMs);
+
+    if (state.trace) {
+      if (state.clear) fb.clear(state.clear->colour, state.clear->depth);
+      detail::tracePixel(fb, state, shader, topology, indices, arrays, buf, batchCount, vp);
+      return;
     }
-    const auto r0 = stats ? nowNs() : 0;
-    for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
-    if (stats) stats->coverageNs += nowNs() - r0;
-  });
-  _mm_sfence(); // the streaming stores are visible before anyone reads the framebuffer
-  lap(&DrawStats::rasterMs);
+    if (stats)
+      for (std::size_t slot = 0; slot < batchCount; ++slot) {
+        stats->setUp += buf.chunks[slot].setups.size();
+        for (std::size_t b = 0; b < tileCount; ++b) stats->binned += buf.chunks[slot].bins[b].size();
+      }
+
+    // 3. Rasterization, one tile per task.
+    const bool visibleOnly = shadesVisibleOnly<Shader>() && !state.blend && topology == Topology::Triangles;
+    parallel::forEach(std::size_t{0}, tileCount, [&](std::size_t b) {
+      const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
+      const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
+                      std::min((ty + 1) * kTileSize, vp.height)};
+      auto& prims = tilePrimitives<N>();
+      prims.clear();
+      for (std::size_t slot = 0; slot < batchCount; ++slot) {
+        const auto& chunk = buf.chunks[slot];
+        for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
+      }
+      if (state.clear && firstChunk == 0) {
+        const auto c0 = stats ? nowNs() : 0;
+        detail::clearTile(fb, tile, *state.clear, prims.empty());
+        if (stats) stats->clearNs += nowNs() - c0;
+      }
+      if constexpr (shadesVisibleOnly<Shader>()) {
+        if (visibleOnly) {
+          TileCounts counts;
+          counts.timed = stats != nullptr;
+          rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
+          if (stats) {
+            stats->fragments += counts.fragments;
+            stats->depthPassed += counts.depthPassed;
+            stats->shaded += counts.shaded;
+            stats->coverageNs += counts.coverageNs;
+            stats->shadingNs += counts.shadingNs;
+          }
+          return;
+        }
+      }
+      const auto r0 = stats ? nowNs() : 0;
+      for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
+      if (stats) stats->coverageNs += nowNs() - r0;
+    });
+    lap(&DrawStats::rasterMs);
+  }
 }
 
 template <class Shader> void drawTriangles(Framebuffer& fb, const DrawState& state, const Shader& shader,
                                            std::uint32_t vertexCount, std::span<const std::uint32_t> indices) {
   draw(fb, state, shader, Topology::Triangles, vertexCount, indices);
+}
+
+/// glDrawArrays(GL_TRIANGLES, 0, vertexCount): triangle t is vertices 3t, 3t + 1, 3t + 2.
+template <class Shader>
+void drawTriangleArrays(Framebuffer& fb, const DrawState& state, const Shader& shader, std::uint32_t vertexCount) {
+  draw(fb, state, shader, Topology::Triangles, vertexCount, {}, true);
+}
+
+/// glDrawArrays(GL_LINES, 0, vertexCount): segment t is vertices 2t, 2t + 1.
+template <class Shader>
+void drawLineArrays(Framebuffer& fb, const DrawState& state, const Shader& shader, std::uint32_t vertexCount) {
+  draw(fb, state, shader, Topology::Lines, vertexCount, {}, true);
 }
 
 template <class Shader> void drawLines(Framebuffer& fb, const DrawState& state, const Shader& shader,

@@ -3,6 +3,7 @@
 
 #include "nprt/raster/framebuffer.hpp"
 
+#include <cstddef>
 #include <cstdint>
 
 namespace nprt::raster {
@@ -42,6 +43,9 @@ struct DrawState {
   const ClearValues* clear = nullptr;
   /// When set, the draw adds its counters and stage times (stats.hpp).
   DrawStats* stats = nullptr;
+  /// Not GL state: a draw sets up, bins and rasterizes at most this many chunks of 4096
+  /// primitives at a time (draw.hpp), which bounds its memory; the image does not depend on it.
+  std::size_t batchChunks = 64;
 };
 
 } // namespace nprt::raster

@@ -1,0 +1,131 @@
+#include "nprt/shading/memory.hpp"
+
+#include "nprt/core/error.hpp"
+#include "nprt/preprocess/hatch_coordinates.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+
+namespace nprt::shading {
+
+using U = std::uint64_t;
+
+namespace detail {
+/// The draw's own buffers for a style (render_cpu.cpp, where the shaders are).
+std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles, bool arrays);
+} // namespace detail
+
+std::uint64_t MemoryEstimate::total() const {
+  U t = 0;
+  for (const Part& p : parts) t += p.bytes;
+  return t;
+}
+
+std::string MemoryEstimate::describe() const {
+  std::vector<Part> sorted = parts;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Part& a, const Part& b) { return a.bytes > b.bytes; });
+  std::string s = formatBytes(total()) + " (";
+  bool first = true;
+  for (const Part& p : sorted) {
+    if (p.bytes == 0) continue;
+    s.append(first ? "" : ", ").append(p.what).append(" ").append(formatBytes(p.bytes));
+    first = false;
+  }
+  return s + ")";
+}
+
+MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOptions& o, std::uint64_t meshBytes,
+                                    bool embreeLines, int framebuffers) {
+  const bool hatching = styleInfo(o.style).hatching();
+  const bool lines = o.silhouettes || o.boundaries || o.creases;
+  const U vec3 = sizeof(glm::vec3), tri = 3 * sizeof(std::uint32_t), corners = 3 * f * (2 * vec3);
+  const U hatch = 3 * f * sizeof(std::array<float, 6>), faceHatch = f * sizeof(preprocess::FaceHatch);
+  // LineSource: positions and triangles again, every edge with its faces and flags (about 3F/2
+  // edges on a closed mesh, each found from a sorted list of 3F half-edges), segments per view.
+  const U edges = 3 * f / 2 + 3;
+  const U lineBytes = lines ? v * vec3 + f * tri + edges * (2 * 2 * sizeof(std::uint32_t) + 2) + edges * 2 * vec3 : 0;
+
+  // Two phases; the estimate is the larger. makeScene: the mesh, normalised positions, normals and
+  // indices, lines, and for a hatching style the steps of scene.cpp, each freed before the next
+  // but one: the estimator's result (k1, k2, t1, t2, normal, valid) with its working set (the
+  // vertex -> triangle table, Taubin's; the other estimators add a k-ring per thread) and the
+  // per-face coordinates; then those and the corners' hatch
+  // attributes; then the attributes and the corners' positions and normals.
+  MemoryEstimate build;
+  build.parts = {{"mesh", meshBytes}, {"scene", v * 2 * vec3 + f * tri}, {"lines", lineBytes}};
+  // Finding the feature edges: a Connectivity (a copy of the triangles, twins and flags per
+  // half-edge, a half-edge and flags per vertex) and the sorted half-edge keys that build it.
+  const U connectivity = f * tri + 3 * f * (sizeof(std::uint32_t) + 1) + v * 5 + 3 * f * 16;
+  if (lines) build.parts.push_back({"feature edges", connectivity});
+  if (hatching) {
+    // Taubin: the result, area normals summed in double, the vertex -> triangle table and face areas.
+    const U result = v * (2 * sizeof(float) + 3 * vec3 + 1);
+    const U working = v * 3 * sizeof(double) + (2 * v + 1) * sizeof(std::uint32_t) + 3 * f * sizeof(std::uint32_t) +
+                      f * sizeof(double);
+    build.parts.push_back(
+        {"hatch coordinates", std::max({result + working + faceHatch, faceHatch + hatch, hatch + corners})});
+  }
+  // The render: the scene (a hatching style's per-corner vertices replace the shared ones), the
+  // draw's own buffers, the framebuffers, the PNG encoded in memory before it is written, Embree.
+  MemoryEstimate render;
+  render.parts = {{"scene", hatching ? corners + hatch + f * tri : v * 2 * vec3 + f * tri},
+                  {"lines", lineBytes},
+                  {"draw", detail::drawBytes(o.style, hatching ? 3 * f : v, f, hatching)}};
+  if (hatching) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
+  const U pixels = U(o.width) * U(o.height);
+  render.parts.push_back({"framebuffer", pixels * 3 * sizeof(std::uint32_t) * U(framebuffers) + pixels * 4});
+  if (embreeLines) // Embree's copy of the geometry and its BVH (about 2 nodes of 128 bytes per 4 triangles)
+    render.parts.push_back({"embree", v * vec3 + f * tri + f * 64});
+  return build.total() > render.total() ? build : render;
+}
+
+std::uint64_t availableMemory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  U bytes = pages > 0 && page > 0 ? U(pages) * U(page) : 0;
+  // cgroup v2 ("max" when unlimited), then v1.
+  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(path);
+    std::string text;
+    if (!(in >> text) || text == "max") continue;
+    U limit = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), limit);
+    if (ec == std::errc() && limit > 0 && (bytes == 0 || limit < bytes)) bytes = limit;
+  }
+  return bytes;
+}
+
+std::uint64_t parseBytes(const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  auto [p, ec] = std::from_chars(text.data(), end, value);
+  std::string unit(p, end);
+  if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back(); // "MB", "MiB", "M"
+  if (unit.size() == 2 && unit[1] == 'i') unit.pop_back();
+  U scale = 1;
+  if (unit.size() == 1) {
+    const char u = static_cast<char>(std::toupper(static_cast<unsigned char>(unit[0])));
+    scale = u == 'K' ? U{1} << 10 : u == 'M' ? U{1} << 20 : u == 'G' ? U{1} << 30 : u == 'T' ? U{1} << 40 : 0;
+  } else if (!unit.empty()) {
+    scale = 0;
+  }
+  if (ec != std::errc() || p == text.data() || scale == 0 || !std::isfinite(value) || value <= 0 ||
+      value * static_cast<double>(scale) >= 0x1p63)
+    throw Error("--max-memory: expected a size such as 512M, 2G or 1000000 (bytes), found '" + text + "'");
+  return static_cast<U>(value * static_cast<double>(scale));
+}
+
+std::string formatBytes(std::uint64_t bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 4) v /= 1024, ++u;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.2f %s", v, units[u]);
+  return buf;
+}
+
+} // namespace nprt::shading
