@@ -70,37 +70,43 @@ void main() {
 }
 )glsl";
 
-GLuint compile(GLenum type, const std::string& src) {
-  const GLuint s = glCreateShader(type);
-  const char* p = src.c_str();
-  glShaderSource(s, 1, &p, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw Error(std::string("GLSL compile error: ") + log);
+/// A compiled shader object, deleted with the object: after the link, or when a compile or the
+/// link throws (nothing is left behind by a failing program).
+struct Shader {
+  GLuint id;
+  Shader(GLenum type, const std::string& src) : id(glCreateShader(type)) {
+    const char* p = src.c_str();
+    glShaderSource(id, 1, &p, nullptr);
+    glCompileShader(id);
+    GLint ok = 0;
+    glGetShaderiv(id, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[4096];
+      glGetShaderInfoLog(id, sizeof log, nullptr, log);
+      glDeleteShader(id);
+      throw Error(std::string("GLSL compile error: ") + log);
+    }
   }
-  return s;
-}
+  ~Shader() { glDeleteShader(id); }
+  Shader(const Shader&) = delete;
+  Shader& operator=(const Shader&) = delete;
+};
 
 GLuint link(const std::string& vs, const std::string& fs) {
+  const Shader v(GL_VERTEX_SHADER, vs), f(GL_FRAGMENT_SHADER, fs);
   const GLuint p = glCreateProgram();
-  const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
-  glAttachShader(p, v);
-  glAttachShader(p, f);
+  glAttachShader(p, v.id);
+  glAttachShader(p, f.id);
   glLinkProgram(p);
-  glDeleteShader(v);
-  glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[4096];
     glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    glDeleteProgram(p);
     throw Error(std::string("GLSL link error: ") + log);
   }
-  return p;
+  return p; // its shaders are deleted with v and f, kept by GL while attached
 }
 
 void check(const char* where) {
