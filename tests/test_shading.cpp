@@ -97,6 +97,17 @@ TEST_CASE("Lines: boundary lines trace the open mesh's border; line colour only 
   CHECK(black > 200); // a closed border line around the patch, 2 px wide
 }
 
+namespace {
+/// Every vertex inside the view volume: the rasterized triangle is the primitive itself.
+bool unclipped(const raster::TracedFragment& f) {
+  for (int v = 0; v < f.vertexCount; ++v) {
+    const glm::vec4& c = f.clip[v];
+    if (!(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w)) return false;
+  }
+  return true;
+}
+} // namespace
+
 TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full render, each stage consistent",
           "[shading][trace]") {
   shading::SceneOptions o;
@@ -124,7 +135,22 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
       for (const raster::TracedFragment& f : trace.fragments) {
         const bool inside = f.edge[0] >= 0 && f.edge[1] >= 0 && f.edge[2] >= 0 && f.edge[3] >= 0;
         CHECK(f.covered == inside);
-        if (f.covered) CHECK(f.barycentric[0] + f.barycentric[1] + f.barycentric[2] == Approx(1).margin(1e-5));
+        if (f.covered && !f.line && unclipped(f)) {
+          // The barycentrics against double-precision areas about the pixel centre, from the window
+          // positions (the barycentric planes' input; the snapped ones are only for coverage):
+          // l_i = A(p, v_i+1, v_i+2) / A(v0, v1, v2).
+          const double px = trace.x + 0.5, py = trace.y + 0.5;
+          auto area = [](double ax, double ay, double bx, double by, double cx, double cy) {
+            return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+          };
+          const auto& w = f.window;
+          const double whole = area(w[0].x, w[0].y, w[1].x, w[1].y, w[2].x, w[2].y);
+          for (int v = 0; v < 3; ++v) {
+            const int a1 = (v + 1) % 3, a2 = (v + 2) % 3;
+            const double l = area(px, py, w[a1].x, w[a1].y, w[a2].x, w[a2].y) / whole;
+            CHECK(f.barycentric[v] == Approx(l).margin(1e-5));
+          }
+        }
         if (f.kept) last = &f;
       }
       if (last) {
