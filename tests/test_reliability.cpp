@@ -304,9 +304,10 @@ TEST_CASE("Memory: the estimate bounds what a render holds (peak RSS over a one-
 
 TEST_CASE("Every input a fuzzer flagged (tests/fuzz/regressions) is refused with file and message, at once",
           "[reliability][io][fuzz]") {
-  // Two PLY inputs the 30-minute campaign reported as slow (a timeout at 11 s, a slow unit) while
-  // the machine was loaded; each runs in 0.2 s under the same ASan build alone. Kept so that a
-  // reader change that makes them slow, or accepts them, shows here.
+  // Inputs the 30-minute campaigns reported as slow while the machine was loaded (PLY: a timeout
+  // at 11 s inside ASan's allocator and a slow unit; OBJ: a slow unit, whose message also showed
+  // raw control bytes, see below); each runs in under 0.2 s under the same ASan build alone. Kept
+  // so that a reader change that makes them slow, or accepts them, shows here.
   std::size_t seen = 0;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(NPRT_SOURCE_DIR) + "/tests/fuzz/regressions")) {
@@ -319,5 +320,18 @@ TEST_CASE("Every input a fuzzer flagged (tests/fuzz/regressions) is refused with
     CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)); // a hang guard, not a timing
     ++seen;
   }
-  CHECK(seen >= 2);
+  CHECK(seen >= 3);
+}
+
+TEST_CASE("Messages quoting a file's bytes stay one readable line: control bytes escaped, long tokens cut",
+          "[reliability][io][fuzz]") {
+  // Found by the OBJ campaign: a token holding \x01 and NUL bytes was printed raw, so the terminal
+  // line ended at the NUL (the closing quote lost), and an ESC would have reached the terminal.
+  const std::string token = std::string("-1\x01\0\x1b[31m", 9) + std::string(5000, 'z');
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 " + token + "\n";
+  const std::string e = errorOf(obj, "obj");
+  CHECK_THAT(e, Contains("test.obj:4: expected a vertex index, found '-1\\x01\\x00\\x1b[31mzzz"));
+  CHECK_THAT(e, Contains("... (4849 more bytes)'"));
+  CHECK(e.size() < 400);
+  for (char c : e) CHECK(static_cast<unsigned char>(c) >= 0x20);
 }
