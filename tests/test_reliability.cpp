@@ -304,9 +304,10 @@ TEST_CASE("Memory: the estimate bounds what a render holds (peak RSS over a one-
 
 TEST_CASE("Every input a fuzzer flagged (tests/fuzz/regressions) is refused with file and message, at once",
           "[reliability][io][fuzz]") {
-  // Inputs the 30-minute campaigns reported as slow while the machine was loaded (PLY: a timeout
-  // at 11 s inside ASan's allocator and a slow unit; OBJ: a slow unit, whose message also showed
-  // raw control bytes, see below); each runs in under 0.2 s under the same ASan build alone. Kept
+  // Inputs the 30-minute campaigns reported as slow while the machine was loaded (PLY and OBJ: a
+  // timeout at 11 and 13 s, each inside ASan's allocator returning memory to the kernel, and a
+  // slow unit each; the OBJ one's message also showed raw control bytes, see below); each runs in
+  // under 0.2 s under the same ASan build alone. Kept
   // so that a reader change that makes them slow, or accepts them, shows here.
   std::size_t seen = 0;
   for (const auto& entry :
@@ -320,7 +321,7 @@ TEST_CASE("Every input a fuzzer flagged (tests/fuzz/regressions) is refused with
     CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)); // a hang guard, not a timing
     ++seen;
   }
-  CHECK(seen >= 3);
+  CHECK(seen >= 4);
 }
 
 TEST_CASE("Messages quoting a file's bytes stay one readable line: control bytes escaped, long tokens cut",

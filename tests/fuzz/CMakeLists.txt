@@ -36,5 +36,5 @@ foreach(h off obj ply stl options)
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
   set_tests_properties("fuzz: ${exe}, ${NPRT_FUZZ_SECONDS} s from the seed corpus, no findings" PROPERTIES
                        LABELS "reliability;fuzz" TIMEOUT 300
-                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:allocator_release_to_os_interval_ms=-1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endforeach()
