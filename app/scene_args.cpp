@@ -24,10 +24,15 @@ void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& wha
                   what + "vertex normal weighting: area | angle | max1999 | auto (area for taubin1995, else max1999)")
       ->check(CLI::IsMember({"auto", "area", "angle", "max1999"}))
       ->capture_default_str();
-  cmd->add_option("--rings", e.rings, what + "quadric, cgal-jet, normal-cycle: neighbourhood in rings of edges")
+  std::string ringed, jets; // the registry's estimators that read --rings, --degree
+  for (const preprocess::EstimatorInfo& info : preprocess::estimators()) {
+    if (info.usesRings) ringed.append(ringed.empty() ? "" : ", ").append(info.name);
+    if (info.usesDegree) jets.append(jets.empty() ? "" : ", ").append(info.name);
+  }
+  cmd->add_option("--rings", e.rings, what + ringed + ": neighbourhood in rings of edges")
       ->check(CLI::Range(1, 8))
       ->capture_default_str();
-  cmd->add_option("--degree", e.degree, what + "cgal-jet: degree of the fitted jet")
+  cmd->add_option("--degree", e.degree, what + jets + ": degree of the fitted jet")
       ->check(CLI::Range(2, 4))
       ->capture_default_str();
 }

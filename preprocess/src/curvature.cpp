@@ -13,29 +13,54 @@
 
 namespace nprt::preprocess {
 
+const std::vector<EstimatorInfo>& estimators() {
+  using O = EstimatorOptions;
+  using P = std::vector<glm::vec3>;
+  using T = std::vector<Triangle>;
+  static const std::vector<EstimatorInfo> table = {
+      // name, function, rings, degree, default normals (CURVATURE.md: area for Taubin, the report's
+      // choice; Max 1999 for the others, much better on irregular meshes)
+      {"taubin1995", [](const P& p, const T& t, const O& o) { return taubin1995(p, t, o.normals); }, false, false,
+       NormalWeighting::Area},
+      {"rusinkiewicz2004", [](const P& p, const T& t, const O& o) { return rusinkiewicz2004(p, t, o.normals); }},
+      {"meyer2003", [](const P& p, const T& t, const O& o) { return meyer2003(p, t, o.normals); }},
+      {"quadric", [](const P& p, const T& t, const O& o) { return quadricFit(p, t, o.rings, o.normals); }, true},
+      {"cgal-jet",
+       [](const P& p, const T& t, const O& o) { return cgalJetFitting(p, t, o.degree, o.rings, o.normals); }, true,
+       true},
+      {"normal-cycle", [](const P& p, const T& t, const O& o) { return normalCycle(p, t, o.rings, o.normals); }, true},
+  };
+  return table;
+}
+
+const EstimatorInfo& estimatorInfo(std::string_view name) {
+  for (const EstimatorInfo& e : estimators())
+    if (e.name == name) return e;
+  std::string names;
+  for (const EstimatorInfo& e : estimators()) names.append(names.empty() ? "" : ", ").append(e.name);
+  throw Error(std::string("expected an estimator (").append(names).append("), found '").append(name) + "'");
+}
+
 const std::vector<std::string_view>& estimatorNames() {
-  static const std::vector<std::string_view> names = {"taubin1995", "rusinkiewicz2004", "meyer2003",
-                                                      "quadric",    "cgal-jet",         "normal-cycle"};
+  static const std::vector<std::string_view> names = [] {
+    std::vector<std::string_view> n;
+    for (const EstimatorInfo& e : estimators()) n.push_back(e.name);
+    return n;
+  }();
   return names;
 }
 
 NormalWeighting defaultNormalWeighting(std::string_view estimator) {
-  return estimator == "taubin1995" ? NormalWeighting::Area : NormalWeighting::Max1999;
+  for (const EstimatorInfo& e : estimators())
+    if (e.name == estimator) return e.defaultNormals;
+  return NormalWeighting::Max1999;
 }
 
 Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
                             const std::vector<Triangle>& triangles, const EstimatorOptions& o) {
   if (o.rings < 1 || o.rings > 8) throw Error("expected rings in 1..8, found " + std::to_string(o.rings));
   if (o.degree < 2 || o.degree > 4) throw Error("expected a jet degree in 2..4, found " + std::to_string(o.degree));
-  if (estimator == "taubin1995") return taubin1995(positions, triangles, o.normals);
-  if (estimator == "rusinkiewicz2004") return rusinkiewicz2004(positions, triangles, o.normals);
-  if (estimator == "meyer2003") return meyer2003(positions, triangles, o.normals);
-  if (estimator == "quadric") return quadricFit(positions, triangles, o.rings, o.normals);
-  if (estimator == "cgal-jet") return cgalJetFitting(positions, triangles, o.degree, o.rings, o.normals);
-  if (estimator == "normal-cycle") return normalCycle(positions, triangles, o.rings, o.normals);
-  std::string names;
-  for (std::string_view n : estimatorNames()) names.append(names.empty() ? "" : ", ").append(n);
-  throw Error(std::string("expected an estimator (").append(names).append("), found '").append(estimator) + "'");
+  return estimatorInfo(estimator).estimate(positions, triangles, o);
 }
 
 VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Triangle>& triangles) {

@@ -66,6 +66,22 @@ struct EstimatorOptions {
   int degree = 2; ///< cgal-jet: the jet's degree, 2..4
 };
 
+/// The estimator registry: one entry per estimator, read by estimateCurvature, the command line
+/// (names, help, defaults), the benches and the tests. Adding an estimator = its file, its
+/// function above and one line in estimators() (curvature.cpp).
+struct EstimatorInfo {
+  std::string_view name;
+  Curvature (*estimate)(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                        const EstimatorOptions& options);
+  bool usesRings = false;  ///< reads EstimatorOptions::rings
+  bool usesDegree = false; ///< reads EstimatorOptions::degree
+  NormalWeighting defaultNormals = NormalWeighting::Max1999;
+};
+/// Every estimator, in a fixed order (the report's first).
+const std::vector<EstimatorInfo>& estimators();
+/// The entry of that name; throws nprt::Error naming the known ones otherwise.
+const EstimatorInfo& estimatorInfo(std::string_view name);
+
 /// The normal weighting an estimator is run with unless told: area for Taubin (the report's
 /// choice), Max 1999 for the others (CURVATURE.md: much better on irregular meshes).
 NormalWeighting defaultNormalWeighting(std::string_view estimator);
