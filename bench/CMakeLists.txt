@@ -7,4 +7,4 @@ target_link_libraries(nprt_bench_curvature PRIVATE nprt_options nprt::preprocess
 add_test(NAME "nprt_bench_raster runs (one frame, no llvmpipe)"
          COMMAND nprt_bench_raster --frames 1 --no-gl --passes flat,pencil+lines --size 320x240
                  --json ${CMAKE_BINARY_DIR}/bench_smoke.json)
-set_tests_properties("nprt_bench_raster runs (one frame, no llvmpipe)" PROPERTIES LABELS "raster")
+set_tests_properties("nprt_bench_raster runs (one frame, no llvmpipe)" PROPERTIES LABELS "raster;bench")
