@@ -239,7 +239,7 @@ std::uint64_t estimateIn(const std::string& message) {
 }
 
 /// Peak RSS (bytes) of `nprt ARGS` run alone (GNU time's maximum resident set size), and its status.
-std::pair<std::uint64_t, int> peakRss(const std::string& args) {
+[[maybe_unused]] std::pair<std::uint64_t, int> peakRss(const std::string& args) { // unused under sanitizers
   const Shell r = shell("/usr/bin/time -f RSS=%M nprt " + args + " >/dev/null");
   const std::size_t at = r.out.rfind("RSS=");
   return {at == std::string::npos ? 0 : std::stoull(r.out.substr(at + 4)) * 1024, r.status};
