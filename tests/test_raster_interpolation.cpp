@@ -155,22 +155,34 @@ TEST_CASE("Polygon offset: units move depth by r = 1 / (2^24 - 1), factor by the
   CHECK(std::abs(depthAt(0.3, 0.7, 2, 0, 3, 3) - depthAt(0.3, 0.7, 0, 0, 3, 3) - expected) <= 2.0);
 }
 
-TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across runs", "[raster][threads]") {
-  Rng rng{2024};
-  const int w = 300, h = 200;
+namespace {
+/// `count` triangles of radius up to `radius` pixels about random centres (some off screen), at
+/// random depths, three random varyings a vertex, drawn in order (indices 0, 1, 2, ...).
+struct Soup {
   std::vector<glm::vec4> pos;
   std::vector<std::array<float, 3>> var;
   std::vector<std::uint32_t> idx;
-  // A soup of 20,000 overlapping triangles at random depths, many crossing tile boundaries.
-  for (int t = 0; t < 20000; ++t) {
-    const double cx = rng.uniform(-20, w + 20), cy = rng.uniform(-20, h + 20), r = rng.uniform(0.3, 40);
+};
+Soup randomSoup(std::uint64_t seed, int count, double radius, int w, int h) {
+  Rng rng{seed};
+  Soup s;
+  for (int t = 0; t < count; ++t) {
+    const double cx = rng.uniform(-20, w + 20), cy = rng.uniform(-20, h + 20), r = rng.uniform(0.3, radius);
     for (int k = 0; k < 3; ++k) {
-      pos.push_back(fromWindow(cx + rng.uniform(-r, r), cy + rng.uniform(-r, r), rng.uniform(0, 1), w, h));
-      var.push_back(
+      s.pos.push_back(fromWindow(cx + rng.uniform(-r, r), cy + rng.uniform(-r, r), rng.uniform(0, 1), w, h));
+      s.var.push_back(
           {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())});
-      idx.push_back(static_cast<std::uint32_t>(idx.size()));
+      s.idx.push_back(static_cast<std::uint32_t>(s.idx.size()));
     }
   }
+  return s;
+}
+} // namespace
+
+TEST_CASE("Determinism: the same pixels for 1, 2, 7 and 64 threads and across runs", "[raster][threads]") {
+  const int w = 300, h = 200;
+  // A soup of 20,000 overlapping triangles at random depths, many crossing tile boundaries.
+  const auto [pos, var, idx] = randomSoup(2024, 20000, 40, w, h);
   auto render = [&](int threads) {
     raster::Framebuffer fb(w, h, raster::DepthFormat::D24, true);
     ClipShader<3> s{&pos, &var};
@@ -192,20 +204,8 @@ TEST_CASE("Batches: a draw split into batches of chunks gives the pixels of one 
   // 20,000 overlapping triangles at random depths = 5 chunks of 4096: batches of 1, 2 and 3 chunks
   // (setups and bins of one batch rasterized before the next) against the whole draw at once,
   // with the clear done by the tiles (first batch only) and by the framebuffer before the draw.
-  Rng rng{77};
   const int w = 256, h = 160;
-  std::vector<glm::vec4> pos;
-  std::vector<std::array<float, 3>> var;
-  std::vector<std::uint32_t> idx;
-  for (int t = 0; t < 20000; ++t) {
-    const double cx = rng.uniform(-20, w + 20), cy = rng.uniform(-20, h + 20), r = rng.uniform(0.3, 30);
-    for (int k = 0; k < 3; ++k) {
-      pos.push_back(fromWindow(cx + rng.uniform(-r, r), cy + rng.uniform(-r, r), rng.uniform(0, 1), w, h));
-      var.push_back(
-          {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())});
-      idx.push_back(static_cast<std::uint32_t>(idx.size()));
-    }
-  }
+  const auto [pos, var, idx] = randomSoup(77, 20000, 30, w, h);
   const raster::Rgba8 grey{90, 90, 90, 255};
   const raster::ClearValues clearValues{grey, 1.0F};
   auto render = [&](std::size_t batchChunks, bool tileClear) {
