@@ -9,6 +9,7 @@ target_compile_definitions(nprt_mesh_io PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURC
 
 add_library(nprt_preprocess
   src/connectivity.cpp
+  src/geometry.cpp
   src/normals.cpp
   src/mesh_info.cpp
   src/curvature.cpp

@@ -15,20 +15,16 @@ namespace nprt::preprocess {
 
 const std::vector<EstimatorInfo>& estimators() {
   using O = EstimatorOptions;
-  using P = std::vector<glm::vec3>;
-  using T = std::vector<Triangle>;
+  using G = MeshGeometry;
   static const std::vector<EstimatorInfo> table = {
       // name, function, rings, degree, default normals (CURVATURE.md: area for Taubin, the report's
       // choice; Max 1999 for the others, much better on irregular meshes)
-      {"taubin1995", [](const P& p, const T& t, const O& o) { return taubin1995(p, t, o.normals); }, false, false,
-       NormalWeighting::Area},
-      {"rusinkiewicz2004", [](const P& p, const T& t, const O& o) { return rusinkiewicz2004(p, t, o.normals); }},
-      {"meyer2003", [](const P& p, const T& t, const O& o) { return meyer2003(p, t, o.normals); }},
-      {"quadric", [](const P& p, const T& t, const O& o) { return quadricFit(p, t, o.rings, o.normals); }, true},
-      {"cgal-jet",
-       [](const P& p, const T& t, const O& o) { return cgalJetFitting(p, t, o.degree, o.rings, o.normals); }, true,
-       true},
-      {"normal-cycle", [](const P& p, const T& t, const O& o) { return normalCycle(p, t, o.rings, o.normals); }, true},
+      {"taubin1995", [](G& g, const O& o) { return taubin1995(g, o.normals); }, false, false, NormalWeighting::Area},
+      {"rusinkiewicz2004", [](G& g, const O& o) { return rusinkiewicz2004(g, o.normals); }},
+      {"meyer2003", [](G& g, const O& o) { return meyer2003(g, o.normals); }},
+      {"quadric", [](G& g, const O& o) { return quadricFit(g, o.rings, o.normals); }, true},
+      {"cgal-jet", [](G& g, const O& o) { return cgalJetFitting(g, o.degree, o.rings, o.normals); }, true, true},
+      {"normal-cycle", [](G& g, const O& o) { return normalCycle(g, o.rings, o.normals); }, true},
   };
   return table;
 }
@@ -56,24 +52,10 @@ NormalWeighting defaultNormalWeighting(std::string_view estimator) {
   return NormalWeighting::Max1999;
 }
 
-Curvature estimateCurvature(std::string_view estimator, const std::vector<glm::vec3>& positions,
-                            const std::vector<Triangle>& triangles, const EstimatorOptions& o) {
+Curvature estimateCurvature(std::string_view estimator, MeshGeometry& geometry, const EstimatorOptions& o) {
   if (o.rings < 1 || o.rings > 8) throw Error("expected rings in 1..8, found " + std::to_string(o.rings));
   if (o.degree < 2 || o.degree > 4) throw Error("expected a jet degree in 2..4, found " + std::to_string(o.degree));
-  return estimatorInfo(estimator).estimate(positions, triangles, o);
-}
-
-VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Triangle>& triangles) {
-  VertexTriangles vt;
-  vt.offsets.assign(vertexCount + 1, 0);
-  for (const Triangle& t : triangles)
-    for (Index v : t) ++vt.offsets[v + 1];
-  for (std::size_t v = 0; v < vertexCount; ++v) vt.offsets[v + 1] += vt.offsets[v];
-  vt.items.resize(vt.offsets[vertexCount]);
-  std::vector<Index> fill(vt.offsets.begin(), vt.offsets.end() - 1);
-  for (Index f = 0; f < triangles.size(); ++f)
-    for (Index v : triangles[f]) vt.items[fill[v]++] = f;
-  return vt;
+  return estimatorInfo(estimator).estimate(geometry, o);
 }
 
 bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm::dvec3& d1) {
@@ -95,11 +77,10 @@ bool storeEstimate(Curvature& c, std::size_t i, double k1, double k2, const glm:
   return false;
 }
 
-Curvature unestimated(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                      NormalWeighting weighting) {
-  const std::size_t nv = positions.size();
+Curvature unestimated(MeshGeometry& geometry, NormalWeighting weighting) {
+  const std::size_t nv = geometry.vertexCount();
   Curvature c;
-  c.normal = vertexNormals(positions, triangles, weighting);
+  c.normal = geometry.vertexNormals(weighting);
   c.k1.assign(nv, 0.0F), c.k2.assign(nv, 0.0F), c.t1.resize(nv), c.t2.resize(nv), c.valid.assign(nv, 0);
   for (std::size_t i = 0; i < nv; ++i) tangentFrame(c.normal[i], c.t1[i], c.t2[i]);
   return c;

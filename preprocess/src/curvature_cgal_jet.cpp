@@ -22,14 +22,15 @@
 
 namespace nprt::preprocess {
 
-Curvature cgalJetFitting(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int degree,
-                         int rings, NormalWeighting weighting) {
+Curvature cgalJetFitting(MeshGeometry& g, int degree, int rings, NormalWeighting weighting) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
   if (degree < 2 || degree > 4) throw Error("expected a jet degree in 2..4, found " + std::to_string(degree));
   using Kernel = CGAL::Simple_cartesian<double>;
   using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
-  const std::size_t nv = positions.size();
-  Curvature c = unestimated(positions, triangles, weighting);
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
+  const std::size_t nv = g.vertexCount();
+  Curvature c = unestimated(g, weighting);
+  const VertexTriangles& vt = g.vertexTriangles();
   // CGAL's precondition (checked here: CGAL's own checks are off in a release build).
   const std::size_t needed = static_cast<std::size_t>((degree + 1) * (degree + 2) / 2);
   parallel::PerThread<KRing> perThread;

@@ -9,7 +9,7 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
-#include "nprt/preprocess/connectivity.hpp"
+#include "symmetric2.hpp"
 
 #include <glm/glm.hpp>
 
@@ -19,12 +19,15 @@
 
 namespace nprt::preprocess {
 
-Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                    NormalWeighting weighting) {
-  const std::size_t nv = positions.size();
-  Curvature c = unestimated(positions, triangles, weighting);
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
-  const Connectivity conn(nv, triangles);
+Curvature meyer2003(MeshGeometry& g, NormalWeighting weighting) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const std::size_t nv = g.vertexCount();
+  Curvature c = unestimated(g, weighting);
+  const VertexTriangles& vt = g.vertexTriangles();
+  const Connectivity& conn = g.connectivity();
+  const std::vector<double>& cornerAngle = g.cornerAngles();
+  const std::vector<double>& mixedArea = g.cornerMixedAreas();
 
   parallel::forRange<std::size_t>(0, nv, 512, [&](const auto& range) {
     struct Neighbour {
@@ -39,24 +42,18 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
       glm::dvec3 K(0.0);
       ring.clear();
       for (Index k = vt.offsets[i]; k < vt.offsets[i + 1]; ++k) {
-        const Triangle& t = triangles[vt.items[k]];
+        const Index f = vt.items[k];
+        const Triangle& t = triangles[f];
         const int ci = t[0] == i ? 0 : (t[1] == i ? 1 : 2);
         const Index j = t[(ci + 1) % 3], l = t[(ci + 2) % 3];
         const glm::dvec3 xj(positions[j]), xl(positions[l]);
         const glm::dvec3 a = xj - xi, b = xl - xi, e = xl - xj;
         const double twiceArea = glm::length(glm::cross(a, b));
         if (!(twiceArea > 0)) continue;
-        const double cotI = glm::dot(a, b) / twiceArea, cotJ = glm::dot(-a, e) / twiceArea,
-                     cotL = glm::dot(-b, -e) / twiceArea;
-        angleSum += std::atan2(twiceArea, glm::dot(a, b));
-        // Mixed Voronoi area (Meyer et al., Fig. 4).
+        const double cotJ = glm::dot(-a, e) / twiceArea, cotL = glm::dot(-b, -e) / twiceArea;
+        angleSum += cornerAngle[3 * f + ci];
+        area += mixedArea[3 * f + ci]; // Meyer et al., Fig. 4 (geometry.hpp)
         const double triArea = 0.5 * twiceArea;
-        if (cotI < 0)
-          area += triArea / 2;
-        else if (cotJ < 0 || cotL < 0)
-          area += triArea / 4;
-        else
-          area += (glm::dot(a, a) * cotL + glm::dot(b, b) * cotJ) / 8;
         // The cotangent weights: edge ij is opposite corner l, edge il opposite corner j.
         K += cotL * (xi - xj) + cotJ * (xi - xl);
         for (auto [v, cot] : {std::pair{j, cotL}, std::pair{l, cotJ}}) {
@@ -92,8 +89,8 @@ Curvature meyer2003(const std::vector<glm::vec3>& positions, const std::vector<T
       const double det = A00 * A11 - A01 * A01;
       double p = H, q = 0;
       if (std::abs(det) > 1e-300) p = (r0 * A11 - r1 * A01) / det, q = (A00 * r1 - A01 * r0) / det;
-      const double theta = 0.5 * std::atan2(2 * q, p - (2 * H - p)); // eigenvector of the larger eigenvalue
-      const glm::dvec3 d1 = std::cos(theta) * u + std::sin(theta) * v;
+      const glm::dvec2 e = symmetricEigen2(p, q, 2 * H - p).e1; // the eigenvector of the larger eigenvalue
+      const glm::dvec3 d1 = e.x * u + e.y * v;
       storeEstimate(c, i, k1, k2, d1);
     }
   });

@@ -13,7 +13,6 @@
 #include "nprt/preprocess/curvature.hpp"
 
 #include "k_ring.hpp"
-#include "nprt/preprocess/connectivity.hpp"
 #include "symmetric2.hpp"
 
 #include <glm/glm.hpp>
@@ -22,25 +21,22 @@
 
 namespace nprt::preprocess {
 
-Curvature normalCycle(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings,
-                      NormalWeighting weighting) {
+Curvature normalCycle(MeshGeometry& g, int rings, NormalWeighting weighting) {
   using V3 = glm::dvec3;
-  const std::size_t nv = positions.size(), nf = triangles.size();
-  Curvature c = unestimated(positions, triangles, weighting);
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
-  const Connectivity mesh(nv, triangles);
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const std::size_t nv = g.vertexCount(), nf = g.faceCount();
+  Curvature c = unestimated(g, weighting);
+  const VertexTriangles& vt = g.vertexTriangles();
+  const Connectivity& mesh = g.connectivity();
+  const std::vector<double>& area = g.faceAreas();
+  const std::vector<V3>& normal = g.faceNormals();
   auto p = [&](Index v) { return V3(positions[v]); };
 
-  // Per face: area and unit normal; per half-edge: beta(e) |e| / 2 (each of the edge's two sides
-  // carries half of it) and the unit direction.
-  std::vector<double> area(nf), halfWeight(3 * nf);
-  std::vector<V3> normal(nf), direction(3 * nf);
-  parallel::forEach(std::size_t{0}, nf, [&](std::size_t f) {
-    const V3 x = glm::cross(p(triangles[f][1]) - p(triangles[f][0]), p(triangles[f][2]) - p(triangles[f][0]));
-    const double len = glm::length(x);
-    area[f] = len / 2;
-    normal[f] = len > 0 ? x / len : V3(0);
-  });
+  // Per half-edge: beta(e) |e| / 2 (each of the edge's two sides carries half of it) and the unit
+  // direction.
+  std::vector<double> halfWeight(3 * nf);
+  std::vector<V3> direction(3 * nf);
   parallel::forEach(Index{0}, static_cast<Index>(3 * nf), [&](Index h) {
     const V3 e = p(mesh.to(h)) - p(mesh.from(h));
     const double len = glm::length(e);

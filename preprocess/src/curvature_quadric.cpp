@@ -45,11 +45,12 @@ bool solve5(double A[5][5], double b[5], double x[5]) {
 }
 } // namespace
 
-Curvature quadricFit(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles, int rings,
-                     NormalWeighting weighting) {
-  const std::size_t nv = positions.size();
-  Curvature c = unestimated(positions, triangles, weighting);
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
+Curvature quadricFit(MeshGeometry& g, int rings, NormalWeighting weighting) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const std::size_t nv = g.vertexCount();
+  Curvature c = unestimated(g, weighting);
+  const VertexTriangles& vt = g.vertexTriangles();
 
   parallel::PerThread<KRing> perThread;
   parallel::forRange<std::size_t>(0, nv, 256, [&](const auto& range) {

@@ -9,6 +9,8 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
+#include "symmetric2.hpp"
+
 #include <glm/glm.hpp>
 
 #include <cmath>
@@ -33,44 +35,23 @@ void rotateFrame(V3& u, V3& v, const V3& n) {
   v -= dperp * glm::dot(v, perp);
 }
 
-// Mixed Voronoi areas of the three corners of a triangle (Meyer et al. 2003, Fig. 4).
-void cornerAreas(const V3 p[3], double area[3]) {
-  const V3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]}; // e[i] opposite corner i
-  const double l2[3] = {glm::dot(e[0], e[0]), glm::dot(e[1], e[1]), glm::dot(e[2], e[2])};
-  const double twiceArea = glm::length(glm::cross(e[0], e[1]));
-  const double a = 0.5 * twiceArea;
-  // Barycentric weights of the circumcentre: l2[i] (l2[j] + l2[k] - l2[i]).
-  const double bw[3] = {l2[0] * (l2[1] + l2[2] - l2[0]), l2[1] * (l2[2] + l2[0] - l2[1]),
-                        l2[2] * (l2[0] + l2[1] - l2[2])};
-  if (bw[0] <= 0)
-    area[0] = 0.5 * a, area[1] = area[2] = 0.25 * a;
-  else if (bw[1] <= 0)
-    area[1] = 0.5 * a, area[0] = area[2] = 0.25 * a;
-  else if (bw[2] <= 0)
-    area[2] = 0.5 * a, area[0] = area[1] = 0.25 * a;
-  else {
-    const double scale = 0.5 * a / (bw[0] + bw[1] + bw[2]);
-    area[0] = scale * (bw[1] + bw[2]);
-    area[1] = scale * (bw[2] + bw[0]);
-    area[2] = scale * (bw[0] + bw[1]);
-  }
-}
 } // namespace
 
-Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                           NormalWeighting weighting) {
-  const std::size_t nv = positions.size(), nf = triangles.size();
-  Curvature c = unestimated(positions, triangles, weighting);
+Curvature rusinkiewicz2004(MeshGeometry& g, NormalWeighting weighting) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const std::size_t nv = g.vertexCount(), nf = g.faceCount();
+  Curvature c = unestimated(g, weighting);
+  const std::vector<double>& mixedArea = g.cornerMixedAreas(); // the corner weights (geometry.hpp)
 
   // Per vertex frame: any orthonormal (u, v) with u x v = n (the default frame).
   std::vector<V3> pu(nv), pv(nv);
   for (std::size_t i = 0; i < nv; ++i) pu[i] = V3(c.t1[i]), pv[i] = V3(c.t2[i]);
 
-  // Per face: II in the face frame (e0 direction, n x e0), and the corner weights.
+  // Per face: II in the face frame (e0 direction, n x e0).
   struct FaceFit {
     V3 u, v;
     double ku = 0, kuv = 0, kv = 0;
-    double w[3] = {0, 0, 0};
     bool ok = false;
   };
   std::vector<FaceFit> fits(nf);
@@ -102,13 +83,12 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
       if (!(std::abs(det) > 1e-300)) continue;
       const V3 k = glm::inverse(A) * b;
       fit.ku = k.x, fit.kuv = k.y, fit.kv = k.z;
-      cornerAreas(p, fit.w);
       fit.ok = std::isfinite(k.x) && std::isfinite(k.y) && std::isfinite(k.z);
     }
   });
 
   // Per vertex: the weighted average of its faces' tensors, rotated into its frame.
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
+  const VertexTriangles& vt = g.vertexTriangles();
   parallel::forRange<std::size_t>(0, nv, 1024, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       double ku = 0, kuv = 0, kv = 0, wsum = 0;
@@ -117,7 +97,7 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
         const FaceFit& fit = fits[f];
         if (!fit.ok) continue;
         const int corner = triangles[f][0] == i ? 0 : (triangles[f][1] == i ? 1 : 2);
-        const double w = fit.w[corner];
+        const double w = mixedArea[3 * f + corner];
         // The vertex frame rotated into the face's plane, then the face tensor expressed in it.
         V3 ru = pu[i], rv = pv[i];
         rotateFrame(ru, rv, glm::cross(fit.u, fit.v));
@@ -130,14 +110,9 @@ Curvature rusinkiewicz2004(const std::vector<glm::vec3>& positions, const std::v
       }
       if (!(wsum > 0)) continue;
       ku /= wsum, kuv /= wsum, kv /= wsum;
-      // Eigen-decomposition of [[ku, kuv], [kuv, kv]] by one rotation (no division by kuv).
-      const double theta = 0.5 * std::atan2(2 * kuv, ku - kv);
-      const double cs = std::cos(theta), sn = std::sin(theta);
-      double k1 = cs * cs * ku + 2 * cs * sn * kuv + sn * sn * kv;
-      double k2 = sn * sn * ku - 2 * cs * sn * kuv + cs * cs * kv;
-      V3 d1 = cs * pu[i] + sn * pv[i];
-      if (k1 < k2) std::swap(k1, k2), d1 = -sn * pu[i] + cs * pv[i];
-      storeEstimate(c, i, k1, k2, d1);
+      // The principal curvatures and directions: the eigen-decomposition of [[ku, kuv], [kuv, kv]].
+      const Symmetric2Eigen eig = symmetricEigen2(ku, kuv, kv);
+      storeEstimate(c, i, eig.l1, eig.l2, eig.e1.x * pu[i] + eig.e1.y * pv[i]);
     }
   });
   return c;

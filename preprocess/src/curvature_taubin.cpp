@@ -1,6 +1,8 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
+#include "symmetric2.hpp"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -8,19 +10,13 @@
 
 namespace nprt::preprocess {
 
-Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                     NormalWeighting weighting) {
-  const std::size_t nv = positions.size();
-  Curvature c = unestimated(positions, triangles, weighting);
-  const VertexTriangles vt = vertexTriangles(nv, triangles);
-  std::vector<double> faceArea(triangles.size());
-  parallel::forRange<std::size_t>(0, triangles.size(), 4096, [&](const auto& r) {
-    for (std::size_t f = r.begin(); f != r.end(); ++f) {
-      const Triangle& t = triangles[f];
-      faceArea[f] = 0.5 * glm::length(glm::cross(glm::dvec3(positions[t[1]]) - glm::dvec3(positions[t[0]]),
-                                                 glm::dvec3(positions[t[2]]) - glm::dvec3(positions[t[0]])));
-    }
-  });
+Curvature taubin1995(MeshGeometry& g, NormalWeighting weighting) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const std::size_t nv = g.vertexCount();
+  Curvature c = unestimated(g, weighting);
+  const VertexTriangles& vt = g.vertexTriangles();
+  const std::vector<double>& faceArea = g.faceAreas();
 
   parallel::forRange<std::size_t>(0, nv, 512, [&](const auto& range) {
     struct Neighbour {
@@ -71,21 +67,11 @@ Curvature taubin1995(const std::vector<glm::vec3>& positions, const std::vector<
         m11 += wk * a * a, m12 += wk * a * b, m22 += wk * b * b;
       }
 
-      // Step 6: Givens rotation diagonalising the minor, theta = atan2(2 m12, m11 - m22) / 2, with
-      // cos and sin of theta from those of 2 theta by the half-angle formulas (no trigonometric
-      // calls; the division is by whichever of cos, sin is >= 1/sqrt(2), never by m12).
-      const double cs2num = m11 - m22, sn2num = 2.0 * m12, rr = std::sqrt(cs2num * cs2num + sn2num * sn2num);
-      double cs = 1.0, sn = 0.0; // theta = 0 where the minor is already a multiple of I (umbilic)
-      if (rr > 0) {
-        const double c2 = cs2num / rr, s2 = sn2num / rr;
-        if (c2 >= 0)
-          cs = std::sqrt(0.5 * (1 + c2)), sn = s2 / (2 * cs);
-        else
-          sn = std::copysign(std::sqrt(0.5 * (1 - c2)), s2), cs = s2 / (2 * sn);
-      }
-      const double a11 = cs * cs * m11 + 2 * cs * sn * m12 + sn * sn * m22;
-      const double a22 = sn * sn * m11 - 2 * cs * sn * m12 + cs * cs * m22;
-      glm::dvec3 d1 = cs * q2 + sn * q3, d2 = -sn * q2 + cs * q3;
+      // Step 6: a Givens rotation diagonalising the minor, theta = atan2(2 m12, m11 - m22) / 2
+      // (symmetric2.hpp); its diagonal as it falls, the order is step 7's.
+      const Symmetric2Eigen eig = givensEigen2(m11, m12, m22);
+      const double a11 = eig.l1, a22 = eig.l2;
+      glm::dvec3 d1 = eig.e1.x * q2 + eig.e1.y * q3, d2 = eig.e2.x * q2 + eig.e2.y * q3;
 
       // Step 7: principal curvatures from the eigenvalues, ordered k1 >= k2.
       double k1 = 3 * a11 - a22, k2 = 3 * a22 - a11;

@@ -1,7 +1,7 @@
 #include "nprt/preprocess/feature_edges.hpp"
 #include "nprt/core/parallel.hpp"
 
-#include "nprt/preprocess/connectivity.hpp"
+#include "nprt/preprocess/geometry.hpp"
 
 #include <glm/glm.hpp>
 
@@ -9,15 +9,16 @@
 
 namespace nprt::preprocess {
 
-namespace {
-glm::dvec3 faceNormal(const std::vector<glm::vec3>& p, const Triangle& t) {
-  return glm::cross(glm::dvec3(p[t[1]]) - glm::dvec3(p[t[0]]), glm::dvec3(p[t[2]]) - glm::dvec3(p[t[0]]));
-}
-} // namespace
-
 FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                           float creaseDegrees) {
-  const Connectivity c(positions.size(), triangles);
+  MeshGeometry g(positions, triangles);
+  return featureEdges(g, creaseDegrees);
+}
+
+FeatureEdges featureEdges(MeshGeometry& g, float creaseDegrees) {
+  const std::vector<glm::vec3>& positions = g.positions();
+  const std::vector<Triangle>& triangles = g.triangles();
+  const Connectivity& c = g.connectivity();
   FeatureEdges e;
   const double cosLimit = std::cos(creaseDegrees * 3.14159265358979323846 / 180.0);
   // Sized once (at 6 M triangles each doubling would hold two copies of 150 MB for a moment).
@@ -32,8 +33,10 @@ FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::ve
     const bool open = t == Connectivity::kNone;
     bool crease = false;
     if (!open) {
-      const glm::dvec3 a = faceNormal(positions, triangles[Connectivity::face(h)]);
-      const glm::dvec3 b = faceNormal(positions, triangles[Connectivity::face(t)]);
+      // The crosses, not the cached unit normals: one division fewer, and no 24 bytes per face
+      // held for the edges' sake (at 6 M triangles, 144 MB).
+      const glm::dvec3 a = faceCross(positions, triangles[Connectivity::face(h)]);
+      const glm::dvec3 b = faceCross(positions, triangles[Connectivity::face(t)]);
       const double la = glm::length(a), lb = glm::length(b);
       crease = la > 0 && lb > 0 && glm::dot(a, b) / (la * lb) < cosLimit;
     }
@@ -50,7 +53,7 @@ std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vect
   parallel::forRange<std::size_t>(0, triangles.size(), 4096, [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
-      facing[f] = glm::dot(faceNormal(positions, t), glm::dvec3(eye) - glm::dvec3(positions[t[0]])) > 0;
+      facing[f] = glm::dot(faceCross(positions, t), glm::dvec3(eye) - glm::dvec3(positions[t[0]])) > 0;
     }
   });
   std::vector<std::uint8_t> s(e.vertices.size(), 0);

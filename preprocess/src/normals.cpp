@@ -1,6 +1,7 @@
 #include "nprt/preprocess/normals.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/preprocess/geometry.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -28,7 +29,7 @@ std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, co
       area(needFallback ? positions.size() : 0, glm::dvec3(0.0));
   for (const Triangle& t : triangles) {
     const glm::dvec3 p[3] = {glm::dvec3(positions[t[0]]), glm::dvec3(positions[t[1]]), glm::dvec3(positions[t[2]])};
-    const glm::dvec3 faceCross = glm::cross(p[1] - p[0], p[2] - p[0]);
+    const glm::dvec3 faceCross = preprocess::faceCross(positions, t);
     if (!needFallback) {
       for (int k = 0; k < 3; ++k) sum[t[k]] += faceCross;
       continue;
@@ -42,8 +43,7 @@ std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, co
       case NormalWeighting::Angle: {
         const double len = glm::length(faceCross);
         if (len > 0 && l1 > 0 && l2 > 0) {
-          const double angle = std::atan2(glm::length(glm::cross(e1, e2)), glm::dot(e1, e2));
-          sum[t[k]] += faceCross * (angle / len);
+          sum[t[k]] += faceCross * (angleBetween(e1, e2) / len);
         }
         break;
       }

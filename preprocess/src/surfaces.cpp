@@ -47,7 +47,7 @@ void storePrincipal(TestSurface& s, std::size_t k, const V3& n, const V3& e1, co
   s.normal[k] = glm::vec3(n);
   s.k1[k] = static_cast<float>(eig.l1), s.k2[k] = static_cast<float>(eig.l2);
   s.t1[k] = glm::vec3(t1), s.t2[k] = glm::vec3(glm::cross(n, t1));
-  s.umbilic[k] = eig.half <= 1e-9 * (std::abs((p + r) / 2) + 1e-12);
+  s.umbilic[k] = eig.half() <= 1e-9 * (std::abs((p + r) / 2) + 1e-12);
 }
 
 V3 anyTangent(const V3& n) {

@@ -2,6 +2,7 @@
 // Feature edges for line drawings: boundary edges, crease edges (dihedral angle above a
 // threshold), and, for a given eye, silhouette edges (between a front- and a back-facing face).
 
+#include "nprt/preprocess/geometry.hpp"
 #include "nprt/preprocess/mesh.hpp"
 
 #include <array>
@@ -24,6 +25,8 @@ struct FeatureEdges {
 /// more faces) are listed as boundary edges: they are where the surface is not a sheet.
 FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                           float creaseDegrees = kDefaultCreaseDegrees);
+/// The same on a mesh whose geometry is shared (its connectivity is built once).
+FeatureEdges featureEdges(MeshGeometry& geometry, float creaseDegrees = kDefaultCreaseDegrees);
 
 /// Per edge: 1 where one face faces the eye and the other does not (a face faces the eye when
 /// dot(normal, eye - corner) > 0).
