@@ -11,7 +11,7 @@ function(nprt_test name label)
   catch_discover_tests(${name} PROPERTIES LABELS ${label})
 endfunction()
 
-nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_normals.cpp test_curvature.cpp
+nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_geometry.cpp test_normals.cpp test_curvature.cpp
           test_hatch_features.cpp test_surfaces.cpp)
 target_link_libraries(test_preprocess PRIVATE nprt::preprocess)
 
