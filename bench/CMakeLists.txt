@@ -1,7 +1,24 @@
+# Benchmarks, and what they and the tests measure against: the analytic test surfaces and the
+# curvature study. Neither library is part of the renderer (preprocess, raster, shading): only the
+# tests, the benches and `nprt curvature-bench` link them.
+
+# The analytic test surfaces with their exact curvature (the ground truth), and CGAL's Delaunay
+# triangulations for the irregular family.
+find_package(CGAL REQUIRED)
+add_library(nprt_surfaces STATIC surfaces/src/surfaces.cpp surfaces/src/triangulate.cpp)
+target_include_directories(nprt_surfaces PUBLIC surfaces/include)
+target_link_libraries(nprt_surfaces PUBLIC nprt::preprocess PRIVATE nprt_options CGAL::CGAL)
+
+# The curvature study: its rows, files, tables and plots (PNG by OpenImageIO).
+add_library(nprt_curvature_study STATIC study/src/curvature_study.cpp study/src/plot.cpp)
+target_include_directories(nprt_curvature_study PUBLIC study/include)
+target_link_libraries(nprt_curvature_study PUBLIC nprt_surfaces nprt::raster
+                                           PRIVATE nprt_options nlohmann_json::nlohmann_json PkgConfig::OIIO)
+
 add_executable(nprt_bench_raster bench_raster.cpp)
 target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::reference CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(nprt_bench_curvature bench_curvature_speed.cpp)
-target_link_libraries(nprt_bench_curvature PRIVATE nprt_options nprt::preprocess TBB::tbb)
+target_link_libraries(nprt_bench_curvature PRIVATE nprt_options nprt_curvature_study TBB::tbb)
 
 # The benchmark runs, prints its tables and writes its JSON (a smoke test: no timing is asserted).
 add_test(NAME "nprt_bench_raster runs (one frame, no llvmpipe)"

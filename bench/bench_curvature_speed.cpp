@@ -3,6 +3,7 @@
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/study/curvature_study.hpp"
 
 #include <tbb/task_arena.h>
 
@@ -23,35 +24,27 @@ int main(int argc, char** argv) {
   const Mesh m = readMesh(resolveMesh(name));
   const int all = static_cast<int>(std::thread::hardware_concurrency());
   std::printf("%s (%zu vertices), median of 7 runs, normals included\n\n| estimator | threads | ms | M "
-              "vertices/s | x CGAL d2 |\n|---|---|---|---|---|\n",
-              name.c_str(), m.positions.size());
-  struct E {
-    const char* label;
-    const char* name;
-    EstimatorOptions o;
-  };
-  // CGAL's jet fitting is the peer: every row's speed is also given as a ratio to it.
-  const std::vector<E> estimators = {{"cgal-jet d2 2-ring (peer)", "cgal-jet", {NormalWeighting::Max1999, 2, 2}},
-                                     {"cgal-jet d4 3-ring", "cgal-jet", {NormalWeighting::Max1999, 3, 4}},
-                                     {"taubin1995 (area)", "taubin1995", {NormalWeighting::Area}},
-                                     {"rusinkiewicz2004 (max1999)", "rusinkiewicz2004", {NormalWeighting::Max1999}},
-                                     {"meyer2003 (max1999)", "meyer2003", {NormalWeighting::Max1999}},
-                                     {"quadric 2-ring (max1999)", "quadric", {NormalWeighting::Max1999, 2}},
-                                     {"normal-cycle 1-ring (max1999)", "normal-cycle", {NormalWeighting::Max1999, 1}}};
+              "vertices/s | x %s |\n|---|---|---|---|---|\n",
+              name.c_str(), m.positions.size(), nprt::study::kPeer);
+  // The study's configurations (bench/study); CGAL's jet fitting is the peer: every row's speed
+  // is also given as a ratio to it, so it runs first.
+  std::vector<nprt::study::Configuration> estimators = nprt::study::configurations();
+  std::stable_partition(estimators.begin(), estimators.end(),
+                        [](const auto& e) { return e.label == nprt::study::kPeer; });
   double peer[2] = {0, 0};
-  for (const E& e : estimators)
+  for (const auto& e : estimators)
     for (int k = 0; k < 2; ++k) {
       const int threads = k == 0 ? 1 : all;
       tbb::task_arena arena(threads);
       std::vector<double> t;
       for (int i = 0; i < 7; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
-        arena.execute([&] { (void)estimateCurvature(e.name, m.positions, m.triangles, e.o); });
+        arena.execute([&] { (void)estimateCurvature(e.name, m.positions, m.triangles, e.options); });
         t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
       std::sort(t.begin(), t.end());
       if (peer[k] == 0) peer[k] = t[3];
-      std::printf("| %s | %d | %.2f | %.3f | %.1f |\n", e.label, threads, t[3] * 1e3,
+      std::printf("| %s | %d | %.2f | %.3f | %.1f |\n", e.label.c_str(), threads, t[3] * 1e3,
                   static_cast<double>(m.positions.size()) / t[3] / 1e6, peer[k] / t[3]);
       std::fflush(stdout);
     }

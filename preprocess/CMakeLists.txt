@@ -19,8 +19,7 @@ add_library(nprt_preprocess
   src/curvature_meyer.cpp
   src/curvature_cgal_jet.cpp
   src/curvature_normal_cycle.cpp
-  src/surfaces.cpp
-  src/triangulate.cpp
+  src/icosphere.cpp
   src/hatch.cpp
   src/feature_edges.cpp
 )
@@ -30,7 +29,8 @@ target_link_libraries(nprt_preprocess PUBLIC nprt_mesh_io nprt::core glm::glm PR
 target_compile_definitions(nprt_preprocess PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # CGAL (libcgal-dev, header-only) with Eigen (libeigen3-dev) for its jet fitting: the curvature
-# benchmark's peer, linked privately into the one file that calls it.
+# benchmark's peer, linked privately into the one file that calls it (bench/surfaces uses CGAL's
+# Delaunay triangulations as well).
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.1 REQUIRED)
 include(CGAL_Eigen3_support)

@@ -2,7 +2,7 @@
 
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/surfaces.hpp"
+#include "nprt/surfaces/surfaces.hpp"
 
 #include <catch2/catch.hpp>
 #include <glm/glm.hpp>
@@ -13,6 +13,7 @@
 #include <optional>
 
 using namespace nprt::preprocess;
+using namespace nprt::surfaces;
 
 namespace {
 void checkConventions(const Curvature& c) {

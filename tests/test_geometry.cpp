@@ -3,7 +3,7 @@
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/geometry.hpp"
-#include "nprt/preprocess/surfaces.hpp"
+#include "nprt/surfaces/surfaces.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +12,7 @@
 #include <thread>
 
 using namespace nprt::preprocess;
+using namespace nprt::surfaces;
 
 namespace {
 bool same(const Curvature& a, const Curvature& b) {

@@ -4,13 +4,14 @@
 #include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh_info.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
-#include "nprt/preprocess/surfaces.hpp"
+#include "nprt/surfaces/surfaces.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
 #include <glm/glm.hpp>
 
 using namespace nprt::preprocess;
+using namespace nprt::surfaces;
 
 TEST_CASE("Hatch coordinates on a flat patch are the projections onto T1 and T2", "[preprocess][hatch]") {
   // A tilted plane patch; all normals n, all T1 at angle a in the plane.

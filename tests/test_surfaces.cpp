@@ -3,7 +3,7 @@
 // Monge patch), and their meshes: on the surface, manifold, of the right topology, wound outward.
 
 #include "nprt/preprocess/connectivity.hpp"
-#include "nprt/preprocess/surfaces.hpp"
+#include "nprt/surfaces/surfaces.hpp"
 
 #include <catch2/catch.hpp>
 #include <glm/glm.hpp>
@@ -12,6 +12,7 @@
 #include <map>
 
 using namespace nprt::preprocess;
+using namespace nprt::surfaces;
 
 namespace {
 constexpr Sampling kAll[] = {Sampling::Regular, Sampling::Jittered, Sampling::Irregular};

@@ -13,7 +13,7 @@
 #include "nprt/preprocess/curvature.hpp"
 
 #include "k_ring.hpp"
-#include "symmetric2.hpp"
+#include "nprt/preprocess/symmetric2.hpp"
 
 #include <glm/glm.hpp>
 

@@ -1,7 +1,7 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature.hpp"
 
-#include "symmetric2.hpp"
+#include "nprt/preprocess/symmetric2.hpp"
 
 #include <glm/glm.hpp>
 

@@ -3,8 +3,8 @@
 #include "image_io.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/icosphere.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
-#include "nprt/preprocess/surfaces.hpp"
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -244,7 +244,12 @@ int runViewer(const ViewerOptions& o) {
   bool lines = linesAvailable, printFps = false, split = false, marker = true;
   // The light's sphere: a subdivided icosahedron, placed each frame 1.2 model radii out from the
   // centre in the light's direction (the light itself is 100 units away, off screen).
-  const preprocess::Mesh sphere = preprocess::sphere(0.04, 2).mesh;
+  preprocess::Mesh sphere;
+  const preprocess::Icosphere ico = preprocess::icosphere(2);
+  for (const glm::dvec3& q : ico.positions)
+    sphere.positions.emplace_back(glm::normalize(glm::dvec3(glm::vec3(q))) *
+                                  0.04); // as the test sphere of radius 0.04 has them
+  sphere.triangles = ico.triangles;
   std::string backend = o.backend;
 
   // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch

@@ -1,5 +1,6 @@
 #pragma once
-// Analytic test surfaces with their exact curvature per vertex (CURVATURE.md, "Ground truth"):
+// Analytic test surfaces (a library of their own: the tests' and the benches' ground truth, not
+// linked into the renderer) with their exact curvature per vertex (CURVATURE.md, "Ground truth"):
 // outward normals, convex positive, k1 >= k2, T1 / T2 the directions of k1 / k2. The open Monge
 // patches z = f(x, y) are wound counter-clockwise in the xy plane, so their normal points up
 // (+z) and a surface bending away from it (z = -(x^2 + y^2)) is convex.
@@ -20,7 +21,10 @@
 #include <string_view>
 #include <vector>
 
-namespace nprt::preprocess {
+namespace nprt::surfaces {
+
+using preprocess::Curvature;
+using preprocess::Mesh;
 
 struct TestSurface {
   std::string name;
@@ -79,4 +83,4 @@ struct CurvatureError {
 };
 CurvatureError curvatureError(const TestSurface& truth, const Curvature& estimate);
 
-} // namespace nprt::preprocess
+} // namespace nprt::surfaces

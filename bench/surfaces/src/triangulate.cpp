@@ -13,7 +13,9 @@
 #include <cmath>
 #include <map>
 
-namespace nprt::preprocess {
+namespace nprt::surfaces {
+
+using namespace preprocess;
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -73,9 +75,14 @@ std::vector<Triangle> sphereHull(const std::vector<glm::dvec3>& points) {
       t[k++] = index.at(hull.point(v));
     }
     if (k != 3) throw Error("expected a triangulated convex hull");
-    triangles.push_back(t); // CGAL's hull faces are counter-clockwise seen from outside
+    // CGAL's hull faces are counter-clockwise seen from outside, but their order and which corner
+    // comes first vary from run to run: the smallest index first (the same turn), the faces
+    // sorted, make the mesh, and every sum over it, the same on every run.
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    triangles.push_back(t);
   }
+  std::sort(triangles.begin(), triangles.end());
   return triangles;
 }
 
-} // namespace nprt::preprocess
+} // namespace nprt::surfaces

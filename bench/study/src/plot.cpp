@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "nprt/study/plot.hpp"
 
 #include "nprt/core/error.hpp"
 
@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <unistd.h>
 
-namespace nprt::app {
+namespace nprt::study {
 
 namespace {
 namespace IBA = OIIO::ImageBufAlgo;
@@ -146,4 +146,4 @@ void writeMontage(const std::filesystem::path& path, const std::string& title, c
   save(img, path);
 }
 
-} // namespace nprt::app
+} // namespace nprt::study

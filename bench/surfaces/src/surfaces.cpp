@@ -1,9 +1,10 @@
-#include "nprt/preprocess/surfaces.hpp"
+#include "nprt/surfaces/surfaces.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/random.hpp"
 #include "nprt/preprocess/curvature.hpp"
-#include "symmetric2.hpp"
+#include "nprt/preprocess/icosphere.hpp"
+#include "nprt/preprocess/symmetric2.hpp"
 #include "triangulate.hpp"
 
 #include <glm/glm.hpp>
@@ -15,7 +16,9 @@
 #include <numbers>
 #include <string>
 
-namespace nprt::preprocess {
+namespace nprt::surfaces {
+
+using namespace preprocess;
 
 namespace {
 using V3 = glm::dvec3;
@@ -103,30 +106,9 @@ float rmsCurvature(const TestSurface& s) {
 // Unit-sphere vertices and triangles: the subdivided icosahedron, jittered on the sphere, or as
 // many uniform random points with their convex hull.
 Mesh unitSphere(int levels, Sampling sampling, std::uint64_t seed) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<V3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<Triangle> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (auto& q : p) q = glm::normalize(q);
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<Index, Index>, Index> mid;
-    auto midpoint = [&](Index a, Index b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      p.push_back(glm::normalize(p[a] + p[b]));
-      return mid[key] = static_cast<Index>(p.size() - 1);
-    };
-    std::vector<Triangle> g;
-    for (const Triangle& tr : f) {
-      const Index ab = midpoint(tr[0], tr[1]), bc = midpoint(tr[1], tr[2]), ca = midpoint(tr[2], tr[0]);
-      g.insert(g.end(),
-               {Triangle{tr[0], ab, ca}, Triangle{tr[1], bc, ab}, Triangle{tr[2], ca, bc}, Triangle{ab, bc, ca}});
-    }
-    f = std::move(g);
-  }
+  Icosphere ico = icosphere(levels);
+  std::vector<V3>& p = ico.positions;
+  std::vector<Triangle>& f = ico.triangles;
   SplitMix64 random{seed};
   Mesh m;
   if (sampling == Sampling::Irregular) {
@@ -478,4 +460,4 @@ CurvatureError curvatureError(const TestSurface& t, const Curvature& c) {
   return e;
 }
 
-} // namespace nprt::preprocess
+} // namespace nprt::surfaces

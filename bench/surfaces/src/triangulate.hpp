@@ -8,7 +8,9 @@
 
 #include <vector>
 
-namespace nprt::preprocess {
+namespace nprt::surfaces {
+
+using preprocess::Triangle;
 
 /// Delaunay triangulation of points in the plane, counter-clockwise. A period > 0 makes that
 /// axis periodic ([0, period)): the triangulation then wraps around, as on a cylinder or torus.
@@ -17,4 +19,4 @@ std::vector<Triangle> delaunayPlane(const std::vector<glm::dvec2>& points, doubl
 /// The convex hull of points on a sphere (the sphere's Delaunay triangulation), wound outward.
 std::vector<Triangle> sphereHull(const std::vector<glm::dvec3>& points);
 
-} // namespace nprt::preprocess
+} // namespace nprt::surfaces

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace nprt::app {
+namespace nprt::study {
 
 struct Series {
   std::string name;
@@ -34,4 +34,4 @@ struct Tile {
 void writeMontage(const std::filesystem::path& path, const std::string& title, const std::vector<Tile>& tiles,
                   int columns);
 
-} // namespace nprt::app
+} // namespace nprt::study
