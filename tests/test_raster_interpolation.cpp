@@ -269,3 +269,32 @@ TEST_CASE("Discard keeps the pixel as it was; blending is src a + dst (1 - a)", 
   CHECK(fb.colour(0, 0) == raster::Rgba8{blend(1, 255), blend(0.5F, 128), blend(0.25F, 64), blend(0.25F, 64)});
   CHECK(fb.colour(1, 0) == raster::Rgba8{0, 0, 255, 255}); // still discarded
 }
+
+TEST_CASE("Pixel trace: every primitive over the pixel is listed, a depth-failed one too", "[raster][trace]") {
+  // Two full-viewport triangles, the near one first: the far one fails the depth test in every
+  // lane of the quad, and the trace (--debug-pixel) must still show it, with its depth and "fails".
+  const int w = 16, h = 16;
+  std::vector<glm::vec4> pos;
+  for (double z : {0.25, 0.75})
+    for (auto [x, y] : {std::pair{-1.0, -1.0}, {3.0 * w, -1.0}, {-1.0, 3.0 * h}})
+      pos.push_back(test::fromWindow(x, y, z, w, h));
+  const std::vector<std::uint32_t> idx{0, 1, 2, 3, 4, 5};
+  raster::Framebuffer fb(w, h);
+  test::ClipShader<0> s{&pos};
+  raster::PixelTrace trace;
+  trace.x = 5, trace.y = 9;
+  raster::DrawState st;
+  st.trace = &trace;
+  raster::drawTriangles(fb, st, s, static_cast<std::uint32_t>(pos.size()), idx);
+  REQUIRE(trace.fragments.size() == 2);
+  CHECK(trace.fragments[0].primitiveId == 0);
+  CHECK(trace.fragments[0].covered);
+  CHECK(trace.fragments[0].depthPass);
+  CHECK(trace.fragments[0].kept);
+  CHECK(trace.fragments[1].primitiveId == 1);
+  CHECK(trace.fragments[1].covered);
+  CHECK_FALSE(trace.fragments[1].depthPass);
+  CHECK_FALSE(trace.fragments[1].kept);
+  CHECK(trace.fragments[1].depth == raster::depthToD24(0.75F));
+  CHECK(trace.fragments[1].stored == raster::depthToD24(0.25F));
+}
