@@ -23,8 +23,14 @@ struct UnionFind {
 Connectivity::Connectivity(std::size_t vertexCount, const std::vector<Triangle>& triangles)
     : triangles_(triangles), twin_(3 * triangles.size(), kNone), nonManifoldEdge_(3 * triangles.size(), 0),
       vertexHalfEdge_(vertexCount, kNone), vertexFlags_(vertexCount, 0) {
-  const auto nh = static_cast<Index>(twin_.size());
+  twinEdges();
+  findFans();
+  countComponents();
+}
 
+void Connectivity::twinEdges() {
+  const auto nh = static_cast<Index>(twin_.size());
+  const std::size_t vertexCount = vertexHalfEdge_.size();
   // Group half-edges by undirected edge, in the order (min, max, h): a counting sort by the
   // smaller end vertex, then a sort of each vertex's few half-edges by the larger end (a full
   // std::sort of all the keys took half of Meyer's and the normal cycle's time on the horse).
@@ -62,7 +68,11 @@ Connectivity::Connectivity(std::size_t vertexCount, const std::vector<Triangle>&
     }
     i = j;
   }
+}
 
+void Connectivity::findFans() {
+  const auto nh = static_cast<Index>(twin_.size());
+  const std::size_t vertexCount = vertexHalfEdge_.size();
   // Fans: corners of a vertex joined through twinned edges. Corner of h's origin is h itself.
   UnionFind corners(nh);
   for (Index h = 0; h < nh; ++h) {
@@ -102,7 +112,11 @@ Connectivity::Connectivity(std::size_t vertexCount, const std::vector<Triangle>&
     else
       vertexFlags_[v] |= kManifold;
   }
+}
 
+void Connectivity::countComponents() {
+  const auto nh = static_cast<Index>(twin_.size());
+  const std::size_t vertexCount = vertexHalfEdge_.size();
   // Components (through shared vertices) and boundary loops (through boundary edges).
   UnionFind verts(vertexCount), loops(vertexCount);
   for (Index h = 0; h < nh; ++h) {

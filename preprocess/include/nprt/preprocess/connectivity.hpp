@@ -82,6 +82,11 @@ public:
   std::size_t isolatedVertexCount() const { return isolatedVertices_; }
 
 private:
+  // The constructor's steps, in order.
+  void twinEdges();       ///< twins, non-manifold flags, edge and boundary-edge counts
+  void findFans();        ///< each vertex's start half-edge, its flags, the vertex counts
+  void countComponents(); ///< components (through shared vertices) and boundary loops
+
   static constexpr std::uint8_t kManifold = 1, kBoundary = 2;
   std::vector<Triangle> triangles_; // a copy: the structure must not outlive a caller's array
   std::vector<Index> twin_;
