@@ -288,6 +288,54 @@ void GlRenderer::upload(const shading::Scene& s) {
   check("upload");
 }
 
+namespace {
+// The frame's steps (GlRenderer::draw).
+
+/// styles.glsl's Uniforms and Textures, member by member (an unused one has location -1, which
+/// glUniform ignores).
+void setStyleUniforms(const Program& p, const shading::Scene& s, const glm::mat4& mvp, GLuint hatchTexture) {
+  const glm::mat3 nm = shading::normalMatrix(s.camera.view);
+  glUseProgram(p.id);
+  glUniformMatrix4fv(p.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniformMatrix4fv(p.at("u.modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
+  glUniformMatrix3fv(p.at("u.normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
+  glUniform3fv(p.at("u.lightEye"), 1, glm::value_ptr(s.lightEye));
+  glUniform3fv(p.at("u.diffuse"), 1, glm::value_ptr(s.diffuse));
+  glUniform1i(p.at("textures.hatch"), 0);
+  if (hatchTexture) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_3D, hatchTexture);
+  }
+}
+
+/// Positions (and indices) streamed into `vao`'s attribute 0 for the constant-colour program.
+void streamPositions(GLuint vao, GLuint vbo, const std::vector<glm::vec3>& positions) {
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(glm::vec3)), positions.data(),
+               GL_STREAM_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(0);
+}
+
+void setConstantColour(const Program& lp, const glm::mat4& mvp, const glm::vec3& colour) {
+  glUseProgram(lp.id);
+  glUniformMatrix4fv(lp.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniform3fv(lp.at("lineColour"), 1, glm::value_ptr(colour));
+}
+
+/// The clear: background colour, no primitive (0xFFFFFFFF), depth 1, every mask open.
+void clearFrame(const glm::vec4& background) {
+  glDepthMask(GL_TRUE);
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(background));
+  const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 1, none);
+  const GLfloat one = 1.0F;
+  glClearBufferfv(GL_DEPTH, 0, &one);
+}
+} // namespace
+
 void GlRenderer::draw(const shading::Scene& s) {
   Impl& g = *impl_;
   if (!g.program) throw Error("GlRenderer::draw before upload");
@@ -301,46 +349,17 @@ void GlRenderer::draw(const shading::Scene& s) {
   glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
   glDisable(GL_MULTISAMPLE);
 
-  // styles.glsl's Uniforms and Textures, member by member (an unused one has location -1, which
-  // glUniform ignores).
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
-  const glm::mat3 nm = shading::normalMatrix(s.camera.view);
-  const Program& p = *g.program;
-  glUseProgram(p.id);
-  glUniformMatrix4fv(p.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-  glUniformMatrix4fv(p.at("u.modelView"), 1, GL_FALSE, glm::value_ptr(s.camera.view));
-  glUniformMatrix3fv(p.at("u.normalMatrix"), 1, GL_FALSE, glm::value_ptr(nm));
-  glUniform3fv(p.at("u.lightEye"), 1, glm::value_ptr(s.lightEye));
-  glUniform3fv(p.at("u.diffuse"), 1, glm::value_ptr(s.diffuse));
-  glUniform1i(p.at("textures.hatch"), 0);
-  if (g.tex) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_3D, g.tex);
-  }
+  setStyleUniforms(*g.program, s, mvp, g.tex);
   if (!s.linePoints.empty()) {
-    glBindVertexArray(g.lineVao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[4]);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.linePoints.size() * sizeof(glm::vec3)), s.linePoints.data(),
-                 GL_STREAM_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(0);
-    const Program& lp = *g.lineProgram;
-    glUseProgram(lp.id);
-    glUniformMatrix4fv(lp.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-    glUniform3fv(lp.at("lineColour"), 1, glm::value_ptr(s.lineColour));
+    streamPositions(g.lineVao, g.vbo[4], s.linePoints);
+    setConstantColour(*g.lineProgram, mvp, s.lineColour);
   }
 
-  // One frame: clear (background, no primitive = 0xFFFFFFFF, depth 1), the mesh, the lines.
-  glDepthMask(GL_TRUE);
-  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  const glm::vec4 bg = s.background;
-  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-  const GLuint none[4] = {raster::kNoPrimitive, 0, 0, 0};
-  glClearBufferuiv(GL_COLOR, 1, none);
-  const GLfloat one = 1.0F;
-  glClearBufferfv(GL_DEPTH, 0, &one);
+  // One frame: the clear, the mesh, the lines, the light's marker.
+  clearFrame(s.background);
   glBindVertexArray(g.vao);
-  glUseProgram(p.id);
+  glUseProgram(g.program->id);
   applyState(s.state);
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indexCount), GL_UNSIGNED_INT, nullptr);
   if (!s.linePoints.empty()) {
@@ -350,19 +369,11 @@ void GlRenderer::draw(const shading::Scene& s) {
     glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.linePoints.size()));
   }
   if (s.marker) { // the light's sphere, in the lines' constant-colour program, with the mesh's depth test
-    glBindVertexArray(g.markerVao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[5]);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.marker->positions.size() * sizeof(glm::vec3)),
-                 s.marker->positions.data(), GL_STREAM_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(0);
+    streamPositions(g.markerVao, g.vbo[5], s.marker->positions);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.vbo[6]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.marker->indices.size() * sizeof(std::uint32_t)),
                  s.marker->indices.data(), GL_STREAM_DRAW);
-    const Program& lp = *g.lineProgram;
-    glUseProgram(lp.id);
-    glUniformMatrix4fv(lp.at("mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
-    glUniform3fv(lp.at("lineColour"), 1, glm::value_ptr(s.marker->colour));
+    setConstantColour(*g.lineProgram, mvp, s.marker->colour);
     raster::DrawState st = s.state;
     st.offsetFactor = st.offsetUnits = 0.0F;
     applyState(st);
