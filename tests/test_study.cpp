@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -64,4 +65,17 @@ TEST_CASE("A results.json that is not the study's is refused naming the file", "
     }
   }
   CHECK_THROWS_AS(readJson(scratch("missing.json")), nprt::FileError);
+}
+
+TEST_CASE("The study covers every estimator of the registry, each label once", "[preprocess][study]") {
+  for (const nprt::preprocess::EstimatorInfo& e : nprt::preprocess::estimators()) {
+    INFO(e.name);
+    CHECK(std::any_of(configurations().begin(), configurations().end(),
+                      [&](const Configuration& c) { return c.name == e.name; }));
+  }
+  for (std::size_t i = 0; i < configurations().size(); ++i)
+    for (std::size_t j = i + 1; j < configurations().size(); ++j)
+      CHECK(configurations()[i].label != configurations()[j].label);
+  CHECK(std::count_if(configurations().begin(), configurations().end(),
+                      [](const Configuration& c) { return c.label == kPeer; }) == 1);
 }

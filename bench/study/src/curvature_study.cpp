@@ -23,15 +23,23 @@ using Json = nlohmann::ordered_json;
 
 const std::vector<Configuration>& configurations() {
   using W = NormalWeighting;
-  static const std::vector<Configuration> c = {{"taubin1995 (area)", "taubin1995", {W::Area}},
-                                               {"rusinkiewicz2004 (area)", "rusinkiewicz2004", {W::Area}},
-                                               {"rusinkiewicz2004 (angle)", "rusinkiewicz2004", {W::Angle}},
-                                               {"rusinkiewicz2004 (max1999)", "rusinkiewicz2004", {W::Max1999}},
-                                               {"meyer2003 (max1999)", "meyer2003", {W::Max1999}},
-                                               {"quadric 2-ring", "quadric", {W::Max1999, 2}},
-                                               {"normal-cycle 1-ring", "normal-cycle", {W::Max1999, 1}},
-                                               {"cgal-jet d2 2-ring", "cgal-jet", {W::Max1999, 2, 2}},
-                                               {"cgal-jet d4 3-ring", "cgal-jet", {W::Max1999, 3, 4}}};
+  static const std::vector<Configuration> c = [] {
+    std::vector<Configuration> c = {{"taubin1995 (area)", "taubin1995", {W::Area}},
+                                    {"rusinkiewicz2004 (area)", "rusinkiewicz2004", {W::Area}},
+                                    {"rusinkiewicz2004 (angle)", "rusinkiewicz2004", {W::Angle}},
+                                    {"rusinkiewicz2004 (max1999)", "rusinkiewicz2004", {W::Max1999}},
+                                    {"meyer2003 (max1999)", "meyer2003", {W::Max1999}},
+                                    {"quadric 2-ring", "quadric", {W::Max1999, 2}},
+                                    {"normal-cycle 1-ring", "normal-cycle", {W::Max1999, 1}},
+                                    {"cgal-jet d2 2-ring", "cgal-jet", {W::Max1999, 2, 2}},
+                                    {"cgal-jet d4 3-ring", "cgal-jet", {W::Max1999, 3, 4}}};
+    // Every other estimator of the registry at its defaults: adding one to the registry adds it
+    // to the study.
+    for (const EstimatorInfo& e : estimators())
+      if (std::none_of(c.begin(), c.end(), [&](const Configuration& k) { return k.name == e.name; }))
+        c.push_back({std::string(e.name), std::string(e.name), {e.defaultNormals}});
+    return c;
+  }();
   return c;
 }
 

@@ -29,8 +29,9 @@ struct Configuration {
   std::string name;  ///< the registry's name
   preprocess::EstimatorOptions options;
 };
-/// The configurations studied, in the tables' order: each registry entry at its defaults, plus
-/// the variants whose comparison the study is for (Rusinkiewicz's normals, CGAL's degree 4).
+/// The configurations studied, in the tables' order: each estimator of the registry at its
+/// defaults and the variants whose comparison the study is for (Rusinkiewicz's normals, CGAL's
+/// degree 4), then any estimator of the registry not named here, at its defaults.
 const std::vector<Configuration>& configurations();
 /// The peer every speed is compared with.
 inline constexpr const char* kPeer = "cgal-jet d2 2-ring";
