@@ -44,7 +44,7 @@ Curvature normalCycle(MeshGeometry& g, int rings, NormalWeighting weighting) {
     const Index t = mesh.twin(h);
     if (t == Connectivity::kNone || len == 0) return;
     const V3 a = normal[Connectivity::face(h)], b = normal[Connectivity::face(t)];
-    const double beta = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+    const double beta = angleBetween(a, b);
     // Convex when the twin's far corner lies below this face's plane.
     const Index far = mesh.from(Connectivity::prev(t));
     const double sign = glm::dot(a, p(far) - p(mesh.from(h))) <= 0 ? 1.0 : -1.0;
