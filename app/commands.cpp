@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include "cli_checks.hpp"
+
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -12,7 +14,9 @@ namespace nprt::app {
 void addCompare(CLI::App& app, Commands& c) {
   c.compareCmd = app.add_subcommand("compare", "render with two backends and compare pixel by pixel");
   addSceneOptions(c.compareCmd, c.compare.scene);
-  c.compareCmd->add_option("--backends", c.compare.backends, "cpu,gl")->capture_default_str();
+  c.compareCmd->add_option("--backends", c.compare.backends, "cpu,gl | cpu,embree (needs --style primid)")
+      ->check(oneOf({"cpu,gl", "cpu,embree"}))
+      ->capture_default_str();
   c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
       ->required();
 }
@@ -65,7 +69,7 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd = app.add_subcommand("render", "render a mesh in one style to an image");
   addSceneOptions(c.renderCmd, c.render.scene);
   c.renderCmd->add_option("--backend", c.render.backend, "cpu | gl")
-      ->check(CLI::IsMember({"cpu", "gl"}))
+      ->check(oneOf({"cpu", "gl"}))
       ->capture_default_str();
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
@@ -79,7 +83,7 @@ void addCommands(CLI::App& app, Commands& c) {
   c.viewCmd->get_option("--width")->default_str("1280");
   c.viewCmd->get_option("--height")->default_str("720");
   c.viewCmd->add_option("--backend", c.view.backend, "cpu | gl (B switches it live)")
-      ->check(CLI::IsMember({"cpu", "gl"}))
+      ->check(oneOf({"cpu", "gl"}))
       ->capture_default_str();
   c.viewCmd->add_option("--replay", c.view.replay, "a timed script of input events, replayed on a fixed clock (60 Hz)");
   c.viewCmd->add_option("--record", c.view.record, "write the live run's input events in the replay format");

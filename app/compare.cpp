@@ -58,10 +58,10 @@ int runCompare(const CompareOptions& o, int threads) {
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
-    throw nprt::Error("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
+    throw nprt::UsageError("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
   const bool embree = o.backends == "cpu,embree";
   if (embree && scene.style != shading::Style::PrimitiveId)
-    throw nprt::Error("--backends cpu,embree needs --style primid");
+    throw nprt::UsageError("--backends cpu,embree needs --style primid");
   std::unique_ptr<reference::GlContext> gl;
   if (!embree) gl = std::make_unique<reference::GlContext>(); // fails first, with its reason, before any work
   const raster::Framebuffer a = shading::renderCpu(scene);

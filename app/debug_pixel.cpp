@@ -74,14 +74,14 @@ std::pair<int, int> parsePixel(const std::string& text) {
   };
   if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), x) ||
       !parse(std::string_view(text).substr(comma + 1), y))
-    throw Error("--debug-pixel: expected two integers X,Y, found '" + text + "'");
+    throw UsageError("--debug-pixel: expected two integers X,Y, found '" + text + "'");
   return {x, y};
 }
 
 void checkDebugPixel(const shading::Scene& scene, int x, int y) {
   if (x < 0 || y < 0 || x >= scene.width || y >= scene.height)
-    throw Error("--debug-pixel: expected a pixel inside the " + std::to_string(scene.width) + "x" +
-                std::to_string(scene.height) + " image, found " + std::to_string(x) + "," + std::to_string(y));
+    throw UsageError("--debug-pixel: expected a pixel inside the " + std::to_string(scene.width) + "x" +
+                     std::to_string(scene.height) + " image, found " + std::to_string(x) + "," + std::to_string(y));
 }
 
 int debugPixel(const shading::Scene& scene, const raster::Framebuffer& full, int x, int yImage) {

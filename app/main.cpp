@@ -1,11 +1,14 @@
 // The `nprt` command line: one subcommand per job (ARCHITECTURE.md, "app").
 // Errors: every nprt::Error is printed once here as "nprt: error: ..." with exit status 1;
-// usage errors (CLI11) exit with status 2.
+// usage errors (CLI11's, a mistyped command, option or value: nprt::UsageError) with status 2,
+// a mistyped name answered with the nearest known one ("did you mean ...?").
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
+#include "nprt/core/suggest.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/shading/memory.hpp"
 
@@ -14,11 +17,57 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
 #ifndef NPRT_VERSION
 #define NPRT_VERSION "0.0.0"
 #endif
+
+namespace {
+std::vector<std::string> longNames(const CLI::App& cmd) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : cmd.get_options())
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+  return names;
+}
+
+// The command and every --option named, checked before CLI11 parses, so that a mistyped one is
+// answered with the nearest known name (CLI11 says only that an argument was not expected, or
+// that a subcommand is required). "" when all are known; values are left to the validators.
+std::string unknownName(CLI::App& app, int argc, char** argv) {
+  const CLI::App* sub = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    const std::string t = argv[i];
+    if (t == "--") break;
+    if (t.rfind("--", 0) == 0) {
+      const std::string name = t.substr(0, t.find('='));
+      const CLI::Option* o = sub ? sub->get_option_no_throw(name) : nullptr;
+      if (!o) o = app.get_option_no_throw(name);
+      if (!o) {
+        std::vector<std::string> names = longNames(app);
+        if (sub)
+          for (std::string& n : longNames(*sub)) names.push_back(std::move(n));
+        const std::string where = sub ? "nprt " + sub->get_name() + " --help" : "nprt --help";
+        return "unknown option '" + name + "'" + nprt::didYouMean(name, names) + " ('" + where + "' lists them)";
+      }
+      if (t.find('=') == std::string::npos && o->get_type_size_max() > 0) ++i; // its value
+      continue;
+    }
+    if (t.empty() || t[0] == '-' || sub) continue; // a short option, a negative number, a value
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (c->get_name() == t) sub = c;
+    if (!sub) {
+      std::vector<std::string> names;
+      for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+        names.push_back(c->get_name());
+      return "unknown command '" + t + "'" + nprt::didYouMean(t, names) + " ('nprt --help' lists them)";
+    }
+  }
+  return {};
+}
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
@@ -32,7 +81,7 @@ int main(int argc, char** argv) {
   app.add_option("--simd", simd,
                  "on: the CPU backend's AVX2 path where the CPU has it; off: the scalar path (the same bits; also "
                  "NPRT_SIMD=off)")
-      ->check(CLI::IsMember({"on", "off"}))
+      ->check(nprt::app::oneOf({"on", "off"}))
       ->capture_default_str();
 
   std::string maxMemory;
@@ -43,10 +92,25 @@ int main(int argc, char** argv) {
   nprt::app::Commands commands;
   nprt::app::addCommands(app, commands);
 
+  if (argc == 1) { // bare `nprt`: what it can do
+    std::cout << app.help();
+    return 2;
+  }
+  if (const std::string unknown = unknownName(app, argc, argv); !unknown.empty()) {
+    std::cerr << "nprt: error: " << unknown << '\n';
+    return 2;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    std::cerr << "nprt: error: " << e.what() << " ('nprt --help' or 'nprt COMMAND --help' for the options)\n";
+    return 2;
   }
   try {
     if (simd == "off") nprt::raster::setSimdEnabled(false);
@@ -56,6 +120,9 @@ int main(int argc, char** argv) {
     if (threads > 0) limit.emplace(threads);
     return nprt::app::runCommand(app, commands,
                                  threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  } catch (const nprt::UsageError& e) {
+    std::cerr << "nprt: error: " << e.what() << '\n';
+    return 2;
   } catch (const nprt::Error& e) {
     std::cerr << "nprt: error: " << e.what() << '\n';
     return 1;

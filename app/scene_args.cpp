@@ -3,7 +3,10 @@
 
 #include "scene_args.hpp"
 
+#include "cli_checks.hpp"
+
 #include "nprt/core/error.hpp"
+#include "nprt/core/suggest.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -18,11 +21,11 @@ void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& wha
     list.append(list.empty() ? "" : " | ").append(n);
   }
   cmd->add_option("--estimator", e.name, what + "curvature estimator: " + list)
-      ->check(CLI::IsMember(names))
+      ->check(oneOf(names))
       ->capture_default_str();
   cmd->add_option("--normals", e.normals,
                   what + "vertex normal weighting: area | angle | max1999 | auto (area for taubin1995, else max1999)")
-      ->check(CLI::IsMember({"auto", "area", "angle", "max1999"}))
+      ->check(oneOf({"auto", "area", "angle", "max1999"}))
       ->capture_default_str();
   std::string ringed, jets; // the registry's estimators that read --rings, --degree
   for (const preprocess::EstimatorInfo& info : preprocess::estimators()) {
@@ -48,7 +51,9 @@ preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e) {
 
 void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--mesh", s.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
-  cmd->add_option("--style", s.style, shading::styleList())->capture_default_str();
+  std::vector<std::string> styles;
+  for (const shading::StyleInfo& i : shading::styles()) styles.emplace_back(i.name);
+  cmd->add_option("--style", s.style, shading::styleList())->check(oneOf(styles))->capture_default_str();
   cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
@@ -60,12 +65,8 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
       ->check(CLI::Range(1.0F, 170.0F))
       ->capture_default_str();
-  cmd->add_option("--up", s.up, "the model's up axis: x | y | z")
-      ->check(CLI::IsMember({"x", "y", "z"}))
-      ->capture_default_str();
-  cmd->add_option("--cull", s.cull, "face culling: none | back")
-      ->check(CLI::IsMember({"none", "back"}))
-      ->capture_default_str();
+  cmd->add_option("--up", s.up, "the model's up axis: x | y | z")->check(oneOf({"x", "y", "z"}))->capture_default_str();
+  cmd->add_option("--cull", s.cull, "face culling: none | back")->check(oneOf({"none", "back"}))->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
   cmd->add_option("--lines", s.lines,
@@ -78,7 +79,7 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(CLI::Range(0.0F, 180.0F))
       ->capture_default_str();
   cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
-      ->check(CLI::IsMember({"depth", "embree"}))
+      ->check(oneOf({"depth", "embree"}))
       ->capture_default_str();
   cmd->add_option("--hatch-scale", s.hatchScale, "pencil: texture repeats per unit length of the normalised model")
       ->check(CLI::Range(1e-3F, 1e3F))
@@ -97,7 +98,7 @@ std::pair<float, float> parsePair(const std::string& text, const char* what) {
   };
   if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), a) ||
       !parse(std::string_view(text).substr(comma + 1), b))
-    throw Error(std::string(what) + ": expected two numbers AZ,EL, found '" + text + "'");
+    throw UsageError(std::string(what) + ": expected two numbers AZ,EL, found '" + text + "'");
   return {a, b};
 }
 } // namespace
@@ -108,11 +109,11 @@ shading::Pose parsePose(const std::string& text) {
   for (int i = 0; i < 6; ++i) {
     const std::size_t end = i < 5 ? text.find(',', start) : text.size();
     if (end == std::string::npos)
-      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+      throw UsageError("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
     const std::string_view part = std::string_view(text).substr(start, end - start);
     auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v[i]);
     if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i]))
-      throw Error("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+      throw UsageError("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
     start = end + 1;
   }
   return {{v[0], v[1], v[2]}, v[3], v[4], v[5]};
@@ -150,7 +151,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
       else if (k == "crease")
         o.creases = true;
       else
-        throw Error("--lines: expected none or a comma list of silhouette, boundary, crease, found '" + k + "'");
+        throw UsageError("--lines: expected none or a comma list of silhouette, boundary, crease, found '" + k + "'" +
+                         didYouMean(k, std::vector<std::string>{"silhouette", "boundary", "crease", "none"}));
       start = end + 1;
     }
   }

@@ -64,8 +64,9 @@ TEST_CASE("nprt info finds a mesh by name through NPRT_MODEL_PATH", "[cli]") {
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 512> buf{};
   std::string out(buf.data(), fread(buf.data(), 1, buf.size(), p));
-  CHECK(WEXITSTATUS(pclose(p)) == 1);
-  CHECK(out == "nprt: error: eight: no such file, and no mesh of that name in NPRT_MODEL_PATH (/nonexistent)\n");
+  CHECK(WEXITSTATUS(pclose(p)) == 2); // a --mesh value that names nothing: a usage error
+  CHECK(out == "nprt: error: eight: no such file, and no mesh of that name in NPRT_MODEL_PATH (/nonexistent); it "
+               "holds no meshes\n");
 }
 
 TEST_CASE("nprt: bad files exit 1 with one error line, usage errors exit 2", "[cli]") {
@@ -155,8 +156,52 @@ TEST_CASE("nprt render --debug-pixel prints the pixel's history and checks it ag
   for (const char* bad : {"80", "80,x", "160,0", "-1,5"}) {
     INFO(bad);
     const Run b = runNprt(scene + "--debug-pixel " + bad + " --out " + never, true);
-    CHECK(b.status == 1);
+    CHECK(b.status == 2); // a bad option value: a usage error
     CHECK(b.out.find("nprt: error: --debug-pixel: expected") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(never)); // checked before the render: nothing written
   }
+}
+
+TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the nearest name, exit 2", "[cli]") {
+  struct Case {
+    const char* args;
+    const char* expected; // the one line on stderr
+  };
+  const Case cases[] = {
+      {"rendr --mesh eight", "nprt: error: unknown command 'rendr'; did you mean 'render'? ('nprt --help' lists them)"},
+      {"render --mesh eight --stlye pencil --out x.png",
+       "nprt: error: unknown option '--stlye'; did you mean '--style'? ('nprt render --help' lists them)"},
+      {"--thread 2 info --mesh eight",
+       "nprt: error: unknown option '--thread'; did you mean '--threads'? ('nprt --help' lists them)"},
+      {"render --mesh eight --style pencl --out x.png",
+       "nprt: error: --style: expected one of normals, depth, primid, flat, three-tone, pencil, gooch, found 'pencl'; "
+       "did you mean 'pencil'? ('nprt --help' or 'nprt COMMAND --help' for the options)"},
+      {"render --mesh eight --backend gll --out x.png",
+       "nprt: error: --backend: expected one of cpu, gl, found 'gll'; did you mean 'gl'? ('nprt --help' or 'nprt "
+       "COMMAND --help' for the options)"},
+      {"render --mesh eight --lines silhoutte --out x.png",
+       "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, found 'silhoutte'; did "
+       "you mean 'silhouette'?"},
+      {"render --mesh eight --style pencil --estimator taubin --out x.png",
+       "nprt: error: --estimator: expected one of taubin1995, rusinkiewicz2004, meyer2003, quadric, cgal-jet, "
+       "normal-cycle, found 'taubin'; did you mean 'taubin1995'? ('nprt --help' or 'nprt COMMAND --help' for the "
+       "options)"},
+      // Nothing near: no suggestion.
+      {"frobnicate", "nprt: error: unknown command 'frobnicate' ('nprt --help' lists them)"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.args);
+    const Run r = runNprt(c.args, true);
+    CHECK(r.status == 2);
+    CHECK(r.out == std::string(c.expected) + "\n");
+  }
+  // A mesh name: the nearest one in NPRT_MODEL_PATH, and every name there.
+  const Run m = runNprt("info --mesh eihgt", true);
+  CHECK(m.status == 2);
+  CHECK(m.out.find(": did you mean 'eight'? It holds ") != std::string::npos);
+  CHECK(m.out.find("torus_quad") != std::string::npos);
+  // Bare nprt: its help, exit 2.
+  const Run bare = runNprt("");
+  CHECK(bare.status == 2);
+  CHECK(bare.out.find("Subcommands:") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 // UBSan, an unbounded loop, or a wrong answer) and must now give one clear error, fast.
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/suggest.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include <catch2/catch.hpp>
@@ -335,4 +336,19 @@ TEST_CASE("Messages quoting a file's bytes stay one readable line: control bytes
   CHECK_THAT(e, Contains("... (4849 more bytes)'"));
   CHECK(e.size() < 400);
   for (char c : e) CHECK(static_cast<unsigned char>(c) >= 0x20);
+}
+
+TEST_CASE("Suggestions: edit distance with transpositions, the nearest name only when close", "[reliability][cli]") {
+  CHECK(nprt::editDistance("abc", "abc") == 0);
+  CHECK(nprt::editDistance("", "abc") == 3);
+  CHECK(nprt::editDistance("kitten", "sitting") == 3); // the textbook case
+  CHECK(nprt::editDistance("stlye", "style") == 1);    // one swap of neighbours
+  CHECK(nprt::editDistance("ca", "abc") == 3);         // optimal string alignment, not full Damerau: 3, not 2
+  const std::vector<std::string> styles{"normals", "depth", "primid", "flat", "three-tone", "pencil", "gooch"};
+  CHECK(nprt::nearestName("pencl", styles) == "pencil");
+  CHECK(nprt::nearestName("three", styles) == "three-tone"); // a prefix
+  CHECK(nprt::nearestName("fl", styles).empty());            // too short for a prefix, two edits from "flat"
+  CHECK(nprt::nearestName("zzzzzz", styles).empty());
+  CHECK(nprt::didYouMean("gooh", styles) == "; did you mean 'gooch'?");
+  CHECK(nprt::didYouMean("pencil", styles).empty()); // itself: nothing to suggest
 }

@@ -1,6 +1,7 @@
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/suggest.hpp"
 #include "readers.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace nprt::preprocess {
@@ -48,8 +50,14 @@ fs::path resolveMesh(const std::string& pathOrName) {
   std::error_code ec;
   if (fs::exists(pathOrName, ec)) return pathOrName;
   if (pathOrName.find('/') != std::string::npos || fs::path(pathOrName).has_extension())
-    throw FileError(pathOrName, 0, "no such file");
+    throw UsageError(pathOrName + ": no such file");
   std::vector<fs::path> dirs;
+  auto addDir = [&](const fs::path& d) { // each folder once (the defaults name the source tree's twice from it)
+    const fs::path key = fs::weakly_canonical(d, ec);
+    for (const fs::path& k : dirs)
+      if (fs::weakly_canonical(k, ec) == key) return;
+    dirs.push_back(d);
+  };
   const char* env = std::getenv("NPRT_MODEL_PATH");
   if (env && *env) {
     std::string s(env);
@@ -57,24 +65,41 @@ fs::path resolveMesh(const std::string& pathOrName) {
     while (start <= s.size()) {
       std::size_t end = s.find(':', start);
       if (end == std::string::npos) end = s.size();
-      if (end > start) dirs.emplace_back(s.substr(start, end - start));
+      if (end > start) addDir(s.substr(start, end - start));
       start = end + 1;
     }
   } else {
-    dirs = {"data/models", "../shared/meshes"};
+    addDir("data/models"), addDir("../shared/meshes");
 #ifdef NPRT_SOURCE_DIR
-    dirs.emplace_back(fs::path(NPRT_SOURCE_DIR) / "data/models");
-    dirs.emplace_back(fs::path(NPRT_SOURCE_DIR) / "../shared/meshes");
+    addDir(fs::path(NPRT_SOURCE_DIR) / "data/models");
+    addDir(fs::path(NPRT_SOURCE_DIR) / "../shared/meshes");
 #endif
   }
-  std::string tried;
   for (const fs::path& d : dirs)
     for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
       fs::path p = d / (pathOrName + ext);
       if (fs::is_regular_file(p, ec)) return p;
     }
-  for (const fs::path& d : dirs) tried.append(tried.empty() ? "" : ":").append(d.string());
-  throw FileError(pathOrName, 0, "no such file, and no mesh of that name in NPRT_MODEL_PATH (" + tried + ")");
+  // Not found: the names that are there, and the nearest of them.
+  std::set<std::string> names;
+  for (const fs::path& d : dirs)
+    for (const auto& entry : fs::directory_iterator(d, ec)) {
+      const std::string ext = entry.path().extension().string();
+      if (entry.is_regular_file(ec) && (ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl"))
+        names.insert(entry.path().stem().string());
+    }
+  // The folders searched, each as it resolves, those that exist (all, when none does).
+  std::string tried, known;
+  for (const fs::path& d : dirs)
+    if (fs::is_directory(d, ec)) tried.append(tried.empty() ? "" : ":").append(fs::weakly_canonical(d, ec).string());
+  if (tried.empty())
+    for (const fs::path& d : dirs) tried.append(tried.empty() ? "" : ":").append(d.string());
+  for (const std::string& n : names) known.append(known.empty() ? "" : ", ").append(n);
+  const std::string nearest = nearestName(pathOrName, names);
+  throw UsageError(pathOrName + ": no such file, and no mesh of that name in NPRT_MODEL_PATH (" + tried + ")" +
+                   (names.empty()     ? "; it holds no meshes"
+                    : nearest.empty() ? "; it holds " + known
+                                      : ": did you mean '" + nearest + "'? It holds " + known));
 }
 
 } // namespace nprt::preprocess

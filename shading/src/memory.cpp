@@ -114,7 +114,7 @@ std::uint64_t parseBytes(const std::string& text) {
   }
   if (ec != std::errc() || p == text.data() || scale == 0 || !std::isfinite(value) || value <= 0 ||
       value * static_cast<double>(scale) >= 0x1p63)
-    throw Error("--max-memory: expected a size such as 512M, 2G or 1000000 (bytes), found '" + text + "'");
+    throw UsageError("--max-memory: expected a size such as 512M, 2G or 1000000 (bytes), found '" + text + "'");
   return static_cast<U>(value * static_cast<double>(scale));
 }
 

@@ -1,8 +1,10 @@
 #include "nprt/shading/styles.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/suggest.hpp"
 
 #include <string>
+#include <vector>
 
 namespace nprt::shading {
 
@@ -28,7 +30,9 @@ std::string styleList() {
 Style parseStyle(std::string_view name) {
   for (const StyleInfo& s : kStyles)
     if (s.name == name) return s.style;
-  throw Error("expected a style " + styleList() + ", found '" + std::string(name) + "'");
+  std::vector<std::string_view> names;
+  for (const StyleInfo& s : kStyles) names.push_back(s.name);
+  throw UsageError("expected a style " + styleList() + ", found '" + std::string(name) + "'" + didYouMean(name, names));
 }
 
 } // namespace nprt::shading

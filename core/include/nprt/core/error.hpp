@@ -12,6 +12,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A command line that asks for something that is not there (an unknown name, a value out of
+/// range): `main` exits with status 2 for it, as for CLI11's own usage errors.
+class UsageError : public Error {
+public:
+  using Error::Error;
+};
+
 /// An input file that does not parse: `file:line: message` (line 0 = no line, e.g. binary data).
 class FileError : public Error {
 public:

@@ -31,6 +31,7 @@ Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::st
 /// Resolves `--mesh`: an existing path is taken as is; otherwise a name such as "horse" is looked up
 /// as NAME.{off,obj,ply,stl} in each folder of NPRT_MODEL_PATH (colon-separated), which defaults to
 /// "data/models:../shared/meshes" (relative to the working directory, then to the source tree).
+/// Throws nprt::UsageError when there is none, naming the meshes there and the nearest of them.
 std::filesystem::path resolveMesh(const std::string& pathOrName);
 
 } // namespace nprt::preprocess
