@@ -8,6 +8,7 @@
 #include "nprt/shading/memory.hpp"
 
 #include <charconv>
+#include <iostream>
 
 namespace nprt::app {
 
@@ -38,9 +39,10 @@ void checkMemory(const std::string& what, const shading::MemoryEstimate& need) {
 } // namespace
 
 LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
-  const shading::SceneOptions so = sceneOptions(a);
+  shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
   l.path = preprocess::resolveMesh(a.mesh);
+  so.camera.up = meshUpAxis(a, l.path);
   // Reading holds the file's bytes and the mesh made of them (for every format at most as large
   // again as the bytes, but binary STL's merge table: twice).
   std::error_code ec;
@@ -62,7 +64,18 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
 }
 
 void addCommands(CLI::App& app, Commands& c) {
+  app.option_defaults()->always_capture_default(); // every option's default in its help
+  app.footer("Examples:\n"
+             "  nprt render --mesh horse --style pencil --out horse.png\n"
+             "  nprt compare --mesh horse --style three-tone --out cmp/\n"
+             "  nprt view --mesh horse --style pencil\n"
+             "  nprt curvature --mesh bunny --estimator rusinkiewicz2004 --out k.csv\n"
+             "  nprt --threads 1 curvature-bench --quick --out bench/\n"
+             "'nprt COMMAND --help' lists a command's options. Exit status: 0 done, 1 an error (a file that does "
+             "not read, a context that cannot be made), 2 a usage error (an unknown name, a bad value), 3 compare's "
+             "thresholds exceeded.");
   c.infoCmd = app.add_subcommand("info", "counts and topology of a mesh");
+  c.infoCmd->footer("Examples:\n  nprt info --mesh horse\n  nprt info --mesh data/models/camel.off --json");
   c.infoCmd->add_option("--mesh", c.info.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")->required();
   c.infoCmd->add_flag("--json", c.info.json, "print exactly one JSON object");
 
@@ -75,7 +88,18 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");
+  c.renderCmd->footer(
+      "Examples:\n"
+      "  nprt render --mesh horse --style pencil --out horse.png\n"
+      "  nprt render --mesh camel --style three-tone --view 90,10 --lines silhouette,crease --out "
+      "c.png\n"
+      "  nprt render --mesh horse --style pencil --estimator cgal-jet --rings 3 --degree 4 --out j.png\n"
+      "  nprt render --mesh horse --style flat --debug-pixel 320,240 --out h.png   # one pixel's "
+      "history");
   addCompare(app, c);
+  c.compareCmd->footer("Examples:\n"
+                       "  nprt compare --mesh horse --style pencil --out cmp/\n"
+                       "  nprt compare --mesh bunny --style primid --backends cpu,embree --out cmp-embree/");
 
   c.viewCmd = app.add_subcommand("view", "the interactive viewer (a window: X11, OpenGL 4.5); H in it lists the keys");
   addSceneOptions(c.viewCmd, c.view.scene);
@@ -90,6 +114,9 @@ void addCommands(CLI::App& app, Commands& c) {
   c.viewCmd->add_option("--frames", c.view.frames, "with --replay: render this many frames, then quit")
       ->check(CLI::Range(1, 1000000));
   c.viewCmd->add_option("--out-dir", c.view.outDir, "with --frames: each frame as frame-NNNN.png, poses in poses.txt");
+  c.viewCmd->footer("Examples:\n"
+                    "  nprt view --mesh horse --style pencil          # H in the window lists the keys\n"
+                    "  nprt view --mesh horse --replay walk.txt --frames 120 --out-dir frames/");
 
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
@@ -98,13 +125,25 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureCmd->add_option("--out", c.curvature.out, "CSV file: vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid")
       ->required();
 
+  c.curvatureCmd->footer("Examples:\n"
+                         "  nprt curvature --mesh horse --out k.csv\n"
+                         "  nprt curvature --mesh bunny --estimator quadric --rings 3 --out k.csv");
   c.curvatureBenchCmd = app.add_subcommand("curvature-bench", "every estimator against exact curvature");
+  c.curvatureBenchCmd->footer("Examples:\n  nprt curvature-bench --quick --out bench/\n  nprt --threads 1 "
+                              "curvature-bench --out docs/curvature/");
   c.curvatureBenchCmd->add_flag("--quick", c.curvatureBench.quick, "two resolutions instead of three");
   c.curvatureBenchCmd->add_option("--out", c.curvatureBench.out, "folder for results.csv, results.json, table.md")
       ->required();
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
+  auto warn = [](const std::vector<std::string>& lines) {
+    for (const std::string& l : lines) std::cerr << "nprt: warning: " << l << '\n';
+  };
+  if (c.renderCmd->parsed()) warn(ignoredOptions(*c.renderCmd, c.render.scene));
+  if (c.compareCmd->parsed()) warn(ignoredOptions(*c.compareCmd, c.compare.scene));
+  if (c.viewCmd->parsed()) warn(ignoredOptions(*c.viewCmd, c.view.scene));
+  if (c.curvatureCmd->parsed()) warn(ignoredOptions(*c.curvatureCmd, c.curvature.estimator));
   if (c.infoCmd->parsed()) return runInfo(c.info);
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);

@@ -65,7 +65,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
       ->check(CLI::Range(1.0F, 170.0F))
       ->capture_default_str();
-  cmd->add_option("--up", s.up, "the model's up axis: x | y | z")->check(oneOf({"x", "y", "z"}))->capture_default_str();
+  cmd->add_option("--up", s.up,
+                  "the model's up axis: x | y | z (default: the mesh's sidecar NAME.nprt says, else y; the horse's "
+                  "says z)")
+      ->check(oneOf({"x", "y", "z"}));
   cmd->add_option("--cull", s.cull, "face culling: none | back")->check(oneOf({"none", "back"}))->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
@@ -119,6 +122,11 @@ shading::Pose parsePose(const std::string& text) {
   return {{v[0], v[1], v[2]}, v[3], v[4], v[5]};
 }
 
+shading::UpAxis meshUpAxis(const SceneArgs& a, const std::filesystem::path& mesh) {
+  const std::string up = a.up.empty() ? preprocess::readSidecar(mesh).up : a.up;
+  return up == "x" ? shading::UpAxis::X : up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
+}
+
 shading::SceneOptions sceneOptions(const SceneArgs& a) {
   shading::SceneOptions o;
   o.width = a.width;
@@ -157,6 +165,42 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
     }
   }
   return o;
+}
+
+std::vector<std::string> ignoredOptions(const CLI::App& cmd, const EstimatorArgs& e) {
+  std::vector<std::string> w;
+  const preprocess::EstimatorInfo* info = nullptr;
+  for (const preprocess::EstimatorInfo& i : preprocess::estimators())
+    if (i.name == e.name) info = &i;
+  if (!info) return w;
+  if (cmd.count("--rings") && !info->usesRings) w.push_back("--rings does nothing for the estimator " + e.name);
+  if (cmd.count("--degree") && !info->usesDegree) w.push_back("--degree does nothing for the estimator " + e.name);
+  return w;
+}
+
+std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a) {
+  std::vector<std::string> w;
+  const shading::Style style = shading::parseStyle(a.style);
+  if (!shading::styleInfo(style).hatching()) {
+    for (const char* o : {"--estimator", "--normals", "--rings", "--degree", "--hatch-scale", "--seed"})
+      if (cmd.count(o))
+        w.push_back(std::string(o) + " does nothing for the style " + a.style + " (the pencil style reads it)");
+  } else {
+    w = ignoredOptions(cmd, a.estimator);
+  }
+  if (!a.pose.empty())
+    for (const char* o : {"--view", "--distance"})
+      if (cmd.count(o)) w.push_back(std::string(o) + " does nothing with --pose (the pose places the camera)");
+  const bool npr = shading::styleInfo(style).npr();
+  const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
+  if (lines == "none")
+    for (const char* o : {"--line-width", "--line-visibility", "--crease-angle"})
+      if (cmd.count(o))
+        w.push_back(std::string(o) + " does nothing without lines (--lines " + a.lines +
+                    (a.lines == "auto" ? ": none for the style " + a.style : "") + ")");
+  if (lines != "none" && lines.find("crease") == std::string::npos && cmd.count("--crease-angle"))
+    w.push_back("--crease-angle does nothing without crease lines (--lines " + a.lines + ")");
+  return w;
 }
 
 } // namespace nprt::app

@@ -2,12 +2,15 @@
 // The scene's command-line options (render, compare, view), apart from the commands that use them,
 // so that the option fuzzer (tests/fuzz) runs the real parser without the rest of the app.
 
+#include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace nprt::app {
 
@@ -28,7 +31,7 @@ struct SceneArgs {
   std::string view = "0,0";
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
-  std::string up = "y";
+  std::string up; ///< "x", "y", "z"; empty: the mesh's sidecar (preprocess::readSidecar), else "y"
   std::string cull = "none";
   std::string light = "-30,30";
   std::string lines = "auto";
@@ -44,9 +47,16 @@ struct SceneArgs {
 shading::Pose parsePose(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
+/// The up axis of that mesh: --up, else its sidecar's (preprocess::readSidecar), else y.
+shading::UpAxis meshUpAxis(const SceneArgs& a, const std::filesystem::path& mesh);
 shading::SceneOptions sceneOptions(const SceneArgs& a);
 
 /// --mesh, --style, --width ... on `cmd`, into `s`.
 void addSceneOptions(CLI::App* cmd, SceneArgs& s);
+
+/// The options given on `cmd` that the chosen style, estimator or camera never reads, each as
+/// a warning line ("--degree does nothing for the estimator taubin1995"): the command still runs.
+std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a);
+std::vector<std::string> ignoredOptions(const CLI::App& cmd, const EstimatorArgs& e);
 
 } // namespace nprt::app

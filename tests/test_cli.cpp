@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sys/wait.h>
 
 namespace {
@@ -204,4 +206,59 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
   const Run bare = runNprt("");
   CHECK(bare.status == 2);
   CHECK(bare.out.find("Subcommands:") != std::string::npos);
+}
+
+TEST_CASE("A mesh's sidecar gives its up axis; --up overrides it; a bad sidecar names its line", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "sidecar";
+  fs::create_directories(dir);
+  fs::copy_file(nprt::test::sharedMeshes() / "eight.off", dir / "eight.off", fs::copy_options::overwrite_existing);
+  const std::string scene =
+      "render --mesh " + (dir / "eight.off").string() + " --style normals --width 48 --height 36 ";
+  auto png = [&](const std::string& extra, const std::string& name) {
+    const fs::path out = dir / name;
+    REQUIRE(runNprt(scene + extra + " --out " + out.string()).status == 0);
+    std::ifstream f(out, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  fs::remove(dir / "eight.nprt");
+  const std::string y = png("", "none.png"), z = png("--up z", "z.png");
+  REQUIRE(y != z);
+  CHECK(png("--up y", "y.png") == y); // no sidecar: y
+  std::ofstream(dir / "eight.nprt") << "# the eight stands on its end\n\nup = z   # z is up\n";
+  CHECK(png("", "sidecar.png") == z);
+  CHECK(png("--up y", "override.png") == y);
+  std::ofstream(dir / "eight.nprt") << "up = z\nupp = y\n";
+  const Run bad = runNprt(scene + "--out " + (dir / "bad.png").string(), true);
+  CHECK(bad.status == 1);
+  CHECK(bad.out == "nprt: error: " + (dir / "eight.nprt").string() + ":2: expected 'up = x|y|z', found 'upp = y'\n");
+  fs::remove(dir / "eight.nprt");
+}
+
+TEST_CASE("An option the style or estimator never reads gives a warning, and the command runs", "[cli]") {
+  const std::string out = std::string(NPRT_BINARY_DIR) + "/warned.png";
+  const std::string base = "render --mesh eight --width 24 --height 24 --out " + out + " ";
+  struct Case {
+    const char* args;
+    const char* warning; // "" for none
+  };
+  const Case cases[] = {
+      {"--style three-tone --estimator quadric",
+       "nprt: warning: --estimator does nothing for the style three-tone (the pencil style reads it)\n"},
+      {"--style pencil --degree 3", "nprt: warning: --degree does nothing for the estimator taubin1995\n"},
+      {"--style pencil --estimator cgal-jet --degree 3", ""},
+      {"--style pencil --estimator quadric --rings 3", ""},
+      {"--style flat --line-width 3",
+       "nprt: warning: --line-width does nothing without lines (--lines auto: none for the style flat)\n"},
+      {"--style three-tone --lines silhouette --crease-angle 20",
+       "nprt: warning: --crease-angle does nothing without crease lines (--lines silhouette)\n"},
+      {"--pose 0,0,3,270,0,0 --view 10,10",
+       "nprt: warning: --view does nothing with --pose (the pose places the camera)\n"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.args);
+    const Run r = runNprt(base + c.args + " 2>&1 >/dev/null | grep -v '^nprt: rendered'", false);
+    CHECK(r.out == c.warning);
+    CHECK(runNprt(base + c.args).status == 0);
+  }
 }

@@ -46,11 +46,10 @@ Mesh readMesh(const fs::path& path) {
   return readMeshFromMemory(bytes, name, path.extension().string());
 }
 
-fs::path resolveMesh(const std::string& pathOrName) {
+namespace {
+// The folders of NPRT_MODEL_PATH, each once (the defaults name the source tree's twice from it).
+std::vector<fs::path> modelDirs() {
   std::error_code ec;
-  if (fs::exists(pathOrName, ec)) return pathOrName;
-  if (pathOrName.find('/') != std::string::npos || fs::path(pathOrName).has_extension())
-    throw UsageError(pathOrName + ": no such file");
   std::vector<fs::path> dirs;
   auto addDir = [&](const fs::path& d) { // each folder once (the defaults name the source tree's twice from it)
     const fs::path key = fs::weakly_canonical(d, ec);
@@ -75,6 +74,16 @@ fs::path resolveMesh(const std::string& pathOrName) {
     addDir(fs::path(NPRT_SOURCE_DIR) / "../shared/meshes");
 #endif
   }
+  return dirs;
+}
+} // namespace
+
+fs::path resolveMesh(const std::string& pathOrName) {
+  std::error_code ec;
+  if (fs::exists(pathOrName, ec)) return pathOrName;
+  if (pathOrName.find('/') != std::string::npos || fs::path(pathOrName).has_extension())
+    throw UsageError(pathOrName + ": no such file");
+  const std::vector<fs::path> dirs = modelDirs();
   for (const fs::path& d : dirs)
     for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
       fs::path p = d / (pathOrName + ext);
@@ -100,6 +109,47 @@ fs::path resolveMesh(const std::string& pathOrName) {
                    (names.empty()     ? "; it holds no meshes"
                     : nearest.empty() ? "; it holds " + known
                                       : ": did you mean '" + nearest + "'? It holds " + known));
+}
+
+MeshSidecar readSidecar(const fs::path& mesh) {
+  std::error_code ec;
+  MeshSidecar s;
+  fs::path file = fs::path(mesh).replace_extension(".nprt");
+  if (!fs::is_regular_file(file, ec)) {
+    // A mesh of the model path (found by name, say) may have its sidecar in another of its folders.
+    file.clear();
+    const std::vector<fs::path> dirs = modelDirs();
+    const fs::path folder = fs::weakly_canonical(fs::absolute(mesh, ec).parent_path(), ec);
+    const bool inModelPath = std::any_of(dirs.begin(), dirs.end(),
+                                         [&](const fs::path& d) { return fs::weakly_canonical(d, ec) == folder; });
+    for (const fs::path& d : inModelPath ? dirs : std::vector<fs::path>{})
+      if (fs::is_regular_file(d / (mesh.stem().string() + ".nprt"), ec)) {
+        file = d / (mesh.stem().string() + ".nprt");
+        break;
+      }
+  }
+  if (file.empty()) return s;
+  s.file = file;
+  std::ifstream in(file);
+  if (!in) throw FileError(file.string(), 0, "cannot open the sidecar");
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (const std::size_t hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    auto trim = [](std::string t) {
+      const std::size_t a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    line = trim(line);
+    if (line.empty()) continue;
+    const std::size_t eq = line.find('=');
+    const std::string key = trim(line.substr(0, eq)), value = eq == std::string::npos ? "" : trim(line.substr(eq + 1));
+    if (eq == std::string::npos || key != "up")
+      throw FileError(file.string(), n, "expected 'up = x|y|z', found '" + line + "'");
+    if (value != "x" && value != "y" && value != "z")
+      throw FileError(file.string(), n, "expected the up axis x, y or z, found '" + value + "'");
+    s.up = value;
+  }
+  return s;
 }
 
 } // namespace nprt::preprocess

@@ -34,4 +34,15 @@ Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::st
 /// Throws nprt::UsageError when there is none, naming the meshes there and the nearest of them.
 std::filesystem::path resolveMesh(const std::string& pathOrName);
 
+/// What a mesh file does not say about itself, from its sidecar NAME.nprt: beside the mesh (same
+/// name, extension .nprt), else, for a mesh in a folder of NPRT_MODEL_PATH, in another of its
+/// folders (the shared meshes are read-only: the repository's data/models holds theirs). One `key = value` per line, `#` comments:
+///   up = x | y | z     the model's up axis (`--up` overrides it)
+/// No sidecar: every field empty. A malformed one: nprt::FileError naming its line.
+struct MeshSidecar {
+  std::filesystem::path file; ///< the sidecar read, or empty
+  std::string up;             ///< "x", "y", "z", or "" (not said)
+};
+MeshSidecar readSidecar(const std::filesystem::path& mesh);
+
 } // namespace nprt::preprocess
