@@ -20,6 +20,20 @@ void addCompare(CLI::App& app, Commands& c) {
       ->capture_default_str();
   c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
       ->required();
+  c.compareCmd
+      ->add_option("--fail-coverage", c.compare.failCoverage,
+                   "exit 3 when more than N pixels differ in coverage or primitive (report.json's mismatch_pixels; "
+                   "-1: never)")
+      ->check(CLI::Range(-1LL, 1LL << 40));
+  c.compareCmd
+      ->add_option("--fail-within1", c.compare.failWithin1,
+                   "exit 3 when less than this share (0..1) of pixels is within 1 in every channel (-1: never)")
+      ->check(CLI::Range(-1.0, 1.0));
+}
+
+std::string& commandLine() {
+  static std::string line;
+  return line;
 }
 
 std::uint64_t& memoryBudget() {

@@ -36,6 +36,8 @@ struct CompareOptions {
   SceneArgs scene;
   std::string backends = "cpu,gl";
   std::string out;
+  long long failCoverage = -1; ///< exit 3 when more pixels than this differ in primitive (-1: never)
+  double failWithin1 = -1;     ///< exit 3 when fewer than this share of pixels are within 1 (-1: never)
 };
 
 struct CurvatureOptions {
@@ -93,5 +95,8 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1);
 
 /// --max-memory in bytes (main sets it; default: shading::availableMemory()); 0 = no limit.
 std::uint64_t& memoryBudget();
+
+/// The command line as given (main sets it), for the reports that name what made them.
+std::string& commandLine();
 
 } // namespace nprt::app

@@ -20,6 +20,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace nprt::app {
@@ -30,11 +31,37 @@ std::string env(const char* name) {
   return v ? v : "";
 }
 
-std::string percent(std::size_t n, std::size_t of) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(4) << (of ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 100.0)
-    << "%";
-  return s.str();
+nlohmann::ordered_json idJson(std::uint32_t id) {
+  return id == raster::kNoPrimitive ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(id);
+}
+
+// Every scene option as given, and the up axis as used (--up, else the mesh's sidecar, else y).
+nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene, const std::filesystem::path& mesh) {
+  nlohmann::ordered_json s;
+  s["mesh"] = mesh.string();
+  s["style"] = a.style;
+  s["width"] = a.width;
+  s["height"] = a.height;
+  s["view"] = a.view;
+  s["pose"] = a.pose;
+  s["distance"] = a.distance;
+  s["fov"] = a.fov;
+  const shading::UpAxis up = meshUpAxis(a, mesh);
+  s["up"] = up == shading::UpAxis::X ? "x" : up == shading::UpAxis::Z ? "z" : "y";
+  s["cull"] = a.cull;
+  s["light"] = a.light;
+  s["lines"] = a.lines;
+  s["line_width"] = a.lineWidth;
+  s["crease_angle"] = a.creaseAngle;
+  s["line_visibility"] = a.lineVisibility;
+  s["hatch_scale"] = a.hatchScale;
+  s["seed"] = a.seed;
+  s["estimator"] = a.estimator.name;
+  s["normals"] = a.estimator.normals;
+  s["rings"] = a.estimator.rings;
+  s["degree"] = a.estimator.degree;
+  s["triangles"] = scene.indices.size() / 3;
+  return s;
 }
 
 std::string html(const nlohmann::ordered_json& j, const std::string& nameB) {
@@ -54,7 +81,7 @@ std::string html(const nlohmann::ordered_json& j, const std::string& nameB) {
 } // namespace
 
 int runCompare(const CompareOptions& o, int threads) {
-  const LoadedScene loaded = loadScene(o.scene, 2);
+  LoadedScene loaded = loadScene(o.scene, 2);
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
@@ -81,28 +108,53 @@ int runCompare(const CompareOptions& o, int threads) {
   // way now and then (fused multiply-adds), which moves a snapped vertex, and so an edge, by one
   // 1/256-pixel step; its float depth planes err by up to ~1e-5 in depth.
   const double edgeTol = embree ? 1e-3 : 1.0 / 256 + 1e-4;
-  const reference::MismatchCounts why =
-      reference::explainMismatches(window, scene.indices, a, b, edgeTol, embree ? 1e-6 : 1e-5);
+  // The lines alone (the mesh's indices set aside for it): where they cover a pixel, the lines decide it.
+  std::optional<raster::Framebuffer> lineCover;
+  if (!scene.linePoints.empty()) {
+    std::vector<std::uint32_t> meshIndices;
+    std::swap(meshIndices, loaded.scene.indices);
+    lineCover = shading::renderCpu(loaded.scene);
+    std::swap(meshIndices, loaded.scene.indices);
+  }
+  const std::vector<reference::PixelMismatch> mismatches = reference::classifyMismatches(
+      window, scene.indices, a, b, edgeTol, embree ? 1e-6 : 1e-5, lineCover ? &*lineCover : nullptr);
+  reference::MismatchCounts why;
+  for (const reference::PixelMismatch& p : mismatches)
+    ++(p.why == reference::Mismatch::Edge       ? why.edge
+       : p.why == reference::Mismatch::DepthTie ? why.depthTie
+       : p.why == reference::Mismatch::Line     ? why.line
+                                                : why.unexplained);
   const std::string nameB = embree ? "embree" : "gl";
+  auto share = [](std::size_t n, std::size_t of) {
+    return of ? static_cast<double>(n) / static_cast<double>(of) : 1.0;
+  };
 
+  // report.json: README, "nprt compare", defines every key.
   nlohmann::ordered_json j;
+  j["command"] = commandLine();
+  j["backends"] = {"cpu", nameB};
+  j["scene"] = sceneJson(o.scene, scene, path);
   j["width"] = m.width;
   j["height"] = m.height;
   j["pixels"] = m.pixels;
   j["covered_cpu"] = m.coveredA;
   j["covered_" + nameB] = m.coveredB;
-  j["coverage_mismatch"] = m.coverageMismatch;
   j["identical_pixels"] = m.identicalPixels;
-  j["identical_share"] = percent(m.identicalPixels, m.pixels);
+  j["identical_share"] = share(m.identicalPixels, m.pixels);
   j["within1_pixels"] = m.within1Pixels;
-  j["within1_share"] = percent(m.within1Pixels, m.pixels);
+  j["within1_share"] = share(m.within1Pixels, m.pixels);
   j["within2_pixels"] = m.within2Pixels;
   j["max_channel_diff"] = m.maxChannelDiff;
   j["psnr_db"] = std::isfinite(m.psnrDb) ? nlohmann::ordered_json(m.psnrDb) : nlohmann::ordered_json("inf");
+  // mismatch_pixels = coverage_mismatch + primid_mismatch = mismatch_at_edge + mismatch_depth_tie +
+  // mismatch_line + mismatch_unexplained.
+  j["mismatch_pixels"] = mismatches.size();
+  j["coverage_mismatch"] = m.coverageMismatch;
   j["primid_mismatch"] = m.primIdMismatch;
-  j["primid_agreement"] = percent(m.coveredA - m.primIdMismatch, m.coveredA);
+  j["primid_agreement"] = share(m.coveredA - m.primIdMismatch, m.coveredA);
   j["mismatch_at_edge"] = why.edge;
   j["mismatch_depth_tie"] = why.depthTie;
+  j["mismatch_line"] = why.line;
   j["mismatch_unexplained"] = why.unexplained;
   if (!embree) {
     j["depth_mismatch"] = m.depthMismatch;
@@ -119,6 +171,26 @@ int runCompare(const CompareOptions& o, int threads) {
   j["LP_NUM_THREADS"] = env("LP_NUM_THREADS");
   j["GALLIVM_PERF"] = env("GALLIVM_PERF");
   j["LP_PERF"] = env("LP_PERF");
+  const std::string summary = j.dump(); // stdout: the report without the pixel list
+  // Every mismatched pixel, in image coordinates (origin top left, as --debug-pixel takes them),
+  // at most kListed of them (mismatch_pixels counts them all).
+  constexpr std::size_t kListed = 10000;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < std::min(mismatches.size(), kListed); ++k) {
+    const reference::PixelMismatch& p = mismatches[k];
+    const raster::Rgba8 ca = a.colour(p.x, p.y), cb = b.colour(p.x, p.y);
+    nlohmann::ordered_json r;
+    r["x"] = p.x;
+    r["y"] = m.height - 1 - p.y;
+    r["cpu"] = {ca[0], ca[1], ca[2], ca[3]};
+    r[nameB] = {cb[0], cb[1], cb[2], cb[3]};
+    r["cpu_primitive"] = idJson(p.idA);
+    r[nameB + "_primitive"] = idJson(p.idB);
+    r["class"] = reference::mismatchName(p.why);
+    list.push_back(std::move(r));
+  }
+  j["mismatches_listed"] = list.size();
+  j["mismatches"] = std::move(list);
 
   const std::filesystem::path dir = o.out;
   writeImage(dir / "cpu.png", a);
@@ -126,8 +198,28 @@ int runCompare(const CompareOptions& o, int threads) {
   writeImage(dir / "diff.png", m.width, m.height, diff);
   writeText(dir / "report.json", j.dump(2) + "\n");
   writeText(dir / "report.html", html(j, nameB));
-  std::cout << j.dump() << '\n';
-  return 0;
+  std::cout << summary << '\n';
+
+  // One line on stderr, and the thresholds (exit 3: the comparison ran, and failed them).
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(4) << "nprt: compare: cpu vs " << nameB << ", " << m.width << "x" << m.height
+       << ": " << 100 * share(m.identicalPixels, m.pixels) << "% identical, " << 100 * share(m.within1Pixels, m.pixels)
+       << "% within 1; " << mismatches.size() << " pixels differ in primitive (" << why.edge << " at an edge, "
+       << why.depthTie << " depth ties, " << why.line << " line pixels, " << why.unexplained << " unexplained) -> "
+       << dir.string();
+  std::cerr << line.str() << '\n';
+  int status = 0;
+  if (o.failCoverage >= 0 && mismatches.size() > static_cast<std::size_t>(o.failCoverage)) {
+    std::cerr << "nprt: compare: " << mismatches.size() << " pixels differ in primitive, more than --fail-coverage "
+              << o.failCoverage << '\n';
+    status = 3;
+  }
+  if (o.failWithin1 >= 0 && share(m.within1Pixels, m.pixels) < o.failWithin1) {
+    std::cerr << "nprt: compare: within 1 on a share of " << share(m.within1Pixels, m.pixels)
+              << ", less than --fail-within1 " << o.failWithin1 << '\n';
+    status = 3;
+  }
+  return status;
 }
 
 } // namespace nprt::app

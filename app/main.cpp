@@ -5,6 +5,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "nprt/core/allocator.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
@@ -26,6 +27,16 @@
 #endif
 
 namespace {
+// An argument as a shell reads it back: as is when plain, else in single quotes.
+std::string shellQuoted(const std::string& a) {
+  const bool plain = !a.empty() && a.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                                                       "_./,:=+-@%") == std::string::npos;
+  if (plain) return a;
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 std::vector<std::string> longNames(const CLI::App& cmd) {
   std::vector<std::string> names;
   for (const CLI::Option* o : cmd.get_options())
@@ -70,6 +81,7 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  nprt::keepFreedHeap();
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
   app.require_subcommand(1);
@@ -90,6 +102,8 @@ int main(int argc, char** argv) {
                  "this machine's memory, or its cgroup's limit)");
 
   nprt::app::Commands commands;
+  for (int i = 0; i < argc; ++i)
+    nprt::app::commandLine().append(i ? " " : "").append(i ? shellQuoted(argv[i]) : "nprt");
   nprt::app::addCommands(app, commands);
 
   if (argc == 1) { // bare `nprt`: what it can do

@@ -1,6 +1,7 @@
 // Curvature estimator speed on a real mesh: vertices per second (normals included), median of 7
 // runs, on 1 and on all threads. Usage: nprt_bench_curvature [--mesh NAME_OR_FILE]
 
+#include "nprt/core/allocator.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/study/curvature_study.hpp"
@@ -18,6 +19,7 @@
 using namespace nprt::preprocess;
 
 int main(int argc, char** argv) {
+  nprt::keepFreedHeap();
   std::string name = "horse";
   for (int i = 1; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--mesh")) name = argv[i + 1];

@@ -26,8 +26,6 @@ Curvature meyer2003(MeshGeometry& g, NormalWeighting weighting) {
   Curvature c = unestimated(g, weighting);
   const VertexTriangles& vt = g.vertexTriangles();
   const Connectivity& conn = g.connectivity();
-  const std::vector<double>& cornerAngle = g.cornerAngles();
-  const std::vector<double>& mixedArea = g.cornerMixedAreas();
 
   parallel::forRange<std::size_t>(0, nv, 512, [&](const auto& range) {
     struct Neighbour {
@@ -47,13 +45,14 @@ Curvature meyer2003(MeshGeometry& g, NormalWeighting weighting) {
         const int ci = t[0] == i ? 0 : (t[1] == i ? 1 : 2);
         const Index j = t[(ci + 1) % 3], l = t[(ci + 2) % 3];
         const glm::dvec3 xj(positions[j]), xl(positions[l]);
-        const glm::dvec3 a = xj - xi, b = xl - xi, e = xl - xj;
-        const double twiceArea = glm::length(glm::cross(a, b));
-        if (!(twiceArea > 0)) continue;
-        const double cotJ = glm::dot(-a, e) / twiceArea, cotL = glm::dot(-b, -e) / twiceArea;
-        angleSum += cornerAngle[3 * f + ci];
-        area += mixedArea[3 * f + ci]; // Meyer et al., Fig. 4 (geometry.hpp)
-        const double triArea = 0.5 * twiceArea;
+        // The corner's angle, cotangents and mixed area (geometry.hpp's routine, computed here in
+        // the loop: storing them for every corner costs more than they do).
+        const Corner corner = preprocess::corner(xi, xj, xl);
+        if (!(corner.twiceArea > 0)) continue;
+        const double cotJ = corner.cotJ, cotL = corner.cotL;
+        angleSum += corner.angle;
+        area += corner.mixedArea;
+        const double triArea = 0.5 * corner.twiceArea;
         // The cotangent weights: edge ij is opposite corner l, edge il opposite corner j.
         K += cotL * (xi - xj) + cotJ * (xi - xl);
         for (auto [v, cot] : {std::pair{j, cotL}, std::pair{l, cotJ}}) {

@@ -22,81 +22,56 @@ VertexTriangles vertexTriangles(std::size_t vertexCount, const std::vector<Trian
 MeshGeometry::MeshGeometry(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles)
     : positions_(positions), triangles_(triangles) {}
 
-const std::vector<glm::dvec3>& MeshGeometry::faceCrosses() {
-  std::call_once(faceCrosses_.once, [&] {
-    faceCrosses_.value.resize(faceCount());
-    parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
-      for (std::size_t f = r.begin(); f != r.end(); ++f) faceCrosses_.value[f] = faceCross(positions_, triangles_[f]);
-    });
-  });
-  return faceCrosses_.value;
-}
-
+// Each quantity straight from the positions, in parallel: no intermediate array (at 6 M
+// triangles the crosses alone would hold 144 MB while an estimator runs).
 const std::vector<double>& MeshGeometry::faceAreas() {
   std::call_once(faceAreas_.once, [&] {
-    const std::vector<glm::dvec3>& x = faceCrosses();
     faceAreas_.value.resize(faceCount());
-    for (std::size_t f = 0; f < x.size(); ++f) faceAreas_.value[f] = 0.5 * glm::length(x[f]);
+    parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
+      for (std::size_t f = r.begin(); f != r.end(); ++f)
+        faceAreas_.value[f] = 0.5 * glm::length(faceCross(positions_, triangles_[f]));
+    });
   });
   return faceAreas_.value;
 }
 
 const std::vector<glm::dvec3>& MeshGeometry::faceNormals() {
   std::call_once(faceNormals_.once, [&] {
-    const std::vector<glm::dvec3>& x = faceCrosses();
     faceNormals_.value.resize(faceCount());
-    for (std::size_t f = 0; f < x.size(); ++f) {
-      const double len = glm::length(x[f]);
-      faceNormals_.value[f] = len > 0 ? x[f] / len : glm::dvec3(0);
-    }
+    parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
+      for (std::size_t f = r.begin(); f != r.end(); ++f) {
+        const glm::dvec3 x = faceCross(positions_, triangles_[f]);
+        const double len = glm::length(x);
+        faceNormals_.value[f] = len > 0 ? x / len : glm::dvec3(0);
+      }
+    });
   });
   return faceNormals_.value;
 }
 
-const std::vector<double>& MeshGeometry::cornerAngles() {
-  std::call_once(cornerAngles_.once, [&] {
-    cornerAngles_.value.resize(3 * faceCount());
-    parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
-      for (std::size_t f = r.begin(); f != r.end(); ++f)
-        for (int k = 0; k < 3; ++k) {
-          const Triangle& t = triangles_[f];
-          const glm::dvec3 x(positions_[t[k]]);
-          cornerAngles_.value[3 * f + k] =
-              angleBetween(glm::dvec3(positions_[t[(k + 1) % 3]]) - x, glm::dvec3(positions_[t[(k + 2) % 3]]) - x);
-        }
-    });
+// Corner k of face f at 3 f + k, by geometry.hpp's corner(); each quantity only when asked for
+// (Rusinkiewicz's weights need no angles: their atan2 and their memory would cost it a third).
+template <class Field> void MeshGeometry::fillCorners(std::vector<double>& out, bool angles, Field field) {
+  out.resize(3 * faceCount());
+  parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Triangle& t = triangles_[f];
+        out[3 * f + k] = field(corner(glm::dvec3(positions_[t[k]]), glm::dvec3(positions_[t[(k + 1) % 3]]),
+                                      glm::dvec3(positions_[t[(k + 2) % 3]]), angles));
+      }
   });
+}
+
+const std::vector<double>& MeshGeometry::cornerAngles() {
+  std::call_once(cornerAngles_.once,
+                 [&] { fillCorners(cornerAngles_.value, true, [](const Corner& c) { return c.angle; }); });
   return cornerAngles_.value;
 }
 
 const std::vector<double>& MeshGeometry::cornerMixedAreas() {
-  std::call_once(cornerMixedAreas_.once, [&] {
-    cornerMixedAreas_.value.resize(3 * faceCount());
-    parallel::forRange<std::size_t>(0, faceCount(), 4096, [&](const auto& r) {
-      for (std::size_t f = r.begin(); f != r.end(); ++f)
-        for (int k = 0; k < 3; ++k) {
-          // Corner i, its neighbours j = k + 1 and l = k + 2; the cotangents of the three corners
-          // from the corner's own cross product (Meyer et al. 2003, Fig. 4).
-          const Triangle& t = triangles_[f];
-          const glm::dvec3 xi(positions_[t[k]]), xj(positions_[t[(k + 1) % 3]]), xl(positions_[t[(k + 2) % 3]]);
-          const glm::dvec3 a = xj - xi, b = xl - xi, e = xl - xj;
-          const double twiceArea = glm::length(glm::cross(a, b));
-          double area = 0;
-          if (twiceArea > 0) {
-            const double cotI = glm::dot(a, b) / twiceArea, cotJ = glm::dot(-a, e) / twiceArea,
-                         cotL = glm::dot(-b, -e) / twiceArea;
-            const double triArea = 0.5 * twiceArea;
-            if (cotI < 0)
-              area = triArea / 2;
-            else if (cotJ < 0 || cotL < 0)
-              area = triArea / 4;
-            else
-              area = (glm::dot(a, a) * cotL + glm::dot(b, b) * cotJ) / 8;
-          }
-          cornerMixedAreas_.value[3 * f + k] = area;
-        }
-    });
-  });
+  std::call_once(cornerMixedAreas_.once,
+                 [&] { fillCorners(cornerMixedAreas_.value, false, [](const Corner& c) { return c.mixedArea; }); });
   return cornerMixedAreas_.value;
 }
 

@@ -120,8 +120,8 @@ MeshSidecar readSidecar(const fs::path& mesh) {
     file.clear();
     const std::vector<fs::path> dirs = modelDirs();
     const fs::path folder = fs::weakly_canonical(fs::absolute(mesh, ec).parent_path(), ec);
-    const bool inModelPath = std::any_of(dirs.begin(), dirs.end(),
-                                         [&](const fs::path& d) { return fs::weakly_canonical(d, ec) == folder; });
+    const bool inModelPath =
+        std::any_of(dirs.begin(), dirs.end(), [&](const fs::path& d) { return fs::weakly_canonical(d, ec) == folder; });
     for (const fs::path& d : inModelPath ? dirs : std::vector<fs::path>{})
       if (fs::is_regular_file(d / (mesh.stem().string() + ".nprt"), ec)) {
         file = d / (mesh.stem().string() + ".nprt");

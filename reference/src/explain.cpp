@@ -67,19 +67,41 @@ Mismatch explainPixel(const std::vector<glm::vec3>& window, const std::vector<st
   return Mismatch::Unexplained;
 }
 
-MismatchCounts explainMismatches(const std::vector<glm::vec3>& window, const std::vector<std::uint32_t>& indices,
-                                 const raster::Framebuffer& a, const raster::Framebuffer& b, double edgeTol,
-                                 double depthTol) {
-  MismatchCounts m;
+const char* mismatchName(Mismatch m) {
+  switch (m) {
+  case Mismatch::Edge: return "edge";
+  case Mismatch::DepthTie: return "depth-tie";
+  case Mismatch::Line: return "line";
+  case Mismatch::Unexplained: break;
+  }
+  return "unexplained";
+}
+
+std::vector<PixelMismatch> classifyMismatches(const std::vector<glm::vec3>& window,
+                                              const std::vector<std::uint32_t>& indices, const raster::Framebuffer& a,
+                                              const raster::Framebuffer& b, double edgeTol, double depthTol,
+                                              const raster::Framebuffer* lines) {
+  std::vector<PixelMismatch> out;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
       const std::uint32_t ia = a.primitiveId(x, y), ib = b.primitiveId(x, y);
       if (ia == ib) continue;
-      switch (explainPixel(window, indices, x, y, ia, ib, edgeTol, depthTol)) {
-      case Mismatch::Edge: ++m.edge; break;
-      case Mismatch::DepthTie: ++m.depthTie; break;
-      case Mismatch::Unexplained: ++m.unexplained; break;
-      }
+      const bool line = lines && lines->primitiveId(x, y) != raster::kNoPrimitive;
+      out.push_back(
+          {x, y, ia, ib, line ? Mismatch::Line : explainPixel(window, indices, x, y, ia, ib, edgeTol, depthTol)});
+    }
+  return out;
+}
+
+MismatchCounts explainMismatches(const std::vector<glm::vec3>& window, const std::vector<std::uint32_t>& indices,
+                                 const raster::Framebuffer& a, const raster::Framebuffer& b, double edgeTol,
+                                 double depthTol) {
+  MismatchCounts m;
+  for (const PixelMismatch& p : classifyMismatches(window, indices, a, b, edgeTol, depthTol)) switch (p.why) {
+    case Mismatch::Edge: ++m.edge; break;
+    case Mismatch::DepthTie: ++m.depthTie; break;
+    case Mismatch::Line: ++m.line; break;
+    case Mismatch::Unexplained: ++m.unexplained; break;
     }
   return m;
 }

@@ -4,6 +4,9 @@
 //   (float snapping, or a ray's float intersection test, may then fall either way);
 // - DepthTie: both triangles cover the centre and their depths there differ by less than
 //   `depthTolerance` (in window depth; the depth test may then fall either way);
+// - Line: a feature line covers the pixel (in a render of the lines alone): a wide line's
+//   parallelogram (GL 4.6 §14.5) against the mesh pushed back by polygon offset decides it, not a
+//   triangle's edge or depth;
 // - Unexplained otherwise.
 
 #include "nprt/raster/framebuffer.hpp"
@@ -14,10 +17,20 @@
 
 namespace nprt::reference {
 
-enum class Mismatch { Edge, DepthTie, Unexplained };
+enum class Mismatch { Edge, DepthTie, Line, Unexplained };
+/// "edge", "depth-tie", "line", "unexplained": report.json's names.
+const char* mismatchName(Mismatch m);
 
 struct MismatchCounts {
-  std::size_t edge = 0, depthTie = 0, unexplained = 0;
+  std::size_t edge = 0, depthTie = 0, line = 0, unexplained = 0;
+  std::size_t total() const { return edge + depthTie + line + unexplained; }
+};
+
+/// One pixel where the two primitive ids differ (coverage included), in GL's window coordinates.
+struct PixelMismatch {
+  int x, y;
+  std::uint32_t idA, idB;
+  Mismatch why;
 };
 
 /// `window`: the vertices in window space (x, y in pixels, z window depth), as the rasterizer sees
@@ -25,7 +38,14 @@ struct MismatchCounts {
 Mismatch explainPixel(const std::vector<glm::vec3>& window, const std::vector<std::uint32_t>& indices, int x, int y,
                       std::uint32_t idA, std::uint32_t idB, double edgeTolerancePx, double depthTolerance);
 
-/// Classifies every pixel where a and b differ in primitive id (coverage included).
+/// Every pixel where a and b differ in primitive id (coverage included), classified, bottom row first.
+/// `lines` (optional): the scene's lines rendered alone (any primitive id there is a line pixel).
+std::vector<PixelMismatch> classifyMismatches(const std::vector<glm::vec3>& window,
+                                              const std::vector<std::uint32_t>& indices, const raster::Framebuffer& a,
+                                              const raster::Framebuffer& b, double edgeTolerancePx,
+                                              double depthTolerance, const raster::Framebuffer* lines = nullptr);
+
+/// Their counts by class.
 MismatchCounts explainMismatches(const std::vector<glm::vec3>& window, const std::vector<std::uint32_t>& indices,
                                  const raster::Framebuffer& a, const raster::Framebuffer& b, double edgeTolerancePx,
                                  double depthTolerance);

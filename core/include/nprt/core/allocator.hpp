@@ -1,0 +1,20 @@
+#pragma once
+// The heap kept instead of handed back: on the VMs this runs on a fresh page costs a hypervisor
+// page fault, more than the work done on it (the raster's DrawBuffers keep their memory between
+// calls for the same reason). glibc returns the top of the heap to the system as soon as more
+// than its trim threshold lies free there; a process that estimates curvature or renders again
+// and again (the viewer, the curvature study's timings) then faults in the same pages on every
+// call: Rusinkiewicz's estimator on the horse ran at 28 ms once warm, 82 ms when each call's
+// arrays came back fresh. keepFreedHeap() pads each growth of the heap by 64 MiB and trims only
+// above 256 MiB: untouched padding costs no resident memory, and the peak is unchanged.
+
+#include <malloc.h>
+
+namespace nprt {
+
+inline void keepFreedHeap() {
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+
+} // namespace nprt
