@@ -36,7 +36,8 @@ std::filesystem::path resolveMesh(const std::string& pathOrName);
 
 /// What a mesh file does not say about itself, from its sidecar NAME.nprt: beside the mesh (same
 /// name, extension .nprt), else, for a mesh in a folder of NPRT_MODEL_PATH, in another of its
-/// folders (the shared meshes are read-only: the repository's data/models holds theirs). One `key = value` per line, `#` comments:
+/// folders (the shared meshes are read-only: the repository's data/models holds theirs).
+/// One `key = value` per line, `#` comments:
 ///   up = x | y | z     the model's up axis (`--up` overrides it)
 /// No sidecar: every field empty. A malformed one: nprt::FileError naming its line.
 struct MeshSidecar {
