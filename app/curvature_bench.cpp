@@ -9,6 +9,7 @@
 #include "image_io.hpp"
 #include "system_info.hpp"
 
+#include "nprt/core/allocator.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/study/curvature_study.hpp"
@@ -67,6 +68,7 @@ void writeHorseMontage(const std::filesystem::path& path, const std::vector<stud
 } // namespace
 
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
+  nprt::keepFreedHeap(); // the study times repeated estimates: their arrays reused, not faulted in afresh
   const auto start = std::chrono::steady_clock::now();
   const std::vector<study::Row> rows =
       study::run(o.quick, threads, [&](std::size_t done, std::size_t total, const std::string& what) {

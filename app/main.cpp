@@ -5,7 +5,6 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "nprt/core/allocator.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
@@ -81,7 +80,6 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  nprt::keepFreedHeap();
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
   app.require_subcommand(1);

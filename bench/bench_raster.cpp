@@ -12,7 +12,6 @@
 // Frame times are medians of --frames frames after a warm-up; GL frames end with glFinish.
 // Markdown on stdout; --json FILE keeps every number (scripts/plot_bench.py draws the curves).
 
-#include "nprt/core/allocator.hpp"
 #include "nprt/preprocess/connectivity.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
@@ -233,7 +232,6 @@ void cpuFrame(shading::Scene& scene, raster::Framebuffer& fb, const Pass& p, ras
 } // namespace
 
 int main(int argc, char** argv) {
-  nprt::keepFreedHeap();
   CLI::App app{"nprt_bench_raster: the CPU rasterizer's frame time beside llvmpipe's, in the same run"};
   std::string meshName = "horse", jsonPath, size = "1920x1080", passList;
   int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency());

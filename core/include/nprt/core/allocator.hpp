@@ -6,13 +6,17 @@
 // and again (the viewer, the curvature study's timings) then faults in the same pages on every
 // call: Rusinkiewicz's estimator on the horse ran at 28 ms once warm, 82 ms when each call's
 // arrays came back fresh. keepFreedHeap() pads each growth of the heap by 64 MiB and trims only
-// above 256 MiB: untouched padding costs no resident memory, and the peak is unchanged.
+// above 256 MiB: untouched padding costs no resident memory.
 
 #include <malloc.h>
 
 namespace nprt {
 
 inline void keepFreedHeap() {
+  // Setting any of these turns glibc's dynamic mmap threshold off, so it is set here to what that
+  // scheme reaches once warm (32 MiB, DEFAULT_MMAP_THRESHOLD_MAX): blocks below it come from the
+  // heap and are reused, larger ones are mapped and returned as before.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TOP_PAD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }

@@ -160,9 +160,9 @@ template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex
 /// lp_setup_line.c does for non-smooth, non-multisampled lines (GL 4.6 §14.5): a parallelogram
 /// that extends round(width) pixels in the minor direction, whose ends are moved by half a pixel
 /// along the major axis so that the diamond-exit rule decides whether each end pixel is drawn.
-template <int N> bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
-                                const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
-                                SetupTriangle<N>& out) {
+template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
+                                                  const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
+                                                  SetupTriangle<N>& out) {
   const ClipVertex<N>* v[2] = {&a, &b};
   float xw[2], yw[2], zw[2], invW[2];
   for (int i = 0; i < 2; ++i) {
