@@ -25,7 +25,7 @@ nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.
 target_link_libraries(test_raster PRIVATE nprt::raster nprt::preprocess) # preprocess: SplitMix64
 
 nprt_test(test_gl gl test_gl.cpp)
-target_link_libraries(test_gl PRIVATE nprt::reference)
+target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
 nprt_test(test_shading shading test_shading.cpp)

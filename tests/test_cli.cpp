@@ -262,35 +262,3 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
     CHECK(runNprt(base + c.args).status == 0);
   }
 }
-
-TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and classed, thresholds exit 3", "[cli]") {
-  // The horse with lines from behind: two pixels where the lines and llvmpipe's polygon offset
-  // disagree (line pixels), none elsewhere.
-  const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-thresholds";
-  const std::string scene =
-      "compare --mesh horse --style three-tone --width 1024 --height 768 --view 225,0 --out " + dir;
-  const Run r = runNprt(scene + " --fail-coverage 0", true);
-  CHECK(r.out.find("nprt: compare: cpu vs gl, 1024x768: ") != std::string::npos);
-  std::ifstream f(dir + "/report.json");
-  const nlohmann::json j = nlohmann::json::parse(f);
-  const std::size_t n = j["mismatch_pixels"];
-  // Mesa 22.3.6's llvmpipe gives 2; the exit status is checked against whatever the count is.
-  CHECK(r.status == (n > 0 ? 3 : 0));
-  CHECK((r.out.find("more than --fail-coverage 0") != std::string::npos) == (n > 0));
-  CHECK(n == j["coverage_mismatch"].get<std::size_t>() + j["primid_mismatch"].get<std::size_t>());
-  CHECK(n == j["mismatch_at_edge"].get<std::size_t>() + j["mismatch_depth_tie"].get<std::size_t>() +
-                 j["mismatch_line"].get<std::size_t>() + j["mismatch_unexplained"].get<std::size_t>());
-  CHECK(j["mismatches"].size() == n);
-  CHECK(j["identical_share"].is_number());
-  CHECK(j["command"].get<std::string>().find("nprt compare --mesh horse") == 0);
-  CHECK(j["scene"]["up"] == "z"); // the horse's sidecar
-  for (const auto& m : j["mismatches"]) {
-    CHECK(m["x"].get<int>() >= 0);
-    CHECK(m["y"].get<int>() < 768);
-    CHECK(m["cpu"].size() == 4);
-    CHECK(m["gl"].size() == 4);
-    CHECK((m["class"] == "edge" || m["class"] == "depth-tie" || m["class"] == "line" || m["class"] == "unexplained"));
-  }
-  CHECK(runNprt(scene + " --fail-coverage " + std::to_string(n)).status == 0);
-  CHECK(runNprt(scene + " --fail-within1 1").status == (j["within1_share"].get<double>() < 1 ? 3 : 0));
-}

@@ -11,7 +11,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
 
 using namespace nprt;
 using namespace nprt::test;
@@ -23,6 +30,23 @@ reference::GlContext& gl() {
   (void)env;
   static reference::GlContext context;
   return context;
+}
+
+// Runs the nprt executable; stderr merged into the output when `mergeErr`.
+struct Run {
+  int status;
+  std::string out;
+};
+Run runNprt(const std::string& args, bool mergeErr = false) {
+  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + (mergeErr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
 struct Result {
@@ -124,4 +148,38 @@ TEST_CASE("GL: the report's styles, with and without lines, on the horse and the
           CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
         }
       }
+}
+
+TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and classed, thresholds exit 3",
+          "[gl][cli]") {
+  // Here, not in test_cli: it needs OpenGL, whose driver leaks are not ours (.ci/run runs the
+  // gl label without LeakSanitizer). The horse with lines from behind: two pixels where the lines and llvmpipe's
+  // polygon offset disagree (line pixels), none elsewhere.
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-thresholds";
+  const std::string scene =
+      "compare --mesh horse --style three-tone --width 1024 --height 768 --view 225,0 --out " + dir;
+  const Run r = runNprt(scene + " --fail-coverage 0", true);
+  CHECK(r.out.find("nprt: compare: cpu vs gl, 1024x768: ") != std::string::npos);
+  std::ifstream f(dir + "/report.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const std::size_t n = j["mismatch_pixels"];
+  // Mesa 22.3.6's llvmpipe gives 2; the exit status is checked against whatever the count is.
+  CHECK(r.status == (n > 0 ? 3 : 0));
+  CHECK((r.out.find("more than --fail-coverage 0") != std::string::npos) == (n > 0));
+  CHECK(n == j["coverage_mismatch"].get<std::size_t>() + j["primid_mismatch"].get<std::size_t>());
+  CHECK(n == j["mismatch_at_edge"].get<std::size_t>() + j["mismatch_depth_tie"].get<std::size_t>() +
+                 j["mismatch_line"].get<std::size_t>() + j["mismatch_unexplained"].get<std::size_t>());
+  CHECK(j["mismatches"].size() == n);
+  CHECK(j["identical_share"].is_number());
+  CHECK(j["command"].get<std::string>().find("nprt compare --mesh horse") == 0);
+  CHECK(j["scene"]["up"] == "z"); // the horse's sidecar
+  for (const auto& m : j["mismatches"]) {
+    CHECK(m["x"].get<int>() >= 0);
+    CHECK(m["y"].get<int>() < 768);
+    CHECK(m["cpu"].size() == 4);
+    CHECK(m["gl"].size() == 4);
+    CHECK((m["class"] == "edge" || m["class"] == "depth-tie" || m["class"] == "line" || m["class"] == "unexplained"));
+  }
+  CHECK(runNprt(scene + " --fail-coverage " + std::to_string(n)).status == 0);
+  CHECK(runNprt(scene + " --fail-within1 1").status == (j["within1_share"].get<double>() < 1 ? 3 : 0));
 }
