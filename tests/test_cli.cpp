@@ -2,6 +2,8 @@
 
 #include "test_support.hpp"
 
+#include "run_nprt.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -13,24 +15,8 @@
 #include <iterator>
 #include <sys/wait.h>
 
-namespace {
-struct Run {
-  int status;
-  std::string out;
-};
-// Runs nprt with arguments; stderr goes to stdout when `mergeErr`.
-Run runNprt(const std::string& args, bool mergeErr = false) {
-  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + (mergeErr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-} // namespace
+using nprt::test::Run;
+using nprt::test::runNprt;
 
 TEST_CASE("nprt info --json prints one object with every key, on every shared mesh", "[cli]") {
   for (const std::string& name : nprt::test::sharedMeshNames()) {

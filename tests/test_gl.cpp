@@ -9,6 +9,8 @@
 #include "nprt/reference/gl_renderer.hpp"
 #include "scene_support.hpp"
 
+#include "run_nprt.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
@@ -30,23 +32,6 @@ reference::GlContext& gl() {
   (void)env;
   static reference::GlContext context;
   return context;
-}
-
-// Runs the nprt executable; stderr merged into the output when `mergeErr`.
-struct Run {
-  int status;
-  std::string out;
-};
-Run runNprt(const std::string& args, bool mergeErr = false) {
-  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + (mergeErr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
 struct Result {
