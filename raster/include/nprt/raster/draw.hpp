@@ -109,42 +109,185 @@ inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, b
   }
 }
 
-/// The pixel trace (trace.hpp): only its pixel, every primitive in submission order.
-template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state, const Shader& shader,
-                                        Topology topology, std::span<const std::uint32_t> indices, bool arrays,
-                                        const DrawBuffers<Shader::kVaryings>& buf, std::size_t chunkCount,
-                                        const Viewport& vp) {
-  PixelTrace& tr = *state.trace;
-  const std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
-  const std::size_t first = tr.fragments.size();
-  const Tile pixel{tr.x, tr.y, tr.x + 1, tr.y + 1};
-  if (tr.x >= 0 && tr.y >= 0 && tr.x < vp.width && tr.y < vp.height)
-    for (std::size_t ch = 0; ch < chunkCount; ++ch)
-      for (const auto& s : buf.chunks[ch].setups)
-        if (s.minX <= tr.x && tr.x <= s.maxX && s.minY <= tr.y && tr.y <= s.maxY)
-          rasterizeTriangle<Shader, true>(s, pixel, state, shader, fb, &tr);
-  for (std::size_t k = first; k < tr.fragments.size(); ++k) { // the primitive's own vertices
-    TracedFragment& f = tr.fragments[k];
-    f.line = topology == Topology::Lines;
-    f.vertexCount = static_cast<int>(perPrim);
-    const std::size_t t = f.primitiveId - state.primitiveIdBase;
-    for (std::size_t v = 0; v < perPrim; ++v) {
-      const auto i = static_cast<std::uint32_t>(arrays ? perPrim * t + v : indices[perPrim * t + v]);
-      f.vertex[v] = i;
-      if (arrays) { // not kept by the draw: shaded again, the same pure function of the vertex id
-        ClipVertex<Shader::kVaryings> cv;
-        shader.vertex(i, cv.position, cv.varying.data());
-        f.clip[v] = cv.position;
-      } else {
-        f.clip[v] = buf.verts[i].position;
-      }
-      const WindowVertex w = toWindow(f.clip[v], vp);
-      f.window[v] = {w.x, w.y, w.z};
-      f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
+/// What the stages of one draw call share: its arguments and what follows from them.
+template <class Shader> struct DrawCall {
+  static constexpr int N = Shader::kVaryings;
+  using Vertex = ClipVertex<N>;
+  Framebuffer& fb;
+  const DrawState& state;
+  const Shader& shader;
+  Topology topology;
+  std::uint32_t vertexCount;
+  std::span<const std::uint32_t> indices;
+  bool arrays;
+  Viewport vp{0, 0, fb.width(), fb.height()};
+  ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
+  bool d32f = fb.depthFormat() == DepthFormat::D32F;
+  std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
+  int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
+  std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
+  std::size_t primCount = (arrays ? vertexCount : indices.size()) / perPrim;
+  std::size_t chunkCount = (primCount + kChunkPrimitives - 1) / kChunkPrimitives;
+
+  /// Stage 1 for vertices [first, last): shaded, outcodes, and those inside every clip plane
+  /// projected, once.
+  void shadeVertices(std::uint32_t first, std::uint32_t last, Vertex* v, ProjectedVertex* p, std::uint32_t* o) const {
+    for (std::uint32_t i = first; i != last; ++i) {
+      Vertex& x = v[i - first];
+      shader.vertex(i, x.position, x.varying.data());
+      o[i - first] = planes.outcode(x.position);
+      if (!o[i - first]) p[i - first] = project(x.position, vp);
     }
   }
-  ++tr.draws;
-}
+
+  /// Stage 2 for chunk ch into buf.chunks[slot]: primitive assembly, culling by outcodes, clipping
+  /// (clip.hpp), setup (setup.hpp, setup_line.hpp), and, with `binning`, the tiles each touches.
+  void setUpChunk(DrawBuffers<N>& buf, std::size_t ch, std::size_t slot, bool binning) const {
+    auto& out = buf.chunks[slot].setups;
+    auto& bins = buf.chunks[slot].bins;
+    out.clear();
+    if (bins.size() < tileCount) bins.resize(tileCount);
+    for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
+    const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
+    // This chunk's vertices: the draw's (indexed), or its own, shaded here (arrays); vertex i is
+    // at [i - base].
+    const Vertex* cv = buf.verts.data();
+    const ProjectedVertex* cp = buf.projected.data();
+    const std::uint32_t* co = buf.outcodes.data();
+    std::uint32_t base = 0;
+    if (arrays) {
+      ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
+      base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
+      const auto last = static_cast<std::uint32_t>(end * perPrim);
+      local.verts.resize(last - base), local.projected.resize(last - base), local.outcodes.resize(last - base);
+      shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
+      cv = local.verts.data(), cp = local.projected.data(), co = local.outcodes.data();
+    }
+    // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
+    auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
+    auto emit = [&](bool accepted) {
+      if (!accepted) {
+        out.pop_back();
+        return;
+      }
+      const SetupTriangle<N>& s = out.back();
+      if (binning)
+        for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
+          for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
+            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
+    };
+    for (std::size_t t = ch * kChunkPrimitives; t < end; ++t) {
+      std::uint32_t sequential[3];
+      const std::uint32_t* idx = sequential;
+      if (arrays) {
+        for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
+      } else {
+        idx = &indices[perPrim * t];
+        if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
+          for (std::size_t k = 0; k < perPrim; ++k)
+            if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
+              __builtin_prefetch(&cv[i]);
+              __builtin_prefetch(&cp[i]);
+            }
+      }
+      // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws).
+      bool valid = true;
+      std::uint32_t all = ~0u, any = 0;
+      for (std::size_t k = 0; k < perPrim; ++k) {
+        valid = valid && (arrays || idx[k] < vertexCount);
+        if (!valid) break;
+        all &= co[idx[k]];
+        any |= co[idx[k]];
+      }
+      if (!valid || all) continue; // out of range, or all vertices outside one plane
+      const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
+      if (topology == Topology::Lines) {
+        Vertex a = cv[idx[0]], b = cv[idx[1]];
+        if (any && !clipLine(a, b, any, planes)) continue;
+        emit(setupLine(a, b, vp, state, d32f, primId, next()));
+      } else if (!any) {
+        emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], cv[idx[0]], cv[idx[1]], cv[idx[2]], vp, state, d32f,
+                           primId, next()));
+      } else {
+        const ClipPolygon<N> poly = clipTriangle(cv[idx[0]], cv[idx[1]], cv[idx[2]], any, planes);
+        for (int k = 1; k + 1 < poly.count; ++k)
+          emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+      }
+    }
+  }
+
+  /// Stage 3 for tile b: its primitives of the batch's chunks in submission order, cleared first
+  /// when the draw clears (in the first batch), through the visibility buffer where the shader
+  /// allows it, else fragment by fragment.
+  void rasterizeTile(const DrawBuffers<N>& buf, std::size_t b, std::size_t batchCount, bool clear) const {
+    const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
+    const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
+                    std::min((ty + 1) * kTileSize, vp.height)};
+    DrawStats* stats = state.stats;
+    auto& prims = tilePrimitives<N>();
+    prims.clear();
+    for (std::size_t slot = 0; slot < batchCount; ++slot) {
+      const auto& chunk = buf.chunks[slot];
+      for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
+    }
+    if (clear) {
+      const auto c0 = stats ? nowNs() : 0;
+      clearTile(fb, tile, *state.clear, prims.empty());
+      if (stats) stats->clearNs += nowNs() - c0;
+    }
+    if constexpr (shadesVisibleOnly<Shader>()) {
+      if (!state.blend && topology == Topology::Triangles) {
+        TileCounts counts;
+        counts.timed = stats != nullptr;
+        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
+        if (stats) {
+          stats->fragments += counts.fragments;
+          stats->depthPassed += counts.depthPassed;
+          stats->shaded += counts.shaded;
+          stats->coverageNs += counts.coverageNs;
+          stats->shadingNs += counts.shadingNs;
+        }
+        return;
+      }
+    }
+    const auto r0 = stats ? nowNs() : 0;
+    for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
+    if (stats) stats->coverageNs += nowNs() - r0;
+  }
+
+  /// The pixel trace (trace.hpp): only its pixel, every primitive of the chunks in submission order.
+  void tracePixel(const DrawBuffers<N>& buf, std::size_t batchCount) const {
+    PixelTrace& tr = *state.trace;
+    const std::size_t first = tr.fragments.size();
+    const Tile pixel{tr.x, tr.y, tr.x + 1, tr.y + 1};
+    if (tr.x >= 0 && tr.y >= 0 && tr.x < vp.width && tr.y < vp.height)
+      for (std::size_t ch = 0; ch < batchCount; ++ch)
+        for (const auto& s : buf.chunks[ch].setups)
+          if (s.minX <= tr.x && tr.x <= s.maxX && s.minY <= tr.y && tr.y <= s.maxY)
+            rasterizeTriangle<Shader, true>(s, pixel, state, shader, fb, &tr);
+    for (std::size_t k = first; k < tr.fragments.size(); ++k) { // the primitive's own vertices
+      TracedFragment& f = tr.fragments[k];
+      f.line = topology == Topology::Lines;
+      f.vertexCount = static_cast<int>(perPrim);
+      const std::size_t t = f.primitiveId - state.primitiveIdBase;
+      for (std::size_t v = 0; v < perPrim; ++v) {
+        const auto i = static_cast<std::uint32_t>(arrays ? perPrim * t + v : indices[perPrim * t + v]);
+        f.vertex[v] = i;
+        if (arrays) { // not kept by the draw: shaded again, the same pure function of the vertex id
+          ClipVertex<N> cv;
+          shader.vertex(i, cv.position, cv.varying.data());
+          f.clip[v] = cv.position;
+        } else {
+          f.clip[v] = buf.verts[i].position;
+        }
+        const WindowVertex w = toWindow(f.clip[v], vp);
+        f.window[v] = {w.x, w.y, w.z};
+        f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
+      }
+    }
+    ++tr.draws;
+  }
+};
 
 } // namespace detail
 
@@ -154,13 +297,8 @@ template <class Shader> void tracePixel(Framebuffer& fb, const DrawState& state,
 template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const Shader& shader, Topology topology,
                                   std::uint32_t vertexCount, std::span<const std::uint32_t> indices,
                                   bool arrays = false) {
-  constexpr int N = Shader::kVaryings;
-  using Vertex = ClipVertex<N>;
   using Clock = std::chrono::steady_clock;
-  const Viewport vp{0, 0, fb.width(), fb.height()};
-  const ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
-  const bool d32f = fb.depthFormat() == DepthFormat::D32F;
-  const std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
+  const detail::DrawCall<Shader> call{fb, state, shader, topology, vertexCount, indices, arrays};
   DrawStats* stats = state.stats;
   auto lap = [stats, t = Clock::now()](double DrawStats::*field) mutable {
     if (!stats) return;
@@ -168,180 +306,54 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
     stats->*field += std::chrono::duration<double, std::milli>(now - t).count();
     t = now;
   };
-
-  DrawBuffers<N>& buf = DrawBuffers<N>::forThisThread();
-  auto& verts = buf.verts;
-  auto& projected = buf.projected;
-  auto& outcodes = buf.outcodes;
-  // The vertex stage for vertices [first, last): shaded, outcodes, and those inside every clip
-  // plane projected, once.
-  auto shadeVertices = [&](std::uint32_t first, std::uint32_t last, Vertex* v, ProjectedVertex* p, std::uint32_t* o) {
-    for (std::uint32_t i = first; i != last; ++i) {
-      Vertex& x = v[i - first];
-      shader.vertex(i, x.position, x.varying.data());
-      o[i - first] = planes.outcode(x.position);
-      if (!o[i - first]) p[i - first] = project(x.position, vp);
-    }
-  };
+  DrawBuffers<Shader::kVaryings>& buf = DrawBuffers<Shader::kVaryings>::forThisThread();
 
   // 1. Vertex stage, every vertex once, for indexed draws (a vertex is shared by several
   // primitives). A drawArrays call shades each chunk's vertices in the task that sets up the
   // chunk (stage 2) instead: the same values, no array of the whole draw's vertices (for the
   // pencil style's per-corner vertices, 276 bytes a triangle), and still in cache when used.
   if (!arrays) {
-    verts.resize(vertexCount);
-    projected.resize(vertexCount);
-    outcodes.resize(vertexCount);
+    buf.verts.resize(vertexCount);
+    buf.projected.resize(vertexCount);
+    buf.outcodes.resize(vertexCount);
     parallel::forRange<std::uint32_t>(0, vertexCount, 1024, [&](const auto& r) {
-      shadeVertices(r.begin(), r.end(), verts.data() + r.begin(), projected.data() + r.begin(),
-                    outcodes.data() + r.begin());
+      call.shadeVertices(r.begin(), r.end(), buf.verts.data() + r.begin(), buf.projected.data() + r.begin(),
+                         buf.outcodes.data() + r.begin());
     });
   }
   lap(&DrawStats::vertexMs);
 
-  // 2. Primitive stage and binning, in chunks whose outputs keep submission order.
-  const int tilesX = (vp.width + kTileSize - 1) / kTileSize, tilesY = (vp.height + kTileSize - 1) / kTileSize;
-  const std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
-  const std::size_t primCount = (arrays ? vertexCount : indices.size()) / perPrim;
-  const std::size_t chunkCount = (primCount + kChunkPrimitives - 1) / kChunkPrimitives;
-  // Batches of chunks, each set up, binned and rasterized before the next: the memory of setups
-  // and bins is bounded by a batch, not by the draw (llvmpipe flushes its scene when its bins
-  // fill, lp_scene.c, for the same reason). Tiles draw batch after batch, so each pixel still sees
-  // the primitives in submission order. A traced draw is one batch (a pixel's whole history).
+  // 2. and 3. in batches of chunks, each set up, binned and rasterized before the next: the memory
+  // of setups and bins is bounded by a batch, not by the draw (llvmpipe flushes its scene when its
+  // bins fill, lp_scene.c, for the same reason). Tiles draw batch after batch, so each pixel still
+  // sees the primitives in submission order. A traced draw is one batch (a pixel's whole history).
+  const std::size_t chunkCount = call.chunkCount;
   const std::size_t batchChunks =
       state.trace ? std::max<std::size_t>(chunkCount, 1) : std::max<std::size_t>(state.batchChunks, 1);
   if (buf.chunks.size() < std::min(chunkCount, batchChunks)) buf.chunks.resize(std::min(chunkCount, batchChunks));
-  const bool binning = !state.trace;
   if (stats) {
     ++stats->draws;
     stats->vertices += vertexCount;
-    stats->primitives += primCount;
+    stats->primitives += call.primCount;
   }
   for (std::size_t firstChunk = 0; firstChunk < chunkCount || firstChunk == 0; firstChunk += batchChunks) {
     const std::size_t batchCount = std::min(batchChunks, chunkCount - firstChunk);
-    parallel::forEach(std::size_t{0}, batchCount, [&](std::size_t slot) {
-      const std::size_t ch = firstChunk + slot;
-      auto& out = buf.chunks[slot].setups;
-      auto& bins = buf.chunks[slot].bins;
-      out.clear();
-      if (bins.size() < tileCount) bins.resize(tileCount);
-      for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
-      const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
-      // This chunk's vertices: the draw's (indexed), or its own, shaded here (arrays); vertex i is
-      // at [i - base].
-      const Vertex* cv = verts.data();
-      const ProjectedVertex* cp = projected.data();
-      const std::uint32_t* co = outcodes.data();
-      std::uint32_t base = 0;
-      if (arrays) {
-        ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
-        base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
-        const auto last = static_cast<std::uint32_t>(end * perPrim);
-        local.verts.resize(last - base), local.projected.resize(last - base), local.outcodes.resize(last - base);
-        shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
-        cv = local.verts.data(), cp = local.projected.data(), co = local.outcodes.data();
-      }
-      // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
-      auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
-      auto emit = [&](bool accepted) {
-        if (!accepted) {
-          out.pop_back();
-          return;
-        }
-        const SetupTriangle<N>& s = out.back();
-        if (binning)
-          for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
-            for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
-              bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
-      };
-      for (std::size_t t = ch * kChunkPrimitives; t < end; ++t) {
-        std::uint32_t sequential[3];
-        const std::uint32_t* idx = sequential;
-        if (arrays) {
-          for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
-        } else {
-          idx = &indices[perPrim * t];
-          if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
-            for (std::size_t k = 0; k < perPrim; ++k)
-              if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
-                __builtin_prefetch(&cv[i]);
-                __builtin_prefetch(&cp[i]);
-              }
-        }
-        // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws).
-        bool valid = true;
-        std::uint32_t all = ~0u, any = 0;
-        for (std::size_t k = 0; k < perPrim; ++k) {
-          valid = valid && (arrays || idx[k] < vertexCount);
-          if (!valid) break;
-          all &= co[idx[k]];
-          any |= co[idx[k]];
-        }
-        if (!valid || all) continue; // out of range, or all vertices outside one plane
-        const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
-        if (topology == Topology::Lines) {
-          Vertex a = cv[idx[0]], b = cv[idx[1]];
-          if (any && !clipLine(a, b, any, planes)) continue;
-          emit(setupLine(a, b, vp, state, d32f, primId, next()));
-        } else if (!any) {
-          emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], cv[idx[0]], cv[idx[1]], cv[idx[2]], vp, state, d32f,
-                             primId, next()));
-        } else {
-          const ClipPolygon<N> poly = clipTriangle(cv[idx[0]], cv[idx[1]], cv[idx[2]], any, planes);
-          for (int k = 1; k + 1 < poly.count; ++k)
-            emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
-        }
-      }
-    });
+    parallel::forEach(std::size_t{0}, batchCount,
+                      [&](std::size_t slot) { call.setUpChunk(buf, firstChunk + slot, slot, !state.trace); });
     lap(&DrawStats::setupMs);
 
     if (state.trace) {
       if (state.clear) fb.clear(state.clear->colour, state.clear->depth);
-      detail::tracePixel(fb, state, shader, topology, indices, arrays, buf, batchCount, vp);
+      call.tracePixel(buf, batchCount);
       return;
     }
     if (stats)
       for (std::size_t slot = 0; slot < batchCount; ++slot) {
         stats->setUp += buf.chunks[slot].setups.size();
-        for (std::size_t b = 0; b < tileCount; ++b) stats->binned += buf.chunks[slot].bins[b].size();
+        for (std::size_t b = 0; b < call.tileCount; ++b) stats->binned += buf.chunks[slot].bins[b].size();
       }
-
-    // 3. Rasterization, one tile per task.
-    const bool visibleOnly = shadesVisibleOnly<Shader>() && !state.blend && topology == Topology::Triangles;
-    parallel::forEach(std::size_t{0}, tileCount, [&](std::size_t b) {
-      const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
-      const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
-                      std::min((ty + 1) * kTileSize, vp.height)};
-      auto& prims = tilePrimitives<N>();
-      prims.clear();
-      for (std::size_t slot = 0; slot < batchCount; ++slot) {
-        const auto& chunk = buf.chunks[slot];
-        for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
-      }
-      if (state.clear && firstChunk == 0) {
-        const auto c0 = stats ? nowNs() : 0;
-        detail::clearTile(fb, tile, *state.clear, prims.empty());
-        if (stats) stats->clearNs += nowNs() - c0;
-      }
-      if constexpr (shadesVisibleOnly<Shader>()) {
-        if (visibleOnly) {
-          TileCounts counts;
-          counts.timed = stats != nullptr;
-          rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
-          if (stats) {
-            stats->fragments += counts.fragments;
-            stats->depthPassed += counts.depthPassed;
-            stats->shaded += counts.shaded;
-            stats->coverageNs += counts.coverageNs;
-            stats->shadingNs += counts.shadingNs;
-          }
-          return;
-        }
-      }
-      const auto r0 = stats ? nowNs() : 0;
-      for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
-      if (stats) stats->coverageNs += nowNs() - r0;
-    });
+    parallel::forEach(std::size_t{0}, call.tileCount,
+                      [&](std::size_t b) { call.rasterizeTile(buf, b, batchCount, state.clear && firstChunk == 0); });
     lap(&DrawStats::rasterMs);
   }
 }

@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <type_traits>
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -51,12 +50,132 @@ inline std::uint32_t depthValue(bool d32f, double z) {
   return bits;
 }
 
-struct NoTrace {};
+/// One 2x2 quad's state through the steps of rasterizeTriangle, lane = 2 * (y - qy) + (x - qx).
+template <int N> struct QuadSteps {
+  int qx = 0, qy = 0;                ///< the quad's lower-left pixel
+  std::uint8_t cover = 0;            ///< lanes inside the primitive (and the clipped box)
+  std::uint8_t pass = 0;             ///< covered lanes that pass the depth test
+  std::uint8_t keep = 0;             ///< passed lanes the shader did not discard: written
+  float l[3][4];                     ///< window-space barycentrics at the pixel centres
+  double z[4];                       ///< window-space depth
+  std::uint32_t depth[4], stored[4]; ///< the depth-buffer value, and the one tested against
+  glm::vec4 out[4];                  ///< gl_FragColor
+  std::size_t index(const Framebuffer& fb, int lane) const { return fb.index(qx + (lane & 1), qy + (lane >> 1)); }
+};
 
-/// kTrace: the tile is the one pixel of `trace`; every quad lane there is recorded (trace.hpp),
-/// and a quad that no lane passes the depth test in still runs (its fragment shaded, nothing
-/// written), so that the trace lists every primitive over the pixel. The normal path compiles
-/// without a trace of it.
+/// The steps below are inlined into rasterizeTriangle's quad loop, whose layout they keep (a
+/// call per quad would cost the pencil style's lines measurably).
+#define NPRT_STEP [[gnu::always_inline]] inline
+
+/// Coverage: the four edge functions at the quad's lanes, E[e] at the lower-left one, then stepped
+/// to the next quad in x. Exact (64-bit integers), as llvmpipe's lp_rast_tri.c.
+template <int N> NPRT_STEP std::uint8_t quadCoverage(const SetupTriangle<N>& t, std::int64_t (&E)[4]) {
+  std::uint8_t cover = 0xF;
+  for (int e = 0; e < 4; ++e) {
+    const std::int64_t a = E[e], b = a + t.edgeAt(e).stepX, c = a + t.edgeAt(e).stepY, d = c + t.edgeAt(e).stepX;
+    cover &= static_cast<std::uint8_t>((a >= 0) | (b >= 0) << 1 | (c >= 0) << 2 | (d >= 0) << 3);
+    E[e] += 2 * t.edgeAt(e).stepX;
+  }
+  return cover;
+}
+
+/// Barycentrics and depth at the four pixel centres (helper lanes too, for derivatives).
+template <int N> NPRT_STEP void quadInterpolate(const SetupTriangle<N>& t, QuadSteps<N>& s, FragmentQuad<N>& q) {
+  for (int lane = 0; lane < 4; ++lane) {
+    const float fx = static_cast<float>(s.qx + (lane & 1)) + 0.5F, fy = static_cast<float>(s.qy + (lane >> 1)) + 0.5F;
+    const float dx = fx - t.x0, dy = fy - t.y0;
+    s.l[1][lane] = t.b1x * dx + t.b1y * dy;
+    s.l[2][lane] = t.b2x * dx + t.b2y * dy;
+    s.l[0][lane] = 1.0F - s.l[1][lane] - s.l[2][lane];
+    q.fragCoordX[lane] = fx;
+    q.fragCoordY[lane] = fy;
+    s.z[lane] = t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0);
+    q.fragDepth[lane] = static_cast<float>(s.z[lane]);
+  }
+}
+
+/// The depth test of the covered lanes (GL 4.6 §17.3.4): sets s.pass.
+template <int N>
+NPRT_STEP void quadDepthTest(QuadSteps<N>& s, const DrawState& state, bool d32f, const Framebuffer& fb) {
+  s.pass = s.cover;
+  for (int lane = 0; lane < 4; ++lane) {
+    if (!(s.cover & (1u << lane))) continue;
+    s.depth[lane] = depthValue(d32f, s.z[lane]);
+    s.stored[lane] = fb.depthStorage()[s.index(fb, lane)];
+    if (state.depthTest && !depthPasses(state.depthFunc, d32f, s.depth[lane], s.stored[lane]))
+      s.pass &= static_cast<std::uint8_t>(~(1u << lane));
+  }
+}
+
+/// The perspective-correct weights of lane: (w0, w1, w2) = (l_i / w_i) / sum(l_j / w_j).
+template <int N> NPRT_STEP glm::vec3 perspectiveWeights(const SetupTriangle<N>& t, const QuadSteps<N>& s, int lane) {
+  const float p0 = s.l[0][lane] * t.invW[0], p1 = s.l[1][lane] * t.invW[1], p2 = s.l[2][lane] * t.invW[2];
+  const float inv = 1.0F / (p0 + p1 + p2);
+  return {p0 * inv, p1 * inv, p2 * inv};
+}
+
+/// Perspective-correct varyings: f = sum(l_i f_i / w_i) / sum(l_i / w_i) (GL 4.6 eq. 14.9),
+/// written as f0 + w1 (f1 - f0) + w2 (f2 - f0) so that a constant varying stays exact.
+template <int N> NPRT_STEP void quadVaryings(const SetupTriangle<N>& t, const QuadSteps<N>& s, FragmentQuad<N>& q) {
+  for (int lane = 0; lane < 4; ++lane) {
+    const glm::vec3 w = perspectiveWeights(t, s, lane);
+    for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w[1] * t.d1[k] + w[2] * t.d2[k];
+  }
+}
+
+/// Per-fragment operations on the kept lanes: depth write, blending, colour (round to nearest),
+/// primitive id.
+template <int N>
+NPRT_STEP void quadWrite(const QuadSteps<N>& s, const DrawState& state, std::uint32_t primitiveId, Framebuffer& fb) {
+  auto& colour = fb.colours();
+  auto& prim = fb.primitiveIdStorage();
+  for (int lane = 0; lane < 4; ++lane) {
+    if (!(s.keep & (1u << lane))) continue;
+    const std::size_t i = s.index(fb, lane);
+    if (state.depthTest && state.depthWrite) fb.depthStorage()[i] = s.depth[lane];
+    if (state.colourWrite) {
+      glm::vec4 c = s.out[lane];
+      if (state.blend) {
+        const Rgba8& d = colour[i];
+        const float a = std::clamp(c.a, 0.0F, 1.0F);
+        const glm::vec4 dst(d[0] / 255.0F, d[1] / 255.0F, d[2] / 255.0F, d[3] / 255.0F);
+        c = glm::clamp(c, 0.0F, 1.0F) * a + dst * (1.0F - a);
+      }
+      colour[i] = {toUnorm8(c.r), toUnorm8(c.g), toUnorm8(c.b), toUnorm8(c.a)};
+    }
+    if (!prim.empty()) prim[i] = primitiveId;
+  }
+}
+
+#undef NPRT_STEP
+
+/// The pixel trace's one recording point: the traced lane of a quad after every step it reached.
+template <int N> void traceQuad(PixelTrace& trace, const SetupTriangle<N>& t, const QuadSteps<N>& s,
+                                const FragmentQuad<N>& q, const Framebuffer& fb) {
+  const int lane = (trace.y - s.qy) * 2 + (trace.x - s.qx);
+  TracedFragment f;
+  f.draw = trace.draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
+  for (int e = 0; e < 4; ++e) f.edge[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * trace.x + t.edgeAt(e).stepY * trace.y;
+  f.covered = (s.cover >> lane) & 1;
+  if (f.covered) {
+    const glm::vec3 w = perspectiveWeights(t, s, lane);
+    f.barycentric = {s.l[0][lane], s.l[1][lane], s.l[2][lane]};
+    f.perspective = {w[0], w[1], w[2]};
+    for (int k = 0; k < N; ++k) f.varyings.push_back(q.varying[k][lane]);
+    f.z = s.z[lane], f.depth = s.depth[lane], f.stored = s.stored[lane];
+    f.depthPass = (s.pass >> lane) & 1;
+    f.shaded = s.out[lane];
+    f.kept = (s.keep >> lane) & 1;
+    f.written = fb.colours()[fb.index(trace.x, trace.y)];
+  }
+  trace.fragments.push_back(std::move(f));
+}
+
+/// Rasterizes t inside tile: for each 2x2 quad of its clipped bounding box, coverage, then for a
+/// covered quad interpolation, the depth test, varyings, the fragment shader and the writes.
+/// kTrace: the tile is the one pixel of `trace`, recorded by traceQuad; a quad that no lane passes
+/// the depth test in still runs (its fragment shaded, nothing written), so that the trace lists
+/// every primitive over the pixel. The normal path compiles without a trace of it.
 template <class Shader, bool kTrace = false>
 void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& tile, const DrawState& state,
                        const Shader& shader, Framebuffer& fb, PixelTrace* trace = nullptr) {
@@ -66,15 +185,10 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
   const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
   if (x0 >= x1 || y0 >= y1) return;
   const int qx0 = x0 & ~1, qy0 = y0 & ~1;
-  auto& colour = fb.colours();
-  auto& depth = fb.depthStorage();
-  auto& prim = fb.primitiveIdStorage();
-  const bool writePrim = !prim.empty();
 
   FragmentQuad<N> q;
   for (int lane = 0; lane < 4; ++lane) q.primitiveId[lane] = t.primitiveId, q.frontFacing[lane] = t.frontFacing;
-  // Edge functions stepped exactly in 64-bit integers: at the quad's lower-left pixel, plus one
-  // step in x and/or y for the other lanes.
+  // Edge functions at the quad's lower-left pixel, stepped exactly in 64-bit integers.
   std::int64_t rowE[4];
   for (int e = 0; e < 4; ++e) rowE[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * qx0 + t.edgeAt(e).stepY * qy0;
   for (int qy = qy0; qy < y1; qy += 2) {
@@ -82,96 +196,21 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
     const std::uint8_t rowMask = static_cast<std::uint8_t>((qy >= y0 ? 0x3 : 0) | (qy + 1 < y1 ? 0xC : 0));
     std::int64_t E[4] = {rowE[0], rowE[1], rowE[2], rowE[3]};
     for (int qx = qx0; qx < x1; qx += 2) {
-      std::uint8_t cover = 0xF;
-      for (int e = 0; e < 4; ++e) {
-        const std::int64_t a = E[e], b = a + t.edgeAt(e).stepX, c = a + t.edgeAt(e).stepY, d = c + t.edgeAt(e).stepX;
-        cover &= static_cast<std::uint8_t>((a >= 0) | (b >= 0) << 1 | (c >= 0) << 2 | (d >= 0) << 3);
-        E[e] += 2 * t.edgeAt(e).stepX;
-      }
+      QuadSteps<N> s;
+      s.qx = qx, s.qy = qy;
       const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
-      cover &= rowMask & colMask;
-      [[maybe_unused]] int traced = -1;                                       // the traced pixel's lane
-      [[maybe_unused]] std::conditional_t<kTrace, TracedFragment, NoTrace> f; // nothing to build without a trace
-      if constexpr (kTrace) {
-        traced = (trace->y - qy) * 2 + (trace->x - qx);
-        f.draw = trace->draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
-        for (int e = 0; e < 4; ++e)
-          f.edge[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * trace->x + t.edgeAt(e).stepY * trace->y;
-        f.covered = (cover >> traced) & 1;
-        if (!f.covered) trace->fragments.push_back(f);
-      }
-      if (!cover) continue;
-
-      // Barycentrics at the four pixel centres (helper lanes too, for derivatives).
-      float l[3][4];
-      double zd[4];
-      for (int lane = 0; lane < 4; ++lane) {
-        const float fx = static_cast<float>(qx + (lane & 1)) + 0.5F, fy = static_cast<float>(qy + (lane >> 1)) + 0.5F;
-        const float dx = fx - t.x0, dy = fy - t.y0;
-        l[1][lane] = t.b1x * dx + t.b1y * dy;
-        l[2][lane] = t.b2x * dx + t.b2y * dy;
-        l[0][lane] = 1.0F - l[1][lane] - l[2][lane];
-        q.fragCoordX[lane] = fx;
-        q.fragCoordY[lane] = fy;
-        zd[lane] = t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0);
-        q.fragDepth[lane] = static_cast<float>(zd[lane]);
-      }
-      std::uint8_t pass = cover;
-      std::uint32_t zv[4];
-      for (int lane = 0; lane < 4; ++lane) {
-        if (!(cover & (1u << lane))) continue;
-        zv[lane] = depthValue(d32f, zd[lane]);
-        if (state.depthTest) {
-          const std::size_t i = fb.index(qx + (lane & 1), qy + (lane >> 1));
-          if (!depthPasses(state.depthFunc, d32f, zv[lane], depth[i])) pass &= static_cast<std::uint8_t>(~(1u << lane));
+      s.cover = quadCoverage(t, E) & rowMask & colMask;
+      if (s.cover) {
+        quadInterpolate(t, s, q);
+        quadDepthTest(s, state, d32f, fb);
+        if (s.pass || Shader::kMayDiscard || kTrace) {
+          quadVaryings(t, s, q);
+          q.coverage = s.cover;
+          s.keep = shader.fragment(q, s.out) & s.pass;
+          quadWrite(s, state, t.primitiveId, fb);
         }
       }
-      // Traced: run on, so that the trace lists a primitive that fails the depth test everywhere too.
-      if (!pass && !Shader::kMayDiscard && !kTrace) continue;
-
-      // Perspective-correct varyings: f = sum(l_i f_i / w_i) / sum(l_i / w_i) (GL 4.6 eq. 14.9),
-      // written as f0 + w1 (f1 - f0) + w2 (f2 - f0) so that a constant varying stays exact.
-      for (int lane = 0; lane < 4; ++lane) {
-        const float p0 = l[0][lane] * t.invW[0], p1 = l[1][lane] * t.invW[1], p2 = l[2][lane] * t.invW[2];
-        const float inv = 1.0F / (p0 + p1 + p2);
-        const float w1 = p1 * inv, w2 = p2 * inv;
-        for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w1 * t.d1[k] + w2 * t.d2[k];
-      }
-      q.coverage = cover;
-      glm::vec4 out[4];
-      const std::uint8_t keep = shader.fragment(q, out) & pass;
-      if constexpr (kTrace) {
-        const int lane = traced;
-        const float p0 = l[0][lane] * t.invW[0], p1 = l[1][lane] * t.invW[1], p2 = l[2][lane] * t.invW[2];
-        const float inv = 1.0F / (p0 + p1 + p2);
-        f.barycentric = {l[0][lane], l[1][lane], l[2][lane]};
-        f.perspective = {p0 * inv, p1 * inv, p2 * inv};
-        for (int k = 0; k < N; ++k) f.varyings.push_back(q.varying[k][lane]);
-        f.z = zd[lane], f.depth = zv[lane], f.stored = depth[fb.index(trace->x, trace->y)];
-        f.depthPass = (pass >> lane) & 1;
-        f.shaded = out[lane];
-        f.kept = (keep >> lane) & 1;
-      }
-      for (int lane = 0; lane < 4; ++lane) {
-        if (!(keep & (1u << lane))) continue;
-        const std::size_t i = fb.index(qx + (lane & 1), qy + (lane >> 1));
-        if (state.depthTest && state.depthWrite) depth[i] = zv[lane];
-        if (state.colourWrite) {
-          glm::vec4 c = out[lane];
-          if (state.blend) {
-            const Rgba8& d = colour[i];
-            const float a = std::clamp(c.a, 0.0F, 1.0F);
-            const glm::vec4 dst(d[0] / 255.0F, d[1] / 255.0F, d[2] / 255.0F, d[3] / 255.0F);
-            c = glm::clamp(c, 0.0F, 1.0F) * a + dst * (1.0F - a);
-          }
-          colour[i] = {toUnorm8(c.r), toUnorm8(c.g), toUnorm8(c.b), toUnorm8(c.a)};
-        }
-        if (writePrim) prim[i] = t.primitiveId;
-      }
-      if constexpr (kTrace) {
-        f.written = colour[fb.index(trace->x, trace->y)];
-        trace->fragments.push_back(std::move(f));
-      }
+      if constexpr (kTrace) traceQuad(*trace, t, s, q, fb);
     }
     for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edgeAt(e).stepY;
   }
