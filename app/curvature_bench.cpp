@@ -11,12 +11,12 @@
 
 #include "nprt/core/allocator.hpp"
 #include "nprt/core/error.hpp"
+#include "nprt/core/progress.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/study/curvature_study.hpp"
 #include "nprt/study/plot.hpp"
 
-#include <chrono>
-#include <cstdio>
+#include <algorithm>
 #include <iostream>
 
 namespace nprt::app {
@@ -24,14 +24,14 @@ namespace nprt::app {
 namespace {
 using namespace preprocess;
 
-std::string fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
+// The configurations the montage shows: one of each estimator (Rusinkiewicz with Max's weights).
+bool inMontage(const study::Configuration& e) {
+  return e.label != "rusinkiewicz2004 (area)" && e.label != "rusinkiewicz2004 (angle)";
 }
 
 // The horse in the pencil style with each estimator's T1 (the visual consequence of the choice).
-void writeHorseMontage(const std::filesystem::path& path, const std::vector<study::Configuration>& est, bool quick) {
+void writeHorseMontage(const std::filesystem::path& path, const std::vector<study::Configuration>& est, bool quick,
+                       Progress& progress) {
   SceneArgs a;
   a.mesh = "horse";
   a.up = "z";
@@ -49,13 +49,14 @@ void writeHorseMontage(const std::filesystem::path& path, const std::vector<stud
   std::vector<raster::Framebuffer> images;
   std::vector<std::string> labels;
   for (const study::Configuration& e : est) {
-    if (e.label == "rusinkiewicz2004 (area)" || e.label == "rusinkiewicz2004 (angle)") continue; // one of each
+    if (!inMontage(e)) continue;
     a.estimator.name = e.name;
     a.estimator.normals = normalWeightingName(e.options.normals);
     a.estimator.rings = e.options.rings;
     a.estimator.degree = e.options.degree;
     images.push_back(shading::renderCpu(loadScene(a).scene));
     labels.push_back(e.label);
+    progress.step("the horse with " + e.label);
   }
   std::vector<study::Tile> tiles;
   for (std::size_t k = 0; k < images.size(); ++k) tiles.push_back({labels[k], &images[k]});
@@ -69,14 +70,11 @@ void writeHorseMontage(const std::filesystem::path& path, const std::vector<stud
 
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
   nprt::keepFreedHeap(); // the study times repeated estimates: their arrays reused, not faulted in afresh
-  const auto start = std::chrono::steady_clock::now();
+  const std::vector<study::Configuration>& est = study::configurations();
+  const auto montage = static_cast<std::size_t>(std::count_if(est.begin(), est.end(), inMontage));
+  Progress progress("nprt: curvature-bench", study::stepCount(o.quick) + montage);
   const std::vector<study::Row> rows =
-      study::run(o.quick, threads, [&](std::size_t done, std::size_t total, const std::string& what) {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << "\rnprt: curvature-bench " << done << "/" << total << " meshes (" << what << "), " << fixed(s, 1)
-                  << " s          " << std::flush;
-      });
-  std::cerr << '\n';
+      study::run(o.quick, threads, [&](const std::string& what) { progress.step("meshes: " + what); });
 
   const std::filesystem::path dir = o.out;
   writeText(dir / "results.csv", study::toCsv(rows));
@@ -84,8 +82,7 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
   // Everything below is made from results.json as written, as anyone re-plotting it would.
   const std::vector<study::Row> read = study::readJson(dir / "results.json");
   study::writePlots(dir, read, threads);
-  std::cerr << "nprt: curvature-bench: rendering the horse with each estimator\n";
-  writeHorseMontage(dir / "horse_pencil_estimators.png", study::configurations(), o.quick);
+  writeHorseMontage(dir / "horse_pencil_estimators.png", est, o.quick, progress);
   const std::string md = study::tableMarkdown(read, cpuModel(), threads, o.quick);
   writeText(dir / "table.md", md);
   std::cout << md;

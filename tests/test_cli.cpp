@@ -13,7 +13,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <sys/wait.h>
+#include <vector>
 
 using nprt::test::Run;
 using nprt::test::runNprt;
@@ -113,7 +115,31 @@ TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN, for every estim
 
 TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/curvature-bench";
-  REQUIRE(runNprt("curvature-bench --quick --out " + dir).status == 0);
+  // At one thread, stderr a pipe: progress one line a step, the last (the horse montage) included;
+  // the speed table has one column and reads "1 thread".
+  const Run run = runNprt("--threads 1 curvature-bench --quick --out " + dir, true);
+  REQUIRE(run.status == 0);
+  CHECK(run.out.find('\r') == std::string::npos);
+  std::vector<std::string> progress;
+  std::istringstream lines(run.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("nprt: curvature-bench: ", 0) == 0) progress.push_back(line);
+  const std::size_t steps = 6 * 6 * 2 + 7; // surfaces x families x levels, then one horse per estimator
+  REQUIRE(progress.size() == steps);
+  for (std::size_t k = 0; k < steps; ++k) {
+    char count[32];
+    std::snprintf(count, sizeof count, " %zu/%zu ", k + 1, steps);
+    CHECK(progress[k].find(count) != std::string::npos);
+  }
+  CHECK(progress.back().find("the horse with") != std::string::npos);
+  std::ifstream tableFile(dir + "/table.md");
+  const std::string table((std::istreambuf_iterator<char>(tableFile)), std::istreambuf_iterator<char>());
+  CHECK(table.find("1 threads") == std::string::npos);
+  CHECK(table.find("1 thread.") != std::string::npos);
+  const std::size_t speed = table.find("## Speed");
+  REQUIRE(speed != std::string::npos);
+  const std::string speedHeader = table.substr(speed, table.find("|---", speed) - speed);
+  CHECK(std::count(speedHeader.begin(), speedHeader.end(), '|') == 4); // estimator, 1 thread, x peer
   std::ifstream csv(dir + "/results.csv");
   std::string header;
   std::getline(csv, header);

@@ -2,6 +2,7 @@
 // reads back as it was.
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/progress.hpp"
 #include "nprt/study/curvature_study.hpp"
 
 #include <catch2/catch.hpp>
@@ -9,7 +10,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
+#include <vector>
 
 using namespace nprt::study;
 
@@ -78,4 +81,36 @@ TEST_CASE("The study covers every estimator of the registry, each label once", "
       CHECK(configurations()[i].label != configurations()[j].label);
   CHECK(std::count_if(configurations().begin(), configurations().end(),
                       [](const Configuration& c) { return c.label == kPeer; }) == 1);
+}
+
+TEST_CASE("Progress: one line a step into a log, a bar redrawn in place on a terminal", "[preprocess][study]") {
+  std::ostringstream log, terminal;
+  {
+    nprt::Progress lines("nprt: job", 3, log, false), bar("nprt: job", 3, terminal, true);
+    for (const char* what : {"a", "b", "the last"}) lines.step(what), bar.step(what);
+  }
+  std::istringstream in(log.str());
+  std::vector<std::string> got;
+  for (std::string line; std::getline(in, line);) got.push_back(line);
+  REQUIRE(got.size() == 3);
+  CHECK(got[0].rfind("nprt: job: 1/3 a, ", 0) == 0);
+  CHECK(got[2].rfind("nprt: job: 3/3 the last, ", 0) == 0);
+  CHECK(log.str().find('\r') == std::string::npos);
+  const std::string t = terminal.str();
+  CHECK(std::count(t.begin(), t.end(), '\r') == 3);
+  CHECK(std::count(t.begin(), t.end(), '\n') == 1); // the bar's line ends once, after the last step
+  CHECK(t.find("[##############################] 3/3") != std::string::npos);
+}
+
+TEST_CASE("At one thread the speed table has one column and says 1 thread", "[preprocess][study]") {
+  Row r;
+  r.estimator = "taubin1995", r.name = "taubin1995", r.surface = "torus", r.family = "regular";
+  r.verticesPerS1 = r.verticesPerSAll = 2e6;
+  const std::string one = tableMarkdown({r}, "a machine", 1, true), two = tableMarkdown({r}, "a machine", 2, true);
+  CHECK(one.find("1 threads") == std::string::npos);
+  CHECK(one.find("on a machine, 1 thread.") != std::string::npos);
+  CHECK(one.find("| taubin1995 | 2.000 | ") != std::string::npos);
+  CHECK(one.find("| taubin1995 | 2.000 | 2.000 |") == std::string::npos);
+  CHECK(two.find("| taubin1995 | 2.000 | 2.000 |") != std::string::npos);
+  CHECK(two.find("M vertices/s, 2 threads") != std::string::npos);
 }

@@ -65,11 +65,13 @@ double verticesPerSecond(const Configuration& e, const TestSurface& t, int threa
 }
 } // namespace
 
-std::vector<Row> run(bool quick, int threads, const Progress& progress) {
+std::string threadsLabel(int threads) { return std::to_string(threads) + (threads == 1 ? " thread" : " threads"); }
+
+std::size_t stepCount(bool quick) { return testSurfaceNames().size() * families().size() * (quick ? 2 : 3); }
+
+std::vector<Row> run(bool quick, int threads, const StepDone& stepDone) {
   const int levels = quick ? 2 : 3, finest = levels - 1;
   std::vector<Row> rows;
-  std::size_t done = 0;
-  const std::size_t total = testSurfaceNames().size() * families().size() * static_cast<std::size_t>(levels);
   for (std::string_view surface : testSurfaceNames())
     for (int level = 0; level < levels; ++level)
       for (const Family& f : families()) {
@@ -103,12 +105,11 @@ std::vector<Row> run(bool quick, int threads, const Progress& progress) {
                 m.invalid};
           if (surface == "torus" && f.name == "regular" && level == finest) { // speed once per configuration
             r.verticesPerS1 = verticesPerSecond(e, t, 1);
-            r.verticesPerSAll = verticesPerSecond(e, t, threads);
+            r.verticesPerSAll = threads == 1 ? r.verticesPerS1 : verticesPerSecond(e, t, threads);
           }
           rows.push_back(std::move(r));
         }
-        if (progress)
-          progress(++done, total, std::string(surface) + ", level " + std::to_string(level) + ", " + f.name);
+        if (stepDone) stepDone(std::string(surface) + ", level " + std::to_string(level) + ", " + f.name);
       }
   return rows;
 }
@@ -219,7 +220,8 @@ std::string tableMarkdown(const std::vector<Row>& rows, const std::string& machi
   const int finest = finestLevel(rows);
   std::ostringstream md;
   md << "# Curvature estimators against exact curvature\n\n"
-     << "`nprt curvature-bench" << (quick ? " --quick" : "") << "` on " << machine << ", " << threads << " threads.\n\n"
+     << "`nprt curvature-bench" << (quick ? " --quick" : "") << "` on " << machine << ", " << threadsLabel(threads)
+     << ".\n\n"
      << "k1, k2: RMS error over interior vertices divided by the surface's scale (1/r for the sphere, cylinder "
         "and torus, RMS |k| over interior vertices for the ellipsoid and the Monge patches). T1: degrees modulo 180, "
         "where |k1 - k2| > 5% of the scale. Surfaces: sphere r = 1, ellipsoid (2, 1.5, 1), open cylinder r = 1, "
@@ -287,13 +289,16 @@ std::string tableMarkdown(const std::vector<Row>& rows, const std::string& machi
       md << '\n';
     }
   }
+  // At one thread the table has one speed column: the same run is not shown twice.
+  const bool several = threads > 1;
   md << "\n## Speed (finest regular torus, normals included, median of 3)\n\n| estimator | M vertices/s, 1 thread | "
-        "M vertices/s, "
-     << threads << " threads | x " << kPeer << " (1 thread) |\n|---|---|---|---|\n";
+     << (several ? "M vertices/s, " + threadsLabel(threads) + " | " : "") << "x " << kPeer << " (1 thread) |\n|---|---|"
+     << (several ? "---|" : "") << "---|\n";
   for (const Row& r : rows)
     if (r.verticesPerS1 > 0)
       md << "| " << r.estimator << " | " << fixed(r.verticesPerS1 / 1e6, 3) << " | "
-         << fixed(r.verticesPerSAll / 1e6, 3) << " | " << (peer > 0 ? fixed(r.verticesPerS1 / peer, 1) : "-") << " |\n";
+         << (several ? fixed(r.verticesPerSAll / 1e6, 3) + " | " : "")
+         << (peer > 0 ? fixed(r.verticesPerS1 / peer, 1) : "-") << " |\n";
   return md.str();
 }
 
@@ -326,7 +331,7 @@ void writePlots(const std::filesystem::path& dir, const std::vector<Row>& rows, 
       if (r.level == finest && noiseOf[r.family] > 0) sn.points.emplace_back(noiseOf[r.family], k1);
       if (r.verticesPerS1 > 0) {
         speed.emplace_back(est[k].label + ", 1 thread", r.verticesPerS1 / 1e6);
-        speed.emplace_back(est[k].label + ", " + std::to_string(threads) + " threads", r.verticesPerSAll / 1e6);
+        if (threads > 1) speed.emplace_back(est[k].label + ", " + threadsLabel(threads), r.verticesPerSAll / 1e6);
       }
     }
     for (Series* s : {&sr, &sj, &sn}) std::sort(s->points.begin(), s->points.end());
@@ -338,7 +343,7 @@ void writePlots(const std::filesystem::path& dir, const std::vector<Row>& rows, 
                   "k1 RMS", jittered);
   writeLogLogPlot(dir / "error_vs_noise.png", "k1 RMS error / (1/r), torus with normal noise",
                   "noise / mean edge length", "k1 RMS", noise);
-  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus (" + std::to_string(threads) + " threads)",
+  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus (" + threadsLabel(threads) + ")",
                "million vertices per second (log scale)", speed, true);
 }
 

@@ -73,11 +73,18 @@ struct Row {
   }
 };
 
-/// Progress: meshes done, of total, and what the last one was.
-using Progress = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
+/// Called after each of run's stepCount(quick) steps (a mesh and its configurations), naming it.
+using StepDone = std::function<void(const std::string& what)>;
 
-/// Runs the study: two resolutions if `quick`, else three; speeds on 1 and `threads` threads.
-std::vector<Row> run(bool quick, int threads, const Progress& progress);
+/// The steps of run(quick): surfaces x families x resolutions.
+std::size_t stepCount(bool quick);
+
+/// Runs the study: two resolutions if `quick`, else three; speeds on 1 and `threads` threads
+/// (once when `threads` is 1).
+std::vector<Row> run(bool quick, int threads, const StepDone& stepDone);
+
+/// "1 thread", "2 threads".
+std::string threadsLabel(int threads);
 
 std::string toJson(const std::vector<Row>& rows); ///< results.json
 std::string toCsv(const std::vector<Row>& rows);  ///< results.csv
