@@ -132,16 +132,21 @@ void addCommands(CLI::App& app, Commands& c) {
                     "  nprt view --mesh horse --style pencil          # H in the window lists the keys\n"
                     "  nprt view --mesh horse --replay walk.txt --frames 120 --out-dir frames/");
 
-  c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV");
+  c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
   addEstimatorOptions(c.curvatureCmd, c.curvature.estimator, "");
-  c.curvatureCmd->add_option("--out", c.curvature.out, "CSV file: vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid")
+  c.curvatureCmd
+      ->add_option("--out", c.curvature.out,
+                   "FILE.csv (vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid) or FILE.ply (the mesh, k1, k2, T1, T2, valid "
+                   "and quality = (k1 + k2) / 2 per vertex)")
       ->required();
 
   c.curvatureCmd->footer("Examples:\n"
                          "  nprt curvature --mesh horse --out k.csv\n"
-                         "  nprt curvature --mesh bunny --estimator quadric --rings 3 --out k.csv");
+                         "  nprt curvature --mesh bunny --estimator quadric --rings 3 --out k.csv\n"
+                         "  nprt curvature --mesh horse --estimator rusinkiewicz2004 --out k.ply   # MeshLab: "
+                         "Colorize by vertex quality");
   c.curvatureBenchCmd = app.add_subcommand("curvature-bench", "every estimator against exact curvature");
   c.curvatureBenchCmd->footer("Examples:\n  nprt curvature-bench --quick --out bench/\n  nprt --threads 1 "
                               "curvature-bench --out docs/curvature/");

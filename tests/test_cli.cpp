@@ -4,12 +4,15 @@
 
 #include "run_nprt.hpp"
 
+#include "nprt/preprocess/mesh_io.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -111,6 +114,51 @@ TEST_CASE("nprt curvature writes one CSV row per vertex, no NaN, for every estim
   // Out-of-range options: CLI11's one-line error, exit 2 (nothing written).
   CHECK(runNprt("curvature --mesh eight --estimator cgal-jet --degree 5 --out " + out).status == 2);
   CHECK(runNprt("curvature --mesh eight --estimator quadric --rings 0 --out " + out).status == 2);
+}
+
+TEST_CASE("nprt curvature --out k.ply writes the mesh with the CSV's values as vertex properties and a summary",
+          "[cli]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/",
+                    mesh = (nprt::test::sharedMeshes() / "fandisk.off").string();
+  const Run csvRun = runNprt("curvature --mesh " + mesh + " --estimator rusinkiewicz2004 --out " + dir + "fk.csv");
+  const Run plyRun = runNprt("curvature --mesh " + mesh + " --estimator rusinkiewicz2004 --out " + dir + "fk.PLY");
+  REQUIRE(csvRun.status == 0);
+  REQUIRE(plyRun.status == 0);
+  // The summary on stdout: the same for both files.
+  CHECK(csvRun.out == plyRun.out);
+  CHECK(plyRun.out.find("invalid    0 of 6475 vertices") != std::string::npos);
+  for (const char* q : {"\nk1 ", "\nk2 ", "\nmean H ", "\nGauss K "}) CHECK(plyRun.out.find(q) != std::string::npos);
+
+  // The PLY read back: its own reader gives the input mesh (positions and faces)...
+  const auto original = nprt::preprocess::readMesh(mesh), back = nprt::preprocess::readMesh(dir + "fk.PLY");
+  CHECK(back.positions == original.positions);
+  CHECK(back.triangles == original.triangles);
+  // ...and its vertex records (11 floats, a uchar, a float) hold the CSV's values exactly.
+  std::ifstream plyFile(dir + "fk.PLY", std::ios::binary);
+  const std::string ply((std::istreambuf_iterator<char>(plyFile)), std::istreambuf_iterator<char>());
+  REQUIRE(ply.find("format binary_little_endian 1.0\n") != std::string::npos);
+  REQUIRE(ply.find("property float k1\nproperty float k2\n") != std::string::npos);
+  const std::size_t body = ply.find("end_header\n") + 11, stride = 11 * 4 + 1 + 4;
+  std::ifstream csv(dir + "fk.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::size_t v = 0;
+  for (; std::getline(csv, line); ++v) {
+    float k[11], quality;
+    REQUIRE(body + (v + 1) * stride <= ply.size());
+    std::memcpy(k, ply.data() + body + v * stride, sizeof k);
+    std::memcpy(&quality, ply.data() + body + v * stride + 45, 4);
+    const unsigned char valid = static_cast<unsigned char>(ply[body + v * stride + 44]);
+    float c[8];
+    int id = 0, flag = 0;
+    REQUIRE(std::sscanf(line.c_str(), "%d,%f,%f,%f,%f,%f,%f,%f,%f,%d", &id, &c[0], &c[1], &c[2], &c[3], &c[4], &c[5],
+                        &c[6], &c[7], &flag) == 10);
+    for (int i = 0; i < 8; ++i) CHECK(k[3 + i] == c[i]); // %.9g round-trips a float
+    CHECK(valid == flag);
+    CHECK(quality == 0.5F * (c[0] + c[1]));
+    CHECK(k[0] == original.positions[v].x);
+  }
+  CHECK(v == 6475);
 }
 
 TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]") {
