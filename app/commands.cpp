@@ -102,6 +102,7 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");
+  c.renderCmd->add_flag("!--no-legend", c.render.legend, "curvature style: no colour bar in the image");
   c.renderCmd->footer(
       "Examples:\n"
       "  nprt render --mesh horse --style pencil --out horse.png\n"
@@ -109,7 +110,8 @@ void addCommands(CLI::App& app, Commands& c) {
       "c.png\n"
       "  nprt render --mesh horse --style pencil --estimator cgal-jet --rings 3 --degree 4 --out j.png\n"
       "  nprt render --mesh horse --style flat --debug-pixel 320,240 --out h.png   # one pixel's "
-      "history");
+      "history\n"
+      "  nprt render --mesh bunny --style curvature --curvature gaussian --estimator rusinkiewicz2004 --out k.png");
   addCompare(app, c);
   c.compareCmd->footer("Examples:\n"
                        "  nprt compare --mesh horse --style pencil --out cmp/\n"

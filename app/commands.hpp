@@ -22,6 +22,7 @@ struct RenderOptions {
   std::string backend = "cpu";
   std::string out;
   std::string debugPixel; ///< "X,Y" (image coordinates, top left origin): print that pixel's history
+  bool legend = true;     ///< the curvature style's colour bar in the image
 };
 
 /// "X,Y" -> (X, Y); throws nprt::Error otherwise.

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "image_io.hpp"
+#include "legend.hpp"
 
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/raster/simd.hpp"
@@ -26,9 +27,15 @@ int runRender(const RenderOptions& o, int threads) {
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
-  const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
+  raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  writeImage(o.out, fb);
+  if (shading::styleInfo(scene.style).curvature() && o.legend) {
+    raster::Framebuffer shown = fb; // the traced pixel is checked against the render itself
+    drawCurvatureLegend(shown, scene);
+    writeImage(o.out, shown);
+  } else {
+    writeImage(o.out, fb);
+  }
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
             << o.backend

@@ -88,7 +88,15 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(CLI::Range(1e-3F, 1e3F))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
-  addEstimatorOptions(cmd, s.estimator, "pencil: ");
+  addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
+  cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
+      ->check(oneOf({"k1", "k2", "mean", "gaussian"}))
+      ->capture_default_str();
+  cmd->add_option("--curvature-range", s.curvatureRange,
+                  "curvature style: the value at either end of the colour map, in the mesh's units (0: the 95th "
+                  "percentile of |value|)")
+      ->check(CLI::Range(0.0F, 1e30F))
+      ->capture_default_str();
 }
 
 namespace {
@@ -145,6 +153,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.seed = a.seed;
   o.estimator = a.estimator.name;
   o.estimatorOptions = estimatorOptions(a.estimator);
+  o.curvature = shading::parseCurvatureQuantity(a.curvature);
+  o.curvatureRange = a.curvatureRange;
   const bool npr = shading::styleInfo(o.style).npr();
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines != "none") {
@@ -181,13 +191,17 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const EstimatorArgs
 std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a) {
   std::vector<std::string> w;
   const shading::Style style = shading::parseStyle(a.style);
-  if (!shading::styleInfo(style).hatching()) {
-    for (const char* o : {"--estimator", "--normals", "--rings", "--degree", "--hatch-scale", "--seed"})
-      if (cmd.count(o))
-        w.push_back(std::string(o) + " does nothing for the style " + a.style + " (the pencil style reads it)");
-  } else {
+  const shading::StyleInfo& info = shading::styleInfo(style);
+  auto unread = [&](std::initializer_list<const char*> options, const char* readers) {
+    for (const char* o : options)
+      if (cmd.count(o)) w.push_back(std::string(o) + " does nothing for the style " + a.style + " (" + readers + ")");
+  };
+  if (info.hatching() || info.curvature())
     w = ignoredOptions(cmd, a.estimator);
-  }
+  else
+    unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");
+  if (!info.hatching()) unread({"--hatch-scale", "--seed"}, "the pencil style reads it");
+  if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
   if (!a.pose.empty())
     for (const char* o : {"--view", "--distance"})
       if (cmd.count(o)) w.push_back(std::string(o) + " does nothing with --pose (the pose places the camera)");

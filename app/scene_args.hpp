@@ -41,6 +41,8 @@ struct SceneArgs {
   std::uint64_t seed = 1;
   std::string lineVisibility = "depth";
   EstimatorArgs estimator;
+  std::string curvature = "mean"; ///< the curvature style's quantity
+  float curvatureRange = 0.0F;    ///< its colour map's range; 0: automatic
 };
 
 /// "EX,EY,EZ,YAW,PITCH,SPIN" -> a pose; throws nprt::Error otherwise.

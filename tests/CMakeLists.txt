@@ -17,7 +17,7 @@ target_link_libraries(test_preprocess PRIVATE nprt::preprocess nprt_surfaces npr
 
 # The command line, end to end.
 nprt_test(test_cli cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE nprt::preprocess nlohmann_json::nlohmann_json)
+target_link_libraries(test_cli PRIVATE nprt::preprocess nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(test_cli nprt)
 
 nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.cpp test_raster_texture.cpp

@@ -6,6 +6,7 @@
 
 #include "nprt/preprocess/mesh_io.hpp"
 
+#include <OpenImageIO/imagebuf.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -304,7 +305,12 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
   };
   const Case cases[] = {
       {"--style three-tone --estimator quadric",
-       "nprt: warning: --estimator does nothing for the style three-tone (the pencil style reads it)\n"},
+       "nprt: warning: --estimator does nothing for the style three-tone (the pencil and curvature styles read it)\n"},
+      {"--style curvature --estimator quadric --curvature k1", ""},
+      {"--style curvature --seed 3",
+       "nprt: warning: --seed does nothing for the style curvature (the pencil style reads it)\n"},
+      {"--style pencil --curvature-range 2",
+       "nprt: warning: --curvature-range does nothing for the style pencil (the curvature style reads it)\n"},
       {"--style pencil --degree 3", "nprt: warning: --degree does nothing for the estimator taubin1995\n"},
       {"--style pencil --estimator cgal-jet --degree 3", ""},
       {"--style pencil --estimator quadric --rings 3", ""},
@@ -321,4 +327,47 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
     CHECK(r.out == c.warning);
     CHECK(runNprt(base + c.args).status == 0);
   }
+}
+
+TEST_CASE("nprt render --style curvature draws its colour bar in the right margin only (--no-legend: none)", "[cli]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/";
+  const std::string base = "render --mesh bunny --style curvature --width 320 --height 240 --out " + dir;
+  REQUIRE(runNprt(base + "legend.png").status == 0);
+  REQUIRE(runNprt(base + "nolegend.png --no-legend").status == 0);
+  OIIO::ImageBuf with(dir + "legend.png"), without(dir + "nolegend.png");
+  REQUIRE(with.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  REQUIRE(without.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  const int w = 320, h = 240;
+  std::vector<unsigned char> a(w * h * 4), b(w * h * 4);
+  with.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, a.data());
+  without.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, b.data());
+  auto px = [&](const std::vector<unsigned char>& img, int x, int y) { return &img[4 * (y * w + x)]; };
+  // The left three quarters are the render itself.
+  for (int y = 0; y < h; ++y) CHECK(std::memcmp(px(a, 0, y), px(b, 0, y), 4 * w * 3 / 4) == 0);
+  // The columns the legend changes most are the bar's and its frame's sides: the middle one is
+  // the bar's, red at the top, grey in the middle, blue below.
+  std::vector<int> changed(w, 0);
+  for (int x = w * 3 / 4; x < w; ++x)
+    for (int y = 0; y < h; ++y) changed[x] += std::memcmp(px(a, x, y), px(b, x, y), 4) != 0;
+  const int most = *std::max_element(changed.begin(), changed.end());
+  REQUIRE(most > h / 3);
+  std::vector<int> columns;
+  for (int x = 0; x < w; ++x)
+    if (changed[x] == most) columns.push_back(x);
+  REQUIRE(columns.size() >= 3);
+  const int bar = columns[columns.size() / 2];
+  // Inside the bar's black frame (the title above it is text in the same column).
+  auto black = [&](int y) { return px(a, bar, y)[0] == 0 && px(a, bar, y)[1] == 0 && px(a, bar, y)[2] == 0; };
+  int top = h / 2, bottom = h / 2;
+  while (top > 0 && !black(top - 1)) --top;
+  while (bottom < h - 1 && !black(bottom + 1)) ++bottom;
+  REQUIRE(bottom - top > h / 3);
+  auto close = [&](int y, int r, int g, int bl) {
+    const unsigned char* p = px(a, bar, y);
+    INFO("y " << y << ": " << int(p[0]) << "," << int(p[1]) << "," << int(p[2]));
+    return std::abs(p[0] - r) <= 8 && std::abs(p[1] - g) <= 8 && std::abs(p[2] - bl) <= 8;
+  };
+  CHECK(close(top, 180, 4, 38));
+  CHECK(close((top + bottom) / 2, 221, 221, 221));
+  CHECK(close(bottom, 59, 76, 192));
 }

@@ -2,6 +2,7 @@
 // lines drawn where the feature edges are, and the pixel trace of --debug-pixel.
 
 #include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/preprocess/icosphere.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/raster/trace.hpp"
 #include "nprt/shading/hatch_texture.hpp"
@@ -200,4 +201,57 @@ TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "
       CHECK(simd.depthStorage() == scalar.depthStorage());
       CHECK(simd.primitiveIdStorage() == scalar.primitiveIdStorage());
     }
+}
+
+TEST_CASE("Curvature style: a sphere's curvatures in the mesh's units, over the range", "[shading]") {
+  // Radius 3, off centre: the scene normalises it to the unit sphere, the values are taken back.
+  const preprocess::Icosphere ico = preprocess::icosphere(4);
+  preprocess::Mesh mesh;
+  for (const glm::dvec3& p : ico.positions) mesh.positions.push_back(glm::vec3(3.0 * p + glm::dvec3(5, -2, 1)));
+  mesh.triangles = ico.triangles;
+  shading::SceneOptions o;
+  o.style = shading::Style::Curvature;
+  o.estimator = "rusinkiewicz2004";
+  o.estimatorOptions = {preprocess::NormalWeighting::Max1999};
+  struct Case {
+    shading::CurvatureQuantity q;
+    double value; // on a sphere of radius r: k1 = k2 = H = 1/r, K = 1/r^2
+  };
+  for (const Case c :
+       {Case{shading::CurvatureQuantity::K1, 1.0 / 3}, Case{shading::CurvatureQuantity::K2, 1.0 / 3},
+        Case{shading::CurvatureQuantity::Mean, 1.0 / 3}, Case{shading::CurvatureQuantity::Gaussian, 1.0 / 9}}) {
+    INFO(shading::curvatureQuantityName(c.q));
+    o.curvature = c.q;
+    o.curvatureRange = 0; // automatic: the 95th percentile of |value|, here the value itself
+    const shading::Scene s = shading::makeScene(mesh, o);
+    CHECK(s.curvatureRange == Approx(c.value).epsilon(0.02));
+    REQUIRE(s.curvature.size() == mesh.positions.size());
+    for (float x : s.curvature) CHECK(x == Approx(1.0).epsilon(0.03));
+    o.curvatureRange = static_cast<float>(4 * c.value); // given: the values are a quarter of it
+    const shading::Scene quarter = shading::makeScene(mesh, o);
+    CHECK(quarter.curvatureRange == static_cast<float>(4 * c.value));
+    for (float x : quarter.curvature) CHECK(x == Approx(0.25).epsilon(0.03));
+  }
+  CHECK(shading::makeScene(mesh, o).background == glm::vec4(1.0F)); // white behind the colours
+}
+
+TEST_CASE("Curvature style: Moreland's cool-to-warm map at its entries, clamped outside [-1, 1]", "[shading]") {
+  const glm::vec3 blue = glm::vec3(59, 76, 192) / 255.0F, grey = glm::vec3(221) / 255.0F,
+                  red = glm::vec3(180, 4, 38) / 255.0F;
+  auto near = [](glm::vec3 a, glm::vec3 b) { return glm::all(glm::lessThan(glm::abs(a - b), glm::vec3(1e-6F))); };
+  CHECK(near(shading::divergingColour(-1.0F), blue));
+  CHECK(near(shading::divergingColour(-7.0F), blue));
+  CHECK(near(shading::divergingColour(0.0F), grey));
+  CHECK(near(shading::divergingColour(1.0F), red));
+  CHECK(near(shading::divergingColour(3.0F), red));
+  CHECK(near(shading::divergingColour(0.5F), glm::vec3(244, 154, 123) / 255.0F));
+  CHECK(near(shading::divergingColour(-0.25F), glm::vec3(184, 208, 249) / 255.0F));
+  // Linear between entries: halfway from grey to the next.
+  CHECK(near(shading::divergingColour(0.125F), 0.5F * (grey + glm::vec3(245, 196, 173) / 255.0F)));
+  // Diverging: blue dominates below 0, red above, and the two halves get darker away from 0.
+  for (float x = 0.05F; x <= 1.0F; x += 0.05F) {
+    const glm::vec3 up = shading::divergingColour(x), down = shading::divergingColour(-x);
+    CHECK(up.r > up.b);
+    CHECK(down.b > down.r);
+  }
 }

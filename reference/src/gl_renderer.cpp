@@ -27,6 +27,7 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec4 hatch01;
 layout(location = 3) in vec2 hatch2;
+layout(location = 4) in float curvature;
 uniform mat4 mvp;
 uniform Uniforms u;
 out )glsl" +
@@ -34,7 +35,8 @@ out )glsl" +
 void main() {
   gl_Position = mvp * vec4(position, 1.0);
   v = )glsl" +
-         std::string(st.vertex) + R"glsl(Vertex(Attributes(position, normal, hatch01.xy, hatch01.zw, hatch2), u);
+         std::string(st.vertex) +
+         R"glsl(Vertex(Attributes(position, normal, hatch01.xy, hatch01.zw, hatch2, curvature), u);
 }
 )glsl";
 }
@@ -204,7 +206,7 @@ struct Program {
 } // namespace
 
 struct GlRenderer::Impl {
-  GLuint vao = 0, lineVao = 0, markerVao = 0, vbo[7] = {}, tex = 0;
+  GLuint vao = 0, lineVao = 0, markerVao = 0, vbo[8] = {}, tex = 0;
   std::size_t indexCount = 0;
   std::unique_ptr<Program> program, lineProgram;
   std::unique_ptr<Fbo> fbo;
@@ -213,12 +215,12 @@ struct GlRenderer::Impl {
     glGenVertexArrays(1, &vao);
     glGenVertexArrays(1, &lineVao);
     glGenVertexArrays(1, &markerVao);
-    glGenBuffers(7, vbo);
+    glGenBuffers(8, vbo);
   }
   ~Impl() {
     program.reset(), lineProgram.reset(), fbo.reset();
     if (tex) glDeleteTextures(1, &tex);
-    glDeleteBuffers(7, vbo);
+    glDeleteBuffers(8, vbo);
     glDeleteVertexArrays(1, &markerVao);
     glDeleteVertexArrays(1, &lineVao);
     glDeleteVertexArrays(1, &vao);
@@ -282,6 +284,15 @@ void GlRenderer::upload(const shading::Scene& s) {
   } else {
     glDisableVertexAttribArray(2);
     glDisableVertexAttribArray(3);
+  }
+  if (style.curvature()) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo[7]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.curvature.size() * sizeof(float)), s.curvature.data(),
+                 GL_STATIC_DRAW);
+    glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(4);
+  } else {
+    glDisableVertexAttribArray(4); // the current value: (0, 0, 0, 1), as the CPU backend's 0
   }
   g.program = std::make_unique<Program>(vertexShader(style), fragmentShader(style));
   if (!g.lineProgram) g.lineProgram = std::make_unique<Program>(kLineVertexShader, kLineFragmentShader);

@@ -17,6 +17,7 @@ struct Attributes {
   vec2 hatch0;   // the hatch coordinate sets at this corner (hatching styles; else 0)
   vec2 hatch1;
   vec2 hatch2;
+  float curvature; // the curvature style's value over its colour map's range (else 0)
 };
 
 struct Uniforms {
@@ -129,4 +130,46 @@ vec4 goochFragment(Lit v, Uniforms u, Textures t, Fragment f) {
   vec3 warm = vec3(0.4F, 0.4F, 0.0F) + 0.6F * u.diffuse;
   float w = (1.0F + dot(normalize(v.normal), normalize(v.light))) * 0.5F;
   return vec4(clamp(mix(cool, warm, w), 0.0F, 1.0F), 1.0F);
+}
+
+// Curvature (the curvature style): a principal, mean or Gaussian curvature per vertex, divided by
+// the colour map's range on the CPU (scene.cpp), interpolated, and shown through Moreland's
+// cool-to-warm diverging map ("Diverging Color Maps for Scientific Visualization", 2009: blue
+// below 0, grey at 0, red above; nine of his table's entries, linear between them), lit by
+// 0.7 + 0.3 max(n . l, 0) so that the shape still reads.
+struct LitValue {
+  vec3 normal;
+  vec3 light;
+  float value;
+};
+
+#ifndef NPRT_FRAGMENT_ONLY
+LitValue litValueVertex(Attributes a, Uniforms u) {
+  Lit lit = litVertex(a, u);
+  LitValue o;
+  o.normal = lit.normal;
+  o.light = lit.light;
+  o.value = a.curvature;
+  return o;
+}
+#endif
+
+// x in [-1, 1] (clamped) to the map's colour: each mix moves on to the next entry as x passes it.
+vec3 divergingColour(float x) {
+  float t = (clamp(x, -1.0F, 1.0F) + 1.0F) * 4.0F; // 0 .. 8: the eight intervals
+  vec3 c = vec3(59.0F, 76.0F, 192.0F);
+  c = mix(c, vec3(98.0F, 130.0F, 234.0F), clamp(t, 0.0F, 1.0F));
+  c = mix(c, vec3(141.0F, 176.0F, 254.0F), clamp(t - 1.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(184.0F, 208.0F, 249.0F), clamp(t - 2.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(221.0F, 221.0F, 221.0F), clamp(t - 3.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(245.0F, 196.0F, 173.0F), clamp(t - 4.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(244.0F, 154.0F, 123.0F), clamp(t - 5.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(222.0F, 96.0F, 77.0F), clamp(t - 6.0F, 0.0F, 1.0F));
+  c = mix(c, vec3(180.0F, 4.0F, 38.0F), clamp(t - 7.0F, 0.0F, 1.0F));
+  return c * (1.0F / 255.0F);
+}
+
+vec4 curvatureFragment(LitValue v, Uniforms u, Textures t, Fragment f) {
+  float light = 0.7F + 0.3F * max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
+  return vec4(clamp(divergingColour(v.value) * light, 0.0F, 1.0F), 1.0F);
 }

@@ -31,7 +31,8 @@ struct StyleInputs {
         textures{{s.hatchTexture.get(), s.hatchSampler}} {}
 
   glsl::Attributes attributes(std::uint32_t i) const {
-    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}};
+    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}, 0.0F};
+    if (!scene->curvature.empty()) a.curvature = scene->curvature[i];
     if (!scene->hatch.empty()) {
       const auto& h = scene->hatch[i];
       a.hatch0 = {h[0], h[1]}, a.hatch1 = {h[2], h[3]}, a.hatch2 = {h[4], h[5]};

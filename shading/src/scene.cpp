@@ -10,6 +10,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -40,6 +41,42 @@ void setCamera(Scene& s, const Camera& camera) {
   updateLines(s);
 }
 
+namespace {
+
+/// The curvature style's per-vertex values: the quantity of the normalised mesh's curvature taken
+/// back to the mesh's units (the normalisation scales lengths by n.scale, so curvatures by
+/// 1 / n.scale and the Gaussian by its square), over the range.
+void setCurvature(Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o) {
+  const preprocess::Curvature c =
+      preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
+  const double scale = preprocess::unitSphereNormalisation(mesh.positions).scale;
+  std::vector<float> q(c.k1.size(), 0.0F), magnitudes;
+  magnitudes.reserve(q.size());
+  for (std::size_t v = 0; v < q.size(); ++v) {
+    if (!c.valid[v]) continue;
+    const double k1 = c.k1[v] * scale, k2 = c.k2[v] * scale;
+    const double x = o.curvature == CurvatureQuantity::K1     ? k1
+                     : o.curvature == CurvatureQuantity::K2   ? k2
+                     : o.curvature == CurvatureQuantity::Mean ? 0.5 * (k1 + k2)
+                                                              : k1 * k2;
+    q[v] = static_cast<float>(x);
+    magnitudes.push_back(std::abs(q[v]));
+  }
+  float range = o.curvatureRange;
+  if (!(range > 0.0F) && !magnitudes.empty()) { // the 95th percentile: a few spikes do not wash the map out
+    auto at = magnitudes.begin() + static_cast<std::ptrdiff_t>((magnitudes.size() - 1) * 95 / 100);
+    std::nth_element(magnitudes.begin(), at, magnitudes.end());
+    range = *at;
+  }
+  if (!(range > 0.0F)) range = 1.0F; // a flat mesh (or none valid): every value is 0
+  for (float& x : q) x /= range;
+  s.curvature = std::move(q);
+  s.curvatureQuantity = o.curvature;
+  s.curvatureRange = range;
+}
+
+} // namespace
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Scene s;
   s.width = o.width;
@@ -52,7 +89,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.camera = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
   s.style = o.style;
   s.state.cull = o.cull;
-  s.background = styleInfo(o.style).npr() ? glm::vec4(1.0F) : glm::vec4(0.0F);
+  // White paper for the NPR styles and behind the curvature style's colours and legend; the debug
+  // styles' clear is transparent black.
+  s.background = styleInfo(o.style).npr() || styleInfo(o.style).curvature() ? glm::vec4(1.0F) : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
   s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);
 
@@ -77,6 +116,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     s.lineState.lineWidth = o.lineWidth;
     s.lineColour = o.lineColour;
   }
+
+  if (styleInfo(o.style).curvature()) setCurvature(s, mesh, o);
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (styleInfo(o.style).hatching()) {

@@ -1,5 +1,8 @@
 #include "nprt/shading/styles.hpp"
 
+#include "nprt/shading/scene.hpp"
+#include "style_math.hpp"
+
 #include "nprt/core/error.hpp"
 #include "nprt/core/suggest.hpp"
 
@@ -34,5 +37,21 @@ Style parseStyle(std::string_view name) {
   for (const StyleInfo& s : kStyles) names.push_back(s.name);
   throw UsageError("expected a style " + styleList() + ", found '" + std::string(name) + "'" + didYouMean(name, names));
 }
+
+namespace {
+constexpr std::string_view kQuantities[] = {"k1", "k2", "mean", "gaussian"};
+}
+
+std::string_view curvatureQuantityName(CurvatureQuantity q) { return kQuantities[static_cast<std::size_t>(q)]; }
+
+CurvatureQuantity parseCurvatureQuantity(std::string_view name) {
+  for (std::size_t i = 0; i < std::size(kQuantities); ++i)
+    if (kQuantities[i] == name) return static_cast<CurvatureQuantity>(i);
+  const std::vector<std::string_view> names(std::begin(kQuantities), std::end(kQuantities));
+  throw UsageError("expected a curvature k1 | k2 | mean | gaussian, found '" + std::string(name) + "'" +
+                   didYouMean(name, names));
+}
+
+glm::vec3 divergingColour(float x) { return glsl::divergingColour(x); }
 
 } // namespace nprt::shading

@@ -29,6 +29,16 @@ struct Mesh;
 
 namespace nprt::shading {
 
+/// What the curvature style shows (styles.glsl, curvatureFragment).
+enum class CurvatureQuantity { K1, K2, Mean, Gaussian };
+std::string_view curvatureQuantityName(CurvatureQuantity q); ///< "k1", "k2", "mean", "gaussian"
+/// Throws nprt::Error naming the quantities on an unknown name.
+CurvatureQuantity parseCurvatureQuantity(std::string_view name);
+
+/// The curvature style's colour map at x in [-1, 1] (clamped), unlit: styles.glsl's
+/// divergingColour compiled as C++, for legends.
+glm::vec3 divergingColour(float x);
+
 struct SceneOptions {
   int width = 800, height = 600;
   CameraParams camera;
@@ -53,6 +63,10 @@ struct SceneOptions {
   preprocess::EstimatorOptions estimatorOptions{preprocess::NormalWeighting::Area};
   std::uint64_t seed = 1;
   int hatchSize = 512, hatchLayers = 6;
+  // Curvature style: which quantity (of `estimator`), and the value at either end of the colour
+  // map, in the mesh's own units; 0: the 95th percentile of |value| over the valid vertices.
+  CurvatureQuantity curvature = CurvatureQuantity::Mean;
+  float curvatureRange = 0.0F;
 };
 
 /// What a scene's lines are drawn from: the normalised mesh, its feature edges (found once), and
@@ -90,6 +104,13 @@ struct Scene {
   std::vector<std::array<float, 6>> hatch; ///< #V (s0, t0, s1, t1, s2, t2)
   std::shared_ptr<const raster::Texture> hatchTexture;
   raster::Sampler hatchSampler;
+
+  // Curvature style: per vertex, the quantity over `curvatureRange` (-1 and 1 are the colour map's
+  // ends; 0 where the estimate is invalid); the range is in the mesh's own units (1/length, or
+  // 1/length^2 for the Gaussian curvature), for the legend.
+  std::vector<float> curvature;
+  CurvatureQuantity curvatureQuantity = CurvatureQuantity::Mean;
+  float curvatureRange = 0.0F;
 
   // Lines, drawn after the mesh: 2 model-space points per segment. Visibility by the depth buffer:
   // the mesh is drawn with polygon offset (1.5 x line width, 1) and the lines with LEQUAL, no depth writes (as

@@ -8,7 +8,8 @@
 // The vertex function is `<vertex>Vertex(Attributes, Uniforms) -> <varyings>`, the fragment
 // function `<fragment>Fragment(<varyings>, Uniforms, Textures, Fragment) -> vec4`.
 // Flags: kNpr (white background, feature lines by default), kHatching (per-vertex curvature,
-// hatch coordinates per face corner and the hatch texture: the report's pencil style).
+// hatch coordinates per face corner and the hatch texture: the report's pencil style), kCurvature
+// (a per-vertex curvature, Attributes::curvature, and a legend beside the image).
 
 #include <span>
 #include <string_view>
@@ -20,11 +21,12 @@
   X(Flat, "flat", Lit, lit, flat, 0)                                                                                   \
   X(ThreeTone, "three-tone", Lit, lit, threeTone, kNpr)                                                                \
   X(Pencil, "pencil", Pencil, pencil, pencil, kNpr | kHatching)                                                        \
-  X(Gooch, "gooch", Lit, lit, gooch, kNpr)
+  X(Gooch, "gooch", Lit, lit, gooch, kNpr)                                                                             \
+  X(Curvature, "curvature", LitValue, litValue, curvature, kCurvature)
 
 namespace nprt::shading {
 
-inline constexpr unsigned kNpr = 1, kHatching = 2;
+inline constexpr unsigned kNpr = 1, kHatching = 2, kCurvature = 4;
 
 #define NPRT_STYLE_ENUM(e, name, varyings, vertex, fragment, flags) e,
 enum class Style { NPRT_STYLES(NPRT_STYLE_ENUM) };
@@ -39,6 +41,7 @@ struct StyleInfo {
   unsigned flags;
   bool npr() const { return flags & kNpr; }
   bool hatching() const { return flags & kHatching; }
+  bool curvature() const { return flags & kCurvature; }
 };
 
 /// Every style, in the table's order (the viewer's R key cycles through them in this order).
