@@ -36,6 +36,20 @@ std::string& commandLine() {
   return line;
 }
 
+std::vector<std::string>& commandArgs() {
+  static std::vector<std::string> args;
+  return args;
+}
+
+std::string shellQuoted(const std::string& a) {
+  const bool plain = !a.empty() && a.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                                                       "_./,:=+-@%") == std::string::npos;
+  if (plain) return a;
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 std::uint64_t& memoryBudget() {
   static std::uint64_t budget = 0;
   return budget;

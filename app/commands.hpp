@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace nprt::app {
 
@@ -99,5 +100,9 @@ std::uint64_t& memoryBudget();
 
 /// The command line as given (main sets it), for the reports that name what made them.
 std::string& commandLine();
+/// Its arguments after `nprt`, unquoted.
+std::vector<std::string>& commandArgs();
+/// An argument as a shell reads it back: as is when plain, else in single quotes.
+std::string shellQuoted(const std::string& a);
 
 } // namespace nprt::app

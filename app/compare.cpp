@@ -1,7 +1,9 @@
 // `nprt compare`: the same scene through two backends (cpu and gl, or cpu and embree), pictures
-// of both and of their difference, and the figures as JSON and as an HTML page.
+// of both and of their difference, and the figures as JSON and as an HTML page
+// (compare_report.hpp).
 
 #include "commands.hpp"
+#include "compare_report.hpp"
 #include "image_io.hpp"
 #include "system_info.hpp"
 
@@ -64,20 +66,6 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   return s;
 }
 
-std::string html(const nlohmann::ordered_json& j, const std::string& nameB) {
-  std::ostringstream h;
-  h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>nprt compare</title><style>"
-       "body{font-family:sans-serif;margin:2em}img{max-width:32%;image-rendering:pixelated;border:1px solid #ccc}"
-       "td,th{padding:2px 8px;text-align:left}</style></head><body><h1>nprt compare: cpu vs "
-    << nameB << "</h1><p><img src=\"cpu.png\" title=\"cpu\"> <img src=\"" << nameB << ".png\" title=\"" << nameB
-    << "\"> <img src=\"diff.png\" title=\"diff\"></p><p>cpu, " << nameB
-    << ", and their largest channel difference (black: equal; blue 1 to red 8 or more; magenta: covered by one only)."
-       "</p><table>";
-  for (const auto& [k, v] : j.items())
-    h << "<tr><th>" << k << "</th><td>" << (v.is_string() ? v.get<std::string>() : v.dump()) << "</td></tr>";
-  h << "</table></body></html>\n";
-  return h.str();
-}
 } // namespace
 
 int runCompare(const CompareOptions& o, int threads) {
@@ -196,8 +184,9 @@ int runCompare(const CompareOptions& o, int threads) {
   writeImage(dir / "cpu.png", a);
   writeImage(dir / (nameB + ".png"), b);
   writeImage(dir / "diff.png", m.width, m.height, diff);
+  writeImage(dir / "overlay.png", m.width, m.height, overlayImage(a, b, mismatches));
   writeText(dir / "report.json", j.dump(2) + "\n");
-  writeText(dir / "report.html", html(j, nameB));
+  writeText(dir / "report.html", compareHtml(j, nameB, debugPixelCommand(commandArgs(), !embree)));
   std::cout << summary << '\n';
 
   // One line on stderr, and the thresholds (exit 3: the comparison ran, and failed them).

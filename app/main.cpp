@@ -26,15 +26,7 @@
 #endif
 
 namespace {
-// An argument as a shell reads it back: as is when plain, else in single quotes.
-std::string shellQuoted(const std::string& a) {
-  const bool plain = !a.empty() && a.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
-                                                       "_./,:=+-@%") == std::string::npos;
-  if (plain) return a;
-  std::string q = "'";
-  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using nprt::app::shellQuoted;
 
 std::vector<std::string> longNames(const CLI::App& cmd) {
   std::vector<std::string> names;
@@ -100,8 +92,10 @@ int main(int argc, char** argv) {
                  "this machine's memory, or its cgroup's limit)");
 
   nprt::app::Commands commands;
-  for (int i = 0; i < argc; ++i)
+  for (int i = 0; i < argc; ++i) {
     nprt::app::commandLine().append(i ? " " : "").append(i ? shellQuoted(argv[i]) : "nprt");
+    if (i) nprt::app::commandArgs().emplace_back(argv[i]);
+  }
   nprt::app::addCommands(app, commands);
 
   if (argc == 1) { // bare `nprt`: what it can do

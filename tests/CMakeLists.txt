@@ -25,6 +25,12 @@ nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.
 target_link_libraries(test_raster PRIVATE nprt::raster nprt::preprocess) # preprocess: SplitMix64
 
 nprt_test(test_gl gl test_gl.cpp)
+# compare's report.html in headless Chromium (clicks, zoom, flip read back from a screenshot).
+add_test(NAME "compare report in headless Chromium: labelled panels, a clicked mismatch zoomed, the flip"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_report_chromium.py $<TARGET_FILE:nprt>
+                 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties("compare report in headless Chromium: labelled panels, a clicked mismatch zoomed, the flip"
+                     PROPERTIES LABELS "gl;cli")
 target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)

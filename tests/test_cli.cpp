@@ -237,7 +237,8 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
       {"--thread 2 info --mesh eight",
        "nprt: error: unknown option '--thread'; did you mean '--threads'? ('nprt --help' lists them)"},
       {"render --mesh eight --style pencl --out x.png",
-       "nprt: error: --style: expected one of normals, depth, primid, flat, three-tone, pencil, gooch, found 'pencl'; "
+       "nprt: error: --style: expected one of normals, depth, primid, flat, three-tone, pencil, gooch, curvature, "
+       "found 'pencl'; "
        "did you mean 'pencil'? ('nprt --help' or 'nprt COMMAND --help' for the options)"},
       {"render --mesh eight --backend gll --out x.png",
        "nprt: error: --backend: expected one of cpu, gl, found 'gll'; did you mean 'gl'? ('nprt --help' or 'nprt "

@@ -149,12 +149,12 @@ class ViewerInX(unittest.TestCase):
 
     def test_r_cycles_styles_in_order_b_switches_backend_e_prints_fps(self):
         v = self.viewer("--style", "normals")
-        for _ in range(6):
+        for _ in range(7):
             v.key("r")
             time.sleep(0.3)
-        v.wait_for(lambda text: text.count("style:") >= 7, timeout=60)
+        v.wait_for(lambda text: text.count("style:") >= 8, timeout=60)
         styles = re.findall(r"^style: (\S+)$", v.text(), re.M)
-        self.assertEqual(styles, ["normals", "depth", "flat", "three-tone", "pencil", "gooch", "normals"])
+        self.assertEqual(styles, ["normals", "depth", "flat", "three-tone", "pencil", "gooch", "curvature", "normals"])
         v.key("b")
         v.wait_for(lambda text: "backend: gl" in text)
         v.key("e")

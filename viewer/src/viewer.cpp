@@ -35,9 +35,9 @@ const char* kHelp = R"(nprt view controls (lowercase keys):
   left drag     look around              W A S D       forward, left, back, right
   Z / space     up / down                Q             spin the model about its up axis (toggle)
   E             print the frame rate once a second (toggle)
-  R             next style (normals, depth, flat, three-tone, pencil, gooch)
+  R             next style (normals, depth, flat, three-tone, pencil, gooch, curvature)
   B             switch backend (cpu, gl)  L             lines on / off
-  T             next curvature estimator for the hatching directions
+  T             next curvature estimator (the hatching directions; the curvature style)
   right drag    move the light           O             hide / show the light's sphere
   P             screenshot (PNG of exactly what the window shows)
   C             split view: CPU | GL | difference, mismatches in the title bar
@@ -256,7 +256,8 @@ int runViewer(const ViewerOptions& o) {
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
   std::map<std::tuple<shading::Style, std::size_t, bool>, std::unique_ptr<shading::Scene>> scenes;
   auto sceneNow = [&]() -> shading::Scene& {
-    const auto key = std::make_tuple(style, shading::styleInfo(style).hatching() ? estimator : 0, lines);
+    const auto key = std::make_tuple(
+        style, shading::styleInfo(style).hatching() || shading::styleInfo(style).curvature() ? estimator : 0, lines);
     auto& s = scenes[key];
     if (!s) {
       shading::SceneOptions so = o.scene;
