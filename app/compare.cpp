@@ -68,29 +68,36 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
 
 } // namespace
 
-int runCompare(const CompareOptions& o, int threads) {
-  LoadedScene loaded = loadScene(o.scene, 2);
-  const shading::Scene& scene = loaded.scene;
-  const auto& path = loaded.path;
-  if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
-    throw nprt::UsageError("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
-  const bool embree = o.backends == "cpu,embree";
-  if (embree && scene.style != shading::Style::PrimitiveId)
-    throw nprt::UsageError("--backends cpu,embree needs --style primid");
+namespace {
+
+/// The two images of one compare run, and the mismatches between them, classified.
+struct Comparison {
+  std::string nameB; ///< "gl" or "embree"
   std::unique_ptr<reference::GlContext> gl;
-  if (!embree) gl = std::make_unique<reference::GlContext>(); // fails first, with its reason, before any work
-  const raster::Framebuffer a = shading::renderCpu(scene);
-  const std::vector<glm::vec3> window = reference::windowSpaceVertices(scene);
-  raster::Framebuffer b =
-      embree ? reference::EmbreeScene(window, scene.indices).primitiveIdImage(scene.width, scene.height)
-             : reference::renderGl(*gl, scene);
-  if (embree) // colour the ray-cast ids as the primid style does, so the colour figures mean the same
-    for (std::size_t i = 0; i < b.colours().size(); ++i) {
-      const std::uint32_t id = b.primitiveIdStorage()[i];
-      b.colours()[i] = id == raster::kNoPrimitive ? a.colours()[0] : shading::primitiveIdRgba8(id);
-    }
+  raster::Framebuffer a{1, 1}, b{1, 1}; ///< cpu's, and the other backend's
   std::vector<raster::Rgba8> diff;
-  const reference::CompareMetrics m = reference::compareImages(a, b, &diff);
+  reference::CompareMetrics m;
+  std::vector<reference::PixelMismatch> mismatches;
+  reference::MismatchCounts why;
+};
+
+double share(std::size_t n, std::size_t of) { return of ? static_cast<double>(n) / static_cast<double>(of) : 1.0; }
+
+Comparison compareBackends(LoadedScene& loaded, bool embree) {
+  const shading::Scene& scene = loaded.scene;
+  Comparison c;
+  c.nameB = embree ? "embree" : "gl";
+  if (!embree) c.gl = std::make_unique<reference::GlContext>(); // fails first, with its reason, before any work
+  c.a = shading::renderCpu(scene);
+  const std::vector<glm::vec3> window = reference::windowSpaceVertices(scene);
+  c.b = embree ? reference::EmbreeScene(window, scene.indices).primitiveIdImage(scene.width, scene.height)
+               : reference::renderGl(*c.gl, scene);
+  if (embree) // colour the ray-cast ids as the primid style does, so the colour figures mean the same
+    for (std::size_t i = 0; i < c.b.colours().size(); ++i) {
+      const std::uint32_t id = c.b.primitiveIdStorage()[i];
+      c.b.colours()[i] = id == raster::kNoPrimitive ? c.a.colours()[0] : shading::primitiveIdRgba8(id);
+    }
+  c.m = reference::compareImages(c.a, c.b, &c.diff);
   // Tolerances. Embree: its float edge tests at window coordinates below 2^13 px err by far less
   // than 1e-3 px. GL: llvmpipe's vertex shader rounds the last bit of a clip coordinate its own
   // way now and then (fused multiply-adds), which moves a snapped vertex, and so an edge, by one
@@ -104,24 +111,25 @@ int runCompare(const CompareOptions& o, int threads) {
     lineCover = shading::renderCpu(loaded.scene);
     std::swap(meshIndices, loaded.scene.indices);
   }
-  const std::vector<reference::PixelMismatch> mismatches = reference::classifyMismatches(
-      window, scene.indices, a, b, edgeTol, embree ? 1e-6 : 1e-5, lineCover ? &*lineCover : nullptr);
-  reference::MismatchCounts why;
-  for (const reference::PixelMismatch& p : mismatches)
-    ++(p.why == reference::Mismatch::Edge       ? why.edge
-       : p.why == reference::Mismatch::DepthTie ? why.depthTie
-       : p.why == reference::Mismatch::Line     ? why.line
-                                                : why.unexplained);
-  const std::string nameB = embree ? "embree" : "gl";
-  auto share = [](std::size_t n, std::size_t of) {
-    return of ? static_cast<double>(n) / static_cast<double>(of) : 1.0;
-  };
+  c.mismatches = reference::classifyMismatches(window, scene.indices, c.a, c.b, edgeTol, embree ? 1e-6 : 1e-5,
+                                               lineCover ? &*lineCover : nullptr);
+  for (const reference::PixelMismatch& p : c.mismatches)
+    ++(p.why == reference::Mismatch::Edge       ? c.why.edge
+       : p.why == reference::Mismatch::DepthTie ? c.why.depthTie
+       : p.why == reference::Mismatch::Line     ? c.why.line
+                                                : c.why.unexplained);
+  return c;
+}
 
-  // report.json: README, "nprt compare", defines every key.
+/// report.json without its pixel list: README, "nprt compare", defines every key.
+nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& loaded, const Comparison& c,
+                                  int threads) {
+  const reference::CompareMetrics& m = c.m;
+  const std::string& nameB = c.nameB;
   nlohmann::ordered_json j;
   j["command"] = commandLine();
   j["backends"] = {"cpu", nameB};
-  j["scene"] = sceneJson(o.scene, scene, path);
+  j["scene"] = sceneJson(o.scene, loaded.scene, loaded.path);
   j["width"] = m.width;
   j["height"] = m.height;
   j["pixels"] = m.pixels;
@@ -136,70 +144,66 @@ int runCompare(const CompareOptions& o, int threads) {
   j["psnr_db"] = std::isfinite(m.psnrDb) ? nlohmann::ordered_json(m.psnrDb) : nlohmann::ordered_json("inf");
   // mismatch_pixels = coverage_mismatch + primid_mismatch = mismatch_at_edge + mismatch_depth_tie +
   // mismatch_line + mismatch_unexplained.
-  j["mismatch_pixels"] = mismatches.size();
+  j["mismatch_pixels"] = c.mismatches.size();
   j["coverage_mismatch"] = m.coverageMismatch;
   j["primid_mismatch"] = m.primIdMismatch;
   j["primid_agreement"] = share(m.coveredA - m.primIdMismatch, m.coveredA);
-  j["mismatch_at_edge"] = why.edge;
-  j["mismatch_depth_tie"] = why.depthTie;
-  j["mismatch_line"] = why.line;
-  j["mismatch_unexplained"] = why.unexplained;
-  if (!embree) {
+  j["mismatch_at_edge"] = c.why.edge;
+  j["mismatch_depth_tie"] = c.why.depthTie;
+  j["mismatch_line"] = c.why.line;
+  j["mismatch_unexplained"] = c.why.unexplained;
+  if (c.gl) {
     j["depth_mismatch"] = m.depthMismatch;
-    j["gl_renderer"] = gl->renderer();
-    j["gl_version"] = gl->version();
-    j["gl_platform"] = gl->platform();
+    j["gl_renderer"] = c.gl->renderer();
+    j["gl_version"] = c.gl->version();
+    j["gl_platform"] = c.gl->platform();
   }
   j["cpu_model"] = cpuModel();
   j["threads"] = threads;
-  j["style"] = std::string(shading::styleName(scene.style));
-  j["mesh"] = path.string();
+  j["style"] = std::string(shading::styleName(loaded.scene.style));
+  j["mesh"] = loaded.path.string();
   j["view"] = o.scene.view;
   j["cull"] = o.scene.cull;
   j["LP_NUM_THREADS"] = env("LP_NUM_THREADS");
   j["GALLIVM_PERF"] = env("GALLIVM_PERF");
   j["LP_PERF"] = env("LP_PERF");
-  const std::string summary = j.dump(); // stdout: the report without the pixel list
-  // Every mismatched pixel, in image coordinates (origin top left, as --debug-pixel takes them),
-  // at most kListed of them (mismatch_pixels counts them all).
+  return j;
+}
+
+/// Every mismatched pixel, in image coordinates (origin top left, as --debug-pixel takes them), at
+/// most kListed of them (mismatch_pixels counts them all).
+nlohmann::ordered_json mismatchList(const Comparison& c) {
   constexpr std::size_t kListed = 10000;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (std::size_t k = 0; k < std::min(mismatches.size(), kListed); ++k) {
-    const reference::PixelMismatch& p = mismatches[k];
-    const raster::Rgba8 ca = a.colour(p.x, p.y), cb = b.colour(p.x, p.y);
+  for (std::size_t k = 0; k < std::min(c.mismatches.size(), kListed); ++k) {
+    const reference::PixelMismatch& p = c.mismatches[k];
+    const raster::Rgba8 ca = c.a.colour(p.x, p.y), cb = c.b.colour(p.x, p.y);
     nlohmann::ordered_json r;
     r["x"] = p.x;
-    r["y"] = m.height - 1 - p.y;
+    r["y"] = c.m.height - 1 - p.y;
     r["cpu"] = {ca[0], ca[1], ca[2], ca[3]};
-    r[nameB] = {cb[0], cb[1], cb[2], cb[3]};
+    r[c.nameB] = {cb[0], cb[1], cb[2], cb[3]};
     r["cpu_primitive"] = idJson(p.idA);
-    r[nameB + "_primitive"] = idJson(p.idB);
+    r[c.nameB + "_primitive"] = idJson(p.idB);
     r["class"] = reference::mismatchName(p.why);
     list.push_back(std::move(r));
   }
-  j["mismatches_listed"] = list.size();
-  j["mismatches"] = std::move(list);
+  return list;
+}
 
-  const std::filesystem::path dir = o.out;
-  writeImage(dir / "cpu.png", a);
-  writeImage(dir / (nameB + ".png"), b);
-  writeImage(dir / "diff.png", m.width, m.height, diff);
-  writeImage(dir / "overlay.png", m.width, m.height, overlayImage(a, b, mismatches));
-  writeText(dir / "report.json", j.dump(2) + "\n");
-  writeText(dir / "report.html", compareHtml(j, nameB, debugPixelCommand(commandArgs(), !embree)));
-  std::cout << summary << '\n';
-
-  // One line on stderr, and the thresholds (exit 3: the comparison ran, and failed them).
+/// One line on stderr, and the thresholds: 3 when the comparison ran and failed them, else 0.
+int summarise(const CompareOptions& o, const Comparison& c) {
+  const reference::CompareMetrics& m = c.m;
   std::ostringstream line;
-  line << std::fixed << std::setprecision(4) << "nprt: compare: cpu vs " << nameB << ", " << m.width << "x" << m.height
-       << ": " << 100 * share(m.identicalPixels, m.pixels) << "% identical, " << 100 * share(m.within1Pixels, m.pixels)
-       << "% within 1; " << mismatches.size() << " pixels differ in primitive (" << why.edge << " at an edge, "
-       << why.depthTie << " depth ties, " << why.line << " line pixels, " << why.unexplained << " unexplained) -> "
-       << dir.string();
+  line << std::fixed << std::setprecision(4) << "nprt: compare: cpu vs " << c.nameB << ", " << m.width << "x"
+       << m.height << ": " << 100 * share(m.identicalPixels, m.pixels) << "% identical, "
+       << 100 * share(m.within1Pixels, m.pixels) << "% within 1; " << c.mismatches.size()
+       << " pixels differ in primitive (" << c.why.edge << " at an edge, " << c.why.depthTie << " depth ties, "
+       << c.why.line << " line pixels, " << c.why.unexplained << " unexplained) -> " << o.out;
   std::cerr << line.str() << '\n';
   int status = 0;
-  if (o.failCoverage >= 0 && mismatches.size() > static_cast<std::size_t>(o.failCoverage)) {
-    std::cerr << "nprt: compare: " << mismatches.size() << " pixels differ in primitive, more than --fail-coverage "
+  if (o.failCoverage >= 0 && c.mismatches.size() > static_cast<std::size_t>(o.failCoverage)) {
+    std::cerr << "nprt: compare: " << c.mismatches.size() << " pixels differ in primitive, more than --fail-coverage "
               << o.failCoverage << '\n';
     status = 3;
   }
@@ -209,6 +213,33 @@ int runCompare(const CompareOptions& o, int threads) {
     status = 3;
   }
   return status;
+}
+
+} // namespace
+
+int runCompare(const CompareOptions& o, int threads) {
+  LoadedScene loaded = loadScene(o.scene, 2);
+  if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
+    throw nprt::UsageError("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
+  const bool embree = o.backends == "cpu,embree";
+  if (embree && loaded.scene.style != shading::Style::PrimitiveId)
+    throw nprt::UsageError("--backends cpu,embree needs --style primid");
+  const Comparison c = compareBackends(loaded, embree);
+  nlohmann::ordered_json j = reportJson(o, loaded, c, threads);
+  const std::string summary = j.dump(); // stdout: the report without the pixel list
+  nlohmann::ordered_json list = mismatchList(c);
+  j["mismatches_listed"] = list.size();
+  j["mismatches"] = std::move(list);
+
+  const std::filesystem::path dir = o.out;
+  writeImage(dir / "cpu.png", c.a);
+  writeImage(dir / (c.nameB + ".png"), c.b);
+  writeImage(dir / "diff.png", c.m.width, c.m.height, c.diff);
+  writeImage(dir / "overlay.png", c.m.width, c.m.height, overlayImage(c.a, c.b, c.mismatches));
+  writeText(dir / "report.json", j.dump(2) + "\n");
+  writeText(dir / "report.html", compareHtml(j, c.nameB, debugPixelCommand(commandArgs(), !embree)));
+  std::cout << summary << '\n';
+  return summarise(o, c);
 }
 
 } // namespace nprt::app
