@@ -52,7 +52,8 @@ struct StyleShader {
   static constexpr bool kNoSideEffects = true;
   StyleInputs in;
 
-  void vertex(std::uint32_t i, glm::vec4& glPosition, float* varyings) const {
+  // Flattened: glm's matrix products inlined (out of line they were 6% of a pencil frame).
+  [[gnu::flatten]] void vertex(std::uint32_t i, glm::vec4& glPosition, float* varyings) const {
     const glsl::Attributes a = in.attributes(i);
     glPosition = in.mvp * glm::vec4(a.position, 1.0F);
     const V v = Vertex(a, in.uniforms);
