@@ -30,16 +30,17 @@ std::string title(shading::CurvatureQuantity q) {
 }
 } // namespace
 
-void drawCurvatureLegend(raster::Framebuffer& fb, const shading::Scene& s) {
+std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, const shading::Scene& s) {
   const int w = fb.width(), h = fb.height();
+  std::vector<raster::Rgba8> out = fb.colours();
   const int barH = std::min(256, h * 3 / 5), barW = std::max(6, std::min(16, w / 40));
   const int text = std::clamp(h / 40, 9, 14);
   const int x0 = w - barW - 5 * text, y0 = (h - barH) / 2; // image coordinates, top left origin
-  if (x0 < 0 || barH < 16) return;                         // no room: an image too small for a legend
+  if (x0 < 0 || barH < 16) return out;                     // no room: an image too small for a legend
   OIIO::ImageBuf img(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
   // The framebuffer is bottom row first; the ImageBuf top row first.
   for (int y = 0; y < h; ++y)
-    img.set_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, fb.colours().data() + fb.index(0, h - 1 - y));
+    img.set_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, out.data() + fb.index(0, h - 1 - y));
   for (int y = 0; y < barH; ++y) {
     const float x = 1.0F - 2.0F * (static_cast<float>(y) + 0.5F) / static_cast<float>(barH); // +1 at the top
     const glm::vec3 c = shading::divergingColour(x);
@@ -56,7 +57,8 @@ void drawCurvatureLegend(raster::Framebuffer& fb, const shading::Scene& s) {
   IBA::render_text(img, x0 + barW / 2, y0 - text, title(s.curvatureQuantity), text, kFont, black,
                    IBA::TextAlignX::Center, IBA::TextAlignY::Bottom);
   for (int y = 0; y < h; ++y)
-    img.get_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, fb.colours().data() + fb.index(0, h - 1 - y));
+    img.get_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, out.data() + fb.index(0, h - 1 - y));
+  return out;
 }
 
 } // namespace nprt::app

@@ -5,9 +5,12 @@
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/shading/scene.hpp"
 
+#include <vector>
+
 namespace nprt::app {
 
-/// Draws the legend of a curvature scene into fb (the scene's image, bottom row first).
-void drawCurvatureLegend(raster::Framebuffer& fb, const shading::Scene& scene);
+/// The colours of fb (the scene's image, bottom row first) with the legend of a curvature scene
+/// drawn in; fb itself, whose depth and primitive ids go with its colours, is left as it is.
+std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, const shading::Scene& scene);
 
 } // namespace nprt::app

@@ -27,12 +27,10 @@ int runRender(const RenderOptions& o, int threads) {
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
-  raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
+  const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (shading::styleInfo(scene.style).curvature() && o.legend) {
-    raster::Framebuffer shown = fb; // the traced pixel is checked against the render itself
-    drawCurvatureLegend(shown, scene);
-    writeImage(o.out, shown);
+  if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
+    writeImage(o.out, fb.width(), fb.height(), withCurvatureLegend(fb, scene));
   } else {
     writeImage(o.out, fb);
   }

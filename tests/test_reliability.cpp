@@ -285,7 +285,7 @@ TEST_CASE("Memory: the estimate bounds what a render holds (peak RSS over a one-
   const std::string tetra = (dir / "tetra.off").string();
   std::ofstream(tetra) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/horse.off";
-  for (const char* style : {"normals", "three-tone", "pencil"}) {
+  for (const char* style : {"normals", "three-tone", "pencil", "curvature"}) {
     INFO(style);
     const auto [base, baseStatus] = peakRss("render --mesh " + tetra + " --style " + style +
                                             " --width 1 --height 1 --out " + (dir / "t.png").string());

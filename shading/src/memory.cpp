@@ -61,23 +61,26 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   // half-edge, a half-edge and flags per vertex) and the sorted half-edge keys that build it.
   const U connectivity = f * tri + 3 * f * (sizeof(std::uint32_t) + 1) + v * 5 + 3 * f * 16;
   if (lines) build.parts.push_back({"feature edges", connectivity});
-  if (hatching) {
-    // Taubin: the result, area normals summed in double, the vertex -> triangle table and face areas.
-    const U result = v * (2 * sizeof(float) + 3 * vec3 + 1);
-    const U working = v * 3 * sizeof(double) + (2 * v + 1) * sizeof(std::uint32_t) + 3 * f * sizeof(std::uint32_t) +
-                      f * sizeof(double);
+  // Taubin: the result, area normals summed in double, the vertex -> triangle table and face areas.
+  const U result = v * (2 * sizeof(float) + 3 * vec3 + 1);
+  const U working =
+      v * 3 * sizeof(double) + (2 * v + 1) * sizeof(std::uint32_t) + 3 * f * sizeof(std::uint32_t) + f * sizeof(double);
+  if (hatching)
     build.parts.push_back(
         {"hatch coordinates", std::max({result + working + faceHatch, faceHatch + hatch, hatch + corners})});
-  }
+  // The curvature style: the estimate, then the values and their magnitudes (the percentile's copy).
+  const bool curvature = styleInfo(o.style).curvature();
+  if (curvature) build.parts.push_back({"curvature", result + working + 2 * v * sizeof(float)});
   // The render: the scene (a hatching style's per-corner vertices replace the shared ones), the
   // draw's own buffers, the framebuffers, the PNG encoded in memory before it is written, Embree.
   MemoryEstimate render;
-  render.parts = {{"scene", hatching ? corners + hatch + f * tri : v * 2 * vec3 + f * tri},
+  render.parts = {{"scene", hatching ? corners + hatch + f * tri : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
                   {"lines", lineBytes},
                   {"draw", detail::drawBytes(o.style, hatching ? 3 * f : v, f, hatching)}};
   if (hatching) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
   const U pixels = U(o.width) * U(o.height);
   render.parts.push_back({"framebuffer", pixels * 3 * sizeof(std::uint32_t) * U(framebuffers) + pixels * 4});
+  if (curvature) render.parts.push_back({"legend", 2 * pixels * 4}); // the colours with it, and OIIO's copy
   if (embreeLines) // Embree's copy of the geometry and its BVH (about 2 nodes of 128 bytes per 4 triangles)
     render.parts.push_back({"embree", v * vec3 + f * tri + f * 64});
   return build.total() > render.total() ? build : render;
