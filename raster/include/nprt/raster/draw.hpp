@@ -91,7 +91,6 @@ inline void fill32(std::uint32_t* p, std::size_t n, std::uint32_t v, bool stream
   const __m128i v4 = _mm_set1_epi32(static_cast<int>(v));
   for (; i + 4 <= n; i += 4) _mm_stream_si128(reinterpret_cast<__m128i*>(p + i), v4);
   for (; i < n; ++i) p[i] = v;
-  _mm_sfence(); // on this thread, before the tile is handed on: streaming stores are weakly ordered
 }
 
 /// Clears the tile's pixels to the DrawState's clear values.
@@ -107,6 +106,10 @@ inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, b
     fill32(fb.depthStorage().data() + row, n, depth, streaming);
     if (prim) fill32(fb.primitiveIdStorage().data() + row, n, kNoPrimitive, streaming);
   }
+  // Streaming stores are weakly ordered: one fence on this thread, before the tile is handed on.
+  // Once a tile, not once a row: each fence waits for the stores in flight to reach memory (a
+  // fence per row made the clear of a 1080p frame 11 ms instead of 1.1, at one thread).
+  if (streaming) _mm_sfence();
 }
 
 /// What the stages of one draw call share: its arguments and what follows from them.
