@@ -133,7 +133,8 @@ document.getElementById("headline").textContent = W + "x" + H + ", style " + R.s
   " depth ties, " + R.mismatch_line + " line pixels, " + R.mismatch_unexplained + " unexplained).";
 
 const PANELS = [
-  {name: "cpu", label: "cpu: nprt's rasterizer (" + R.cpu_model + ", " + R.threads + " threads)", src: "cpu.png"},
+  {name: "cpu", label: "cpu: nprt's rasterizer (" + R.cpu_model + ", " + R.threads +
+   (R.threads === 1 ? " thread)" : " threads)"), src: "cpu.png"},
   {name: B, label: B === "gl" ? "gl: " + R.gl_renderer + ", " + R.gl_version : "embree: ray casts", src: B + ".png"},
   {name: "flip", label: "", src: "cpu.png"},
   {name: "overlay", label: "mismatches in red, ringed (orange: 1 unit) over the faded cpu image", src: "overlay.png"},

@@ -38,9 +38,11 @@ std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, co
   const int x0 = w - barW - 5 * text, y0 = (h - barH) / 2; // image coordinates, top left origin
   if (x0 < 0 || barH < 16) return out;                     // no room: an image too small for a legend
   OIIO::ImageBuf img(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
-  // The framebuffer is bottom row first; the ImageBuf top row first.
-  for (int y = 0; y < h; ++y)
-    img.set_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, out.data() + fb.index(0, h - 1 - y));
+  // The framebuffer is bottom row first, the ImageBuf top row first: from the last row, stepping back.
+  const OIIO::ROI all(0, w, 0, h, 0, 1, 0, 4);
+  const auto stride = static_cast<OIIO::stride_t>(w) * 4;
+  raster::Rgba8* last = out.data() + fb.index(0, h - 1);
+  img.set_pixels(all, OIIO::TypeDesc::UINT8, last, 4, -stride);
   for (int y = 0; y < barH; ++y) {
     const float x = 1.0F - 2.0F * (static_cast<float>(y) + 0.5F) / static_cast<float>(barH); // +1 at the top
     const glm::vec3 c = shading::divergingColour(x);
@@ -56,8 +58,7 @@ std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, co
   IBA::render_text(img, tx, y0 + barH, number(-r), text, kFont, black, IBA::TextAlignX::Left, IBA::TextAlignY::Center);
   IBA::render_text(img, x0 + barW / 2, y0 - text, title(s.curvatureQuantity), text, kFont, black,
                    IBA::TextAlignX::Center, IBA::TextAlignY::Bottom);
-  for (int y = 0; y < h; ++y)
-    img.get_pixels(OIIO::ROI(0, w, y, y + 1), OIIO::TypeDesc::UINT8, out.data() + fb.index(0, h - 1 - y));
+  img.get_pixels(all, OIIO::TypeDesc::UINT8, last, 4, -stride);
   return out;
 }
 

@@ -89,8 +89,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
   addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
+  const auto quantities = shading::curvatureQuantityNames();
   cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
-      ->check(oneOf({"k1", "k2", "mean", "gaussian"}))
+      ->check(oneOf(std::vector<std::string>(quantities.begin(), quantities.end())))
       ->capture_default_str();
   cmd->add_option("--curvature-range", s.curvatureRange,
                   "curvature style: the value at either end of the colour map, in the mesh's units (0: the 95th "
@@ -196,7 +197,7 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
     for (const char* o : options)
       if (cmd.count(o)) w.push_back(std::string(o) + " does nothing for the style " + a.style + " (" + readers + ")");
   };
-  if (info.hatching() || info.curvature())
+  if (info.estimatesCurvature())
     w = ignoredOptions(cmd, a.estimator);
   else
     unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");

@@ -44,12 +44,11 @@ void setCamera(Scene& s, const Camera& camera) {
 namespace {
 
 /// The curvature style's per-vertex values: the quantity of the normalised mesh's curvature taken
-/// back to the mesh's units (the normalisation scales lengths by n.scale, so curvatures by
-/// 1 / n.scale and the Gaussian by its square), over the range.
-void setCurvature(Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o) {
+/// back to the mesh's units (the normalisation scales lengths by `scale`, so curvatures by
+/// 1 / scale and the Gaussian by its square), over the range.
+void setCurvature(Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o, double scale) {
   const preprocess::Curvature c =
       preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-  const double scale = preprocess::unitSphereNormalisation(mesh.positions).scale;
   std::vector<float> q(c.k1.size(), 0.0F), magnitudes;
   magnitudes.reserve(q.size());
   for (std::size_t v = 0; v < q.size(); ++v) {
@@ -81,7 +80,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Scene s;
   s.width = o.width;
   s.height = o.height;
-  s.positions = preprocess::applyNormalisation(mesh.positions, preprocess::unitSphereNormalisation(mesh.positions));
+  const preprocess::Normalisation normalisation = preprocess::unitSphereNormalisation(mesh.positions);
+  s.positions = preprocess::applyNormalisation(mesh.positions, normalisation);
   s.normals = preprocess::vertexNormals(s.positions, mesh.triangles, preprocess::NormalWeighting::Area);
   s.indices.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
@@ -117,7 +117,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     s.lineColour = o.lineColour;
   }
 
-  if (styleInfo(o.style).curvature()) setCurvature(s, mesh, o);
+  if (styleInfo(o.style).curvature()) setCurvature(s, mesh, o, normalisation.scale);
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (styleInfo(o.style).hatching()) {

@@ -44,6 +44,8 @@ constexpr std::string_view kQuantities[] = {"k1", "k2", "mean", "gaussian"};
 
 std::string_view curvatureQuantityName(CurvatureQuantity q) { return kQuantities[static_cast<std::size_t>(q)]; }
 
+std::span<const std::string_view> curvatureQuantityNames() { return kQuantities; }
+
 CurvatureQuantity parseCurvatureQuantity(std::string_view name) {
   for (std::size_t i = 0; i < std::size(kQuantities); ++i)
     if (kQuantities[i] == name) return static_cast<CurvatureQuantity>(i);

@@ -256,8 +256,7 @@ int runViewer(const ViewerOptions& o) {
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
   std::map<std::tuple<shading::Style, std::size_t, bool>, std::unique_ptr<shading::Scene>> scenes;
   auto sceneNow = [&]() -> shading::Scene& {
-    const auto key = std::make_tuple(
-        style, shading::styleInfo(style).hatching() || shading::styleInfo(style).curvature() ? estimator : 0, lines);
+    const auto key = std::make_tuple(style, shading::styleInfo(style).estimatesCurvature() ? estimator : 0, lines);
     auto& s = scenes[key];
     if (!s) {
       shading::SceneOptions so = o.scene;

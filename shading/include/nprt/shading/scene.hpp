@@ -19,6 +19,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,7 @@ namespace nprt::shading {
 /// What the curvature style shows (styles.glsl, curvatureFragment).
 enum class CurvatureQuantity { K1, K2, Mean, Gaussian };
 std::string_view curvatureQuantityName(CurvatureQuantity q); ///< "k1", "k2", "mean", "gaussian"
+std::span<const std::string_view> curvatureQuantityNames();  ///< all four, in the enum's order
 /// Throws nprt::Error naming the quantities on an unknown name.
 CurvatureQuantity parseCurvatureQuantity(std::string_view name);
 

@@ -42,6 +42,8 @@ struct StyleInfo {
   bool npr() const { return flags & kNpr; }
   bool hatching() const { return flags & kHatching; }
   bool curvature() const { return flags & kCurvature; }
+  /// Reads a per-vertex curvature estimate (--estimator and its options).
+  bool estimatesCurvature() const { return flags & (kHatching | kCurvature); }
 };
 
 /// Every style, in the table's order (the viewer's R key cycles through them in this order).
