@@ -205,6 +205,8 @@ TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "
 
 TEST_CASE("Curvature style: a sphere's curvatures in the mesh's units, over the range", "[shading]") {
   // Radius 3, off centre: the scene normalises it to the unit sphere, the values are taken back.
+  // Rusinkiewicz with Max's normals on this icosphere is within 3e-5 of exact (measured); 1e-3 is
+  // that with a margin, far below what a wrong unit would give (3x, 9x).
   const preprocess::Icosphere ico = preprocess::icosphere(4);
   preprocess::Mesh mesh;
   for (const glm::dvec3& p : ico.positions) mesh.positions.push_back(glm::vec3(3.0 * p + glm::dvec3(5, -2, 1)));
@@ -224,13 +226,13 @@ TEST_CASE("Curvature style: a sphere's curvatures in the mesh's units, over the 
     o.curvature = c.q;
     o.curvatureRange = 0; // automatic: the 95th percentile of |value|, here the value itself
     const shading::Scene s = shading::makeScene(mesh, o);
-    CHECK(s.curvatureRange == Approx(c.value).epsilon(0.02));
+    CHECK(s.curvatureRange == Approx(c.value).epsilon(1e-3));
     REQUIRE(s.curvature.size() == mesh.positions.size());
-    for (float x : s.curvature) CHECK(x == Approx(1.0).epsilon(0.03));
+    for (float x : s.curvature) CHECK(x == Approx(1.0).epsilon(1e-3));
     o.curvatureRange = static_cast<float>(4 * c.value); // given: the values are a quarter of it
     const shading::Scene quarter = shading::makeScene(mesh, o);
     CHECK(quarter.curvatureRange == static_cast<float>(4 * c.value));
-    for (float x : quarter.curvature) CHECK(x == Approx(0.25).epsilon(0.03));
+    for (float x : quarter.curvature) CHECK(x == Approx(0.25).epsilon(1e-3));
   }
   CHECK(shading::makeScene(mesh, o).background == glm::vec4(1.0F)); // white behind the colours
 }
