@@ -18,6 +18,20 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
 set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (or thread)")
 option(NPRT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; see scripts/fuzz)" OFF)
+# The Python module (python/): not in sanitizer builds, whose libraries python3 cannot load
+# without preloading the runtime.
+if(NPRT_SANITIZE OR NPRT_FUZZ)
+  set(nprt_python_default OFF)
+else()
+  set(nprt_python_default ON)
+endif()
+option(NPRT_PYTHON "Build the Python module (pybind11-dev, for /usr/bin/python3)" ${nprt_python_default})
+if(NPRT_PYTHON)
+  # The static libraries are linked into the module too. -fno-semantic-interposition keeps calls
+  # between them direct, as in the executables (PIC alone would route them through the PLT).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 
 # CTest first: CGAL's config declares option(BUILD_TESTING ... OFF), which would otherwise win on
 # a fresh configure and silently drop every test.
@@ -34,6 +48,9 @@ add_subdirectory(reference)
 add_subdirectory(app)
 add_subdirectory(viewer)
 add_subdirectory(bench)
+if(NPRT_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

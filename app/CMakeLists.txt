@@ -8,8 +8,15 @@ add_library(nprt_scene_args STATIC scene_args.cpp)
 target_include_directories(nprt_scene_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nprt_scene_args PUBLIC nprt::shading CLI11::CLI11 PRIVATE nprt_options)
 
-add_executable(nprt main.cpp commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp curvature_bench.cpp debug_pixel.cpp
-                    legend.cpp view.cpp)
-target_link_libraries(nprt PRIVATE nprt_options nprt_scene_args nprt::preprocess nprt::shading nprt::reference nprt::viewer nprt_image_io nprt_curvature_study
-                                   CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb PkgConfig::OIIO)
+# The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
+# (python/) calls the same functions, so that both give the same bits.
+add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp
+                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp)
+target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
+                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb
+                                       PkgConfig::OIIO)
+
+add_executable(nprt main.cpp)
+target_link_libraries(nprt PRIVATE nprt_options nprt_app CLI11::CLI11 TBB::tbb)
 target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")

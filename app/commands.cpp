@@ -169,6 +169,27 @@ void addCommands(CLI::App& app, Commands& c) {
   c.curvatureBenchCmd->add_flag("--quick", c.curvatureBench.quick, "two resolutions instead of three");
   c.curvatureBenchCmd->add_option("--out", c.curvatureBench.out, "folder for results.csv, results.json, table.md")
       ->required();
+
+  c.batchCmd = app.add_subcommand("batch", "run a manifest of jobs (JSON Lines), each a command line; reruns skip "
+                                           "what is done");
+  c.batchCmd
+      ->add_option("--manifest", c.batch.manifest,
+                   R"(jobs, one JSON object per line: {"id": "cow-pencil", "args": ["render", "--mesh", )"
+                   R"("cow.off", "--style", "pencil", "--out", "cow-pencil.png"]})")
+      ->required();
+  c.batchCmd
+      ->add_option("--out", c.batch.out,
+                   "folder for every job's outputs (paths relative to it) and status.jsonl, one line per job run")
+      ->required();
+  c.batchCmd->add_option("--shard", c.batch.shard,
+                         "I/N: only every N-th job, from the I-th (0-based; a Slurm array: "
+                         "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)");
+  c.batchCmd->footer("Examples:\n"
+                     "  nprt batch --manifest jobs.jsonl --out results/\n"
+                     "  nprt --threads 1 batch --manifest jobs.jsonl --out results/ --shard 2/8\n"
+                     "Mesh paths are taken relative to the manifest's folder, else looked up as --mesh does. A job is "
+                     "done when it exits 0; its files then move into --out. Exit status 1 when a job failed or a line "
+                     "is not a job (the others still run).");
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
@@ -185,6 +206,7 @@ int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
   if (c.viewCmd->parsed()) return runView(c.view, threads);
   if (c.curvatureBenchCmd->parsed()) return runCurvatureBench(c.curvatureBench, threads);
+  if (c.batchCmd->parsed()) return runBatch(c.batch, c.batchThreads);
   return 2;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Subcommands of `nprt`: each has an options struct, filled by CLI11, and a run function.
 
+#include "batch.hpp"
 #include "scene_args.hpp"
 
 #include "nprt/shading/scene.hpp"
@@ -73,12 +74,17 @@ struct Commands {
   CLI::App* compareCmd = nullptr;
   ViewOptions view;
   CLI::App* viewCmd = nullptr;
+  BatchOptions batch;
+  CLI::App* batchCmd = nullptr;
+  int batchThreads = 0; ///< --threads as given (0: not given), passed on to every job
 };
 
 void addCommands(CLI::App& app, Commands& c);
 int runCommand(const CLI::App& app, const Commands& c, int threads);
 
 int runInfo(const InfoOptions& o);
+/// `nprt info --json`'s object for a mesh read from `mesh` (a path, or null for arrays).
+nlohmann::ordered_json meshInfoJson(const preprocess::Mesh& mesh, const std::string& name);
 int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
@@ -94,6 +100,10 @@ struct LoadedScene {
 /// Refuses (nprt::Error, with the estimate) a mesh or render that would need more memory than
 /// memoryBudget(); `framebuffers`: the images held at once (compare: 2).
 LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1);
+
+/// compare's work after loading: the report (report.json's object, with its pixel list), the
+/// files in o.out unless it is empty, the summary line on stderr; `status` 3 when a threshold failed.
+nlohmann::ordered_json compareScene(const CompareOptions& o, LoadedScene& loaded, int threads, int& status);
 
 /// --max-memory in bytes (main sets it; default: shading::availableMemory()); 0 = no limit.
 std::uint64_t& memoryBudget();

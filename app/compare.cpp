@@ -199,7 +199,8 @@ int summarise(const CompareOptions& o, const Comparison& c) {
        << m.height << ": " << 100 * share(m.identicalPixels, m.pixels) << "% identical, "
        << 100 * share(m.within1Pixels, m.pixels) << "% within 1; " << c.mismatches.size()
        << " pixels differ in primitive (" << c.why.edge << " at an edge, " << c.why.depthTie << " depth ties, "
-       << c.why.line << " line pixels, " << c.why.unexplained << " unexplained) -> " << o.out;
+       << c.why.line << " line pixels, " << c.why.unexplained << " unexplained)";
+  if (!o.out.empty()) line << " -> " << o.out;
   std::cerr << line.str() << '\n';
   int status = 0;
   if (o.failCoverage >= 0 && c.mismatches.size() > static_cast<std::size_t>(o.failCoverage)) {
@@ -217,8 +218,7 @@ int summarise(const CompareOptions& o, const Comparison& c) {
 
 } // namespace
 
-int runCompare(const CompareOptions& o, int threads) {
-  LoadedScene loaded = loadScene(o.scene, 2);
+nlohmann::ordered_json compareScene(const CompareOptions& o, LoadedScene& loaded, int threads, int& status) {
   if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
     throw nprt::UsageError("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
   const bool embree = o.backends == "cpu,embree";
@@ -226,20 +226,30 @@ int runCompare(const CompareOptions& o, int threads) {
     throw nprt::UsageError("--backends cpu,embree needs --style primid");
   const Comparison c = compareBackends(loaded, embree);
   nlohmann::ordered_json j = reportJson(o, loaded, c, threads);
-  const std::string summary = j.dump(); // stdout: the report without the pixel list
   nlohmann::ordered_json list = mismatchList(c);
   j["mismatches_listed"] = list.size();
   j["mismatches"] = std::move(list);
+  if (!o.out.empty()) {
+    const std::filesystem::path dir = o.out;
+    writeImage(dir / "cpu.png", c.a);
+    writeImage(dir / (c.nameB + ".png"), c.b);
+    writeImage(dir / "diff.png", c.m.width, c.m.height, c.diff);
+    writeImage(dir / "overlay.png", c.m.width, c.m.height, overlayImage(c.a, c.b, c.mismatches));
+    writeText(dir / "report.json", j.dump(2) + "\n");
+    writeText(dir / "report.html", compareHtml(j, c.nameB, debugPixelCommand(commandArgs(), !embree)));
+  }
+  status = summarise(o, c);
+  return j;
+}
 
-  const std::filesystem::path dir = o.out;
-  writeImage(dir / "cpu.png", c.a);
-  writeImage(dir / (c.nameB + ".png"), c.b);
-  writeImage(dir / "diff.png", c.m.width, c.m.height, c.diff);
-  writeImage(dir / "overlay.png", c.m.width, c.m.height, overlayImage(c.a, c.b, c.mismatches));
-  writeText(dir / "report.json", j.dump(2) + "\n");
-  writeText(dir / "report.html", compareHtml(j, c.nameB, debugPixelCommand(commandArgs(), !embree)));
-  std::cout << summary << '\n';
-  return summarise(o, c);
+int runCompare(const CompareOptions& o, int threads) {
+  LoadedScene loaded = loadScene(o.scene, 2);
+  int status = 0;
+  nlohmann::ordered_json j = compareScene(o, loaded, threads, status);
+  j.erase("mismatches_listed"); // stdout: the report without the pixel list
+  j.erase("mismatches");
+  std::cout << j.dump() << '\n';
+  return status;
 }
 
 } // namespace nprt::app

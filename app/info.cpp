@@ -11,12 +11,10 @@
 
 namespace nprt::app {
 
-int runInfo(const InfoOptions& o) {
-  const auto path = preprocess::resolveMesh(o.mesh);
-  const preprocess::Mesh mesh = preprocess::readMesh(path);
+nlohmann::ordered_json meshInfoJson(const preprocess::Mesh& mesh, const std::string& name) {
   const preprocess::MeshInfo i = preprocess::meshInfo(mesh);
   nlohmann::ordered_json j;
-  j["mesh"] = path.string();
+  j["mesh"] = name.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(name);
   j["vertices"] = i.vertices;
   j["faces"] = i.faces;
   j["input_faces"] = i.inputFaces;
@@ -33,6 +31,12 @@ int runInfo(const InfoOptions& o) {
   j["genus"] = i.genus ? nlohmann::ordered_json(*i.genus) : nlohmann::ordered_json(nullptr);
   j["bbox"] = {{"min", {i.bbox.min.x, i.bbox.min.y, i.bbox.min.z}},
                {"max", {i.bbox.max.x, i.bbox.max.y, i.bbox.max.z}}};
+  return j;
+}
+
+int runInfo(const InfoOptions& o) {
+  const auto path = preprocess::resolveMesh(o.mesh);
+  const nlohmann::ordered_json j = meshInfoJson(preprocess::readMesh(path), path.string());
   if (o.json) {
     std::cout << j.dump() << '\n';
   } else {

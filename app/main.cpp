@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
         maxMemory.empty() ? nprt::shading::availableMemory() : nprt::shading::parseBytes(maxMemory);
     std::optional<nprt::parallel::ThreadLimit> limit;
     if (threads > 0) limit.emplace(threads);
+    commands.batchThreads = threads;
     return nprt::app::runCommand(app, commands,
                                  threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
   } catch (const nprt::UsageError& e) {

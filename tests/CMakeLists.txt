@@ -66,3 +66,15 @@ add_test(NAME "nprt view in Xvfb: input through the X server, the window read ba
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_x11.py $<TARGET_FILE:nprt>)
 set_tests_properties("nprt view in Xvfb: input through the X server, the window read back from it"
                      PROPERTIES LABELS "viewer" TIMEOUT 900)
+
+# The Python module (python/) with pytest under Debian's python3: against the command line, and
+# batch jobs on a real Dask cluster started here.
+if(NPRT_PYTHON)
+  foreach(suite test_module test_batch)
+    add_test(NAME "python: ${suite}.py"
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${suite}.py
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties("python: ${suite}.py" PROPERTIES LABELS python
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NPRT=$<TARGET_FILE:nprt>")
+  endforeach()
+endif()

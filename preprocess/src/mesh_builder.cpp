@@ -1,5 +1,7 @@
 #include "mesh_builder.hpp"
 
+#include "nprt/preprocess/mesh_io.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -8,21 +10,22 @@
 
 namespace nprt::preprocess::detail {
 
-void MeshBuilder::vertex(double x, double y, double z, std::size_t line) {
-  glm::vec3 p(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+const char* badCoordinates(const glm::vec3& p) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-    throw FileError(mesh_.source, line,
-                    "expected finite vertex coordinates (single precision), vertex " +
-                        std::to_string(mesh_.positions.size()));
+    return "expected finite vertex coordinates (single precision)";
   // Subnormal coordinates lose precision in every product (a face normal of 1e-42 sized edges is
   // 0 or denormal): curvature came out -inf, marked valid. Refused rather than flushed, since
   // flushing to zero would silently collapse the mesh.
   for (int c = 0; c < 3; ++c)
     if (std::fpclassify(p[c]) == FP_SUBNORMAL)
-      throw FileError(mesh_.source, line,
-                      "expected vertex coordinates that are zero or normal single-precision numbers (magnitude >= "
-                      "1.18e-38), vertex " +
-                          std::to_string(mesh_.positions.size()));
+      return "expected vertex coordinates that are zero or normal single-precision numbers (magnitude >= 1.18e-38)";
+  return nullptr;
+}
+
+void MeshBuilder::vertex(double x, double y, double z, std::size_t line) {
+  glm::vec3 p(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  if (const char* bad = badCoordinates(p))
+    throw FileError(mesh_.source, line, std::string(bad) + ", vertex " + std::to_string(mesh_.positions.size()));
   mesh_.positions.push_back(p);
 }
 
@@ -70,3 +73,27 @@ Mesh MeshBuilder::finish() {
 }
 
 } // namespace nprt::preprocess::detail
+
+namespace nprt::preprocess {
+
+Mesh meshFromArrays(std::span<const float> xyz, std::span<const std::int64_t> faces) {
+  detail::MeshBuilder b("F");
+  const std::size_t n = xyz.size() / 3;
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 p(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
+    if (const char* bad = detail::badCoordinates(p)) throw FileError("V[" + std::to_string(v) + "]", 0, bad);
+    b.vertex(p.x, p.y, p.z, 0);
+  }
+  for (std::size_t f = 0; f < faces.size() / 3; ++f) {
+    const std::span<const std::int64_t> face = faces.subspan(3 * f, 3);
+    for (std::int64_t i : face)
+      if (i < 0 || static_cast<std::uint64_t>(i) >= n)
+        throw FileError("F[" + std::to_string(f) + "]", 0,
+                        "expected vertex indices in [0, " + std::to_string(static_cast<std::int64_t>(n) - 1) +
+                            "], found " + std::to_string(i));
+    b.polygon(face, 0);
+  }
+  return b.finish();
+}
+
+} // namespace nprt::preprocess

@@ -11,6 +11,9 @@
 
 namespace nprt::preprocess::detail {
 
+/// Why a vertex is refused (nullptr: it is not): NaN, infinite or subnormal coordinates.
+const char* badCoordinates(const glm::vec3& p);
+
 class MeshBuilder {
 public:
   explicit MeshBuilder(std::string file) { mesh_.source = std::move(file); }

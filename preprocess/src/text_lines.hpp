@@ -53,7 +53,7 @@ public:
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size())
       fail(std::string("expected ") + what + ", found '" + std::string(token(i, what)) + "'");
-    if (!std::isfinite(v)) fail(std::string("expected a finite ") + what + ", found '" + std::string(t) + "'");
+    if (!std::isfinite(v)) fail(std::string("expected ") + what + " that is finite, found '" + std::string(t) + "'");
     return v;
   }
 

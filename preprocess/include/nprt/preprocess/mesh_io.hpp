@@ -16,7 +16,9 @@
 
 #include "nprt/preprocess/mesh.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -27,6 +29,12 @@ Mesh readMesh(const std::filesystem::path& path);
 
 /// Reads a mesh from bytes already in memory; `name` is used in messages, `ext` chooses the format.
 Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext);
+
+/// A mesh from arrays already in memory (the Python module's numpy arrays): `xyz` 3 #V
+/// coordinates, `faces` 3 #F vertex indices, checked and triangle-filtered as the readers do, with
+/// the readers' words: "V[3]: expected finite vertex coordinates (single precision)", "F[7]:
+/// expected vertex indices in [0, 99], found 100", "F: expected at least one face, found none".
+Mesh meshFromArrays(std::span<const float> xyz, std::span<const std::int64_t> faces);
 
 /// Resolves `--mesh`: an existing path is taken as is; otherwise a name such as "horse" is looked up
 /// as NAME.{off,obj,ply,stl} in each folder of NPRT_MODEL_PATH (colon-separated), which defaults to
