@@ -13,6 +13,7 @@ target_link_libraries(nprt_scene_args PUBLIC nprt::shading CLI11::CLI11 PRIVATE 
 add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp
                             curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
                                PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb
                                        PkgConfig::OIIO)

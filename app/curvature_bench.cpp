@@ -1,8 +1,8 @@
 // `nprt curvature-bench`: the curvature study (bench/study/curvature_study.hpp: every estimator
 // configuration against exact curvature, CGAL's jet fitting as the peer) run and written out:
-// results.csv, results.json, then table.md and the plots (error_vs_edge.png,
-// error_vs_edge_jittered.png, error_vs_noise.png, speed.png) from the rows read back from
-// results.json, and horse_pencil_estimators.png (the pencil style with each estimator's T1, side
+// results.csv, results.json, then table.md and the plots (error_vs_edge, error_vs_edge_jittered,
+// error_vs_noise, speed, each .png and .svg, drawn by matplotlib: python/nprt/plots.py) from
+// results.json as written, and horse_pencil_estimators.png (the pencil style with each estimator's T1, side
 // by side).
 
 #include "commands.hpp"
@@ -14,9 +14,10 @@
 #include "nprt/core/progress.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/study/curvature_study.hpp"
-#include "nprt/study/plot.hpp"
+#include "nprt/study/montage.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 
 namespace nprt::app {
@@ -66,6 +67,15 @@ void writeHorseMontage(const std::filesystem::path& path, const std::vector<stud
           std::to_string(a.width) + "x" + std::to_string(a.height) + ")",
       tiles, 4);
 }
+// The plots, by matplotlib from results.json (python/nprt/plots.py, Debian's python3-matplotlib).
+void drawPlots(const std::filesystem::path& dir, const std::string& machine) {
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " " + shellQuoted(NPRT_SOURCE_DIR "/python/nprt/plots.py") + " curvature " +
+                              shellQuoted(dir.string()) + " --machine " + shellQuoted(machine);
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "nprt: warning: the plots were not drawn (" << command
+              << " failed; scripts/setup installs python3-matplotlib)\n";
+}
 } // namespace
 
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
@@ -81,7 +91,7 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
   writeText(dir / "results.json", study::toJson(rows));
   // Everything below is made from results.json as written, as anyone re-plotting it would.
   const std::vector<study::Row> read = study::readJson(dir / "results.json");
-  study::writePlots(dir, read, threads);
+  drawPlots(dir, cpuModel() + ", " + study::threadsLabel(threads));
   writeHorseMontage(dir / "horse_pencil_estimators.png", est, o.quick, progress);
   const std::string md = study::tableMarkdown(read, cpuModel(), threads, o.quick);
   writeText(dir / "table.md", md);

@@ -10,7 +10,7 @@
 // the limit on paper (bytes, texel fetches, flops; the machine's measured memory bandwidth), and
 // with --curves the frame time against triangle count (the horse subdivided) and resolution.
 // Frame times are medians of --frames frames after a warm-up; GL frames end with glFinish.
-// Markdown on stdout; --json FILE keeps every number (scripts/plot_bench.py draws the curves).
+// Markdown on stdout; --json FILE keeps every number (python/nprt/plots.py draws the curves).
 
 #include "nprt/preprocess/connectivity.hpp"
 #include "nprt/preprocess/curvature.hpp"

@@ -19,6 +19,6 @@ target_compile_definitions(nprt_python PRIVATE NPRT_EXECUTABLE="$<TARGET_FILE:np
 add_dependencies(nprt_python nprt)
 
 # The package's Python files, copied (configure_file reruns CMake when one changes).
-foreach(f __init__.py dask.py jobs.py)
+foreach(f __init__.py dask.py jobs.py plots.py)
   configure_file(nprt/${f} ${nprt_python_dir}/${f} COPYONLY)
 endforeach()

@@ -200,8 +200,9 @@ TEST_CASE("nprt curvature-bench --quick writes its CSV, JSON and table", "[cli]"
   const auto j = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
   CHECK(j.size() == static_cast<std::size_t>(rows));
   CHECK(std::ifstream(dir + "/table.md").good());
-  for (const char* plot : {"error_vs_edge.png", "error_vs_edge_jittered.png", "error_vs_noise.png", "speed.png",
-                           "horse_pencil_estimators.png"})
+  for (const char* plot :
+       {"error_vs_edge.png", "error_vs_edge_jittered.png", "error_vs_noise.png", "speed.png", "error_vs_edge.svg",
+        "error_vs_edge_jittered.svg", "error_vs_noise.svg", "speed.svg", "horse_pencil_estimators.png"})
     CHECK(std::filesystem::file_size(dir + "/" + plot) > 1000);
 }
 

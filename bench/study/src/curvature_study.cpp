@@ -2,7 +2,6 @@
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
-#include "nprt/study/plot.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -300,51 +299,6 @@ std::string tableMarkdown(const std::vector<Row>& rows, const std::string& machi
          << (several ? fixed(r.verticesPerSAll / 1e6, 3) + " | " : "")
          << (peer > 0 ? fixed(r.verticesPerS1 / peer, 1) : "-") << " |\n";
   return md.str();
-}
-
-void writePlots(const std::filesystem::path& dir, const std::vector<Row>& rows, int threads) {
-  // k1 error against edge length on the regular and the jittered torus (the slope is the order:
-  // 2 for a consistent second-order estimator, 0 for one that does not converge), against normal
-  // noise on the finest torus, and speed.
-  const std::array<std::array<float, 3>, 9> colours = {{{0.85F, 0.1F, 0.1F},
-                                                        {0.95F, 0.6F, 0.1F},
-                                                        {0.75F, 0.75F, 0.0F},
-                                                        {0.1F, 0.55F, 0.1F},
-                                                        {0.5F, 0.2F, 0.7F},
-                                                        {0.1F, 0.3F, 0.9F},
-                                                        {0.0F, 0.7F, 0.7F},
-                                                        {0.4F, 0.4F, 0.4F},
-                                                        {0.0F, 0.0F, 0.0F}}};
-  const std::vector<Configuration>& est = configurations();
-  const int finest = finestLevel(rows);
-  std::map<std::string, double> noiseOf;
-  for (const Family& f : families()) noiseOf[f.name] = f.noise;
-  std::vector<Series> regular, jittered, noise;
-  std::vector<std::pair<std::string, double>> speed;
-  for (std::size_t k = 0; k < est.size(); ++k) {
-    Series sr{est[k].label, colours[k % colours.size()], {}}, sj = sr, sn = sr;
-    for (const Row& r : rows) {
-      if (r.estimator != est[k].label || r.surface != "torus") continue;
-      const double k1 = std::max(r.k1Rms, 1e-9);
-      if (r.family == "regular") sr.points.emplace_back(r.meanEdge, k1);
-      if (r.family == "jittered") sj.points.emplace_back(r.meanEdge, k1);
-      if (r.level == finest && noiseOf[r.family] > 0) sn.points.emplace_back(noiseOf[r.family], k1);
-      if (r.verticesPerS1 > 0) {
-        speed.emplace_back(est[k].label + ", 1 thread", r.verticesPerS1 / 1e6);
-        if (threads > 1) speed.emplace_back(est[k].label + ", " + threadsLabel(threads), r.verticesPerSAll / 1e6);
-      }
-    }
-    for (Series* s : {&sr, &sj, &sn}) std::sort(s->points.begin(), s->points.end());
-    regular.push_back(sr), jittered.push_back(sj), noise.push_back(sn);
-  }
-  writeLogLogPlot(dir / "error_vs_edge.png", "k1 RMS error / (1/r), regular torus", "mean edge length", "k1 RMS",
-                  regular);
-  writeLogLogPlot(dir / "error_vs_edge_jittered.png", "k1 RMS error / (1/r), jittered torus", "mean edge length",
-                  "k1 RMS", jittered);
-  writeLogLogPlot(dir / "error_vs_noise.png", "k1 RMS error / (1/r), torus with normal noise",
-                  "noise / mean edge length", "k1 RMS", noise);
-  writeBarPlot(dir / "speed.png", "Estimator speed, finest regular torus (" + threadsLabel(threads) + ")",
-               "million vertices per second (log scale)", speed, true);
 }
 
 } // namespace nprt::study

@@ -94,7 +94,5 @@ std::vector<Row> readJson(const std::filesystem::path& path);
 /// table.md: the headline (jittered torus), per surface, convergence and speed. `machine` and
 /// `threads` name what made the rows; `quick` their resolution count.
 std::string tableMarkdown(const std::vector<Row>& rows, const std::string& machine, int threads, bool quick);
-/// error_vs_edge.png, error_vs_edge_jittered.png, error_vs_noise.png and speed.png in `dir`.
-void writePlots(const std::filesystem::path& dir, const std::vector<Row>& rows, int threads);
 
 } // namespace nprt::study
