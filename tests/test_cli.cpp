@@ -373,3 +373,42 @@ TEST_CASE("nprt render --style curvature draws its colour bar in the right margi
   CHECK(close((top + bottom) / 2, 221, 221, 221));
   CHECK(close(bottom, 59, 76, 192));
 }
+
+TEST_CASE("nprt batch names bad lines by number and runs the good jobs once and a rerun skips them", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "batch";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream m(dir / "jobs.jsonl");
+    m << R"({"id": "a", "args": ["render", "--mesh", "eight", "--width", "24", "--height", "16", "--out", "sub/a.png"]})"
+      << "\n[1, 2]\n\n"
+      << R"({"id": "b", "args": ["batch", "--manifest", "x"]})"
+      << "\n"
+      << R"({"id": "c", "args": ["info", "--mesh", "eight", "--json"]})"
+      << "\n"
+      << R"({"id": "d", "args": ["render", "--mesh", "eight", "--width", "0", "--out", "d.png"]})"
+      << "\n";
+  }
+  const std::string cmd = "batch --manifest " + (dir / "jobs.jsonl").string() + " --out " + (dir / "out").string();
+  const Run r = runNprt(cmd, true);
+  CHECK(r.status == 1);
+  CHECK(r.out.find("jobs.jsonl:2: expected a JSON object with \"id\"") != std::string::npos);
+  CHECK(r.out.find("jobs.jsonl:4: expected a subcommand other than batch") != std::string::npos);
+  CHECK(r.out.find("3 jobs: 2 done, 0 skipped (done before), 1 failed; 2 bad lines") != std::string::npos);
+  CHECK(fs::file_size(dir / "out" / "sub" / "a.png") > 0);
+  CHECK(!fs::exists(dir / "out" / "d.png"));
+  CHECK(!fs::exists(dir / "out" / ".nprt-batch"));
+  std::ifstream status(dir / "out" / "status.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string l; std::getline(status, l);) lines.push_back(nlohmann::json::parse(l));
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0]["id"] == "a");
+  CHECK(lines[0]["outputs"] == nlohmann::json::array({"sub/a.png"}));
+  CHECK(lines[1]["result"]["faces"].get<int>() > 0); // info --json's stdout, parsed
+  CHECK(lines[2]["status"] == "failed");
+  CHECK(lines[2]["exit"] == 2);
+  CHECK(lines[2]["error"].get<std::string>().find("--width") != std::string::npos);
+  const Run again = runNprt(cmd, true);
+  CHECK(again.out.find("3 jobs: 0 done, 2 skipped (done before), 1 failed") != std::string::npos);
+}
