@@ -5,6 +5,7 @@
 #include "image_io.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/hash.hpp"
 #include "nprt/core/progress.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
@@ -22,7 +23,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <set>
 #include <sstream>
 
 extern char** environ;
@@ -33,8 +33,7 @@ namespace fs = std::filesystem;
 
 Manifest parseManifest(const std::string& text, const std::string& name) {
   Manifest m;
-  std::set<std::string> ids;
-  std::map<std::string, std::size_t> firstLine;
+  std::map<std::string, std::size_t> firstLine; // id -> the line it was first on
   std::size_t lineNo = 0, start = 0;
   while (start < text.size()) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
@@ -73,11 +72,10 @@ Manifest parseManifest(const std::string& text, const std::string& name) {
       bad("expected a subcommand other than batch (a job may not run a manifest)");
       continue;
     }
-    if (!ids.insert(job.id).second) {
-      bad("expected a new id, found '" + job.id + "' again (first on line " + std::to_string(firstLine[job.id]) + ")");
+    if (const auto [first, isNew] = firstLine.emplace(job.id, lineNo); !isNew) {
+      bad("expected a new id, found '" + job.id + "' again (first on line " + std::to_string(first->second) + ")");
       continue;
     }
-    firstLine[job.id] = lineNo;
     m.jobs.push_back(std::move(job));
   }
   return m;
@@ -108,10 +106,8 @@ std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
 std::string stagingName(const std::string& id) {
   std::string safe;
   for (char c : id.substr(0, 40)) safe += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
-  std::uint64_t h = 1469598103934665603ULL; // FNV-1a: distinct ids that sanitise alike stay apart
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  char hex[17]; // the hash keeps distinct ids that sanitise alike apart
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(id.data(), id.size())));
   return safe + "-" + hex;
 }
 
@@ -143,16 +139,18 @@ std::string resolveInput(const std::string& value, const fs::path& manifestDir, 
 
 std::vector<std::string> resolvedArgs(const std::vector<std::string>& args, const fs::path& manifestDir) {
   std::vector<std::string> out = args;
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    for (const char* option : {"--mesh", "--replay"}) {
-      const std::string o = option, eq = o + "=";
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (const std::string o : {"--mesh", "--replay"}) {
       const bool mesh = o == "--mesh";
-      if (out[i] == o && i + 1 < out.size())
-        out[i + 1] = resolveInput(out[i + 1], manifestDir, mesh), ++i;
-      else if (out[i].rfind(eq, 0) == 0)
-        out[i] = eq + resolveInput(out[i].substr(eq.size()), manifestDir, mesh);
+      if (out[i] == o && i + 1 < out.size()) {
+        ++i, out[i] = resolveInput(out[i], manifestDir, mesh);
+        break;
+      }
+      if (out[i].rfind(o + "=", 0) == 0) {
+        out[i] = o + "=" + resolveInput(out[i].substr(o.size() + 1), manifestDir, mesh);
+        break;
+      }
     }
-  }
   return out;
 }
 
@@ -254,20 +252,14 @@ std::map<std::string, std::string> readStatus(const fs::path& statusFile) {
 }
 
 void appendStatus(const fs::path& statusFile, const std::string& line) {
-  const int fd = ::open(statusFile.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int fd = ::open(statusFile.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw FileError(statusFile.string(), 0, std::string("cannot write: ") + std::strerror(errno));
   ::flock(fd, LOCK_EX);
   std::string text = line + "\n";
   // A line cut off by a kill has no newline: end it, so that this one stays a line of its own.
-  if (const off_t size = ::lseek(fd, 0, SEEK_END); size > 0) {
-    char c = '\n';
-    const int rfd = ::open(statusFile.c_str(), O_RDONLY | O_CLOEXEC);
-    if (rfd >= 0) {
-      if (::pread(rfd, &c, 1, size - 1) != 1) c = '\n';
-      ::close(rfd);
-    }
-    if (c != '\n') text.insert(text.begin(), '\n');
-  }
+  char last = '\n';
+  if (const off_t size = ::lseek(fd, 0, SEEK_END); size > 0 && ::pread(fd, &last, 1, size - 1) == 1 && last != '\n')
+    text.insert(text.begin(), '\n');
   const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
   const int err = errno;
   ::flock(fd, LOCK_UN);

@@ -6,6 +6,7 @@
 // it is held.
 
 #include "batch.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "legend.hpp"
 #include "scene_args.hpp"
@@ -62,6 +63,12 @@ preprocess::Mesh meshArg(const py::handle& vIn, const py::handle& fIn) {
       checked(fIn, "F", "iu", "vertex indices (integers)"));
   return preprocess::meshFromArrays({v.data(), static_cast<std::size_t>(v.size())},
                                     {f.data(), static_cast<std::size_t>(f.size())});
+}
+
+/// ValueError "what: expected one of ..., found '...'; did you mean ...?" (the CLI's oneOf check).
+void checkOneOf(const char* what, std::string value, std::vector<std::string> names) {
+  if (const std::string error = app::oneOf(std::move(names))(value); !error.empty())
+    throw py::value_error(std::string(what) + ": " + error);
 }
 
 /// A keyword's value as the command line would spell it: sequences as a comma list.
@@ -133,9 +140,7 @@ template <class T> py::array_t<T> image(int w, int h, int channels) {
 
 py::dict render(const py::handle& v, const py::handle& f, const py::dict& kwargs, const std::string& backend,
                 bool legend, int threads) {
-  if (backend != "cpu" && backend != "gl")
-    throw py::value_error("backend: expected one of cpu, gl, found '" + backend + "'" +
-                          didYouMean(backend, std::vector<std::string>{"cpu", "gl"}));
+  checkOneOf("backend", backend, {"cpu", "gl"});
   app::SceneArgs a;
   CLI::App cmd;
   addSceneKeywords(cmd, a);
@@ -207,6 +212,18 @@ py::tuple meshArrays(const preprocess::Mesh& m) {
   return py::make_tuple(vectors3(m.positions), f);
 }
 
+/// k1, k2, t1, t2 and normal per vertex as numpy arrays: an estimate's, or a surface's exact ones.
+py::dict principalArrays(const std::vector<float>& k1, const std::vector<float>& k2, const std::vector<glm::vec3>& t1,
+                         const std::vector<glm::vec3>& t2, const std::vector<glm::vec3>& normal) {
+  py::dict out;
+  out["k1"] = vector1(k1);
+  out["k2"] = vector1(k2);
+  out["t1"] = vectors3(t1);
+  out["t2"] = vectors3(t2);
+  out["normal"] = vectors3(normal);
+  return out;
+}
+
 py::dict curvature(const py::handle& v, const py::handle& f, const py::dict& kwargs) {
   app::EstimatorArgs e;
   CLI::App cmd;
@@ -218,12 +235,7 @@ py::dict curvature(const py::handle& v, const py::handle& f, const py::dict& kwa
     py::gil_scoped_release free;
     c = preprocess::estimateCurvature(e.name, mesh.positions, mesh.triangles, app::estimatorOptions(e));
   }
-  py::dict out;
-  out["k1"] = vector1(c.k1);
-  out["k2"] = vector1(c.k2);
-  out["t1"] = vectors3(c.t1);
-  out["t2"] = vectors3(c.t2);
-  out["normal"] = vectors3(c.normal);
+  py::dict out = principalArrays(c.k1, c.k2, c.t1, c.t2, c.normal);
   out["valid"] = flags(c.valid);
   return out;
 }
@@ -270,12 +282,7 @@ py::tuple testSurface(const std::string& name, int level, const std::string& sam
     s = surfaces::testSurface(name, level, surfaces::parseSampling(sampling), seed);
   }
   py::tuple vf = meshArrays(s.mesh);
-  py::dict exact;
-  exact["k1"] = vector1(s.k1);
-  exact["k2"] = vector1(s.k2);
-  exact["t1"] = vectors3(s.t1);
-  exact["t2"] = vectors3(s.t2);
-  exact["normal"] = vectors3(s.normal);
+  py::dict exact = principalArrays(s.k1, s.k2, s.t1, s.t2, s.normal);
   exact["umbilic"] = flags(s.umbilic);
   exact["boundary"] = flags(s.boundary);
   exact["curvature_scale"] = s.curvatureScale;

@@ -8,6 +8,7 @@
 // Prints one line per scene: "mesh style size view colour depth primid" (64-bit FNV-1a, hex).
 // With --check, compares with FILE and exits 1 naming every scene that differs.
 
+#include "nprt/core/hash.hpp"
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/raster/simd.hpp"
@@ -24,13 +25,6 @@
 using namespace nprt;
 
 namespace {
-std::uint64_t fnv1a(const void* data, std::size_t bytes) {
-  std::uint64_t h = 14695981039346656037ULL;
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  return h;
-}
-
 template <class V> std::string hashOf(const V& v) {
   char s[17];
   std::snprintf(s, sizeof s, "%016llx",

@@ -49,16 +49,13 @@ def write_atomic(path, data):
 def append_status(status_file, line):
     """Appends one line to status.jsonl under an flock, as nprt batch does (one write, fsync'ed; a last
     line left without its newline by a kill is ended first)."""
-    fd = os.open(status_file, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    fd = os.open(status_file, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)
         text = line + "\n"
         size = os.fstat(fd).st_size
-        if size > 0:
-            with open(status_file, "rb") as f:
-                f.seek(size - 1)
-                if f.read(1) != b"\n":
-                    text = "\n" + text
+        if size > 0 and os.pread(fd, 1, size - 1) != b"\n":
+            text = "\n" + text
         os.write(fd, text.encode())
         os.fsync(fd)
     finally:
