@@ -6,6 +6,7 @@ python/ folder and NPRT the executable; Debian's python3-pytest, numpy and PIL."
 import json
 import os
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -199,25 +200,33 @@ def test_compare_gives_report_json(horse, tmp_path):
 
 
 def test_the_gil_is_released_while_rendering(horse):
-    """Python code runs on another thread while a render is in C++: with the GIL held the loop below
-    could not run until the render returned (the render takes a few hundred ms)."""
-    V, F = horse
+    """With a switch interval of 5 s a thread that holds the GIL keeps it until it ends (the render
+    below takes well under a second), so this thread's loop would not run at all while the render
+    thread lives; with the GIL released in C++ it runs its full count while the render is there.
+    F is int64 already, so that no numpy cast on the way in (which releases the GIL itself) lets
+    this thread run: mesh_info, which keeps the GIL, gives 0 spins here."""
+    V, F = horse[0], horse[1].astype(np.int64)
     inside = threading.Event()
     result = {}
 
     def work():
         inside.set()
-        result["r"] = nprt.render(V, F, style="pencil", width=1280, height=960, threads=1)
+        result["r"] = nprt.render(V, F, style="pencil", width=640, height=480, threads=1)
 
-    t = threading.Thread(target=work)
-    t.start()
-    inside.wait()
-    spins = 0
-    while t.is_alive():
-        spins += 1
-    t.join()
-    assert spins > 10000, spins
-    assert result["r"]["colour"].shape == (960, 1280, 4)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(5.0)
+    try:
+        t = threading.Thread(target=work)
+        t.start()
+        inside.wait()
+        spins = 0
+        while t.is_alive() and spins < 1000000:
+            spins += 1
+        t.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert spins == 1000000
+    assert result["r"]["colour"].shape == (480, 640, 4)
 
 
 def test_threads_give_the_same_image(horse):
