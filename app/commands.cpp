@@ -148,6 +148,32 @@ void addCommands(CLI::App& app, Commands& c) {
                     "  nprt view --mesh horse --style pencil          # H in the window lists the keys\n"
                     "  nprt view --mesh horse --replay walk.txt --frames 120 --out-dir frames/");
 
+  c.linesCmd = app.add_subcommand("lines", "the view's lines as a vector drawing (SVG): chained paths, Embree's "
+                                           "quantitative invisibility, a group per line type");
+  addSceneOptions(c.linesCmd, c.lines.scene);
+  c.linesCmd->get_option("--lines")->description(c.linesCmd->get_option("--lines")->get_description() +
+                                                 "; for `lines`, auto is contour, suggestive, boundary, crease");
+  c.linesCmd->remove_option(c.linesCmd->get_option("--style"));
+  c.linesCmd->remove_option(c.linesCmd->get_option("--line-visibility"));
+  c.linesCmd->add_option("--out", c.lines.out, "output drawing (.svg), written atomically")->required();
+  c.linesCmd->add_option("--hidden", c.lines.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
+      ->check(oneOf({"none", "dashed", "grey"}))
+      ->capture_default_str();
+  c.linesCmd->add_option("--fill", c.lines.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
+      ->check(oneOf({"none", "three-tone", "pencil"}))
+      ->capture_default_str();
+  c.linesCmd->add_option("--line-style", c.lines.lineStyle, "stroke widths: uniform | depth (nearer paths wider)")
+      ->check(oneOf({"uniform", "depth"}))
+      ->capture_default_str();
+  c.linesCmd->add_option("--smooth", c.lines.smoothing, "passes of (1/4, 1/2, 1/4) smoothing along each path")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
+  c.linesCmd->footer("Examples:\n"
+                     "  nprt lines --mesh horse --view 90,10 --out horse.svg\n"
+                     "  nprt lines --mesh bunny --lines contour,suggestive,ridge,valley --hidden dashed --out b.svg\n"
+                     "  nprt lines --mesh camel --fill three-tone --line-style depth --out camel.svg\n"
+                     "Prints one JSON object: chains, paths, closed paths, hidden paths, mean path length, per type.");
+
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
@@ -199,11 +225,13 @@ int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.renderCmd->parsed()) warn(ignoredOptions(*c.renderCmd, c.render.scene));
   if (c.compareCmd->parsed()) warn(ignoredOptions(*c.compareCmd, c.compare.scene));
   if (c.viewCmd->parsed()) warn(ignoredOptions(*c.viewCmd, c.view.scene));
+  if (c.linesCmd->parsed()) warn(ignoredOptions(*c.linesCmd, linesSceneArgs(c.lines)));
   if (c.curvatureCmd->parsed()) warn(ignoredOptions(*c.curvatureCmd, c.curvature.estimator));
   if (c.infoCmd->parsed()) return runInfo(c.info);
   if (c.renderCmd->parsed()) return runRender(c.render, threads);
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
   if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
+  if (c.linesCmd->parsed()) return runLines(c.lines, threads);
   if (c.viewCmd->parsed()) return runView(c.view, threads);
   if (c.curvatureBenchCmd->parsed()) return runCurvatureBench(c.curvatureBench, threads);
   if (c.batchCmd->parsed()) return runBatch(c.batch, c.batchThreads);

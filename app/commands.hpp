@@ -43,6 +43,15 @@ struct CompareOptions {
   double failWithin1 = -1;     ///< exit 3 when fewer than this share of pixels are within 1 (-1: never)
 };
 
+struct LinesOptions {
+  SceneArgs scene;
+  std::string out;
+  std::string hidden = "none";       ///< none | dashed | grey: lines with QI > 0
+  std::string fill = "none";         ///< none | three-tone | pencil: the raster style underneath
+  std::string lineStyle = "uniform"; ///< uniform | depth: stroke widths
+  int smoothing = 1;
+};
+
 struct CurvatureOptions {
   std::string mesh;
   EstimatorArgs estimator;
@@ -74,6 +83,8 @@ struct Commands {
   CLI::App* compareCmd = nullptr;
   ViewOptions view;
   CLI::App* viewCmd = nullptr;
+  LinesOptions lines;
+  CLI::App* linesCmd = nullptr;
   BatchOptions batch;
   CLI::App* batchCmd = nullptr;
   int batchThreads = 0; ///< --threads as given (0: not given), passed on to every job
@@ -89,6 +100,9 @@ int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
+int runLines(const LinesOptions& o, int threads);
+/// The scene `lines` renders: --lines auto made contour, suggestive, boundary, crease, the style the fill's.
+SceneArgs linesSceneArgs(const LinesOptions& o);
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
 
 /// The mesh found, read and made into a scene, with Embree line visibility when asked for.

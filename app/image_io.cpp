@@ -90,6 +90,11 @@ void writeImage(const fs::path& path, int width, int height, const std::vector<r
   // Encoded in memory, then written by writeBytes: an image library's own file writes need not
   // report a failed write (OpenImageIO's PNG writer committed a 64 KiB truncated file on a full
   // disk, with success), ours check every byte.
+  const std::string encoded = encodeImage(path, width, height, pixels);
+  writeBytes(path, encoded);
+}
+
+std::string encodeImage(const fs::path& path, int width, int height, const std::vector<raster::Rgba8>& pixels) {
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) fail(path, "expected an image file name OpenImageIO can write (.png, .exr, ...)");
   if (!out->supports("ioproxy")) fail(path, "expected an image format that can be encoded in memory (.png, .exr, ...)");
@@ -104,7 +109,7 @@ void writeImage(const fs::path& path, int width, int height, const std::vector<r
       reinterpret_cast<const unsigned char*>(pixels.data()) + (static_cast<std::size_t>(height) - 1) * stride;
   const bool written = out->write_image(OIIO::TypeDesc::UINT8, last, 4, -stride);
   if (!out->close() || !written) fail(path, "cannot encode: " + out->geterror());
-  writeBytes(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  return {reinterpret_cast<const char*>(encoded.data()), encoded.size()};
 }
 
 void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text); }

@@ -6,6 +6,7 @@
 #include "nprt/raster/framebuffer.hpp"
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -17,6 +18,10 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
 inline void writeImage(const std::filesystem::path& path, const raster::Framebuffer& fb) {
   writeImage(path, fb.width(), fb.height(), fb.colours());
 }
+
+/// The image encoded in the format `path`'s extension names (nothing is written).
+std::string encodeImage(const std::filesystem::path& path, int width, int height,
+                        const std::vector<raster::Rgba8>& pixels);
 
 /// Writes `text` to `path` atomically.
 void writeText(const std::filesystem::path& path, const std::string& text);

@@ -72,8 +72,25 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--cull", s.cull, "face culling: none | back")->check(oneOf({"none", "back"}))->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
+  std::string types;
+  for (std::string_view n : preprocess::lineTypeNames()) types.append(types.empty() ? "" : ", ").append(n);
   cmd->add_option("--lines", s.lines,
-                  "none, or a comma list of silhouette, boundary, crease (auto: all three for the NPR styles)")
+                  "none, or a comma list of " + types +
+                      " (auto: silhouette, boundary, crease for the NPR styles, none for the others)")
+      ->capture_default_str();
+  cmd->add_option("--suggestive-threshold", s.suggestiveThreshold,
+                  "suggestive contours where Dw kr > this / feature size^2 (rtsc's sug_thresh; feature size: the "
+                  "median edge length)")
+      ->check(CLI::Range(0.0F, 1e6F))
+      ->capture_default_str();
+  cmd->add_option("--contour-test", s.contourTest,
+                  "contours: kr (only where the radial curvature kr > 0, rtsc's test; the rest is always hidden) | "
+                  "none (the whole zero set of n.v)")
+      ->check(oneOf({"kr", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--ridge-threshold", s.ridgeThreshold,
+                  "ridges and valleys where |k| > this / feature size (rtsc's rv_thresh)")
+      ->check(CLI::Range(0.0F, 1e6F))
       ->capture_default_str();
   cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
       ->check(CLI::Range(1.0F, 64.0F))
@@ -149,7 +166,12 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
   o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
   o.lineWidth = a.lineWidth;
-  o.creaseDegrees = a.creaseAngle;
+  o.lineThresholds.creaseDegrees = a.creaseAngle;
+  o.lineThresholds.suggestive = a.suggestiveThreshold;
+  o.lineThresholds.ridge = a.ridgeThreshold;
+  o.lineThresholds.contourTest = a.contourTest == "kr";
+  if (!std::isfinite(a.suggestiveThreshold) || !std::isfinite(a.ridgeThreshold))
+    throw UsageError("--suggestive-threshold, --ridge-threshold: expected finite numbers >= 0");
   o.hatchScale = a.hatchScale;
   o.seed = a.seed;
   o.estimator = a.estimator.name;
@@ -163,15 +185,18 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
     while (start <= lines.size()) {
       const std::size_t end = std::min(lines.find(',', start), lines.size());
       const std::string k = lines.substr(start, end - start);
-      if (k == "silhouette")
-        o.silhouettes = true;
-      else if (k == "boundary")
-        o.boundaries = true;
-      else if (k == "crease")
-        o.creases = true;
-      else
-        throw UsageError("--lines: expected none or a comma list of silhouette, boundary, crease, found '" + k + "'" +
-                         didYouMean(k, std::vector<std::string>{"silhouette", "boundary", "crease", "none"}));
+      if (const auto t = preprocess::findLineType(k)) {
+        o.lines.add(*t);
+      } else {
+        std::vector<std::string> names{"none"};
+        std::string list;
+        for (std::string_view n : preprocess::lineTypeNames()) {
+          names.emplace_back(n);
+          list.append(list.empty() ? "" : ", ").append(n);
+        }
+        throw UsageError("--lines: expected none or a comma list of " + list + ", found '" + k + "'" +
+                         didYouMean(k, names));
+      }
       start = end + 1;
     }
   }
@@ -190,12 +215,17 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const EstimatorArgs
 }
 
 std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a) {
+  // `lines` has no --style or --line-visibility: an option a command lacks was not given.
+  auto given = [&](const char* o) {
+    const CLI::Option* opt = cmd.get_option_no_throw(o);
+    return opt && opt->count() > 0;
+  };
   std::vector<std::string> w;
   const shading::Style style = shading::parseStyle(a.style);
   const shading::StyleInfo& info = shading::styleInfo(style);
   auto unread = [&](std::initializer_list<const char*> options, const char* readers) {
     for (const char* o : options)
-      if (cmd.count(o)) w.push_back(std::string(o) + " does nothing for the style " + a.style + " (" + readers + ")");
+      if (given(o)) w.push_back(std::string(o) + " does nothing for the style " + a.style + " (" + readers + ")");
   };
   if (info.estimatesCurvature())
     w = ignoredOptions(cmd, a.estimator);
@@ -205,16 +235,21 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
   if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
   if (!a.pose.empty())
     for (const char* o : {"--view", "--distance"})
-      if (cmd.count(o)) w.push_back(std::string(o) + " does nothing with --pose (the pose places the camera)");
+      if (given(o)) w.push_back(std::string(o) + " does nothing with --pose (the pose places the camera)");
   const bool npr = shading::styleInfo(style).npr();
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines == "none")
     for (const char* o : {"--line-width", "--line-visibility", "--crease-angle"})
-      if (cmd.count(o))
+      if (given(o))
         w.push_back(std::string(o) + " does nothing without lines (--lines " + a.lines +
                     (a.lines == "auto" ? ": none for the style " + a.style : "") + ")");
-  if (lines != "none" && lines.find("crease") == std::string::npos && cmd.count("--crease-angle"))
+  if (lines != "none" && lines.find("crease") == std::string::npos && given("--crease-angle"))
     w.push_back("--crease-angle does nothing without crease lines (--lines " + a.lines + ")");
+  if (lines.find("suggestive") == std::string::npos && given("--suggestive-threshold"))
+    w.push_back("--suggestive-threshold does nothing without suggestive contours (--lines " + a.lines + ")");
+  if (lines.find("ridge") == std::string::npos && lines.find("valley") == std::string::npos &&
+      given("--ridge-threshold"))
+    w.push_back("--ridge-threshold does nothing without ridges or valleys (--lines " + a.lines + ")");
   return w;
 }
 

@@ -105,7 +105,7 @@ shading::Scene sceneFor(const preprocess::Mesh& mesh, const Pass& p, const Setti
   o.cull = s.cull;
   o.camera.up = shading::UpAxis::Z;
   o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
-  o.silhouettes = o.creases = o.boundaries = p.lines;
+  if (p.lines) o.lines = shading::featureEdgeLines();
   shading::Scene scene = shading::makeScene(mesh, o);
   scene.state.colourWrite = p.colour;
   return scene;

@@ -22,6 +22,9 @@ add_library(nprt_preprocess
   src/icosphere.cpp
   src/hatch.cpp
   src/feature_edges.cpp
+  src/curvature_derivatives.cpp
+  src/lines.cpp
+  src/chains.cpp
 )
 add_library(nprt::preprocess ALIAS nprt_preprocess)
 target_include_directories(nprt_preprocess PUBLIC include)

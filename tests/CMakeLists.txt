@@ -15,6 +15,15 @@ nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test
           test_hatch_features.cpp test_study.cpp test_surfaces.cpp)
 target_link_libraries(test_preprocess PRIVATE nprt::preprocess nprt_surfaces nprt_curvature_study)
 
+# Line drawings against exact geometry (the lines issue): label `lines`.
+nprt_test(test_lines lines test_lines.cpp test_line_drawing.cpp)
+target_link_libraries(test_lines PRIVATE nprt::reference nprt_surfaces)
+# nprt lines' SVG, rasterised by rsvg-convert, against the raster line render of the same views.
+add_test(NAME "nprt lines: the SVG rasterised agrees with the raster lines on four meshes"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lines_svg.py $<TARGET_FILE:nprt>)
+set_tests_properties("nprt lines: the SVG rasterised agrees with the raster lines on four meshes"
+                     PROPERTIES LABELS "lines;cli")
+
 # The command line, end to end.
 nprt_test(test_cli cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nprt::preprocess nlohmann_json::nlohmann_json PkgConfig::OIIO)

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
           o.style = v.style;
           o.camera.azimuthDeg = az, o.camera.elevationDeg = el;
           o.camera.up = std::string(name) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
-          o.silhouettes = o.boundaries = o.creases = v.lines;
+          if (v.lines) o.lines = shading::featureEdgeLines();
           const shading::Scene scene = shading::makeScene(mesh, o);
           const raster::Framebuffer fb = shading::renderCpu(scene);
           out << name << ' ' << shading::styleName(v.style) << (v.lines ? "+lines" : "") << ' ' << w << 'x' << h << ' '

@@ -245,8 +245,11 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
        "nprt: error: --backend: expected one of cpu, gl, found 'gll'; did you mean 'gl'? ('nprt --help' or 'nprt "
        "COMMAND --help' for the options)"},
       {"render --mesh eight --lines silhoutte --out x.png",
-       "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, found 'silhoutte'; did "
-       "you mean 'silhouette'?"},
+       "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, contour, suggestive, "
+       "ridge, valley, found 'silhoutte'; did you mean 'silhouette'?"},
+      {"lines --mesh eight --lines contour,ridges --out x.svg",
+       "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, contour, suggestive, "
+       "ridge, valley, found 'ridges'; did you mean 'ridge'?"},
       {"render --mesh eight --style pencil --estimator taubin --out x.png",
        "nprt: error: --estimator: expected one of taubin1995, rusinkiewicz2004, meyer2003, quadric, cgal-jet, "
        "normal-cycle, found 'taubin'; did you mean 'taubin1995'? ('nprt --help' or 'nprt COMMAND --help' for the "
@@ -411,4 +414,41 @@ TEST_CASE("nprt batch names bad lines by number and runs the good jobs once and 
   CHECK(lines[2]["error"].get<std::string>().find("--width") != std::string::npos);
   const Run again = runNprt(cmd, true);
   CHECK(again.out.find("3 jobs: 0 done, 2 skipped (done before), 1 failed") != std::string::npos);
+}
+
+TEST_CASE("nprt lines writes an SVG of chained paths, a group per type, and prints its figures", "[cli][lines]") {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nprt-test-lines";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string svg = (dir / "bunny.svg").string();
+  const Run r = runNprt("lines --mesh bunny --view 30,20 --lines contour,suggestive,ridge,valley,boundary --hidden "
+                        "dashed --width 400 --height 300 --out " +
+                        svg);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["paths"].get<int>() > 0);
+  CHECK(j["hidden_paths"].get<int>() > 0);
+  CHECK(j["chains"].get<int>() >= j["closed_chains"].get<int>());
+  std::ifstream f(svg);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  CHECK(text.rfind("<?xml", 0) == 0);
+  CHECK(text.find("</svg>") != std::string::npos);
+  CHECK(text.find("width=\"400\" height=\"300\"") != std::string::npos);
+  // Every type the figures name has its group, and the number of <path> elements is the figures' sum.
+  std::size_t paths = 0;
+  for (std::size_t at = text.find("<path "); at != std::string::npos; at = text.find("<path ", at + 1)) ++paths;
+  CHECK(paths == j["paths"].get<std::size_t>() + j["hidden_paths"].get<std::size_t>());
+  for (const auto& [type, figures] : j["types"].items()) {
+    INFO(type);
+    CHECK(text.find("<g id=\"" + type + "\"") != std::string::npos);
+  }
+  CHECK(text.find("<g id=\"hidden-") != std::string::npos);
+  CHECK(text.find("stroke-dasharray") != std::string::npos);
+  // Out-of-range thresholds and values are refused (exit 2), and a drawing needs lines.
+  for (const char* bad : {"--suggestive-threshold -1", "--ridge-threshold nan", "--hidden maybe", "--fill gooch",
+                          "--lines none", "--smooth 99"}) {
+    INFO(bad);
+    CHECK(runNprt(std::string("lines --mesh eight ") + bad + " --out " + svg, true).status == 2);
+  }
+  std::filesystem::remove_all(dir);
 }

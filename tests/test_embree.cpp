@@ -50,7 +50,7 @@ TEST_CASE("Line visibility: Embree ray casts agree with the depth buffer", "[emb
     o.style = shading::Style::ThreeTone; // never black: black pixels are line pixels
     o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
     o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
-    o.silhouettes = o.boundaries = o.creases = true;
+    o.lines = shading::featureEdgeLines();
     shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
     const raster::Framebuffer depth = shading::renderCpu(s);
     const reference::LineVisibilityStats st = reference::applyEmbreeLineVisibility(s);

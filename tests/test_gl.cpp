@@ -123,7 +123,7 @@ TEST_CASE("GL: the report's styles, with and without lines, on the horse and the
         o.style = style;
         o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
         o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
-        o.silhouettes = o.boundaries = o.creases = lines;
+        if (lines) o.lines = shading::featureEdgeLines();
         const shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
         if (lines) CHECK(!s.linePoints.empty());
         const Result r = compareWithGl(s);
@@ -135,6 +135,28 @@ TEST_CASE("GL: the report's styles, with and without lines, on the horse and the
           CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
         }
       }
+}
+
+TEST_CASE("GL: every line type on both backends, every mismatch explained", "[gl][lines]") {
+  // Contours, suggestive contours, ridges and valleys are segments like the mesh-edge lines: both
+  // backends draw them by the same line rules. Each mismatch is classed by nprt compare (line:
+  // where polygon offset and the line's parallelogram decide differently).
+  for (const char* mesh : {"horse", "bunny", "fandisk"}) {
+    INFO(mesh);
+    const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-lines-" + mesh;
+    const Run r = runNprt(std::string("compare --mesh ") + mesh +
+                          " --style three-tone --width 400 --height 300 --view 60,15 --lines "
+                          "silhouette,boundary,crease,contour,suggestive,ridge,valley --out " +
+                          dir);
+    REQUIRE(r.status == 0);
+    std::ifstream f(dir + "/report.json");
+    const nlohmann::json j = nlohmann::json::parse(f);
+    INFO(j["mismatch_pixels"] << " mismatches, " << j["mismatch_line"] << " line");
+    CHECK(j["coverage_mismatch"] == 0);
+    CHECK(j["mismatch_unexplained"] == 0);
+    CHECK(j["mismatch_pixels"].get<int>() <= 4);
+    CHECK(j["within1_share"].get<double>() >= 0.999);
+  }
 }
 
 TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and classed, thresholds exit 3",

@@ -86,7 +86,7 @@ TEST_CASE("Lines: boundary lines trace the open mesh's border; line colour only 
   o.width = 320, o.height = 240;
   o.style = shading::Style::Flat;
   o.diffuse = glm::vec3(1.0F);
-  o.boundaries = true;
+  o.lines.add(preprocess::LineType::Boundary);
   o.lineColour = glm::vec3(0.0F);
   o.camera.elevationDeg = 30;
   const preprocess::Mesh& m = sharedMesh("mesh_with_border");
@@ -114,7 +114,7 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
   shading::SceneOptions o;
   o.width = 160, o.height = 120;
   o.style = shading::Style::Pencil;
-  o.silhouettes = o.creases = o.boundaries = true;
+  o.lines = shading::featureEdgeLines();
   o.camera.up = shading::UpAxis::Z, o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
   const shading::Scene horse = shading::makeScene(sharedMesh("horse"), o);
   const shading::Scene soup = soupScene(5, shading::Style::Normals, 96, 72, 400);
@@ -188,7 +188,7 @@ TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "
       shading::SceneOptions o;
       o.width = 257, o.height = 191; // odd sizes: partial tiles and lane batches
       o.style = style.style;
-      o.silhouettes = o.creases = scene == 1;
+      if (scene == 1) o.lines.add(preprocess::LineType::Silhouette).add(preprocess::LineType::Crease);
       o.camera.azimuthDeg = 40.0F * static_cast<float>(scene), o.camera.elevationDeg = 15;
       const shading::Scene s = scene == 2 ? soupScene(9, style.style, 257, 191, 2000)
                                           : shading::makeScene(sharedMesh(scene == 0 ? "bunny" : "fandisk"), o);

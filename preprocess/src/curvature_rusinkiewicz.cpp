@@ -10,6 +10,7 @@
 #include "nprt/preprocess/curvature.hpp"
 
 #include "nprt/preprocess/symmetric2.hpp"
+#include "rotate_frame.hpp"
 
 #include <glm/glm.hpp>
 
@@ -19,22 +20,7 @@ namespace nprt::preprocess {
 
 namespace {
 using V3 = glm::dvec3;
-
-// Rotates the frame (u, v) about the axis orthogonal to both normals so that its normal becomes
-// n (the rotation that moves the frame least).
-void rotateFrame(V3& u, V3& v, const V3& n) {
-  const V3 oldN = glm::cross(u, v);
-  const double d = glm::dot(oldN, n);
-  if (d <= -1.0) {
-    u = -u, v = -v;
-    return;
-  }
-  const V3 perp = n - d * oldN;
-  const V3 dperp = (oldN + n) / (1.0 + d);
-  u -= dperp * glm::dot(u, perp);
-  v -= dperp * glm::dot(v, perp);
-}
-
+using detail::rotateFrame;
 } // namespace
 
 Curvature rusinkiewicz2004(MeshGeometry& g, NormalWeighting weighting) {

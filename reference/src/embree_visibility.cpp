@@ -127,6 +127,34 @@ void EmbreeScene::firstHits(const std::vector<glm::vec3>& from, const std::vecto
   });
 }
 
+void EmbreeScene::crossingCounts(const std::vector<glm::vec3>& from, const std::vector<glm::vec3>& to, int cap,
+                                 std::vector<std::uint8_t>& counts) const {
+  counts.assign(from.size(), 0);
+  parallel::forEach(std::size_t{0}, from.size(), [&](std::size_t i) {
+    const glm::vec3 d = to[i] - from[i];
+    // Past a hit by a relative step: the hit's own triangle, or its neighbour through a shared
+    // edge (watertight traversal may report the edge on both), is not counted twice.
+    constexpr float kStep = 1e-5F;
+    float t = 0.0F;
+    int n = 0;
+    while (n < cap) {
+      RTCRayHit rh;
+      rh.ray.org_x = from[i].x, rh.ray.org_y = from[i].y, rh.ray.org_z = from[i].z;
+      rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+      rh.ray.tnear = t, rh.ray.tfar = 1.0F, rh.ray.time = 0.0F, rh.ray.mask = 0xFFFFFFFFu, rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      rtcIntersect1(impl_->scene, &ctx, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+      ++n;
+      t = rh.ray.tfar + kStep;
+    }
+    counts[i] = static_cast<std::uint8_t>(n);
+  });
+}
+
 bool EmbreeScene::segmentClear(glm::vec3 from, glm::vec3 to, float tolerance) const {
   RTCRay r;
   const glm::vec3 d = to - from;

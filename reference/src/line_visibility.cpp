@@ -4,9 +4,18 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace nprt::reference {
+
+float lineTolerance(const shading::Scene& s, preprocess::LineType type, float tolerance) {
+  using preprocess::LineType;
+  const bool throughFaces =
+      type == LineType::Contour || type == LineType::Suggestive || type == LineType::Ridge || type == LineType::Valley;
+  const float feature = s.lineSource ? s.lineSource->featureSize : 0.0F;
+  return throughFaces ? std::max(tolerance, 1.5F * feature) : tolerance;
+}
 
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, float tolerance) {
   LineVisibilityStats st;
@@ -26,10 +35,13 @@ LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, float tolerance
     const float len = glm::length(window(b) - window(a));
     const int n = std::max(1, static_cast<int>(std::ceil(std::isfinite(len) ? 2.0F * len : 1.0F)));
     firstPiece.push_back(from.size());
+    const float tol = i / 2 < s.lineSegments.size() && s.lineSegments.points.size() == s.linePoints.size()
+                          ? lineTolerance(s, s.lineSegments.types[i / 2], tolerance)
+                          : tolerance;
     for (int k = 0; k < n; ++k) {
       const glm::vec3 m = a + (static_cast<float>(k) + 0.5F) / static_cast<float>(n) * (b - a);
       const glm::vec3 dir = glm::normalize(s.camera.eye - m);
-      from.push_back(m + tolerance * dir);
+      from.push_back(m + tol * dir);
       to.push_back(s.camera.eye);
     }
   }

@@ -41,7 +41,7 @@ std::string MemoryEstimate::describe() const {
 MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOptions& o, std::uint64_t meshBytes,
                                     bool embreeLines, int framebuffers) {
   const bool hatching = styleInfo(o.style).hatching();
-  const bool lines = o.silhouettes || o.boundaries || o.creases;
+  const bool lines = o.lines.any();
   const U vec3 = sizeof(glm::vec3), tri = 3 * sizeof(std::uint32_t), corners = 3 * f * (2 * vec3);
   const U hatch = 3 * f * sizeof(std::array<float, 6>), faceHatch = f * sizeof(preprocess::FaceHatch);
   // LineSource: positions and triangles again, every edge with its faces and flags (about 3F/2

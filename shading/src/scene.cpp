@@ -22,18 +22,17 @@ glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg) {
   return 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
 }
 
+preprocess::LineTypeSet featureEdgeLines() {
+  using preprocess::LineType;
+  return preprocess::LineTypeSet{}.add(LineType::Silhouette).add(LineType::Boundary).add(LineType::Crease);
+}
+
 void updateLines(Scene& s) {
   s.linePoints.clear();
+  s.lineSegments.clear();
   if (!s.lineSource) return;
-  const LineSource& l = *s.lineSource;
-  const std::vector<std::uint8_t> sil =
-      l.silhouettes ? preprocess::silhouetteEdges(l.edges, l.positions, l.triangles, s.camera.eye)
-                    : std::vector<std::uint8_t>(l.edges.vertices.size(), 0);
-  for (std::size_t e = 0; e < l.edges.vertices.size(); ++e)
-    if (sil[e] || (l.boundaries && l.edges.boundary[e]) || (l.creases && l.edges.crease[e])) {
-      s.linePoints.push_back(l.positions[l.edges.vertices[e][0]]);
-      s.linePoints.push_back(l.positions[l.edges.vertices[e][1]]);
-    }
+  preprocess::extractLines(*s.lineSource, s.camera.eye, s.lineSegments);
+  s.linePoints = s.lineSegments.points;
 }
 
 void setCamera(Scene& s, const Camera& camera) {
@@ -96,13 +95,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);
 
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
-  if (o.silhouettes || o.boundaries || o.creases) {
-    auto source = std::make_shared<LineSource>();
-    source->positions = s.positions;
-    source->triangles = mesh.triangles;
-    source->edges = preprocess::featureEdges(s.positions, mesh.triangles, o.creaseDegrees);
-    source->silhouettes = o.silhouettes, source->boundaries = o.boundaries, source->creases = o.creases;
-    s.lineSource = std::move(source);
+  if (o.lines.any()) {
+    s.lineSource = std::make_shared<const preprocess::LineMesh>(
+        preprocess::makeLineMesh(s.positions, mesh.triangles, o.lines, o.lineThresholds));
     updateLines(s);
     // The mesh is pushed back by glPolygonOffset(1.5 w, 1) for lines w pixels wide. The inner half
     // of a wide silhouette line lies over front faces that, near the contour, rise towards the eye

@@ -240,7 +240,7 @@ int runViewer(const ViewerOptions& o) {
   std::size_t estimator = 0;
   for (std::size_t i = 0; i < estimators.size(); ++i)
     if (estimators[i] == o.scene.estimator) estimator = i;
-  const bool linesAvailable = o.scene.silhouettes || o.scene.boundaries || o.scene.creases;
+  const bool linesAvailable = o.scene.lines.any();
   bool lines = linesAvailable, printFps = false, split = false, marker = true;
   // The light's sphere: a subdivided icosahedron, placed each frame 1.2 model radii out from the
   // centre in the light's direction (the light itself is 100 units away, off screen).
@@ -264,8 +264,7 @@ int runViewer(const ViewerOptions& o) {
       so.estimator = std::string(estimators[std::get<1>(key)]);
       if (so.estimator != o.scene.estimator)
         so.estimatorOptions.normals = preprocess::defaultNormalWeighting(so.estimator);
-      so.silhouettes = lines && o.scene.silhouettes, so.boundaries = lines && o.scene.boundaries,
-      so.creases = lines && o.scene.creases;
+      so.lines = lines ? o.scene.lines : preprocess::LineTypeSet{};
       const auto t0 = std::chrono::steady_clock::now();
       s = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
       std::cout << "scene: " << shading::styleName(style) << (lines ? " with lines" : "") << ", estimator "

@@ -381,6 +381,21 @@ TestSurface monkeySaddle(int n, Sampling sampling, std::uint64_t seed) {
   });
 }
 
+TestSurface gaussianBump(int n, double height, double sigma, Sampling sampling, std::uint64_t seed) {
+  return mongePatch("gaussian-bump", n, sampling, seed, [=](double x, double y) {
+    const double s2 = sigma * sigma, f = height * std::exp(-(x * x + y * y) / (2 * s2));
+    return MongeDerivatives{
+        f, -x / s2 * f, -y / s2 * f, (x * x / s2 - 1) / s2 * f, x * y / (s2 * s2) * f, (y * y / s2 - 1) / s2 * f};
+  });
+}
+
+TestSurface corrugated(int n, double amplitude, double frequency, Sampling sampling, std::uint64_t seed) {
+  return mongePatch("corrugated", n, sampling, seed, [=](double x, double) {
+    const double c = std::cos(frequency * x), s = std::sin(frequency * x);
+    return MongeDerivatives{amplitude * c, -amplitude * frequency * s, 0, -amplitude * frequency * frequency * c, 0, 0};
+  });
+}
+
 const std::vector<std::string_view>& testSurfaceNames() {
   static const std::vector<std::string_view> names = {
       "sphere", "ellipsoid", "cylinder", "torus", "hyperbolic-paraboloid", "monkey-saddle"};

@@ -33,6 +33,12 @@ public:
   void firstHits(const std::vector<glm::vec3>& from, const std::vector<glm::vec3>& to,
                  std::vector<std::uint32_t>& ids) const;
 
+  /// Quantitative invisibility: per segment (from[i] -> to[i]), how many surfaces it crosses
+  /// (every hit with t in (0, 1), counted up to `cap`), by repeated first hits, each next search
+  /// starting just past the last hit.
+  void crossingCounts(const std::vector<glm::vec3>& from, const std::vector<glm::vec3>& to, int cap,
+                      std::vector<std::uint8_t>& counts) const;
+
   /// True where the segment is unoccluded: no hit with t in (0, 1 - tolerance] (for line visibility).
   bool segmentClear(glm::vec3 from, glm::vec3 to, float tolerance) const;
 

@@ -17,6 +17,13 @@ struct LineVisibilityStats {
 inline constexpr float kLineTolerance =
     2e-3F; // about 1 pixel at 1000 pixels across the model ///< about 1 pixel at 1000 pixels across the model
 
+/// The rays' start for a line of that type: `tolerance` for mesh edges; for lines through faces
+/// (contours, suggestive contours, ridges, valleys) at least 1.5 x the mesh's feature size, since
+/// a ray towards the eye from a point near a contour grazes the faces around it for an edge or
+/// two (with 2e-3 the horse's contours came out dashed).
+float lineTolerance(const shading::Scene& scene, preprocess::LineType type, float tolerance = kLineTolerance);
+
+/// Segment i's rays start at lineTolerance(scene, its type, tolerance).
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& scene, float tolerance = kLineTolerance);
 
 } // namespace nprt::reference

@@ -5,6 +5,7 @@
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/lines.hpp"
 #include "nprt/preprocess/mesh.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/state.hpp"
@@ -52,9 +53,10 @@ struct SceneOptions {
   glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
   /// Light direction in eye space as azimuth, elevation (degrees) from the view direction.
   float lightAzimuthDeg = -30.0F, lightElevationDeg = 30.0F;
-  // Lines drawn over the style: which feature edges, how wide, what colour.
-  bool silhouettes = false, boundaries = false, creases = false;
-  float creaseDegrees = 40.0F;
+  // Lines drawn over the style: which types (preprocess/lines.hpp), their thresholds (the crease
+  // angle among them), how wide, what colour.
+  preprocess::LineTypeSet lines;
+  preprocess::LineThresholds lineThresholds;
   float lineWidth = 2.0F;
   glm::vec3 lineColour{0.0F};
   // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
@@ -71,14 +73,8 @@ struct SceneOptions {
   float curvatureRange = 0.0F;
 };
 
-/// What a scene's lines are drawn from: the normalised mesh, its feature edges (found once), and
-/// which kinds to draw. Silhouettes depend on the eye; updateLines() picks them for scene.camera.
-struct LineSource {
-  std::vector<glm::vec3> positions;
-  std::vector<preprocess::Triangle> triangles;
-  preprocess::FeatureEdges edges;
-  bool silhouettes = false, boundaries = false, creases = false;
-};
+/// The silhouette, boundary and crease edges: the report's lines, and `--lines auto` for the NPR styles.
+preprocess::LineTypeSet featureEdgeLines();
 
 /// A small sphere where the light is (the viewer shows one, as the report's `lights` and `sphere`
 /// modules do): model-space triangles drawn by both backends after the lines, depth-tested, in one
@@ -118,7 +114,11 @@ struct Scene {
   // the mesh is drawn with polygon offset (1.5 x line width, 1) and the lines with LEQUAL, no depth writes (as
   // rtsc does); reference/line_visibility.hpp offers Embree ray casts instead.
   std::vector<glm::vec3> linePoints;
-  std::shared_ptr<const LineSource> lineSource; ///< null when the scene has no lines
+  /// What the lines are found on (the normalised mesh, found once); null when the scene has none.
+  /// updateLines() extracts them for scene.camera into lineSegments (types and chaining keys) and
+  /// linePoints (what both backends draw).
+  std::shared_ptr<const preprocess::LineMesh> lineSource;
+  preprocess::LineSegments lineSegments;
   raster::DrawState lineState;
   glm::vec3 lineColour{0.0F};
 
@@ -131,8 +131,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 /// direction (SceneOptions::lightAzimuthDeg): makeScene's, and the viewer's as the light is dragged.
 glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg);
 
-/// The line segments for the scene's eye (silhouettes change with it; boundaries and creases do
-/// not): what a new view costs besides the render itself. Ray-cast line visibility
+/// The line segments for the scene's eye (silhouettes, contours and suggestive contours change
+/// with it; boundaries, creases, ridges and valleys do not): what a new view costs besides the
+/// render itself. Ray-cast line visibility
 /// (reference/line_visibility.hpp), if wanted, is applied after this.
 void updateLines(Scene& scene);
 /// A new camera (a new view of the same scene): sets it and updates the lines.

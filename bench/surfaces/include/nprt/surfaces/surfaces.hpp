@@ -59,6 +59,16 @@ TestSurface torus(double R, double r, int nu, int nv, Sampling sampling, std::ui
 TestSurface hyperbolicParaboloid(int n, Sampling sampling = Sampling::Regular, std::uint64_t seed = 1);
 TestSurface monkeySaddle(int n, Sampling sampling = Sampling::Regular, std::uint64_t seed = 1);
 
+/// Line drawings' ground truth (tests/test_lines.cpp), over [-1, 1]^2, n x n vertices:
+/// the bump z = height exp(-r^2 / (2 sigma^2)), whose radial curvature vanishes on the circle
+/// r = sigma (the profile's inflection: a suggestive contour seen from above its axis); and the
+/// corrugation z = amplitude cos(frequency x), with ridges on its crests (x = 2 pi k / frequency)
+/// and valleys in its troughs.
+TestSurface gaussianBump(int n, double height, double sigma, Sampling sampling = Sampling::Regular,
+                         std::uint64_t seed = 1);
+TestSurface corrugated(int n, double amplitude, double frequency, Sampling sampling = Sampling::Regular,
+                       std::uint64_t seed = 1);
+
 /// The benchmark's surfaces by name ("sphere", "ellipsoid", "cylinder", "torus",
 /// "hyperbolic-paraboloid", "monkey-saddle") at resolution `level` = 0, 1, 2, ... (each halving
 /// the edge; level 2 is about 10-16k vertices). Throws nprt::Error for another name.

@@ -1,0 +1,105 @@
+#pragma once
+// The curves of a line drawing, found on the mesh in object space (rtsc's set, Rusinkiewicz and
+// DeCarlo): mesh-edge lines (silhouette edges, boundaries, creases), and curves through the faces
+// as zero sets of per-vertex quantities interpolated linearly along the edges:
+//   contour     n.v = 0 (v the unit vector to the eye), where the radial curvature kr > 0:
+//               Koenderink 1984, a contour with kr < 0 is always hidden (rtsc's test_c);
+//   suggestive  kr = 0 where Dw kr > t / featureSize^2 and n.v > 0 (DeCarlo et al. 2003; the
+//               derivative as DeCarlo et al. 2004 give it, rtsc's sctest with sug_thresh = t);
+//   ridge       the maximum-magnitude principal curvature km > 0 at its maximum along its own
+//               direction: dkm/dtm = 0 crossing from + to - (Ohtake et al. 2004, as rtsc draws
+//               it), where km > t / featureSize (rtsc's rv_thresh = t);
+//   valley      the same for km < 0 at its minimum.
+// Curvature and its derivatives: Rusinkiewicz 2004 (rusinkiewicz2004 with Max 1999 normals,
+// curvatureDerivatives), rtsc's estimator. featureSize is rtsc's: the median edge length.
+// Every segment end carries a key: two ends with equal keys of the same type are the same point
+// (a mesh vertex, the crossing on a mesh edge, a face centre), which chaining (chains.hpp) joins.
+
+#include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/mesh.hpp"
+
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace nprt::preprocess {
+
+enum class LineType : std::uint8_t { Silhouette, Boundary, Crease, Contour, Suggestive, Ridge, Valley };
+inline constexpr int kLineTypeCount = 7;
+
+std::string_view lineTypeName(LineType t); ///< "silhouette", ..., "valley"
+/// Every name, in the enum's order.
+const std::vector<std::string_view>& lineTypeNames();
+std::optional<LineType> findLineType(std::string_view name);
+
+struct LineTypeSet {
+  std::uint32_t bits = 0;
+  bool has(LineType t) const { return (bits >> static_cast<int>(t)) & 1U; }
+  LineTypeSet& add(LineType t) {
+    bits |= 1U << static_cast<int>(t);
+    return *this;
+  }
+  bool any() const { return bits != 0; }
+  /// Contours (their kr test), suggestive contours, ridges and valleys read the curvature.
+  bool needsCurvature() const;
+  bool operator==(const LineTypeSet&) const = default;
+};
+
+/// Every threshold, dimensionless as rtsc's are (its defaults); the mesh's feature size scales them.
+struct LineThresholds {
+  float suggestive = 0.01F; ///< Dw kr > suggestive / featureSize^2 (rtsc's sug_thresh)
+  float ridge = 0.1F;       ///< |km| > ridge / featureSize (rtsc's rv_thresh)
+  float creaseDegrees = kDefaultCreaseDegrees;
+  /// Contours only where kr > 0 (rtsc's test_c; the rest is hidden by theory): false keeps the
+  /// whole zero set of n.v, closed loops on a closed mesh.
+  bool contourTest = true;
+};
+
+/// Segments: 2 points each, with their type and the keys of their two ends.
+struct LineSegments {
+  std::vector<glm::vec3> points;
+  std::vector<LineType> types;
+  std::vector<std::array<std::uint64_t, 2>> ends;
+  std::size_t size() const { return types.size(); }
+  void clear() { points.clear(), types.clear(), ends.clear(); }
+  void append(const LineSegments& other);
+};
+
+/// What extraction needs of a mesh, computed once: connectivity's edges, and for the curvature
+/// lines normals, curvature, its derivatives and the view-independent ridges and valleys.
+struct LineMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<Triangle> triangles;
+  LineTypeSet types;
+  LineThresholds thresholds;
+  FeatureEdges edges;
+  std::vector<glm::vec3> normals; ///< the curvature's normals (Max 1999); empty without curvature lines
+  Curvature curvature;            ///< rusinkiewicz2004
+  std::vector<std::array<float, 4>> derivatives;
+  float featureSize = 0; ///< median edge length
+  LineSegments ridges;   ///< ridges and valleys (view-independent), when asked for
+};
+
+/// Throws nprt::Error for a threshold that is negative or not finite, or a crease angle outside 0..180.
+void checkThresholds(const LineThresholds& t);
+
+LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                      LineTypeSet types, const LineThresholds& thresholds = {});
+
+/// The segments of every type in mesh.types for an eye at `eye` (model space), in a fixed order
+/// (by type, then face or edge): the same for every thread count. Ridges and valleys do not depend
+/// on the eye (they are found once, in makeLineMesh, and copied).
+void extractLines(const LineMesh& mesh, const glm::vec3& eye, LineSegments& out);
+
+/// The ridges and valleys alone (what makeLineMesh keeps).
+LineSegments ridgesAndValleys(const LineMesh& mesh);
+
+/// rtsc's feature size: the median length of the faces' sides.
+float medianEdgeLength(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles);
+
+} // namespace nprt::preprocess

@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""`nprt lines`' SVG against the raster line render of the same view (the lines issue).
+
+For horse, camel, bunny and fandisk: the SVG rasterised by rsvg-convert, and `nprt render` of the
+same view and lines with Embree visibility (the SVG's own: ray casts) drawn in black over the
+three-tone style (whose colours are never black). Line pixels: darker than mid-grey in the SVG
+(antialiased: more than half covered), black in the render. Two figures:
+  agreement  the share of line pixels of either that lie within one pixel of the other's (the
+             symmetric F-measure at 1 px tolerance of edge-detection benchmarks); must be >= 0.95;
+  IoU        of the two masks, each dilated by one pixel (3x3): reported. It also counts stroke
+             thickness: a GL wide line is w pixels along its minor axis, an SVG stroke w across its
+             normal and antialiased, so the SVG's masks hold 20-35% more pixels along the same lines.
+Prints a table with the drawing's paths, closed paths and mean path length.
+Usage: lines_svg.py NPRT [OUT_DIR [LINE_WIDTH]]
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from PIL import Image
+
+CASES = [  # mesh, view
+    ("horse", "90,10"),
+    ("camel", "60,15"),
+    ("bunny", "30,20"),
+    ("fandisk", "40,30"),
+]
+LINES = "contour,suggestive,boundary,crease"
+WIDTH = sys.argv[3] if len(sys.argv) > 3 else "1"
+W, H = 640, 480
+
+
+def dilate(mask):
+    out = mask.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            out |= np.roll(np.roll(mask, dy, 0), dx, 1)
+    return out
+
+
+def main():
+    nprt = sys.argv[1]
+    out_dir = sys.argv[2] if len(sys.argv) > 2 else None
+    tmp = tempfile.mkdtemp(prefix="nprt-lines-svg-")
+    failed = []
+    print(f"line width {WIDTH} px, {W}x{H}, --lines {LINES}")
+    print("| mesh | agreement (1 px) | IoU (dilated 1 px) | paths | closed paths | mean path length (px) | chains | "
+          "closed chains |")
+    print("|---|---|---|---|---|---|---|---|")
+    try:
+        for mesh, view in CASES:
+            svg, svg_png, raster = (os.path.join(tmp, mesh + e) for e in (".svg", "-svg.png", "-raster.png"))
+            scene = ["--mesh", mesh, "--view", view, "--width", str(W), "--height", str(H), "--lines", LINES, "--line-width", WIDTH]
+            figures = json.loads(subprocess.run([nprt, "lines", *scene, "--out", svg], check=True,
+                                                capture_output=True, text=True).stdout)
+            subprocess.run([nprt, "render", *scene, "--style", "three-tone", "--line-visibility", "embree",
+                            "--out", raster], check=True, capture_output=True)
+            subprocess.run(["rsvg-convert", "--background-color", "white", svg, "-o", svg_png], check=True)
+            a = np.asarray(Image.open(svg_png).convert("L")) < 128
+            b = np.all(np.asarray(Image.open(raster).convert("RGB")) == 0, axis=2)
+            assert a.shape == b.shape == (H, W), (a.shape, b.shape)
+            da, db = dilate(a), dilate(b)
+            iou = (da & db).sum() / max(1, (da | db).sum())
+            agreement = ((a & db).sum() + (b & da).sum()) / max(1, a.sum() + b.sum())
+            print(f"| {mesh} | {agreement:.3f} | {iou:.3f} | {figures['paths']} | {figures['closed_paths']} | "
+                  f"{figures['mean_path_length_px']:.1f} | {figures['chains']} | {figures['closed_chains']} |")
+            if out_dir:
+                os.makedirs(out_dir, exist_ok=True)
+                for f in (svg, svg_png, raster):
+                    shutil.copy(f, out_dir)
+            if not agreement >= 0.95:
+                failed.append(f"{mesh}: agreement {agreement:.3f} < 0.95")
+    finally:
+        shutil.rmtree(tmp)
+    if failed:
+        print("FAILED: " + "; ".join(failed))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
