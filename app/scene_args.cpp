@@ -83,6 +83,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "median edge length)")
       ->check(CLI::Range(0.0F, 1e6F))
       ->capture_default_str();
+  cmd->add_option("--apparent-threshold", s.apparentThreshold,
+                  "apparent ridges where q1 > this / feature size^2 (rtsc's ar_thresh)")
+      ->check(CLI::Range(0.0F, 1e6F))
+      ->capture_default_str();
   cmd->add_option("--contour-test", s.contourTest,
                   "contours: kr (only where the radial curvature kr > 0, rtsc's test; the rest is always hidden) | "
                   "none (the whole zero set of n.v)")
@@ -169,9 +173,10 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.lineThresholds.creaseDegrees = a.creaseAngle;
   o.lineThresholds.suggestive = a.suggestiveThreshold;
   o.lineThresholds.ridge = a.ridgeThreshold;
+  o.lineThresholds.apparent = a.apparentThreshold;
   o.lineThresholds.contourTest = a.contourTest == "kr";
-  if (!std::isfinite(a.suggestiveThreshold) || !std::isfinite(a.ridgeThreshold))
-    throw UsageError("--suggestive-threshold, --ridge-threshold: expected finite numbers >= 0");
+  if (!std::isfinite(a.suggestiveThreshold) || !std::isfinite(a.ridgeThreshold) || !std::isfinite(a.apparentThreshold))
+    throw UsageError("--suggestive-threshold, --ridge-threshold, --apparent-threshold: expected finite numbers >= 0");
   o.hatchScale = a.hatchScale;
   o.seed = a.seed;
   o.estimator = a.estimator.name;
@@ -247,8 +252,11 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
     w.push_back("--crease-angle does nothing without crease lines (--lines " + a.lines + ")");
   if (lines.find("suggestive") == std::string::npos && given("--suggestive-threshold"))
     w.push_back("--suggestive-threshold does nothing without suggestive contours (--lines " + a.lines + ")");
-  if (lines.find("ridge") == std::string::npos && lines.find("valley") == std::string::npos &&
-      given("--ridge-threshold"))
+  if (lines.find("apparent-ridge") == std::string::npos && given("--apparent-threshold"))
+    w.push_back("--apparent-threshold does nothing without apparent ridges (--lines " + a.lines + ")");
+  const bool ridges =
+      lines.find("valley") != std::string::npos || ("," + lines + ",").find(",ridge,") != std::string::npos;
+  if (!ridges && given("--ridge-threshold"))
     w.push_back("--ridge-threshold does nothing without ridges or valleys (--lines " + a.lines + ")");
   return w;
 }

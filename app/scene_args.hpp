@@ -37,7 +37,7 @@ struct SceneArgs {
   std::string lines = "auto";
   float lineWidth = 2.0F;
   float creaseAngle = 40.0F;
-  float suggestiveThreshold = 0.01F, ridgeThreshold = 0.1F; ///< rtsc's defaults (preprocess/lines.hpp)
+  float suggestiveThreshold = 0.01F, ridgeThreshold = 0.1F, apparentThreshold = 0.1F; ///< rtsc's (lines.hpp)
   std::string contourTest = "kr";
   float hatchScale = 1.0F;
   std::uint64_t seed = 1;

@@ -246,10 +246,10 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
        "COMMAND --help' for the options)"},
       {"render --mesh eight --lines silhoutte --out x.png",
        "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, contour, suggestive, "
-       "ridge, valley, found 'silhoutte'; did you mean 'silhouette'?"},
+       "ridge, valley, apparent-ridge, found 'silhoutte'; did you mean 'silhouette'?"},
       {"lines --mesh eight --lines contour,ridges --out x.svg",
        "nprt: error: --lines: expected none or a comma list of silhouette, boundary, crease, contour, suggestive, "
-       "ridge, valley, found 'ridges'; did you mean 'ridge'?"},
+       "ridge, valley, apparent-ridge, found 'ridges'; did you mean 'ridge'?"},
       {"render --mesh eight --style pencil --estimator taubin --out x.png",
        "nprt: error: --estimator: expected one of taubin1995, rusinkiewicz2004, meyer2003, quadric, cgal-jet, "
        "normal-cycle, found 'taubin'; did you mean 'taubin1995'? ('nprt --help' or 'nprt COMMAND --help' for the "

@@ -146,7 +146,7 @@ TEST_CASE("GL: every line type on both backends, every mismatch explained", "[gl
     const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-lines-" + mesh;
     const Run r = runNprt(std::string("compare --mesh ") + mesh +
                           " --style three-tone --width 400 --height 300 --view 60,15 --lines "
-                          "silhouette,boundary,crease,contour,suggestive,ridge,valley --out " +
+                          "silhouette,boundary,crease,contour,suggestive,ridge,valley,apparent-ridge --out " +
                           dir);
     REQUIRE(r.status == 0);
     std::ifstream f(dir + "/report.json");

@@ -225,6 +225,30 @@ TEST_CASE("ridges of a corrugation lie on its crests, valleys in its troughs", "
     }
 }
 
+TEST_CASE("apparent ridges of a corrugation seen from straight above lie on its crests and troughs", "[lines]") {
+  // Judd et al. 2007: seen along the normal, P = I and Q = S, so q1 = k^2 whatever its sign: its
+  // maxima along the curvature direction are the crests and the troughs. The eye is far up the z
+  // axis: the view is all but orthographic and frontal wherever the surface is level.
+  const double w = 2 * M_PI;
+  for (const int n : {41, 81, 161}) {
+    const surfaces::TestSurface s = surfaces::corrugated(n, 0.1, w);
+    const double h = 2.0 / (n - 1);
+    preprocess::LineThresholds th;
+    const double fs = preprocess::medianEdgeLength(s.mesh.positions, s.mesh.triangles);
+    th.apparent = static_cast<float>(fs * fs); // q1 > 1, the crests' q1 = 3.9^2
+    const preprocess::LineSegments l = linesOf(s.mesh, only(LineType::ApparentRidge), {0.0F, 0.0F, 200.0F}, th);
+    REQUIRE(l.size() > 0);
+    auto fromExtremum = [](glm::dvec3 p) {
+      if (std::max(std::abs(p.x), std::abs(p.y)) > 0.9) return 0.0; // one-sided at the boundary
+      return std::min(std::abs(p.x), std::abs(std::abs(p.x) - 0.5));
+    };
+    const double d = maxDistance(l, fromExtremum);
+    INFO("n " << n << ": " << l.size() << " segments, max distance from a crest or trough " << d << ", h " << h);
+    CHECK(d <= h / 3 + 1e-6);            // as the ridges: a face crossed on all three edges joins at its centre
+    CHECK(totalLength(l) > 0.9 * 2 * 3); // x = 0 and x = +-0.5, y in [-1, 1]
+  }
+}
+
 TEST_CASE("line types by name, thresholds checked", "[lines]") {
   REQUIRE(preprocess::lineTypeNames().size() == preprocess::kLineTypeCount);
   for (int i = 0; i < preprocess::kLineTypeCount; ++i)

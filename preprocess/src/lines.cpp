@@ -13,6 +13,7 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/curvature_derivatives.hpp"
 #include "nprt/preprocess/geometry.hpp"
+#include "nprt/preprocess/symmetric2.hpp"
 
 #include <glm/glm.hpp>
 
@@ -23,7 +24,7 @@ namespace nprt::preprocess {
 
 namespace {
 constexpr std::string_view kNames[kLineTypeCount] = {"silhouette", "boundary", "crease", "contour",
-                                                     "suggestive", "ridge",    "valley"};
+                                                     "suggestive", "ridge",    "valley", "apparent-ridge"};
 
 // Keys: 2 bits of kind, 62 of payload.
 enum KeyKind : std::uint64_t { kVertex = 0, kEdge = 1, kFace = 2, kClip = 3 };
@@ -122,8 +123,15 @@ std::optional<LineType> findLineType(std::string_view name) {
   return std::nullopt;
 }
 
+bool throughFaces(LineType t) {
+  return t == LineType::Contour || t == LineType::Suggestive || t == LineType::Ridge || t == LineType::Valley ||
+         t == LineType::ApparentRidge;
+}
+
 bool LineTypeSet::needsCurvature() const {
-  return has(LineType::Contour) || has(LineType::Suggestive) || has(LineType::Ridge) || has(LineType::Valley);
+  for (int t = 0; t < kLineTypeCount; ++t)
+    if (has(static_cast<LineType>(t)) && throughFaces(static_cast<LineType>(t))) return true;
+  return false;
 }
 
 void LineSegments::append(const LineSegments& o) {
@@ -136,6 +144,8 @@ void checkThresholds(const LineThresholds& t) {
   if (!(std::isfinite(t.suggestive) && t.suggestive >= 0))
     throw Error("suggestive contour threshold: expected a finite number >= 0");
   if (!(std::isfinite(t.ridge) && t.ridge >= 0)) throw Error("ridge threshold: expected a finite number >= 0");
+  if (!(std::isfinite(t.apparent) && t.apparent >= 0))
+    throw Error("apparent ridge threshold: expected a finite number >= 0");
   if (!(t.creaseDegrees >= 0 && t.creaseDegrees <= 180)) throw Error("crease angle: expected degrees in [0, 180]");
 }
 
@@ -169,6 +179,7 @@ LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector
     m.derivatives = curvatureDerivatives(g, m.curvature);
     m.featureSize = medianEdgeLength(m.positions, m.triangles);
   }
+  if (types.has(LineType::ApparentRidge)) m.vertexFaces = g.vertexTriangles();
   if (types.has(LineType::Ridge) || types.has(LineType::Valley)) m.ridges = ridgesAndValleys(m);
   return m;
 }
@@ -243,6 +254,109 @@ LineSegments ridgesAndValleys(const LineMesh& m) {
   return out;
 }
 
+namespace {
+
+/// Judd et al. 2007, as rtsc computes it: per vertex the view-dependent curvature q1 and its
+/// direction t1 (world), then Dt1 q1 from the one ring; per face the zero crossings of Dt1 q1
+/// where q1 is a maximum along t1 and above the threshold.
+void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
+  const std::size_t nv = m.positions.size();
+  const Curvature& c = m.curvature;
+  std::vector<float> q1(nv, 0.0F), ndotv(nv, 0.0F), dq(nv, 0.0F);
+  std::vector<glm::vec3> t1(nv, glm::vec3(0.0F));
+  parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const glm::vec3 v = glm::normalize(eye - m.positions[i]);
+      const float nd = glm::dot(v, m.normals[i]);
+      const float u = glm::dot(v, c.t1[i]), w = glm::dot(v, c.t2[i]), sin2 = u * u + w * w;
+      ndotv[i] = nd;
+      if (!c.valid[i]) continue;
+      // Q = S P^-1 = S (I + (sec theta - 1) w w^T), w the unit projected view direction; seen
+      // along the normal (w = 0) P = I.
+      const bool frontal = !(sin2 > 0);
+      const float u2 = frontal ? 0 : u * u / sin2, uv = frontal ? 0 : u * w / sin2, v2 = frontal ? 0 : w * w / sin2;
+      const float sec1 = 1.0F / std::max(std::abs(nd), 1e-6F) - 1.0F;
+      const float q11 = c.k1[i] * (1 + sec1 * u2), q12 = c.k1[i] * sec1 * uv;
+      const float q21 = c.k2[i] * sec1 * uv, q22 = c.k2[i] * (1 + sec1 * v2);
+      const Symmetric2Eigen e = symmetricEigen2(q11 * q11 + q21 * q21, q11 * q12 + q21 * q22, q12 * q12 + q22 * q22);
+      q1[i] = static_cast<float>(e.l1);
+      t1[i] = static_cast<float>(e.e1.x) * c.t1[i] + static_cast<float>(e.e1.y) * c.t2[i];
+    }
+  });
+  // Dt1 q1: towards the point of each opposite edge that lies along t1, the difference of q1 over
+  // the distance projected onto the image (times |n.v|); the two such estimates averaged.
+  parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const glm::vec3 t2 = glm::cross(m.normals[i], t1[i]);
+      const float p0 = glm::dot(m.positions[i], t2);
+      float sum = 0;
+      int n = 0;
+      for (Index k = m.vertexFaces.offsets[i]; k < m.vertexFaces.offsets[i + 1] && n < 2; ++k) {
+        const Triangle& t = m.triangles[m.vertexFaces.items[k]];
+        const int at = t[0] == i ? 0 : (t[1] == i ? 1 : 2);
+        const Index i1 = t[(at + 1) % 3], i2 = t[(at + 2) % 3];
+        const float d1 = glm::dot(m.positions[i1], t2), d2 = glm::dot(m.positions[i2], t2);
+        const float w1 = (d2 - p0) / (d2 - d1);
+        if (!(w1 >= 0.0F && w1 < 1.0F)) continue;
+        const glm::vec3 p = w1 * m.positions[i1] + (1 - w1) * m.positions[i2];
+        const float dist = glm::dot(p - m.positions[i], t1[i]) * std::abs(ndotv[i]);
+        if (!(std::abs(dist) > 0)) continue;
+        sum += (w1 * q1[i1] + (1 - w1) * q1[i2] - q1[i]) / dist;
+        ++n;
+      }
+      dq[i] = n == 2 ? 0.5F * sum : sum;
+    }
+  });
+  const float thresh = m.featureSize > 0 ? m.thresholds.apparent / (m.featureSize * m.featureSize) : 0.0F;
+  forFaces(m.triangles.size(), out, [&](Index face, LineSegments& part) {
+    const Triangle& t = m.triangles[face];
+    if (q1[t[0]] <= thresh && q1[t[1]] <= thresh && q1[t[2]] <= thresh) return;
+    glm::vec3 g[3]; // t1 turned towards growing q1
+    for (int k = 0; k < 3; ++k) g[k] = dq[t[k]] * t1[t[k]];
+    bool z[3];
+    for (int k = 0; k < 3; ++k) z[k] = glm::dot(g[k], g[(k + 1) % 3]) <= 0;
+    if (z[0] + z[1] + z[2] < 2) return;
+    const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+    auto crossing = [&](int k, glm::vec3& p, float& qp) {
+      Index a = t[k], b = t[(k + 1) % 3];
+      if (b < a) std::swap(a, b);
+      const float ea = std::abs(dq[a]), eb = std::abs(dq[b]);
+      const float w = ea + eb > 0 ? ea / (ea + eb) : 0.5F;
+      p = m.positions[a] + w * (m.positions[b] - m.positions[a]);
+      qp = std::abs(lerp(q1[a], q1[b], w));
+      return edgeKey(a, b);
+    };
+    // One piece from the crossing on edge (a, mid) to q (the next crossing, or the centre): a
+    // maximum when the directions of growth at a and b point across it towards the piece and the
+    // middle vertex's away (rtsc's Fig. 6 test).
+    auto piece = [&](int edge, int a, int mid, int b, glm::vec3 q, float qq, std::uint64_t kq, unsigned slot) {
+      glm::vec3 p;
+      float qp;
+      const std::uint64_t kp = crossing(edge, p, qp);
+      const glm::vec3 perp = glm::cross(n, p - q);
+      if (!(glm::dot(g[a], perp) > 0) || !(glm::dot(g[mid], perp) < 0) || !(glm::dot(g[b], perp) > 0)) return;
+      float t0 = 0, t1c = 1;
+      clipPositive(qp - thresh, qq - thresh, t0, t1c);
+      emit(part, LineType::ApparentRidge, p, q, kp, kq, t0, t1c, face, slot);
+    };
+    if (z[0] + z[1] + z[2] == 2) {
+      const int none = !z[0] ? 0 : (!z[1] ? 1 : 2); // the edge (t[none], t[none + 1]) has no crossing
+      const int a = (none + 1) % 3, mid = (none + 2) % 3, b = none;
+      glm::vec3 q;
+      float qq;
+      const std::uint64_t kq = crossing(mid, q, qq); // edge (mid, b)
+      piece(a, a, mid, b, q, qq, kq, 0);             // edge (a, mid)
+      return;
+    }
+    const glm::vec3 centre = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0F;
+    const float qc = std::abs(q1[t[0]] + q1[t[1]] + q1[t[2]]) / 3.0F;
+    for (int k = 0; k < 3; ++k)
+      piece(k, k, (k + 1) % 3, (k + 2) % 3, centre, qc, key(kFace, face), 2 * static_cast<unsigned>(k));
+  });
+}
+
+} // namespace
+
 void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
   out.clear();
   const LineTypeSet types = m.types;
@@ -306,6 +420,7 @@ void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
       });
   }
   if (types.has(LineType::Ridge) || types.has(LineType::Valley)) out.append(m.ridges);
+  if (types.has(LineType::ApparentRidge)) apparentRidges(m, eye, out);
 }
 
 } // namespace nprt::preprocess

@@ -10,11 +10,8 @@
 namespace nprt::reference {
 
 float lineTolerance(const shading::Scene& s, preprocess::LineType type, float tolerance) {
-  using preprocess::LineType;
-  const bool throughFaces =
-      type == LineType::Contour || type == LineType::Suggestive || type == LineType::Ridge || type == LineType::Valley;
   const float feature = s.lineSource ? s.lineSource->featureSize : 0.0F;
-  return throughFaces ? std::max(tolerance, 1.5F * feature) : tolerance;
+  return preprocess::throughFaces(type) ? std::max(tolerance, 1.5F * feature) : tolerance;
 }
 
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, float tolerance) {

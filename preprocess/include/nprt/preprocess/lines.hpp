@@ -9,7 +9,12 @@
 //   ridge       the maximum-magnitude principal curvature km > 0 at its maximum along its own
 //               direction: dkm/dtm = 0 crossing from + to - (Ohtake et al. 2004, as rtsc draws
 //               it), where km > t / featureSize (rtsc's rv_thresh = t);
-//   valley      the same for km < 0 at its minimum.
+//   valley      the same for km < 0 at its minimum;
+//   apparent-ridge  Judd, Durand and Adelson 2007: maxima of the view-dependent curvature q1 (the
+//               largest eigenvalue of Q^T Q, Q = S P^-1 the shape operator seen through the
+//               projection P of the tangent plane onto the image plane) along its direction t1,
+//               where q1 > t / featureSize^2 (rtsc's ar_thresh = t); Dt1 q1 by rtsc's one-ring
+//               differences, projected.
 // Curvature and its derivatives: Rusinkiewicz 2004 (rusinkiewicz2004 with Max 1999 normals,
 // curvatureDerivatives), rtsc's estimator. featureSize is rtsc's: the median edge length.
 // Every segment end carries a key: two ends with equal keys of the same type are the same point
@@ -17,6 +22,7 @@
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
+#include "nprt/preprocess/geometry.hpp"
 #include "nprt/preprocess/mesh.hpp"
 
 #include <glm/vec3.hpp>
@@ -29,8 +35,11 @@
 
 namespace nprt::preprocess {
 
-enum class LineType : std::uint8_t { Silhouette, Boundary, Crease, Contour, Suggestive, Ridge, Valley };
-inline constexpr int kLineTypeCount = 7;
+enum class LineType : std::uint8_t { Silhouette, Boundary, Crease, Contour, Suggestive, Ridge, Valley, ApparentRidge };
+inline constexpr int kLineTypeCount = 8;
+
+/// The curves through faces (not mesh edges): contour, suggestive, ridge, valley, apparent-ridge.
+bool throughFaces(LineType t);
 
 std::string_view lineTypeName(LineType t); ///< "silhouette", ..., "valley"
 /// Every name, in the enum's order.
@@ -54,6 +63,7 @@ struct LineTypeSet {
 struct LineThresholds {
   float suggestive = 0.01F; ///< Dw kr > suggestive / featureSize^2 (rtsc's sug_thresh)
   float ridge = 0.1F;       ///< |km| > ridge / featureSize (rtsc's rv_thresh)
+  float apparent = 0.1F;    ///< q1 > apparent / featureSize^2 (rtsc's ar_thresh)
   float creaseDegrees = kDefaultCreaseDegrees;
   /// Contours only where kr > 0 (rtsc's test_c; the rest is hidden by theory): false keeps the
   /// whole zero set of n.v, closed loops on a closed mesh.
@@ -81,8 +91,9 @@ struct LineMesh {
   std::vector<glm::vec3> normals; ///< the curvature's normals (Max 1999); empty without curvature lines
   Curvature curvature;            ///< rusinkiewicz2004
   std::vector<std::array<float, 4>> derivatives;
-  float featureSize = 0; ///< median edge length
-  LineSegments ridges;   ///< ridges and valleys (view-independent), when asked for
+  float featureSize = 0;       ///< median edge length
+  VertexTriangles vertexFaces; ///< for apparent ridges' one-ring differences
+  LineSegments ridges;         ///< ridges and valleys (view-independent), when asked for
 };
 
 /// Throws nprt::Error for a threshold that is negative or not finite, or a crease angle outside 0..180.
