@@ -18,6 +18,10 @@ target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt::preprocess nprt::sha
                                PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb
                                        PkgConfig::OIIO)
 
+# cairo (libcairo2-dev): nprt lines' PDF output.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
+target_link_libraries(nprt_app PRIVATE PkgConfig::CAIRO)
+
 add_executable(nprt main.cpp)
 target_link_libraries(nprt PRIVATE nprt_options nprt_app CLI11::CLI11 TBB::tbb)
 target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")

@@ -155,7 +155,7 @@ void addCommands(CLI::App& app, Commands& c) {
                                                  "; for `lines`, auto is contour, suggestive, boundary, crease");
   c.linesCmd->remove_option(c.linesCmd->get_option("--style"));
   c.linesCmd->remove_option(c.linesCmd->get_option("--line-visibility"));
-  c.linesCmd->add_option("--out", c.lines.out, "output drawing (.svg), written atomically")->required();
+  c.linesCmd->add_option("--out", c.lines.out, "output drawing (.svg or .pdf), written atomically")->required();
   c.linesCmd->add_option("--hidden", c.lines.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
       ->check(oneOf({"none", "dashed", "grey"}))
       ->capture_default_str();
@@ -165,13 +165,22 @@ void addCommands(CLI::App& app, Commands& c) {
   c.linesCmd->add_option("--line-style", c.lines.lineStyle, "stroke widths: uniform | depth (nearer paths wider)")
       ->check(oneOf({"uniform", "depth"}))
       ->capture_default_str();
+  c.linesCmd->add_option("--format", c.lines.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
+      ->check(oneOf({"auto", "svg", "pdf"}))
+      ->capture_default_str();
+  c.linesCmd
+      ->add_option("--taper", c.lines.taper,
+                   "pixels over which each open visible path narrows to nothing at its ends (0: no taper); the "
+                   "strokes are then filled outlines")
+      ->check(CLI::Range(0.0F, 1e4F))
+      ->capture_default_str();
   c.linesCmd->add_option("--smooth", c.lines.smoothing, "passes of (1/4, 1/2, 1/4) smoothing along each path")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
   c.linesCmd->footer("Examples:\n"
                      "  nprt lines --mesh horse --view 90,10 --out horse.svg\n"
                      "  nprt lines --mesh bunny --lines contour,suggestive,ridge,valley --hidden dashed --out b.svg\n"
-                     "  nprt lines --mesh camel --fill three-tone --line-style depth --out camel.svg\n"
+                     "  nprt lines --mesh camel --fill three-tone --line-style depth --taper 12 --out camel.svg\n"
                      "Prints one JSON object: chains, paths, closed paths, hidden paths, mean path length, per type.");
 
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");

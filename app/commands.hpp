@@ -50,6 +50,8 @@ struct LinesOptions {
   std::string fill = "none";         ///< none | three-tone | pencil: the raster style underneath
   std::string lineStyle = "uniform"; ///< uniform | depth: stroke widths
   int smoothing = 1;
+  std::string format = "auto"; ///< auto (by --out's extension) | svg | pdf
+  float taper = 0;             ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
 };
 
 struct CurvatureOptions {

@@ -10,10 +10,17 @@
 #include "nprt/core/error.hpp"
 #include "nprt/reference/line_drawing.hpp"
 
+#include <cairo-pdf.h>
+#include <cairo.h>
+#include <glm/glm.hpp>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 
 namespace nprt::app {
 
@@ -71,6 +78,113 @@ std::string pathData(const reference::DrawnPath& p) {
   return d;
 }
 
+/// A stroke as a filled outline whose width runs from 0 at an open path's ends to `width` at
+/// `taper` pixels in (both sides offset along the averaged normals of the adjacent pieces): one
+/// polygon, or for a closed path two rings (outer and inner, filled by the nonzero rule).
+std::vector<std::vector<glm::vec2>> taperedOutline(const reference::DrawnPath& p, float width, float taper) {
+  const std::size_t n = p.points.size();
+  std::vector<float> along(n, 0.0F);
+  for (std::size_t i = 1; i < n; ++i) along[i] = along[i - 1] + glm::length(p.points[i] - p.points[i - 1]);
+  const float total = along.back();
+  std::vector<glm::vec2> left(n), right(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec2 prev = p.points[i > 0 ? i - 1 : (p.closed ? n - 1 : i)];
+    const glm::vec2 next = p.points[i + 1 < n ? i + 1 : (p.closed ? 0 : i)];
+    glm::vec2 d = next - prev;
+    const float l = glm::length(d);
+    d = l > 0 ? d / l : glm::vec2(1, 0);
+    const float s = p.closed ? 1.0F : std::min({1.0F, along[i] / taper, (total - along[i]) / taper});
+    const glm::vec2 off = 0.5F * width * std::max(s, 0.0F) * glm::vec2(-d.y, d.x);
+    left[i] = p.points[i] + off, right[i] = p.points[i] - off;
+  }
+  std::reverse(right.begin(), right.end());
+  if (p.closed) return {left, right};
+  left.insert(left.end(), right.begin(), right.end());
+  return {left};
+}
+
+std::string ringsData(const std::vector<std::vector<glm::vec2>>& rings) {
+  std::string d;
+  for (const auto& r : rings) {
+    for (std::size_t i = 0; i < r.size(); ++i)
+      d.append(d.empty() ? "M" : (i == 0 ? " M" : " ")).append(number(r[i].x)).append(",").append(number(r[i].y));
+    d.append(" Z");
+  }
+  return d;
+}
+
+/// How each path is drawn: hidden ones grey (dashed or not) at half width, visible ones black.
+struct StrokeStyle {
+  float width;
+  bool hidden, dashed, grey, tapered;
+};
+
+cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+/// The drawing as PDF through cairo (points = pixels), the fill image underneath when given.
+std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeStyle>& styles, float taper,
+                     const raster::Framebuffer* fill) {
+  std::string bytes;
+  cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(appendToString, &bytes, d.width, d.height);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  std::vector<unsigned char> argb;
+  cairo_surface_t* image = nullptr;
+  if (fill) { // premultiplied ARGB32, top row first
+    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, d.width);
+    argb.assign(static_cast<std::size_t>(stride) * d.height, 0);
+    for (int y = 0; y < d.height; ++y)
+      for (int x = 0; x < d.width; ++x) {
+        const raster::Rgba8 c = fill->colours()[fill->index(x, d.height - 1 - y)];
+        const auto pm = [&](int v) { return static_cast<std::uint32_t>((v * c[3] + 127) / 255); };
+        const std::uint32_t px = static_cast<std::uint32_t>(c[3]) << 24 | pm(c[0]) << 16 | pm(c[1]) << 8 | pm(c[2]);
+        std::memcpy(&argb[static_cast<std::size_t>(y) * stride + 4 * static_cast<std::size_t>(x)], &px, 4);
+      }
+    image = cairo_image_surface_create_for_data(argb.data(), CAIRO_FORMAT_ARGB32, d.width, d.height, stride);
+    cairo_set_source_surface(cr, image, 0, 0);
+    cairo_paint(cr);
+  }
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const bool hiddenPass : {true, false})
+    for (std::size_t i = 0; i < d.paths.size(); ++i) {
+      const reference::DrawnPath& p = d.paths[i];
+      const StrokeStyle& st = styles[i];
+      if (st.hidden != hiddenPass) continue;
+      if (st.tapered) {
+        for (const auto& ring : taperedOutline(p, st.width, taper)) {
+          for (std::size_t k = 0; k < ring.size(); ++k)
+            (k == 0 ? cairo_move_to : cairo_line_to)(cr, ring[k].x, ring[k].y);
+          cairo_close_path(cr);
+        }
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+        cairo_fill(cr);
+        continue;
+      }
+      for (std::size_t k = 0; k < p.points.size(); ++k)
+        (k == 0 ? cairo_move_to : cairo_line_to)(cr, p.points[k].x, p.points[k].y);
+      if (p.closed) cairo_close_path(cr);
+      const double grey = !st.hidden ? 0.0 : (st.grey ? 0xa0 / 255.0 : 0x60 / 255.0);
+      cairo_set_source_rgb(cr, grey, grey, grey);
+      cairo_set_line_width(cr, st.width);
+      const double dash[2] = {4.0 * st.width, 3.0 * st.width}; // the SVG's 2 w and 1.5 w at its full width
+      cairo_set_dash(cr, dash, st.dashed ? 2 : 0, 0);
+      cairo_stroke(cr);
+    }
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const cairo_status_t status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  if (image) cairo_surface_destroy(image);
+  if (status != CAIRO_STATUS_SUCCESS) throw Error(std::string("cairo: ") + cairo_status_to_string(status));
+  return bytes;
+}
+
 } // namespace
 
 SceneArgs linesSceneArgs(const LinesOptions& o) {
@@ -91,13 +205,12 @@ int runLines(const LinesOptions& o, int threads) {
   lo.smoothing = o.smoothing;
   const reference::LineDrawing drawing = reference::drawLines(scene, lo);
 
-  std::string fillPng;
+  std::optional<raster::Framebuffer> fill;
   if (o.fill != "none") {
     shading::Scene under = scene;
     under.linePoints.clear();
     under.lineSegments.clear();
-    const raster::Framebuffer fb = shading::renderCpu(under);
-    fillPng = encodeImage("fill.png", fb.width(), fb.height(), fb.colours());
+    fill = shading::renderCpu(under);
   }
 
   // Widths: uniform, or by depth (nearer paths wider: the median path's depth over this one's).
@@ -114,48 +227,66 @@ int runLines(const LinesOptions& o, int threads) {
     medianDepth = sorted[sorted.size() / 2];
   }
   const float w = args.lineWidth;
-
-  std::string svg;
-  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" +
-         std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) + "\" viewBox=\"0 0 " +
-         std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
-  svg += "<!-- " +
-         xmlEscaped("made by: " + commandLine() + " on " + cpuModel() + ", " + std::to_string(threads) +
-                    " threads; visibility: Embree ray casts (QI)") +
-         " -->\n";
-  if (fillPng.empty())
-    svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  else
-    svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) + "\" height=\"" +
-           std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," + base64(fillPng) + "\"/>\n";
-  // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
-  for (const bool hiddenPass : {true, false}) {
-    for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
-      const auto type = static_cast<preprocess::LineType>(t);
-      std::string group;
-      for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
-        const auto& p = drawing.paths[i];
-        if (p.type != type || (p.qi > 0) != hiddenPass) continue;
-        group += "<path d=\"" + pathData(p) + "\"";
-        if (o.lineStyle == "depth")
-          group += " stroke-width=\"" + number(w * std::clamp(medianDepth / pathDepth[i], 0.5F, 2.0F)) + "\"";
-        group += "/>\n";
-      }
-      if (group.empty()) continue;
-      const std::string name(preprocess::lineTypeName(type));
-      if (hiddenPass)
-        svg += "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" + (o.hidden == "grey" ? "a0a0a0" : "606060") +
-               "\" stroke-width=\"" + number(0.5 * w) + "\"" +
-               (o.hidden == "dashed" ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\"" : "") +
-               " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
-      else
-        svg += "<g id=\"" + name + "\" fill=\"none\" stroke=\"black\" stroke-width=\"" + number(w) +
-               "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
-    }
+  std::vector<StrokeStyle> styles;
+  for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
+    const bool hidden = drawing.paths[i].qi > 0;
+    const float width = o.lineStyle == "uniform" ? w : w * std::clamp(medianDepth / pathDepth[i], 0.5F, 2.0F);
+    styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == "dashed",
+                      hidden && o.hidden == "grey", !hidden && o.taper > 0});
   }
-  svg += "</svg>\n";
-  writeText(o.out, svg);
+
+  const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
+  if (pdf) {
+    writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
+  } else {
+    std::string svg;
+    svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" +
+           std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) + "\" viewBox=\"0 0 " +
+           std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
+    svg += "<!-- " +
+           xmlEscaped("made by: " + commandLine() + " on " + cpuModel() + ", " + std::to_string(threads) +
+                      " threads; visibility: Embree ray casts (QI)") +
+           " -->\n";
+    if (!fill)
+      svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    else
+      svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) +
+             "\" height=\"" + std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," +
+             base64(encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
+    // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
+    for (const bool hiddenPass : {true, false}) {
+      for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
+        const auto type = static_cast<preprocess::LineType>(t);
+        std::string group;
+        for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
+          const auto& p = drawing.paths[i];
+          const StrokeStyle& st = styles[i];
+          if (p.type != type || st.hidden != hiddenPass) continue;
+          if (st.tapered) {
+            group += "<path d=\"" + ringsData(taperedOutline(p, st.width, o.taper)) +
+                     "\" fill=\"black\" stroke=\"none\"/>\n";
+            continue;
+          }
+          group += "<path d=\"" + pathData(p) + "\"";
+          if (o.lineStyle != "uniform") group += " stroke-width=\"" + number(st.width) + "\"";
+          group += "/>\n";
+        }
+        if (group.empty()) continue;
+        const std::string name(preprocess::lineTypeName(type));
+        if (hiddenPass)
+          svg += "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" + (o.hidden == "grey" ? "a0a0a0" : "606060") +
+                 "\" stroke-width=\"" + number(0.5 * w) + "\"" +
+                 (o.hidden == "dashed" ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\"" : "") +
+                 " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
+        else
+          svg += "<g id=\"" + name + "\" fill=\"none\" stroke=\"black\" stroke-width=\"" + number(w) +
+                 "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
+      }
+    }
+    svg += "</svg>\n";
+    writeText(o.out, svg);
+  }
 
   // The figures: paths (visible, hidden), closed ones, mean length, per type.
   nlohmann::ordered_json j;

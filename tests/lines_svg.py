@@ -10,7 +10,8 @@ three-tone style (whose colours are never black). Line pixels: darker than mid-g
   IoU        of the two masks, each dilated by one pixel (3x3): reported. It also counts stroke
              thickness: a GL wide line is w pixels along its minor axis, an SVG stroke w across its
              normal and antialiased, so the SVG's masks hold 20-35% more pixels along the same lines.
-Prints a table with the drawing's paths, closed paths and mean path length.
+Prints a table with the drawing's paths, closed paths and mean path length. Then the same drawing as
+PDF (cairo), rasterised by pdftoppm at 72 dpi (a point a pixel), must agree with the SVG's (>= 0.99).
 Usage: lines_svg.py NPRT [OUT_DIR [LINE_WIDTH]]
 """
 
@@ -75,6 +76,19 @@ def main():
                     shutil.copy(f, out_dir)
             if not agreement >= 0.95:
                 failed.append(f"{mesh}: agreement {agreement:.3f} < 0.95")
+            # The PDF of the same drawing.
+            pdf = os.path.join(tmp, mesh + ".pdf")
+            subprocess.run([nprt, "lines", *scene, "--out", pdf], check=True, capture_output=True)
+            with open(pdf, "rb") as f:
+                assert f.read(5) == b"%PDF-"
+            subprocess.run(["pdftoppm", "-png", "-r", "72", "-singlefile", pdf, os.path.join(tmp, mesh + "-pdf")],
+                           check=True)
+            c = np.asarray(Image.open(os.path.join(tmp, mesh + "-pdf.png")).convert("L")) < 128
+            assert c.shape == a.shape, (c.shape, a.shape)
+            pdf_agreement = ((a & dilate(c)).sum() + (c & dilate(a)).sum()) / max(1, a.sum() + c.sum())
+            print(f"|  | PDF vs SVG: {pdf_agreement:.3f} |  |  |  |  |  |  |")
+            if not pdf_agreement >= 0.99:
+                failed.append(f"{mesh}: PDF vs SVG agreement {pdf_agreement:.3f} < 0.99")
     finally:
         shutil.rmtree(tmp)
     if failed:

@@ -39,7 +39,7 @@ void smooth(std::vector<glm::vec2>& p, bool closed, int passes) {
 
 } // namespace
 
-LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o) {
+LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o, const EmbreeScene* prebuilt) {
   LineDrawing d;
   d.width = s.width, d.height = s.height;
   const std::vector<preprocess::Polyline> chains = preprocess::chainSegments(s.lineSegments);
@@ -79,7 +79,9 @@ LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o) {
   }
   first[chains.size()] = from.size();
   std::vector<std::uint8_t> qi;
-  {
+  if (prebuilt) {
+    prebuilt->crossingCounts(from, to, kMaxQi, qi);
+  } else {
     const EmbreeScene embree(s.positions, s.indices);
     embree.crossingCounts(from, to, kMaxQi, qi);
   }

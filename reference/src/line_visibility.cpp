@@ -15,10 +15,14 @@ float lineTolerance(const shading::Scene& s, preprocess::LineType type, float to
 }
 
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, float tolerance) {
+  if (s.linePoints.empty()) return {};
+  const EmbreeScene embree(s.positions, s.indices);
+  return applyEmbreeLineVisibility(s, embree, tolerance);
+}
+
+LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, const EmbreeScene& embree, float tolerance) {
   LineVisibilityStats st;
   if (s.linePoints.empty()) return st;
-  std::vector<glm::vec3> triPositions = s.positions;
-  const EmbreeScene embree(triPositions, s.indices);
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
   auto window = [&](glm::vec3 p) {
     const glm::vec4 c = mvp * glm::vec4(p, 1.0F);

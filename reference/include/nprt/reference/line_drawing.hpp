@@ -38,6 +38,10 @@ struct LineDrawing {
   std::size_t chains = 0, closedChains = 0; ///< before visibility
 };
 
-LineDrawing drawLines(const shading::Scene& scene, const LineDrawingOptions& options = {});
+class EmbreeScene;
+
+/// With `embree` (a BVH of the scene's triangles, built once), no BVH is built here.
+LineDrawing drawLines(const shading::Scene& scene, const LineDrawingOptions& options = {},
+                      const EmbreeScene* embree = nullptr);
 
 } // namespace nprt::reference

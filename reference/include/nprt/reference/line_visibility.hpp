@@ -23,7 +23,12 @@ inline constexpr float kLineTolerance =
 /// two (with 2e-3 the horse's contours came out dashed).
 float lineTolerance(const shading::Scene& scene, preprocess::LineType type, float tolerance = kLineTolerance);
 
+class EmbreeScene;
+
 /// Segment i's rays start at lineTolerance(scene, its type, tolerance).
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& scene, float tolerance = kLineTolerance);
+/// The same against a BVH of the scene's triangles built once (a viewer's, for every view).
+LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& scene, const EmbreeScene& embree,
+                                              float tolerance = kLineTolerance);
 
 } // namespace nprt::reference
