@@ -162,8 +162,11 @@ void addCommands(CLI::App& app, Commands& c) {
   c.linesCmd->add_option("--fill", c.lines.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
       ->check(oneOf({"none", "three-tone", "pencil"}))
       ->capture_default_str();
-  c.linesCmd->add_option("--line-style", c.lines.lineStyle, "stroke widths: uniform | depth (nearer paths wider)")
-      ->check(oneOf({"uniform", "depth"}))
+  c.linesCmd
+      ->add_option("--line-style", c.lines.lineStyle,
+                   "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
+                   "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width")
+      ->check(oneOf({"uniform", "depth", "curvature"}))
       ->capture_default_str();
   c.linesCmd->add_option("--format", c.lines.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
       ->check(oneOf({"auto", "svg", "pdf"}))

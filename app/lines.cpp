@@ -213,24 +213,30 @@ int runLines(const LinesOptions& o, int threads) {
     fill = shading::renderCpu(under);
   }
 
-  // Widths: uniform, or by depth (nearer paths wider: the median path's depth over this one's).
-  std::vector<float> pathDepth;
+  // Widths: uniform, by depth (nearer paths wider: the median path's depth over this one's), or by
+  // curvature (more curved wider: this path's over the median's), clamped to 0.5..2 x.
+  std::vector<float> measure;
   for (const auto& p : drawing.paths) {
     double sum = 0;
     for (float z : p.depths) sum += z;
-    pathDepth.push_back(p.depths.empty() ? 1.0F : static_cast<float>(sum / p.depths.size()));
+    measure.push_back(o.lineStyle == "curvature" ? p.curvature
+                      : p.depths.empty()         ? 1.0F
+                                                 : static_cast<float>(sum / p.depths.size()));
   }
-  float medianDepth = 1.0F;
-  if (!pathDepth.empty()) {
-    std::vector<float> sorted = pathDepth;
+  float median = 1.0F;
+  if (!measure.empty()) {
+    std::vector<float> sorted = measure;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    medianDepth = sorted[sorted.size() / 2];
+    median = sorted[sorted.size() / 2];
   }
   const float w = args.lineWidth;
   std::vector<StrokeStyle> styles;
   for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
     const bool hidden = drawing.paths[i].qi > 0;
-    const float width = o.lineStyle == "uniform" ? w : w * std::clamp(medianDepth / pathDepth[i], 0.5F, 2.0F);
+    float scale = 1.0F;
+    if (o.lineStyle == "depth" && measure[i] > 0) scale = median / measure[i];
+    if (o.lineStyle == "curvature" && median > 0) scale = measure[i] / median;
+    const float width = w * std::clamp(scale, 0.5F, 2.0F);
     styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == "dashed",
                       hidden && o.hidden == "grey", !hidden && o.taper > 0});
   }

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 #include <vector>
@@ -444,6 +445,27 @@ TEST_CASE("nprt lines writes an SVG of chained paths, a group per type, and prin
   }
   CHECK(text.find("<g id=\"hidden-") != std::string::npos);
   CHECK(text.find("stroke-dasharray") != std::string::npos);
+  // Widths by curvature: every path gets its own stroke-width, within 0.5..2 x the line width (2).
+  const std::string wide = (dir / "wide.svg").string();
+  REQUIRE(runNprt("lines --mesh bunny --view 30,20 --lines contour,ridge --line-style curvature --width 400 --height "
+                  "300 --out " +
+                  wide)
+              .status == 0);
+  std::ifstream g(wide);
+  const std::string w((std::istreambuf_iterator<char>(g)), std::istreambuf_iterator<char>());
+  std::set<double> widths;
+  std::size_t withWidth = 0;
+  for (std::size_t at = w.find("<path d="); at != std::string::npos; at = w.find("<path d=", at + 1)) {
+    const std::size_t sw = w.find("stroke-width=\"", at), end = w.find("/>", at);
+    REQUIRE(sw < end);
+    const double x = std::stod(w.substr(sw + 14));
+    CHECK(x >= 1.0 - 1e-9);
+    CHECK(x <= 4.0 + 1e-9);
+    widths.insert(x);
+    ++withWidth;
+  }
+  CHECK(withWidth > 10);
+  CHECK(widths.size() > 5);
   // Out-of-range thresholds and values are refused (exit 2), and a drawing needs lines.
   for (const char* bad : {"--suggestive-threshold -1", "--ridge-threshold nan", "--hidden maybe", "--fill gooch",
                           "--lines none", "--smooth 99"}) {

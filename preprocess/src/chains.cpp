@@ -33,6 +33,7 @@ std::vector<Polyline> chainSegments(const LineSegments& s) {
     line.points.push_back(s.points[2 * seg + in]);
     for (;;) {
       used[seg] = 1;
+      line.segments.push_back(seg);
       const int exit = 1 - in;
       line.points.push_back(s.points[2 * seg + exit]); // the next segment's entry is this point
       const std::size_t next = partner[2 * seg + exit];

@@ -357,6 +357,28 @@ void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) 
 
 } // namespace
 
+float segmentCurvature(const LineMesh& m, const LineSegments& s, std::size_t i) {
+  if (m.curvature.k1.empty()) return 0.0F;
+  float sum = 0;
+  int n = 0;
+  auto add = [&](Index v) {
+    sum += std::max(std::abs(m.curvature.k1[v]), std::abs(m.curvature.k2[v]));
+    ++n;
+  };
+  for (const std::uint64_t k : s.ends[i]) {
+    const std::uint64_t kind = k >> 62, payload = k & ((std::uint64_t{1} << 62) - 1);
+    if (kind == kVertex) {
+      add(static_cast<Index>(payload));
+    } else if (kind == kEdge) {
+      add(static_cast<Index>(payload >> 31)), add(static_cast<Index>(payload & 0x7FFFFFFFU));
+    } else { // a face centre, or a clipped end inside a face
+      const Triangle& t = m.triangles[kind == kFace ? payload : payload / 8];
+      add(t[0]), add(t[1]), add(t[2]);
+    }
+  }
+  return n ? sum / static_cast<float>(n) : 0.0F;
+}
+
 void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
   out.clear();
   const LineTypeSet types = m.types;

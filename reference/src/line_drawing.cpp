@@ -93,7 +93,14 @@ LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o, cons
     const auto& pts = chains[c].points;
     const std::size_t edges = chains[c].closed ? pts.size() : pts.size() - 1;
     std::vector<DrawnPath> runs;
+    float curvature = 0;
+    if (s.lineSource) {
+      for (const std::size_t seg : chains[c].segments)
+        curvature += preprocess::segmentCurvature(*s.lineSource, s.lineSegments, seg);
+      curvature /= static_cast<float>(std::max<std::size_t>(1, chains[c].segments.size()));
+    }
     DrawnPath cur;
+    cur.curvature = curvature;
     bool started = false;
     std::size_t sample = first[c];
     auto addPoint = [&](DrawnPath& path, glm::vec3 p) {
@@ -114,6 +121,7 @@ LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o, cons
             addPoint(cur, p0);
             runs.push_back(std::move(cur));
             cur = {};
+            cur.curvature = curvature;
           }
           cur.type = chains[c].type;
           cur.qi = qi[sample];

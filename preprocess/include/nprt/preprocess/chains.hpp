@@ -15,6 +15,7 @@ struct Polyline {
   LineType type = LineType::Contour;
   std::vector<glm::vec3> points; ///< a closed one does not repeat its first point
   bool closed = false;
+  std::vector<std::size_t> segments; ///< the segments chained, in order
 };
 
 /// Every segment in exactly one polyline; open chains first, in the order of their first segment,

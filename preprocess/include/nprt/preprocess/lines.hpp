@@ -110,6 +110,11 @@ void extractLines(const LineMesh& mesh, const glm::vec3& eye, LineSegments& out)
 /// The ridges and valleys alone (what makeLineMesh keeps).
 LineSegments ridgesAndValleys(const LineMesh& mesh);
 
+/// How curved the surface is under segment i: the mean over the vertices its two end keys name
+/// (an edge's two, a face's three) of the larger principal curvature magnitude max(|k1|, |k2|);
+/// 0 when the mesh's curvature was not computed (mesh-edge lines alone).
+float segmentCurvature(const LineMesh& mesh, const LineSegments& segments, std::size_t i);
+
 /// rtsc's feature size: the median length of the faces' sides.
 float medianEdgeLength(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles);
 

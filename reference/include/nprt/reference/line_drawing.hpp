@@ -19,7 +19,8 @@ struct DrawnPath {
   std::vector<glm::vec2> points; ///< image coordinates, pixels
   std::vector<float> depths;     ///< per point, the eye distance (model units)
   bool closed = false;
-  int qi = 0; ///< 0 visible; else the smallest count along the path (capped at kMaxQi)
+  float curvature = 0; ///< of its chain: the mean segmentCurvature (lines.hpp), 1/model units
+  int qi = 0;          ///< 0 visible; else the smallest count along the path (capped at kMaxQi)
   double length() const;
 };
 
