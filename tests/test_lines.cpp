@@ -2,6 +2,7 @@
 // sphere, suggestive contours of a bump, ridges and valleys of a corrugation, nothing on a plane
 // or (suggestive) on a sphere; chaining.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/chains.hpp"
 #include "nprt/preprocess/curvature_derivatives.hpp"
 #include "nprt/preprocess/lines.hpp"
@@ -14,6 +15,7 @@
 #include <glm/glm.hpp>
 
 #include <cmath>
+#include <cstring>
 
 using namespace nprt;
 using preprocess::LineType;
@@ -246,6 +248,29 @@ TEST_CASE("apparent ridges of a corrugation seen from straight above lie on its 
     INFO("n " << n << ": " << l.size() << " segments, max distance from a crest or trough " << d << ", h " << h);
     CHECK(d <= h / 3 + 1e-6);            // as the ridges: a face crossed on all three edges joins at its centre
     CHECK(totalLength(l) > 0.9 * 2 * 3); // x = 0 and x = +-0.5, y in [-1, 1]
+  }
+}
+
+TEST_CASE("every line type comes out the same, in the same order, on 1, 2 and 3 threads", "[lines]") {
+  const preprocess::Mesh mesh = preprocess::readMesh(test::sharedMeshes() / "bunny.off");
+  LineTypeSet all;
+  for (int t = 0; t < preprocess::kLineTypeCount; ++t) all.add(static_cast<LineType>(t));
+  auto run = [&](int threads) {
+    return parallel::withThreads(threads, [&] {
+      const preprocess::LineMesh m = preprocess::makeLineMesh(mesh.positions, mesh.triangles, all);
+      preprocess::LineSegments s;
+      preprocess::extractLines(m, {0.3F, 0.2F, 0.4F}, s);
+      return s;
+    });
+  };
+  const preprocess::LineSegments one = run(1);
+  REQUIRE(one.size() > 1000);
+  for (const int threads : {2, 3}) {
+    const preprocess::LineSegments other = run(threads);
+    REQUIRE(other.size() == one.size());
+    CHECK(std::memcmp(other.points.data(), one.points.data(), one.points.size() * sizeof(glm::vec3)) == 0);
+    CHECK(other.types == one.types);
+    CHECK(other.ends == one.ends);
   }
 }
 
