@@ -91,6 +91,37 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
   return l;
 }
 
+void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
+  addSceneOptions(cmd, o.scene);
+  cmd->get_option("--lines")->description(cmd->get_option("--lines")->get_description() +
+                                          "; for `lines`, auto is contour, suggestive, boundary, crease");
+  cmd->remove_option(cmd->get_option("--style"));
+  cmd->remove_option(cmd->get_option("--line-visibility"));
+  cmd->add_option("--out", o.out, "output drawing (.svg or .pdf), written atomically")->required();
+  cmd->add_option("--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
+      ->check(oneOf({"none", "dashed", "grey"}))
+      ->capture_default_str();
+  cmd->add_option("--fill", o.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
+      ->check(oneOf({"none", "three-tone", "pencil"}))
+      ->capture_default_str();
+  cmd->add_option("--line-style", o.lineStyle,
+                  "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
+                  "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width")
+      ->check(oneOf({"uniform", "depth", "curvature"}))
+      ->capture_default_str();
+  cmd->add_option("--format", o.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
+      ->check(oneOf({"auto", "svg", "pdf"}))
+      ->capture_default_str();
+  cmd->add_option("--taper", o.taper,
+                  "pixels over which each open visible path narrows to nothing at its ends (0: no taper); the "
+                  "strokes are then filled outlines")
+      ->check(CLI::Range(0.0F, 1e4F))
+      ->capture_default_str();
+  cmd->add_option("--smooth", o.smoothing, "passes of (1/4, 1/2, 1/4) smoothing along each path")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
+}
+
 void addCommands(CLI::App& app, Commands& c) {
   app.option_defaults()->always_capture_default(); // every option's default in its help
   app.footer("Examples:\n"
@@ -150,36 +181,7 @@ void addCommands(CLI::App& app, Commands& c) {
 
   c.linesCmd = app.add_subcommand("lines", "the view's lines as a vector drawing (SVG): chained paths, Embree's "
                                            "quantitative invisibility, a group per line type");
-  addSceneOptions(c.linesCmd, c.lines.scene);
-  c.linesCmd->get_option("--lines")->description(c.linesCmd->get_option("--lines")->get_description() +
-                                                 "; for `lines`, auto is contour, suggestive, boundary, crease");
-  c.linesCmd->remove_option(c.linesCmd->get_option("--style"));
-  c.linesCmd->remove_option(c.linesCmd->get_option("--line-visibility"));
-  c.linesCmd->add_option("--out", c.lines.out, "output drawing (.svg or .pdf), written atomically")->required();
-  c.linesCmd->add_option("--hidden", c.lines.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
-      ->check(oneOf({"none", "dashed", "grey"}))
-      ->capture_default_str();
-  c.linesCmd->add_option("--fill", c.lines.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
-      ->check(oneOf({"none", "three-tone", "pencil"}))
-      ->capture_default_str();
-  c.linesCmd
-      ->add_option("--line-style", c.lines.lineStyle,
-                   "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
-                   "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width")
-      ->check(oneOf({"uniform", "depth", "curvature"}))
-      ->capture_default_str();
-  c.linesCmd->add_option("--format", c.lines.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
-      ->check(oneOf({"auto", "svg", "pdf"}))
-      ->capture_default_str();
-  c.linesCmd
-      ->add_option("--taper", c.lines.taper,
-                   "pixels over which each open visible path narrows to nothing at its ends (0: no taper); the "
-                   "strokes are then filled outlines")
-      ->check(CLI::Range(0.0F, 1e4F))
-      ->capture_default_str();
-  c.linesCmd->add_option("--smooth", c.lines.smoothing, "passes of (1/4, 1/2, 1/4) smoothing along each path")
-      ->check(CLI::Range(0, 16))
-      ->capture_default_str();
+  addLinesOptions(c.linesCmd, c.lines);
   c.linesCmd->footer("Examples:\n"
                      "  nprt lines --mesh horse --view 90,10 --out horse.svg\n"
                      "  nprt lines --mesh bunny --lines contour,suggestive,ridge,valley --hidden dashed --out b.svg\n"

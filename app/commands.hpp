@@ -4,6 +4,7 @@
 #include "batch.hpp"
 #include "scene_args.hpp"
 
+#include "nprt/reference/line_drawing.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <CLI/CLI.hpp>
@@ -103,6 +104,8 @@ int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
 int runLines(const LinesOptions& o, int threads);
+/// The options of `lines`: the scene's (less --style and --line-visibility) and its own.
+void addLinesOptions(CLI::App* cmd, LinesOptions& o);
 /// The scene `lines` renders: --lines auto made contour, suggestive, boundary, crease, the style the fill's.
 SceneArgs linesSceneArgs(const LinesOptions& o);
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
@@ -117,6 +120,10 @@ struct LoadedScene {
 /// memoryBudget(); `framebuffers`: the images held at once (compare: 2).
 LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1);
 
+/// lines' work after loading: the drawing (kept in `drawing`), the file unless o.out is empty, and
+/// the figures it prints.
+nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, int threads,
+                                  reference::LineDrawing& drawing);
 /// compare's work after loading: the report (report.json's object, with its pixel list), the
 /// files in o.out unless it is empty, the summary line on stderr; `status` 3 when a threshold failed.
 nlohmann::ordered_json compareScene(const CompareOptions& o, LoadedScene& loaded, int threads, int& status);

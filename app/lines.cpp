@@ -198,12 +198,24 @@ int runLines(const LinesOptions& o, int threads) {
   const SceneArgs args = linesSceneArgs(o);
   if (args.lines == "none") throw UsageError("--lines: expected at least one line type for a drawing of lines");
   LoadedScene loaded = loadScene(args);
-  shading::Scene& scene = loaded.scene;
+  reference::LineDrawing drawing;
+  const nlohmann::ordered_json j = linesScene(o, loaded, threads, drawing);
+  std::cout << j.dump() << '\n';
+  std::cerr << "nprt: drew " << j["paths"].get<std::size_t>() << " visible paths ("
+            << j["closed_paths"].get<std::size_t>() << " closed) of " << drawing.chains << " chains from "
+            << loaded.path.string() << " -> " << o.out << '\n';
+  return 0;
+}
 
+nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, int threads,
+                                  reference::LineDrawing& drawingOut) {
+  const SceneArgs args = linesSceneArgs(o);
+  shading::Scene& scene = loaded.scene;
   reference::LineDrawingOptions lo;
   lo.hidden = o.hidden != "none";
   lo.smoothing = o.smoothing;
-  const reference::LineDrawing drawing = reference::drawLines(scene, lo);
+  drawingOut = reference::drawLines(scene, lo);
+  const reference::LineDrawing& drawing = drawingOut;
 
   std::optional<raster::Framebuffer> fill;
   if (o.fill != "none") {
@@ -242,7 +254,9 @@ int runLines(const LinesOptions& o, int threads) {
   }
 
   const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
-  if (pdf) {
+  if (o.out.empty()) {
+    // No file (the Python module's lines() without out): the figures and paths only.
+  } else if (pdf) {
     writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
   } else {
     std::string svg;
@@ -319,10 +333,7 @@ int runLines(const LinesOptions& o, int threads) {
     types[std::string(preprocess::lineTypeName(static_cast<preprocess::LineType>(t)))] = {
         {"paths", v[0]}, {"closed_paths", v[1]}, {"length_px", v[2]}};
   j["types"] = types;
-  std::cout << j.dump() << '\n';
-  std::cerr << "nprt: drew " << visiblePaths << " visible paths (" << closed << " closed) of " << drawing.chains
-            << " chains from " << loaded.path.string() << " -> " << o.out << '\n';
-  return 0;
+  return j;
 }
 
 } // namespace nprt::app

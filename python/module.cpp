@@ -264,6 +264,43 @@ py::object compare(const py::handle& v, const py::handle& f, const py::dict& kwa
   return jsonToPython(report);
 }
 
+py::dict lines(const py::handle& v, const py::handle& f, const py::dict& kwargs, int threads) {
+  app::LinesOptions o;
+  CLI::App cmd;
+  app::addLinesOptions(&cmd, o);
+  cmd.get_option("--mesh")->required(false);
+  cmd.get_option("--out")->required(false);
+  parseKeywords(cmd, kwargs);
+  app::SceneArgs args = app::linesSceneArgs(o);
+  if (args.lines == "none") throw py::value_error("lines: expected at least one line type for a drawing of lines");
+  preprocess::Mesh mesh = meshArg(v, f);
+  nlohmann::ordered_json figures;
+  reference::LineDrawing drawing;
+  {
+    py::gil_scoped_release free;
+    std::optional<parallel::ThreadLimit> limit;
+    if (threads > 0) limit.emplace(threads);
+    app::LoadedScene l = sceneArg(std::move(mesh), args);
+    figures =
+        app::linesScene(o, l, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()), drawing);
+  }
+  py::dict out = jsonToPython(figures).cast<py::dict>();
+  py::list paths;
+  for (const reference::DrawnPath& p : drawing.paths) {
+    py::array_t<float> pts({static_cast<py::ssize_t>(p.points.size()), py::ssize_t{2}});
+    auto a = pts.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < p.points.size(); ++i) a(i, 0) = p.points[i].x, a(i, 1) = p.points[i].y;
+    py::dict d;
+    d["type"] = std::string(preprocess::lineTypeName(p.type));
+    d["points"] = pts;
+    d["closed"] = p.closed;
+    d["qi"] = p.qi;
+    paths.append(d);
+  }
+  out["path_list"] = paths;
+  return out;
+}
+
 py::tuple testSurface(const std::string& name, int level, const std::string& sampling, std::uint64_t seed) {
   const auto& names = surfaces::testSurfaceNames();
   if (std::find(names.begin(), names.end(), name) == names.end())
@@ -361,6 +398,7 @@ PYBIND11_MODULE(_nprt, m) {
   m.def("render", &render);
   m.def("curvature", &curvature);
   m.def("compare", &compare);
+  m.def("lines", &lines);
   m.def("test_surface", &testSurface);
   m.def("test_surface_names", [] {
     std::vector<std::string> names;

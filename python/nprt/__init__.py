@@ -78,6 +78,18 @@ def compare(V, F, backends="cpu,gl", out=None, threads=None, **options):
     return _nprt.compare(V, F, options, backends, "" if out is None else str(out), int(threads or 0))
 
 
+def lines(V, F, out=None, threads=None, **options):
+    """The view's lines as ``nprt lines`` draws them: returns its figures (chains, closed_chains,
+    paths, closed_paths, hidden_paths, mean_path_length_px, feature_size, types) and ``path_list``,
+    each path a dict: ``type``, ``points`` float32 [n, 2] (image pixels, origin top left), ``closed``,
+    ``qi`` (how many surfaces hide it). With `out`, the SVG (or .pdf) is written too. `options`: the
+    scene keywords of render (lines, width, height, view, ...; no style) and lines' own (hidden, fill,
+    line_style, taper, smooth, format)."""
+    if out is not None:
+        options["out"] = str(out)
+    return _nprt.lines(V, F, options, int(threads or 0))
+
+
 def test_surface(name, level=2, sampling="regular", seed=7):
     """(V, F, exact) of one of the curvature benchmark's analytic surfaces (test_surface_names()):
     `level` 0, 1, 2, ... each halving the edge; `sampling` "regular", "jittered" or "irregular".

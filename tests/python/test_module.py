@@ -199,6 +199,30 @@ def test_compare_gives_report_json(horse, tmp_path):
         assert report[key] == from_cli[key]
 
 
+def test_lines_gives_the_cli_figures_and_the_paths(horse, tmp_path):
+    options = dict(view=(90, 10), width=400, height=300, up="z", lines="contour,suggestive,ridge", hidden="dashed")
+    got = nprt.lines(*horse, out=tmp_path / "h.svg", **options)
+    want = json.loads(cli("lines", "--mesh", "horse", "--view", "90,10", "--width", "400", "--height", "300",
+                          "--lines", "contour,suggestive,ridge", "--hidden", "dashed", "--out",
+                          str(tmp_path / "cli.svg")).stdout)
+    for key in ("chains", "closed_chains", "paths", "closed_paths", "hidden_paths", "mean_path_length_px", "types"):
+        assert got[key] == want[key], key
+    # The same drawing, byte for byte but for the comment naming the command.
+    strip = lambda p: [l for l in p.read_text().splitlines() if not l.startswith("<!--")]
+    assert strip(tmp_path / "h.svg") == strip(tmp_path / "cli.svg")
+    paths = got["path_list"]
+    assert len(paths) == got["paths"] + got["hidden_paths"]
+    assert sum(p["qi"] == 0 for p in paths) == got["paths"]
+    for p in paths:
+        assert p["points"].dtype == np.float32 and p["points"].shape[1] == 2 and len(p["points"]) >= 2
+        assert p["type"] in ("contour", "suggestive", "ridge")
+        assert (p["points"] >= -1).all() and (p["points"][:, 0] <= 401).all() and (p["points"][:, 1] <= 301).all()
+    # No file without out; a bad option in the CLI's words.
+    assert nprt.lines(*horse, **options)["paths"] == got["paths"]
+    with pytest.raises(ValueError, match="hidden"):
+        nprt.lines(*horse, hidden="maybe")
+
+
 def test_the_gil_is_released_while_rendering(horse):
     """With a switch interval of 5 s a thread that holds the GIL keeps it until it ends (the render
     below takes well under a second), so this thread's loop would not run at all while the render
