@@ -74,6 +74,19 @@ void emit(LineSegments& out, LineType type, glm::vec3 p, glm::vec3 q, std::uint6
                       t1 < 1 ? key(kClip, std::uint64_t{face} * 8 + slot + 1) : kq});
 }
 
+/// Where a derivative e vanishes on the edge (a, b), as rtsc places it (weights |e|, since e's
+/// sign is the direction's, not the quantity's), from the lower index; `value` interpolated
+/// there (its magnitude) into `vp`. Returns the edge's key.
+std::uint64_t extremumCrossing(const std::vector<glm::vec3>& pos, Index a, Index b, const std::vector<float>& e,
+                               const std::vector<float>& value, glm::vec3& p, float& vp) {
+  if (b < a) std::swap(a, b);
+  const float ea = std::abs(e[a]), eb = std::abs(e[b]);
+  const float w = ea + eb > 0 ? ea / (ea + eb) : 0.5F;
+  p = pos[a] + w * (pos[b] - pos[a]);
+  vp = std::abs(lerp(value[a], value[b], w));
+  return edgeKey(a, b);
+}
+
 /// Per face in parallel, in fixed chunks whose outputs are joined in order.
 template <class Body> void forFaces(std::size_t faces, LineSegments& out, const Body& body) {
   constexpr std::size_t kChunk = 8192;
@@ -220,13 +233,7 @@ LineSegments ridgesAndValleys(const LineMesh& m) {
       }
       if (z[0] + z[1] + z[2] < 2) return;
       auto crossing = [&](int k, glm::vec3& p, float& kp) {
-        Index a = t[k], b = t[(k + 1) % 3];
-        if (b < a) std::swap(a, b);
-        const float ea = std::abs(em[a]), eb = std::abs(em[b]);
-        const float w = ea + eb > 0 ? ea / (ea + eb) : 0.5F;
-        p = m.positions[a] + w * (m.positions[b] - m.positions[a]);
-        kp = std::abs(lerp(km[a], km[b], w));
-        return edgeKey(a, b);
+        return extremumCrossing(m.positions, t[k], t[(k + 1) % 3], em, km, p, kp);
       };
       if (z[0] + z[1] + z[2] == 2) {
         const int first = !z[0] ? 1 : 0, second = !z[2] ? 1 : 2; // the two edges with crossings
@@ -318,13 +325,7 @@ void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) 
     if (z[0] + z[1] + z[2] < 2) return;
     const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
     auto crossing = [&](int k, glm::vec3& p, float& qp) {
-      Index a = t[k], b = t[(k + 1) % 3];
-      if (b < a) std::swap(a, b);
-      const float ea = std::abs(dq[a]), eb = std::abs(dq[b]);
-      const float w = ea + eb > 0 ? ea / (ea + eb) : 0.5F;
-      p = m.positions[a] + w * (m.positions[b] - m.positions[a]);
-      qp = std::abs(lerp(q1[a], q1[b], w));
-      return edgeKey(a, b);
+      return extremumCrossing(m.positions, t[k], t[(k + 1) % 3], dq, q1, p, qp);
     };
     // One piece from the crossing on edge (a, mid) to q (the next crossing, or the centre): a
     // maximum when the directions of growth at a and b point across it towards the piece and the
