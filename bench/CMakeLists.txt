@@ -27,6 +27,6 @@ add_test(NAME "nprt_bench_raster runs (one frame, no llvmpipe)"
          COMMAND nprt_bench_raster --frames 1 --no-gl --passes flat,pencil+lines --size 320x240
                  --json ${CMAKE_BINARY_DIR}/bench_smoke.json)
 set_tests_properties("nprt_bench_raster runs (one frame, no llvmpipe)" PROPERTIES LABELS "raster;bench")
-add_test(NAME "nprt_bench_lines runs (one view, two meshes)"
-         COMMAND nprt_bench_lines --frames 1 --meshes eight,fandisk --json ${CMAKE_BINARY_DIR}/bench_lines_smoke.json)
-set_tests_properties("nprt_bench_lines runs (one view, two meshes)" PROPERTIES LABELS "lines;bench")
+add_test(NAME "nprt_bench_lines runs (one view, two meshes, no GL: llvmpipe leaks under LeakSanitizer, see .ci/run)"
+         COMMAND nprt_bench_lines --frames 1 --no-gl --meshes eight,fandisk --json ${CMAKE_BINARY_DIR}/bench_lines_smoke.json)
+set_tests_properties("nprt_bench_lines runs (one view, two meshes, no GL: llvmpipe leaks under LeakSanitizer, see .ci/run)" PROPERTIES LABELS "lines;bench")
