@@ -56,10 +56,7 @@ std::vector<std::array<float, 4>> curvatureDerivatives(MeshGeometry& g, const Cu
       // Each vertex's II = k1 T1 T1^T + k2 T2 T2^T, its frame rotated into the face's plane.
       double ii[3][3]; // uu, uv, vv
       for (int j = 0; j < 3; ++j) {
-        V3 t1(k.t1[t[j]]), t2(k.t2[t[j]]);
-        detail::rotateFrame(t1, t2, fn / fl);
-        const double u1 = glm::dot(t1, fit.u), v1 = glm::dot(t1, fit.v);
-        const double u2 = glm::dot(t2, fit.u), v2 = glm::dot(t2, fit.v);
+        const auto [u1, v1, u2, v2] = detail::frameInFace(V3(k.t1[t[j]]), V3(k.t2[t[j]]), fn / fl, fit.u, fit.v);
         const double k1 = k.k1[t[j]], k2 = k.k2[t[j]];
         ii[j][0] = k1 * u1 * u1 + k2 * u2 * u2;
         ii[j][1] = k1 * u1 * v1 + k2 * u2 * v2;
@@ -100,9 +97,9 @@ std::vector<std::array<float, 4>> curvatureDerivatives(MeshGeometry& g, const Cu
         if (!fit.ok) continue;
         const int corner = triangles[f][0] == i ? 0 : (triangles[f][1] == i ? 1 : 2);
         const double w = mixedArea[3 * f + corner];
-        V3 t1(k.t1[i]), t2(k.t2[i]);
-        detail::rotateFrame(t1, t2, glm::cross(fit.u, fit.v));
-        const C4 c = inFrame(fit.c, glm::dot(t1, fit.u), glm::dot(t1, fit.v), glm::dot(t2, fit.u), glm::dot(t2, fit.v));
+        const auto [u1, v1, u2, v2] =
+            detail::frameInFace(V3(k.t1[i]), V3(k.t2[i]), glm::cross(fit.u, fit.v), fit.u, fit.v);
+        const C4 c = inFrame(fit.c, u1, v1, u2, v2);
         for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
         wsum += w;
       }

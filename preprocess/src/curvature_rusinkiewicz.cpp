@@ -20,7 +20,6 @@ namespace nprt::preprocess {
 
 namespace {
 using V3 = glm::dvec3;
-using detail::rotateFrame;
 } // namespace
 
 Curvature rusinkiewicz2004(MeshGeometry& g, NormalWeighting weighting) {
@@ -85,10 +84,7 @@ Curvature rusinkiewicz2004(MeshGeometry& g, NormalWeighting weighting) {
         const int corner = triangles[f][0] == i ? 0 : (triangles[f][1] == i ? 1 : 2);
         const double w = mixedArea[3 * f + corner];
         // The vertex frame rotated into the face's plane, then the face tensor expressed in it.
-        V3 ru = pu[i], rv = pv[i];
-        rotateFrame(ru, rv, glm::cross(fit.u, fit.v));
-        const double u1 = glm::dot(ru, fit.u), v1 = glm::dot(ru, fit.v);
-        const double u2 = glm::dot(rv, fit.u), v2 = glm::dot(rv, fit.v);
+        const auto [u1, v1, u2, v2] = detail::frameInFace(pu[i], pv[i], glm::cross(fit.u, fit.v), fit.u, fit.v);
         ku += w * (fit.ku * u1 * u1 + 2 * fit.kuv * u1 * v1 + fit.kv * v1 * v1);
         kuv += w * (fit.ku * u1 * u2 + fit.kuv * (u1 * v2 + u2 * v1) + fit.kv * v1 * v2);
         kv += w * (fit.ku * u2 * u2 + 2 * fit.kuv * u2 * v2 + fit.kv * v2 * v2);

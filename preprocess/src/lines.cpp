@@ -188,7 +188,6 @@ LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector
     m.edges = featureEdges(g, thresholds.creaseDegrees);
   if (types.needsCurvature()) {
     m.curvature = rusinkiewicz2004(g, NormalWeighting::Max1999);
-    m.normals = m.curvature.normal;
     m.derivatives = curvatureDerivatives(g, m.curvature);
     m.featureSize = medianEdgeLength(m.positions, m.triangles);
   }
@@ -274,7 +273,7 @@ void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) 
   parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const glm::vec3 v = glm::normalize(eye - m.positions[i]);
-      const float nd = glm::dot(v, m.normals[i]);
+      const float nd = glm::dot(v, m.curvature.normal[i]);
       const float u = glm::dot(v, c.t1[i]), w = glm::dot(v, c.t2[i]), sin2 = u * u + w * w;
       ndotv[i] = nd;
       if (!c.valid[i]) continue;
@@ -294,7 +293,7 @@ void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) 
   // the distance projected onto the image (times |n.v|); the two such estimates averaged.
   parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const glm::vec3 t2 = glm::cross(m.normals[i], t1[i]);
+      const glm::vec3 t2 = glm::cross(m.curvature.normal[i], t1[i]);
       const float p0 = glm::dot(m.positions[i], t2);
       float sum = 0;
       int n = 0;
@@ -413,7 +412,7 @@ void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
     parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const glm::vec3 v = glm::normalize(eye - m.positions[i]);
-        const float nd = glm::dot(v, m.normals[i]);
+        const float nd = glm::dot(v, m.curvature.normal[i]);
         const float u = glm::dot(v, c.t1[i]), w = glm::dot(v, c.t2[i]), u2 = u * u, w2 = w * w;
         ndotv[i] = nd;
         kr[i] = c.k1[i] * u2 + c.k2[i] * w2;

@@ -21,4 +21,15 @@ inline void rotateFrame(glm::dvec3& u, glm::dvec3& v, const glm::dvec3& n) {
   v -= dperp * glm::dot(v, perp);
 }
 
+/// A vertex's frame (a, b) rotated into the plane of normal n, in the coordinates of that plane's
+/// frame (u, v): (a.u, a.v, b.u, b.v), what a per-face tensor is carried between frames with.
+struct FrameInFace {
+  double u1, v1, u2, v2;
+};
+inline FrameInFace frameInFace(glm::dvec3 a, glm::dvec3 b, const glm::dvec3& n, const glm::dvec3& u,
+                               const glm::dvec3& v) {
+  rotateFrame(a, b, n);
+  return {glm::dot(a, u), glm::dot(a, v), glm::dot(b, u), glm::dot(b, v)};
+}
+
 } // namespace nprt::preprocess::detail

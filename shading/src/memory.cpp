@@ -48,8 +48,8 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   // edges on a closed mesh, each found from a sorted list of 3F half-edges), segments per view.
   const U edges = 3 * f / 2 + 3;
   U lineBytes = lines ? v * vec3 + f * tri + edges * (2 * 2 * sizeof(std::uint32_t) + 2) + edges * 2 * vec3 : 0;
-  // The curves through faces (preprocess/lines.hpp) hold normals, the curvature (k1, k2, T1, T2,
-  // normal, valid), its derivatives (4 floats) and the vertex -> face table, and find them with
+  // The curves through faces (preprocess/lines.hpp) hold the curvature (k1, k2, T1, T2, normal,
+  // valid), its derivatives (4 floats) and the vertex -> face table, and find them with
   // the mesh's cached corner areas and per-face fits (80 bytes a face for the curvature, 88 for its
   // derivatives, at once); per view 12 (24 with apparent ridges) bytes a vertex and at most one
   // segment (41 bytes: two points, a type, two keys) a face and type.
@@ -58,7 +58,7 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
     for (int t = 0; t < preprocess::kLineTypeCount; ++t)
       curveTypes += o.lines.has(static_cast<preprocess::LineType>(t)) &&
                     preprocess::throughFaces(static_cast<preprocess::LineType>(t));
-    lineBytes += v * (vec3 + 2 * sizeof(float) + 3 * vec3 + 1 + 4 * sizeof(float) + 48 + 24) +
+    lineBytes += v * (2 * sizeof(float) + 3 * vec3 + 1 + 4 * sizeof(float) + 48 + 24) +
                  f * (3 * sizeof(double) + 80 + 88 + 41 * U(curveTypes)) + (2 * v + 1 + 3 * f) * sizeof(std::uint32_t);
   }
 

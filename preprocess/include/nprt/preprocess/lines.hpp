@@ -88,8 +88,7 @@ struct LineMesh {
   LineTypeSet types;
   LineThresholds thresholds;
   FeatureEdges edges;
-  std::vector<glm::vec3> normals; ///< the curvature's normals (Max 1999); empty without curvature lines
-  Curvature curvature;            ///< rusinkiewicz2004
+  Curvature curvature; ///< rusinkiewicz2004, its normals (Max 1999) those of n.v
   std::vector<std::array<float, 4>> derivatives;
   float featureSize = 0;       ///< median edge length
   VertexTriangles vertexFaces; ///< for apparent ridges' one-ring differences
