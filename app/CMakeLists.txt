@@ -11,7 +11,7 @@ target_link_libraries(nprt_scene_args PUBLIC nprt::shading CLI11::CLI11 PRIVATE 
 # The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
 # (python/) calls the same functions, so that both give the same bits.
 add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp
-                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp)
+                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json

@@ -188,6 +188,16 @@ void addCommands(CLI::App& app, Commands& c) {
                      "  nprt lines --mesh camel --fill three-tone --line-style depth --taper 12 --out camel.svg\n"
                      "Prints one JSON object: chains, paths, closed paths, hidden paths, mean path length, per type.");
 
+  c.tamCmd = app.add_subcommand("tam", "the pencil style's tonal art map (--hatching tam) as PNGs: every tone at every "
+                                       "level, a montage, the tones' means as JSON");
+  c.tamCmd->add_option("--out", c.tam.out, "folder for toneT_levelL.png, tam.png (the montage) and tam.json")
+      ->required();
+  c.tamCmd->add_option("--tam-size", c.tam.size, "texels per side of the finest level")
+      ->check(oneOf({"64", "128", "256", "512", "1024"}))
+      ->capture_default_str();
+  c.tamCmd->add_option("--seed", c.tam.seed, "the strokes' and the paper grain's seed")->capture_default_str();
+  c.tamCmd->footer("Examples:\n  nprt tam --out tam/\n  nprt tam --tam-size 512 --seed 2 --out tam512/");
+
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")
       ->required();
@@ -246,6 +256,7 @@ int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {
   if (c.compareCmd->parsed()) return runCompare(c.compare, threads);
   if (c.curvatureCmd->parsed()) return runCurvature(c.curvature);
   if (c.linesCmd->parsed()) return runLines(c.lines, threads);
+  if (c.tamCmd->parsed()) return runTam(c.tam);
   if (c.viewCmd->parsed()) return runView(c.view, threads);
   if (c.curvatureBenchCmd->parsed()) return runCurvatureBench(c.curvatureBench, threads);
   if (c.batchCmd->parsed()) return runBatch(c.batch, c.batchThreads);

@@ -55,6 +55,12 @@ struct LinesOptions {
   float taper = 0;             ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
 };
 
+struct TamOptions {
+  std::string out;
+  int size = 256;
+  std::uint64_t seed = 1;
+};
+
 struct CurvatureOptions {
   std::string mesh;
   EstimatorArgs estimator;
@@ -88,6 +94,8 @@ struct Commands {
   CLI::App* viewCmd = nullptr;
   LinesOptions lines;
   CLI::App* linesCmd = nullptr;
+  TamOptions tam;
+  CLI::App* tamCmd = nullptr;
   BatchOptions batch;
   CLI::App* batchCmd = nullptr;
   int batchThreads = 0; ///< --threads as given (0: not given), passed on to every job
@@ -103,6 +111,7 @@ int runRender(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
+int runTam(const TamOptions& o);
 int runLines(const LinesOptions& o, int threads);
 /// The options of `lines`: the scene's (less --style and --line-visibility) and its own.
 void addLinesOptions(CLI::App* cmd, LinesOptions& o);

@@ -58,6 +58,8 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["line_visibility"] = a.lineVisibility;
   s["hatch_scale"] = a.hatchScale;
   s["seed"] = a.seed;
+  s["hatching"] = a.hatching;
+  s["directions"] = a.directions;
   s["estimator"] = a.estimator.name;
   s["normals"] = a.estimator.normals;
   s["rings"] = a.estimator.rings;

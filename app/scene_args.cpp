@@ -99,16 +99,37 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
       ->check(CLI::Range(1.0F, 64.0F))
       ->capture_default_str();
+  cmd->add_option("--line-width-scale", s.lineWidthScale,
+                  "0: lines --line-width pixels wide at any distance; D: --line-width x D / camera distance, at most "
+                  "--line-width, at least 1 (3.66 is the default view's distance)")
+      ->check(CLI::Range(0.0F, 1e6F))
+      ->capture_default_str();
   cmd->add_option("--crease-angle", s.creaseAngle, "crease threshold: degrees between face normals")
       ->check(CLI::Range(0.0F, 180.0F))
       ->capture_default_str();
   cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
       ->check(oneOf({"depth", "embree"}))
       ->capture_default_str();
-  cmd->add_option("--hatch-scale", s.hatchScale, "pencil: texture repeats per unit length of the normalised model")
-      ->check(CLI::Range(1e-3F, 1e3F))
+  cmd->add_option("--hatch-scale", s.hatchScale,
+                  "pencil: texture repeats per unit length of the normalised model (0: 1 for report, as the report; "
+                  "4 for tam)")
+      ->check(CLI::Range(0.0F, 1e3F))
       ->capture_default_str();
-  cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture's rows")->capture_default_str();
+  cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture (report) or tonal art map and offsets (tam)")
+      ->capture_default_str();
+  cmd->add_option("--hatching", s.hatching,
+                  "pencil: report (the report's method exactly: 3D texture of random lines, three sets averaged) | "
+                  "tam (a mipmapped tonal art map, Praun et al. 2001: seamless, tone-continuous)")
+      ->check(oneOf({"report", "tam"}))
+      ->capture_default_str();
+  cmd->add_option("--directions", s.directions,
+                  "pencil: stroke directions raw (as estimated) | smooth (line-field smoothing weighted by |k1 - k2|, "
+                  "Hertzmann and Zorin 2000) | auto (raw for report, smooth for tam)")
+      ->check(oneOf({"auto", "raw", "smooth"}))
+      ->capture_default_str();
+  cmd->add_option("--tam-size", s.tamSize, "pencil, tam: texels per side of the tonal art map's finest level")
+      ->check(oneOf({"64", "128", "256", "512", "1024"}))
+      ->capture_default_str();
   addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
   const auto quantities = shading::curvatureQuantityNames();
   cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
@@ -170,6 +191,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
   o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
   o.lineWidth = a.lineWidth;
+  o.lineWidthScale = a.lineWidthScale;
   o.lineThresholds.creaseDegrees = a.creaseAngle;
   o.lineThresholds.suggestive = a.suggestiveThreshold;
   o.lineThresholds.ridge = a.ridgeThreshold;
@@ -179,6 +201,9 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
     throw UsageError("--suggestive-threshold, --ridge-threshold, --apparent-threshold: expected finite numbers >= 0");
   o.hatchScale = a.hatchScale;
   o.seed = a.seed;
+  o.hatching = shading::parseHatching(a.hatching);
+  o.directions = shading::parseDirections(a.directions);
+  o.tamSize = a.tamSize;
   o.estimator = a.estimator.name;
   o.estimatorOptions = estimatorOptions(a.estimator);
   o.curvature = shading::parseCurvatureQuantity(a.curvature);
@@ -236,7 +261,10 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
     w = ignoredOptions(cmd, a.estimator);
   else
     unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");
-  if (!info.hatching()) unread({"--hatch-scale", "--seed"}, "the pencil style reads it");
+  if (!info.hatching())
+    unread({"--hatch-scale", "--seed", "--hatching", "--directions", "--tam-size"}, "the pencil style reads it");
+  else if (a.hatching == "report")
+    unread({"--tam-size"}, "the pencil style's tam hatching reads it");
   if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
   if (!a.pose.empty())
     for (const char* o : {"--view", "--distance"})
@@ -244,7 +272,7 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
   const bool npr = shading::styleInfo(style).npr();
   const std::string lines = a.lines == "auto" ? (npr ? "silhouette,boundary,crease" : "none") : a.lines;
   if (lines == "none")
-    for (const char* o : {"--line-width", "--line-visibility", "--crease-angle"})
+    for (const char* o : {"--line-width", "--line-width-scale", "--line-visibility", "--crease-angle"})
       if (given(o))
         w.push_back(std::string(o) + " does nothing without lines (--lines " + a.lines +
                     (a.lines == "auto" ? ": none for the style " + a.style : "") + ")");

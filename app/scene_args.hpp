@@ -36,11 +36,15 @@ struct SceneArgs {
   std::string light = "-30,30";
   std::string lines = "auto";
   float lineWidth = 2.0F;
+  float lineWidthScale = 0.0F;
   float creaseAngle = 40.0F;
   float suggestiveThreshold = 0.01F, ridgeThreshold = 0.1F, apparentThreshold = 0.1F; ///< rtsc's (lines.hpp)
   std::string contourTest = "kr";
-  float hatchScale = 1.0F;
+  float hatchScale = 0.0F;
   std::uint64_t seed = 1;
+  std::string hatching = "tam";
+  std::string directions = "auto";
+  int tamSize = 256;
   std::string lineVisibility = "depth";
   EstimatorArgs estimator;
   std::string curvature = "mean"; ///< the curvature style's quantity

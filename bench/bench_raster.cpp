@@ -87,9 +87,10 @@ struct Pass {
 
 const std::vector<Pass>& allPasses() {
   static const std::vector<Pass> p = {
-      {"depth-only", shading::Style::Flat, false, false}, {"flat", shading::Style::Flat, true, false},
-      {"normals", shading::Style::Normals, true, false},  {"three-tone", shading::Style::ThreeTone, true, false},
-      {"pencil", shading::Style::Pencil, true, false},    {"pencil+lines", shading::Style::Pencil, true, true}};
+      {"depth-only", shading::Style::Flat, false, false},    {"flat", shading::Style::Flat, true, false},
+      {"normals", shading::Style::Normals, true, false},     {"three-tone", shading::Style::ThreeTone, true, false},
+      {"pencil", shading::Style::Pencil, true, false},       {"pencil+lines", shading::Style::Pencil, true, true},
+      {"pencil-tam", shading::Style::PencilTam, true, false}};
   return p;
 }
 
@@ -102,6 +103,7 @@ shading::Scene sceneFor(const preprocess::Mesh& mesh, const Pass& p, const Setti
   shading::SceneOptions o;
   o.width = s.width, o.height = s.height;
   o.style = p.style;
+  o.hatching = shading::Hatching::Report; // "pencil" is the report's method; "pencil-tam" names its style
   o.cull = s.cull;
   o.camera.up = shading::UpAxis::Z;
   o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
@@ -245,7 +247,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", maxThreads, "the most threads (runs 1 and this)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  app.add_option("--passes", passList, "comma list of passes (default: all six)");
+  app.add_option("--passes", passList, "comma list of passes (default: all seven)");
   app.add_flag("--curves", curves, "also ms vs triangles (subdivided mesh) and vs resolution");
   app.add_flag("--no-gl", noGl, "skip llvmpipe");
   app.add_option("--json", jsonPath, "write every number as JSON");
@@ -262,8 +264,9 @@ int main(int argc, char** argv) {
   for (const Pass& p : allPasses())
     if (passList.empty() || ("," + passList + ",").find("," + p.name + ",") != std::string::npos) passes.push_back(p);
   if (passes.empty()) {
-    std::cerr << "nprt_bench_raster: error: --passes: none of depth-only, flat, normals, three-tone, pencil, "
-                 "pencil+lines\n";
+    std::cerr
+        << "nprt_bench_raster: error: --passes: none of depth-only, flat, normals, three-tone, pencil, pencil-tam, "
+           "pencil+lines\n";
     return 2;
   }
   const preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
@@ -366,10 +369,12 @@ int main(int argc, char** argv) {
           r.ms += msSince(t0);
         });
       r.linesMs /= frames, r.ms /= frames;
-      const std::size_t recordBytes =
-          p.style == shading::Style::Pencil ? sizeof(raster::SetupTriangle<12>) : sizeof(raster::SetupTriangle<6>);
+      const bool tam = p.style == shading::Style::PencilTam, pencil = p.style == shading::Style::Pencil;
+      const std::size_t recordBytes = tam      ? sizeof(raster::SetupTriangle<15>)
+                                      : pencil ? sizeof(raster::SetupTriangle<12>)
+                                               : sizeof(raster::SetupTriangle<6>);
       r.setupBytes = recordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
-      const std::size_t varyings = p.style == shading::Style::Pencil ? 12 : 6;
+      const std::size_t varyings = tam ? 15 : pencil ? 12 : 6;
       r.vertexBytes = (16 + 4 * varyings + sizeof(raster::ProjectedVertex) + 4) * scene.positions.size();
     }
 

@@ -25,6 +25,7 @@ add_library(nprt_preprocess
   src/curvature_derivatives.cpp
   src/lines.cpp
   src/chains.cpp
+  src/direction_field.cpp
 )
 add_library(nprt::preprocess ALIAS nprt_preprocess)
 target_include_directories(nprt_preprocess PUBLIC include)

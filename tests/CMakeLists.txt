@@ -43,7 +43,7 @@ set_tests_properties("compare report in headless Chromium: labelled panels, a cl
 target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
-nprt_test(test_shading shading test_shading.cpp)
+nprt_test(test_shading shading test_shading.cpp test_tam.cpp)
 target_link_libraries(test_shading PRIVATE nprt::shading)
 
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.

@@ -55,11 +55,18 @@ int main(int argc, char** argv) {
   struct Variant {
     shading::Style style;
     bool lines;
+    shading::Hatching hatching = shading::Hatching::Report;
   };
-  const Variant variants[] = {{shading::Style::Normals, false},     {shading::Style::Depth, false},
-                              {shading::Style::PrimitiveId, false}, {shading::Style::Flat, false},
-                              {shading::Style::ThreeTone, false},   {shading::Style::ThreeTone, true},
-                              {shading::Style::Pencil, false},      {shading::Style::Pencil, true}};
+  const Variant variants[] = {{shading::Style::Normals, false},
+                              {shading::Style::Depth, false},
+                              {shading::Style::PrimitiveId, false},
+                              {shading::Style::Flat, false},
+                              {shading::Style::ThreeTone, false},
+                              {shading::Style::ThreeTone, true},
+                              {shading::Style::Pencil, false},
+                              {shading::Style::Pencil, true},
+                              {shading::Style::Pencil, false, shading::Hatching::Tam},
+                              {shading::Style::Pencil, true, shading::Hatching::Tam}};
   const std::pair<int, int> sizes[] = {{512, 512}, {1920, 1080}};
   const std::pair<float, float> views[] = {{90, 10}, {225, 0}, {315, 60}};
 
@@ -73,14 +80,16 @@ int main(int argc, char** argv) {
           shading::SceneOptions o;
           o.width = w, o.height = h;
           o.style = v.style;
+          o.hatching = v.hatching;
           o.camera.azimuthDeg = az, o.camera.elevationDeg = el;
           o.camera.up = std::string(name) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
           if (v.lines) o.lines = shading::featureEdgeLines();
           const shading::Scene scene = shading::makeScene(mesh, o);
           const raster::Framebuffer fb = shading::renderCpu(scene);
-          out << name << ' ' << shading::styleName(v.style) << (v.lines ? "+lines" : "") << ' ' << w << 'x' << h << ' '
-              << az << ',' << el << ' ' << hashOf(fb.colours()) << ' ' << hashOf(fb.depthStorage()) << ' '
-              << hashOf(fb.primitiveIdStorage()) << '\n';
+          const bool tam = v.hatching == shading::Hatching::Tam && v.style == shading::Style::Pencil;
+          out << name << ' ' << shading::styleName(v.style) << (tam ? "-tam" : "") << (v.lines ? "+lines" : "") << ' '
+              << w << 'x' << h << ' ' << az << ',' << el << ' ' << hashOf(fb.colours()) << ' '
+              << hashOf(fb.depthStorage()) << ' ' << hashOf(fb.primitiveIdStorage()) << '\n';
         }
     }
   }

@@ -240,6 +240,7 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
        "nprt: error: unknown option '--thread'; did you mean '--threads'? ('nprt --help' lists them)"},
       {"render --mesh eight --style pencl --out x.png",
        "nprt: error: --style: expected one of normals, depth, primid, flat, three-tone, pencil, gooch, curvature, "
+       "diffuse, "
        "found 'pencl'; "
        "did you mean 'pencil'? ('nprt --help' or 'nprt COMMAND --help' for the options)"},
       {"render --mesh eight --backend gll --out x.png",
@@ -326,6 +327,11 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
        "nprt: warning: --crease-angle does nothing without crease lines (--lines silhouette)\n"},
       {"--pose 0,0,3,270,0,0 --view 10,10",
        "nprt: warning: --view does nothing with --pose (the pose places the camera)\n"},
+      {"--style three-tone --hatching report",
+       "nprt: warning: --hatching does nothing for the style three-tone (the pencil style reads it)\n"},
+      {"--style pencil --hatching report --tam-size 128",
+       "nprt: warning: --tam-size does nothing for the style pencil (the pencil style's tam hatching reads it)\n"},
+      {"--style pencil --directions smooth --tam-size 128 --line-width-scale 3.66", ""},
   };
   for (const Case& c : cases) {
     INFO(c.args);
@@ -473,4 +479,36 @@ TEST_CASE("nprt lines writes an SVG of chained paths, a group per type, and prin
     CHECK(runNprt(std::string("lines --mesh eight ") + bad + " --out " + svg, true).status == 2);
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' means; bad sizes exit 2", "[cli][tam]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/tam-out";
+  std::filesystem::remove_all(dir);
+  const Run r = runNprt("tam --tam-size 64 --seed 3 --out " + dir);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["size"] == 64);
+  REQUIRE(j["tones"].size() == 7);
+  const int levels = j["drawn_levels"];
+  for (int t = 0; t < 7; ++t)
+    for (int l = 0; l < levels; ++l) {
+      const std::string png = dir + "/tone" + std::to_string(t) + "_level" + std::to_string(l) + ".png";
+      INFO(png);
+      auto in = OIIO::ImageInput::open(png);
+      REQUIRE(in);
+      CHECK(in->spec().width == 64 >> l);
+      // The PNG is the tone's image: its mean is the mean the JSON gives (to a grey level).
+      std::vector<std::uint8_t> px(static_cast<std::size_t>(in->spec().width) * in->spec().height *
+                                   in->spec().nchannels);
+      REQUIRE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, px.data()));
+      double sum = 0;
+      for (std::size_t i = 0; i < px.size(); i += static_cast<std::size_t>(in->spec().nchannels)) sum += px[i];
+      const double mean = sum / (static_cast<double>(px.size()) / in->spec().nchannels) / 255.0;
+      CHECK(mean == Approx(j["tones"][t]["mean_per_level"][l].get<double>()).margin(1.0 / 255));
+    }
+  CHECK(std::filesystem::exists(dir + "/tam.png"));
+  CHECK(std::filesystem::exists(dir + "/tam.json"));
+  CHECK(runNprt("tam --tam-size 100 --out " + dir).status == 2);
+  CHECK(runNprt("render --mesh eight --style pencil --hatching paper --out " + dir + "/x.png").status == 2);
+  CHECK(runNprt("render --mesh eight --style pencil --directions curly --out " + dir + "/x.png").status == 2);
 }

@@ -121,6 +121,7 @@ TEST_CASE("GL: the report's styles, with and without lines, on the horse and the
         shading::SceneOptions o;
         o.width = 320, o.height = 240;
         o.style = style;
+        o.hatching = shading::Hatching::Report;
         o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
         o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
         if (lines) o.lines = shading::featureEdgeLines();
@@ -135,6 +136,43 @@ TEST_CASE("GL: the report's styles, with and without lines, on the horse and the
           CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
         }
       }
+}
+
+TEST_CASE("GL: tonal art map hatching close, at the default distance and far: mip levels from quad derivatives",
+          "[gl][tam]") {
+  // The LOD comes from dFdxFine / dFdyFine of the coordinate sets on GL and from the CPU's quad
+  // derivatives (visibility buffer: the primitive at the quad neighbours); the levels are blended
+  // in the shader (styles.glsl). Distances 1.2, 3.66 (the default) and 14.6 reach levels 0 to 5.
+  for (const char* mesh : {"horse", "camel"})
+    for (float distance : {1.2F, 3.66F, 14.6F}) {
+      INFO(mesh << " distance " << distance);
+      shading::SceneOptions o;
+      o.width = 320, o.height = 240;
+      o.style = shading::Style::Pencil;
+      o.hatching = shading::Hatching::Tam;
+      o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10, o.camera.distance = distance;
+      o.lightAzimuthDeg = 70, o.lightElevationDeg = 20;
+      o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
+      const shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
+      REQUIRE(s.style == shading::Style::PencilTam);
+      const Result r = compareWithGl(s);
+      INFO(r.m.within1Pixels << " of " << r.m.pixels << " within 1, " << r.m.identicalPixels << " identical");
+      CHECK(r.m.coverageMismatch == 0);
+      CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
+    }
+  // With lines scaled by distance, through nprt compare, which explains every mismatch (a wide
+  // line's edge against the offset mesh, as for every line type below).
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-tam-lines";
+  const Run run = runNprt("compare --mesh horse --style pencil --hatching tam --width 400 --height 300 --view 90,10 "
+                          "--distance 1.2 --light 70,20 --line-width-scale 3.66 --out " +
+                          dir);
+  REQUIRE(run.status == 0);
+  std::ifstream f(dir + "/report.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  INFO(j["mismatch_pixels"] << " mismatches, " << j["mismatch_line"] << " line");
+  CHECK(j["mismatch_unexplained"] == 0);
+  CHECK(j["within1_share"].get<double>() >= 0.999);
+  CHECK(j["scene"]["hatching"] == "tam");
 }
 
 TEST_CASE("GL: every line type on both backends, every mismatch explained", "[gl][lines]") {

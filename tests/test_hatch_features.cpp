@@ -1,5 +1,7 @@
 // Hatch coordinates (the report's eq. 1-4) on a flat patch with a known T1, and feature edges.
 
+#include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/direction_field.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
 #include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh_info.hpp"
@@ -70,4 +72,50 @@ TEST_CASE("Silhouette edges of a sphere lie where the normal is orthogonal to th
     CHECK(std::abs(glm::dot(glm::normalize(m), glm::normalize(eye - m))) < 0.08);
   }
   CHECK(count >= 40); // a closed loop around the sphere, ~2 pi / 0.06 edges
+}
+
+namespace {
+/// How far apart two coordinate sets are, in tiles, modulo whole tiles (the texture repeats):
+/// along the strokes (s) and across them (t), where a mismatch shows.
+glm::vec2 apart(glm::vec2 a, glm::vec2 b) {
+  const glm::vec2 d = a - b;
+  return glm::abs(d - glm::round(d));
+}
+/// The largest difference in s and in t between two of a face's sets at the same corner.
+glm::vec2 setMismatch(const std::vector<FaceHatch>& h) {
+  glm::vec2 worst(0.0F);
+  for (const FaceHatch& f : h)
+    for (int c = 0; c < 3; ++c)
+      for (int s = 1; s < 3; ++s) worst = glm::max(worst, apart(f[3 * c + s], f[3 * c]));
+  return worst;
+}
+} // namespace
+
+TEST_CASE("Seamless hatch coordinates: every vertex's set agrees where the frames do", "[preprocess][hatch]") {
+  SECTION("a flat patch with one frame: the sets are one linear map, exactly") {
+    const TestSurface s = hyperbolicParaboloid(8);
+    std::vector<glm::vec3> p = s.mesh.positions;
+    for (glm::vec3& v : p) v.z = 0; // flattened
+    const std::vector<glm::vec3> n(p.size(), {0, 0, 1}), t1(p.size(), glm::normalize(glm::vec3(1, 1, 0))),
+        t2(p.size(), glm::normalize(glm::vec3(-1, 1, 0)));
+    const auto h = seamlessHatchCoordinates(p, s.mesh.triangles, n, t1, t2, 3.0F, 5);
+    CHECK(glm::length(setMismatch(h)) < 1e-5F);
+    // Half of the frames flipped (T1 is a line): combing undoes it, the sets still agree.
+    std::vector<glm::vec3> f1 = t1, f2 = t2;
+    for (std::size_t v = 0; v < p.size(); v += 2) f1[v] = -f1[v], f2[v] = -f2[v];
+    CHECK(glm::length(setMismatch(seamlessHatchCoordinates(p, s.mesh.triangles, n, f1, f2, 3.0F, 5))) < 1e-5F);
+    // No set starts at (0, 0), and another seed moves the whole parametrisation.
+    const auto other = seamlessHatchCoordinates(p, s.mesh.triangles, n, t1, t2, 3.0F, 6);
+    CHECK(glm::length(h[0][0] - other[0][0]) > 1e-3F);
+  }
+  SECTION("a cylinder, T1 around it: neighbours disagree only by the tangent planes' turn") {
+    const TestSurface s = cylinder(1.0, 2.0, 64, 16);
+    const auto h = seamlessHatchCoordinates(s.mesh.positions, s.mesh.triangles, s.normal, s.t1, s.t2, 1.0F, 1);
+    // One edge around is 2 pi / 64 = 0.098 long; projecting it onto the neighbour's plane shortens
+    // it by 1 - cos(2 pi / 64) ~ 0.5%: mismatches of a few 1e-4 tiles, far below a texel (1/256).
+    const glm::vec2 m = setMismatch(h);
+    CHECK(m.y < 1e-3F);
+    CHECK(m.x <
+          0.1F); // along the strokes: 2 pi x 1 tile around meets itself 0.28 off, spread evenly over 64 edges (0.098)
+  }
 }

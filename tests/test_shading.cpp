@@ -56,7 +56,7 @@ TEST_CASE("Pencil: the tone darkens monotonically as n . l falls", "[shading][pe
       for (int i = 0; i < 128; i += 4) {
         const glm::vec2 st((i + 0.5F) / 128, (j + 0.5F) / 128);
         const shading::glsl::Pencil v{n, l, st, st + glm::vec2(0.25F, 0.5F), st + glm::vec2(0.5F, 0.25F)};
-        sum += shading::glsl::pencilFragment(v, {}, {hatch}, {}).r;
+        sum += shading::glsl::pencilFragment(v, {}, {hatch, {}}, {}).r;
       }
     const double mean = sum / (128.0 * 32.0);
     INFO("n.l = " << std::cos(angle));
@@ -181,10 +181,11 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
 TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "[shading][simd]") {
   // An identity, not a golden image: the AVX2 build runs the same float operations in the same
   // order. Where the CPU has no AVX2 both runs take the scalar path and the test holds trivially.
+  // Every program: the pencil style's tonal art map (a variant) too.
   INFO("SIMD path here: " << raster::simdName());
-  for (const shading::StyleInfo& style : shading::styles())
+  for (const shading::StyleInfo& style : shading::stylesAndVariants())
     for (int scene = 0; scene < 3; ++scene) {
-      INFO(style.name << " scene " << scene);
+      INFO(style.name << (style.variant() ? " (variant)" : "") << " scene " << scene);
       shading::SceneOptions o;
       o.width = 257, o.height = 191; // odd sizes: partial tiles and lane batches
       o.style = style.style;

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace nprt::raster {
 
@@ -16,6 +18,21 @@ Texture::Texture(TextureTarget target, TextureFormat format, int width, int heig
       texels.size() != static_cast<std::size_t>(width) * height * depth * channels())
     throw Error("texture size does not match its texels");
   levels_.push_back({width, height, depth, std::move(texels)});
+}
+
+Texture::Texture(TextureTarget target, TextureFormat format, std::vector<TextureLevel> levels)
+    : target_(target), format_(format), levels_(std::move(levels)) {
+  if (target == TextureTarget::Tex3D || levels_.empty()) throw Error("a mipmapped texture is 2D or a 2D array");
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    const TextureLevel& l = levels_[i];
+    const TextureLevel* up = i ? &levels_[i - 1] : nullptr;
+    const bool size =
+        up ? l.width == std::max(1, up->width / 2) && l.height == std::max(1, up->height / 2) && l.depth == up->depth
+           : l.width >= 1 && l.height >= 1 && l.depth >= 1;
+    if (!size || l.texels.size() != static_cast<std::size_t>(l.width) * l.height * l.depth * channels())
+      throw Error("texture level " + std::to_string(i) + " does not halve the level above it");
+  }
+  if (levels_.back().width != 1 || levels_.back().height != 1) throw Error("a mipmap chain ends at 1 x 1");
 }
 
 void Texture::generateMipmaps() {
@@ -60,6 +77,22 @@ const std::vector<float>& Texture::redAsFloat() const {
   });
   return red_->red;
 }
+
+const Texture::PackedCache& Texture::packed() const {
+  std::call_once(packed_->once, [this] {
+    if (format_ != TextureFormat::RGBA8) throw Error("packed texels are RGBA8");
+    for (const TextureLevel& l : levels_) {
+      packed_->offsets.push_back(packed_->texels.size());
+      const std::size_t n = l.texels.size() / 4;
+      packed_->texels.resize(packed_->texels.size() + n);
+      std::memcpy(packed_->texels.data() + packed_->offsets.back(), l.texels.data(), 4 * n);
+    }
+  });
+  return *packed_;
+}
+
+const std::vector<std::uint32_t>& Texture::packedTexels() const { return packed().texels; }
+const std::vector<std::size_t>& Texture::levelOffsets() const { return packed().offsets; }
 
 int wrapCoord(Wrap w, int i, int size) {
   auto tmod = [](int a, int b) { return a - b * static_cast<int>(std::floor(static_cast<double>(a) / b)); };

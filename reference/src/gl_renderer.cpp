@@ -36,13 +36,15 @@ void main() {
   gl_Position = mvp * vec4(position, 1.0);
   v = )glsl" +
          std::string(st.vertex) +
-         R"glsl(Vertex(Attributes(position, normal, hatch01.xy, hatch01.zw, hatch2, curvature), u);
+         R"glsl(Vertex(Attributes(position, normal, hatch01.xy, hatch01.zw, hatch2, curvature,
+                         vec3(equal(ivec3(gl_VertexID % 3), ivec3(0, 1, 2)))), u);
 }
 )glsl";
 }
 
 std::string fragmentShader(const shading::StyleInfo& st) {
-  return std::string("#version 450 core\n") + shading::kGlslStyles + "\nin " + std::string(st.varyings) + R"glsl( v;
+  return std::string("#version 450 core\n#define NPRT_GLSL_FRAGMENT_STAGE 1\n") + shading::kGlslStyles + "\nin " +
+         std::string(st.varyings) + R"glsl( v;
 uniform Uniforms u;
 uniform Textures textures;
 layout(location = 0) out vec4 fragColour;
@@ -50,7 +52,9 @@ layout(location = 1) out uint primitiveId;
 void main() {
   Fragment f = Fragment(gl_FragCoord.xyz, uint(gl_PrimitiveID), gl_FrontFacing);
   fragColour = )glsl" +
-         std::string(st.fragment) + R"glsl(Fragment(v, u, textures, f);
+         std::string(st.fragment) + "Fragment(v, " +
+         (st.derivatives() ? std::string(st.vertex) + "Dx(v), " + std::string(st.vertex) + "Dy(v), " : std::string()) +
+         R"glsl(u, textures, f);
   primitiveId = uint(gl_PrimitiveID);
 }
 )glsl";
@@ -262,25 +266,43 @@ void GlRenderer::upload(const shading::Scene& s) {
     glEnableVertexAttribArray(2);
     glEnableVertexAttribArray(3);
     // The same texels and sampler state as the CPU backend's.
-    const raster::Texture& t = *s.hatchTexture;
-    const raster::TextureLevel& l = t.level(0);
-    if (!g.tex) glGenTextures(1, &g.tex);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_3D, g.tex);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, l.width, l.height, l.depth, 0, GL_RED, GL_UNSIGNED_BYTE, l.texels.data());
     auto wrap = [](raster::Wrap w) {
       return w == raster::Wrap::Repeat        ? GL_REPEAT
              : w == raster::Wrap::ClampToEdge ? GL_CLAMP_TO_EDGE
                                               : GL_MIRRORED_REPEAT;
     };
-    const GLint lin = s.hatchSampler.magFilter == raster::Filter::Linear ? GL_LINEAR : GL_NEAREST;
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, lin);
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, lin);
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, wrap(s.hatchSampler.wrapS));
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, wrap(s.hatchSampler.wrapT));
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, wrap(s.hatchSampler.wrapR));
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+    if (g.tex) glDeleteTextures(1, &g.tex);
+    glGenTextures(1, &g.tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (s.tamTexture) { // every level as the CPU backend has it (not glGenerateMipmap's)
+      const raster::Texture& t = *s.tamTexture;
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D_ARRAY, g.tex);
+      for (int i = 0; i < t.levelCount(); ++i) {
+        const raster::TextureLevel& l = t.level(i);
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, i, GL_RGBA8, l.width, l.height, l.depth, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     l.texels.data());
+      }
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, wrap(s.tamSampler.wrapS));
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, wrap(s.tamSampler.wrapT));
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, t.levelCount() - 1);
+    } else {
+      const raster::Texture& t = *s.hatchTexture;
+      const raster::TextureLevel& l = t.level(0);
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_3D, g.tex);
+      glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, l.width, l.height, l.depth, 0, GL_RED, GL_UNSIGNED_BYTE, l.texels.data());
+      const GLint lin = s.hatchSampler.magFilter == raster::Filter::Linear ? GL_LINEAR : GL_NEAREST;
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, lin);
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, lin);
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, wrap(s.hatchSampler.wrapS));
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, wrap(s.hatchSampler.wrapT));
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, wrap(s.hatchSampler.wrapR));
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+    }
   } else {
     glDisableVertexAttribArray(2);
     glDisableVertexAttribArray(3);
@@ -313,9 +335,11 @@ void setStyleUniforms(const Program& p, const shading::Scene& s, const glm::mat4
   glUniform3fv(p.at("u.lightEye"), 1, glm::value_ptr(s.lightEye));
   glUniform3fv(p.at("u.diffuse"), 1, glm::value_ptr(s.diffuse));
   glUniform1i(p.at("textures.hatch"), 0);
-  if (hatchTexture) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_3D, hatchTexture);
+  glUniform1i(p.at("textures.tam"), 1);
+  glUniform1f(p.at("u.tamSize"), s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F);
+  if (hatchTexture) { // the report's 3D texture on unit 0, or the tonal art map on unit 1
+    glActiveTexture(s.tamTexture ? GL_TEXTURE1 : GL_TEXTURE0);
+    glBindTexture(s.tamTexture ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_3D, hatchTexture);
   }
 }
 

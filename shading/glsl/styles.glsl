@@ -7,6 +7,9 @@
 //  - float literals with an F suffix; no in/out qualifiers; no swizzles on the left of '='
 //  - no ?: on a value that varies per fragment: use mix(a, b, condition) (GLSL 4.50 §8.3)
 //  - vertex functions inside #ifndef NPRT_FRAGMENT_ONLY (the 8-lane build has fragments only)
+//  - no dFdx or dFdy: a style that needs derivatives takes its varyings' (the kDerivatives flag
+//    of styles.hpp), which the CPU rasterizer forms per quad and GLSL by a <vertex>Dx / <vertex>Dy
+//    function under #ifdef NPRT_GLSL_FRAGMENT_STAGE (the GL backend's fragment shaders define it)
 // A vertex function maps Attributes and Uniforms to the style's varyings; gl_Position is always
 // mvp * vec4(position, 1.0), done by the backends. A fragment function maps the interpolated
 // varyings (plus Uniforms, Textures and the fragment's built-ins) to gl_FragColor.
@@ -18,6 +21,7 @@ struct Attributes {
   vec2 hatch1;
   vec2 hatch2;
   float curvature; // the curvature style's value over its colour map's range (else 0)
+  vec3 corner;     // hatching styles: this corner's barycentric coordinates in its face (e_k)
 };
 
 struct Uniforms {
@@ -25,10 +29,12 @@ struct Uniforms {
   mat3 normalMatrix; // transpose(inverse(mat3(modelView)))
   vec3 lightEye;     // GL_LIGHT0's position in eye space (a point light, w = 1)
   vec3 diffuse;      // the material's diffuse colour
+  float tamSize;     // texels per side of the tonal art map's finest level
 };
 
 struct Textures {
   sampler3D hatch; // the report's hatch texture: LINEAR, REPEAT in s and t, CLAMP_TO_EDGE in p
+  sampler2DArray tam; // the tonal art map: RGBA8, LINEAR_MIPMAP_LINEAR, REPEAT (tonal_art_map.hpp)
 };
 
 struct Fragment {
@@ -120,6 +126,89 @@ vec4 pencilFragment(Pencil v, Uniforms u, Textures t, Fragment f) {
   float c = texture(t.hatch, vec3(v.st2, p)).r;
   float m = (a + b + c) / 3.0F;
   return vec4(m, m, m, 1.0F);
+}
+
+// Hatching with a tonal art map (Praun, Hoppe, Webb and Finkelstein 2001), the report's pencil
+// style made to hold at any distance: the same three coordinate sets per face, but
+//  - the tone is continuous: x = (1 - p) kTamTones, between the two bracketing tones of the map
+//    (tone 0 is white paper, kTamTones the darkest), each tone a channel of the 2D array's layers
+//    (layer 0 holds tones 0-3 in RGBA, layer 1 tones 3-6), so that the tone axis is never
+//    filtered into the wrong tone (Webb, Praun, Finkelstein and Hoppe 2002);
+//  - the level of detail comes from the coordinates' screen derivatives (GL 4.6 eq. 8.4-8.6,
+//    the exact rho), and the two levels are blended as LINEAR_MIPMAP_LINEAR does (eq. 8.18),
+//    in this source, so no driver's own LOD shortcut enters;
+//  - the three sets are blended with the fragment's barycentric weights (Praun 2001, section 4.2:
+//    each vertex's set fades to zero on the opposite edge), so strokes continue across edges.
+const float kTamTones = 6.0F;
+
+struct Tam {
+  vec3 normal;
+  vec3 light;
+  vec3 weights; // barycentric: corner k's set has weight 1 at corner k, 0 on the opposite edge
+  vec2 st0;
+  vec2 st1;
+  vec2 st2;
+};
+
+#ifndef NPRT_FRAGMENT_ONLY
+Tam tamVertex(Attributes a, Uniforms u) {
+  Lit lit = litVertex(a, u);
+  Tam o;
+  o.normal = lit.normal;
+  o.light = lit.light;
+  o.weights = a.corner;
+  o.st0 = a.hatch0;
+  o.st1 = a.hatch1;
+  o.st2 = a.hatch2;
+  return o;
+}
+#endif
+
+#ifdef NPRT_GLSL_FRAGMENT_STAGE
+Tam tamDx(Tam v) {
+  return Tam(dFdxFine(v.normal), dFdxFine(v.light), dFdxFine(v.weights), dFdxFine(v.st0), dFdxFine(v.st1),
+             dFdxFine(v.st2));
+}
+Tam tamDy(Tam v) {
+  return Tam(dFdyFine(v.normal), dFdyFine(v.light), dFdyFine(v.weights), dFdyFine(v.st0), dFdyFine(v.st1),
+             dFdyFine(v.st2));
+}
+#endif
+
+// One coordinate set's tone: level of detail lambda = log2(rho), rho the larger screen-space
+// length of the texel-scaled derivatives (GL 4.6 eq. 8.5-8.6), clamped to [0, 16] (the
+// texture's own maximum level clamps further); the levels floor(lambda) and floor(lambda) + 1
+// blended by frac(lambda); the channels weighted by `tone`.
+float tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer, vec4 tone) {
+  vec2 ux = dx * size;
+  vec2 uy = dy * size;
+  float rho = max(sqrt(dot(ux, ux)), sqrt(dot(uy, uy)));
+  float lambda = clamp(log2(rho), 0.0F, 16.0F);
+  float d = floor(lambda);
+  vec4 a = textureLod(tam, vec3(st, layer), d);
+  vec4 b = textureLod(tam, vec3(st, layer), d + 1.0F);
+  return dot(mix(a, b, lambda - d), tone);
+}
+
+vec4 tamFragment(Tam v, Tam dx, Tam dy, Uniforms u, Textures t, Fragment f) {
+  float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
+  float x = (1.0F - p) * kTamTones;
+  float layer = mix(0.0F, 1.0F, x > 3.0F);
+  float y = x - 3.0F * layer; // 0 .. 3: the channel, fractional between two tones
+  vec4 tone = vec4(max(1.0F - abs(y), 0.0F), max(1.0F - abs(y - 1.0F), 0.0F), max(1.0F - abs(y - 2.0F), 0.0F),
+                   max(1.0F - abs(y - 3.0F), 0.0F));
+  float a = tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamSize, layer, tone);
+  float b = tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamSize, layer, tone);
+  float c = tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamSize, layer, tone);
+  float m = v.weights.x * a + v.weights.y * b + v.weights.z * c;
+  return vec4(m, m, m, 1.0F);
+}
+
+// The diffuse term max(n . l, 0) as grey: what the pencil styles' tone is made from (a debug
+// style; the hatching metrics compare hatching with it).
+vec4 diffuseFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+  float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
+  return vec4(p, p, p, 1.0F);
 }
 
 // Cool-to-warm shading (Gooch, Gooch, Shirley and Cohen 1998, eq. 2): k_cool = k_blue + alpha k_d,

@@ -41,6 +41,9 @@ std::string MemoryEstimate::describe() const {
 MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOptions& o, std::uint64_t meshBytes,
                                     bool embreeLines, int framebuffers) {
   const bool hatching = styleInfo(o.style).hatching();
+  // The program drawn: the pencil style's tonal art map is a variant of the table (styles.hpp).
+  const bool tam = o.style == Style::PencilTam || (o.style == Style::Pencil && o.hatching == Hatching::Tam);
+  const Style program = tam ? Style::PencilTam : o.style;
   const bool lines = o.lines.any();
   const U vec3 = sizeof(glm::vec3), tri = 3 * sizeof(std::uint32_t), corners = 3 * f * (2 * vec3);
   const U hatch = 3 * f * sizeof(std::array<float, 6>), faceHatch = f * sizeof(preprocess::FaceHatch);
@@ -78,9 +81,14 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   const U result = v * (2 * sizeof(float) + 3 * vec3 + 1);
   const U working =
       v * 3 * sizeof(double) + (2 * v + 1) * sizeof(std::uint32_t) + 3 * f * sizeof(std::uint32_t) + f * sizeof(double);
+  // Tonal art maps: the smoothed directions (frames, directions, weights: 4 vec3 + 1 float a
+  // vertex) and the seamless offsets (one-ring lists from 6F sorted directed edges; the
+  // Laplacian's triplets and matrix, about 7 entries of 16 + 12 bytes a vertex; conjugate
+  // gradients' and the offsets' vectors, about 14 doubles a vertex), while the estimate lives.
+  const U tamWorking = tam ? 6 * f * 8 + v * (8 + 6 * 4) + v * (4 * vec3 + 4) + v * 7 * (16 + 12) + v * 14 * 8 : 0;
   if (hatching)
-    build.parts.push_back(
-        {"hatch coordinates", std::max({result + working + faceHatch, faceHatch + hatch, hatch + corners})});
+    build.parts.push_back({"hatch coordinates", std::max({result + std::max(working, tamWorking) + faceHatch,
+                                                          faceHatch + hatch, hatch + corners})});
   // The curvature style: the estimate, then the values and their magnitudes (the percentile's copy).
   const bool curvature = styleInfo(o.style).curvature();
   if (curvature) build.parts.push_back({"curvature", result + working + 2 * v * sizeof(float)});
@@ -89,8 +97,12 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   MemoryEstimate render;
   render.parts = {{"scene", hatching ? corners + hatch + f * tri : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
                   {"lines", lineBytes},
-                  {"draw", detail::drawBytes(o.style, hatching ? 3 * f : v, f, hatching)}};
-  if (hatching) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
+                  {"draw", detail::drawBytes(program, hatching ? 3 * f : v, f, hatching)}};
+  // The hatch texture; or the tonal art map (4/3 of 2 layers of RGBA a level, again as the
+  // sampler's packed copy) and, while it is drawn, its 7 tones' float images and the grain.
+  const U tamTexels = U(o.tamSize) * U(o.tamSize);
+  if (hatching && !tam) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
+  if (tam) render.parts.push_back({"tonal art map", 2 * (tamTexels * 2 * 4 * 4 / 3) + 9 * tamTexels * 4 * 4 / 3});
   const U pixels = U(o.width) * U(o.height);
   render.parts.push_back({"framebuffer", pixels * 3 * sizeof(std::uint32_t) * U(framebuffers) + pixels * 4});
   if (curvature) render.parts.push_back({"legend", 2 * pixels * 4}); // the colours with it, and OIIO's copy

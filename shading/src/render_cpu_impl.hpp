@@ -11,7 +11,9 @@
 #include "style_math_wide.hpp"
 #endif
 
+#include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 namespace nprt::shading {
 inline namespace NPRT_ISA {
@@ -27,29 +29,46 @@ struct StyleInputs {
 
   explicit StyleInputs(const Scene& s)
       : scene(&s), mvp(s.camera.projection * s.camera.view), uniforms{s.camera.view, normalMatrix(s.camera.view),
-                                                                      s.lightEye, s.diffuse},
-        textures{{s.hatchTexture.get(), s.hatchSampler}} {}
+                                                                      s.lightEye, s.diffuse, tamSize(s)},
+        textures{{s.hatchTexture.get(), s.hatchSampler}, {s.tamTexture.get(), s.tamSampler}} {}
+
+  static float tamSize(const Scene& s) {
+    return s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F;
+  }
 
   glsl::Attributes attributes(std::uint32_t i) const {
-    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}, 0.0F};
+    glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}, 0.0F, {}};
     if (!scene->curvature.empty()) a.curvature = scene->curvature[i];
     if (!scene->hatch.empty()) {
       const auto& h = scene->hatch[i];
       a.hatch0 = {h[0], h[1]}, a.hatch1 = {h[2], h[3]}, a.hatch2 = {h[4], h[5]};
+      a.corner[static_cast<int>(i % 3)] = 1.0F; // per face corner: vertex 3 f + k is corner k (scene.hpp)
     }
     return a;
   }
 };
 
+/// The first of a derivative style's varyings that its fragment function differentiates (the
+/// struct's last members; raster/shader.hpp): the TAM's coordinate sets. The others' derivatives
+/// are never formed on the CPU (GLSL forms them, unread).
+template <class V> constexpr int differentiatedFrom() {
+  if constexpr (std::is_same_v<V, glsl::Tam>)
+    return static_cast<int>(offsetof(glsl::Tam, st0) / sizeof(float));
+  else
+    return 0;
+}
+
 /// A style as a raster shader: V is its varyings struct (floats only, interpolated as a flat
-/// array), Vertex and Fragment its functions in styles.glsl.
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
-          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment)>
-struct StyleShader {
+/// array), Vertex and Fragment its functions in styles.glsl; a Fragment that takes the varyings'
+/// derivatives too (the kDerivatives flag) makes it a kDerivatives shader (raster/shader.hpp).
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment> struct StyleShader {
   static constexpr int kVaryings = static_cast<int>(sizeof(V) / sizeof(float));
   static_assert(sizeof(V) == kVaryings * sizeof(float), "varyings are floats");
   static constexpr bool kMayDiscard = false;
   static constexpr bool kNoSideEffects = true;
+  static constexpr bool kDerivatives =
+      std::is_invocable_v<decltype(Fragment), V, V, V, glsl::Uniforms, glsl::Textures, glsl::Fragment>;
+  static constexpr int kDerivativesFrom = differentiatedFrom<V>();
   StyleInputs in;
 
   // Flattened: glm's matrix products inlined (out of line they were 6% of a pencil frame).
@@ -60,13 +79,19 @@ struct StyleShader {
     std::memcpy(varyings, &v, sizeof v);
   }
   std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
-    for (int l = 0; l < 4; ++l) {
+    auto lane = [](const float(&a)[kVaryings][4], int l) {
       float flat[kVaryings];
-      for (int k = 0; k < kVaryings; ++k) flat[k] = q.varying[k][l];
+      for (int k = 0; k < kVaryings; ++k) flat[k] = a[k][l];
       V v;
       std::memcpy(&v, flat, sizeof v);
+      return v;
+    };
+    for (int l = 0; l < 4; ++l) {
       const glsl::Fragment f{{q.fragCoordX[l], q.fragCoordY[l], q.fragDepth[l]}, q.primitiveId[l], q.frontFacing[l]};
-      out[l] = Fragment(v, in.uniforms, in.textures, f);
+      if constexpr (kDerivatives)
+        out[l] = Fragment(lane(q.varying, l), lane(q.dVdx, l), lane(q.dVdy, l), in.uniforms, in.textures, f);
+      else
+        out[l] = Fragment(lane(q.varying, l), in.uniforms, in.textures, f);
     }
     return 0xF;
   }
@@ -85,8 +110,7 @@ inline __m256i unorm8(__m256 c) {
 
 /// The style's shader with its fragment stage over eight lanes (style_math_wide.hpp): W is the
 /// 8-lane twin of the varyings struct, laid out as the lanes' [varying][lane] floats.
-template <class Base, class W, glsl8::vec4 (*Wide)(W, glsl8::Uniforms, glsl8::Textures, glsl8::Fragment)>
-struct WideStyleShader : Base {
+template <class Base, class W, auto Wide> struct WideStyleShader : Base {
   static constexpr int kLanes = 8;
   static_assert(sizeof(W) == sizeof(float) * 8 * Base::kVaryings, "the 8-lane varyings are [varying][lane]");
   glsl8::Uniforms uniforms;
@@ -94,8 +118,9 @@ struct WideStyleShader : Base {
 
   explicit WideStyleShader(const Base& b)
       : Base(b), uniforms{b.in.uniforms.modelView, b.in.uniforms.normalMatrix, b.in.uniforms.lightEye,
-                          b.in.uniforms.diffuse},
-        textures{{b.in.textures.hatch.texture, b.in.textures.hatch.sampler, b.in.textures.hatch.linear}} {}
+                          b.in.uniforms.diffuse, b.in.uniforms.tamSize},
+        textures{{b.in.textures.hatch.texture, b.in.textures.hatch.sampler, b.in.textures.hatch.linear},
+                 {b.in.textures.tam.texture, b.in.textures.tam.sampler, b.in.textures.tam.linear}} {}
 
   void fragment8(const raster::FragmentLanes<Base::kVaryings, 8>& q, raster::Rgba8 (&out)[8]) const {
     W v;
@@ -106,7 +131,15 @@ struct WideStyleShader : Base {
          glsl8::Float(_mm256_load_ps(q.fragDepth))},
         glsl8::UInt(_mm256_load_si256(reinterpret_cast<const __m256i*>(q.primitiveId))),
         {_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_cvtepu8_epi32(facing), _mm256_setzero_si256()))}};
-    const glsl8::vec4 c = Wide(v, uniforms, textures, f);
+    glsl8::vec4 c;
+    if constexpr (Base::kDerivatives) {
+      W dx, dy;
+      std::memcpy(&dx, q.dVdx, sizeof dx);
+      std::memcpy(&dy, q.dVdy, sizeof dy);
+      c = Wide(v, dx, dy, uniforms, textures, f);
+    } else {
+      c = Wide(v, uniforms, textures, f);
+    }
     const __m256i rgba =
         _mm256_or_si256(_mm256_or_si256(unorm8(c.x.v), _mm256_slli_epi32(unorm8(c.y.v), 8)),
                         _mm256_or_si256(_mm256_slli_epi32(unorm8(c.z.v), 16), _mm256_slli_epi32(unorm8(c.w.v), 24)));
@@ -159,19 +192,16 @@ template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, c
 
 /// The shader of a style: with its 8-lane fragment stage in the AVX2 build.
 #if defined(NPRT_BUILD_AVX2)
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
-          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment), class W,
-          glsl8::vec4 (*Wide)(W, glsl8::Uniforms, glsl8::Textures, glsl8::Fragment)>
-struct ShaderFor : WideStyleShader<StyleShader<V, Vertex, Fragment>, W, Wide> {
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, class W, auto Wide> struct ShaderFor
+    : WideStyleShader<StyleShader<V, Vertex, Fragment>, W, Wide> {
   using Scalar = StyleShader<V, Vertex, Fragment>;
   explicit ShaderFor(const Scalar& s) : WideStyleShader<Scalar, W, Wide>(s) {}
 };
 #define NPRT_SHADER_FOR(varyings, vertex, fragment)                                                                    \
   ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, glsl8::varyings, glsl8::fragment##Fragment>
 #else
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms),
-          glsl::vec4 (*Fragment)(V, glsl::Uniforms, glsl::Textures, glsl::Fragment)>
-struct ShaderFor : StyleShader<V, Vertex, Fragment> {
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment> struct ShaderFor
+    : StyleShader<V, Vertex, Fragment> {
   using Scalar = StyleShader<V, Vertex, Fragment>;
   explicit ShaderFor(const Scalar& s) : Scalar(s) {}
 };

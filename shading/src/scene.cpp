@@ -2,17 +2,20 @@
 
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/direction_field.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
 #include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh.hpp"
 #include "nprt/preprocess/normals.hpp"
 #include "nprt/shading/hatch_texture.hpp"
+#include "nprt/shading/tonal_art_map.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 namespace nprt::shading {
 
@@ -20,6 +23,31 @@ glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg) {
   // A point far out in the given direction from the eye's line of sight, in eye space.
   const float az = glm::radians(azimuthDeg), el = glm::radians(elevationDeg);
   return 100.0F * glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+}
+
+namespace {
+constexpr std::string_view kHatchings[] = {"report", "tam"};
+constexpr std::string_view kDirections[] = {"auto", "raw", "smooth"};
+template <class E, std::size_t N>
+E parseName(const std::string_view (&names)[N], std::string_view name, const char* what) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (names[i] == name) return static_cast<E>(i);
+  std::string list;
+  for (std::string_view n : names) list.append(list.empty() ? "" : " | ").append(n);
+  throw UsageError(std::string("expected ") + what + " " + list + ", found '" + std::string(name) + "'");
+}
+} // namespace
+
+std::string_view hatchingName(Hatching h) { return kHatchings[static_cast<std::size_t>(h)]; }
+Hatching parseHatching(std::string_view name) { return parseName<Hatching>(kHatchings, name, "--hatching"); }
+std::string_view directionsName(Directions d) { return kDirections[static_cast<std::size_t>(d)]; }
+Directions parseDirections(std::string_view name) { return parseName<Directions>(kDirections, name, "--directions"); }
+
+float lineWidthAt(float width, float scale, const Camera& camera) {
+  if (!(scale > 0.0F)) return width;
+  const float distance = glm::length(camera.eye);
+  if (!(distance > 0.0F)) return width;
+  return std::clamp(width * scale / distance, std::min(1.0F, width), width);
 }
 
 preprocess::LineTypeSet featureEdgeLines() {
@@ -31,6 +59,15 @@ void updateLines(Scene& s) {
   s.linePoints.clear();
   s.lineSegments.clear();
   if (!s.lineSource) return;
+  // The mesh is pushed back by glPolygonOffset(1.5 w, 1) for lines w pixels wide. The inner half
+  // of a wide silhouette line lies over front faces that, near the contour, rise towards the eye
+  // faster than one pixel's worth of slope: with factor 1 the depth test hid 19% of the horse's
+  // line pixels that Embree's ray casts of the centre line see (IoU 0.815, camel 0.835); with
+  // 1.5 w the two agree on 0.967 / 0.987 / 0.982 (horse, camel, fandisk; test_embree), and
+  // factors above it start to show lines through thin parts.
+  const float width = lineWidthAt(s.lineWidth, s.lineWidthScale, s.camera);
+  s.state.offsetFactor = 1.5F * width, s.state.offsetUnits = 1.0F;
+  s.lineState.lineWidth = width;
   preprocess::extractLines(*s.lineSource, s.camera.eye, s.lineSegments);
   s.linePoints = s.lineSegments.points;
 }
@@ -86,7 +123,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
   s.camera = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
-  s.style = o.style;
+  // The TAM program: the pencil style with --hatching tam, or asked for by its table entry.
+  const bool tam = o.style == Style::PencilTam || (o.style == Style::Pencil && o.hatching == Hatching::Tam);
+  s.style = tam ? Style::PencilTam : o.style;
   s.state.cull = o.cull;
   // White paper for the NPR styles and behind the curvature style's colours and legend; the debug
   // styles' clear is transparent black.
@@ -98,17 +137,10 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   if (o.lines.any()) {
     s.lineSource = std::make_shared<const preprocess::LineMesh>(
         preprocess::makeLineMesh(s.positions, mesh.triangles, o.lines, o.lineThresholds));
-    updateLines(s);
-    // The mesh is pushed back by glPolygonOffset(1.5 w, 1) for lines w pixels wide. The inner half
-    // of a wide silhouette line lies over front faces that, near the contour, rise towards the eye
-    // faster than one pixel's worth of slope: with factor 1 the depth test hid 19% of the horse's
-    // line pixels that Embree's ray casts of the centre line see (IoU 0.815, camel 0.835); with
-    // 1.5 w the two agree on 0.967 / 0.987 / 0.982 (horse, camel, fandisk; test_embree), and
-    // factors above it start to show lines through thin parts.
-    s.state.offsetFactor = 1.5F * o.lineWidth, s.state.offsetUnits = 1.0F;
+    s.lineWidth = o.lineWidth, s.lineWidthScale = o.lineWidthScale;
     s.lineState.depthFunc = raster::DepthFunc::LEqual;
     s.lineState.depthWrite = false;
-    s.lineState.lineWidth = o.lineWidth;
+    updateLines(s); // the segments, the width for this eye and the mesh's polygon offset
     s.lineColour = o.lineColour;
   }
 
@@ -120,9 +152,13 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     // these are hundreds of megabytes each (README, "Resources").
     std::vector<preprocess::FaceHatch> fh;
     {
-      const preprocess::Curvature c =
+      preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-      fh = preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, o.hatchScale);
+      const float scale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 4.0F : 1.0F;
+      const bool smooth = o.directions == Directions::Smooth || (o.directions == Directions::Auto && tam);
+      if (smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
+      fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)
+               : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale);
     }
     // fh[f][3k + set] is corner k's coordinate set `set`: corner k's six floats, in the order of
     // Scene::hatch, so the faces' coordinates are the corners' vertex attributes as they stand.
@@ -139,10 +175,20 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     s.positions = std::move(pos);
     s.normals = std::move(nrm);
     for (std::size_t i = 0; i < s.indices.size(); ++i) s.indices[i] = static_cast<std::uint32_t>(i);
-    s.hatchTexture = std::make_shared<raster::Texture>(makeHatchTexture({o.hatchSize, o.hatchLayers, o.seed}));
-    s.hatchSampler.minFilter = s.hatchSampler.magFilter = raster::Filter::Linear;
-    s.hatchSampler.wrapS = s.hatchSampler.wrapT = raster::Wrap::Repeat;
-    s.hatchSampler.wrapR = raster::Wrap::ClampToEdge;
+    if (tam) {
+      TamParams tp;
+      tp.size = o.tamSize, tp.seed = o.seed;
+      s.tamTexture = tonalArtMapTexture(tp);
+      s.tamSampler.minFilter = raster::Filter::LinearMipmapLinear;
+      s.tamSampler.magFilter = raster::Filter::Linear;
+      s.tamSampler.wrapS = s.tamSampler.wrapT = raster::Wrap::Repeat;
+      s.tamSampler.wrapR = raster::Wrap::ClampToEdge; // the layer index: clamped by GL, not wrapped
+    } else {
+      s.hatchTexture = std::make_shared<raster::Texture>(makeHatchTexture({o.hatchSize, o.hatchLayers, o.seed}));
+      s.hatchSampler.minFilter = s.hatchSampler.magFilter = raster::Filter::Linear;
+      s.hatchSampler.wrapS = s.hatchSampler.wrapT = raster::Wrap::Repeat;
+      s.hatchSampler.wrapR = raster::Wrap::ClampToEdge;
+    }
   }
   return s;
 }

@@ -5,6 +5,7 @@
 // unit (render_cpu_avx2.cpp) compiles its own copy, and the two never meet at link time.
 
 #include "nprt/raster/sample_linear3d.hpp"
+#include "nprt/raster/sample_linear_array.hpp"
 #include "nprt/raster/texture.hpp"
 
 #include <glm/glm.hpp>
@@ -32,6 +33,24 @@ struct sampler3D {
 vec4 texture(const sampler3D& s, vec3 str) {
   if (s.linear) return s.linear->sample(str);
   return raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear, str);
+}
+
+/// A sampler2DArray uniform: the texture and its sampler state (the tonal art map's), and the
+/// specialised filter where it applies (sample_linear_array.hpp).
+struct sampler2DArray {
+  const raster::Texture* texture = nullptr;
+  raster::Sampler sampler;
+  std::optional<raster::LinearSamplerArray> linear;
+
+  sampler2DArray() = default;
+  sampler2DArray(const raster::Texture* t, const raster::Sampler& s)
+      : texture(t), sampler(s), linear(t ? raster::LinearSamplerArray::of(*t, s) : std::nullopt) {}
+};
+
+/// textureLod() with GL's semantics for any level of detail (texture.hpp's textureLod).
+vec4 textureLod(const sampler2DArray& s, vec3 str, float lod) {
+  if (s.linear) return s.linear->sampleLod(str, lod);
+  return raster::textureLod(*s.texture, s.sampler, str, lod);
 }
 
 // GLSL passes every argument by value, and so does this C++; the unused parameters of a style's

@@ -8,6 +8,7 @@
 // source name the 8-lane types here (macros around the #include, nothing after them).
 
 #include "nprt/raster/sample_linear3d.hpp"
+#include "nprt/raster/sample_linear_array.hpp"
 #include "nprt/raster/texture.hpp"
 
 #include <glm/glm.hpp>
@@ -59,6 +60,17 @@ inline Float operator-(Float a, Float b) { return Float(_mm256_sub_ps(a.v, b.v))
 inline Float operator*(Float a, Float b) { return Float(_mm256_mul_ps(a.v, b.v)); }
 inline Float operator/(Float a, Float b) { return Float(_mm256_div_ps(a.v, b.v)); }
 inline Float operator-(Float a) { return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0F))); }
+inline Float abs(Float a) { return Float(_mm256_andnot_ps(_mm256_set1_ps(-0.0F), a.v)); }
+/// std::floor per lane (roundps toward -infinity: exact, as floor is).
+inline Float floor(Float a) { return Float(_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)); }
+/// std::log2 lane by lane: libm's correctly rounded-or-nearly result is not a few SIMD
+/// instructions, and the scalar build's bits are the contract.
+inline Float log2(Float a) {
+  alignas(32) float x[8];
+  _mm256_store_ps(x, a.v);
+  for (float& e : x) e = std::log2(e);
+  return Float(_mm256_load_ps(x));
+}
 inline Bool operator<(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
 inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
@@ -71,6 +83,9 @@ struct Vec2 {
   Vec2() = default;
   Vec2(Float a, Float b) : x(a), y(b) {}
 };
+
+inline Vec2 operator*(Vec2 a, Float s) { return {a.x * s, a.y * s}; }
+inline Float dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 
 struct Vec3 {
   union {
@@ -116,6 +131,12 @@ inline Vec3 operator*(Float s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
 inline Vec3 operator*(Vec3 a, float s) { return a * Float(s); }
 inline Vec3 operator*(float s, Vec3 a) { return Float(s) * a; }
 inline Vec4 operator/(Vec4 a, Float s) { return {a.x / s, a.y / s, a.z / s, a.w / s}; }
+/// glm's vec4 dot: (x x' + y y') + (z z' + w w').
+inline Float dot(Vec4 a, Vec4 b) { return (a.x * b.x + a.y * b.y) + (a.z * b.z + a.w * b.w); }
+inline Vec4 mix(Vec4 x, Vec4 y, Float a) {
+  const Float na = Float(1.0F) - a;
+  return {x.x * na + y.x * a, x.y * na + y.y * a, x.z * na + y.z * a, x.w * na + y.w * a};
+}
 inline Vec4 operator/(Vec4 a, float s) { return a / Float(s); }
 
 inline Float sqrt(Float x) { return Float(_mm256_sqrt_ps(x.v)); }
@@ -154,6 +175,30 @@ inline Vec4 texture(const sampler3D& s, Vec3 str) {
   for (int l = 0; l < 8; ++l) {
     const glm::vec4 t = raster::sampleLevel(*s.texture, s.sampler, 0, s.sampler.magFilter == raster::Filter::Linear,
                                             glm::vec3(x[l], y[l], z[l]));
+    for (int k = 0; k < 4; ++k) c[k][l] = t[k];
+  }
+  return {Float(_mm256_load_ps(c[0])), Float(_mm256_load_ps(c[1])), Float(_mm256_load_ps(c[2])),
+          Float(_mm256_load_ps(c[3]))};
+}
+
+/// A sampler2DArray uniform, as style_math.hpp's: the specialised filter where it applies, else
+/// textureLod lane by lane.
+struct sampler2DArray {
+  const raster::Texture* texture = nullptr;
+  raster::Sampler sampler;
+  std::optional<raster::LinearSamplerArray> linear;
+};
+
+inline Vec4 textureLod(const sampler2DArray& s, Vec3 str, Float lod) {
+  if (s.linear) {
+    __m256 c[4];
+    s.linear->sampleLod8(str.x.v, str.y.v, str.z.v, lod.v, c);
+    return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
+  }
+  alignas(32) float x[8], y[8], z[8], d[8], c[4][8];
+  _mm256_store_ps(x, str.x.v), _mm256_store_ps(y, str.y.v), _mm256_store_ps(z, str.z.v), _mm256_store_ps(d, lod.v);
+  for (int l = 0; l < 8; ++l) {
+    const glm::vec4 t = raster::textureLod(*s.texture, s.sampler, glm::vec3(x[l], y[l], z[l]), d[l]);
     for (int k = 0; k < 4; ++k) c[k][l] = t[k];
   }
   return {Float(_mm256_load_ps(c[0])), Float(_mm256_load_ps(c[1])), Float(_mm256_load_ps(c[2])),

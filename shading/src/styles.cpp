@@ -6,6 +6,7 @@
 #include "nprt/core/error.hpp"
 #include "nprt/core/suggest.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -14,13 +15,34 @@ namespace nprt::shading {
 namespace {
 #define NPRT_STYLE_INFO(e, name, varyings, vertex, fragment, flags)                                                    \
   StyleInfo{Style::e, name, #varyings, #vertex, #fragment, flags},
-constexpr StyleInfo kStyles[] = {NPRT_STYLES(NPRT_STYLE_INFO)};
+constexpr StyleInfo kAll[] = {NPRT_STYLES(NPRT_STYLE_INFO)};
 #undef NPRT_STYLE_INFO
+constexpr std::size_t kListed = [] {
+  std::size_t n = 0;
+  for (const StyleInfo& s : kAll) n += s.variant() ? 0 : 1;
+  return n;
+}();
+constexpr std::array<StyleInfo, kListed> kStyles = [] {
+  std::array<StyleInfo, kListed> a{};
+  std::size_t n = 0;
+  for (const StyleInfo& s : kAll)
+    if (!s.variant()) a[n++] = s;
+  return a;
+}();
+static_assert(!kAll[0].variant(), "a variant follows its style");
 } // namespace
 
 std::span<const StyleInfo> styles() { return kStyles; }
 
-const StyleInfo& styleInfo(Style s) { return kStyles[static_cast<std::size_t>(s)]; }
+std::span<const StyleInfo> stylesAndVariants() { return kAll; }
+
+const StyleInfo& styleInfo(Style s) { return kAll[static_cast<std::size_t>(s)]; }
+
+Style baseStyle(Style s) {
+  std::size_t i = static_cast<std::size_t>(s);
+  while (i > 0 && kAll[i].variant()) --i;
+  return kAll[i].style;
+}
 
 std::string_view styleName(Style s) { return styleInfo(s).name; }
 

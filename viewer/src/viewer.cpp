@@ -44,11 +44,11 @@ const char* kHelp = R"(nprt view controls (lowercase keys):
   H             this help                Esc           quit
 )";
 
-/// The styles R cycles through: every style of the table but the primitive-id debug style.
+/// The styles R cycles through: every style of the table but the primitive-id and diffuse debug styles.
 std::vector<shading::Style> cycleStyles() {
   std::vector<shading::Style> s;
   for (const shading::StyleInfo& i : shading::styles())
-    if (i.style != shading::Style::PrimitiveId) s.push_back(i.style);
+    if (i.style != shading::Style::PrimitiveId && i.style != shading::Style::Diffuse) s.push_back(i.style);
   return s;
 }
 

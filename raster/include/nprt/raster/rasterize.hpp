@@ -188,6 +188,9 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
 
   FragmentQuad<N> q;
   for (int lane = 0; lane < 4; ++lane) q.primitiveId[lane] = t.primitiveId, q.frontFacing[lane] = t.frontFacing;
+  if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
+    for (int k = 0; k < derivativesFrom<Shader>(); ++k)
+      for (int lane = 0; lane < 4; ++lane) q.dVdx[k][lane] = q.dVdy[k][lane] = 0.0F;
   // Edge functions at the quad's lower-left pixel, stepped exactly in 64-bit integers.
   std::int64_t rowE[4];
   for (int e = 0; e < 4; ++e) rowE[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * qx0 + t.edgeAt(e).stepY * qy0;
@@ -205,6 +208,7 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
         quadDepthTest(s, state, d32f, fb);
         if (s.pass || Shader::kMayDiscard || kTrace) {
           quadVaryings(t, s, q);
+          if constexpr (shaderDerivatives<Shader>()) quadDerivatives(q, derivativesFrom<Shader>());
           q.coverage = s.cover;
           s.keep = shader.fragment(q, s.out) & s.pass;
           quadWrite(s, state, t.primitiveId, fb);

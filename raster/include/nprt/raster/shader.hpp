@@ -15,6 +15,16 @@
 // lanes at once with the colour already converted to RGBA8 (as toUnorm8 does):
 //   static constexpr int kLanes = 8;
 //   void fragment8(const FragmentLanes<kVaryings, 8>& q, Rgba8 (&out)[8]) const;
+//
+// A shader that reads screen derivatives of its varyings (GLSL's dFdxFine, dFdyFine: texture LOD
+// from quad derivatives) declares `static constexpr bool kDerivatives = true`; then every lane's
+// dVdx, dVdy hold, for the 2x2 quad (qx, qy) = (x & ~1, y & ~1) the pixel (x, y) belongs to,
+//   dVdx = v(qx + 1, y) - v(qx, y),   dVdy = v(x, qy + 1) - v(x, qy)          (GL 4.6 §15.2.3)
+// with v the primitive's perspective-correct varyings, helper pixels included; only for the
+// varyings from `static constexpr int kDerivativesFrom` (if declared, else 0) on, the others'
+// being left unset (a style puts the varyings it differentiates last). The visibility-
+// buffer path interpolates the same primitive at the pixel's quad neighbours, by the same formula
+// as the quad path's helper lanes, so the two paths give the same bits.
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -32,8 +42,10 @@ template <int N, int L> struct FragmentLanes {
   alignas(32) float fragCoordY[L];
   alignas(32) float fragDepth[L];           ///< window-space depth before the depth-buffer conversion
   alignas(32) std::uint32_t primitiveId[L]; ///< gl_PrimitiveID
-  bool frontFacing[L];                      ///< gl_FrontFacing
-  std::uint8_t coverage;                    ///< lanes inside the primitive; the others are helper lanes
+  alignas(32) float dVdx[N > 0 ? N : 1][L]; ///< kDerivatives shaders only (above), [varying][lane]
+  alignas(32) float dVdy[N > 0 ? N : 1][L];
+  bool frontFacing[L];   ///< gl_FrontFacing
+  std::uint8_t coverage; ///< lanes inside the primitive; the others are helper lanes
 };
 template <int N> using FragmentQuad = FragmentLanes<N, 4>;
 
@@ -45,8 +57,23 @@ template <class S> constexpr int shaderLanes() {
     return 4;
 }
 
+/// Whether S reads dVdx, dVdy (above).
+template <class S> constexpr bool shaderDerivatives() {
+  if constexpr (requires { S::kDerivatives; })
+    return S::kDerivatives;
+  else
+    return false;
+}
+/// The first varying S differentiates (above).
+template <class S> constexpr int derivativesFrom() {
+  if constexpr (requires { S::kDerivativesFrom; })
+    return S::kDerivativesFrom;
+  else
+    return 0;
+}
+
 /// A shader may declare `static constexpr bool kNoSideEffects = true`: its fragment stage writes
-/// nothing but its outputs and reads no derivatives, so a pixel's colour is the output of the last
+/// nothing but its outputs (derivatives come from dVdx, dVdy), so a pixel's colour is the output of the last
 /// fragment written there. The rasterizer may then resolve visibility first and run the fragment
 /// stage once per visible pixel (a visibility buffer, rasterize.hpp) instead of on every fragment
 /// that passes the depth test at the time; the quad's lanes are then four independent pixels,
@@ -58,9 +85,21 @@ template <class S> constexpr bool shadesVisibleOnly() {
     return false;
 }
 
-/// Coarse derivatives within a quad (GLSL dFdx, dFdy): the same value for all four lanes.
+/// Coarse derivatives within a quad (GLSL dFdxCoarse, dFdyCoarse): the same value for all four lanes.
 inline float dFdx(const float (&v)[4]) { return v[1] - v[0]; }
 inline float dFdy(const float (&v)[4]) { return v[2] - v[0]; }
+
+/// The fine derivatives of a whole quad's varyings (above): lanes 0 (x, y), 1 (x + 1, y),
+/// 2 (x, y + 1), 3 (x + 1, y + 1).
+template <int N> void quadDerivatives(FragmentQuad<N>& q, int from = 0) {
+  for (int k = from; k < N; ++k) {
+    const float* v = q.varying[k];
+    q.dVdx[k][0] = q.dVdx[k][1] = v[1] - v[0];
+    q.dVdx[k][2] = q.dVdx[k][3] = v[3] - v[2];
+    q.dVdy[k][0] = q.dVdy[k][2] = v[2] - v[0];
+    q.dVdy[k][1] = q.dVdy[k][3] = v[3] - v[1];
+  }
+}
 
 } // namespace NPRT_ISA
 } // namespace nprt::raster

@@ -48,6 +48,11 @@ public:
   Texture(TextureTarget target, TextureFormat format, int width, int height, int depth,
           std::vector<std::uint8_t> texels);
 
+  /// Every level given: level i + 1 is max(1, w / 2) x max(1, h / 2) of level i, the same depth, down
+  /// to 1 x 1 (a complete mipmap chain, GL 4.6 §8.14.4), for images drawn per level (a tonal art
+  /// map's, whose levels are not filtered from each other). Not for 3D textures.
+  Texture(TextureTarget target, TextureFormat format, std::vector<TextureLevel> levels);
+
   /// Fills levels 1..q with 2x2 (2D, per layer) box-filtered averages, rounded to nearest. The
   /// GL backend uploads these same levels rather than calling glGenerateMipmap, so both backends
   /// sample identical data. 3D textures are not mipmapped here.
@@ -66,6 +71,13 @@ public:
   /// the first call (thread-safe): what the specialised samplers read (sample_linear3d.hpp).
   const std::vector<float>& redAsFloat() const;
 
+  /// Every level of an RGBA8 texture as one array of 32-bit texels (the bytes r, g, b, a in
+  /// memory order), level l from levelOffsets()[l]: what the 2D-array sampler gathers
+  /// (sample_linear_array.hpp). Made on the first call (thread-safe), after which the levels
+  /// must not change.
+  const std::vector<std::uint32_t>& packedTexels() const;
+  const std::vector<std::size_t>& levelOffsets() const;
+
 private:
   TextureTarget target_;
   TextureFormat format_;
@@ -75,6 +87,13 @@ private:
     std::vector<float> red;
   };
   std::shared_ptr<RedCache> red_ = std::make_shared<RedCache>(); // level 0 never changes: copies share it
+  struct PackedCache {
+    std::once_flag once;
+    std::vector<std::uint32_t> texels;
+    std::vector<std::size_t> offsets;
+  };
+  std::shared_ptr<PackedCache> packed_ = std::make_shared<PackedCache>();
+  const PackedCache& packed() const;
 };
 
 /// wrap() of GL 4.6 Table 8.20 on an integer texel coordinate.

@@ -230,23 +230,42 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
   }
 }
 
-/// One lane of pass 2: the interpolants of primitive t at pixel (px, py), as rasterize.hpp
-/// computes them for a quad lane.
-template <int N, int L>
-void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentLanes<N, L>& q, int lane) {
+/// The perspective-correct weights (w1, w2) of primitive t at pixel (px, py), as rasterize.hpp
+/// computes them for a quad lane (helper lanes included).
+template <int N> glm::vec2 pixelWeights(const SetupTriangle<N>& t, int px, int py) {
   const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
   const float dx = fx - t.x0, dy = fy - t.y0;
   const float l1 = t.b1x * dx + t.b1y * dy, l2 = t.b2x * dx + t.b2y * dy;
   const float l0 = 1.0F - l1 - l2;
+  const float p0 = l0 * t.invW[0], p1 = l1 * t.invW[1], p2 = l2 * t.invW[2];
+  const float inv = 1.0F / (p0 + p1 + p2);
+  return {p1 * inv, p2 * inv};
+}
+
+/// One lane of pass 2: the interpolants of primitive t at pixel (px, py), as rasterize.hpp
+/// computes them for a quad lane; for a shader with derivatives, also those at the pixel's quad
+/// neighbours in x and in y, and their differences (shader.hpp).
+template <bool kDerivatives, int kFrom, int N, int L>
+void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentLanes<N, L>& q, int lane) {
+  const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
   q.fragCoordX[lane] = fx;
   q.fragCoordY[lane] = fy;
   q.fragDepth[lane] = static_cast<float>(t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0));
   q.primitiveId[lane] = t.primitiveId;
   q.frontFacing[lane] = t.frontFacing;
-  const float p0 = l0 * t.invW[0], p1 = l1 * t.invW[1], p2 = l2 * t.invW[2];
-  const float inv = 1.0F / (p0 + p1 + p2);
-  const float w1 = p1 * inv, w2 = p2 * inv;
-  for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w1 * t.d1[k] + w2 * t.d2[k];
+  const glm::vec2 w = pixelWeights(t, px, py);
+  for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w[0] * t.d1[k] + w[1] * t.d2[k];
+  if constexpr (kDerivatives) {
+    const glm::vec2 wx = pixelWeights(t, px ^ 1, py), wy = pixelWeights(t, px, py ^ 1);
+    const bool left = (px & 1) == 0, top = (py & 1) == 0;
+    for (int k = kFrom; k < N; ++k) {
+      const float v = q.varying[k][lane];
+      const float vx = t.v0[k] + wx[0] * t.d1[k] + wx[1] * t.d2[k];
+      const float vy = t.v0[k] + wy[0] * t.d1[k] + wy[1] * t.d2[k];
+      q.dVdx[k][lane] = left ? vx - v : v - vx;
+      q.dVdy[k][lane] = top ? vy - v : v - vy;
+    }
+  }
 }
 
 } // namespace detail
@@ -278,12 +297,17 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
   const int width = fb.width();
   constexpr int L = shaderLanes<Shader>();
   FragmentLanes<N, L> q;
+  if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
+    for (int k = 0; k < derivativesFrom<Shader>(); ++k)
+      for (int l = 0; l < L; ++l) q.dVdx[k][l] = q.dVdy[k][l] = 0.0F;
   std::size_t at[L];
   int lanes = 0;
   auto flush = [&] {
     // Unused lanes repeat lane 0, so the shader sees only real fragments.
     for (int l = lanes; l < L; ++l) {
       for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
+      if constexpr (shaderDerivatives<Shader>())
+        for (int k = derivativesFrom<Shader>(); k < N; ++k) q.dVdx[k][l] = q.dVdx[k][0], q.dVdy[k][l] = q.dVdy[k][0];
       q.fragCoordX[l] = q.fragCoordX[0], q.fragCoordY[l] = q.fragCoordY[0], q.fragDepth[l] = q.fragDepth[0];
       q.primitiveId[l] = q.primitiveId[0], q.frontFacing[l] = q.frontFacing[0];
     }
@@ -320,7 +344,7 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
       const SetupTriangle<N>& t = *prims[k];
       if (prim) prim[i] = t.primitiveId;
       if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      detail::interpolateLane(t, px, py, q, lanes);
+      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>()>(t, px, py, q, lanes);
       at[lanes++] = i;
       if (lanes == L) flush();
     }

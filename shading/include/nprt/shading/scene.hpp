@@ -42,6 +42,18 @@ CurvatureQuantity parseCurvatureQuantity(std::string_view name);
 /// divergingColour compiled as C++, for legends.
 glm::vec3 divergingColour(float x);
 
+/// How the pencil style hatches: the report's method exactly (its 3D texture of random lines, the
+/// three coordinate sets averaged), or a tonal art map (tonal_art_map.hpp, styles.glsl's
+/// tamFragment: mipmapped, tone-continuous, the sets blended by barycentric weights and offset).
+enum class Hatching { Report, Tam };
+/// Principal directions for the strokes: as estimated, or smoothed as a line field
+/// (preprocess/direction_field.hpp); Auto is raw for the report's method, smooth for the TAM.
+enum class Directions { Auto, Raw, Smooth };
+std::string_view hatchingName(Hatching h); ///< "report", "tam"
+Hatching parseHatching(std::string_view name);
+std::string_view directionsName(Directions d); ///< "auto", "raw", "smooth"
+Directions parseDirections(std::string_view name);
+
 struct SceneOptions {
   int width = 800, height = 600;
   CameraParams camera;
@@ -58,20 +70,34 @@ struct SceneOptions {
   preprocess::LineTypeSet lines;
   preprocess::LineThresholds lineThresholds;
   float lineWidth = 2.0F;
+  /// 0: lines lineWidth pixels wide at any distance. Else the width is lineWidth times
+  /// (lineWidthScale / camera distance), at most lineWidth and at least 1 pixel (a far object is
+  /// not drowned by its outlines); the orbit camera's default distance makes 3.66 the natural value.
+  float lineWidthScale = 0.0F;
   glm::vec3 lineColour{0.0F};
-  // Pencil: texture repeats per unit length of the normalised model, and the hatch texture.
-  float hatchScale = 1.0F;
+  // Pencil: texture repeats per unit length of the normalised model (0: 1 for the report's
+  // method, as the report; 4 for the tonal art map, whose mip levels then put its strokes about
+  // 1.6 pixels wide at the default distance), and the hatch texture.
+  float hatchScale = 0.0F;
   std::string estimator = "taubin1995"; ///< principal directions for the strokes (the report: Taubin)
   /// Its normals, rings and degree: area normals by default, the report's (and Taubin's) choice;
   /// the other estimators want Max 1999 (preprocess::defaultNormalWeighting).
   preprocess::EstimatorOptions estimatorOptions{preprocess::NormalWeighting::Area};
   std::uint64_t seed = 1;
   int hatchSize = 512, hatchLayers = 6;
+  Hatching hatching = Hatching::Tam;
+  Directions directions = Directions::Auto;
+  int tamSize = 256; ///< the tonal art map's finest level (TamParams::size)
   // Curvature style: which quantity (of `estimator`), and the value at either end of the colour
   // map, in the mesh's own units; 0: the 95th percentile of |value| over the valid vertices.
   CurvatureQuantity curvature = CurvatureQuantity::Mean;
   float curvatureRange = 0.0F;
 };
+
+/// The lines' width in pixels for a camera: `width`, or with a scale D > 0, width x D / the
+/// eye's distance from the model's centre, clamped to [min(1, width), width]
+/// (SceneOptions::lineWidthScale).
+float lineWidthAt(float width, float scale, const Camera& camera);
 
 /// The silhouette, boundary and crease edges: the report's lines, and `--lines auto` for the NPR styles.
 preprocess::LineTypeSet featureEdgeLines();
@@ -102,6 +128,9 @@ struct Scene {
   std::vector<std::array<float, 6>> hatch; ///< #V (s0, t0, s1, t1, s2, t2)
   std::shared_ptr<const raster::Texture> hatchTexture;
   raster::Sampler hatchSampler;
+  // Tonal art map hatching (Style::PencilTam): the map, LINEAR_MIPMAP_LINEAR and REPEAT.
+  std::shared_ptr<const raster::Texture> tamTexture;
+  raster::Sampler tamSampler;
 
   // Curvature style: per vertex, the quantity over `curvatureRange` (-1 and 1 are the colour map's
   // ends; 0 where the estimate is invalid); the range is in the mesh's own units (1/length, or
@@ -121,6 +150,9 @@ struct Scene {
   preprocess::LineSegments lineSegments;
   raster::DrawState lineState;
   glm::vec3 lineColour{0.0F};
+  /// SceneOptions' lineWidth and lineWidthScale: updateLines sets lineState.lineWidth (and the
+  /// mesh's polygon offset) for each new eye from them (lineWidthAt).
+  float lineWidth = 2.0F, lineWidthScale = 0.0F;
 
   std::optional<Marker> marker; ///< drawn last when set
 };
@@ -132,8 +164,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg);
 
 /// The line segments for the scene's eye (silhouettes, contours and suggestive contours change
-/// with it; boundaries, creases, ridges and valleys do not): what a new view costs besides the
-/// render itself. Ray-cast line visibility
+/// with it; boundaries, creases, ridges and valleys do not), and the lines' width for it: what a
+/// new view costs besides the render itself. Ray-cast line visibility
 /// (reference/line_visibility.hpp), if wanted, is applied after this.
 void updateLines(Scene& scene);
 /// A new camera (a new view of the same scene): sets it and updates the lines.

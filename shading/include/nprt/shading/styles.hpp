@@ -9,7 +9,11 @@
 // function `<fragment>Fragment(<varyings>, Uniforms, Textures, Fragment) -> vec4`.
 // Flags: kNpr (white background, feature lines by default), kHatching (per-vertex curvature,
 // hatch coordinates per face corner and the hatch texture: the report's pencil style), kCurvature
-// (a per-vertex curvature, Attributes::curvature, and a legend beside the image).
+// (a per-vertex curvature, Attributes::curvature, and a legend beside the image), kDerivatives
+// (the fragment function also takes its varyings' screen derivatives:
+// `<fragment>Fragment(<varyings> v, <varyings> dx, <varyings> dy, Uniforms, Textures, Fragment)`),
+// kTam (the tonal art map), kVariant (another program for the style named before it, chosen by a
+// scene option, not a style of its own: `--hatching tam` is the pencil style's).
 
 #include <span>
 #include <string_view>
@@ -21,12 +25,14 @@
   X(Flat, "flat", Lit, lit, flat, 0)                                                                                   \
   X(ThreeTone, "three-tone", Lit, lit, threeTone, kNpr)                                                                \
   X(Pencil, "pencil", Pencil, pencil, pencil, kNpr | kHatching)                                                        \
+  X(PencilTam, "pencil", Tam, tam, tam, kNpr | kHatching | kDerivatives | kTam | kVariant)                             \
   X(Gooch, "gooch", Lit, lit, gooch, kNpr)                                                                             \
-  X(Curvature, "curvature", LitValue, litValue, curvature, kCurvature)
+  X(Curvature, "curvature", LitValue, litValue, curvature, kCurvature)                                                 \
+  X(Diffuse, "diffuse", Lit, lit, diffuse, 0)
 
 namespace nprt::shading {
 
-inline constexpr unsigned kNpr = 1, kHatching = 2, kCurvature = 4;
+inline constexpr unsigned kNpr = 1, kHatching = 2, kCurvature = 4, kDerivatives = 8, kTam = 16, kVariant = 32;
 
 #define NPRT_STYLE_ENUM(e, name, varyings, vertex, fragment, flags) e,
 enum class Style { NPRT_STYLES(NPRT_STYLE_ENUM) };
@@ -39,17 +45,25 @@ struct StyleInfo {
   std::string_view vertex;   ///< <vertex>Vertex in styles.glsl
   std::string_view fragment; ///< <fragment>Fragment in styles.glsl
   unsigned flags;
-  bool npr() const { return flags & kNpr; }
-  bool hatching() const { return flags & kHatching; }
-  bool curvature() const { return flags & kCurvature; }
+  constexpr bool npr() const { return flags & kNpr; }
+  constexpr bool hatching() const { return flags & kHatching; }
+  constexpr bool curvature() const { return flags & kCurvature; }
+  constexpr bool derivatives() const { return flags & kDerivatives; }
+  constexpr bool tam() const { return flags & kTam; }
+  constexpr bool variant() const { return flags & kVariant; }
   /// Reads a per-vertex curvature estimate (--estimator and its options).
-  bool estimatesCurvature() const { return flags & (kHatching | kCurvature); }
+  constexpr bool estimatesCurvature() const { return flags & (kHatching | kCurvature); }
 };
 
-/// Every style, in the table's order (the viewer's R key cycles through them in this order).
+/// Every style, in the table's order (the viewer's R key cycles through them in this order); not
+/// the variants.
 std::span<const StyleInfo> styles();
+/// Every entry of the table, variants included (tests run each program).
+std::span<const StyleInfo> stylesAndVariants();
 const StyleInfo& styleInfo(Style s);
 std::string_view styleName(Style s);
+/// The style a variant is a program of (Style::Pencil for PencilTam); a style itself otherwise.
+Style baseStyle(Style s);
 /// Throws nprt::Error naming the styles on an unknown name.
 Style parseStyle(std::string_view name);
 /// "normals | depth | ...", for help texts and messages.

@@ -1,0 +1,214 @@
+#include "nprt/shading/tonal_art_map.hpp"
+
+#include "nprt/core/error.hpp"
+#include "nprt/core/random.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <string>
+#include <tuple>
+
+namespace nprt::shading {
+
+namespace {
+
+/// The paper's grain at the finest level: two octaves of smooth value noise on toroidal lattices
+/// (64 and 128 cells a tile), in [0, 1]; coarser levels take its box averages, so the grain's
+/// mean is the same at every level.
+std::vector<float> paperGrain(int size, std::uint64_t seed) {
+  std::vector<float> g(static_cast<std::size_t>(size) * size, 0.0F);
+  SplitMix64 random{seed ^ 0x5eed9a9e5ULL};
+  float total = 0.0F;
+  for (const auto& [cells, amplitude] : {std::pair{64, 1.0F}, std::pair{128, 0.5F}}) {
+    const int n = std::min(cells, size);
+    std::vector<float> lattice(static_cast<std::size_t>(n) * n);
+    for (float& v : lattice) v = static_cast<float>(random.uniform());
+    auto at = [&](int i, int j) { return lattice[static_cast<std::size_t>((j % n) * n + (i % n))]; };
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const float u = (static_cast<float>(x) + 0.5F) * n / size, v = (static_cast<float>(y) + 0.5F) * n / size;
+        const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
+        float a = u - i, b = v - j;
+        a = a * a * (3 - 2 * a), b = b * b * (3 - 2 * b);
+        const float top = at(i, j) + a * (at(i + 1, j) - at(i, j));
+        const float bottom = at(i, j + 1) + a * (at(i + 1, j + 1) - at(i, j + 1));
+        g[static_cast<std::size_t>(y) * size + x] += amplitude * (top + b * (bottom - top));
+      }
+    total += amplitude;
+  }
+  for (float& v : g) v /= total;
+  return g;
+}
+
+std::vector<float> halve(const std::vector<float>& src, int size) {
+  const int h = size / 2;
+  std::vector<float> dst(static_cast<std::size_t>(h) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < h; ++x) {
+      const auto at = [&](int i, int j) { return src[static_cast<std::size_t>(j) * size + i]; };
+      dst[static_cast<std::size_t>(y) * h + x] =
+          0.25F * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1));
+    }
+  return dst;
+}
+
+/// Calls f(texel index, ink) for every texel a stroke touches at a level of `res` texels a side:
+/// ink = coverage x pressure, before the grain. The stroke runs along a (s, or t for alongT) and
+/// is `width` texels across at its middle; both taper over the last 18% of its length at either
+/// end. Coordinates wrap (the tile is toroidal).
+template <class F> void forEachTexel(const TamStroke& s, int res, float width, F&& f) {
+  const int mask = res - 1;
+  const float r = static_cast<float>(res);
+  const float ca = s.alongT ? s.cy : s.cx, cb = s.alongT ? s.cx : s.cy;
+  const float slope = std::tan(s.angle);
+  const int a0 = static_cast<int>(std::floor((ca - 0.5F * s.length) * r));
+  const int a1 = static_cast<int>(std::ceil((ca + 0.5F * s.length) * r));
+  for (int a = a0; a <= a1; ++a) {
+    const float d = (static_cast<float>(a) + 0.5F) / r - ca;
+    const float u = d / s.length;
+    if (std::abs(u) >= 0.5F) continue;
+    float t = std::clamp((0.5F - std::abs(u)) / 0.18F, 0.0F, 1.0F);
+    t = t * t * (3 - 2 * t);
+    const float centre = (cb + slope * d + s.bend * (1 - 4 * u * u)) * r - 0.5F; // in texel centres
+    const float half = 0.5F * width * (0.45F + 0.55F * t);
+    const float pressure = s.pressure * (0.4F + 0.6F * t);
+    const int b0 = static_cast<int>(std::floor(centre - half - 1)), b1 = static_cast<int>(std::ceil(centre + half + 1));
+    for (int b = b0; b <= b1; ++b) {
+      const float cover = std::clamp(half + 0.5F - std::abs(static_cast<float>(b) - centre), 0.0F, 1.0F);
+      if (cover <= 0) continue;
+      const int i = s.alongT ? (b & mask) : (a & mask), j = s.alongT ? (a & mask) : (b & mask);
+      f(static_cast<std::size_t>(j) * res + i, cover * pressure);
+    }
+  }
+}
+
+/// Graphite is caught by the paper's peaks (Sousa and Buchanan 1999): ink x (0.7 + 0.3 grain).
+float deposit(float ink, float grain) { return ink * (0.7F + 0.3F * grain); }
+
+} // namespace
+
+float TonalArtMap::mean(int tone, int level) const {
+  const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
+  return static_cast<float>(std::accumulate(im.begin(), im.end(), 0.0) / static_cast<double>(im.size()));
+}
+
+TonalArtMap makeTonalArtMap(const TamParams& p) {
+  if (p.size < 16 || p.size > 2048 || (p.size & (p.size - 1)) != 0)
+    throw UsageError("expected a tonal art map size that is a power of two in 16 .. 2048, found " +
+                     std::to_string(p.size));
+  if (p.drawnLevels < 1) throw UsageError("expected at least one drawn level, found " + std::to_string(p.drawnLevels));
+  if (!(p.darkest >= 0.0F && p.darkest < 1.0F) || !(p.strokeWidth >= 0.5F && p.strokeWidth <= 8.0F) || p.candidates < 1)
+    throw UsageError("expected darkest in [0, 1), stroke width in [0.5, 8] texels and at least one candidate");
+  TonalArtMap m;
+  m.params = p;
+  while (m.params.drawnLevels > 1 && (p.size >> (m.params.drawnLevels - 1)) < 8) --m.params.drawnLevels;
+  const int levels = m.params.drawnLevels;
+  std::vector<std::vector<float>> grain{paperGrain(p.size, p.seed)};
+  for (int l = 1; l < levels; ++l) grain.push_back(halve(grain.back(), m.levelSize(l - 1)));
+  std::vector<std::vector<float>> current;
+  for (int l = 0; l < levels; ++l) current.emplace_back(grain[static_cast<std::size_t>(l)].size(), 1.0F);
+  m.images.push_back(current); // tone 0: the paper
+  std::vector<double> sum;
+  for (int l = 0; l < levels; ++l) sum.push_back(static_cast<double>(current[static_cast<std::size_t>(l)].size()));
+
+  SplitMix64 random{p.seed};
+  auto candidate = [&](int tone, int level) {
+    TamStroke s;
+    s.cx = static_cast<float>(random.uniform()), s.cy = static_cast<float>(random.uniform());
+    s.length = static_cast<float>(random.uniform(0.30, 0.55));
+    s.angle = static_cast<float>(random.uniform(-0.04, 0.04));
+    s.bend = static_cast<float>(random.uniform(-0.008, 0.008));
+    s.pressure = static_cast<float>(random.uniform(0.85, 1.0));
+    s.alongT = tone > kTamTones / 2;
+    s.tone = tone, s.level = level;
+    return s;
+  };
+  // A stroke's darkening and its ink on levels `level` .. 0 (it enters every finer level).
+  auto effect = [&](const TamStroke& s, int level, double& darkening, double& ink, double& ownDarkening) {
+    darkening = ink = ownDarkening = 0;
+    for (int l = level; l >= 0; --l) {
+      const auto& im = current[static_cast<std::size_t>(l)];
+      const auto& gr = grain[static_cast<std::size_t>(l)];
+      double d = 0, k = 0;
+      forEachTexel(s, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c) {
+        const float a = deposit(c, gr[i]);
+        d += im[i] * a, k += a;
+      });
+      const double area = static_cast<double>(im.size());
+      darkening += d / area, ink += k / area;
+      if (l == level) ownDarkening = d;
+    }
+  };
+  for (int tone = 1; tone <= kTamTones; ++tone) {
+    const double target = m.target(tone);
+    for (int level = levels - 1; level >= 0; --level) {
+      const double area = static_cast<double>(current[static_cast<std::size_t>(level)].size());
+      for (int guard = 0; guard < 1000000 && sum[static_cast<std::size_t>(level)] / area > target; ++guard) {
+        TamStroke best{};
+        double bestGoodness = -1, bestOwn = 0;
+        for (int c = 0; c < p.candidates; ++c) {
+          const TamStroke s = candidate(tone, level);
+          double darkening, ink, own;
+          effect(s, level, darkening, ink, own);
+          const double goodness = ink > 0 ? darkening / ink : 0;
+          if (goodness > bestGoodness) best = s, bestGoodness = goodness, bestOwn = own;
+        }
+        const double before = sum[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
+        if (target - after > before - target) break; // stopping here is nearer the target
+        for (int l = level; l >= 0; --l) {
+          auto& im = current[static_cast<std::size_t>(l)];
+          const auto& gr = grain[static_cast<std::size_t>(l)];
+          double& s = sum[static_cast<std::size_t>(l)];
+          forEachTexel(best, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c) {
+            const float next = im[i] * (1 - deposit(c, gr[i]));
+            s += static_cast<double>(next) - im[i];
+            im[i] = next;
+          });
+        }
+        m.strokes.push_back(best);
+      }
+    }
+    m.images.push_back(current);
+  }
+  return m;
+}
+
+raster::Texture TonalArtMap::texture() const {
+  const int levels = params.drawnLevels;
+  auto texel = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0F, 1.0F) * 255.0F)); };
+  std::vector<raster::TextureLevel> chain;
+  for (int l = 0; l < levels; ++l) {
+    const int n = levelSize(l);
+    raster::TextureLevel level{n, n, 2, std::vector<std::uint8_t>(static_cast<std::size_t>(n) * n * 2 * 4)};
+    for (int layer = 0; layer < 2; ++layer)
+      for (int c = 0; c < 4; ++c) {
+        const auto& im = images[static_cast<std::size_t>(3 * layer + c)][static_cast<std::size_t>(l)];
+        for (std::size_t i = 0; i < im.size(); ++i)
+          level.texels[(static_cast<std::size_t>(layer) * im.size() + i) * 4 + static_cast<std::size_t>(c)] =
+              texel(im[i]);
+      }
+    chain.push_back(std::move(level));
+  }
+  // The coarser levels: box filters of the coarsest drawn one (Texture::generateMipmaps).
+  raster::Texture coarse(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, chain.back().width,
+                         chain.back().height, 2, chain.back().texels);
+  coarse.generateMipmaps();
+  for (int l = 1; l < coarse.levelCount(); ++l) chain.push_back(coarse.level(l));
+  return raster::Texture(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, std::move(chain));
+}
+
+std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
+  using Key = std::tuple<int, int, float, float, int, std::uint64_t>;
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const raster::Texture>> cache;
+  const Key key{p.size, p.drawnLevels, p.darkest, p.strokeWidth, p.candidates, p.seed};
+  const std::lock_guard lock(mutex);
+  auto& t = cache[key];
+  if (!t) t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
+  return t;
+}
+
+} // namespace nprt::shading
