@@ -112,7 +112,7 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->capture_default_str();
   cmd->add_option("--hatch-scale", s.hatchScale,
                   "pencil: texture repeats per unit length of the normalised model (0: 1 for report, as the report; "
-                  "4 for tam)")
+                  "3 for tam)")
       ->check(CLI::Range(0.0F, 1e3F))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture (report) or tonal art map and offsets (tam)")

@@ -86,4 +86,10 @@ if(NPRT_PYTHON)
     set_tests_properties("python: ${suite}.py" PROPERTIES LABELS python
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NPRT=$<TARGET_FILE:nprt>")
   endforeach()
+  # The hatching metrics (bench/hatch_metrics.py) run, on one mesh, without the timing (a smoke test).
+  add_test(NAME "bench/hatch_metrics.py runs (camel, no timing)"
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/hatch_metrics.py --meshes camel --no-speed
+                   --out ${CMAKE_BINARY_DIR}/hatch-metrics-smoke)
+  set_tests_properties("bench/hatch_metrics.py runs (camel, no timing)" PROPERTIES LABELS "python;bench"
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()

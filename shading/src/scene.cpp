@@ -154,7 +154,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     {
       preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-      const float scale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 4.0F : 1.0F;
+      const float scale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
       const bool smooth = o.directions == Directions::Smooth || (o.directions == Directions::Auto && tam);
       if (smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
       fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)

@@ -118,7 +118,7 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
   auto candidate = [&](int tone, int level) {
     TamStroke s;
     s.cx = static_cast<float>(random.uniform()), s.cy = static_cast<float>(random.uniform());
-    s.length = static_cast<float>(random.uniform(0.30, 0.55));
+    s.length = static_cast<float>(random.uniform(0.5, 0.9));
     s.angle = static_cast<float>(random.uniform(-0.04, 0.04));
     s.bend = static_cast<float>(random.uniform(-0.008, 0.008));
     s.pressure = static_cast<float>(random.uniform(0.85, 1.0));

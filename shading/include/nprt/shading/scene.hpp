@@ -76,8 +76,9 @@ struct SceneOptions {
   float lineWidthScale = 0.0F;
   glm::vec3 lineColour{0.0F};
   // Pencil: texture repeats per unit length of the normalised model (0: 1 for the report's
-  // method, as the report; 4 for the tonal art map, whose mip levels then put its strokes about
-  // 1.6 pixels wide at the default distance), and the hatch texture.
+  // method, as the report; 3 for the tonal art map: level 0 at about one texel a pixel in the
+  // close view, level 1-2 at the default distance, where its strokes are then ~2.4 pixels wide),
+  // and the hatch texture.
   float hatchScale = 0.0F;
   std::string estimator = "taubin1995"; ///< principal directions for the strokes (the report: Taubin)
   /// Its normals, rings and degree: area normals by default, the report's (and Taubin's) choice;

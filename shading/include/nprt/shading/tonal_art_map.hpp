@@ -31,10 +31,10 @@ namespace nprt::shading {
 
 struct TamParams {
   int size = 256;           ///< texels per side of the finest level (a power of two, 16 .. 2048)
-  int drawnLevels = 5;      ///< levels drawn with strokes: size, size / 2, ... (at least 8 texels)
+  int drawnLevels = 5;      ///< levels drawn with strokes: size, size / 2, ... (fewer if under 8 texels)
   float darkest = 0.15F;    ///< the darkest tone's target mean intensity
-  float strokeWidth = 1.6F; ///< texels, at every drawn level
-  int candidates = 12;      ///< random strokes tried for each one added
+  float strokeWidth = 2.4F; ///< texels, at every drawn level
+  int candidates = 48;      ///< random strokes tried for each one added
   std::uint64_t seed = 1;
 };
 
