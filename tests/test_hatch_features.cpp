@@ -1,7 +1,5 @@
 // Hatch coordinates (the report's eq. 1-4) on a flat patch with a known T1, and feature edges.
 
-#include "nprt/preprocess/curvature.hpp"
-#include "nprt/preprocess/direction_field.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
 #include "nprt/preprocess/hatch_coordinates.hpp"
 #include "nprt/preprocess/mesh_info.hpp"
@@ -115,7 +113,8 @@ TEST_CASE("Seamless hatch coordinates: every vertex's set agrees where the frame
     // it by 1 - cos(2 pi / 64) ~ 0.5%: mismatches of a few 1e-4 tiles, far below a texel (1/256).
     const glm::vec2 m = setMismatch(h);
     CHECK(m.y < 1e-3F);
-    CHECK(m.x <
-          0.1F); // along the strokes: 2 pi x 1 tile around meets itself 0.28 off, spread evenly over 64 edges (0.098)
+    // Along the strokes the 2 pi tiles around cannot close (least squares over the reals, not
+    // modulo a tile): they spread evenly over the 64 edges around, 2 pi / 64 = 0.098 each.
+    CHECK(m.x < 0.1F);
   }
 }

@@ -41,9 +41,8 @@ std::string MemoryEstimate::describe() const {
 MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOptions& o, std::uint64_t meshBytes,
                                     bool embreeLines, int framebuffers) {
   const bool hatching = styleInfo(o.style).hatching();
-  // The program drawn: the pencil style's tonal art map is a variant of the table (styles.hpp).
-  const bool tam = o.style == Style::PencilTam || (o.style == Style::Pencil && o.hatching == Hatching::Tam);
-  const Style program = tam ? Style::PencilTam : o.style;
+  const Style program = programStyle(o); // the pencil style's tonal art map is a variant of the table
+  const bool tam = program == Style::PencilTam;
   const bool lines = o.lines.any();
   const U vec3 = sizeof(glm::vec3), tri = 3 * sizeof(std::uint32_t), corners = 3 * f * (2 * vec3);
   const U hatch = 3 * f * sizeof(std::array<float, 6>), faceHatch = f * sizeof(preprocess::FaceHatch);

@@ -43,6 +43,11 @@ Hatching parseHatching(std::string_view name) { return parseName<Hatching>(kHatc
 std::string_view directionsName(Directions d) { return kDirections[static_cast<std::size_t>(d)]; }
 Directions parseDirections(std::string_view name) { return parseName<Directions>(kDirections, name, "--directions"); }
 
+Style programStyle(const SceneOptions& o) {
+  const bool tam = o.style == Style::PencilTam || (o.style == Style::Pencil && o.hatching == Hatching::Tam);
+  return tam ? Style::PencilTam : o.style;
+}
+
 float lineWidthAt(float width, float scale, const Camera& camera) {
   if (!(scale > 0.0F)) return width;
   const float distance = glm::length(camera.eye);
@@ -123,9 +128,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
   s.camera = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
-  // The TAM program: the pencil style with --hatching tam, or asked for by its table entry.
-  const bool tam = o.style == Style::PencilTam || (o.style == Style::Pencil && o.hatching == Hatching::Tam);
-  s.style = tam ? Style::PencilTam : o.style;
+  s.style = programStyle(o);
+  const bool tam = s.style == Style::PencilTam;
   s.state.cull = o.cull;
   // White paper for the NPR styles and behind the curvature style's colours and legend; the debug
   // styles' clear is transparent black.

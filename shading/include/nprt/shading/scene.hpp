@@ -95,6 +95,10 @@ struct SceneOptions {
   float curvatureRange = 0.0F;
 };
 
+/// The program of the table (styles.hpp) the options draw: Style::PencilTam for the pencil style
+/// with Hatching::Tam (or asked for by that entry), else the style itself.
+Style programStyle(const SceneOptions& options);
+
 /// The lines' width in pixels for a camera: `width`, or with a scale D > 0, width x D / the
 /// eye's distance from the model's centre, clamped to [min(1, width), width]
 /// (SceneOptions::lineWidthScale).
