@@ -298,3 +298,103 @@ TEST_CASE("Pixel trace: every primitive over the pixel is listed, a depth-failed
   CHECK(trace.fragments[1].depth == raster::depthToD24(0.75F));
   CHECK(trace.fragments[1].stored == raster::depthToD24(0.25F));
 }
+
+namespace {
+/// A mesh split per face corner, as the hatching styles draw it: vertex i is corner i, its position
+/// that of mesh vertex cornerOf[i], its varyings its own. A visibility-buffer shader (its planes
+/// deferred), with the vertex stage split for shared positions (raster/shader.hpp).
+struct CornerShader {
+  static constexpr int kVaryings = 3;
+  static constexpr bool kMayDiscard = false;
+  static constexpr bool kNoSideEffects = true;
+  const std::vector<glm::vec4>* positions; ///< the mesh's, in clip space
+  const std::vector<std::uint32_t>* cornerOf;
+  const std::vector<std::array<float, 3>>* cornerVaryings;
+  void vertex(std::uint32_t i, glm::vec4& pos, float* out) const {
+    pos = position((*cornerOf)[i]);
+    varyings3(i, out);
+  }
+  glm::vec4 position(std::uint32_t p) const { return (*positions)[p]; }
+  void varyings(std::uint32_t i, float* out) const { varyings3(i, out); }
+  void varyings3(std::uint32_t i, float* out) const {
+    for (int k = 0; k < 3; ++k) out[k] = (*cornerVaryings)[i][k];
+  }
+  std::uint8_t fragment(const raster::FragmentQuad<3>& q, glm::vec4 (&c)[4]) const {
+    for (int l = 0; l < 4; ++l) c[l] = glm::vec4(q.varying[0][l], q.varying[1][l], q.varying[2][l], 1.0F);
+    return 0xF;
+  }
+};
+/// The same shader without the split: every corner through the vertex stage, planes made at setup.
+struct CornerShaderWhole : CornerShader {
+  static constexpr bool kNoSideEffects = false;
+};
+} // namespace
+
+TEST_CASE("Deferred planes: shared positions and indexed draws give the image of plain arrays, clipped triangles too",
+          "[raster][interpolation]") {
+  // A mesh of 1,500 positions in clip space, some behind the eye (w < 0), some before the near plane
+  // or outside the guard band, and 6,000 random triangles over them: many are clipped, whose planes
+  // are made at setup, the others' only where they own a pixel.
+  const int w = 160, h = 120;
+  Rng rng{99};
+  std::vector<glm::vec4> positions;
+  for (int i = 0; i < 1500; ++i) {
+    const double cw = rng.uniform() < 0.1 ? rng.uniform(-0.5, 0.05) : rng.uniform(0.2, 2.0);
+    const double spread = rng.uniform() < 0.05 ? 20000.0 : 1.3;
+    positions.emplace_back(static_cast<float>(rng.uniform(-spread, spread) * cw),
+                           static_cast<float>(rng.uniform(-spread, spread) * cw),
+                           static_cast<float>(rng.uniform(-1.2, 1.0) * cw), static_cast<float>(cw));
+  }
+  std::vector<std::uint32_t> cornerOf, sequential;
+  std::vector<std::array<float, 3>> varyings;
+  std::size_t crossing = 0; // triangles with vertices on both sides of the near plane
+  for (int t = 0; t < 6000; ++t) {
+    int behind = 0;
+    for (int k = 0; k < 3; ++k) {
+      const auto p = static_cast<std::uint32_t>(rng.uniform(0, 1499.999));
+      cornerOf.push_back(p);
+      behind += positions[p].z < -positions[p].w;
+      varyings.push_back(
+          {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())});
+      sequential.push_back(static_cast<std::uint32_t>(sequential.size()));
+    }
+    crossing += behind == 1 || behind == 2;
+  }
+  REQUIRE(crossing > 500);
+
+  const CornerShader split{&positions, &cornerOf, &varyings};
+  const CornerShaderWhole whole{split};
+  const auto corners = static_cast<std::uint32_t>(cornerOf.size());
+  auto render = [&](auto&& draw) {
+    raster::Framebuffer fb(w, h, raster::DepthFormat::D24, true);
+    draw(fb);
+    return std::tuple{fb.colours(), fb.depthStorage(), fb.primitiveIdStorage()};
+  };
+  const raster::DrawState state;
+  // The reference: fragment by fragment (no visibility buffer), planes made at setup.
+  const auto reference =
+      render([&](raster::Framebuffer& fb) { raster::drawTriangleArrays(fb, state, whole, corners); });
+  std::size_t drawn = 0;
+  for (auto id : std::get<2>(reference)) drawn += id != raster::kNoPrimitive;
+  REQUIRE(drawn > static_cast<std::size_t>(w * h) / 2);
+  CHECK(render([&](raster::Framebuffer& fb) { raster::drawTriangleArrays(fb, state, split, corners); }) == reference);
+  CHECK(render([&](raster::Framebuffer& fb) {
+          raster::drawTriangleArraysSharedPositions(fb, state, split, cornerOf,
+                                                    static_cast<std::uint32_t>(positions.size()));
+        }) == reference);
+  CHECK(render([&](raster::Framebuffer& fb) { raster::drawTriangles(fb, state, split, corners, sequential); }) ==
+        reference);
+  // Culling and two threads against one change nothing either.
+  for (const raster::CullMode cull : {raster::CullMode::Back, raster::CullMode::Front}) {
+    raster::DrawState culled;
+    culled.cull = cull;
+    const auto ref = render([&](raster::Framebuffer& fb) { raster::drawTriangleArrays(fb, culled, whole, corners); });
+    for (int threads : {1, 2})
+      parallel::withThreads(threads, [&] {
+        CHECK(render([&](raster::Framebuffer& fb) {
+                raster::drawTriangleArraysSharedPositions(fb, culled, split, cornerOf,
+                                                          static_cast<std::uint32_t>(positions.size()));
+              }) == ref);
+      });
+  }
+}

@@ -94,9 +94,11 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   // The render: the scene (a hatching style's per-corner vertices replace the shared ones), the
   // draw's own buffers, the framebuffers, the PNG encoded in memory before it is written, Embree.
   MemoryEstimate render;
-  render.parts = {{"scene", hatching ? corners + hatch + f * tri : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
-                  {"lines", lineBytes},
-                  {"draw", detail::drawBytes(program, hatching ? 3 * f : v, f, hatching)}};
+  // (with the mesh's positions and each corner's vertex beside the corners' own).
+  render.parts = {
+      {"scene", hatching ? corners + hatch + 2 * f * tri + v * vec3 : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
+      {"lines", lineBytes},
+      {"draw", detail::drawBytes(program, v, f, hatching)}};
   // The hatch texture; or the tonal art map (4/3 of 2 layers of RGBA a level, again as the
   // sampler's packed copy) and, while it is drawn, its 7 tones' float images and the grain.
   const U tamTexels = U(o.tamSize) * U(o.tamSize);

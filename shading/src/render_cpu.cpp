@@ -28,8 +28,10 @@ std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triang
 #define NPRT_STYLE_BYTES(e, name, varyings, vertex, fragment, flags)                                                   \
   case Style::e: {                                                                                                     \
     constexpr int n = static_cast<int>(sizeof(glsl::varyings) / sizeof(float));                                        \
-    const U perVertex = sizeof(raster::ClipVertex<n>) + sizeof(raster::ProjectedVertex) + sizeof(std::uint32_t);       \
-    return (arrays ? 0 : vertexCount * perVertex) + batch * (sizeof(raster::SetupTriangle<n>) + 2 * sizeof(U));        \
+    /* per corner vertices (arrays): the positions alone go through the vertex stage */                                \
+    const U perVertex = (arrays ? sizeof(glm::vec4) : sizeof(raster::ClipVertex<n>)) +                                 \
+                        sizeof(raster::ProjectedVertex) + sizeof(std::uint32_t);                                       \
+    return vertexCount * perVertex + batch * (sizeof(raster::SetupTriangle<n>) + 2 * sizeof(U));                       \
   }
     NPRT_STYLES(NPRT_STYLE_BYTES)
 #undef NPRT_STYLE_BYTES

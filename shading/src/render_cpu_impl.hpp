@@ -36,6 +36,17 @@ struct StyleInputs {
     return s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F;
   }
 
+  /// What attributes(i) reads, on its way into the cache.
+  void prefetch(std::uint32_t i) const {
+    __builtin_prefetch(&scene->positions[i]);
+    __builtin_prefetch(&scene->normals[i]);
+    if (!scene->curvature.empty()) __builtin_prefetch(&scene->curvature[i]);
+    if (!scene->hatch.empty()) {
+      __builtin_prefetch(&scene->hatch[i]);
+      __builtin_prefetch(reinterpret_cast<const char*>(&scene->hatch[i]) + sizeof(scene->hatch[i]) - 1);
+    }
+  }
+
   glsl::Attributes attributes(std::uint32_t i) const {
     glsl::Attributes a{scene->positions[i], scene->normals[i], {}, {}, {}, 0.0F, {}};
     if (!scene->curvature.empty()) a.curvature = scene->curvature[i];
@@ -78,6 +89,16 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment>
     const V v = Vertex(a, in.uniforms);
     std::memcpy(varyings, &v, sizeof v);
   }
+  // The vertex stage split (raster/shader.hpp), for per-corner vertices: gl_Position of the mesh's
+  // vertex p (the same product as vertex()'s, of the same floats), and corner i's varyings.
+  [[gnu::flatten]] glm::vec4 position(std::uint32_t p) const {
+    return in.mvp * glm::vec4(in.scene->meshPositions[p], 1.0F);
+  }
+  [[gnu::flatten]] void varyings(std::uint32_t i, float* varyings) const {
+    const V v = Vertex(in.attributes(i), in.uniforms);
+    std::memcpy(varyings, &v, sizeof v);
+  }
+  void prefetchVaryings(std::uint32_t i) const { in.prefetch(i); }
   std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
     auto lane = [](const float(&a)[kVaryings][4], int l) {
       float flat[kVaryings];
@@ -184,7 +205,11 @@ template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, c
   const Shader shader(typename Shader::Scalar{StyleInputs(s)});
   // A hatching style's vertices are per face corner, its indices 0 .. 3F - 1 (scene.hpp): a
   // glDrawArrays, whose vertices are shaded where they are used and never stored for the draw.
-  if (styleInfo(s.style).hatching())
+  // Each corner's position is its mesh vertex's: transformed once per mesh vertex.
+  if (styleInfo(s.style).hatching() && !s.cornerVertex.empty())
+    raster::drawTriangleArraysSharedPositions(fb, state, shader, s.cornerVertex,
+                                              static_cast<std::uint32_t>(s.meshPositions.size()));
+  else if (styleInfo(s.style).hatching())
     raster::drawTriangleArrays(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()));
   else
     raster::drawTriangles(fb, state, shader, static_cast<std::uint32_t>(s.positions.size()), s.indices);

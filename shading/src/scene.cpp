@@ -176,8 +176,11 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
         pos[3 * f + k] = s.positions[mesh.triangles[f][k]];
         nrm[3 * f + k] = s.normals[mesh.triangles[f][k]];
       }
+    s.meshPositions = std::move(s.positions);
     s.positions = std::move(pos);
     s.normals = std::move(nrm);
+    s.cornerVertex = std::move(s.indices);
+    s.indices.resize(s.cornerVertex.size());
     for (std::size_t i = 0; i < s.indices.size(); ++i) s.indices[i] = static_cast<std::uint32_t>(i);
     if (tam) {
       TamParams tp;

@@ -26,6 +26,7 @@
 
 #include <emmintrin.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <span>
@@ -39,6 +40,7 @@ inline namespace NPRT_ISA {
 /// this machine: 30% of a frame in the kernel's page-fault path before this).
 template <int N> struct DrawBuffers {
   std::vector<ClipVertex<N>> verts;
+  std::vector<glm::vec4> clip; ///< a draw with shared positions: each position's gl_Position
   std::vector<ProjectedVertex> projected;
   std::vector<std::uint32_t> outcodes;
   struct Chunk {
@@ -115,6 +117,7 @@ inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, b
 /// What the stages of one draw call share: its arguments and what follows from them.
 template <class Shader> struct DrawCall {
   static constexpr int N = Shader::kVaryings;
+  static constexpr bool kSplit = splitsVertexStage<Shader>();
   using Vertex = ClipVertex<N>;
   Framebuffer& fb;
   const DrawState& state;
@@ -123,6 +126,15 @@ template <class Shader> struct DrawCall {
   std::uint32_t vertexCount;
   std::span<const std::uint32_t> indices;
   bool arrays;
+  /// Arrays with shared positions: vertex i's gl_Position is shader.position(positionIndex[i]).
+  std::span<const std::uint32_t> positionIndex;
+  std::uint32_t positionCount;
+  bool shared = kSplit && arrays && !positionIndex.empty();
+  /// Triangles whose planes are made only where they are visible (setup.hpp, visibility.hpp):
+  /// for the visibility buffer, where the varyings of any vertex can be had again at any time
+  /// (kept by the vertex stage, or recomputed from the vertex id).
+  bool deferred = shadesVisibleOnly<Shader>() && N > 0 && !state.blend && topology == Topology::Triangles &&
+                  !state.trace && (!arrays || shared);
   Viewport vp{0, 0, fb.width(), fb.height()};
   ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
   bool d32f = fb.depthFormat() == DepthFormat::D32F;
@@ -131,6 +143,33 @@ template <class Shader> struct DrawCall {
   std::size_t tileCount = static_cast<std::size_t>(tilesX) * tilesY;
   std::size_t primCount = (arrays ? vertexCount : indices.size()) / perPrim;
   std::size_t chunkCount = (primCount + kChunkPrimitives - 1) / kChunkPrimitives;
+
+  /// Stage 1 of a draw with shared positions, for positions [first, last): the same, positions only.
+  void shadePositions(std::uint32_t first, std::uint32_t last, DrawBuffers<N>& buf) const {
+    if constexpr (kSplit)
+      for (std::uint32_t i = first; i != last; ++i) {
+        buf.clip[i] = shader.position(i);
+        buf.outcodes[i] = planes.outcode(buf.clip[i]);
+        if (!buf.outcodes[i]) buf.projected[i] = project(buf.clip[i], vp);
+      }
+  }
+
+  /// The varyings of the draw's vertices, for deferred primitives' planes (visibility.hpp): kept by
+  /// the vertex stage, or with shared positions made again (the same pure function of the id).
+  struct VertexSource {
+    const DrawCall& call;
+    const DrawBuffers<N>& buf;
+    void get(std::uint32_t id, float* out) const {
+      if constexpr (kSplit)
+        if (call.shared) return call.shader.varyings(id, out);
+      std::copy_n(buf.verts[id].varying.data(), N, out);
+    }
+    void prefetch(std::uint32_t id) const {
+      if constexpr (requires { call.shader.prefetchVaryings(id); })
+        if (call.shared) return call.shader.prefetchVaryings(id);
+      if (!call.shared) __builtin_prefetch(&buf.verts[id]);
+    }
+  };
 
   /// Stage 1 for vertices [first, last): shaded, outcodes, and those inside every clip plane
   /// projected, once.
@@ -158,7 +197,7 @@ template <class Shader> struct DrawCall {
     const ProjectedVertex* cp = buf.projected.data();
     const std::uint32_t* co = buf.outcodes.data();
     std::uint32_t base = 0;
-    if (arrays) {
+    if (arrays && !shared) {
       ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
       base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
       const auto last = static_cast<std::uint32_t>(end * perPrim);
@@ -179,25 +218,29 @@ template <class Shader> struct DrawCall {
           for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
             bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
     };
+    const bool gathered = !arrays || shared; // positions fetched through indices
+    const std::span<const std::uint32_t> gather = shared ? positionIndex : indices;
+    const std::uint32_t gatherCount = shared ? positionCount : vertexCount;
     for (std::size_t t = ch * kChunkPrimitives; t < end; ++t) {
       std::uint32_t sequential[3];
       const std::uint32_t* idx = sequential;
-      if (arrays) {
+      if (!gathered) {
         for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
       } else {
-        idx = &indices[perPrim * t];
+        idx = &gather[perPrim * t];
         if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
           for (std::size_t k = 0; k < perPrim; ++k)
-            if (const std::uint32_t i = idx[8 * perPrim + k]; i < vertexCount) {
-              __builtin_prefetch(&cv[i]);
+            if (const std::uint32_t i = idx[8 * perPrim + k]; i < gatherCount) {
+              __builtin_prefetch(shared ? static_cast<const void*>(&buf.clip[i]) : &cv[i]);
               __builtin_prefetch(&cp[i]);
             }
       }
-      // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws).
+      // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws), or for
+      // shared positions the positions.
       bool valid = true;
       std::uint32_t all = ~0u, any = 0;
       for (std::size_t k = 0; k < perPrim; ++k) {
-        valid = valid && (arrays || idx[k] < vertexCount);
+        valid = valid && (!gathered || idx[k] < gatherCount);
         if (!valid) break;
         all &= co[idx[k]];
         any |= co[idx[k]];
@@ -208,6 +251,29 @@ template <class Shader> struct DrawCall {
         Vertex a = cv[idx[0]], b = cv[idx[1]];
         if (any && !clipLine(a, b, any, planes)) continue;
         emit(setupLine(a, b, vp, state, d32f, primId, next()));
+      } else if (!any && deferred) {
+        SetupTriangle<N>& s = next();
+        const bool accepted = setupTriangleCoverage(cp[idx[0]], cp[idx[1]], cp[idx[2]], vp, state, d32f, primId, s);
+        if (accepted) {
+          s.deferred = true;
+          for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = shared ? static_cast<std::uint32_t>(3 * t + k) : idx[k];
+        }
+        emit(accepted);
+      } else if (shared) { // the vertex stage made positions only: the vertices whole, here
+        if constexpr (kSplit) {
+          Vertex v[3];
+          for (std::size_t k = 0; k < 3; ++k) {
+            v[k].position = buf.clip[idx[k]];
+            shader.varyings(static_cast<std::uint32_t>(3 * t + k), v[k].varying.data());
+          }
+          if (!any) {
+            emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], v[0], v[1], v[2], vp, state, d32f, primId, next()));
+          } else {
+            const ClipPolygon<N> poly = clipTriangle(v[0], v[1], v[2], any, planes);
+            for (int k = 1; k + 1 < poly.count; ++k)
+              emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+          }
+        }
       } else if (!any) {
         emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], cv[idx[0]], cv[idx[1]], cv[idx[2]], vp, state, d32f,
                            primId, next()));
@@ -242,7 +308,7 @@ template <class Shader> struct DrawCall {
       if (!state.blend && topology == Topology::Triangles) {
         TileCounts counts;
         counts.timed = stats != nullptr;
-        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts);
+        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts, VertexSource{*this, buf});
         if (stats) {
           stats->fragments += counts.fragments;
           stats->depthPassed += counts.depthPassed;
@@ -297,11 +363,14 @@ template <class Shader> struct DrawCall {
 /// glDrawElements(GL_TRIANGLES or GL_LINES, indices) with `shader` over vertices 0..vertexCount-1,
 /// or, with `arrays`, glDrawArrays(mode, 0, vertexCount) (primitive t = the next perPrim vertices;
 /// `indices` unused). An index out of range drops its primitive (GL leaves the result undefined).
+/// With `positionIndex` (arrays only, a shader that splitsVertexStage()), positions are shared.
 template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const Shader& shader, Topology topology,
                                   std::uint32_t vertexCount, std::span<const std::uint32_t> indices,
-                                  bool arrays = false) {
+                                  bool arrays = false, std::span<const std::uint32_t> positionIndex = {},
+                                  std::uint32_t positionCount = 0) {
   using Clock = std::chrono::steady_clock;
-  const detail::DrawCall<Shader> call{fb, state, shader, topology, vertexCount, indices, arrays};
+  const detail::DrawCall<Shader> call{fb,      state,  shader,        topology,     vertexCount,
+                                      indices, arrays, positionIndex, positionCount};
   DrawStats* stats = state.stats;
   auto lap = [stats, t = Clock::now()](double DrawStats::*field) mutable {
     if (!stats) return;
@@ -315,7 +384,13 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   // primitives). A drawArrays call shades each chunk's vertices in the task that sets up the
   // chunk (stage 2) instead: the same values, no array of the whole draw's vertices (for the
   // pencil style's per-corner vertices, 276 bytes a triangle), and still in cache when used.
-  if (!arrays) {
+  if (call.shared) {
+    buf.clip.resize(positionCount);
+    buf.projected.resize(positionCount);
+    buf.outcodes.resize(positionCount);
+    parallel::forRange<std::uint32_t>(0, positionCount, 1024,
+                                      [&](const auto& r) { call.shadePositions(r.begin(), r.end(), buf); });
+  } else if (!arrays) {
     buf.verts.resize(vertexCount);
     buf.projected.resize(vertexCount);
     buf.outcodes.resize(vertexCount);
@@ -370,6 +445,18 @@ template <class Shader> void drawTriangles(Framebuffer& fb, const DrawState& sta
 template <class Shader>
 void drawTriangleArrays(Framebuffer& fb, const DrawState& state, const Shader& shader, std::uint32_t vertexCount) {
   draw(fb, state, shader, Topology::Triangles, vertexCount, {}, true);
+}
+
+/// glDrawArrays(GL_TRIANGLES, 0, positionIndex.size()) of vertices that share positions (a mesh's
+/// vertices split per face corner, for attributes of their own): vertex i's gl_Position is
+/// shader.position(positionIndex[i]), its varyings shader.varyings(i) (shader.hpp). Each position
+/// goes through the vertex stage once; the image is that of drawTriangleArrays.
+template <class Shader>
+void drawTriangleArraysSharedPositions(Framebuffer& fb, const DrawState& state, const Shader& shader,
+                                       std::span<const std::uint32_t> positionIndex, std::uint32_t positionCount) {
+  static_assert(splitsVertexStage<Shader>());
+  draw(fb, state, shader, Topology::Triangles, static_cast<std::uint32_t>(positionIndex.size()), {}, true,
+       positionIndex, positionCount);
 }
 
 /// glDrawArrays(GL_LINES, 0, vertexCount): segment t is vertices 2t, 2t + 1.

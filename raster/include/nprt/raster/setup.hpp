@@ -46,6 +46,20 @@ struct Edge {
   std::int64_t c, stepX, stepY;
 };
 
+/// Varyings of vertex 0 and the differences v1 - v0, v2 - v0: interpolation computes
+/// v0 + w1 (v1 - v0) + w2 (v2 - v0), and the differences are the same floats wherever taken
+/// (at setup, or later for a deferred primitive: this one function makes them).
+template <int N> struct VaryingPlanes {
+  float v0[N > 0 ? N : 1], d1[N > 0 ? N : 1], d2[N > 0 ? N : 1];
+  void set(const float* a, const float* b, const float* c) {
+    for (int k = 0; k < N; ++k) {
+      v0[k] = a[k];
+      d1[k] = b[k] - a[k];
+      d2[k] = c[k] - a[k];
+    }
+  }
+};
+
 /// A primitive ready to rasterize: a triangle, or a line as the parallelogram llvmpipe draws.
 /// What coverage and depth read for every pixel of the bounds comes first, in two cache lines;
 /// what interpolation reads only where the primitive is visible follows.
@@ -63,14 +77,16 @@ template <int N> struct alignas(64) SetupTriangle {
   /// the primitive's bounds (and the 3 pixels a row of 4 lanes can overhang) fits an int32:
   /// |E| <= 2 * 2^14 * (2^14 + 4 * 256) < 2^30.
   bool small;
+  /// `planes` left unset: made where the primitive is found visible, from the varyings of
+  /// `vertex` (a deferred draw, draw.hpp).
+  bool deferred;
 
   Edge lineEdge; ///< a line's fourth edge; for a triangle always true (c = 0, steps 0)
   // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space).
   float b1x, b1y, b2x, b2y;
-  float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
-  /// Varyings of vertex 0 and the differences v1 - v0, v2 - v0: interpolation computes
-  /// v0 + w1 (v1 - v0) + w2 (v2 - v0), and the differences are the same floats wherever taken.
-  float v0[N > 0 ? N : 1], d1[N > 0 ? N : 1], d2[N > 0 ? N : 1];
+  float invW[3];           ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
+  std::uint32_t vertex[3]; ///< deferred only: the draw's ids of the vertices, in their original order
+  VaryingPlanes<N> planes;
 
   SetupTriangle() {} // left uninitialised: setup writes every field it keeps
   const Edge& edgeAt(int e) const { return e < 3 ? edge[e] : lineEdge; }
@@ -147,13 +163,12 @@ inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
   return std::ldexp(1.0F, e - 1 - 23);
 }
 
-/// Sets up one triangle from vertices already inside the clip volume, projected (`pa`..`pc`),
-/// with their varyings (`a`..`c`). Returns false when it is culled, has zero area after snapping,
-/// or covers no pixel centre of the viewport.
-template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVertex& pb, const ProjectedVertex& pc,
-                                    const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
-                                    const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
-                                    SetupTriangle<N>& out) {
+/// Sets up one triangle from vertices already inside the clip volume, projected (`pa`..`pc`), all
+/// but its varyings' planes. Returns false when it is culled, has zero area after snapping, or
+/// covers no pixel centre of the viewport.
+template <int N> bool setupTriangleCoverage(const ProjectedVertex& pa, const ProjectedVertex& pb,
+                                            const ProjectedVertex& pc, const Viewport& vp, const DrawState& state,
+                                            bool d32f, std::uint32_t primitiveId, SetupTriangle<N>& out) {
   const float xw[3] = {pa.w.x, pb.w.x, pc.w.x}, yw[3] = {pa.w.y, pb.w.y, pc.w.y}, zw[3] = {pa.w.z, pb.w.z, pc.w.z};
   const float invW[3] = {pa.w.invW, pb.w.invW, pc.w.invW};
   const std::int64_t X[3] = {pa.X, pb.X, pc.X}, Y[3] = {pa.Y, pb.Y, pc.Y};
@@ -207,16 +222,22 @@ template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVe
              static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
   }
   for (int i = 0; i < 3; ++i) out.invW[i] = invW[i];
-  for (int k = 0; k < N; ++k) {
-    out.v0[k] = a.varying[k];
-    out.d1[k] = b.varying[k] - a.varying[k];
-    out.d2[k] = c.varying[k] - a.varying[k];
-  }
   out.z0 = zw[0] + offset;
   out.dzdx = dzdx;
   out.dzdy = dzdy;
   out.primitiveId = primitiveId;
   out.frontFacing = front;
+  return true;
+}
+
+/// The same with the varyings (`a`..`c`) of the projected vertices: the planes made now.
+template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVertex& pb, const ProjectedVertex& pc,
+                                    const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                                    const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
+                                    SetupTriangle<N>& out) {
+  if (!setupTriangleCoverage(pa, pb, pc, vp, state, d32f, primitiveId, out)) return false;
+  out.deferred = false;
+  out.planes.set(a.varying.data(), b.varying.data(), c.varying.data());
   return true;
 }
 

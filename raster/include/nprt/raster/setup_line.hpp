@@ -130,6 +130,7 @@ template <int N> bool lineParallelogram(const float xw[2], const float yw[2], co
   for (int e = 0; e < 3; ++e) out.edge[e] = makeEdge(X[o[e]], Y[o[e]], X[o[e + 1]], Y[o[e + 1]]);
   out.lineEdge = makeEdge(X[o[3]], Y[o[3]], X[o[0]], Y[o[0]]);
   out.line = true;
+  out.deferred = false;
 
   return pixelBounds(X, Y, vp, out);
 }
@@ -146,8 +147,8 @@ template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex
   out.b2x = out.b2y = 0.0F;
   for (int i = 0; i < 3; ++i) out.invW[i] = invW[i < 2 ? i : 1];
   for (int k = 0; k < N; ++k) {
-    out.v0[k] = a.varying[k];
-    out.d1[k] = out.d2[k] = b.varying[k] - a.varying[k]; // l2 = 0: d2 never contributes
+    out.planes.v0[k] = a.varying[k];
+    out.planes.d1[k] = out.planes.d2[k] = b.varying[k] - a.varying[k]; // l2 = 0: d2 never contributes
   }
   out.z0 = zw[0];
   out.dzdx = xMajor ? (double(zw[1]) - zw[0]) / dMajor : 0.0;

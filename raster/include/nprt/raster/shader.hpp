@@ -16,6 +16,12 @@
 //   static constexpr int kLanes = 8;
 //   void fragment8(const FragmentLanes<kVaryings, 8>& q, Rgba8 (&out)[8]) const;
 //
+// A shader may split its vertex stage, for draws whose vertices share positions (a mesh split per
+// face corner, draw.hpp's drawTriangleArraysSharedPositions):
+//   glm::vec4 position(std::uint32_t positionId) const;          // gl_Position of a shared position
+//   void varyings(std::uint32_t vertexId, float* varyings) const; // the vertex's varyings
+// with vertex(i) giving position(positionIndex[i]) and varyings(i), the same bits.
+//
 // A shader that reads screen derivatives of its varyings (GLSL's dFdxFine, dFdyFine: texture LOD
 // from quad derivatives) declares `static constexpr bool kDerivatives = true`; then every lane's
 // dVdx, dVdy hold, for the 2x2 quad (qx, qy) = (x & ~1, y & ~1) the pixel (x, y) belongs to,
@@ -31,6 +37,7 @@
 
 #include <glm/vec4.hpp>
 
+#include <concepts>
 #include <cstdint>
 
 namespace nprt::raster {
@@ -55,6 +62,14 @@ template <class S> constexpr int shaderLanes() {
     return S::kLanes;
   else
     return 4;
+}
+
+/// Whether S splits its vertex stage (above).
+template <class S> constexpr bool splitsVertexStage() {
+  return requires(const S& s, float* v) {
+    { s.position(0u) } -> std::convertible_to<glm::vec4>;
+    s.varyings(0u, v);
+  };
 }
 
 /// Whether S reads dVdx, dVdy (above).

@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -245,8 +246,9 @@ template <int N> glm::vec2 pixelWeights(const SetupTriangle<N>& t, int px, int p
 /// One lane of pass 2: the interpolants of primitive t at pixel (px, py), as rasterize.hpp
 /// computes them for a quad lane; for a shader with derivatives, also those at the pixel's quad
 /// neighbours in x and in y, and their differences (shader.hpp).
-template <bool kDerivatives, int kFrom, int N, int L>
-void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentLanes<N, L>& q, int lane) {
+template <bool kDerivatives, int kFrom, int N, int L> void interpolateLane(const SetupTriangle<N>& t,
+                                                                           const VaryingPlanes<N>& v, int px, int py,
+                                                                           FragmentLanes<N, L>& q, int lane) {
   const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
   q.fragCoordX[lane] = fx;
   q.fragCoordY[lane] = fy;
@@ -254,27 +256,49 @@ void interpolateLane(const SetupTriangle<N>& t, int px, int py, FragmentLanes<N,
   q.primitiveId[lane] = t.primitiveId;
   q.frontFacing[lane] = t.frontFacing;
   const glm::vec2 w = pixelWeights(t, px, py);
-  for (int k = 0; k < N; ++k) q.varying[k][lane] = t.v0[k] + w[0] * t.d1[k] + w[1] * t.d2[k];
+  for (int k = 0; k < N; ++k) q.varying[k][lane] = v.v0[k] + w[0] * v.d1[k] + w[1] * v.d2[k];
   if constexpr (kDerivatives) {
     const glm::vec2 wx = pixelWeights(t, px ^ 1, py), wy = pixelWeights(t, px, py ^ 1);
     const bool left = (px & 1) == 0, top = (py & 1) == 0;
     for (int k = kFrom; k < N; ++k) {
-      const float v = q.varying[k][lane];
-      const float vx = t.v0[k] + wx[0] * t.d1[k] + wx[1] * t.d2[k];
-      const float vy = t.v0[k] + wy[0] * t.d1[k] + wy[1] * t.d2[k];
-      q.dVdx[k][lane] = left ? vx - v : v - vx;
-      q.dVdy[k][lane] = top ? vy - v : v - vy;
+      const float here = q.varying[k][lane];
+      const float vx = v.v0[k] + wx[0] * v.d1[k] + wx[1] * v.d2[k];
+      const float vy = v.v0[k] + wy[0] * v.d1[k] + wy[1] * v.d2[k];
+      q.dVdx[k][lane] = left ? vx - here : here - vx;
+      q.dVdy[k][lane] = top ? vy - here : here - vy;
     }
   }
 }
 
 } // namespace detail
 
+/// Per-thread planes of a tile's deferred primitives (setup.hpp): entry k, for the tile's
+/// primitive k, is made while stamp[k] is not the tile's stamp, then is valid for the tile.
+template <int N> struct DeferredPlanes {
+  std::vector<VaryingPlanes<N>> planes;
+  std::vector<std::uint32_t> stamp;
+  std::vector<std::uint32_t> needed; ///< the tile's deferred primitives that own a pixel
+  std::uint32_t current = 0;
+  void startTile(std::size_t primitives) {
+    if (planes.size() < primitives) planes.resize(primitives), stamp.resize(primitives, current);
+    if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++); // wrapped: every entry stale
+    needed.clear();
+  }
+  static DeferredPlanes& forThisThread() {
+    thread_local DeferredPlanes p;
+    return p;
+  }
+};
+
 /// Rasterizes the primitives of one tile, in order, through the visibility buffer (see above).
-/// Requires shadesVisibleOnly<Shader>() and no blending.
-template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims,
-                                                  const Tile& tile, const DrawState& state, const Shader& shader,
-                                                  Framebuffer& fb, TileCounts& counts) {
+/// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of the draw's
+/// vertices for the planes of deferred primitives (get(id, float* out), and prefetch(id) ahead of
+/// it): only those that own a pixel are ever made (most of a dense mesh's triangles are hidden or
+/// cover no pixel centre).
+template <class Shader, class VertexSource>
+void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims, const Tile& tile,
+                          const DrawState& state, const Shader& shader, Framebuffer& fb, TileCounts& counts,
+                          const VertexSource& source) {
   constexpr int N = Shader::kVaryings;
   static_assert(shadesVisibleOnly<Shader>());
   TileVisibility& vis = TileVisibility::forThisThread();
@@ -300,6 +324,31 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
   if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
     for (int k = 0; k < derivativesFrom<Shader>(); ++k)
       for (int l = 0; l < L; ++l) q.dVdx[k][l] = q.dVdy[k][l] = 0.0F;
+  // The planes of the deferred primitives that own a pixel, first: listed in one scan of the
+  // owners, then made in a row with the vertices a few primitives ahead prefetched (in tile order
+  // they are scattered over the mesh; made on demand in pass 2, each waited for its cache misses).
+  DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
+  deferred.startTile(prims.size());
+  if (state.colourWrite)
+    for (int ly = vis.minY; ly <= vis.maxY; ++ly)
+      for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
+        const std::uint32_t k = vis.owner[ly * kTileSize + lx];
+        if (k == TileVisibility::kNone || !prims[k]->deferred || deferred.stamp[k] == deferred.current) continue;
+        deferred.stamp[k] = deferred.current;
+        deferred.needed.push_back(k);
+      }
+  // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
+  constexpr std::size_t kAhead = 6;
+  const std::vector<std::uint32_t>& needed = deferred.needed;
+  for (std::size_t j = 0; j < needed.size(); ++j) {
+    if (j + 2 * kAhead < needed.size()) __builtin_prefetch(prims[needed[j + 2 * kAhead]]->vertex);
+    if (j + kAhead < needed.size())
+      for (std::uint32_t id : prims[needed[j + kAhead]]->vertex) source.prefetch(id);
+    const std::uint32_t k = needed[j];
+    float v[3][N > 0 ? N : 1];
+    for (int i = 0; i < 3; ++i) source.get(prims[k]->vertex[i], v[i]);
+    deferred.planes[k].set(v[0], v[1], v[2]);
+  }
   std::size_t at[L];
   int lanes = 0;
   auto flush = [&] {
@@ -344,7 +393,8 @@ template <class Shader> void rasterizeTileVisible(std::span<const SetupTriangle<
       const SetupTriangle<N>& t = *prims[k];
       if (prim) prim[i] = t.primitiveId;
       if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>()>(t, px, py, q, lanes);
+      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>()>(
+          t, t.deferred ? deferred.planes[k] : t.planes, px, py, q, lanes);
       at[lanes++] = i;
       if (lanes == L) flush();
     }
