@@ -379,19 +379,19 @@ int main(int argc, char** argv) {
     }
 
   // Stage breakdown and throughput.
-  std::cout << "\nStage breakdown at 1 thread, mean ms per frame (clear, coverage+depth and shading are the "
+  std::cout << "\nStage breakdown at 1 thread, mean ms per frame (clear, coverage+depth, planes and shading are the "
                "rasterization stage's parts, timed per tile):\n\n"
-               "| pass | view lines | vertex | clip+setup+bin | clear | coverage+depth | shading | frame | "
+               "| pass | view lines | vertex | clip+setup+bin | clear | coverage+depth | planes | shading | frame | "
                "Mtriangles/s | Mfragments/s | shaded / pixel | shaded / depth-passed |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (StageRow& r : stages) {
     const double n = frames, st = static_cast<double>(r.stats.setUp) / n, frags = double(r.stats.fragments) / n;
     const double shaded = double(r.stats.shaded) / n;
     const double clear = double(r.stats.clearNs) / n / 1e6, cov = double(r.stats.coverageNs) / n / 1e6,
-                 shade = double(r.stats.shadingNs) / n / 1e6;
+                 planes = double(r.stats.planesNs) / n / 1e6, shade = double(r.stats.shadingNs) / n / 1e6;
     std::cout << "| " << r.pass << " | " << fmt("%.2f", r.linesMs) << " | " << fmt("%.2f", r.stats.vertexMs / n)
               << " | " << fmt("%.2f", r.stats.setupMs / n) << " | " << fmt("%.2f", clear) << " | " << fmt("%.2f", cov)
-              << " | " << fmt("%.2f", shade) << " | " << fmt("%.2f", r.ms) << " | "
+              << " | " << fmt("%.2f", planes) << " | " << fmt("%.2f", shade) << " | " << fmt("%.2f", r.ms) << " | "
               << fmt("%.1f", double(r.stats.primitives) / n / (r.ms * 1e3)) << " | "
               << fmt("%.1f", frags / (r.ms * 1e3)) << " | " << fmt("%.3f", shaded / double(r.pixels)) << " | "
               << fmt("%.2f", shaded / std::max(1.0, double(r.stats.depthPassed) / n)) << " |\n";
@@ -401,6 +401,7 @@ int main(int argc, char** argv) {
                                 {"setup_ms", r.stats.setupMs / n},
                                 {"clear_ms", clear},
                                 {"coverage_ms", cov},
+                                {"planes_ms", planes},
                                 {"shading_ms", shade},
                                 {"frame_ms", r.ms},
                                 {"primitives", double(r.stats.primitives) / n},

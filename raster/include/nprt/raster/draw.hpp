@@ -314,6 +314,7 @@ template <class Shader> struct DrawCall {
           stats->depthPassed += counts.depthPassed;
           stats->shaded += counts.shaded;
           stats->coverageNs += counts.coverageNs;
+          stats->planesNs += counts.planesNs;
           stats->shadingNs += counts.shadingNs;
         }
         return;

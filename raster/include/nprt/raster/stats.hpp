@@ -14,9 +14,10 @@ struct DrawStats {
   // in DrawState included: each tile clears itself first).
   double vertexMs = 0, setupMs = 0, rasterMs = 0;
   // The rasterization stage split, in thread time summed over tiles (at one thread, a split of
-  // rasterMs): the clear, coverage with the depth test (the visibility pass), and the fragment
-  // stage with the colour writes (visibility.hpp); the per-fragment path counts as coverage.
-  std::atomic<std::uint64_t> clearNs{0}, coverageNs{0}, shadingNs{0};
+  // rasterMs): the clear, coverage with the depth test (the visibility pass), the deferred
+  // primitives' planes, and the fragment stage with the colour writes (visibility.hpp); the
+  // per-fragment path counts as coverage.
+  std::atomic<std::uint64_t> clearNs{0}, coverageNs{0}, planesNs{0}, shadingNs{0};
   std::uint64_t draws = 0;
   std::uint64_t vertices = 0;   ///< vertices shaded
   std::uint64_t primitives = 0; ///< primitives submitted

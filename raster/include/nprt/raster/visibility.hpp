@@ -59,7 +59,7 @@ struct TileVisibility {
 struct TileCounts {
   std::uint64_t fragments = 0, depthPassed = 0, shaded = 0;
   bool timed = false; ///< measure the two passes (DrawStats asked for)
-  std::uint64_t coverageNs = 0, shadingNs = 0;
+  std::uint64_t coverageNs = 0, planesNs = 0, shadingNs = 0;
 };
 
 inline std::uint64_t nowNs() {
@@ -349,6 +349,8 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     for (int i = 0; i < 3; ++i) source.get(prims[k]->vertex[i], v[i]);
     deferred.planes[k].set(v[0], v[1], v[2]);
   }
+  const std::uint64_t t2 = counts.timed ? nowNs() : 0;
+  counts.planesNs += t2 - t1;
   std::size_t at[L];
   int lanes = 0;
   auto flush = [&] {
@@ -400,7 +402,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     }
   }
   if (lanes > 0) flush();
-  if (counts.timed) counts.shadingNs += nowNs() - t1;
+  if (counts.timed) counts.shadingNs += nowNs() - t2;
 }
 
 } // namespace NPRT_ISA
