@@ -301,23 +301,28 @@ TEST_CASE("Pixel trace: every primitive over the pixel is listed, a depth-failed
 
 namespace {
 /// A mesh split per face corner, as the hatching styles draw it: vertex i is corner i, its position
-/// that of mesh vertex cornerOf[i], its varyings its own. A visibility-buffer shader (its planes
-/// deferred), with the vertex stage split for shared positions (raster/shader.hpp).
+/// that of mesh vertex cornerOf[i], its first varying that vertex's (shared), the others its own.
+/// A visibility-buffer shader (its planes deferred), with the vertex stage split for shared
+/// positions (raster/shader.hpp).
 struct CornerShader {
   static constexpr int kVaryings = 3;
+  static constexpr int kSharedVaryings = 1;
   static constexpr bool kMayDiscard = false;
   static constexpr bool kNoSideEffects = true;
-  const std::vector<glm::vec4>* positions; ///< the mesh's, in clip space
+  const std::vector<glm::vec4>* positions;   ///< the mesh's, in clip space
+  const std::vector<float>* positionVarying; ///< the mesh's
   const std::vector<std::uint32_t>* cornerOf;
-  const std::vector<std::array<float, 3>>* cornerVaryings;
+  const std::vector<std::array<float, 3>>* cornerVaryings; ///< [1], [2]: the corner's own
   void vertex(std::uint32_t i, glm::vec4& pos, float* out) const {
-    pos = position((*cornerOf)[i]);
-    varyings3(i, out);
+    position((*cornerOf)[i], pos, out);
+    varyings(i, out);
   }
-  glm::vec4 position(std::uint32_t p) const { return (*positions)[p]; }
-  void varyings(std::uint32_t i, float* out) const { varyings3(i, out); }
-  void varyings3(std::uint32_t i, float* out) const {
-    for (int k = 0; k < 3; ++k) out[k] = (*cornerVaryings)[i][k];
+  void position(std::uint32_t p, glm::vec4& pos, float* out) const {
+    pos = (*positions)[p];
+    out[0] = (*positionVarying)[p];
+  }
+  void varyings(std::uint32_t i, float* out) const {
+    for (int k = 1; k < 3; ++k) out[k] = (*cornerVaryings)[i][k];
   }
   std::uint8_t fragment(const raster::FragmentQuad<3>& q, glm::vec4 (&c)[4]) const {
     for (int l = 0; l < 4; ++l) c[l] = glm::vec4(q.varying[0][l], q.varying[1][l], q.varying[2][l], 1.0F);
@@ -338,7 +343,9 @@ TEST_CASE("Deferred planes: shared positions and indexed draws give the image of
   const int w = 160, h = 120;
   Rng rng{99};
   std::vector<glm::vec4> positions;
+  std::vector<float> positionVarying;
   for (int i = 0; i < 1500; ++i) {
+    positionVarying.push_back(static_cast<float>(rng.uniform()));
     const double cw = rng.uniform() < 0.1 ? rng.uniform(-0.5, 0.05) : rng.uniform(0.2, 2.0);
     const double spread = rng.uniform() < 0.05 ? 20000.0 : 1.3;
     positions.emplace_back(static_cast<float>(rng.uniform(-spread, spread) * cw),
@@ -362,7 +369,7 @@ TEST_CASE("Deferred planes: shared positions and indexed draws give the image of
   }
   REQUIRE(crossing > 500);
 
-  const CornerShader split{&positions, &cornerOf, &varyings};
+  const CornerShader split{&positions, &positionVarying, &cornerOf, &varyings};
   const CornerShaderWhole whole{split};
   const auto corners = static_cast<std::uint32_t>(cornerOf.size());
   auto render = [&](auto&& draw) {

@@ -16,7 +16,7 @@ using U = std::uint64_t;
 
 namespace detail {
 /// The draw's own buffers for a style (render_cpu.cpp, where the shaders are).
-std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles, bool arrays);
+std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles);
 } // namespace detail
 
 std::uint64_t MemoryEstimate::total() const {
@@ -95,10 +95,10 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   // draw's own buffers, the framebuffers, the PNG encoded in memory before it is written, Embree.
   MemoryEstimate render;
   // (with the mesh's positions and each corner's vertex beside the corners' own).
-  render.parts = {
-      {"scene", hatching ? corners + hatch + 2 * f * tri + v * vec3 : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
-      {"lines", lineBytes},
-      {"draw", detail::drawBytes(program, v, f, hatching)}};
+  render.parts = {{"scene", hatching ? corners + hatch + 2 * f * tri + 2 * v * vec3
+                                     : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
+                  {"lines", lineBytes},
+                  {"draw", detail::drawBytes(program, v, f)}};
   // The hatch texture; or the tonal art map (4/3 of 2 layers of RGBA a level, again as the
   // sampler's packed copy) and, while it is drawn, its 7 tones' float images and the grain.
   const U tamTexels = U(o.tamSize) * U(o.tamSize);

@@ -21,16 +21,15 @@ raster::Rgba8 primitiveIdRgba8(std::uint32_t id) {
 namespace detail {
 // memory.cpp's draw part: per vertex for indexed draws (draw.hpp's stage 1), and a batch of
 // setup records with their bins (DrawState::batchChunks chunks).
-std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles, bool arrays) {
+std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triangles) {
   using U = std::uint64_t;
   const U batch = std::min<U>(triangles, U{raster::DrawState{}.batchChunks} * raster::kChunkPrimitives);
   switch (style) {
 #define NPRT_STYLE_BYTES(e, name, varyings, vertex, fragment, flags)                                                   \
   case Style::e: {                                                                                                     \
     constexpr int n = static_cast<int>(sizeof(glsl::varyings) / sizeof(float));                                        \
-    /* per corner vertices (arrays): the positions alone go through the vertex stage */                                \
-    const U perVertex = (arrays ? sizeof(glm::vec4) : sizeof(raster::ClipVertex<n>)) +                                 \
-                        sizeof(raster::ProjectedVertex) + sizeof(std::uint32_t);                                       \
+    /* a hatching style's corners: the mesh's own vertices go through the vertex stage */                              \
+    const U perVertex = sizeof(raster::ClipVertex<n>) + sizeof(raster::ProjectedVertex) + sizeof(std::uint32_t);       \
     return vertexCount * perVertex + batch * (sizeof(raster::SetupTriangle<n>) + 2 * sizeof(U));                       \
   }
     NPRT_STYLES(NPRT_STYLE_BYTES)

@@ -36,15 +36,22 @@ struct StyleInputs {
     return s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F;
   }
 
-  /// What attributes(i) reads, on its way into the cache.
-  void prefetch(std::uint32_t i) const {
-    __builtin_prefetch(&scene->positions[i]);
-    __builtin_prefetch(&scene->normals[i]);
-    if (!scene->curvature.empty()) __builtin_prefetch(&scene->curvature[i]);
-    if (!scene->hatch.empty()) {
-      __builtin_prefetch(&scene->hatch[i]);
-      __builtin_prefetch(reinterpret_cast<const char*>(&scene->hatch[i]) + sizeof(scene->hatch[i]) - 1);
-    }
+  /// What cornerAttributes(i) reads, on its way into the cache.
+  void prefetchCorner(std::uint32_t i) const {
+    __builtin_prefetch(&scene->hatch[i]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&scene->hatch[i]) + sizeof(scene->hatch[i]) - 1);
+  }
+
+  /// The attributes of the mesh's own vertex p, for a hatching scene (per-corner ones left 0).
+  glsl::Attributes meshAttributes(std::uint32_t p) const {
+    return {scene->meshPositions[p], scene->meshNormals[p], {}, {}, {}, 0.0F, {}};
+  }
+  /// Corner i's own attributes, for a hatching scene (its mesh vertex's left 0).
+  glsl::Attributes cornerAttributes(std::uint32_t i) const {
+    const auto& h = scene->hatch[i];
+    glsl::Attributes a{{}, {}, {h[0], h[1]}, {h[2], h[3]}, {h[4], h[5]}, 0.0F, {}};
+    a.corner[static_cast<int>(i % 3)] = 1.0F; // per face corner: vertex 3 f + k is corner k (scene.hpp)
+    return a;
   }
 
   glsl::Attributes attributes(std::uint32_t i) const {
@@ -69,6 +76,19 @@ template <class V> constexpr int differentiatedFrom() {
     return 0;
 }
 
+/// The first of a hatching style's varyings that depend on the face corner (its coordinate sets
+/// and barycentric weights, copies of the corner's attributes): those before, the normal and the
+/// light vector, are functions of the mesh vertex's position and normal alone (litVertex), shared
+/// by its corners (raster/shader.hpp).
+template <class V> constexpr int sharedVaryings() {
+  if constexpr (std::is_same_v<V, glsl::Tam>)
+    return static_cast<int>(offsetof(glsl::Tam, weights) / sizeof(float));
+  else if constexpr (std::is_same_v<V, glsl::Pencil>)
+    return static_cast<int>(offsetof(glsl::Pencil, st0) / sizeof(float));
+  else
+    return 0;
+}
+
 /// A style as a raster shader: V is its varyings struct (floats only, interpolated as a flat
 /// array), Vertex and Fragment its functions in styles.glsl; a Fragment that takes the varyings'
 /// derivatives too (the kDerivatives flag) makes it a kDerivatives shader (raster/shader.hpp).
@@ -89,16 +109,23 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment>
     const V v = Vertex(a, in.uniforms);
     std::memcpy(varyings, &v, sizeof v);
   }
-  // The vertex stage split (raster/shader.hpp), for per-corner vertices: gl_Position of the mesh's
-  // vertex p (the same product as vertex()'s, of the same floats), and corner i's varyings.
-  [[gnu::flatten]] glm::vec4 position(std::uint32_t p) const {
-    return in.mvp * glm::vec4(in.scene->meshPositions[p], 1.0F);
+  // The vertex stage split (raster/shader.hpp), for per-corner vertices: gl_Position and the
+  // shared varyings of the mesh's vertex p (the same operations as vertex()'s, on the same floats:
+  // a corner's position and normal are its mesh vertex's), and corner i's own varyings, from its
+  // own attributes alone (those are copies of them, sharedVaryings()).
+  static constexpr int kSharedVaryings = sharedVaryings<V>();
+  [[gnu::flatten]] void position(std::uint32_t p, glm::vec4& glPosition, float* varyings) const {
+    const glsl::Attributes a = in.meshAttributes(p);
+    glPosition = in.mvp * glm::vec4(a.position, 1.0F);
+    const V v = Vertex(a, in.uniforms);
+    std::memcpy(varyings, &v, kSharedVaryings * sizeof(float));
   }
   [[gnu::flatten]] void varyings(std::uint32_t i, float* varyings) const {
-    const V v = Vertex(in.attributes(i), in.uniforms);
-    std::memcpy(varyings, &v, sizeof v);
+    const V v = Vertex(in.cornerAttributes(i), in.uniforms);
+    constexpr std::size_t shared = kSharedVaryings * sizeof(float);
+    std::memcpy(varyings + kSharedVaryings, reinterpret_cast<const char*>(&v) + shared, sizeof v - shared);
   }
-  void prefetchVaryings(std::uint32_t i) const { in.prefetch(i); }
+  void prefetchVaryings(std::uint32_t i) const { in.prefetchCorner(i); }
   std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
     auto lane = [](const float(&a)[kVaryings][4], int l) {
       float flat[kVaryings];

@@ -178,6 +178,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
       }
     s.meshPositions = std::move(s.positions);
     s.positions = std::move(pos);
+    s.meshNormals = std::move(s.normals);
     s.normals = std::move(nrm);
     s.cornerVertex = std::move(s.indices);
     s.indices.resize(s.cornerVertex.size());

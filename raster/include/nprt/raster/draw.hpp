@@ -39,8 +39,7 @@ inline namespace NPRT_ISA {
 /// allocates nothing once warm: fresh pages cost more than the rasterization itself (measured on
 /// this machine: 30% of a frame in the kernel's page-fault path before this).
 template <int N> struct DrawBuffers {
-  std::vector<ClipVertex<N>> verts;
-  std::vector<glm::vec4> clip; ///< a draw with shared positions: each position's gl_Position
+  std::vector<ClipVertex<N>> verts; ///< per vertex, or with shared positions per position
   std::vector<ProjectedVertex> projected;
   std::vector<std::uint32_t> outcodes;
   struct Chunk {
@@ -126,7 +125,8 @@ template <class Shader> struct DrawCall {
   std::uint32_t vertexCount;
   std::span<const std::uint32_t> indices;
   bool arrays;
-  /// Arrays with shared positions: vertex i's gl_Position is shader.position(positionIndex[i]).
+  /// Arrays with shared positions: vertex i's gl_Position and shared varyings are those of
+  /// shader.position(positionIndex[i]) (shader.hpp).
   std::span<const std::uint32_t> positionIndex;
   std::uint32_t positionCount;
   bool shared = kSplit && arrays && !positionIndex.empty();
@@ -144,14 +144,24 @@ template <class Shader> struct DrawCall {
   std::size_t primCount = (arrays ? vertexCount : indices.size()) / perPrim;
   std::size_t chunkCount = (primCount + kChunkPrimitives - 1) / kChunkPrimitives;
 
-  /// Stage 1 of a draw with shared positions, for positions [first, last): the same, positions only.
+  /// Stage 1 of a draw with shared positions, for positions [first, last): the same, with the
+  /// shared varyings only.
   void shadePositions(std::uint32_t first, std::uint32_t last, DrawBuffers<N>& buf) const {
     if constexpr (kSplit)
       for (std::uint32_t i = first; i != last; ++i) {
-        buf.clip[i] = shader.position(i);
-        buf.outcodes[i] = planes.outcode(buf.clip[i]);
-        if (!buf.outcodes[i]) buf.projected[i] = project(buf.clip[i], vp);
+        Vertex& v = buf.verts[i];
+        shader.position(i, v.position, v.varying.data());
+        buf.outcodes[i] = planes.outcode(v.position);
+        if (!buf.outcodes[i]) buf.projected[i] = project(v.position, vp);
       }
+  }
+
+  /// Vertex `id` of a draw with shared positions, whole: its position's part, then its own.
+  void sharedVertex(const DrawBuffers<N>& buf, std::uint32_t id, float* varyings) const {
+    if constexpr (kSplit) {
+      std::copy_n(buf.verts[positionIndex[id]].varying.data(), Shader::kSharedVaryings, varyings);
+      shader.varyings(id, varyings);
+    }
   }
 
   /// The varyings of the draw's vertices, for deferred primitives' planes (visibility.hpp): kept by
@@ -160,14 +170,13 @@ template <class Shader> struct DrawCall {
     const DrawCall& call;
     const DrawBuffers<N>& buf;
     void get(std::uint32_t id, float* out) const {
-      if constexpr (kSplit)
-        if (call.shared) return call.shader.varyings(id, out);
+      if (call.shared) return call.sharedVertex(buf, id, out);
       std::copy_n(buf.verts[id].varying.data(), N, out);
     }
     void prefetch(std::uint32_t id) const {
-      if constexpr (requires { call.shader.prefetchVaryings(id); })
-        if (call.shared) return call.shader.prefetchVaryings(id);
-      if (!call.shared) __builtin_prefetch(&buf.verts[id]);
+      if (!call.shared) return __builtin_prefetch(&buf.verts[id]);
+      __builtin_prefetch(&buf.verts[call.positionIndex[id]]);
+      if constexpr (requires { call.shader.prefetchVaryings(id); }) call.shader.prefetchVaryings(id);
     }
   };
 
@@ -231,7 +240,7 @@ template <class Shader> struct DrawCall {
         if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
           for (std::size_t k = 0; k < perPrim; ++k)
             if (const std::uint32_t i = idx[8 * perPrim + k]; i < gatherCount) {
-              __builtin_prefetch(shared ? static_cast<const void*>(&buf.clip[i]) : &cv[i]);
+              __builtin_prefetch(&cv[i]);
               __builtin_prefetch(&cp[i]);
             }
       }
@@ -259,12 +268,12 @@ template <class Shader> struct DrawCall {
           for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = shared ? static_cast<std::uint32_t>(3 * t + k) : idx[k];
         }
         emit(accepted);
-      } else if (shared) { // the vertex stage made positions only: the vertices whole, here
+      } else if (shared) { // the vertex stage made the positions' part: the vertices whole, here
         if constexpr (kSplit) {
           Vertex v[3];
           for (std::size_t k = 0; k < 3; ++k) {
-            v[k].position = buf.clip[idx[k]];
-            shader.varyings(static_cast<std::uint32_t>(3 * t + k), v[k].varying.data());
+            v[k].position = cv[idx[k]].position;
+            sharedVertex(buf, static_cast<std::uint32_t>(3 * t + k), v[k].varying.data());
           }
           if (!any) {
             emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], v[0], v[1], v[2], vp, state, d32f, primId, next()));
@@ -386,7 +395,7 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   // chunk (stage 2) instead: the same values, no array of the whole draw's vertices (for the
   // pencil style's per-corner vertices, 276 bytes a triangle), and still in cache when used.
   if (call.shared) {
-    buf.clip.resize(positionCount);
+    buf.verts.resize(positionCount);
     buf.projected.resize(positionCount);
     buf.outcodes.resize(positionCount);
     parallel::forRange<std::uint32_t>(0, positionCount, 1024,
@@ -449,9 +458,10 @@ void drawTriangleArrays(Framebuffer& fb, const DrawState& state, const Shader& s
 }
 
 /// glDrawArrays(GL_TRIANGLES, 0, positionIndex.size()) of vertices that share positions (a mesh's
-/// vertices split per face corner, for attributes of their own): vertex i's gl_Position is
-/// shader.position(positionIndex[i]), its varyings shader.varyings(i) (shader.hpp). Each position
-/// goes through the vertex stage once; the image is that of drawTriangleArrays.
+/// vertices split per face corner, for attributes of their own): vertex i's gl_Position and shared
+/// varyings are shader.position(positionIndex[i])'s, its own varyings shader.varyings(i)
+/// (shader.hpp). Each position goes through the vertex stage once; the image is that of
+/// drawTriangleArrays.
 template <class Shader>
 void drawTriangleArraysSharedPositions(Framebuffer& fb, const DrawState& state, const Shader& shader,
                                        std::span<const std::uint32_t> positionIndex, std::uint32_t positionCount) {

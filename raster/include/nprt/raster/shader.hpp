@@ -17,10 +17,15 @@
 //   void fragment8(const FragmentLanes<kVaryings, 8>& q, Rgba8 (&out)[8]) const;
 //
 // A shader may split its vertex stage, for draws whose vertices share positions (a mesh split per
-// face corner, draw.hpp's drawTriangleArraysSharedPositions):
-//   glm::vec4 position(std::uint32_t positionId) const;          // gl_Position of a shared position
-//   void varyings(std::uint32_t vertexId, float* varyings) const; // the vertex's varyings
-// with vertex(i) giving position(positionIndex[i]) and varyings(i), the same bits.
+// face corner, draw.hpp's drawTriangleArraysSharedPositions): varyings [0, kSharedVaryings) are
+// functions of the shared position's attributes alone, the same for every vertex that shares it,
+// the others the vertex's own:
+//   static constexpr int kSharedVaryings;
+//   void position(std::uint32_t positionId, glm::vec4& gl_Position, float* varyings) const;
+//                                    // gl_Position and varyings [0, kSharedVaryings) of a position
+//   void varyings(std::uint32_t vertexId, float* varyings) const;
+//                                    // the vertex's own varyings [kSharedVaryings, kVaryings)
+// with vertex(i) giving the same bits as position(positionIndex[i]) and varyings(i) together.
 //
 // A shader that reads screen derivatives of its varyings (GLSL's dFdxFine, dFdyFine: texture LOD
 // from quad derivatives) declares `static constexpr bool kDerivatives = true`; then every lane's
@@ -66,8 +71,9 @@ template <class S> constexpr int shaderLanes() {
 
 /// Whether S splits its vertex stage (above).
 template <class S> constexpr bool splitsVertexStage() {
-  return requires(const S& s, float* v) {
-    { s.position(0u) } -> std::convertible_to<glm::vec4>;
+  return requires(const S& s, glm::vec4& p, float* v) {
+    { S::kSharedVaryings } -> std::convertible_to<int>;
+    s.position(0u, p, v);
     s.varyings(0u, v);
   };
 }

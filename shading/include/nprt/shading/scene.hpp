@@ -131,9 +131,10 @@ struct Scene {
   // Pencil: the vertices are per face corner (3 per face, indices 0 .. 3F - 1, so primitive ids
   // are still face indices), each with the face's three hatch coordinate sets at that corner.
   std::vector<std::array<float, 6>> hatch; ///< #V (s0, t0, s1, t1, s2, t2)
-  /// The mesh's own vertices' positions and each corner's vertex (3 #F): positions[i] is
-  /// meshPositions[cornerVertex[i]], the same floats, so the CPU backend transforms each once.
-  std::vector<glm::vec3> meshPositions;
+  /// The mesh's own vertices' positions and normals and each corner's vertex (3 #F): positions[i]
+  /// is meshPositions[cornerVertex[i]], the same floats, and likewise the normals, so the CPU
+  /// backend runs the vertex stage's shared part once per mesh vertex.
+  std::vector<glm::vec3> meshPositions, meshNormals;
   std::vector<std::uint32_t> cornerVertex;
   std::shared_ptr<const raster::Texture> hatchTexture;
   raster::Sampler hatchSampler;
