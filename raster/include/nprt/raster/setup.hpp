@@ -138,8 +138,8 @@ inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int
 /// ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport (C++20's >> of a
 /// negative number is the arithmetic shift: floor division by 256). False when empty. Also sets
 /// `small` (kSmallExtent).
-template <std::size_t K, class Setup>
-bool pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewport& vp, Setup& out) {
+template <std::size_t K, class Setup> [[gnu::always_inline]] inline bool
+pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewport& vp, Setup& out) {
   std::int64_t minX = X[0], maxX = X[0], minY = Y[0], maxY = Y[0];
   for (std::size_t i = 1; i < K; ++i) {
     minX = std::min(minX, X[i]), maxX = std::max(maxX, X[i]);
@@ -166,9 +166,11 @@ inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
 /// Sets up one triangle from vertices already inside the clip volume, projected (`pa`..`pc`), all
 /// but its varyings' planes. Returns false when it is culled, has zero area after snapping, or
 /// covers no pixel centre of the viewport.
-template <int N> bool setupTriangleCoverage(const ProjectedVertex& pa, const ProjectedVertex& pb,
-                                            const ProjectedVertex& pc, const Viewport& vp, const DrawState& state,
-                                            bool d32f, std::uint32_t primitiveId, SetupTriangle<N>& out) {
+template <int N>
+[[gnu::always_inline]] inline bool setupTriangleCoverage(const ProjectedVertex& pa, const ProjectedVertex& pb,
+                                                         const ProjectedVertex& pc, const Viewport& vp,
+                                                         const DrawState& state, bool d32f, std::uint32_t primitiveId,
+                                                         SetupTriangle<N>& out) {
   const float xw[3] = {pa.w.x, pb.w.x, pc.w.x}, yw[3] = {pa.w.y, pb.w.y, pc.w.y}, zw[3] = {pa.w.z, pb.w.z, pc.w.z};
   const float invW[3] = {pa.w.invW, pb.w.invW, pc.w.invW};
   const std::int64_t X[3] = {pa.X, pb.X, pc.X}, Y[3] = {pa.Y, pb.Y, pc.Y};
