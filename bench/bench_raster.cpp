@@ -370,12 +370,16 @@ int main(int argc, char** argv) {
         });
       r.linesMs /= frames, r.ms /= frames;
       const bool tam = p.style == shading::Style::PencilTam, pencil = p.style == shading::Style::Pencil;
-      const std::size_t recordBytes = tam      ? sizeof(raster::SetupTriangle<15>)
-                                      : pencil ? sizeof(raster::SetupTriangle<12>)
-                                               : sizeof(raster::SetupTriangle<6>);
-      r.setupBytes = recordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
+      // Per record, written and read back: its coverage half and its interpolation line (setup.hpp);
+      // the planes of a deferred record (all but the clipped triangles') are never written there.
+      constexpr std::size_t kRecordBytes = 3 * 64;
+      static_assert(offsetof(raster::SetupTriangle<12>, planes) == kRecordBytes);
+      r.setupBytes = kRecordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
+      // The vertex stage's output: per vertex, or for a hatching style per mesh vertex (the corners
+      // share them; draw.hpp).
       const std::size_t varyings = tam ? 15 : pencil ? 12 : 6;
-      r.vertexBytes = (16 + 4 * varyings + sizeof(raster::ProjectedVertex) + 4) * scene.positions.size();
+      const std::size_t vertices = scene.meshPositions.empty() ? scene.positions.size() : scene.meshPositions.size();
+      r.vertexBytes = (16 + 4 * varyings + sizeof(raster::ProjectedVertex) + 4) * vertices;
     }
 
   // Stage breakdown and throughput.
