@@ -1,12 +1,15 @@
 #pragma once
 // glDrawElements(GL_TRIANGLES / GL_LINES) on the CPU: the pipeline, stage by stage.
 //   1. vertex stage     every vertex once, in parallel (a pure function of the vertex id), then its
-//                       perspective division, viewport transform and snapping (setup.hpp), once
+//                       perspective division, viewport transform and snapping (setup.hpp), once;
+//                       for per-corner vertices with shared positions, every position once
 //   2. primitive stage  chunks of primitives in parallel: clip (clip.hpp), set up (setup.hpp, setup_line.hpp), and
-//                       bin into the 64x64 tiles each one's bounds touch, per chunk
+//                       bin into the 64x64 tiles each one's bounds touch, per chunk; for the
+//                       visibility buffer an unclipped triangle's varying planes are deferred
 //   3. rasterization    tiles in parallel; within a tile, primitives in submission order (chunk by
 //                       chunk, in order within each): through a visibility buffer where the shader
-//                       allows it (visibility.hpp), else fragment by fragment (rasterize.hpp)
+//                       allows it (visibility.hpp: the deferred planes made where a triangle owns
+//                       a pixel), else fragment by fragment (rasterize.hpp)
 // Every pixel is written by one tile, and within it in submission order, so the image is
 // bit-identical for every thread count and every run (ARCHITECTURE.md, "Threads and determinism").
 // A clear given in DrawState is done by each tile just before it rasterizes (llvmpipe bins the

@@ -7,7 +7,9 @@
 // fragment, and every value here is computed by the same formulas, in the same order, as the
 // per-quad path of rasterize.hpp: the image is the same bit for bit. What changes is the work: a
 // fragment that a later one overwrites is never shaded, nor are helper lanes (the horse at 1080p,
-// no culling: 600,724 shaded lanes per frame before, 171,936 now, one per covered pixel).
+// no culling: 600,724 shaded lanes per frame before, 171,936 now, one per covered pixel). Nor are
+// the varying planes of a deferred triangle (setup.hpp) made unless it owns a pixel: about 40,000
+// of the horse's 96,966.
 //
 // Coverage of small primitives (setup.hpp, kSmallExtent) runs on 32-bit edge functions, four
 // pixels of a row at a time (eight, with the depth test, in the AVX2 build); larger ones on the
