@@ -271,28 +271,24 @@ template <class Shader> struct DrawCall {
           for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = shared ? static_cast<std::uint32_t>(3 * t + k) : idx[k];
         }
         emit(accepted);
-      } else if (shared) { // the vertex stage made the positions' part: the vertices whole, here
-        if constexpr (kSplit) {
-          Vertex v[3];
-          for (std::size_t k = 0; k < 3; ++k) {
-            v[k].position = cv[idx[k]].position;
-            sharedVertex(buf, static_cast<std::uint32_t>(3 * t + k), v[k].varying.data());
-          }
-          if (!any) {
-            emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], v[0], v[1], v[2], vp, state, d32f, primId, next()));
-          } else {
-            const ClipPolygon<N> poly = clipTriangle(v[0], v[1], v[2], any, planes);
-            for (int k = 1; k + 1 < poly.count; ++k)
-              emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
-          }
-        }
-      } else if (!any) {
-        emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], cv[idx[0]], cv[idx[1]], cv[idx[2]], vp, state, d32f,
-                           primId, next()));
       } else {
-        const ClipPolygon<N> poly = clipTriangle(cv[idx[0]], cv[idx[1]], cv[idx[2]], any, planes);
-        for (int k = 1; k + 1 < poly.count; ++k)
-          emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+        // The vertices whole: the vertex stage's, or with shared positions made here from the
+        // position's part and the vertex's own.
+        Vertex own[3];
+        const Vertex* v[3] = {&cv[idx[0]], &cv[idx[1]], &cv[idx[2]]};
+        if (shared)
+          for (std::size_t k = 0; k < 3; ++k) {
+            own[k].position = cv[idx[k]].position;
+            sharedVertex(buf, static_cast<std::uint32_t>(3 * t + k), own[k].varying.data());
+            v[k] = &own[k];
+          }
+        if (!any) {
+          emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], *v[0], *v[1], *v[2], vp, state, d32f, primId, next()));
+        } else {
+          const ClipPolygon<N> poly = clipTriangle(*v[0], *v[1], *v[2], any, planes);
+          for (int k = 1; k + 1 < poly.count; ++k)
+            emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+        }
       }
     }
   }
