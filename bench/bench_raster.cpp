@@ -236,7 +236,7 @@ void cpuFrame(shading::Scene& scene, raster::Framebuffer& fb, const Pass& p, ras
 int main(int argc, char** argv) {
   CLI::App app{"nprt_bench_raster: the CPU rasterizer's frame time beside llvmpipe's, in the same run"};
   std::string meshName = "horse", jsonPath, size = "1920x1080", passList;
-  int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency());
+  int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency()), subdivisions = 0;
   bool curves = false, noGl = false;
   app.add_option("--mesh", meshName, "mesh file, or a name looked up in NPRT_MODEL_PATH (up axis z)")
       ->capture_default_str();
@@ -248,6 +248,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_option("--passes", passList, "comma list of passes (default: all seven)");
+  app.add_option("--subdivide", subdivisions, "split every triangle in 4 this many times first (2: the horse's 1.55 M)")
+      ->check(CLI::Range(0, 4))
+      ->capture_default_str();
   app.add_flag("--curves", curves, "also ms vs triangles (subdivided mesh) and vs resolution");
   app.add_flag("--no-gl", noGl, "skip llvmpipe");
   app.add_option("--json", jsonPath, "write every number as JSON");
@@ -269,7 +272,8 @@ int main(int argc, char** argv) {
            "pencil+lines\n";
     return 2;
   }
-  const preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
+  preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
+  for (int k = 0; k < subdivisions; ++k) mesh = subdivide(mesh);
   const std::vector<int> threadCounts = maxThreads > 1 ? std::vector<int>{1, maxThreads} : std::vector<int>{1};
   const std::vector<Setting> settings = {{w, h, raster::CullMode::None}, {w, h, raster::CullMode::Back}};
 
@@ -308,6 +312,7 @@ int main(int argc, char** argv) {
   Json report;
   report["machine"] = {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}};
   report["mesh"] = meshName;
+  report["subdivisions"] = subdivisions;
   report["triangles"] = mesh.triangles.size();
   report["size"] = size;
   report["frames"] = frames;
@@ -317,8 +322,9 @@ int main(int argc, char** argv) {
   const auto [bwWriteN, bwReadN] = memoryBandwidth(maxThreads);
   report["memory_gb_s"] = {{"write_1", bwWrite1}, {"read_1", bwRead1}, {"write_all", bwWriteN}, {"read_all", bwReadN}};
 
-  std::cout << "nprt raster benchmark: " << meshName << " (" << mesh.triangles.size() << " triangles), " << size
-            << ", side view, median of " << frames << " frames\n\n"
+  std::cout << "nprt raster benchmark: " << meshName
+            << (subdivisions ? " subdivided " + std::to_string(subdivisions) + " times" : std::string()) << " ("
+            << mesh.triangles.size() << " triangles), " << size << ", side view, median of " << frames << " frames\n\n"
             << "machine: " << cpuModel() << ", " << std::thread::hardware_concurrency() << " cores; memory "
             << fmt("%.1f", bwWrite1) << " GB/s write, " << fmt("%.1f", bwRead1) << " GB/s read on 1 thread, "
             << fmt("%.1f", bwWriteN) << " / " << fmt("%.1f", bwReadN) << " on " << maxThreads << "\n"
@@ -439,8 +445,9 @@ int main(int argc, char** argv) {
   // Preprocessing per stage (once per mesh, or per estimator; the viewer pays it on a mesh change).
   {
     const auto t0 = Clock::now();
-    const preprocess::Mesh m = preprocess::readMesh(preprocess::resolveMesh(meshName));
+    preprocess::Mesh m = preprocess::readMesh(preprocess::resolveMesh(meshName));
     const double load = msSince(t0);
+    for (int k = 0; k < subdivisions; ++k) m = subdivide(m); // not timed: the bench's own mesh
     auto t = Clock::now();
     const auto pos = preprocess::applyNormalisation(m.positions, preprocess::unitSphereNormalisation(m.positions));
     const preprocess::Connectivity conn(pos.size(), m.triangles);

@@ -167,19 +167,30 @@ template <class Shader> struct DrawCall {
     }
   }
 
-  /// The varyings of the draw's vertices, for deferred primitives' planes (visibility.hpp): kept by
-  /// the vertex stage, or with shared positions made again (the same pure function of the id).
+  /// The varyings of a deferred primitive's vertices, for its planes (visibility.hpp): kept by the
+  /// vertex stage, or with shared positions made again (the same pure function of the id) from
+  /// the position's part and the corner's own. The record holds the ids that the vertex stage's
+  /// arrays are indexed by (with shared positions, the positions'; corner k of triangle t is
+  /// vertex 3 t + k): fetching them needs no load of positionIndex first.
   struct VertexSource {
     const DrawCall& call;
     const DrawBuffers<N>& buf;
-    void get(std::uint32_t id, float* out) const {
-      if (call.shared) return call.sharedVertex(buf, id, out);
-      std::copy_n(buf.verts[id].varying.data(), N, out);
+    static std::uint32_t corner(const DrawCall& c, const SetupTriangle<N>& s, int k) {
+      return 3 * (s.primitiveId - c.state.primitiveIdBase) + static_cast<std::uint32_t>(k);
     }
-    void prefetch(std::uint32_t id) const {
-      if (!call.shared) return __builtin_prefetch(&buf.verts[id]);
-      __builtin_prefetch(&buf.verts[call.positionIndex[id]]);
-      if constexpr (requires { call.shader.prefetchVaryings(id); }) call.shader.prefetchVaryings(id);
+    void get(const SetupTriangle<N>& s, int k, float* out) const {
+      const Vertex& v = buf.verts[s.vertex[k]];
+      if (!call.shared) return (void)std::copy_n(v.varying.data(), N, out);
+      if constexpr (kSplit) {
+        std::copy_n(v.varying.data(), Shader::kSharedVaryings, out);
+        call.shader.varyings(corner(call, s, k), out);
+      }
+    }
+    void prefetch(const SetupTriangle<N>& s) const {
+      for (std::uint32_t id : s.vertex) __builtin_prefetch(&buf.verts[id]);
+      if constexpr (requires { call.shader.prefetchVaryings(0u); })
+        if (call.shared) // the three corners' own attributes lie together
+          for (int k = 0; k < 3; k += 2) call.shader.prefetchVaryings(corner(call, s, k));
     }
   };
 
@@ -268,7 +279,7 @@ template <class Shader> struct DrawCall {
         const bool accepted = setupTriangleCoverage(cp[idx[0]], cp[idx[1]], cp[idx[2]], vp, state, d32f, primId, s);
         if (accepted) {
           s.deferred = true;
-          for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = shared ? static_cast<std::uint32_t>(3 * t + k) : idx[k];
+          for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = idx[k]; // with shared positions, the positions'
         }
         emit(accepted);
       } else {

@@ -293,9 +293,9 @@ template <int N> struct DeferredPlanes {
 };
 
 /// Rasterizes the primitives of one tile, in order, through the visibility buffer (see above).
-/// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of the draw's
-/// vertices for the planes of deferred primitives (get(id, float* out), and prefetch(id) ahead of
-/// it): only those that own a pixel are ever made (most of a dense mesh's triangles are hidden or
+/// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of a deferred
+/// primitive's vertices for its planes (get(primitive, k, float* out), and prefetch(primitive)
+/// ahead of it): only those that own a pixel are ever made (most of a dense mesh's triangles are hidden or
 /// cover no pixel centre).
 template <class Shader, class VertexSource>
 void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims, const Tile& tile,
@@ -344,11 +344,10 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   const std::vector<std::uint32_t>& needed = deferred.needed;
   for (std::size_t j = 0; j < needed.size(); ++j) {
     if (j + 2 * kAhead < needed.size()) __builtin_prefetch(prims[needed[j + 2 * kAhead]]->vertex);
-    if (j + kAhead < needed.size())
-      for (std::uint32_t id : prims[needed[j + kAhead]]->vertex) source.prefetch(id);
+    if (j + kAhead < needed.size()) source.prefetch(*prims[needed[j + kAhead]]);
     const std::uint32_t k = needed[j];
     float v[3][N > 0 ? N : 1];
-    for (int i = 0; i < 3; ++i) source.get(prims[k]->vertex[i], v[i]);
+    for (int i = 0; i < 3; ++i) source.get(*prims[k], i, v[i]);
     deferred.planes[k].set(v[0], v[1], v[2]);
   }
   const std::uint64_t t2 = counts.timed ? nowNs() : 0;
