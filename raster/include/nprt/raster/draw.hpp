@@ -22,6 +22,7 @@
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/setup_line.hpp"
+#include "nprt/raster/setup_wide.hpp"
 #include "nprt/raster/shader.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/stats.hpp"
@@ -120,6 +121,11 @@ inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, b
 template <class Shader> struct DrawCall {
   static constexpr int N = Shader::kVaryings;
   static constexpr bool kSplit = splitsVertexStage<Shader>();
+#if defined(NPRT_BUILD_AVX2)
+  static constexpr bool kWideSetup = true; ///< deferred triangles set up four at a time (setup_wide.hpp)
+#else
+  static constexpr bool kWideSetup = false;
+#endif
   using Vertex = ClipVertex<N>;
   Framebuffer& fb;
   const DrawState& state;
@@ -230,16 +236,46 @@ template <class Shader> struct DrawCall {
     }
     // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
     auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
-    auto emit = [&](bool accepted) {
-      if (!accepted) {
-        out.pop_back();
-        return;
-      }
-      const SetupTriangle<N>& s = out.back();
+    auto bin = [&](std::size_t r) {
+      const SetupTriangle<N>& s = out[r];
       if (binning)
         for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
           for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
-            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(out.size() - 1));
+            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(r));
+    };
+    auto emit = [&](bool accepted) {
+      if (!accepted) return out.pop_back();
+      bin(out.size() - 1);
+    };
+    // The deferred path's triangles four at a time (setup_wide.hpp): queued, and set up when four
+    // are, or before any other primitive is (the records stay in submission order).
+    struct Queued {
+      std::uint32_t idx[3], primId;
+    } queued[4];
+    int queuedCount = 0;
+    auto flush = [&] {
+#if defined(NPRT_BUILD_AVX2)
+      if (!queuedCount) return;
+      const ProjectedVertex* v[4][3];
+      std::uint32_t ids[4];
+      for (int l = 0; l < 4; ++l) {
+        const Queued& q = queued[l < queuedCount ? l : 0];
+        for (int k = 0; k < 3; ++k) v[l][k] = &cp[q.idx[k]];
+        ids[l] = q.primId;
+      }
+      const std::size_t first = out.size();
+      out.resize(first + static_cast<std::size_t>(queuedCount));
+      const unsigned accepted = setupTrianglesCoverage4(v, queuedCount, vp, state, d32f, ids, out.data() + first);
+      out.resize(first + static_cast<std::size_t>(std::popcount(accepted)));
+      std::size_t r = first;
+      for (unsigned m = accepted; m; m &= m - 1, ++r) {
+        SetupTriangle<N>& s = out[r];
+        s.deferred = true;
+        for (int k = 0; k < 3; ++k) s.vertex[k] = queued[std::countr_zero(m)].idx[k];
+        bin(r);
+      }
+      queuedCount = 0;
+#endif
     };
     const bool gathered = !arrays || shared; // positions fetched through indices
     const std::span<const std::uint32_t> gather = shared ? positionIndex : indices;
@@ -270,6 +306,12 @@ template <class Shader> struct DrawCall {
       }
       if (!valid || all) continue; // out of range, or all vertices outside one plane
       const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
+      if (!any && deferred && kWideSetup) {
+        queued[queuedCount] = {{idx[0], idx[1], idx[2]}, primId};
+        if (++queuedCount == 4) flush();
+        continue;
+      }
+      flush();
       if (topology == Topology::Lines) {
         Vertex a = cv[idx[0]], b = cv[idx[1]];
         if (any && !clipLine(a, b, any, planes)) continue;
@@ -302,6 +344,7 @@ template <class Shader> struct DrawCall {
         }
       }
     }
+    flush();
   }
 
   /// Stage 3 for tile b: its primitives of the batch's chunks in submission order, cleared first

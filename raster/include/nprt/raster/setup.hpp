@@ -165,6 +165,14 @@ inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
   return std::ldexp(1.0F, e - 1 - 23);
 }
 
+/// glPolygonOffset's o for a triangle of window depths zw and depth slopes dzdx, dzdy; 0 without one.
+inline double polygonOffset(const DrawState& state, bool d32f, const float (&zw)[3], double dzdx, double dzdy) {
+  if (state.offsetFactor == 0.0F && state.offsetUnits == 0.0F) return 0.0;
+  const float maxZ = std::max({std::abs(zw[0]), std::abs(zw[1]), std::abs(zw[2])});
+  return state.offsetFactor * std::max(std::abs(dzdx), std::abs(dzdy)) +
+         static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
+}
+
 /// Sets up one triangle from vertices already inside the clip volume, projected (`pa`..`pc`), all
 /// but its varyings' planes. Returns false when it is culled, has zero area after snapping, or
 /// covers no pixel centre of the viewport.
@@ -219,14 +227,8 @@ template <int N>
   // dz/dx, dz/dy of the window-space depth plane.
   const double dz1 = double(zw[1]) - zw[0], dz2 = double(zw[2]) - zw[0];
   const double dzdx = (dz1 * ey2 - dz2 * ey1) / area, dzdy = (dz2 * ex1 - dz1 * ex2) / area;
-  double offset = 0.0;
-  if (state.offsetFactor != 0.0F || state.offsetUnits != 0.0F) {
-    const float maxZ = std::max({std::abs(zw[0]), std::abs(zw[1]), std::abs(zw[2])});
-    offset = state.offsetFactor * std::max(std::abs(dzdx), std::abs(dzdy)) +
-             static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
-  }
   for (int i = 0; i < 3; ++i) out.invW[i] = invW[i];
-  out.z0 = zw[0] + offset;
+  out.z0 = zw[0] + polygonOffset(state, d32f, zw, dzdx, dzdy);
   out.dzdx = dzdx;
   out.dzdy = dzdy;
   out.primitiveId = primitiveId;
