@@ -38,8 +38,8 @@ struct StyleInputs {
 
   /// What cornerAttributes(i) reads, on its way into the cache.
   void prefetchCorner(std::uint32_t i) const {
-    __builtin_prefetch(&scene->hatch[i]);
-    __builtin_prefetch(reinterpret_cast<const char*>(&scene->hatch[i]) + sizeof(scene->hatch[i]) - 1);
+    raster::prefetchLine(&scene->hatch[i]);
+    raster::prefetchLine(reinterpret_cast<const char*>(&scene->hatch[i]) + sizeof(scene->hatch[i]) - 1);
   }
 
   /// The attributes of the mesh's own vertex p, for a hatching scene (per-corner ones left 0).

@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cstdlib>
 #include <span>
 #include <vector>
 
@@ -193,7 +194,7 @@ template <class Shader> struct DrawCall {
       }
     }
     void prefetch(const SetupTriangle<N>& s) const {
-      for (std::uint32_t id : s.vertex) __builtin_prefetch(&buf.verts[id]);
+      for (int k = 0; k < 3; ++k) prefetchLine(&buf.verts[s.vertex[k]]); // isa.hpp: kept
       if constexpr (requires { call.shader.prefetchVaryings(0u); })
         if (call.shared) // the three corners' own attributes lie together
           for (int k = 0; k < 3; k += 2) call.shader.prefetchVaryings(corner(call, s, k));
@@ -290,8 +291,8 @@ template <class Shader> struct DrawCall {
         if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
           for (std::size_t k = 0; k < perPrim; ++k)
             if (const std::uint32_t i = idx[8 * perPrim + k]; i < gatherCount) {
-              __builtin_prefetch(&cv[i]);
-              __builtin_prefetch(&cp[i]);
+              prefetchLine(&cv[i]);
+              prefetchLine(&cp[i]);
             }
       }
       // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws), or for
@@ -377,6 +378,7 @@ template <class Shader> struct DrawCall {
           stats->shaded += counts.shaded;
           stats->coverageNs += counts.coverageNs;
           stats->planesNs += counts.planesNs;
+          if (std::getenv("NPRT_SCAN")) stats->shadingNs += counts.scanNs;
           stats->shadingNs += counts.shadingNs;
         }
         return;

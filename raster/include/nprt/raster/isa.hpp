@@ -11,3 +11,17 @@
 #else
 #define NPRT_ISA base
 #endif
+
+namespace nprt::raster {
+/// A software prefetch into every cache level that the optimiser cannot drop. GCC 12 at -O2
+/// deleted every __builtin_prefetch of the deferred planes' vertices and corner attributes as
+/// dead code (none was left in the disassembly; a reduced example loses them at -O2, keeps them
+/// at -O3), so the planes waited for each of those cache misses.
+inline void prefetchLine(const void* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p);
+#endif
+}
+} // namespace nprt::raster

@@ -61,7 +61,7 @@ struct TileVisibility {
 struct TileCounts {
   std::uint64_t fragments = 0, depthPassed = 0, shaded = 0;
   bool timed = false; ///< measure the two passes (DrawStats asked for)
-  std::uint64_t coverageNs = 0, planesNs = 0, shadingNs = 0;
+  std::uint64_t coverageNs = 0, planesNs = 0, shadingNs = 0, scanNs = 0;
 };
 
 inline std::uint64_t nowNs() {
@@ -308,8 +308,8 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   vis.reset();
   for (std::size_t k = 0; k < prims.size(); ++k) {
     if (k + 6 < prims.size()) {
-      __builtin_prefetch(prims[k + 6]);
-      __builtin_prefetch(reinterpret_cast<const char*>(prims[k + 6]) + 64);
+      prefetchLine(prims[k + 6]);
+      prefetchLine(reinterpret_cast<const char*>(prims[k + 6]) + 64);
     }
     detail::resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
   }
@@ -339,11 +339,13 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
         deferred.stamp[k] = deferred.current;
         deferred.needed.push_back(k);
       }
+  const std::uint64_t tScan = counts.timed ? nowNs() : 0;
+  counts.scanNs += tScan - t1;
   // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
   constexpr std::size_t kAhead = 6;
   const std::vector<std::uint32_t>& needed = deferred.needed;
   for (std::size_t j = 0; j < needed.size(); ++j) {
-    if (j + 2 * kAhead < needed.size()) __builtin_prefetch(prims[needed[j + 2 * kAhead]]->vertex);
+    if (j + 2 * kAhead < needed.size()) prefetchLine(prims[needed[j + 2 * kAhead]]->vertex);
     if (j + kAhead < needed.size()) source.prefetch(*prims[needed[j + kAhead]]);
     const std::uint32_t k = needed[j];
     float v[3][N > 0 ? N : 1];
