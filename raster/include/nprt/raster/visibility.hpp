@@ -121,12 +121,11 @@ template <int kEdges, int N> void resolveSmallD24(const SetupTriangle<N>& t, std
       if (!coverBits) continue;
       const double zyScalar = t.dzdy * (double(static_cast<float>(py) + 0.5F) - t.y0);
       const __m256d zy = _mm256_set1_pd(zyScalar);
+      // max(z, 0) is 0 for a NaN (maxpd returns its second operand when unordered), then min(., 1):
+      // the integers of the scalar path (std::clamp keeps a NaN and a -0, which round to 0 too).
       auto d24 = [&](__m256d zx) {
-        __m256d z = _mm256_add_pd(zx, zy);
-        const __m256d nan = _mm256_cmp_pd(z, z, _CMP_UNORD_Q);
-        z = _mm256_blendv_pd(z, zero, _mm256_cmp_pd(z, zero, _CMP_LT_OQ));
-        z = _mm256_blendv_pd(z, one, _mm256_cmp_pd(one, z, _CMP_LT_OQ));
-        return _mm_andnot_si128(_mm_castps_si128(_mm256_cvtpd_ps(nan)), _mm256_cvtpd_epi32(_mm256_mul_pd(z, scale)));
+        const __m256d z = _mm256_min_pd(_mm256_max_pd(_mm256_add_pd(zx, zy), zero), one);
+        return _mm256_cvtpd_epi32(_mm256_mul_pd(z, scale));
       };
       const __m256i zv = _mm256_set_m128i(d24(zxHi), d24(zxLo));
       std::uint32_t* d = depth + static_cast<std::size_t>(py) * width + px;
