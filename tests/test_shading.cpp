@@ -2,6 +2,7 @@
 // lines drawn where the feature edges are, and the pixel trace of --debug-pixel.
 
 #include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/core/random.hpp"
 #include "nprt/preprocess/icosphere.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/raster/trace.hpp"
@@ -11,10 +12,57 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <set>
 
 using namespace nprt;
 using namespace nprt::test;
+
+namespace {
+// The colour of a fragment function f whose varyings struct is V, over random varyings and over
+// zeros, at random fragments: the same bits when the function reads none of them.
+template <class V, class F> bool colourIgnoresVaryings(F f, SplitMix64& rng) {
+  static_assert(sizeof(V) % sizeof(float) == 0);
+  for (int i = 0; i < 200; ++i) {
+    float values[sizeof(V) / sizeof(float)];
+    for (float& x : values) x = static_cast<float>(rng.uniform(-10, 10));
+    V random, zero{};
+    std::memcpy(&random, values, sizeof random);
+    const shading::glsl::Fragment frag{glm::vec3(rng.uniform(0, 800), rng.uniform(0, 600), rng.uniform()),
+                                       static_cast<unsigned>(rng.next() % 100000), rng.uniform() < 0.5};
+    const glm::vec4 a = f(random, frag), b = f(zero, frag);
+    if (std::memcmp(&a, &b, sizeof a) != 0) return false;
+  }
+  return true;
+}
+
+template <unsigned Flags, class V, class F> int checkIfFlagged(const char* name, F f, SplitMix64& rng) {
+  if constexpr ((Flags & shading::kNoVaryings) != 0) {
+    INFO(name);
+    CHECK(colourIgnoresVaryings<V>(f, rng));
+    return 1;
+  }
+  return 0;
+}
+} // namespace
+
+// (The CPU backend never interpolates the varyings of a style flagged kNoVaryings.)
+TEST_CASE("Styles flagged kNoVaryings: the colour is the same whatever the varyings", "[shading][styles]") {
+  SplitMix64 rng{77};
+  const shading::glsl::Uniforms u{glm::mat4(1.0F), glm::mat3(1.0F), glm::vec3(1, 2, 3), glm::vec3(0.8F, 0.5F, 0.2F),
+                                  256.0F};
+  const shading::glsl::Textures t{};
+  int flagged = 0;
+  using namespace nprt::shading; // the table's flags
+  // A generic lambda per entry, called only for the flagged styles (checkIfFlagged): the
+  // derivative styles' functions take more arguments.
+#define NPRT_CHECK_STYLE(e, name, varyings, vertex, fragment, flags)                                                   \
+  flagged += checkIfFlagged<(flags), glsl::varyings>(                                                                  \
+      name, [&](const auto& v, const auto& f) { return glsl::fragment##Fragment(v, u, t, f); }, rng);
+  NPRT_STYLES(NPRT_CHECK_STYLE)
+#undef NPRT_CHECK_STYLE
+  CHECK(flagged == 3); // depth, primid, flat
+}
 
 TEST_CASE("Hatch texture: the report's line counts, nested layers, the lightest empty", "[shading][hatch]") {
   const shading::HatchTextureParams p{256, 6, 42};

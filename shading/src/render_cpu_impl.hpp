@@ -90,10 +90,11 @@ template <class V> constexpr int sharedVaryings() {
 }
 
 /// A style as a raster shader: V is its varyings struct (floats only, interpolated as a flat
-/// array), Vertex and Fragment its functions in styles.glsl; a Fragment that takes the varyings'
-/// derivatives too (the kDerivatives flag) makes it a kDerivatives shader (raster/shader.hpp).
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment> struct StyleShader {
+/// array), Vertex and Fragment its functions in styles.glsl, Flags its table entry's (styles.hpp); a Fragment that
+/// takes the varyings' derivatives too (the kDerivatives flag) makes it a kDerivatives shader (raster/shader.hpp).
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags> struct StyleShader {
   static constexpr int kVaryings = static_cast<int>(sizeof(V) / sizeof(float));
+  static constexpr bool kReadsVaryings = !(Flags & kNoVaryings); // raster/shader.hpp
   static_assert(sizeof(V) == kVaryings * sizeof(float), "varyings are floats");
   static constexpr bool kMayDiscard = false;
   static constexpr bool kNoSideEffects = true;
@@ -244,21 +245,22 @@ template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, c
 
 /// The shader of a style: with its 8-lane fragment stage in the AVX2 build.
 #if defined(NPRT_BUILD_AVX2)
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, class W, auto Wide> struct ShaderFor
-    : WideStyleShader<StyleShader<V, Vertex, Fragment>, W, Wide> {
-  using Scalar = StyleShader<V, Vertex, Fragment>;
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags, class W, auto Wide>
+struct ShaderFor : WideStyleShader<StyleShader<V, Vertex, Fragment, Flags>, W, Wide> {
+  using Scalar = StyleShader<V, Vertex, Fragment, Flags>;
   explicit ShaderFor(const Scalar& s) : WideStyleShader<Scalar, W, Wide>(s) {}
 };
-#define NPRT_SHADER_FOR(varyings, vertex, fragment)                                                                    \
-  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, glsl8::varyings, glsl8::fragment##Fragment>
+#define NPRT_SHADER_FOR(varyings, vertex, fragment, flags)                                                             \
+  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, (flags), glsl8::varyings,                  \
+            glsl8::fragment##Fragment>
 #else
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment> struct ShaderFor
-    : StyleShader<V, Vertex, Fragment> {
-  using Scalar = StyleShader<V, Vertex, Fragment>;
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags> struct ShaderFor
+    : StyleShader<V, Vertex, Fragment, Flags> {
+  using Scalar = StyleShader<V, Vertex, Fragment, Flags>;
   explicit ShaderFor(const Scalar& s) : Scalar(s) {}
 };
-#define NPRT_SHADER_FOR(varyings, vertex, fragment)                                                                    \
-  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment>
+#define NPRT_SHADER_FOR(varyings, vertex, fragment, flags)                                                             \
+  ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, (flags)>
 #endif
 
 } // namespace
@@ -274,7 +276,7 @@ void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* t
   mesh.clear = &clear; // the mesh's draw clears each tile before rasterizing it
   switch (s.style) {
 #define NPRT_STYLE_DRAW(e, name, varyings, vertex, fragment, flags)                                                    \
-  case Style::e: drawMesh<NPRT_SHADER_FOR(varyings, vertex, fragment)>(fb, s, mesh); break;
+  case Style::e: drawMesh<NPRT_SHADER_FOR(varyings, vertex, fragment, flags)>(fb, s, mesh); break;
     NPRT_STYLES(NPRT_STYLE_DRAW)
 #undef NPRT_STYLE_DRAW
   }

@@ -106,6 +106,17 @@ template <class S> constexpr bool shadesVisibleOnly() {
     return false;
 }
 
+/// A shader of the visibility-buffer path may declare `static constexpr bool kReadsVaryings =
+/// false`: its fragment stage reads none of its varyings (only the built-ins: gl_FragCoord,
+/// gl_PrimitiveID, gl_FrontFacing), as a GLSL linker finds when it drops unused varyings. Its
+/// primitives' varying planes are then never made and nothing is interpolated (visibility.hpp).
+template <class S> constexpr bool readsVaryings() {
+  if constexpr (requires { S::kReadsVaryings; })
+    return S::kReadsVaryings && S::kVaryings > 0;
+  else
+    return S::kVaryings > 0;
+}
+
 /// Coarse derivatives within a quad (GLSL dFdxCoarse, dFdyCoarse): the same value for all four lanes.
 inline float dFdx(const float (&v)[4]) { return v[1] - v[0]; }
 inline float dFdy(const float (&v)[4]) { return v[2] - v[0]; }

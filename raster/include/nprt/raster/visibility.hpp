@@ -244,18 +244,19 @@ template <int N> glm::vec2 pixelWeights(const SetupTriangle<N>& t, int px, int p
   return {p1 * inv, p2 * inv};
 }
 
-/// One lane of pass 2: the interpolants of primitive t at pixel (px, py), as rasterize.hpp
-/// computes them for a quad lane; for a shader with derivatives, also those at the pixel's quad
-/// neighbours in x and in y, and their differences (shader.hpp).
-template <bool kDerivatives, int kFrom, int N, int L> void interpolateLane(const SetupTriangle<N>& t,
-                                                                           const VaryingPlanes<N>& v, int px, int py,
-                                                                           FragmentLanes<N, L>& q, int lane) {
+/// One lane of pass 2: the built-ins and (kVaryings) the interpolants of primitive t at pixel
+/// (px, py), as rasterize.hpp computes them for a quad lane; for a shader with derivatives, also those at the pixel's
+/// quad neighbours in x and in y, and their differences (shader.hpp).
+template <bool kDerivatives, int kFrom, bool kVaryings, int N, int L>
+void interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int px, int py, FragmentLanes<N, L>& q,
+                     int lane) {
   const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
   q.fragCoordX[lane] = fx;
   q.fragCoordY[lane] = fy;
   q.fragDepth[lane] = static_cast<float>(t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0));
   q.primitiveId[lane] = t.primitiveId;
   q.frontFacing[lane] = t.frontFacing;
+  if constexpr (!kVaryings) return; // the shader reads none (shader.hpp, readsVaryings)
   const glm::vec2 w = pixelWeights(t, px, py);
   for (int k = 0; k < N; ++k) q.varying[k][lane] = v.v0[k] + w[0] * v.d1[k] + w[1] * v.d2[k];
   if constexpr (kDerivatives) {
@@ -328,9 +329,13 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   // The planes of the deferred primitives that own a pixel, first: listed in one scan of the
   // owners, then made in a row with the vertices a few primitives ahead prefetched (in tile order
   // they are scattered over the mesh; made on demand in pass 2, each waited for its cache misses).
+  constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
+  if constexpr (!kInterpolate)
+    for (int k = 0; k < N; ++k)
+      for (int l = 0; l < L; ++l) q.varying[k][l] = 0.0F; // never read
   DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
   deferred.startTile(prims.size());
-  if (state.colourWrite)
+  if (state.colourWrite && kInterpolate)
     for (int ly = vis.minY; ly <= vis.maxY; ++ly)
       for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
         const std::uint32_t k = vis.owner[ly * kTileSize + lx];
@@ -397,7 +402,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       const SetupTriangle<N>& t = *prims[k];
       if (prim) prim[i] = t.primitiveId;
       if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>()>(
+      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(
           t, t.deferred ? deferred.planes[k] : t.planes, px, py, q, lanes);
       at[lanes++] = i;
       if (lanes == L) flush();

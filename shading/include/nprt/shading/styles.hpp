@@ -13,16 +13,18 @@
 // (the fragment function also takes its varyings' screen derivatives:
 // `<fragment>Fragment(<varyings> v, <varyings> dx, <varyings> dy, Uniforms, Textures, Fragment)`),
 // kTam (the tonal art map), kVariant (another program for the style named before it, chosen by a
-// scene option, not a style of its own: `--hatching tam` is the pencil style's).
+// scene option, not a style of its own: `--hatching tam` is the pencil style's), kNoVaryings (the
+// fragment function reads none of its varyings, only the built-ins: the CPU backend then
+// interpolates none, as a GLSL linker drops unused varyings; test_shading checks the claim).
 
 #include <span>
 #include <string_view>
 
 #define NPRT_STYLES(X)                                                                                                 \
   X(Normals, "normals", Lit, lit, normals, 0)                                                                          \
-  X(Depth, "depth", Lit, lit, depth, 0)                                                                                \
-  X(PrimitiveId, "primid", Lit, lit, primitiveId, 0)                                                                   \
-  X(Flat, "flat", Lit, lit, flat, 0)                                                                                   \
+  X(Depth, "depth", Lit, lit, depth, kNoVaryings)                                                                      \
+  X(PrimitiveId, "primid", Lit, lit, primitiveId, kNoVaryings)                                                         \
+  X(Flat, "flat", Lit, lit, flat, kNoVaryings)                                                                         \
   X(ThreeTone, "three-tone", Lit, lit, threeTone, kNpr)                                                                \
   X(Pencil, "pencil", Pencil, pencil, pencil, kNpr | kHatching)                                                        \
   X(PencilTam, "pencil", Tam, tam, tam, kNpr | kHatching | kDerivatives | kTam | kVariant)                             \
@@ -32,7 +34,8 @@
 
 namespace nprt::shading {
 
-inline constexpr unsigned kNpr = 1, kHatching = 2, kCurvature = 4, kDerivatives = 8, kTam = 16, kVariant = 32;
+inline constexpr unsigned kNpr = 1, kHatching = 2, kCurvature = 4, kDerivatives = 8, kTam = 16, kVariant = 32,
+                          kNoVaryings = 64;
 
 #define NPRT_STYLE_ENUM(e, name, varyings, vertex, fragment, flags) e,
 enum class Style { NPRT_STYLES(NPRT_STYLE_ENUM) };
@@ -51,6 +54,7 @@ struct StyleInfo {
   constexpr bool derivatives() const { return flags & kDerivatives; }
   constexpr bool tam() const { return flags & kTam; }
   constexpr bool variant() const { return flags & kVariant; }
+  constexpr bool readsVaryings() const { return !(flags & kNoVaryings); }
   /// Reads a per-vertex curvature estimate (--estimator and its options).
   constexpr bool estimatesCurvature() const { return flags & (kHatching | kCurvature); }
 };
