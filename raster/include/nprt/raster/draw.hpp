@@ -33,7 +33,6 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
-#include <cstdlib>
 #include <span>
 #include <vector>
 
@@ -378,7 +377,6 @@ template <class Shader> struct DrawCall {
           stats->shaded += counts.shaded;
           stats->coverageNs += counts.coverageNs;
           stats->planesNs += counts.planesNs;
-          if (std::getenv("NPRT_SCAN")) stats->shadingNs += counts.scanNs;
           stats->shadingNs += counts.shadingNs;
         }
         return;

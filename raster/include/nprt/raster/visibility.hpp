@@ -61,7 +61,7 @@ struct TileVisibility {
 struct TileCounts {
   std::uint64_t fragments = 0, depthPassed = 0, shaded = 0;
   bool timed = false; ///< measure the two passes (DrawStats asked for)
-  std::uint64_t coverageNs = 0, planesNs = 0, shadingNs = 0, scanNs = 0;
+  std::uint64_t coverageNs = 0, planesNs = 0, shadingNs = 0;
 };
 
 inline std::uint64_t nowNs() {
@@ -343,8 +343,6 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
         deferred.stamp[k] = deferred.current;
         deferred.needed.push_back(k);
       }
-  const std::uint64_t tScan = counts.timed ? nowNs() : 0;
-  counts.scanNs += tScan - t1;
   // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
   constexpr std::size_t kAhead = 6;
   const std::vector<std::uint32_t>& needed = deferred.needed;

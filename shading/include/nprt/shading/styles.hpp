@@ -54,7 +54,6 @@ struct StyleInfo {
   constexpr bool derivatives() const { return flags & kDerivatives; }
   constexpr bool tam() const { return flags & kTam; }
   constexpr bool variant() const { return flags & kVariant; }
-  constexpr bool readsVaryings() const { return !(flags & kNoVaryings); }
   /// Reads a per-vertex curvature estimate (--estimator and its options).
   constexpr bool estimatesCurvature() const { return flags & (kHatching | kCurvature); }
 };
