@@ -13,7 +13,8 @@
 //
 // Coverage of small primitives (setup.hpp, kSmallExtent) runs on 32-bit edge functions, four
 // pixels of a row at a time (eight, with the depth test, in the AVX2 build); larger ones on the
-// exact 64-bit functions, pixel by pixel. Pass 2 takes kLanes pixels at once (shader.hpp).
+// exact 64-bit functions, pixel by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in
+// the AVX2 build interpolates eight at once (interpolate8: the same operations, lane for lane).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -28,6 +29,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -272,6 +274,108 @@ void interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int p
   }
 }
 
+#if defined(NPRT_BUILD_AVX2)
+/// r[j][l] = r[l][j] for eight rows of eight floats.
+[[gnu::always_inline]] inline void transpose8(__m256 (&r)[8]) {
+  __m256 t[8], u[8];
+  for (int i = 0; i < 8; i += 2)
+    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  for (int i = 0; i < 8; i += 4) {
+    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+    u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+    u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+  }
+  for (int i = 0; i < 4; ++i) {
+    r[i] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x20);
+    r[i + 4] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x31);
+  }
+}
+/// r[j][l] = r[l][j] for four rows of four doubles.
+[[gnu::always_inline]] inline void transpose4(__m256d (&r)[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  r[0] = _mm256_permute2f128_pd(t0, t2, 0x20), r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r[2] = _mm256_permute2f128_pd(t0, t2, 0x31), r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+[[gnu::always_inline]] inline __m128 half4(__m256 a, int h) {
+  return h ? _mm256_extractf128_ps(a, 1) : _mm256_castps256_ps128(a);
+}
+
+/// Pass 2's interpolation of eight lanes at once: what interpolateLane<false, 0, kVaryings> gives
+/// each lane l (primitive t[l] with planes v[l] at pixel (px[l], py[l])), by the same IEEE
+/// operations in the same order, eight lanes wide (depth, weights) or a lane's varyings wide (the
+/// planes, up to eight varyings a vector, then transposed into q's [varying][lane] order). The
+/// records' fields come in by rows, two loads a lane, transposed.
+/// Kept out of line: inlined into the tile function, it ran slower (three-tone's pass 2: 1.7 -> 2.1 ms).
+template <bool kVaryings, int N>
+[[gnu::noinline]] void interpolate8(const SetupTriangle<N>* const (&t)[8], const VaryingPlanes<N>* const (&v)[8],
+                                    const int (&px)[8], const int (&py)[8], FragmentLanes<N, 8>& q) {
+  using S = SetupTriangle<N>; // the rows read: z0, dzdx, dzdy, (x0, y0); b1x, b1y, b2x, b2y, invW[3]
+  static_assert(offsetof(S, dzdx) == offsetof(S, z0) + 8 && offsetof(S, dzdy) == offsetof(S, z0) + 16 &&
+                offsetof(S, x0) == offsetof(S, z0) + 24 && offsetof(S, y0) == offsetof(S, z0) + 28);
+  static_assert(offsetof(S, b1y) == offsetof(S, b1x) + 4 && offsetof(S, b2x) == offsetof(S, b1x) + 8 &&
+                offsetof(S, b2y) == offsetof(S, b1x) + 12 && offsetof(S, invW) == offsetof(S, b1x) + 16 &&
+                offsetof(S, b1x) + 32 <= sizeof(S));
+  const __m256 half = _mm256_set1_ps(0.5F);
+  const __m256 fx = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(px))), half);
+  const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(py))), half);
+  _mm256_store_ps(q.fragCoordX, fx);
+  _mm256_store_ps(q.fragCoordY, fy);
+  __m256d depth[2][4]; // per four lanes: z0, dzdx, dzdy, (x0, y0)
+  for (int h = 0; h < 2; ++h) {
+    for (int l = 0; l < 4; ++l) depth[h][l] = _mm256_loadu_pd(&t[4 * h + l]->z0);
+    transpose4(depth[h]);
+  }
+  // (x0, y0) pairs of lanes 0-3 and 4-7 -> x0 of lanes 0 1 4 5 2 3 6 7 -> in lane order.
+  const __m256 xyLo = _mm256_castpd_ps(depth[0][3]), xyHi = _mm256_castpd_ps(depth[1][3]);
+  const __m256 x0 = _mm256_castpd_ps(
+      _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(xyLo, xyHi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
+  const __m256 y0 = _mm256_castpd_ps(
+      _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(xyLo, xyHi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
+  for (int h = 0; h < 2; ++h) { // (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, rounded to float
+    const __m256d zx = _mm256_add_pd(
+        depth[h][0],
+        _mm256_mul_pd(depth[h][1], _mm256_sub_pd(_mm256_cvtps_pd(half4(fx, h)), _mm256_cvtps_pd(half4(x0, h)))));
+    const __m256d zy =
+        _mm256_mul_pd(depth[h][2], _mm256_sub_pd(_mm256_cvtps_pd(half4(fy, h)), _mm256_cvtps_pd(half4(y0, h))));
+    _mm_store_ps(q.fragDepth + 4 * h, _mm256_cvtpd_ps(_mm256_add_pd(zx, zy)));
+  }
+  for (int l = 0; l < 8; ++l) q.primitiveId[l] = t[l]->primitiveId, q.frontFacing[l] = t[l]->frontFacing;
+  if constexpr (kVaryings) {
+    __m256 b[8]; // b1x, b1y, b2x, b2y, invW[0..2], (the next field)
+    for (int l = 0; l < 8; ++l) b[l] = _mm256_loadu_ps(&t[l]->b1x);
+    transpose8(b);
+    // pixelWeights, eight lanes wide.
+    const __m256 dx = _mm256_sub_ps(fx, x0), dy = _mm256_sub_ps(fy, y0);
+    const __m256 l1 = _mm256_add_ps(_mm256_mul_ps(b[0], dx), _mm256_mul_ps(b[1], dy));
+    const __m256 l2 = _mm256_add_ps(_mm256_mul_ps(b[2], dx), _mm256_mul_ps(b[3], dy));
+    const __m256 l0 = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(1.0F), l1), l2);
+    const __m256 p0 = _mm256_mul_ps(l0, b[4]), p1 = _mm256_mul_ps(l1, b[5]), p2 = _mm256_mul_ps(l2, b[6]);
+    const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0F), _mm256_add_ps(_mm256_add_ps(p0, p1), p2));
+    alignas(32) float w1[8], w2[8];
+    _mm256_store_ps(w1, _mm256_mul_ps(p1, inv));
+    _mm256_store_ps(w2, _mm256_mul_ps(p2, inv));
+    // v0 + w1 d1 + w2 d2 of each lane, a vector over (up to eight of) its varyings, then transposed.
+    constexpr int kChunks = (N + 7) / 8;
+    for (int c = 0; c < kChunks; ++c) {
+      const int count = c + 1 < kChunks ? 8 : N - 8 * c; // varyings in this chunk
+      const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+      __m256 r[8];
+      for (int l = 0; l < 8; ++l) {
+        const VaryingPlanes<N>& p = *v[l];
+        const __m256 a = _mm256_maskload_ps(p.v0 + 8 * c, mask), d1 = _mm256_maskload_ps(p.d1 + 8 * c, mask);
+        const __m256 d2 = _mm256_maskload_ps(p.d2 + 8 * c, mask);
+        r[l] = _mm256_add_ps(_mm256_add_ps(a, _mm256_mul_ps(_mm256_set1_ps(w1[l]), d1)),
+                             _mm256_mul_ps(_mm256_set1_ps(w2[l]), d2));
+      }
+      transpose8(r);
+      for (int k = 0; k < count; ++k) _mm256_store_ps(q.varying[8 * c + k], r[k]);
+    }
+  }
+}
+#endif
+
 } // namespace detail
 
 /// Per-thread planes of a tile's deferred primitives (setup.hpp): entry k, for the tile's
@@ -358,9 +462,27 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   counts.planesNs += t2 - t1;
   std::size_t at[L];
   int lanes = 0;
+  // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
+  // varyings but no derivatives to form; lane by lane (interpolateLane) otherwise (without
+  // varyings, the optimiser drops what the shader does not read, which leaves little).
+#if defined(NPRT_BUILD_AVX2)
+  constexpr bool kWide = L == 8 && kInterpolate && !shaderDerivatives<Shader>();
+#else
+  constexpr bool kWide = false;
+#endif
+  const SetupTriangle<N>* laneTriangle[8];
+  const VaryingPlanes<N>* lanePlanes[8];
+  int laneX[8], laneY[8];
   auto flush = [&] {
+#if defined(NPRT_BUILD_AVX2)
+    if constexpr (kWide) {
+      for (int l = lanes; l < 8; ++l) // unused lanes repeat lane 0
+        laneTriangle[l] = laneTriangle[0], lanePlanes[l] = lanePlanes[0], laneX[l] = laneX[0], laneY[l] = laneY[0];
+      detail::interpolate8<kInterpolate>(laneTriangle, lanePlanes, laneX, laneY, q);
+    }
+#endif
     // Unused lanes repeat lane 0, so the shader sees only real fragments.
-    for (int l = lanes; l < L; ++l) {
+    for (int l = kWide ? L : lanes; l < L; ++l) {
       for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
       if constexpr (shaderDerivatives<Shader>())
         for (int k = derivativesFrom<Shader>(); k < N; ++k) q.dVdx[k][l] = q.dVdx[k][0], q.dVdy[k][l] = q.dVdy[k][0];
@@ -400,8 +522,12 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       const SetupTriangle<N>& t = *prims[k];
       if (prim) prim[i] = t.primitiveId;
       if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(
-          t, t.deferred ? deferred.planes[k] : t.planes, px, py, q, lanes);
+      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes;
+      if constexpr (kWide)
+        laneTriangle[lanes] = &t, lanePlanes[lanes] = &planes, laneX[lanes] = px, laneY[lanes] = py;
+      else
+        detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px, py,
+                                                                                                      q, lanes);
       at[lanes++] = i;
       if (lanes == L) flush();
     }
