@@ -3,7 +3,8 @@
 // power-of-two size or by CLAMP_TO_EDGE: the pencil style's hatch texture. The same formulas and
 // the same float operations, in the same order, as sampleLevel (texture.cpp; GL 4.6 §8.14.2), so
 // the same bits, specialised at set-up instead of per texel: REPEAT is a mask, the texels are
-// floats already (Texture::redAsFloat), and the AVX2 build filters 8 lanes at once with gathers.
+// floats already (Texture::redAsFloat), and the AVX2 build filters 8 lanes at once with gathers
+// (a texel and its neighbour along s as one 8-byte element where no lane wraps or clamps there).
 //
 // Per sample: u = size * s, i0 = wrap(floor(u - 1/2)), i1 = wrap(i0 + 1), alpha = frac(u - 1/2), the
 // same for (j, beta) and (k, gamma); plane(k) = (1-a)(1-b) t00 + a(1-b) t10 + (1-a)b t01 + ab t11,
@@ -103,13 +104,23 @@ public:
                  w11 = _mm256_mul_ps(a, b);
     const __m256i width = _mm256_set1_epi32(size_[0]), layer = _mm256_set1_epi32(size_[0] * size_[1]);
     const __m256i row0 = _mm256_mullo_epi32(i0[1], width), row1 = _mm256_mullo_epi32(i1[1], width);
+    // Where every lane's i1 is i0 + 1 along s (all but the lanes at a wrap or a clamp), t00 and t10
+    // lie side by side, likewise t01 and t11: one 8-byte gather element for the two.
+    const bool adjacent =
+        _mm256_movemask_epi8(_mm256_cmpeq_epi32(i1[0], _mm256_add_epi32(i0[0], _mm256_set1_epi32(1)))) == -1;
     auto plane = [&](__m256i k) {
       const __m256i base = _mm256_mullo_epi32(k, layer);
       const __m256i r0 = _mm256_add_epi32(base, row0), r1 = _mm256_add_epi32(base, row1);
-      const __m256 t00 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r0, i0[0]), 4);
-      const __m256 t10 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r0, i1[0]), 4);
-      const __m256 t01 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r1, i0[0]), 4);
-      const __m256 t11 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r1, i1[0]), 4);
+      __m256 t00, t10, t01, t11;
+      if (adjacent) {
+        gatherPairs(texels_, _mm256_add_epi32(r0, i0[0]), t00, t10);
+        gatherPairs(texels_, _mm256_add_epi32(r1, i0[0]), t01, t11);
+      } else {
+        t00 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r0, i0[0]), 4);
+        t10 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r0, i1[0]), 4);
+        t01 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r1, i0[0]), 4);
+        t11 = _mm256_i32gather_ps(texels_, _mm256_add_epi32(r1, i1[0]), 4);
+      }
       __m256 sum = _mm256_add_ps(_mm256_mul_ps(w00, t00), _mm256_mul_ps(w10, t10));
       sum = _mm256_add_ps(sum, _mm256_mul_ps(w01, t01));
       return _mm256_add_ps(sum, _mm256_mul_ps(w11, t11));
@@ -138,6 +149,23 @@ private:
     return repeatMask_[a] >= 0 ? (i & repeatMask_[a]) : std::min(std::max(i, 0), size_[a] - 1);
   }
 #if defined(NPRT_BUILD_AVX2)
+  /// Texels i and i + 1 of eight lanes: two gathers of four 8-byte pairs, split into the lanes'
+  /// first and second texels (the same floats as two 4-byte gathers). GCC 12's avx2intrin.h
+  /// passes _mm256_undefined_pd() as the gather's source, which -Wmaybe-uninitialized flags (a
+  /// false positive; the masked form with a zero source measured slower: 4.56 -> 4.69 ms).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  [[gnu::always_inline]] static void gatherPairs(const float* texels, __m256i i, __m256& first, __m256& second) {
+    const auto* pairs = reinterpret_cast<const double*>(texels);
+    const __m256 lo = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_castsi256_si128(i), 4));
+    const __m256 hi = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_extracti128_si256(i, 1), 4));
+    // lo = (a0 b0 a1 b1 | a2 b2 a3 b3), hi likewise lanes 4-7 -> (a0 a1 a4 a5 | a2 a3 a6 a7) -> lane order.
+    first = _mm256_castpd_ps(
+        _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
+    second = _mm256_castpd_ps(
+        _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
+  }
+#pragma GCC diagnostic pop
   __m256i wrap8(int a, __m256i i) const {
     if (repeatMask_[a] >= 0) return _mm256_and_si256(i, _mm256_set1_epi32(repeatMask_[a]));
     return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_set1_epi32(size_[a] - 1));
