@@ -1,8 +1,9 @@
-// The specialised 3D sampler (sample_linear3d.hpp) against the reference sampleLevel (texture.cpp,
-// GL 4.6 §8.14.2): its one-lane sample() and its eight-lane sample8 (compiled here for AVX2, as the
-// CPU backend's second build is) give sampleLevel's bits for random coordinates: inside, on texel
-// centres and edges, far outside (REPEAT's wrap and CLAMP_TO_EDGE's clamp, where the two texels of
-// a pair are not neighbours in memory), and not finite; on power-of-two and other sizes.
+// The specialised samplers' eight-lane paths (compiled here for AVX2, as the CPU backend's second
+// build is) against the reference (texture.cpp, GL 4.6 §8.14): the 3D one (sample_linear3d.hpp),
+// sample() and sample8, against sampleLevel, and the 2D-array one's sampleLod8
+// (sample_linear_array.hpp) against textureLod, for random coordinates: inside, on texel centres
+// and edges, far outside (REPEAT's wrap and CLAMP_TO_EDGE's clamp, where the two texels of a pair
+// are not neighbours in memory), and not finite; on power-of-two and other sizes, at every level.
 
 #include "nprt/core/random.hpp"
 #include "nprt/raster/texture.hpp"
@@ -26,6 +27,7 @@
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 #include "nprt/raster/sample_linear3d.hpp"
+#include "nprt/raster/sample_linear_array.hpp"
 namespace {
 // Compiled for AVX2 (a baseline function cannot inline it): lane l of out[c] is channel c of lane l.
 void sampleWide(const nprt::raster::LinearSampler3D& s, const float (&str)[3][8], float (&out)[4][8]) {
@@ -34,6 +36,12 @@ void sampleWide(const nprt::raster::LinearSampler3D& s, const float (&str)[3][8]
   for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k]);
 }
 glm::vec4 sampleOne(const nprt::raster::LinearSampler3D& s, glm::vec3 str) { return s.sample(str); }
+void sampleArrayWide(const nprt::raster::LinearSamplerArray& s, const float (&str)[3][8], const float (&lod)[8],
+                     float (&out)[4][8]) {
+  __m256 c[4];
+  s.sampleLod8(_mm256_loadu_ps(str[0]), _mm256_loadu_ps(str[1]), _mm256_loadu_ps(str[2]), _mm256_loadu_ps(lod), c);
+  for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k]);
+}
 } // namespace
 #pragma GCC pop_options
 #define NPRT_TEST_WIDE_SAMPLER 1
@@ -109,6 +117,45 @@ TEST_CASE("Wide 3D sampler: sample and sample8 give sampleLevel's bits") {
       }
     }
     CHECK(wrapped > 100); // lanes whose two texels along s are not neighbours were there
+  }
+}
+
+TEST_CASE("Wide 2D-array sampler: sampleLod8 gives textureLod's bits") {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+    WARN("no AVX2 and FMA here: the wide sampler does not run on this CPU, nothing to compare");
+    return;
+  }
+  SplitMix64 rng{9};
+  const int w = 32, h = 16, layers = 3;
+  std::vector<std::uint8_t> texels(static_cast<std::size_t>(w) * h * layers * 4);
+  for (std::uint8_t& t : texels) t = static_cast<std::uint8_t>(rng.next() & 0xFF);
+  Texture tex(TextureTarget::Tex2DArray, TextureFormat::RGBA8, w, h, layers, texels);
+  tex.generateMipmaps(); // levels down to 1 x 1: pairs wrap at every texel of the last ones
+  Sampler smp;
+  smp.minFilter = Filter::LinearMipmapLinear, smp.magFilter = Filter::Linear;
+  const std::optional<LinearSamplerArray> sampler = LinearSamplerArray::of(tex, smp);
+  REQUIRE(sampler);
+  for (int group = 0; group < 6000; ++group) {
+    float str[3][8], lod[8], out[4][8];
+    for (int l = 0; l < 8; ++l) {
+      str[0][l] = randomCoord(rng, w), str[1][l] = randomCoord(rng, h);
+      str[2][l] = static_cast<float>(rng.uniform(-0.7, layers - 0.3));
+      // Whole groups at one level now and then, inside a row: every lane's pair side by side.
+      lod[l] = group % 4 == 0 ? 0.0F : static_cast<float>(rng.uniform(-2, 7));
+      if (group % 4 == 0) str[0][l] = static_cast<float>(rng.uniform(0.6, w - 0.6) / w);
+      if (group % 3 == 0) lod[l] = std::floor(lod[l]);
+      if (group % 97 == 0 && l == 3) lod[l] = std::numeric_limits<float>::quiet_NaN();
+    }
+    sampleArrayWide(*sampler, str, lod, out);
+    for (int l = 0; l < 8; ++l) {
+      const glm::vec3 p{str[0][l], str[1][l], str[2][l]};
+      const glm::vec4 ref = textureLod(tex, smp, p, lod[l]);
+      INFO("group " << group << " lane " << l << " at " << p.x << ", " << p.y << ", " << p.z << " lod " << lod[l]);
+      for (int k = 0; k < 4; ++k) {
+        INFO("channel " << k);
+        REQUIRE(sameBits(out[k][l], ref[k]));
+      }
+    }
   }
 }
 #endif
