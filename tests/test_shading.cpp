@@ -226,6 +226,30 @@ TEST_CASE("Pixel trace (--debug-pixel): the replay of a pixel ends as the full r
   CHECK(replay.colours()[onLine] == raster::Rgba8{0, 0, 0, 255});
 }
 
+TEST_CASE("Hatching styles: shared positions give the image of whole per-corner vertices", "[shading][pencil]") {
+  // With shared positions (the scene's cornerVertex) a corner's varyings are its mesh vertex's
+  // shared part and its own, copied from its attributes (render_cpu_impl.hpp); without, the
+  // style's vertex function runs on every corner whole. The same bits, on both code paths.
+  for (const shading::Style style : {shading::Style::Pencil, shading::Style::PencilTam})
+    for (const bool simd : {true, false}) {
+      INFO(shading::styleInfo(style).name << (simd ? " SIMD" : " scalar"));
+      shading::SceneOptions o;
+      o.width = 257, o.height = 191;
+      o.style = style;
+      o.camera.azimuthDeg = 30, o.camera.elevationDeg = 15;
+      shading::Scene s = shading::makeScene(sharedMesh("bunny"), o);
+      REQUIRE_FALSE(s.cornerVertex.empty());
+      raster::setSimdEnabled(simd);
+      const raster::Framebuffer shared = shading::renderCpu(s);
+      s.cornerVertex.clear();
+      const raster::Framebuffer whole = shading::renderCpu(s);
+      raster::setSimdEnabled(true);
+      CHECK(shared.colours() == whole.colours());
+      CHECK(shared.depthStorage() == whole.depthStorage());
+      CHECK(shared.primitiveIdStorage() == whole.primitiveIdStorage());
+    }
+}
+
 TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "[shading][simd]") {
   // An identity, not a golden image: the AVX2 build runs the same float operations in the same
   // order. Where the CPU has no AVX2 both runs take the scalar path and the test holds trivially.

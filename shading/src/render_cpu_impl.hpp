@@ -121,10 +121,28 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment,
     const V v = Vertex(a, in.uniforms);
     std::memcpy(varyings, &v, kSharedVaryings * sizeof(float));
   }
+  // The hatching styles' own varyings are copies of the corner's attributes (styles.glsl:
+  // pencilVertex and tamVertex set st_k = hatch_k, tamVertex also weights = corner), and are
+  // copied here as such. Through the vertex function, the attributes were built in memory part by
+  // part and read back whole: failed store-to-load forwardings, 0.7 of the pencil frame's 2.4 ms
+  // of planes. test_shading checks the copy against the vertex function (per-corner vertices).
   [[gnu::flatten]] void varyings(std::uint32_t i, float* varyings) const {
-    const V v = Vertex(in.cornerAttributes(i), in.uniforms);
-    constexpr std::size_t shared = kSharedVaryings * sizeof(float);
-    std::memcpy(varyings + kSharedVaryings, reinterpret_cast<const char*>(&v) + shared, sizeof v - shared);
+    if constexpr (std::is_same_v<V, glsl::Pencil> || std::is_same_v<V, glsl::Tam>) {
+      constexpr std::size_t st = offsetof(V, st0) / sizeof(float);
+      static_assert(offsetof(V, st2) == offsetof(V, st0) + 4 * sizeof(float) && sizeof(V) == (st + 6) * sizeof(float));
+      std::memcpy(varyings + st, in.scene->hatch[i].data(), 6 * sizeof(float));
+      if constexpr (std::is_same_v<V, glsl::Tam>) {
+        constexpr std::size_t w = offsetof(glsl::Tam, weights) / sizeof(float);
+        static_assert(w == kSharedVaryings && w + 3 == st);
+        for (std::uint32_t k = 0; k < 3; ++k) varyings[w + k] = k == i % 3 ? 1.0F : 0.0F; // cornerAttributes
+      } else {
+        static_assert(st == kSharedVaryings);
+      }
+    } else {
+      const V v = Vertex(in.cornerAttributes(i), in.uniforms);
+      constexpr std::size_t shared = kSharedVaryings * sizeof(float);
+      std::memcpy(varyings + kSharedVaryings, reinterpret_cast<const char*>(&v) + shared, sizeof v - shared);
+    }
   }
   void prefetchVaryings(std::uint32_t i) const { in.prefetchCorner(i); }
   std::uint8_t fragment(const raster::FragmentQuad<kVaryings>& q, glm::vec4 (&out)[4]) const {
