@@ -11,6 +11,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(NPRT_BUILD_AVX2)
+#include <immintrin.h>
+#endif
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -36,7 +39,11 @@ inline std::int64_t roundToInt64(double x) {
 /// "Emulation of FMA and correctly rounded sums"), so the final rounding to float is correct.
 /// std::fmaf is a slow libm routine on baseline x86-64 (no FMA instructions).
 inline float fusedMultiplyAdd(float a, float b, float c) {
-#if defined(__FMA__)
+#if defined(NPRT_BUILD_AVX2)
+  // The AVX2 + FMA build (isa.hpp): the instruction. Its `#pragma GCC target` defines no __FMA__
+  // (GCC 12, C++), so the test below would leave this build the emulation.
+  return _mm_cvtss_f32(_mm_fmadd_ss(_mm_set_ss(a), _mm_set_ss(b), _mm_set_ss(c)));
+#elif defined(__FMA__)
   return std::fma(a, b, c);
 #else
   const double p = static_cast<double>(a) * static_cast<double>(b); // exact: 48 significant bits
