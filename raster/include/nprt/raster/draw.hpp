@@ -287,11 +287,15 @@ template <class Shader> struct DrawCall {
         for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
       } else {
         idx = &gather[perPrim * t];
-        if (t + 8 < end) // vertices are fetched in index order, which need not follow memory order
+        // Vertices are fetched in index order, which need not follow memory order: what setup
+        // reads of them, ahead (a deferred triangle's varyings only if it is clipped: not ahead,
+        // which on a mesh larger than the caches doubled the memory traffic of setup).
+        if (t + 8 < end)
           for (std::size_t k = 0; k < perPrim; ++k)
             if (const std::uint32_t i = idx[8 * perPrim + k]; i < gatherCount) {
-              prefetchLine(&cv[i]);
+              if (!deferred) prefetchLine(&cv[i]);
               prefetchLine(&cp[i]);
+              prefetchLine(&co[i]);
             }
       }
       // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws), or for
