@@ -12,6 +12,7 @@
 // texel 0 and a NaN weight, as sampleLevel's floorToInt does.
 
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes_avx2.hpp"
 #include "nprt/raster/texture.hpp"
 
 #include <glm/vec3.hpp>
@@ -159,11 +160,7 @@ private:
     const auto* pairs = reinterpret_cast<const double*>(texels);
     const __m256 lo = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_castsi256_si128(i), 4));
     const __m256 hi = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_extracti128_si256(i, 1), 4));
-    // lo = (a0 b0 a1 b1 | a2 b2 a3 b3), hi likewise lanes 4-7 -> (a0 a1 a4 a5 | a2 a3 a6 a7) -> lane order.
-    first = _mm256_castpd_ps(
-        _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
-    second = _mm256_castpd_ps(
-        _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
+    detail::splitPairs(lo, hi, first, second);
   }
 #pragma GCC diagnostic pop
   __m256i wrap8(int a, __m256i i) const {

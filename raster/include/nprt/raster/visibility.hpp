@@ -18,6 +18,7 @@
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes_avx2.hpp"
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/shader.hpp"
@@ -275,33 +276,6 @@ void interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int p
 }
 
 #if defined(NPRT_BUILD_AVX2)
-/// r[j][l] = r[l][j] for eight rows of eight floats.
-[[gnu::always_inline]] inline void transpose8(__m256 (&r)[8]) {
-  __m256 t[8], u[8];
-  for (int i = 0; i < 8; i += 2)
-    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
-  for (int i = 0; i < 8; i += 4) {
-    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-    u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-    u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-  }
-  for (int i = 0; i < 4; ++i) {
-    r[i] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x20);
-    r[i + 4] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x31);
-  }
-}
-/// r[j][l] = r[l][j] for four rows of four doubles.
-[[gnu::always_inline]] inline void transpose4(__m256d (&r)[4]) {
-  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
-  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
-  r[0] = _mm256_permute2f128_pd(t0, t2, 0x20), r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r[2] = _mm256_permute2f128_pd(t0, t2, 0x31), r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-[[gnu::always_inline]] inline __m128 half4(__m256 a, int h) {
-  return h ? _mm256_extractf128_ps(a, 1) : _mm256_castps256_ps128(a);
-}
-
 /// Pass 2's interpolation of eight lanes at once: what interpolateLane<false, 0, kVaryings> gives
 /// each lane l (primitive t[l] with planes v[l] at pixel (px[l], py[l])), by the same IEEE
 /// operations in the same order, eight lanes wide (depth, weights) or a lane's varyings wide (the
@@ -327,12 +301,8 @@ template <bool kVaryings, int N>
     for (int l = 0; l < 4; ++l) depth[h][l] = _mm256_loadu_pd(&t[4 * h + l]->z0);
     transpose4(depth[h]);
   }
-  // (x0, y0) pairs of lanes 0-3 and 4-7 -> x0 of lanes 0 1 4 5 2 3 6 7 -> in lane order.
-  const __m256 xyLo = _mm256_castpd_ps(depth[0][3]), xyHi = _mm256_castpd_ps(depth[1][3]);
-  const __m256 x0 = _mm256_castpd_ps(
-      _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(xyLo, xyHi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
-  const __m256 y0 = _mm256_castpd_ps(
-      _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(xyLo, xyHi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
+  __m256 x0, y0; // from the (x0, y0) pairs of lanes 0-3 and 4-7
+  splitPairs(_mm256_castpd_ps(depth[0][3]), _mm256_castpd_ps(depth[1][3]), x0, y0);
   for (int h = 0; h < 2; ++h) { // (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, rounded to float
     const __m256d zx = _mm256_add_pd(
         depth[h][0],
