@@ -1,7 +1,8 @@
 #pragma once
 // Lane shuffles of the AVX2 build (isa.hpp): the transposes of pass 2's interpolation
 // (visibility.hpp), and the split of interleaved pairs into their first and second members in lane
-// order, which the interpolation and the 3D sampler's pair gathers (sample_linear3d.hpp) share.
+// order, which the interpolation and the 3D sampler's pair gathers (sample_linear3d.hpp) share;
+// the halves of a vector, which pass 1's two-row layout stores row by row.
 
 #include "nprt/raster/isa.hpp"
 
@@ -37,6 +38,9 @@ namespace detail {
 }
 [[gnu::always_inline]] inline __m128 half4(__m256 a, int h) {
   return h ? _mm256_extractf128_ps(a, 1) : _mm256_castps256_ps128(a);
+}
+[[gnu::always_inline]] inline __m128i half4i(__m256i a, int h) {
+  return h ? _mm256_extracti128_si256(a, 1) : _mm256_castsi256_si128(a);
 }
 
 /// Eight lanes' (a, b) pairs, lanes 0-3 in lo = (a0 b0 a1 b1 | a2 b2 a3 b3) and 4-7 in hi likewise,

@@ -12,9 +12,10 @@
 // of the horse's 96,966.
 //
 // Coverage of small primitives (setup.hpp, kSmallExtent) runs on 32-bit edge functions, four
-// pixels of a row at a time (eight, with the depth test, in the AVX2 build); larger ones on the
-// exact 64-bit functions, pixel by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in
-// the AVX2 build interpolates eight at once (interpolate8: the same operations, lane for lane).
+// pixels of a row at a time (eight, with the depth test, in the AVX2 build: a row's eight, or two
+// rows of four for bounds at most 4 pixels wide); larger ones on the exact 64-bit functions, pixel
+// by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in the AVX2 build interpolates
+// eight at once (interpolate8: the same operations, lane for lane).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -76,65 +77,84 @@ inline std::uint64_t nowNs() {
 namespace detail {
 
 #if defined(NPRT_BUILD_AVX2)
-/// Pass 1 of a small primitive into a D24 buffer, eight pixels of a row at a time: the same
-/// coverage, depth values and tests as the scalar path below, without a branch per pixel.
+/// Pass 1 of a small primitive into a D24 buffer, eight pixels at a time: the same coverage,
+/// depth values and tests as the scalar path below, without a branch per pixel. The eight lanes
+/// are kCols columns of 8 / kCols rows (8: a row, in column groups; 4: two rows, for bounds at
+/// most 4 pixels wide, most of a dense mesh's triangles: half the passes over its rows).
 /// Depth per lane: (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, clamped to [0, 1] as
 /// std::clamp does, times 2^24 - 1, rounded to nearest even (cvtpd2dq, as cvtsd2si); NaN -> 0.
-template <int kEdges, int N> void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
-                                                  const DrawState& state, Framebuffer& fb, TileVisibility& vis,
-                                                  TileCounts& counts, int x0, int x1, int y0, int y1) {
+template <int kEdges, int kCols, int N>
+void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile, const DrawState& state,
+                     Framebuffer& fb, TileVisibility& vis, TileCounts& counts, int x0, int x1, int y0, int y1) {
+  static_assert(kCols == 8 || kCols == 4);
+  constexpr int kRows = 8 / kCols;
   std::uint32_t* depth = fb.depthStorage().data();
   const int width = fb.width();
   constexpr int edges = kEdges; // a template parameter, so that the edge registers stay registers
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  __m256i row[4], step8[4], stepY[4];
+  // Lane l is pixel (dx, dy) = (l mod kCols, l div kCols) of the group.
+  const __m256i dx = kCols == 8 ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7) : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
+  const __m256i dy = kCols == 8 ? _mm256_setzero_si256() : _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  __m256i row[4], stepX[4], stepY[4];
   for (int e = 0; e < edges; ++e) {
     const Edge& g = t.edgeAt(e);
-    const auto sx = static_cast<std::int32_t>(g.stepX);
-    row[e] = _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)),
-                              _mm256_mullo_epi32(lane, _mm256_set1_epi32(sx)));
-    step8[e] = _mm256_set1_epi32(8 * sx);
-    stepY[e] = _mm256_set1_epi32(static_cast<std::int32_t>(g.stepY));
+    const auto sx = static_cast<std::int32_t>(g.stepX), sy = static_cast<std::int32_t>(g.stepY);
+    row[e] = _mm256_add_epi32(
+        _mm256_set1_epi32(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)),
+        _mm256_add_epi32(_mm256_mullo_epi32(dx, _mm256_set1_epi32(sx)), _mm256_mullo_epi32(dy, _mm256_set1_epi32(sy))));
+    stepX[e] = _mm256_set1_epi32(kCols * sx);
+    stepY[e] = _mm256_set1_epi32(kRows * sy);
   }
   const bool test = state.depthTest, write = state.depthTest && state.depthWrite;
   const bool lequal = state.depthFunc == DepthFunc::LEqual, always = state.depthFunc == DepthFunc::Always;
-  const __m256d z0 = _mm256_set1_pd(t.z0), dzdx = _mm256_set1_pd(t.dzdx), tx0 = _mm256_set1_pd(t.x0);
+  const __m256d z0 = _mm256_set1_pd(t.z0), dzdx = _mm256_set1_pd(t.dzdx), dzdy = _mm256_set1_pd(t.dzdy);
+  const __m256d tx0 = _mm256_set1_pd(t.x0), ty0 = _mm256_set1_pd(t.y0);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(16777215.0);
+  const __m256 half = _mm256_set1_ps(0.5F);
   const std::uint32_t indexBits = index;
   int touchedMinX = kTileSize, touchedMaxX = -1, touchedMinY = kTileSize, touchedMaxY = -1;
   std::uint64_t fragments = 0, passed = 0;
-  for (int px = x0; px < x1; px += 8) {
-    // The x term of depth for these 8 columns: fx = px + lane + 0.5 exactly in float.
-    const __m256 fx =
-        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px), lane)), _mm256_set1_ps(0.5F));
+  for (int px = x0; px < x1; px += kCols) {
+    // The x term of depth per lane: fx = px + dx + 0.5 exactly in float.
+    const __m256 fx = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px), dx)), half);
     const __m256d zxLo =
         _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fx)), tx0)));
     const __m256d zxHi =
         _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(fx, 1)), tx0)));
-    const int n = std::min(8, x1 - px);
-    const __m256i inRow = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), lane);
+    const __m256i inCols = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::min(kCols, x1 - px)), dx);
     __m256i E[4];
     for (int e = 0; e < edges; ++e) E[e] = row[e];
-    for (int py = y0; py < y1; ++py) {
+    for (int py = y0; py < y1; py += kRows) {
       __m256i any = _mm256_or_si256(_mm256_or_si256(E[0], E[1]), E[2]);
       if constexpr (edges == 4) any = _mm256_or_si256(any, E[3]);
-      const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inRow); // all >= 0, inside the row
+      __m256i inside = inCols; // and, with two rows, the second row inside the bounds
+      if constexpr (kRows == 2) inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(y1 - py), dy));
+      const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inside); // all >= 0, inside
       for (int e = 0; e < edges; ++e) E[e] = _mm256_add_epi32(E[e], stepY[e]);
       const int coverBits = _mm256_movemask_ps(_mm256_castsi256_ps(cover));
       if (!coverBits) continue;
-      const double zyScalar = t.dzdy * (double(static_cast<float>(py) + 0.5F) - t.y0);
-      const __m256d zy = _mm256_set1_pd(zyScalar);
+      // The y term per lane: fy = py + dy + 0.5 exactly in float.
+      const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(py), dy)), half);
+      const __m256d zyLo = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fy)), ty0));
+      const __m256d zyHi = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(fy, 1)), ty0));
       // max(z, 0) is 0 for a NaN (maxpd returns its second operand when unordered), then min(., 1):
       // the integers of the scalar path (std::clamp keeps a NaN and a -0, which round to 0 too).
-      auto d24 = [&](__m256d zx) {
+      auto d24 = [&](__m256d zx, __m256d zy) {
         const __m256d z = _mm256_min_pd(_mm256_max_pd(_mm256_add_pd(zx, zy), zero), one);
         return _mm256_cvtpd_epi32(_mm256_mul_pd(z, scale));
       };
-      const __m256i zv = _mm256_set_m128i(d24(zxHi), d24(zxLo));
+      const __m256i zv = kCols == 8 ? _mm256_set_m128i(d24(zxHi, zyHi), d24(zxLo, zyLo))
+                                    : _mm256_set_m128i(d24(zxLo, zyHi), d24(zxLo, zyLo));
       std::uint32_t* d = depth + static_cast<std::size_t>(py) * width + px;
+      std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
       __m256i pass = cover;
       if (test && !always) {
-        const __m256i stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d), cover);
+        __m256i stored;
+        if constexpr (kCols == 8) {
+          stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d), cover);
+        } else {
+          stored = _mm256_set_m128i(_mm_maskload_epi32(reinterpret_cast<const int*>(d + width), half4i(cover, 1)),
+                                    _mm_maskload_epi32(reinterpret_cast<const int*>(d), half4i(cover, 0)));
+        }
         // D24 values are below 2^24: signed compares are exact.
         const __m256i ok = lequal ? _mm256_andnot_si256(_mm256_cmpgt_epi32(zv, stored), _mm256_set1_epi32(-1))
                                   : _mm256_cmpgt_epi32(stored, zv);
@@ -144,15 +164,29 @@ template <int kEdges, int N> void resolveSmallD24(const SetupTriangle<N>& t, std
       fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
       passed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
       if (!passBits) continue;
-      if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
-      std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
-      _mm256_maskstore_epi32(reinterpret_cast<int*>(o), pass, _mm256_set1_epi32(static_cast<int>(indexBits)));
-      const int lx = px - tile.x0 + __builtin_ctz(static_cast<unsigned>(passBits));
-      const int hx = px - tile.x0 + 31 - __builtin_clz(static_cast<unsigned>(passBits));
+      const __m256i ownerBits = _mm256_set1_epi32(static_cast<int>(indexBits));
+      unsigned columns = static_cast<unsigned>(passBits); // the columns written, as bits
+      if constexpr (kCols == 8) {
+        if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
+        _mm256_maskstore_epi32(reinterpret_cast<int*>(o), pass, ownerBits);
+        touchedMinY = std::min(touchedMinY, py - tile.y0), touchedMaxY = std::max(touchedMaxY, py - tile.y0);
+      } else {
+        const unsigned lo = columns & 0xFu, hi = columns >> 4;
+        if (write) {
+          _mm_maskstore_epi32(reinterpret_cast<int*>(d), half4i(pass, 0), half4i(zv, 0));
+          _mm_maskstore_epi32(reinterpret_cast<int*>(d + width), half4i(pass, 1), half4i(zv, 1));
+        }
+        _mm_maskstore_epi32(reinterpret_cast<int*>(o), half4i(pass, 0), half4i(ownerBits, 0));
+        _mm_maskstore_epi32(reinterpret_cast<int*>(o + kTileSize), half4i(pass, 1), half4i(ownerBits, 1));
+        columns = lo | hi;
+        touchedMinY = std::min(touchedMinY, py - tile.y0 + (lo ? 0 : 1));
+        touchedMaxY = std::max(touchedMaxY, py - tile.y0 + (hi ? 1 : 0));
+      }
+      const int lx = px - tile.x0 + __builtin_ctz(columns);
+      const int hx = px - tile.x0 + 31 - __builtin_clz(columns);
       touchedMinX = std::min(touchedMinX, lx), touchedMaxX = std::max(touchedMaxX, hx);
-      touchedMinY = std::min(touchedMinY, py - tile.y0), touchedMaxY = std::max(touchedMaxY, py - tile.y0);
     }
-    for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], step8[e]);
+    for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], stepX[e]);
   }
   counts.fragments += fragments, counts.depthPassed += passed;
   if (touchedMaxX >= 0) vis.touch(touchedMinX, touchedMinY, touchedMaxX, touchedMaxY);
@@ -170,8 +204,9 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
 #if defined(NPRT_BUILD_AVX2)
   if (t.small && !d32f) {
-    if (t.line) return resolveSmallD24<4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-    return resolveSmallD24<3>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    if (t.line) return resolveSmallD24<4, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    if (x1 - x0 <= 4) return resolveSmallD24<3, 4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    return resolveSmallD24<3, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
   }
 #endif
   std::uint32_t* depth = fb.depthStorage().data();
