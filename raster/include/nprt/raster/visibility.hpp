@@ -391,7 +391,7 @@ template <int N> struct DeferredPlanes {
   std::vector<std::uint32_t> needed; ///< the tile's deferred primitives that own a pixel
   std::uint32_t current = 0;
   void startTile(std::size_t primitives) {
-    if (planes.size() < primitives) planes.resize(primitives), stamp.resize(primitives, current);
+    if (planes.size() < primitives) planes.resize(primitives), stamp.resize(primitives + 1, current);
     if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++); // wrapped: every entry stale
     needed.clear();
   }
@@ -444,14 +444,16 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       for (int l = 0; l < L; ++l) q.varying[k][l] = 0.0F; // never read
   DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
   deferred.startTile(prims.size());
-  if (state.colourWrite && kInterpolate)
+  if (state.colourWrite && kInterpolate) {
+    // Owners marked without a branch (a pixel no one wrote marks the spare entry at the end), then
+    // listed in submission order, in which neighbouring triangles share vertices.
+    const auto spare = static_cast<std::uint32_t>(prims.size());
     for (int ly = vis.minY; ly <= vis.maxY; ++ly)
-      for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
-        const std::uint32_t k = vis.owner[ly * kTileSize + lx];
-        if (k == TileVisibility::kNone || !prims[k]->deferred || deferred.stamp[k] == deferred.current) continue;
-        deferred.stamp[k] = deferred.current;
-        deferred.needed.push_back(k);
-      }
+      for (int lx = vis.minX; lx <= vis.maxX; ++lx)
+        deferred.stamp[std::min(vis.owner[ly * kTileSize + lx], spare)] = deferred.current;
+    for (std::uint32_t k = 0; k < spare; ++k)
+      if (deferred.stamp[k] == deferred.current && prims[k]->deferred) deferred.needed.push_back(k);
+  }
   // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
   constexpr std::size_t kAhead = 6;
   const std::vector<std::uint32_t>& needed = deferred.needed;
