@@ -2,7 +2,8 @@
 // (setup.hpp), compiled here for AVX2 as the CPU backend's second build is (isa.hpp): for random
 // triangles of every kind (pixel-sized with vertices on pixel centres, so edges pass through
 // them; thin; large out to the guard band; degenerate), under every cull mode and polygon offset,
-// the same triangles are accepted and every field of their records has the same bits.
+// the same triangles are accepted and every field of their records has the same bits (without the
+// interpolation's fields, for a shader that reads no varyings, every other field).
 
 #include "nprt/core/random.hpp"
 #include "nprt/raster/state.hpp"
@@ -27,6 +28,11 @@ unsigned setupWide(const nprt::raster::ProjectedVertex* const (&v)[4][3], int co
                    nprt::raster::SetupTriangle<1>* out) {
   return nprt::raster::setupTrianglesCoverage4(v, count, vp, state, d32f, ids, out);
 }
+unsigned setupWideDepthOnly(const nprt::raster::ProjectedVertex* const (&v)[4][3], int count,
+                            const nprt::raster::Viewport& vp, const nprt::raster::DrawState& state, bool d32f,
+                            const std::uint32_t (&ids)[4], nprt::raster::SetupTriangle<1>* out) {
+  return nprt::raster::setupTrianglesCoverage4<false>(v, count, vp, state, d32f, ids, out);
+}
 bool setupOne(const nprt::raster::ProjectedVertex (&v)[3], const nprt::raster::Viewport& vp,
               const nprt::raster::DrawState& state, bool d32f, std::uint32_t id, nprt::raster::SetupTriangle<1>& out) {
   return nprt::raster::setupTriangleCoverage(v[0], v[1], v[2], vp, state, d32f, id, out);
@@ -45,7 +51,7 @@ namespace {
 // Everything setup writes of a triangle's record, field by field (bits, not values: -0 and NaN
 // would count).
 template <class T> bool sameBits(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-std::string differences(const SetupTriangle<1>& a, const SetupTriangle<1>& b) {
+std::string differences(const SetupTriangle<1>& a, const SetupTriangle<1>& b, bool barycentric = true) {
   std::string d;
   auto check = [&](bool same, const char* name) {
     if (!same) d += std::string(" ") + name;
@@ -59,6 +65,7 @@ std::string differences(const SetupTriangle<1>& a, const SetupTriangle<1>& b) {
   check(a.line == b.line, "line");
   check(a.small == b.small, "small");
   check(sameBits(a.lineEdge, b.lineEdge), "lineEdge");
+  if (!barycentric) return d; // not made for a shader that reads no varyings
   check(sameBits(a.b1x, b.b1x) && sameBits(a.b1y, b.b1y) && sameBits(a.b2x, b.b2x) && sameBits(a.b2y, b.b2y),
         "barycentric");
   for (int k = 0; k < 3; ++k) check(sameBits(a.invW[k], b.invW[k]), "invW");
@@ -125,8 +132,9 @@ TEST_CASE("Wide setup: four triangles at a time accept the same triangles as set
           for (int k = 0; k < 3; ++k) v[l][k] = &tri[l][k];
           ids[l] = static_cast<std::uint32_t>(4 * group + l);
         }
-        SetupTriangle<1> wide[4];
+        SetupTriangle<1> wide[4], depthOnly[4];
         const unsigned mask = setupWide(v, count, vp, state, d32f, ids, wide);
+        REQUIRE(setupWideDepthOnly(v, count, vp, state, d32f, ids, depthOnly) == mask);
         int written = 0;
         for (int l = 0; l < 4; ++l) {
           SetupTriangle<1> one;
@@ -138,7 +146,10 @@ TEST_CASE("Wide setup: four triangles at a time accept the same triangles as set
                             (one.maxX - one.minX + 1) * (one.maxY - one.minY + 1) <= 4;
           if (l < count) (scalar ? accepted : rejected) += 1;
           if (l < count && tiny) (scalar ? tinyAccepted : tinyRejected) += 1;
-          if (scalar) REQUIRE(differences(wide[written++], one).empty());
+          if (scalar) {
+            REQUIRE(differences(depthOnly[written], one, false).empty());
+            REQUIRE(differences(wide[written++], one).empty());
+          }
         }
       }
     }

@@ -265,7 +265,8 @@ template <class Shader> struct DrawCall {
       }
       const std::size_t first = out.size();
       out.resize(first + static_cast<std::size_t>(queuedCount));
-      const unsigned accepted = setupTrianglesCoverage4(v, queuedCount, vp, state, d32f, ids, out.data() + first);
+      const unsigned accepted =
+          setupTrianglesCoverage4<readsVaryings<Shader>()>(v, queuedCount, vp, state, d32f, ids, out.data() + first);
       out.resize(first + static_cast<std::size_t>(std::popcount(accepted)));
       std::size_t r = first;
       for (unsigned m = accepted; m; m &= m - 1, ++r) {

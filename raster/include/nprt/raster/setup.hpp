@@ -82,7 +82,8 @@ template <int N> struct alignas(64) SetupTriangle {
   bool deferred;
 
   Edge lineEdge; ///< a line's fourth edge; for a triangle always true (c = 0, steps 0)
-  // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space).
+  // Interpolation: l1 = b1x (x - x0) + b1y (y - y0), likewise l2, l0 = 1 - l1 - l2 (window space);
+  // with invW, left unset by the wide setup for a shader that reads no varyings (setup_wide.hpp).
   float b1x, b1y, b2x, b2y;
   float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
   /// Deferred only: the vertices' ids in their original order (for a draw with shared positions,

@@ -43,8 +43,9 @@ namespace detail {
 /// Sets up triangles v[l] (lanes l < count; lanes past it are never accepted), each from vertices
 /// already inside the clip volume, as setupTriangleCoverage would. Returns the mask of the lanes it
 /// accepts; their records go to out[0], out[1], ... in lane order (`deferred` and `vertex` left to
-/// the caller).
-template <int N> [[gnu::always_inline]] inline unsigned
+/// the caller). Without kBarycentric, the interpolation's fields (b1x .. b2y, invW) are not made:
+/// for a shader that reads no varyings (shader.hpp, readsVaryings), which never reads them.
+template <bool kBarycentric = true, int N> [[gnu::always_inline]] inline unsigned
 setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, const Viewport& vp, const DrawState& state,
                         bool d32f, const std::uint32_t (&primitiveId)[4], SetupTriangle<N>* out) {
   // Vertex k of the four lanes: window x, y, z, 1/w as float lanes, snapped X, Y as int32 lanes.
@@ -145,10 +146,12 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
                                        _mm256_cmp_pd(absArea, _mm256_set1_pd(HUGE_VAL), _CMP_LT_OQ))));
   if (!accept) return 0;
   alignas(16) float b1x[4], b1y[4], b2x[4], b2y[4];
-  _mm_store_ps(b1x, _mm256_cvtpd_ps(_mm256_div_pd(ey2, area)));
-  _mm_store_ps(b1y, _mm256_cvtpd_ps(_mm256_div_pd(_mm256_xor_pd(ex2, sign), area)));
-  _mm_store_ps(b2x, _mm256_cvtpd_ps(_mm256_div_pd(_mm256_xor_pd(ey1, sign), area)));
-  _mm_store_ps(b2y, _mm256_cvtpd_ps(_mm256_div_pd(ex1, area)));
+  if constexpr (kBarycentric) {
+    _mm_store_ps(b1x, _mm256_cvtpd_ps(_mm256_div_pd(ey2, area)));
+    _mm_store_ps(b1y, _mm256_cvtpd_ps(_mm256_div_pd(_mm256_xor_pd(ex2, sign), area)));
+    _mm_store_ps(b2x, _mm256_cvtpd_ps(_mm256_div_pd(_mm256_xor_pd(ey1, sign), area)));
+    _mm_store_ps(b2y, _mm256_cvtpd_ps(_mm256_div_pd(ex1, area)));
+  }
   const __m256d dz1 = _mm256_sub_pd(_mm256_cvtps_pd(zw[1]), z0), dz2 = _mm256_sub_pd(_mm256_cvtps_pd(zw[2]), z0);
   alignas(32) double dzdx[4], dzdy[4];
   _mm256_store_pd(dzdx, _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(dz1, ey2), _mm256_mul_pd(dz2, ey1)), area));
@@ -182,8 +185,10 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
     o.line = false;
     o.small = (smallBits >> l) & 1u;
     o.lineEdge = {0, 0, 0};
-    o.b1x = b1x[l], o.b1y = b1y[l], o.b2x = b2x[l], o.b2y = b2y[l];
-    for (int k = 0; k < 3; ++k) o.invW[k] = vw[k][l];
+    if constexpr (kBarycentric) {
+      o.b1x = b1x[l], o.b1y = b1y[l], o.b2x = b2x[l], o.b2y = b2y[l];
+      for (int k = 0; k < 3; ++k) o.invW[k] = vw[k][l];
+    }
   }
   return accept;
 }
