@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
   CLI::App app{"nprt_bench_raster: the CPU rasterizer's frame time beside llvmpipe's, in the same run"};
   std::string meshName = "horse", jsonPath, size = "1920x1080", passList;
   int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency()), subdivisions = 0;
+  int breakdownThreads = 1;
   bool curves = false, noGl = false;
   app.add_option("--mesh", meshName, "mesh file, or a name looked up in NPRT_MODEL_PATH (up axis z)")
       ->capture_default_str();
@@ -250,6 +251,11 @@ int main(int argc, char** argv) {
   app.add_option("--passes", passList, "comma list of passes (default: all seven)");
   app.add_option("--subdivide", subdivisions, "split every triangle in 4 this many times first (2: the horse's 1.55 M)")
       ->check(CLI::Range(0, 4))
+      ->capture_default_str();
+  app.add_option("--breakdown-threads", breakdownThreads,
+                 "threads of the stage breakdown (its vertex and setup columns are wall times, the "
+                 "rasterization's parts are summed over the threads)")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_flag("--curves", curves, "also ms vs triangles (subdivided mesh) and vs resolution");
   app.add_flag("--no-gl", noGl, "skip llvmpipe");
@@ -316,6 +322,7 @@ int main(int argc, char** argv) {
   report["triangles"] = mesh.triangles.size();
   report["size"] = size;
   report["frames"] = frames;
+  report["breakdown_threads"] = breakdownThreads;
   report["peer"] = glRenderer;
   report["simd"] = std::string(raster::simdName());
   const auto [bwWrite1, bwRead1] = memoryBandwidth(1);
@@ -361,8 +368,8 @@ int main(int argc, char** argv) {
         report["results"].push_back(row);
       }
       if (s.cull != raster::CullMode::None) continue;
-      // The stage breakdown at one thread.
-      tbb::task_arena one(1);
+      // The stage breakdown, at one thread unless --breakdown-threads says otherwise.
+      tbb::task_arena one(breakdownThreads);
       StageRow& r = stages.emplace_back();
       r.pass = p.name;
       r.pixels = static_cast<std::size_t>(scene.width) * scene.height;
@@ -389,8 +396,11 @@ int main(int argc, char** argv) {
     }
 
   // Stage breakdown and throughput.
-  std::cout << "\nStage breakdown at 1 thread, mean ms per frame (clear, coverage+depth, planes and shading are the "
-               "rasterization stage's parts, timed per tile):\n\n"
+  std::cout << "\nStage breakdown at " << breakdownThreads << (breakdownThreads == 1 ? " thread" : " threads")
+            << ", mean ms per frame (clear, coverage+depth, planes and shading are the rasterization stage's parts, "
+               "timed per tile"
+            << (breakdownThreads == 1 ? "" : " and summed over the threads; vertex, setup and frame are wall times")
+            << "):\n\n"
                "| pass | view lines | vertex | clip+setup+bin | clear | coverage+depth | planes | shading | frame | "
                "Mtriangles/s | Mfragments/s | shaded / pixel | shaded / depth-passed |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
