@@ -113,11 +113,13 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
   }
 
   // Bounds of at most 4 pixel centres and none covered: rejected. Centre j of a bound w pixels
-  // wide is (j mod w, j div w) from its corner, for j below w h.
+  // wide is (j mod w, j div w) from its corner, for j below w h. Tested for every group of four,
+  // with or without such a lane: which groups have one follows no pattern, and the branch,
+  // mispredicted, cost more than the test (setup 2.83 -> 2.72 ms on the horse).
   const __m128i w = _mm_add_epi32(_mm_sub_epi32(maxPX, minPX), _mm_set1_epi32(1));
   const __m128i cells = _mm_mullo_epi32(w, _mm_add_epi32(_mm_sub_epi32(maxPY, minPY), _mm_set1_epi32(1)));
   const unsigned tinyBits = signBits(_mm_cmpgt_epi32(_mm_set1_epi32(5), cells)) & accept;
-  if (tinyBits) {
+  {
     const __m128i one = _mm_set1_epi32(1), w1 = _mm_cmpeq_epi32(w, one), w2 = _mm_cmpeq_epi32(w, _mm_set1_epi32(2));
     const __m128i ox[4] = {zero4, select(w1, 0, one), select(w1, 0, select(w2, 0, _mm_set1_epi32(2))),
                            select(w1, 0, select(w2, 1, _mm_set1_epi32(3)))};
