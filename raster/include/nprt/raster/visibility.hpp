@@ -146,13 +146,18 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
                                     : _mm256_set_m128i(d24(zxLo, zyHi), d24(zxLo, zyLo));
       std::uint32_t* d = depth + static_cast<std::size_t>(py) * width + px;
       std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
+      // The second row's addresses (two rows): its own inside the bounds, else the first row's,
+      // its lanes masked off (no address past the last row of the buffers is formed).
+      const bool second = kRows == 2 && py + 1 < y1;
+      std::uint32_t* d2 = second ? d + width : d;
+      std::uint32_t* o2 = second ? o + kTileSize : o;
       __m256i pass = cover;
       if (test && !always) {
         __m256i stored;
         if constexpr (kCols == 8) {
           stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d), cover);
         } else {
-          stored = _mm256_set_m128i(_mm_maskload_epi32(reinterpret_cast<const int*>(d + width), half4i(cover, 1)),
+          stored = _mm256_set_m128i(_mm_maskload_epi32(reinterpret_cast<const int*>(d2), half4i(cover, 1)),
                                     _mm_maskload_epi32(reinterpret_cast<const int*>(d), half4i(cover, 0)));
         }
         // D24 values are below 2^24: signed compares are exact.
@@ -174,10 +179,10 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
         const unsigned lo = columns & 0xFu, hi = columns >> 4;
         if (write) {
           _mm_maskstore_epi32(reinterpret_cast<int*>(d), half4i(pass, 0), half4i(zv, 0));
-          _mm_maskstore_epi32(reinterpret_cast<int*>(d + width), half4i(pass, 1), half4i(zv, 1));
+          _mm_maskstore_epi32(reinterpret_cast<int*>(d2), half4i(pass, 1), half4i(zv, 1));
         }
         _mm_maskstore_epi32(reinterpret_cast<int*>(o), half4i(pass, 0), half4i(ownerBits, 0));
-        _mm_maskstore_epi32(reinterpret_cast<int*>(o + kTileSize), half4i(pass, 1), half4i(ownerBits, 1));
+        _mm_maskstore_epi32(reinterpret_cast<int*>(o2), half4i(pass, 1), half4i(ownerBits, 1));
         columns = lo | hi;
         touchedMinY = std::min(touchedMinY, py - tile.y0 + (lo ? 0 : 1));
         touchedMaxY = std::max(touchedMaxY, py - tile.y0 + (hi ? 1 : 0));
