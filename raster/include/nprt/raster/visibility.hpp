@@ -396,8 +396,9 @@ template <int N> struct DeferredPlanes {
   std::vector<std::uint32_t> needed; ///< the tile's deferred primitives that own a pixel
   std::uint32_t current = 0;
   void startTile(std::size_t primitives) {
-    if (planes.size() < primitives) planes.resize(primitives), stamp.resize(primitives + 1, current);
-    if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++); // wrapped: every entry stale
+    if (planes.size() < primitives) planes.resize(primitives);
+    if (stamp.size() < primitives + 1) stamp.resize(primitives + 1, current); // + 1: the spare entry
+    if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++);     // wrapped: every entry stale
     needed.clear();
   }
   static DeferredPlanes& forThisThread() {
