@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -168,7 +169,7 @@ template <class Shader> struct DrawCall {
   /// Vertex `id` of a draw with shared positions, whole: its position's part, then its own.
   void sharedVertex(const DrawBuffers<N>& buf, std::uint32_t id, float* varyings) const {
     if constexpr (kSplit) {
-      std::copy_n(buf.verts[positionIndex[id]].varying.data(), Shader::kSharedVaryings, varyings);
+      std::memcpy(varyings, buf.verts[positionIndex[id]].varying.data(), Shader::kSharedVaryings * sizeof(float));
       shader.varyings(id, varyings);
     }
   }
@@ -184,13 +185,16 @@ template <class Shader> struct DrawCall {
     static std::uint32_t corner(const DrawCall& c, const SetupTriangle<N>& s, int k) {
       return 3 * (s.primitiveId - c.state.primitiveIdBase) + static_cast<std::uint32_t>(k);
     }
-    void get(const SetupTriangle<N>& s, int k, float* out) const {
+    /// Corner k's varyings: the vertex stage's own (no copy), or made in `scratch` (N floats).
+    /// Copies are memcpy of a constant size, which GCC inlines (std::copy_n became a call to memmove).
+    const float* get(const SetupTriangle<N>& s, int k, float* scratch) const {
       const Vertex& v = buf.verts[s.vertex[k]];
-      if (!call.shared) return (void)std::copy_n(v.varying.data(), N, out);
+      if (!call.shared) return v.varying.data();
       if constexpr (kSplit) {
-        std::copy_n(v.varying.data(), Shader::kSharedVaryings, out);
-        call.shader.varyings(corner(call, s, k), out);
+        std::memcpy(scratch, v.varying.data(), Shader::kSharedVaryings * sizeof(float));
+        call.shader.varyings(corner(call, s, k), scratch);
       }
+      return scratch;
     }
     void prefetch(const SetupTriangle<N>& s) const {
       for (int k = 0; k < 3; ++k) prefetchLine(&buf.verts[s.vertex[k]]); // isa.hpp: kept

@@ -409,7 +409,7 @@ template <int N> struct DeferredPlanes {
 
 /// Rasterizes the primitives of one tile, in order, through the visibility buffer (see above).
 /// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of a deferred
-/// primitive's vertices for its planes (get(primitive, k, float* out), and prefetch(primitive)
+/// primitive's vertices for its planes (get(primitive, k, float* scratch) -> const float*, and prefetch(primitive)
 /// ahead of it): only those that own a pixel are ever made (most of a dense mesh's triangles are hidden or
 /// cover no pixel centre).
 template <class Shader, class VertexSource>
@@ -467,8 +467,9 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     if (j + 2 * kAhead < needed.size()) prefetchLine(prims[needed[j + 2 * kAhead]]->vertex);
     if (j + kAhead < needed.size()) source.prefetch(*prims[needed[j + kAhead]]);
     const std::uint32_t k = needed[j];
-    float v[3][N > 0 ? N : 1];
-    for (int i = 0; i < 3; ++i) source.get(*prims[k], i, v[i]);
+    float scratch[3][N > 0 ? N : 1];
+    const float* v[3];
+    for (int i = 0; i < 3; ++i) v[i] = source.get(*prims[k], i, scratch[i]);
     deferred.planes[k].set(v[0], v[1], v[2]);
   }
   const std::uint64_t t2 = counts.timed ? nowNs() : 0;
