@@ -393,13 +393,13 @@ template <bool kVaryings, int N>
 template <int N> struct DeferredPlanes {
   std::vector<VaryingPlanes<N>> planes;
   std::vector<std::uint32_t> stamp;
-  std::vector<std::uint32_t> needed; ///< the tile's deferred primitives that own a pixel
+  std::vector<std::uint32_t> needed; ///< the tile's primitives that own a pixel (a count says how many)
   std::uint32_t current = 0;
   void startTile(std::size_t primitives) {
     if (planes.size() < primitives) planes.resize(primitives);
+    if (needed.size() < primitives) needed.resize(primitives);
     if (stamp.size() < primitives + 1) stamp.resize(primitives + 1, current); // + 1: the spare entry
     if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++);     // wrapped: every entry stale
-    needed.clear();
   }
   static DeferredPlanes& forThisThread() {
     thread_local DeferredPlanes p;
@@ -450,23 +450,31 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       for (int l = 0; l < L; ++l) q.varying[k][l] = 0.0F; // never read
   DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
   deferred.startTile(prims.size());
+  std::uint32_t* const needed = deferred.needed.data();
+  std::size_t neededCount = 0;
   if (state.colourWrite && kInterpolate) {
     // Owners marked without a branch (a pixel no one wrote marks the spare entry at the end), then
-    // listed in submission order, in which neighbouring triangles share vertices.
+    // listed in submission order, in which neighbouring triangles share vertices, again without a
+    // branch (whether a primitive owns a pixel follows no pattern: a mispredicted branch each).
     const auto spare = static_cast<std::uint32_t>(prims.size());
+    std::uint32_t* const stamp = deferred.stamp.data();
+    const std::uint32_t current = deferred.current;
     for (int ly = vis.minY; ly <= vis.maxY; ++ly)
-      for (int lx = vis.minX; lx <= vis.maxX; ++lx)
-        deferred.stamp[std::min(vis.owner[ly * kTileSize + lx], spare)] = deferred.current;
-    for (std::uint32_t k = 0; k < spare; ++k)
-      if (deferred.stamp[k] == deferred.current && prims[k]->deferred) deferred.needed.push_back(k);
+      for (int lx = vis.minX; lx <= vis.maxX; ++lx) stamp[std::min(vis.owner[ly * kTileSize + lx], spare)] = current;
+    for (std::uint32_t k = 0; k < spare; ++k) {
+      needed[neededCount] = k;
+      neededCount += stamp[k] == current;
+    }
   }
   // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
+  // Those that setup made the planes of (not deferred: clipped, rare) are passed over.
   constexpr std::size_t kAhead = 6;
-  const std::vector<std::uint32_t>& needed = deferred.needed;
-  for (std::size_t j = 0; j < needed.size(); ++j) {
-    if (j + 2 * kAhead < needed.size()) prefetchLine(prims[needed[j + 2 * kAhead]]->vertex);
-    if (j + kAhead < needed.size()) source.prefetch(*prims[needed[j + kAhead]]);
+  for (std::size_t j = 0; j < neededCount; ++j) {
+    if (j + 2 * kAhead < neededCount) prefetchLine(prims[needed[j + 2 * kAhead]]->vertex);
+    if (j + kAhead < neededCount)
+      if (const SetupTriangle<N>& a = *prims[needed[j + kAhead]]; a.deferred) source.prefetch(a);
     const std::uint32_t k = needed[j];
+    if (!prims[k]->deferred) continue;
     float scratch[3][N > 0 ? N : 1];
     const float* v[3];
     for (int i = 0; i < 3; ++i) v[i] = source.get(*prims[k], i, scratch[i]);
