@@ -268,6 +268,16 @@ template <class Shader> struct DrawCall {
         ids[l] = q.primId;
       }
       const std::size_t first = out.size();
+      // The lines that setup writes of the records eight ahead (their first three: what pass 1
+      // reads, then the vertex ids and interpolation's fields), fetched for writing: the
+      // records come to 17 MB a frame on the horse, and without it the stores waited for each
+      // line's read for ownership (setup 2.96 -> 2.73 ms depth-only, 3.32 -> 2.90 pencil).
+      constexpr std::size_t kAhead = 8;
+      static_assert(sizeof(SetupTriangle<N>) >= 3 * 64);
+      if (first + kAhead + 4 <= out.capacity()) // within the allocation (the first frame grows it)
+        for (std::size_t r = 0; r < 4; ++r)
+          for (int line = 0; line < 3; ++line)
+            prefetchLineForWrite(reinterpret_cast<const char*>(out.data() + first + kAhead + r) + 64 * line);
       out.resize(first + static_cast<std::size_t>(queuedCount));
       const unsigned accepted =
           setupTrianglesCoverage4<readsVaryings<Shader>()>(v, queuedCount, vp, state, d32f, ids, out.data() + first);

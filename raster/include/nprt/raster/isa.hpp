@@ -24,4 +24,14 @@ inline void prefetchLine(const void* p) {
   __builtin_prefetch(p);
 #endif
 }
+/// A software prefetch for writing (PREFETCHW: the line fetched in the exclusive state, so a
+/// store to it need not wait for its read for ownership). x86-64 CPUs without it (before Intel's
+/// Broadwell) take it as a NOP.
+inline void prefetchLineForWrite(const void* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p, 1);
+#endif
+}
 } // namespace nprt::raster
