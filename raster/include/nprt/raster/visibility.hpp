@@ -41,8 +41,8 @@ inline namespace NPRT_ISA {
 
 inline constexpr int kTileSize = 64;
 
-/// Per-thread scratch of one tile: who owns each pixel (kNone: no fragment written), and the
-/// bounds of the pixels written (pass 2 scans only those, and resets what it scans).
+/// Per-thread scratch of one tile: who owns each pixel (kNone: no fragment written), and bounds
+/// that hold every pixel written (pass 2 scans only those, and resets what it scans).
 struct TileVisibility {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   alignas(32) std::uint32_t owner[kTileSize * kTileSize];
@@ -52,8 +52,12 @@ struct TileVisibility {
     reset();
   }
   void reset() { minX = minY = kTileSize, maxX = maxY = -1; }
-  void touch(int x0, int y0, int x1, int y1) { // tile-local, inclusive
-    minX = std::min(minX, x0), minY = std::min(minY, y0), maxX = std::max(maxX, x1), maxY = std::max(maxY, y1);
+  /// A primitive that wrote a pixel of the tile, whose bounds in it are [x0, x1) x [y0, y1) (window
+  /// pixels): its bounds, not the pixels it wrote, which would cost a minimum and a maximum per row
+  /// written in pass 1 for a rectangle about as large (neighbours fill each other's bounds).
+  void touchBounds(const Tile& tile, int x0, int x1, int y0, int y1) {
+    minX = std::min(minX, x0 - tile.x0), minY = std::min(minY, y0 - tile.y0);
+    maxX = std::max(maxX, x1 - 1 - tile.x0), maxY = std::max(maxY, y1 - 1 - tile.y0);
   }
   static TileVisibility& forThisThread() {
     thread_local TileVisibility v;
@@ -111,7 +115,7 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(16777215.0);
   const __m256 half = _mm256_set1_ps(0.5F);
   const std::uint32_t indexBits = index;
-  int touchedMinX = kTileSize, touchedMaxX = -1, touchedMinY = kTileSize, touchedMaxY = -1;
+  int anyPassed = 0;
   std::uint64_t fragments = 0, passed = 0;
   for (int px = x0; px < x1; px += kCols) {
     // The x term of depth per lane: fx = px + dx + 0.5 exactly in float.
@@ -169,32 +173,24 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
       fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
       passed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
       if (!passBits) continue;
+      anyPassed |= passBits;
       const __m256i ownerBits = _mm256_set1_epi32(static_cast<int>(indexBits));
-      unsigned columns = static_cast<unsigned>(passBits); // the columns written, as bits
       if constexpr (kCols == 8) {
         if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
         _mm256_maskstore_epi32(reinterpret_cast<int*>(o), pass, ownerBits);
-        touchedMinY = std::min(touchedMinY, py - tile.y0), touchedMaxY = std::max(touchedMaxY, py - tile.y0);
       } else {
-        const unsigned lo = columns & 0xFu, hi = columns >> 4;
         if (write) {
           _mm_maskstore_epi32(reinterpret_cast<int*>(d), half4i(pass, 0), half4i(zv, 0));
           _mm_maskstore_epi32(reinterpret_cast<int*>(d2), half4i(pass, 1), half4i(zv, 1));
         }
         _mm_maskstore_epi32(reinterpret_cast<int*>(o), half4i(pass, 0), half4i(ownerBits, 0));
         _mm_maskstore_epi32(reinterpret_cast<int*>(o2), half4i(pass, 1), half4i(ownerBits, 1));
-        columns = lo | hi;
-        touchedMinY = std::min(touchedMinY, py - tile.y0 + (lo ? 0 : 1));
-        touchedMaxY = std::max(touchedMaxY, py - tile.y0 + (hi ? 1 : 0));
       }
-      const int lx = px - tile.x0 + __builtin_ctz(columns);
-      const int hx = px - tile.x0 + 31 - __builtin_clz(columns);
-      touchedMinX = std::min(touchedMinX, lx), touchedMaxX = std::max(touchedMaxX, hx);
     }
     for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], stepX[e]);
   }
   counts.fragments += fragments, counts.depthPassed += passed;
-  if (touchedMaxX >= 0) vis.touch(touchedMinX, touchedMinY, touchedMaxX, touchedMaxY);
+  if (anyPassed) vis.touchBounds(tile, x0, x1, y0, y1);
 }
 #endif
 
@@ -222,6 +218,7 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
   double zx[kTileSize];
   for (int px = x0; px < x1; ++px) zx[px - x0] = t.z0 + t.dzdx * (double(static_cast<float>(px) + 0.5F) - t.x0);
 
+  bool wrote = false;
   auto fragment = [&](int px, int py, double zy) {
     ++counts.fragments;
     const std::uint32_t zv = depthValue(d32f, zx[px - x0] + zy);
@@ -230,7 +227,7 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
     ++counts.depthPassed;
     if (state.depthTest && state.depthWrite) depth[i] = zv;
     vis.owner[(py - tile.y0) * kTileSize + (px - tile.x0)] = index;
-    vis.touch(px - tile.x0, py - tile.y0, px - tile.x0, py - tile.y0);
+    wrote = true;
   };
 
   const int edges = t.line ? 4 : 3;
@@ -260,6 +257,7 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
       }
       for (int e = 0; e < 4; ++e) row[e] = _mm_add_epi32(row[e], stepY[e]);
     }
+    if (wrote) vis.touchBounds(tile, x0, x1, y0, y1);
     return;
   }
   std::int64_t row[4];
@@ -273,6 +271,7 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
     }
     for (int e = 0; e < 4; ++e) row[e] += t.edgeAt(e).stepY;
   }
+  if (wrote) vis.touchBounds(tile, x0, x1, y0, y1);
 }
 
 /// The perspective-correct weights (w1, w2) of primitive t at pixel (px, py), as rasterize.hpp
