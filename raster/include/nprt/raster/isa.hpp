@@ -12,6 +12,10 @@
 #define NPRT_ISA base
 #endif
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
+#endif
+
 namespace nprt::raster {
 /// A software prefetch into every cache level that the optimiser cannot drop. GCC 12 at -O2
 /// deleted every __builtin_prefetch of the deferred planes' vertices and corner attributes as
@@ -24,12 +28,23 @@ inline void prefetchLine(const void* p) {
   __builtin_prefetch(p);
 #endif
 }
+#if defined(__x86_64__) || defined(__i386__)
+/// Whether the CPU has PREFETCHW (CPUID 0x80000001, ECX bit 8: AMD's since the K6-2, Intel's since
+/// Broadwell; Haswell has AVX2 and not it), read once at start-up.
+inline const bool kHasPrefetchW = [] {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  return __get_cpuid(0x80000001u, &a, &b, &c, &d) != 0 && (c & (1u << 8)) != 0;
+}();
+#endif
+
 /// A software prefetch for writing (PREFETCHW: the line fetched in the exclusive state, so a
-/// store to it need not wait for its read for ownership). x86-64 CPUs without it (before Intel's
-/// Broadwell) take it as a NOP.
+/// store to it need not wait for its read for ownership); a plain prefetch where the CPU has none.
 inline void prefetchLineForWrite(const void* p) {
 #if defined(__x86_64__) || defined(__i386__)
-  asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+  if (kHasPrefetchW)
+    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+  else
+    prefetchLine(p);
 #else
   __builtin_prefetch(p, 1);
 #endif
