@@ -135,7 +135,11 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
       const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inside); // all >= 0, inside
       for (int e = 0; e < edges; ++e) E[e] = _mm256_add_epi32(E[e], stepY[e]);
       const int coverBits = _mm256_movemask_ps(_mm256_castsi256_ps(cover));
-      if (!coverBits) continue;
+      // No branch on a group of lanes none of which is covered, or passes the depth test: with
+      // every lane masked, the loads and stores below touch nothing, and on a dense mesh which
+      // groups are empty follows no pattern (half the triangles face away, behind the other
+      // half; small ones cover few of their bounds' pixels), so the branches were mispredicted
+      // (coverage 3.09 -> 2.92 ms, depth-only, horse at 1080p, one thread).
       // The y term per lane: fy = py + dy + 0.5 exactly in float.
       const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(py), dy)), half);
       const __m256d zyLo = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fy)), ty0));
@@ -172,7 +176,6 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
       const int passBits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
       fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
       passed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
-      if (!passBits) continue;
       anyPassed |= passBits;
       const __m256i ownerBits = _mm256_set1_epi32(static_cast<int>(indexBits));
       if constexpr (kCols == 8) {
