@@ -107,6 +107,12 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment,
   [[gnu::flatten]] void vertex(std::uint32_t i, glm::vec4& glPosition, float* varyings) const {
     const glsl::Attributes a = in.attributes(i);
     glPosition = in.mvp * glm::vec4(a.position, 1.0F);
+    // A style whose fragment stage reads no varyings (raster/shader.hpp) leaves them 0, as a GLSL
+    // linker drops them: the lit ones took a third of the flat style's vertex stage.
+    if constexpr (!kReadsVaryings) {
+      std::memset(varyings, 0, sizeof(V));
+      return;
+    }
     const V v = Vertex(a, in.uniforms);
     std::memcpy(varyings, &v, sizeof v);
   }

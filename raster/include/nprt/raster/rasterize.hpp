@@ -150,8 +150,8 @@ NPRT_STEP void quadWrite(const QuadSteps<N>& s, const DrawState& state, std::uin
 #undef NPRT_STEP
 
 /// The pixel trace's one recording point: the traced lane of a quad after every step it reached.
-template <int N> void traceQuad(PixelTrace& trace, const SetupTriangle<N>& t, const QuadSteps<N>& s,
-                                const FragmentQuad<N>& q, const Framebuffer& fb) {
+template <bool kVaryings, int N> void traceQuad(PixelTrace& trace, const SetupTriangle<N>& t, const QuadSteps<N>& s,
+                                                const FragmentQuad<N>& q, const Framebuffer& fb) {
   const int lane = (trace.y - s.qy) * 2 + (trace.x - s.qx);
   TracedFragment f;
   f.draw = trace.draws, f.primitiveId = t.primitiveId, f.frontFacing = t.frontFacing;
@@ -161,7 +161,8 @@ template <int N> void traceQuad(PixelTrace& trace, const SetupTriangle<N>& t, co
     const glm::vec3 w = perspectiveWeights(t, s, lane);
     f.barycentric = {s.l[0][lane], s.l[1][lane], s.l[2][lane]};
     f.perspective = {w[0], w[1], w[2]};
-    for (int k = 0; k < N; ++k) f.varyings.push_back(q.varying[k][lane]);
+    if constexpr (kVaryings) // a shader that reads none may leave them unmade (shader.hpp, readsVaryings)
+      for (int k = 0; k < N; ++k) f.varyings.push_back(q.varying[k][lane]);
     f.z = s.z[lane], f.depth = s.depth[lane], f.stored = s.stored[lane];
     f.depthPass = (s.pass >> lane) & 1;
     f.shaded = s.out[lane];
@@ -214,7 +215,7 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
           quadWrite(s, state, t.primitiveId, fb);
         }
       }
-      if constexpr (kTrace) traceQuad(*trace, t, s, q, fb);
+      if constexpr (kTrace) traceQuad<readsVaryings<Shader>()>(*trace, t, s, q, fb);
     }
     for (int e = 0; e < 4; ++e) rowE[e] += 2 * t.edgeAt(e).stepY;
   }

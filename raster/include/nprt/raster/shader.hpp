@@ -109,7 +109,8 @@ template <class S> constexpr bool shadesVisibleOnly() {
 /// A shader of the visibility-buffer path may declare `static constexpr bool kReadsVaryings =
 /// false`: its fragment stage reads none of its varyings (only the built-ins: gl_FragCoord,
 /// gl_PrimitiveID, gl_FrontFacing), as a GLSL linker finds when it drops unused varyings. Its
-/// primitives' varying planes are then never made and nothing is interpolated (visibility.hpp).
+/// primitives' varying planes are then never made and nothing is interpolated (visibility.hpp),
+/// and its vertex stage may leave them 0 (the pixel trace then shows none).
 template <class S> constexpr bool readsVaryings() {
   if constexpr (requires { S::kReadsVaryings; })
     return S::kReadsVaryings && S::kVaryings > 0;
