@@ -300,6 +300,38 @@ TEST_CASE("Pixel trace: every primitive over the pixel is listed, a depth-failed
 }
 
 namespace {
+/// ClipShader<3> whose fragment stage declares that it reads none of its varyings (shader.hpp).
+struct NoVaryingsShader : test::ClipShader<3> {
+  static constexpr bool kReadsVaryings = false;
+};
+} // namespace
+
+TEST_CASE("Pixel trace: the varyings at the pixel, none for a shader that reads none", "[raster][trace]") {
+  // One triangle over the viewport whose vertices carry the same varyings: at every pixel
+  // v0 + w1 (v1 - v0) + w2 (v2 - v0) is v0 exactly. A shader that reads none may leave them unmade
+  // (the styles' vertex stage does), and the trace then shows none rather than made-up values.
+  const int w = 16, h = 16;
+  std::vector<glm::vec4> pos;
+  for (auto [x, y] : {std::pair{-1.0, -1.0}, {3.0 * w, -1.0}, {-1.0, 3.0 * h}})
+    pos.push_back(test::fromWindow(x, y, 0.5, w, h));
+  const std::vector<std::array<float, 3>> var(3, {0.25F, 0.5F, 0.75F});
+  auto traced = [&](const auto& shader) {
+    raster::Framebuffer fb(w, h);
+    raster::PixelTrace trace;
+    trace.x = 5, trace.y = 9;
+    raster::DrawState st;
+    st.trace = &trace;
+    raster::drawTriangles(fb, st, shader, 3, std::vector<std::uint32_t>{0, 1, 2});
+    REQUIRE(trace.fragments.size() == 1);
+    CHECK(trace.fragments[0].covered);
+    return trace.fragments[0].varyings;
+  };
+  const test::ClipShader<3> reads{&pos, &var};
+  CHECK(traced(reads) == std::vector<float>{0.25F, 0.5F, 0.75F});
+  CHECK(traced(NoVaryingsShader{reads}).empty());
+}
+
+namespace {
 /// A mesh split per face corner, as the hatching styles draw it: vertex i is corner i, its position
 /// that of mesh vertex cornerOf[i], its first varying that vertex's (shared), the others its own.
 /// A visibility-buffer shader (its planes deferred), with the vertex stage split for shared
