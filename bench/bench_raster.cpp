@@ -384,9 +384,9 @@ int main(int argc, char** argv) {
       r.linesMs /= frames, r.ms /= frames;
       const bool tam = p.style == shading::Style::PencilTam, pencil = p.style == shading::Style::Pencil;
       // Per record, written and read back: its coverage half and its interpolation line (setup.hpp);
-      // the planes of a deferred record (all but the clipped triangles') are never written there.
+      // a deferred record (all but the clipped triangles') has no planes.
       constexpr std::size_t kRecordBytes = 3 * 64;
-      static_assert(offsetof(raster::SetupTriangle<12>, planes) == kRecordBytes);
+      static_assert(sizeof(raster::SetupTriangle<12>) == kRecordBytes);
       r.setupBytes = kRecordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
       // The vertex stage's output: per vertex, or for a hatching style per mesh vertex (the corners
       // share them; draw.hpp).

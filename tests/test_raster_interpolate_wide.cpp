@@ -42,8 +42,8 @@ using nprt::raster::FragmentLanes, nprt::raster::SetupTriangle, nprt::raster::Va
     nprt::raster::detail::interpolateLane<false, 0, true>(t, v, px, py, q, l);                                         \
   }                                                                                                                    \
   bool setUp(const nprt::raster::ClipVertex<N>(&v)[3], const nprt::raster::Viewport& vp, std::uint32_t id,             \
-             SetupTriangle<N>& out) {                                                                                  \
-    return nprt::raster::setupTriangle(v[0], v[1], v[2], vp, nprt::raster::DrawState{}, false, id, out);               \
+             SetupTriangle<N>& out, VaryingPlanes<N>& planes) {                                                        \
+    return nprt::raster::setupTriangle(v[0], v[1], v[2], vp, nprt::raster::DrawState{}, false, id, out, planes);       \
   }
 NPRT_BOTH(3)
 NPRT_BOTH(6)
@@ -68,6 +68,7 @@ template <int N> void compareInterpolations(std::uint64_t seed) {
   // Random triangles in clip space (w from 0.2 to 5: strong perspective), some a pixel or two
   // across, some large; varyings of mixed magnitudes.
   std::vector<SetupTriangle<N>> tris;
+  std::vector<VaryingPlanes<N>> made; // setup's planes, beside the records as a chunk keeps them (draw.hpp)
   while (tris.size() < 400) {
     ClipVertex<N> v[3];
     const bool tiny = tris.size() % 2 == 0;
@@ -80,12 +81,13 @@ template <int N> void compareInterpolations(std::uint64_t seed) {
       for (float& f : c.varying) f = static_cast<float>(rng.uniform(-1, 1) * std::pow(10.0, rng.uniform(-3, 3)));
     }
     SetupTriangle<N> s;
-    if (setUp(v, vp, static_cast<std::uint32_t>(tris.size()), s)) tris.push_back(s);
+    VaryingPlanes<N> planes;
+    if (setUp(v, vp, static_cast<std::uint32_t>(tris.size()), s, planes)) tris.push_back(s), made.push_back(planes);
   }
   // The planes also from an array of their own, as a deferred primitive's (the last one at the end
   // of the allocation: a masked load must not read past it).
   std::vector<VaryingPlanes<N>> planes(tris.size());
-  for (std::size_t i = 0; i < tris.size(); ++i) planes[i] = tris[i].planes;
+  for (std::size_t i = 0; i < tris.size(); ++i) planes[i] = made[i];
   for (int group = 0; group < 4000; ++group) {
     const SetupTriangle<N>* t[8];
     const VaryingPlanes<N>* p[8];
@@ -95,7 +97,7 @@ template <int N> void compareInterpolations(std::uint64_t seed) {
     for (int l = 0; l < 8; ++l) {
       if (rng.uniform() < 0.4) k = l == 0 && group % 3 == 0 ? tris.size() - 1 : rng.next() % tris.size();
       t[l] = &tris[k];
-      p[l] = group % 2 ? &planes[k] : &tris[k].planes;
+      p[l] = group % 2 ? &planes[k] : &made[k];
       px[l] = std::clamp(t[l]->minX + static_cast<int>(rng.next() % 5) - 1, 0, vp.width - 1);
       py[l] = std::clamp(t[l]->minY + static_cast<int>(rng.next() % 5) - 1, 0, vp.height - 1);
     }

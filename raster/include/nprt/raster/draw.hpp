@@ -49,6 +49,10 @@ template <int N> struct DrawBuffers {
   std::vector<std::uint32_t> outcodes;
   struct Chunk {
     std::vector<SetupTriangle<N>> setups;
+    /// The planes of the records made with theirs (not deferred: setup.hpp), and those records'
+    /// indices, both in order: the records point to their planes once the chunk is set up.
+    std::vector<VaryingPlanes<N>> planes;
+    std::vector<std::uint32_t> withPlanes;
     std::vector<std::vector<std::uint32_t>> bins; ///< per tile: indices into setups, in order
   };
   std::vector<Chunk> chunks;
@@ -220,7 +224,9 @@ template <class Shader> struct DrawCall {
   void setUpChunk(DrawBuffers<N>& buf, std::size_t ch, std::size_t slot, bool binning) const {
     auto& out = buf.chunks[slot].setups;
     auto& bins = buf.chunks[slot].bins;
-    out.clear();
+    auto& outPlanes = buf.chunks[slot].planes;
+    auto& withPlanes = buf.chunks[slot].withPlanes;
+    out.clear(), outPlanes.clear(), withPlanes.clear();
     if (bins.size() < tileCount) bins.resize(tileCount);
     for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
     const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
@@ -238,8 +244,10 @@ template <class Shader> struct DrawCall {
       shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
       cv = local.verts.data(), cp = local.projected.data(), co = local.outcodes.data();
     }
-    // Set up in place at the end of `out`; kept (and binned) when setup accepts it.
+    // Set up in place at the end of `out` (and its planes at the end of `outPlanes`); kept (and
+    // binned) when setup accepts it.
     auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
+    auto nextPlanes = [&]() -> VaryingPlanes<N>& { return outPlanes.emplace_back(); };
     auto bin = [&](std::size_t r) {
       const SetupTriangle<N>& s = out[r];
       if (binning)
@@ -249,6 +257,11 @@ template <class Shader> struct DrawCall {
     };
     auto emit = [&](bool accepted) {
       if (!accepted) return out.pop_back();
+      bin(out.size() - 1);
+    };
+    auto emitWithPlanes = [&](bool accepted) {
+      if (!accepted) return out.pop_back(), outPlanes.pop_back();
+      withPlanes.push_back(static_cast<std::uint32_t>(out.size() - 1));
       bin(out.size() - 1);
     };
     // The deferred path's triangles four at a time (setup_wide.hpp): queued, and set up when four
@@ -334,7 +347,7 @@ template <class Shader> struct DrawCall {
       if (topology == Topology::Lines) {
         Vertex a = cv[idx[0]], b = cv[idx[1]];
         if (any && !clipLine(a, b, any, planes)) continue;
-        emit(setupLine(a, b, vp, state, d32f, primId, next()));
+        emitWithPlanes(setupLine(a, b, vp, state, d32f, primId, next(), nextPlanes()));
       } else if (!any && deferred) {
         SetupTriangle<N>& s = next();
         const bool accepted = setupTriangleCoverage(cp[idx[0]], cp[idx[1]], cp[idx[2]], vp, state, d32f, primId, s);
@@ -355,15 +368,19 @@ template <class Shader> struct DrawCall {
             v[k] = &own[k];
           }
         if (!any) {
-          emit(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], *v[0], *v[1], *v[2], vp, state, d32f, primId, next()));
+          emitWithPlanes(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], *v[0], *v[1], *v[2], vp, state, d32f, primId,
+                                       next(), nextPlanes()));
         } else {
           const ClipPolygon<N> poly = clipTriangle(*v[0], *v[1], *v[2], any, planes);
           for (int k = 1; k + 1 < poly.count; ++k)
-            emit(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next()));
+            emitWithPlanes(
+                setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next(), nextPlanes()));
         }
       }
     }
     flush();
+    // The planes have moved as `outPlanes` grew.
+    for (std::size_t j = 0; j < withPlanes.size(); ++j) out[withPlanes[j]].setPlanes(outPlanes[j]);
   }
 
   /// Stage 3 for tile b: its primitives of the batch's chunks in submission order, cleared first

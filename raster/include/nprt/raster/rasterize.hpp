@@ -119,7 +119,8 @@ template <int N> NPRT_STEP glm::vec3 perspectiveWeights(const SetupTriangle<N>& 
 template <int N> NPRT_STEP void quadVaryings(const SetupTriangle<N>& t, const QuadSteps<N>& s, FragmentQuad<N>& q) {
   for (int lane = 0; lane < 4; ++lane) {
     const glm::vec3 w = perspectiveWeights(t, s, lane);
-    for (int k = 0; k < N; ++k) q.varying[k][lane] = t.planes.v0[k] + w[1] * t.planes.d1[k] + w[2] * t.planes.d2[k];
+    const VaryingPlanes<N>& v = t.planes(); // never deferred here (draw.hpp)
+    for (int k = 0; k < N; ++k) q.varying[k][lane] = v.v0[k] + w[1] * v.d1[k] + w[2] * v.d2[k];
   }
 }
 

@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -77,7 +78,7 @@ template <int N> struct alignas(64) SetupTriangle {
   /// the primitive's bounds (and the 3 pixels a row of 4 lanes can overhang) fits an int32:
   /// |E| <= 2 * 2^14 * (2^14 + 4 * 256) < 2^30.
   bool small;
-  /// `planes` left unset: made where the primitive is found visible, from the varyings of
+  /// No planes: they are made where the primitive is found visible, from the varyings of
   /// `vertex` (a deferred draw, draw.hpp).
   bool deferred;
 
@@ -86,14 +87,33 @@ template <int N> struct alignas(64) SetupTriangle {
   // with invW, left unset by the wide setup for a shader that reads no varyings (setup_wide.hpp).
   float b1x, b1y, b2x, b2y;
   float invW[3]; ///< 1 / w_clip of each vertex, for perspective correction (GL 4.6 eq. 14.9)
-  /// Deferred only: the vertices' ids in their original order (for a draw with shared positions,
-  /// their positions', draw.hpp).
-  std::uint32_t vertex[3];
-  VaryingPlanes<N> planes;
+  union {
+    /// Deferred: the vertices' ids in their original order (for a draw with shared positions,
+    /// their positions', draw.hpp).
+    std::uint32_t vertex[3];
+    /// Otherwise: where the varyings' planes are (planes(), setPlanes()). They are made at setup
+    /// and kept beside the records (the chunk's, draw.hpp), not in them: a record is three cache
+    /// lines whatever the varying count, and most records (a deferred draw's) have none. A record's
+    /// size is memory that setup writes and coverage reads by the line, or whose lines the
+    /// hardware prefetchers fetch unasked (measured on the horse at 1080p, one thread: coverage
+    /// 3.30 -> 3.06 ms, the pencil frame 13.1 -> 12.8, with its 384-byte records made 192).
+    /// As bytes: a pointer's alignment would make the record 64 bytes more.
+    unsigned char planesAt[sizeof(const VaryingPlanes<N>*)];
+  };
 
   SetupTriangle() {} // left uninitialised: setup writes every field it keeps
   const Edge& edgeAt(int e) const { return e < 3 ? edge[e] : lineEdge; }
+  const VaryingPlanes<N>& planes() const {
+    const VaryingPlanes<N>* p;
+    std::memcpy(&p, planesAt, sizeof p);
+    return *p;
+  }
+  void setPlanes(const VaryingPlanes<N>& p) {
+    const VaryingPlanes<N>* q = &p;
+    std::memcpy(planesAt, &q, sizeof q);
+  }
 };
+static_assert(sizeof(SetupTriangle<32>) == 3 * 64);
 
 /// Snapped extent (1/256 pixel) below which a primitive's edge functions fit 32 bits: 64 pixels.
 inline constexpr std::int64_t kSmallExtent = std::int64_t{1} << 14;
@@ -237,23 +257,25 @@ template <int N>
   return true;
 }
 
-/// The same with the varyings (`a`..`c`) of the projected vertices: the planes made now.
+/// The same with the varyings (`a`..`c`) of the projected vertices: the planes made now, into
+/// `planes`, which `out` points to (a caller that moves them points it again: draw.hpp).
 template <int N> bool setupTriangle(const ProjectedVertex& pa, const ProjectedVertex& pb, const ProjectedVertex& pc,
                                     const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                                     const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
-                                    SetupTriangle<N>& out) {
+                                    SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
   if (!setupTriangleCoverage(pa, pb, pc, vp, state, d32f, primitiveId, out)) return false;
   out.deferred = false;
-  out.planes.set(a.varying.data(), b.varying.data(), c.varying.data());
+  planes.set(a.varying.data(), b.varying.data(), c.varying.data());
+  out.setPlanes(planes);
   return true;
 }
 
 /// The same from clip-space vertices (clipped ones, the pixel trace): projected here.
 template <int N> bool setupTriangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                                     const Viewport& vp, const DrawState& state, bool d32f, std::uint32_t primitiveId,
-                                    SetupTriangle<N>& out) {
+                                    SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
   return setupTriangle(project(a.position, vp), project(b.position, vp), project(c.position, vp), a, b, c, vp, state,
-                       d32f, primitiveId, out);
+                       d32f, primitiveId, out, planes);
 }
 
 } // namespace NPRT_ISA

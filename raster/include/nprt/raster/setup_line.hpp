@@ -139,7 +139,7 @@ template <int N> bool lineParallelogram(const float xw[2], const float yw[2], co
 /// preferred wide-lines formula"): varyings, 1/w and depth.
 template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex<N>& b, const float xw[2],
                                         const float yw[2], const float zw[2], const float invW[2], bool xMajor,
-                                        SetupTriangle<N>& out) {
+                                        SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
   out.x0 = xw[0], out.y0 = yw[0];
   const float dMajor = xMajor ? xw[1] - xw[0] : yw[1] - yw[0];
   out.b1x = xMajor ? 1.0F / dMajor : 0.0F;
@@ -147,9 +147,10 @@ template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex
   out.b2x = out.b2y = 0.0F;
   for (int i = 0; i < 3; ++i) out.invW[i] = invW[i < 2 ? i : 1];
   for (int k = 0; k < N; ++k) {
-    out.planes.v0[k] = a.varying[k];
-    out.planes.d1[k] = out.planes.d2[k] = b.varying[k] - a.varying[k]; // l2 = 0: d2 never contributes
+    planes.v0[k] = a.varying[k];
+    planes.d1[k] = planes.d2[k] = b.varying[k] - a.varying[k]; // l2 = 0: d2 never contributes
   }
+  out.setPlanes(planes);
   out.z0 = zw[0];
   out.dzdx = xMajor ? (double(zw[1]) - zw[0]) / dMajor : 0.0;
   out.dzdy = xMajor ? 0.0 : (double(zw[1]) - zw[0]) / dMajor;
@@ -161,9 +162,10 @@ template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex
 /// lp_setup_line.c does for non-smooth, non-multisampled lines (GL 4.6 §14.5): a parallelogram
 /// that extends round(width) pixels in the minor direction, whose ends are moved by half a pixel
 /// along the major axis so that the diamond-exit rule decides whether each end pixel is drawn.
+/// Its varyings' planes go to `planes`, which `out` points to (as setupTriangle's).
 template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
                                                   const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
-                                                  SetupTriangle<N>& out) {
+                                                  SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
   const ClipVertex<N>* v[2] = {&a, &b};
   float xw[2], yw[2], zw[2], invW[2];
   for (int i = 0; i < 2; ++i) {
@@ -176,7 +178,7 @@ template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const 
   const std::int64_t halfWidth =
       static_cast<std::int64_t>(std::lround(std::max(1.0F, state.lineWidth))) * kFixedOne / 2;
   if (!detail::lineParallelogram(xw, yw, ends, halfWidth, vp, out)) return false;
-  detail::lineInterpolation(a, b, xw, yw, zw, invW, ends.xMajor, out);
+  detail::lineInterpolation(a, b, xw, yw, zw, invW, ends.xMajor, out, planes);
   out.primitiveId = primitiveId;
   out.frontFacing = true;
   return true;

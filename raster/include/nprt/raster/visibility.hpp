@@ -546,7 +546,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       const SetupTriangle<N>& t = *prims[k];
       if (prim) prim[i] = t.primitiveId;
       if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes;
+      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
       if constexpr (kWide)
         laneTriangle[lanes] = &t, lanePlanes[lanes] = &planes, laneX[lanes] = px, laneY[lanes] = py;
       else
