@@ -38,6 +38,18 @@ namespace detail {
 [[gnu::always_inline]] inline __m128i select(__m128i m, int a, __m128i b) {
   return _mm_blendv_epi8(b, _mm_set1_epi32(a), m);
 }
+/// Four vectors of four 64-bit lanes, transposed: out[l] holds lane l of a, b, c, d in that order.
+[[gnu::always_inline]] inline void transpose64(__m256i a, __m256i b, __m256i c, __m256i d, __m256i (&out)[4]) {
+  const __m256i ab0 = _mm256_unpacklo_epi64(a, b), ab1 = _mm256_unpackhi_epi64(a, b); // lanes 0, 2 and 1, 3
+  const __m256i cd0 = _mm256_unpacklo_epi64(c, d), cd1 = _mm256_unpackhi_epi64(c, d);
+  out[0] = _mm256_permute2x128_si256(ab0, cd0, 0x20), out[1] = _mm256_permute2x128_si256(ab1, cd1, 0x20);
+  out[2] = _mm256_permute2x128_si256(ab0, cd0, 0x31), out[3] = _mm256_permute2x128_si256(ab1, cd1, 0x31);
+}
+/// The same for four vectors of four 32-bit lanes.
+[[gnu::always_inline]] inline void transpose32(__m128 a, __m128 b, __m128 c, __m128 d, __m128 (&out)[4]) {
+  _MM_TRANSPOSE4_PS(a, b, c, d);
+  out[0] = a, out[1] = b, out[2] = c, out[3] = d;
+}
 } // namespace detail
 
 /// Sets up triangles v[l] (lanes l < count; lanes past it are never accepted), each from vertices
@@ -159,37 +171,72 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
   _mm256_store_pd(dzdx, _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(dz1, ey2), _mm256_mul_pd(dz2, ey1)), area));
   _mm256_store_pd(dzdy, _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(dz2, ex1), _mm256_mul_pd(dz1, ex2)), area));
 
-  // The accepted lanes' records.
-  alignas(32) std::int64_t c[3][4], sx[3][4], sy[3][4];
-  for (int e = 0; e < 3; ++e) {
-    _mm256_store_si256(reinterpret_cast<__m256i*>(c[e]), ec[e]);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(sx[e]), esx[e]);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(sy[e]), esy[e]);
+  // The accepted lanes' records, field runs by the vector: each run's four lanes transposed into
+  // one vector per record (the layout asserted below), rather than some thirty scalar fields a
+  // record, each a load and a store (setup 2.60 -> 2.35 ms on the horse at 1080p, depth-only, one
+  // thread).
+  static_assert(offsetof(SetupTriangle<N>, edge) == 0 && sizeof(Edge) == 24 && offsetof(SetupTriangle<N>, minX) == 72 &&
+                offsetof(SetupTriangle<N>, minY) == 76 && offsetof(SetupTriangle<N>, maxX) == 80 &&
+                offsetof(SetupTriangle<N>, maxY) == 84 && offsetof(SetupTriangle<N>, z0) == 88 &&
+                offsetof(SetupTriangle<N>, dzdx) == 96 && offsetof(SetupTriangle<N>, dzdy) == 104 &&
+                offsetof(SetupTriangle<N>, x0) == 112 && offsetof(SetupTriangle<N>, y0) == 116 &&
+                offsetof(SetupTriangle<N>, lineEdge) == 128 && offsetof(SetupTriangle<N>, b1x) == 152 &&
+                offsetof(SetupTriangle<N>, b1y) == 156 && offsetof(SetupTriangle<N>, b2x) == 160 &&
+                offsetof(SetupTriangle<N>, b2y) == 164 && offsetof(SetupTriangle<N>, invW) == 168 &&
+                offsetof(SetupTriangle<N>, vertex) == 180);
+  // Bytes 0-64: edge 0, edge 1's constant; edge 1's steps, edge 2's constant and x step.
+  __m256i edgesA[4], edgesB[4];
+  detail::transpose64(ec[0], esx[0], esy[0], ec[1], edgesA);
+  detail::transpose64(esx[1], esy[1], ec[2], esx[2], edgesB);
+  alignas(32) std::int64_t sy2[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(sy2), esy[2]);
+  // Bytes 72-88: the bounds.
+  __m128 bounds[4];
+  detail::transpose32(_mm_castsi128_ps(minPX), _mm_castsi128_ps(minPY), _mm_castsi128_ps(maxPX),
+                      _mm_castsi128_ps(maxPY), bounds);
+  // Bytes 88-120: z0 (plus the polygon offset, per lane as polygonOffset() makes it: x + 0.0 as the
+  // scalar code adds it), dz/dx, dz/dy, then x0 and y0 as one 64-bit lane.
+  __m256d z0v = _mm256_add_pd(z0, _mm256_setzero_pd());
+  if (state.offsetFactor != 0.0F || state.offsetUnits != 0.0F) {
+    alignas(16) float vz[3][4];
+    for (int k = 0; k < 3; ++k) _mm_store_ps(vz[k], zw[k]);
+    alignas(32) double z0s[4];
+    for (int l = 0; l < 4; ++l) {
+      const float z[3] = {vz[0][l], vz[1][l], vz[2][l]};
+      z0s[l] = z[0] + polygonOffset(state, d32f, z, dzdx[l], dzdy[l]);
+    }
+    z0v = _mm256_load_pd(z0s);
   }
-  alignas(16) std::int32_t bx0[4], bx1[4], by0[4], by1[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(bx0), minPX), _mm_store_si128(reinterpret_cast<__m128i*>(bx1), maxPX);
-  _mm_store_si128(reinterpret_cast<__m128i*>(by0), minPY), _mm_store_si128(reinterpret_cast<__m128i*>(by1), maxPY);
-  alignas(16) float vx[4], vy[4], vz[3][4], vw[3][4];
-  _mm_store_ps(vx, xw[0]), _mm_store_ps(vy, yw[0]);
-  for (int k = 0; k < 3; ++k) _mm_store_ps(vz[k], zw[k]), _mm_store_ps(vw[k], iw[k]);
+  const __m256i xy = _mm256_castps_si256(
+      _mm256_set_m128(_mm_unpackhi_ps(xw[0], yw[0]), _mm_unpacklo_ps(xw[0], yw[0]))); // (x0, y0) of each lane
+  __m256i depthPlane[4];
+  detail::transpose64(_mm256_castpd_si256(z0v), _mm256_castpd_si256(_mm256_load_pd(dzdx)),
+                      _mm256_castpd_si256(_mm256_load_pd(dzdy)), xy, depthPlane);
+  // Bytes 152-184: b1x .. b2y, 1/w of the three vertices and a fourth lane that `vertex`, the
+  // caller's, writes over.
+  __m128 bary[4], invW[4];
+  if constexpr (kBarycentric) {
+    detail::transpose32(_mm_load_ps(b1x), _mm_load_ps(b1y), _mm_load_ps(b2x), _mm_load_ps(b2y), bary);
+    detail::transpose32(iw[0], iw[1], iw[2], _mm_setzero_ps(), invW);
+  }
   unsigned written = 0;
   for (unsigned m = accept; m; m &= m - 1) {
     const int l = __builtin_ctz(m);
     SetupTriangle<N>& o = out[written++];
-    for (int e = 0; e < 3; ++e) o.edge[e] = {c[e][l], sx[e][l], sy[e][l]};
-    o.minX = bx0[l], o.minY = by0[l], o.maxX = bx1[l], o.maxY = by1[l];
-    const float z[3] = {vz[0][l], vz[1][l], vz[2][l]};
-    o.z0 = z[0] + polygonOffset(state, d32f, z, dzdx[l], dzdy[l]);
-    o.dzdx = dzdx[l], o.dzdy = dzdy[l];
-    o.x0 = vx[l], o.y0 = vy[l];
+    char* const bytes = reinterpret_cast<char*>(&o);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bytes), edgesA[l]);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bytes + 32), edgesB[l]);
+    o.edge[2].stepY = sy2[l];
+    _mm_storeu_ps(reinterpret_cast<float*>(bytes + 72), bounds[l]);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bytes + 88), depthPlane[l]);
     o.primitiveId = primitiveId[l];
     o.frontFacing = (frontBits >> l) & 1u;
     o.line = false;
     o.small = (smallBits >> l) & 1u;
     o.lineEdge = {0, 0, 0};
     if constexpr (kBarycentric) {
-      o.b1x = b1x[l], o.b1y = b1y[l], o.b2x = b2x[l], o.b2y = b2y[l];
-      for (int k = 0; k < 3; ++k) o.invW[k] = vw[k][l];
+      _mm_storeu_ps(reinterpret_cast<float*>(bytes + 152), bary[l]);
+      _mm_storeu_ps(reinterpret_cast<float*>(bytes + 168), invW[l]);
     }
   }
   return accept;
