@@ -276,6 +276,44 @@ TEST_CASE("The SIMD path and the scalar path give the same bits, every style", "
     }
 }
 
+TEST_CASE("Colour writes off: the depths and primitive ids of the full render, the colours as cleared",
+          "[shading][simd]") {
+  // glColorMask(false): a depth or primitive-id pass. The visibility buffer's pass 2 then writes
+  // primitive ids alone (eight at a time in the AVX2 build); odd sizes give partial tiles, whose
+  // last group of eight ends past the tile's edge.
+  INFO("SIMD path here: " << raster::simdName());
+  for (const shading::Style style : {shading::Style::Flat, shading::Style::ThreeTone, shading::Style::Pencil})
+    for (int scene = 0; scene < 3; ++scene) {
+      INFO("style " << static_cast<int>(style) << " scene " << scene);
+      shading::SceneOptions o;
+      o.width = 257, o.height = 191;
+      o.style = style;
+      o.camera.azimuthDeg = 40.0F * static_cast<float>(scene), o.camera.elevationDeg = 15;
+      shading::Scene s = scene == 2 ? soupScene(9, style, 257, 191, 2000)
+                                    : shading::makeScene(sharedMesh(scene == 0 ? "bunny" : "fandisk"), o);
+      const raster::Framebuffer full = shading::renderCpu(s);
+      s.state.colourWrite = false;
+      for (const bool simd : {true, false}) {
+        INFO((simd ? "SIMD" : "scalar") << " path");
+        raster::setSimdEnabled(simd);
+        const raster::Framebuffer off = shading::renderCpu(s);
+        raster::setSimdEnabled(true);
+        CHECK(off.depthStorage() == full.depthStorage());
+        CHECK(off.primitiveIdStorage() == full.primitiveIdStorage());
+        // The background's colour, where the full render drew nothing, everywhere.
+        const auto& ids = full.primitiveIdStorage();
+        const auto background = std::find(ids.begin(), ids.end(), raster::kNoPrimitive) - ids.begin();
+        REQUIRE(background < static_cast<std::ptrdiff_t>(ids.size()));
+        const raster::Rgba8 clear = full.colours()[static_cast<std::size_t>(background)];
+        CHECK(std::all_of(off.colours().begin(), off.colours().end(),
+                          [&](const raster::Rgba8& c) { return std::memcmp(&c, &clear, sizeof c) == 0; }));
+        std::size_t drawn = 0;
+        for (const std::uint32_t id : off.primitiveIdStorage()) drawn += id != raster::kNoPrimitive;
+        CHECK(drawn > 1000); // a render, not an empty frame
+      }
+    }
+}
+
 TEST_CASE("Curvature style: a sphere's curvatures in the mesh's units, over the range", "[shading]") {
   // Radius 3, off centre: the scene normalises it to the unit sphere, the values are taken back.
   // Rusinkiewicz with Max's normals on this icosphere is within 3e-5 of exact (measured); 1e-3 is

@@ -388,6 +388,38 @@ template <bool kVaryings, int N>
 }
 #endif
 
+#if defined(NPRT_BUILD_AVX2)
+/// Pass 2 with colour writes off (a depth or primitive-id pass): the written pixels' primitive ids,
+/// eight owners at a time, gathered from the tile's primitives' ids listed first, with no branch per
+/// pixel (the per-pixel loop below spent 0.34 ms of the horse's depth-only frame on this); the
+/// owners reset as that loop resets them.
+template <int N> void writePrimitiveIds(std::span<const SetupTriangle<N>* const> prims, const Tile& tile,
+                                        Framebuffer& fb, TileVisibility& vis) {
+  std::uint32_t* prim = fb.primitiveIdStorage().empty() ? nullptr : fb.primitiveIdStorage().data();
+  thread_local std::vector<std::uint32_t> ids;
+  if (prim) {
+    if (ids.size() < prims.size()) ids.resize(prims.size());
+    for (std::size_t k = 0; k < prims.size(); ++k) ids[k] = prims[k]->primitiveId;
+  }
+  const int width = fb.width();
+  const __m256i none = _mm256_set1_epi32(-1);
+  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+    std::uint32_t* owners = vis.owner + ly * kTileSize;
+    for (int lx = vis.minX & ~7; lx <= vis.maxX; lx += 8) { // groups of 8 inside the tile's 64 columns
+      const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owners + lx));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(owners + lx), none);
+      if (!prim) continue;
+      // Written lanes: those with an owner (never one past the tile's edge, where pass 1 writes nothing).
+      const __m256i written = _mm256_xor_si256(_mm256_cmpeq_epi32(k, none), none);
+      const __m256i id =
+          _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(ids.data()), k, written, 4);
+      _mm256_maskstore_epi32(
+          reinterpret_cast<int*>(prim + static_cast<std::size_t>(tile.y0 + ly) * width + tile.x0 + lx), written, id);
+    }
+  }
+}
+#endif
+
 } // namespace detail
 
 /// Per-thread planes of a tile's deferred primitives (setup.hpp): entry k, for the tile's
@@ -433,6 +465,13 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   const std::uint64_t t1 = counts.timed ? nowNs() : 0;
   counts.coverageNs += t1 - t0;
   if (vis.maxX < 0) return;
+#if defined(NPRT_BUILD_AVX2)
+  if (!state.colourWrite) {
+    detail::writePrimitiveIds(prims, tile, fb, vis);
+    if (counts.timed) counts.shadingNs += nowNs() - t1;
+    return;
+  }
+#endif
 
   // Pass 2: the written pixels (scanned row by row within their bounds), kLanes at a time.
   Rgba8* colour = fb.colours().data();
