@@ -15,7 +15,8 @@
 // pixels of a row at a time (eight, with the depth test, in the AVX2 build: a row's eight, or two
 // rows of four for bounds at most 4 pixels wide); larger ones on the exact 64-bit functions, pixel
 // by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in the AVX2 build interpolates
-// eight at once (interpolate8: the same operations, lane for lane).
+// eight at once (interpolate8: the same operations, lane for lane); with colour writes off it only
+// writes primitive ids, eight pixels at a time in the AVX2 build (writePrimitiveIds).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
