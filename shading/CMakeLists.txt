@@ -7,6 +7,12 @@ add_library(nprt::shading ALIAS nprt_shading)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_sources(nprt_shading PRIVATE src/render_cpu_avx2.cpp)
   target_compile_definitions(nprt_shading PRIVATE NPRT_HAVE_AVX2_BUILD=1)
+  # Copies and fills of a constant size (the 8-lane varyings that pass 2 hands the shader, 192 to
+  # 768 bytes) as vector loops: GCC 12's generic tuning made them `rep movsq`, whose start-up of
+  # some 30 cycles came once per eight pixels (8% of the flat style's tile function in a profile;
+  # flat's shading 0.80 -> 0.68 ms, pencil's 4.75 -> 4.55, horse 1080p, one thread). Past 4 KiB, the
+  # library call.
+  set_source_files_properties(src/render_cpu_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mmemcpy-strategy=vector_loop:4096:noalign,libcall:-1:noalign;-mmemset-strategy=vector_loop:4096:noalign,libcall:-1:noalign")
 endif()
 # Same float operations in both builds: never contract a * b + c into an FMA behind our back.
 target_compile_options(nprt_shading PRIVATE -ffp-contract=off)
