@@ -164,12 +164,9 @@ struct sampler3D {
   std::optional<raster::LinearSampler3D> linear;
 };
 
-inline Vec4 texture(const sampler3D& s, Vec3 str) {
-  if (s.linear) {
-    __m256 c[4];
-    s.linear->sample8(str.x.v, str.y.v, str.z.v, c);
-    return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
-  }
+/// texture() without the specialised filter: sampleLevel lane by lane (out of line: rare, and
+/// large).
+[[gnu::noinline]] inline Vec4 textureByLane(const sampler3D& s, Vec3 str) {
   alignas(32) float x[8], y[8], z[8], c[4][8];
   _mm256_store_ps(x, str.x.v), _mm256_store_ps(y, str.y.v), _mm256_store_ps(z, str.z.v);
   for (int l = 0; l < 8; ++l) {
@@ -181,6 +178,16 @@ inline Vec4 texture(const sampler3D& s, Vec3 str) {
           Float(_mm256_load_ps(c[3]))};
 }
 
+/// Always inlined, the specialised filter with it: called, its eight-lane arguments and result
+/// went through memory, and GCC inlined one of pencil's three calls or none as pass 2 changed
+/// elsewhere (the pencil style's shading 4.52 -> 4.05 ms inlined, horse 1080p, one thread).
+[[gnu::always_inline]] inline Vec4 texture(const sampler3D& s, Vec3 str) {
+  if (!s.linear) return textureByLane(s, str);
+  __m256 c[4];
+  s.linear->sample8(str.x.v, str.y.v, str.z.v, c);
+  return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
+}
+
 /// A sampler2DArray uniform, as style_math.hpp's: the specialised filter where it applies, else
 /// textureLod lane by lane.
 struct sampler2DArray {
@@ -189,12 +196,8 @@ struct sampler2DArray {
   std::optional<raster::LinearSamplerArray> linear;
 };
 
-inline Vec4 textureLod(const sampler2DArray& s, Vec3 str, Float lod) {
-  if (s.linear) {
-    __m256 c[4];
-    s.linear->sampleLod8(str.x.v, str.y.v, str.z.v, lod.v, c);
-    return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
-  }
+/// textureLod() without the specialised filter, lane by lane (out of line, as textureByLane).
+[[gnu::noinline]] inline Vec4 textureLodByLane(const sampler2DArray& s, Vec3 str, Float lod) {
   alignas(32) float x[8], y[8], z[8], d[8], c[4][8];
   _mm256_store_ps(x, str.x.v), _mm256_store_ps(y, str.y.v), _mm256_store_ps(z, str.z.v), _mm256_store_ps(d, lod.v);
   for (int l = 0; l < 8; ++l) {
@@ -203,6 +206,14 @@ inline Vec4 textureLod(const sampler2DArray& s, Vec3 str, Float lod) {
   }
   return {Float(_mm256_load_ps(c[0])), Float(_mm256_load_ps(c[1])), Float(_mm256_load_ps(c[2])),
           Float(_mm256_load_ps(c[3]))};
+}
+
+/// Always inlined, as texture().
+[[gnu::always_inline]] inline Vec4 textureLod(const sampler2DArray& s, Vec3 str, Float lod) {
+  if (!s.linear) return textureLodByLane(s, str, lod);
+  __m256 c[4];
+  s.linear->sampleLod8(str.x.v, str.y.v, str.z.v, lod.v, c);
+  return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
 }
 
 using vec2 = Vec2;
