@@ -2,12 +2,16 @@
 // Lane shuffles of the AVX2 build (isa.hpp): the transposes of pass 2's interpolation
 // (visibility.hpp), and the split of interleaved pairs into their first and second members in lane
 // order, which the interpolation and the 3D sampler's pair gathers (sample_linear3d.hpp) share;
-// the halves of a vector, which pass 1's two-row layout stores row by row.
+// the halves of a vector, which pass 1's two-row layout stores row by row; the compress of a
+// vector's chosen lanes, with which pass 2 lists the written pixels.
 
 #include "nprt/raster/isa.hpp"
 
 #if defined(NPRT_BUILD_AVX2)
 #include <immintrin.h>
+
+#include <array>
+#include <cstdint>
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -51,6 +55,23 @@ namespace detail {
       _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
   second = _mm256_castpd_ps(
       _mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
+}
+
+/// The lanes of `v` whose bit is set in `mask` (eight bits), moved to the front in lane order (AVX2
+/// has no compress instruction: a permutation per mask, from a table of 256 entries of eight
+/// byte-sized lane indices, 2 KB).
+[[gnu::always_inline]] inline __m256i compressLanes(__m256i v, unsigned mask) {
+  static constexpr auto kTable = [] {
+    std::array<std::uint64_t, 256> t{};
+    for (unsigned m = 0; m < 256; ++m) {
+      int out = 0;
+      for (int l = 0; l < 8; ++l)
+        if (m >> l & 1u) t[m] |= std::uint64_t(l) << (8 * out++);
+    }
+    return t;
+  }();
+  const __m256i perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&kTable[mask])));
+  return _mm256_permutevar8x32_epi32(v, perm);
 }
 
 } // namespace detail

@@ -14,9 +14,10 @@
 // Coverage of small primitives (setup.hpp, kSmallExtent) runs on 32-bit edge functions, four
 // pixels of a row at a time (eight, with the depth test, in the AVX2 build: a row's eight, or two
 // rows of four for bounds at most 4 pixels wide); larger ones on the exact 64-bit functions, pixel
-// by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in the AVX2 build interpolates
-// eight at once (interpolate8: the same operations, lane for lane); with colour writes off it only
-// writes primitive ids, eight pixels at a time in the AVX2 build (writePrimitiveIds).
+// by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in the AVX2 build lists the
+// written pixels eight owners at a time (compressLanes) and interpolates eight at once
+// (interpolate8: the same operations, lane for lane); with colour writes off it only writes
+// primitive ids, eight pixels at a time in the AVX2 build (writePrimitiveIds).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -31,6 +32,7 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -567,33 +569,86 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     counts.shaded += static_cast<std::uint64_t>(lanes);
     lanes = 0;
   };
-  // Groups of 4 owners (aligned) with no pixel written are skipped whole.
-  const __m128i none = _mm_set1_epi32(-1);
-  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
-    std::uint32_t* owners = vis.owner + ly * kTileSize;
-    const int py = tile.y0 + ly;
-    for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
-      if ((lx & 3) == 0 && _mm_movemask_epi8(_mm_cmpeq_epi32(
-                               _mm_load_si128(reinterpret_cast<const __m128i*>(owners + lx)), none)) == 0xFFFF) {
-        lx += 3;
-        continue;
+#if defined(NPRT_BUILD_AVX2)
+  if constexpr (L == 8 && (kWide || !kInterpolate)) {
+    // The written pixels listed eight owners at a time, in the same row-major order as the loop
+    // below (so the same pixels share a call of the shader), with no branch per pixel: a group's
+    // written lanes compressed onto the end of the list (owners, and pixels as ly * 64 + lx), then
+    // taken eight at a time. Bounds rounded out to groups of 8 read only unwritten owners (pass 1
+    // writes only inside the bounds, and earlier tiles reset what they scanned).
+    alignas(32) std::uint32_t listOwner[16], listPixel[16];
+    int listed = 0;
+    auto take = [&](int n) { // the list's first n pixels into lanes 0 .. n - 1
+      for (int l = 0; l < n; ++l) {
+        const std::uint32_t k = listOwner[l];
+        const int px = tile.x0 + static_cast<int>(listPixel[l] % kTileSize);
+        const int py = tile.y0 + static_cast<int>(listPixel[l] / kTileSize);
+        const SetupTriangle<N>& t = *prims[k];
+        at[l] = static_cast<std::size_t>(py) * width + px;
+        if (prim) prim[at[l]] = t.primitiveId;
+        const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
+        if constexpr (kWide)
+          laneTriangle[l] = &t, lanePlanes[l] = &planes, laneX[l] = px, laneY[l] = py;
+        else
+          detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
+                                                                                                        py, q, l);
       }
-      const std::uint32_t k = owners[lx];
-      if (k == TileVisibility::kNone) continue;
-      owners[lx] = TileVisibility::kNone;
-      const int px = tile.x0 + lx;
-      const std::size_t i = static_cast<std::size_t>(py) * width + px;
-      const SetupTriangle<N>& t = *prims[k];
-      if (prim) prim[i] = t.primitiveId;
-      if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
-      if constexpr (kWide)
-        laneTriangle[lanes] = &t, lanePlanes[lanes] = &planes, laneX[lanes] = px, laneY[lanes] = py;
-      else
-        detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px, py,
-                                                                                                      q, lanes);
-      at[lanes++] = i;
-      if (lanes == L) flush();
+      lanes = n;
+    };
+    const __m256i none = _mm256_set1_epi32(-1), column = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+      std::uint32_t* owners = vis.owner + ly * kTileSize;
+      for (int lx = vis.minX & ~7; lx <= vis.maxX; lx += 8) {
+        const __m256i k = _mm256_load_si256(reinterpret_cast<const __m256i*>(owners + lx));
+        const auto written =
+            ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k, none)))) & 0xFFu;
+        if (!written) continue;
+        _mm256_store_si256(reinterpret_cast<__m256i*>(owners + lx), none);
+        const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(ly * kTileSize + lx), column);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(listOwner + listed), detail::compressLanes(k, written));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(listPixel + listed), detail::compressLanes(pixel, written));
+        listed += std::popcount(written);
+        if (listed < 8) continue;
+        take(8);
+        flush();
+        listed -= 8;
+        for (std::uint32_t* list : {listOwner, listPixel})
+          _mm256_store_si256(reinterpret_cast<__m256i*>(list),
+                             _mm256_load_si256(reinterpret_cast<const __m256i*>(list + 8)));
+      }
+    }
+    take(listed);
+  } else
+#endif
+  {
+    // Groups of 4 owners (aligned) with no pixel written are skipped whole.
+    const __m128i none = _mm_set1_epi32(-1);
+    for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+      std::uint32_t* owners = vis.owner + ly * kTileSize;
+      const int py = tile.y0 + ly;
+      for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
+        if ((lx & 3) == 0 && _mm_movemask_epi8(_mm_cmpeq_epi32(
+                                 _mm_load_si128(reinterpret_cast<const __m128i*>(owners + lx)), none)) == 0xFFFF) {
+          lx += 3;
+          continue;
+        }
+        const std::uint32_t k = owners[lx];
+        if (k == TileVisibility::kNone) continue;
+        owners[lx] = TileVisibility::kNone;
+        const int px = tile.x0 + lx;
+        const std::size_t i = static_cast<std::size_t>(py) * width + px;
+        const SetupTriangle<N>& t = *prims[k];
+        if (prim) prim[i] = t.primitiveId;
+        if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
+        const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
+        if constexpr (kWide)
+          laneTriangle[lanes] = &t, lanePlanes[lanes] = &planes, laneX[lanes] = px, laneY[lanes] = py;
+        else
+          detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
+                                                                                                        py, q, lanes);
+        at[lanes++] = i;
+        if (lanes == L) flush();
+      }
     }
   }
   if (lanes > 0) flush();
