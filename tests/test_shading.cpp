@@ -314,6 +314,63 @@ TEST_CASE("Colour writes off: the depths and primitive ids of the full render, t
     }
 }
 
+TEST_CASE("Clean tiles: frames into one framebuffer give the images of fresh ones, whatever came before",
+          "[shading][raster]") {
+  // A clear skips the tiles known to hold its values already (draw.hpp): those nothing has drawn
+  // into since the last clear to the same values. Every way such a tile can change must be seen:
+  // a draw into it (another view's tiles), another clear value, clear(), the mutable accessors.
+  INFO("SIMD path here: " << raster::simdName());
+  shading::SceneOptions o;
+  o.width = 257, o.height = 191;
+  o.style = shading::Style::ThreeTone;
+  shading::Scene a = shading::makeScene(sharedMesh("bunny"), o);
+  o.camera.azimuthDeg = 120, o.camera.elevationDeg = 40, o.camera.distance = 5.0F; // smaller, elsewhere
+  shading::Scene b = shading::makeScene(sharedMesh("fandisk"), o);
+  auto same = [](const raster::Framebuffer& x, const raster::Framebuffer& y) {
+    return x.colours() == y.colours() && x.depthStorage() == y.depthStorage() &&
+           x.primitiveIdStorage() == y.primitiveIdStorage();
+  };
+  const raster::Framebuffer freshA = shading::renderCpu(a), freshB = shading::renderCpu(b);
+  REQUIRE(!same(freshA, freshB));
+  raster::Framebuffer fb(o.width, o.height, raster::DepthFormat::D24, true);
+  for (const bool simd : {true, false}) {
+    INFO((simd ? "SIMD" : "scalar") << " path");
+    raster::setSimdEnabled(simd);
+    // Each view's empty tiles include some the other draws into, both ways round.
+    for (int i = 0; i < 2; ++i) {
+      shading::renderCpu(a, fb);
+      CHECK(same(fb, freshA));
+      shading::renderCpu(b, fb);
+      CHECK(same(fb, freshB));
+    }
+    // Pixels of an empty tile (the bottom left corner, as both views leave it) changed behind the
+    // pipeline's back, through each mutable accessor, or by clear().
+    REQUIRE(freshB.primitiveId(0, 0) == raster::kNoPrimitive);
+    fb.colours()[0] = {1, 2, 3, 4};
+    shading::renderCpu(b, fb);
+    CHECK(same(fb, freshB));
+    fb.depthStorage()[1] = 7;
+    shading::renderCpu(b, fb);
+    CHECK(same(fb, freshB));
+    fb.primitiveIdStorage()[2] = 9;
+    shading::renderCpu(b, fb);
+    CHECK(same(fb, freshB));
+    fb.clear({9, 9, 9, 9}, 0.5F);
+    shading::renderCpu(b, fb);
+    CHECK(same(fb, freshB));
+    // Another background: every empty tile written again.
+    shading::Scene c = b;
+    c.background = glm::vec4(0.25F, 0.5F, 0.75F, 1.0F);
+    const raster::Framebuffer freshC = shading::renderCpu(c);
+    REQUIRE(freshC.colour(0, 0) != freshB.colour(0, 0));
+    shading::renderCpu(c, fb);
+    CHECK(same(fb, freshC));
+    shading::renderCpu(b, fb);
+    CHECK(same(fb, freshB));
+  }
+  raster::setSimdEnabled(true);
+}
+
 TEST_CASE("Curvature style: a sphere's curvatures in the mesh's units, over the range", "[shading]") {
   // Radius 3, off centre: the scene normalises it to the unit sphere, the values are taken back.
   // Rusinkiewicz with Max's normals on this icosphere is within 3e-5 of exact (measured); 1e-3 is

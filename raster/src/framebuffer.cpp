@@ -18,6 +18,7 @@ Framebuffer::Framebuffer(int width, int height, DepthFormat depth, bool primitiv
 }
 
 void Framebuffer::clear(Rgba8 c, float d) {
+  forgetCleanTiles();
   std::fill(colour_.begin(), colour_.end(), c);
   std::uint32_t bits = 0;
   if (depthFormat_ == DepthFormat::D24)

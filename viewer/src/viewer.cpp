@@ -26,6 +26,7 @@
 #include <map>
 #include <memory>
 #include <tuple>
+#include <utility>
 
 namespace nprt::viewer {
 
@@ -419,7 +420,7 @@ int runViewer(const ViewerOptions& o) {
     } else if (backend == "cpu") {
       renderCpu();
       tRender = secondsSince(t1);
-      presenter.draw(width, height, cpuFrame.colours());
+      presenter.draw(width, height, std::as_const(cpuFrame).colours());
     } else {
       renderGl();
       glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.framebuffer());

@@ -107,14 +107,14 @@ inline void fill32(std::uint32_t* p, std::size_t n, std::uint32_t v, bool stream
 inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, bool streaming) {
   const std::uint32_t depth =
       fb.depthFormat() == DepthFormat::D24 ? depthToD24(c.depth) : std::bit_cast<std::uint32_t>(c.depth);
-  const bool prim = fb.hasPrimitiveIds();
+  const Framebuffer::Pixels px = fb.pixels();
   static_assert(sizeof(Rgba8) == 4);
   const std::uint32_t colour = std::bit_cast<std::uint32_t>(c.colour);
   for (int y = tile.y0; y < tile.y1; ++y) {
     const std::size_t row = fb.index(tile.x0, y), n = static_cast<std::size_t>(tile.x1 - tile.x0);
-    fill32(reinterpret_cast<std::uint32_t*>(fb.colours().data() + row), n, colour, streaming);
-    fill32(fb.depthStorage().data() + row, n, depth, streaming);
-    if (prim) fill32(fb.primitiveIdStorage().data() + row, n, kNoPrimitive, streaming);
+    fill32(reinterpret_cast<std::uint32_t*>(px.colour + row), n, colour, streaming);
+    fill32(px.depth + row, n, depth, streaming);
+    if (px.primitiveId) fill32(px.primitiveId + row, n, kNoPrimitive, streaming);
   }
   // Streaming stores are weakly ordered: one fence on this thread, before the tile is handed on.
   // Once a tile, not once a row: each fence waits for the stores in flight to reach memory (a
@@ -397,11 +397,18 @@ template <class Shader> struct DrawCall {
       const auto& chunk = buf.chunks[slot];
       for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
     }
-    if (clear) {
+    // A tile known to hold the clear's values already is not written again (draw(), below);
+    // one drawn into is no longer known to.
+    std::uint8_t& clean = fb.cleanTiles().tile[b];
+    if (clear && !clean) {
       const auto c0 = stats ? nowNs() : 0;
       clearTile(fb, tile, *state.clear, prims.empty());
       if (stats) stats->clearNs += nowNs() - c0;
     }
+    if (!prims.empty())
+      clean = 0;
+    else if (clear)
+      clean = 1;
     if constexpr (shadesVisibleOnly<Shader>()) {
       if (!state.blend && topology == Topology::Triangles) {
         TileCounts counts;
@@ -512,6 +519,26 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
     ++stats->draws;
     stats->vertices += vertexCount;
     stats->primitives += call.primCount;
+  }
+  // The tiles known to hold nothing but the clear's values (framebuffer.hpp, CleanTiles): those
+  // that the last clear to the same values wrote and nothing has drawn into since, which a clear
+  // need not write again. On a frame drawn like the one before it (a viewer's, the benchmark's)
+  // those are its empty tiles, whose clear, with streaming stores, waited on the memory's write
+  // bandwidth: 0.6 ms of the horse's 1080p frame at one thread, half its tiles. GPUs keep such
+  // fast-clear state too; llvmpipe writes every tile's clear (lp_rast_clear_color).
+  Framebuffer::CleanTiles& clean = fb.cleanTiles();
+  if (!clean.known || clean.tile.size() != call.tileCount) {
+    clean.tile.assign(call.tileCount, 0);
+    clean.known = true;
+  }
+  if (state.clear) {
+    const std::uint32_t colour = std::bit_cast<std::uint32_t>(state.clear->colour);
+    const std::uint32_t depth = fb.depthFormat() == DepthFormat::D24 ? depthToD24(state.clear->depth)
+                                                                     : std::bit_cast<std::uint32_t>(state.clear->depth);
+    if (clean.colour != colour || clean.depth != depth) {
+      std::fill(clean.tile.begin(), clean.tile.end(), std::uint8_t{0});
+      clean.colour = colour, clean.depth = depth;
+    }
   }
   for (std::size_t firstChunk = 0; firstChunk < chunkCount || firstChunk == 0; firstChunk += batchChunks) {
     const std::size_t batchCount = std::min(batchChunks, chunkCount - firstChunk);

@@ -40,11 +40,31 @@ public:
   float depth(int x, int y) const;
 
   const std::vector<Rgba8>& colours() const { return colour_; }
-  std::vector<Rgba8>& colours() { return colour_; }
-  std::vector<std::uint32_t>& depthStorage() { return depth_; }
+  std::vector<Rgba8>& colours() { return forgetCleanTiles(), colour_; }
+  std::vector<std::uint32_t>& depthStorage() { return forgetCleanTiles(), depth_; }
   const std::vector<std::uint32_t>& depthStorage() const { return depth_; }
-  std::vector<std::uint32_t>& primitiveIdStorage() { return primId_; }
+  std::vector<std::uint32_t>& primitiveIdStorage() { return forgetCleanTiles(), primId_; }
   const std::vector<std::uint32_t>& primitiveIdStorage() const { return primId_; }
+
+  /// The buffers' memory as the draw pipeline writes it (draw.hpp), which keeps the clean tiles
+  /// (below) itself; primitiveId is null without a primitive-id buffer.
+  struct Pixels {
+    Rgba8* colour;
+    std::uint32_t* depth;
+    std::uint32_t* primitiveId;
+  };
+  Pixels pixels() { return {colour_.data(), depth_.data(), primId_.empty() ? nullptr : primId_.data()}; }
+
+  /// Which of the draw pipeline's tiles hold nothing but the values of the clear that last wrote
+  /// them (`colour` and `depth` as stored, no primitive), so that a clear to the same values need
+  /// not write them again (draw.hpp). Kept by the pipeline; forgotten (`known` false) by clear()
+  /// and by every other mutable access to the buffers, which may have written anything anywhere.
+  struct CleanTiles {
+    std::vector<std::uint8_t> tile;
+    std::uint32_t colour = 0, depth = 0;
+    bool known = false;
+  };
+  CleanTiles& cleanTiles() { return clean_; }
 
 private:
   int width_, height_;
@@ -52,6 +72,8 @@ private:
   std::vector<Rgba8> colour_;
   std::vector<std::uint32_t> depth_; // D24 value, or the bits of a D32F value (compared as float)
   std::vector<std::uint32_t> primId_;
+  CleanTiles clean_;
+  void forgetCleanTiles() { clean_.known = false; }
 };
 
 } // namespace nprt::raster

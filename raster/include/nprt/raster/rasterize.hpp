@@ -128,12 +128,12 @@ template <int N> NPRT_STEP void quadVaryings(const SetupTriangle<N>& t, const Qu
 /// primitive id.
 template <int N>
 NPRT_STEP void quadWrite(const QuadSteps<N>& s, const DrawState& state, std::uint32_t primitiveId, Framebuffer& fb) {
-  auto& colour = fb.colours();
-  auto& prim = fb.primitiveIdStorage();
+  const Framebuffer::Pixels px = fb.pixels();
+  Rgba8* const colour = px.colour;
   for (int lane = 0; lane < 4; ++lane) {
     if (!(s.keep & (1u << lane))) continue;
     const std::size_t i = s.index(fb, lane);
-    if (state.depthTest && state.depthWrite) fb.depthStorage()[i] = s.depth[lane];
+    if (state.depthTest && state.depthWrite) px.depth[i] = s.depth[lane];
     if (state.colourWrite) {
       glm::vec4 c = s.out[lane];
       if (state.blend) {
@@ -144,7 +144,7 @@ NPRT_STEP void quadWrite(const QuadSteps<N>& s, const DrawState& state, std::uin
       }
       colour[i] = {toUnorm8(c.r), toUnorm8(c.g), toUnorm8(c.b), toUnorm8(c.a)};
     }
-    if (!prim.empty()) prim[i] = primitiveId;
+    if (px.primitiveId) px.primitiveId[i] = primitiveId;
   }
 }
 

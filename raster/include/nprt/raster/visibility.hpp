@@ -95,7 +95,7 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
                      Framebuffer& fb, TileVisibility& vis, TileCounts& counts, int x0, int x1, int y0, int y1) {
   static_assert(kCols == 8 || kCols == 4);
   constexpr int kRows = 8 / kCols;
-  std::uint32_t* depth = fb.depthStorage().data();
+  std::uint32_t* depth = fb.pixels().depth;
   const int width = fb.width();
   constexpr int edges = kEdges; // a template parameter, so that the edge registers stay registers
   // Lane l is pixel (dx, dy) = (l mod kCols, l div kCols) of the group.
@@ -216,7 +216,7 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
     return resolveSmallD24<3, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
   }
 #endif
-  std::uint32_t* depth = fb.depthStorage().data();
+  std::uint32_t* depth = fb.pixels().depth;
   const int width = fb.width();
 
   // Depth is z0 + dzdx (x - x0) + dzdy (y - y0), summed in that order (rasterize.hpp): the x term
@@ -398,7 +398,7 @@ template <bool kVaryings, int N>
 /// owners reset as that loop resets them.
 template <int N> void writePrimitiveIds(std::span<const SetupTriangle<N>* const> prims, const Tile& tile,
                                         Framebuffer& fb, TileVisibility& vis) {
-  std::uint32_t* prim = fb.primitiveIdStorage().empty() ? nullptr : fb.primitiveIdStorage().data();
+  std::uint32_t* prim = fb.pixels().primitiveId;
   thread_local std::vector<std::uint32_t> ids;
   if (prim) {
     if (ids.size() < prims.size()) ids.resize(prims.size());
@@ -477,8 +477,8 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
 #endif
 
   // Pass 2: the written pixels (scanned row by row within their bounds), kLanes at a time.
-  Rgba8* colour = fb.colours().data();
-  std::uint32_t* prim = fb.primitiveIdStorage().empty() ? nullptr : fb.primitiveIdStorage().data();
+  Rgba8* colour = fb.pixels().colour;
+  std::uint32_t* prim = fb.pixels().primitiveId;
   const int width = fb.width();
   constexpr int L = shaderLanes<Shader>();
   FragmentLanes<N, L> q;
