@@ -58,7 +58,8 @@ public:
   /// Which of the draw pipeline's tiles hold nothing but the values of the clear that last wrote
   /// them (`colour` and `depth` as stored, no primitive), so that a clear to the same values need
   /// not write them again (draw.hpp). Kept by the pipeline; forgotten (`known` false) by clear()
-  /// and by every other mutable access to the buffers, which may have written anything anywhere.
+  /// and by every other mutable access to the buffers, which may have written anything anywhere
+  /// (at the call: a reference kept across a draw and written through after it goes unseen).
   struct CleanTiles {
     std::vector<std::uint8_t> tile;
     std::uint32_t colour = 0, depth = 0;
