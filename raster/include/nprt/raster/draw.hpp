@@ -103,17 +103,24 @@ inline void fill32(std::uint32_t* p, std::size_t n, std::uint32_t v, bool stream
   for (; i < n; ++i) p[i] = v;
 }
 
+/// A clear's colour and depth as the buffers store them.
+struct ClearBits {
+  std::uint32_t colour, depth;
+};
+inline ClearBits clearBits(const Framebuffer& fb, const ClearValues& c) {
+  static_assert(sizeof(Rgba8) == 4);
+  return {std::bit_cast<std::uint32_t>(c.colour),
+          fb.depthFormat() == DepthFormat::D24 ? depthToD24(c.depth) : std::bit_cast<std::uint32_t>(c.depth)};
+}
+
 /// Clears the tile's pixels to the DrawState's clear values.
 inline void clearTile(Framebuffer& fb, const Tile& tile, const ClearValues& c, bool streaming) {
-  const std::uint32_t depth =
-      fb.depthFormat() == DepthFormat::D24 ? depthToD24(c.depth) : std::bit_cast<std::uint32_t>(c.depth);
+  const ClearBits bits = clearBits(fb, c);
   const Framebuffer::Pixels px = fb.pixels();
-  static_assert(sizeof(Rgba8) == 4);
-  const std::uint32_t colour = std::bit_cast<std::uint32_t>(c.colour);
   for (int y = tile.y0; y < tile.y1; ++y) {
     const std::size_t row = fb.index(tile.x0, y), n = static_cast<std::size_t>(tile.x1 - tile.x0);
-    fill32(reinterpret_cast<std::uint32_t*>(px.colour + row), n, colour, streaming);
-    fill32(px.depth + row, n, depth, streaming);
+    fill32(reinterpret_cast<std::uint32_t*>(px.colour + row), n, bits.colour, streaming);
+    fill32(px.depth + row, n, bits.depth, streaming);
     if (px.primitiveId) fill32(px.primitiveId + row, n, kNoPrimitive, streaming);
   }
   // Streaming stores are weakly ordered: one fence on this thread, before the tile is handed on.
@@ -532,12 +539,10 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
     clean.known = true;
   }
   if (state.clear) {
-    const std::uint32_t colour = std::bit_cast<std::uint32_t>(state.clear->colour);
-    const std::uint32_t depth = fb.depthFormat() == DepthFormat::D24 ? depthToD24(state.clear->depth)
-                                                                     : std::bit_cast<std::uint32_t>(state.clear->depth);
-    if (clean.colour != colour || clean.depth != depth) {
+    const detail::ClearBits bits = detail::clearBits(fb, *state.clear);
+    if (clean.colour != bits.colour || clean.depth != bits.depth) {
       std::fill(clean.tile.begin(), clean.tile.end(), std::uint8_t{0});
-      clean.colour = colour, clean.depth = depth;
+      clean.colour = bits.colour, clean.depth = bits.depth;
     }
   }
   for (std::size_t firstChunk = 0; firstChunk < chunkCount || firstChunk == 0; firstChunk += batchChunks) {
