@@ -31,11 +31,11 @@ add_dependencies(test_cli nprt)
 
 nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.cpp test_raster_texture.cpp
           test_raster_lines.cpp test_raster_setup_wide.cpp test_raster_interpolate_wide.cpp
-          test_raster_sampler_wide.cpp test_raster_visibility_wide.cpp)
+          test_raster_sampler_wide.cpp test_raster_visibility_wide.cpp test_raster_vertex_wide.cpp)
 target_link_libraries(test_raster PRIVATE nprt::raster nprt::preprocess) # preprocess: SplitMix64
 # Compiled for AVX2 inside (as shading's second build): the same float operations as the baseline.
 set_source_files_properties(test_raster_setup_wide.cpp test_raster_interpolate_wide.cpp test_raster_sampler_wide.cpp
-                            test_raster_visibility_wide.cpp
+                            test_raster_visibility_wide.cpp test_raster_vertex_wide.cpp
                             PROPERTIES COMPILE_OPTIONS
                                                                                                -ffp-contract=off)
 
@@ -49,7 +49,9 @@ set_tests_properties("compare report in headless Chromium: labelled panels, a cl
 target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
-nprt_test(test_shading shading test_shading.cpp test_tam.cpp)
+nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex_wide.cpp)
+# Compiled for AVX2 inside, with the shading module's float rules (shading/CMakeLists.txt).
+set_source_files_properties(test_shading_vertex_wide.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(test_shading PRIVATE nprt::shading)
 
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.

@@ -6,7 +6,6 @@
 // Keep to the common subset:
 //  - float literals with an F suffix; no in/out qualifiers; no swizzles on the left of '='
 //  - no ?: on a value that varies per fragment: use mix(a, b, condition) (GLSL 4.50 §8.3)
-//  - vertex functions inside #ifndef NPRT_FRAGMENT_ONLY (the 8-lane build has fragments only)
 //  - no dFdx or dFdy: a style that needs derivatives takes its varyings' (the kDerivatives flag
 //    of styles.hpp), which the CPU rasterizer forms per quad and GLSL by a <vertex>Dx / <vertex>Dy
 //    function under #ifdef NPRT_GLSL_FRAGMENT_STAGE (the GL backend's fragment shaders define it)
@@ -50,14 +49,12 @@ struct Lit {
   vec3 light;
 };
 
-#ifndef NPRT_FRAGMENT_ONLY
 Lit litVertex(Attributes a, Uniforms u) {
   Lit o;
   o.normal = u.normalMatrix * a.normal;
   o.light = u.lightEye - vec3(u.modelView * vec4(a.position, 1.0F));
   return o;
 }
-#endif
 
 // Debug styles: the unit normal as a colour; window depth as grey; the primitive id + 1 in the 24
 // bits of RGB (black stays the background); the diffuse colour unlit.
@@ -106,7 +103,6 @@ struct Pencil {
   vec2 st2;
 };
 
-#ifndef NPRT_FRAGMENT_ONLY
 Pencil pencilVertex(Attributes a, Uniforms u) {
   Lit lit = litVertex(a, u);
   Pencil o;
@@ -117,7 +113,6 @@ Pencil pencilVertex(Attributes a, Uniforms u) {
   o.st2 = a.hatch2;
   return o;
 }
-#endif
 
 vec4 pencilFragment(Pencil v, Uniforms u, Textures t, Fragment f) {
   float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
@@ -150,7 +145,6 @@ struct Tam {
   vec2 st2;
 };
 
-#ifndef NPRT_FRAGMENT_ONLY
 Tam tamVertex(Attributes a, Uniforms u) {
   Lit lit = litVertex(a, u);
   Tam o;
@@ -162,7 +156,6 @@ Tam tamVertex(Attributes a, Uniforms u) {
   o.st2 = a.hatch2;
   return o;
 }
-#endif
 
 #ifdef NPRT_GLSL_FRAGMENT_STAGE
 Tam tamDx(Tam v) {
@@ -232,7 +225,6 @@ struct LitValue {
   float value;
 };
 
-#ifndef NPRT_FRAGMENT_ONLY
 LitValue litValueVertex(Attributes a, Uniforms u) {
   Lit lit = litVertex(a, u);
   LitValue o;
@@ -241,7 +233,6 @@ LitValue litValueVertex(Attributes a, Uniforms u) {
   o.value = a.curvature;
   return o;
 }
-#endif
 
 // x in [-1, 1] (clamped) to the map's colour: each mix moves on to the next entry as x passes it.
 vec3 divergingColour(float x) {

@@ -181,9 +181,11 @@ inline __m256i unorm8(__m256 c) {
   return _mm256_min_epi32(_mm256_max_epi32(r, _mm256_setzero_si256()), _mm256_set1_epi32(255));
 }
 
-/// The style's shader with its fragment stage over eight lanes (style_math_wide.hpp): W is the
-/// 8-lane twin of the varyings struct, laid out as the lanes' [varying][lane] floats.
-template <class Base, class W, auto Wide> struct WideStyleShader : Base {
+/// The style's shader with its vertex and fragment stages over eight lanes (style_math_wide.hpp):
+/// W is the 8-lane twin of the varyings struct, laid out as the lanes' [varying][lane] floats,
+/// WideVertex and Wide the style's functions over eight lanes.
+template <class Base, class W, W (*WideVertex)(glsl8::Attributes, glsl8::Uniforms), auto Wide> struct WideStyleShader
+    : Base {
   static constexpr int kLanes = 8;
   static_assert(sizeof(W) == sizeof(float) * 8 * Base::kVaryings, "the 8-lane varyings are [varying][lane]");
   glsl8::Uniforms uniforms;
@@ -194,6 +196,62 @@ template <class Base, class W, auto Wide> struct WideStyleShader : Base {
                           b.in.uniforms.diffuse, b.in.uniforms.tamSize},
         textures{{b.in.textures.hatch.texture, b.in.textures.hatch.sampler, b.in.textures.hatch.linear},
                  {b.in.textures.tam.texture, b.in.textures.tam.sampler, b.in.textures.tam.linear}} {}
+
+  // The vertex stage eight vertices at a time (raster/shader.hpp, vertex8 and position8): vertex()
+  // and position() lane by lane, the same attributes through the same operations (the wide vertex
+  // function), so the same bits (test_shading_vertex_wide compares the functions, test_shading the
+  // images of the two paths). Vertex stage 0.32 -> 0.12 ms (flat, horse at 1080p, one thread),
+  // 0.47 -> 0.21 (normals), 0.45 -> 0.24 (pencil's positions).
+  [[gnu::flatten]] void vertex8(std::uint32_t first, raster::VertexLanes<Base::kVaryings>& out) const {
+    const StyleInputs& in = this->in;
+    glsl8::Attributes a = attributes8(first, in.scene->positions, in.scene->normals);
+    if (!in.scene->curvature.empty()) a.curvature = glsl8::Float(_mm256_loadu_ps(&in.scene->curvature[first]));
+    if (!in.scene->hatch.empty()) {
+      alignas(32) float h[6][8], corner[3][8];
+      for (int l = 0; l < 8; ++l) {
+        for (int k = 0; k < 6; ++k) h[k][l] = in.scene->hatch[first + l][k];
+        for (std::uint32_t k = 0; k < 3; ++k) corner[k][l] = (first + l) % 3 == k ? 1.0F : 0.0F;
+      }
+      a.hatch0 = {lanes(h[0]), lanes(h[1])}, a.hatch1 = {lanes(h[2]), lanes(h[3])},
+      a.hatch2 = {lanes(h[4]), lanes(h[5])};
+      a.corner = {lanes(corner[0]), lanes(corner[1]), lanes(corner[2])};
+    }
+    clipPosition(a, out);
+    if constexpr (!Base::kReadsVaryings) {
+      std::memset(out.varying, 0, sizeof out.varying);
+    } else {
+      const W v = WideVertex(a, uniforms);
+      std::memcpy(out.varying, &v, sizeof v);
+    }
+  }
+  [[gnu::flatten]] void position8(std::uint32_t first, raster::VertexLanes<Base::kVaryings>& out) const {
+    const glsl8::Attributes a = attributes8(first, this->in.scene->meshPositions, this->in.scene->meshNormals);
+    clipPosition(a, out);
+    const W v = WideVertex(a, uniforms);
+    std::memcpy(out.varying, &v, Base::kSharedVaryings * 8 * sizeof(float));
+  }
+  static glsl8::Float lanes(const float (&f)[8]) { return glsl8::Float(_mm256_load_ps(f)); }
+  /// Positions and normals of vertices first .. first + 7 (the others 0, as meshAttributes leaves them).
+  static glsl8::Attributes attributes8(std::uint32_t first, const std::vector<glm::vec3>& positions,
+                                       const std::vector<glm::vec3>& normals) {
+    alignas(32) float p[3][8], n[3][8];
+    for (int l = 0; l < 8; ++l)
+      for (int c = 0; c < 3; ++c) p[c][l] = positions[first + l][c], n[c][l] = normals[first + l][c];
+    const glsl8::Float zero(0.0F);
+    return {{lanes(p[0]), lanes(p[1]), lanes(p[2])},
+            {lanes(n[0]), lanes(n[1]), lanes(n[2])},
+            {zero, zero},
+            {zero, zero},
+            {zero, zero},
+            zero,
+            glsl8::Vec3(zero)};
+  }
+  /// gl_Position = mvp * vec4(position, 1), as vertex() computes it.
+  void clipPosition(const glsl8::Attributes& a, raster::VertexLanes<Base::kVaryings>& out) const {
+    const glsl8::Vec4 c = this->in.mvp * glsl8::Vec4(a.position, glsl8::Float(1.0F));
+    _mm256_store_ps(out.position[0], c.x.v), _mm256_store_ps(out.position[1], c.y.v);
+    _mm256_store_ps(out.position[2], c.z.v), _mm256_store_ps(out.position[3], c.w.v);
+  }
 
   void fragment8(const raster::FragmentLanes<Base::kVaryings, 8>& q, raster::Rgba8 (&out)[8]) const {
     W v;
@@ -269,14 +327,15 @@ template <class Shader> void drawMesh(raster::Framebuffer& fb, const Scene& s, c
 
 /// The shader of a style: with its 8-lane fragment stage in the AVX2 build.
 #if defined(NPRT_BUILD_AVX2)
-template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags, class W, auto Wide>
-struct ShaderFor : WideStyleShader<StyleShader<V, Vertex, Fragment, Flags>, W, Wide> {
+template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags, class W,
+          W (*WideVertex)(glsl8::Attributes, glsl8::Uniforms), auto Wide>
+struct ShaderFor : WideStyleShader<StyleShader<V, Vertex, Fragment, Flags>, W, WideVertex, Wide> {
   using Scalar = StyleShader<V, Vertex, Fragment, Flags>;
-  explicit ShaderFor(const Scalar& s) : WideStyleShader<Scalar, W, Wide>(s) {}
+  explicit ShaderFor(const Scalar& s) : WideStyleShader<Scalar, W, WideVertex, Wide>(s) {}
 };
 #define NPRT_SHADER_FOR(varyings, vertex, fragment, flags)                                                             \
   ShaderFor<glsl::varyings, glsl::vertex##Vertex, glsl::fragment##Fragment, (flags), glsl8::varyings,                  \
-            glsl8::fragment##Fragment>
+            glsl8::vertex##Vertex, glsl8::fragment##Fragment>
 #else
 template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment, unsigned Flags> struct ShaderFor
     : StyleShader<V, Vertex, Fragment, Flags> {

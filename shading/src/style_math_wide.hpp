@@ -1,10 +1,11 @@
 #pragma once
-// glsl/styles.glsl's fragment functions compiled as C++ over eight lanes (AVX2), for the CPU
-// backend's SIMD path (render_cpu_avx2.cpp only). Each operation is the one glm performs, in the
-// same order (glm 0.9.9: dot = (x x' + y y') + z z', normalize = v * (1 / sqrt(dot(v, v))),
-// max(x, y) = x < y ? y : x, clamp = min(max(x, lo), hi), mix(x, y, a) = x (1 - a) + y a, and the
-// selecting mix(x, y, b) = b ? y : x), every one correctly rounded IEEE arithmetic: each lane
-// gets the bits the scalar build (style_math.hpp) gets. `float`, `uint` and `bool` in the GLSL
+// glsl/styles.glsl's vertex and fragment functions compiled as C++ over eight lanes (AVX2), for
+// the CPU backend's SIMD path (render_cpu_avx2.cpp only). Each operation is the one glm performs,
+// in the same order (glm 0.9.9: dot = (x x' + y y') + z z', normalize = v * (1 / sqrt(dot(v, v))),
+// max(x, y) = x < y ? y : x, clamp = min(max(x, lo), hi), mix(x, y, a) = x (1 - a) + y a, the
+// selecting mix(x, y, b) = b ? y : x, mat3 * v = m[0] x + m[1] y + m[2] z left to right,
+// mat4 * v = (m[0] x + m[1] y) + (m[2] z + m[3] w)), every one correctly rounded IEEE
+// arithmetic: each lane gets the bits the scalar build (style_math.hpp) gets. `float`, `uint` and `bool` in the GLSL
 // source name the 8-lane types here (macros around the #include, nothing after them).
 
 #include "nprt/raster/sample_linear3d.hpp"
@@ -87,6 +88,8 @@ struct Vec2 {
 inline Vec2 operator*(Vec2 a, Float s) { return {a.x * s, a.y * s}; }
 inline Float dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 
+struct Vec4;
+
 struct Vec3 {
   union {
     Float x, r;
@@ -102,6 +105,7 @@ struct Vec3 {
   Vec3(Float a, Float b_, Float c) : x(a), y(b_), z(c) {}
   Vec3(Vec2 v, Float c) : x(v.x), y(v.y), z(c) {}
   Vec3(glm::vec3 u) : x(u.x), y(u.y), z(u.z) {} // NOLINT: a uniform broadcast
+  explicit Vec3(const Vec4& v);                 // vec3(v): its x, y, z
 };
 
 struct Vec4 {
@@ -121,6 +125,7 @@ struct Vec4 {
   Vec4(Float s0, Float s1, Float s2, Float s3) : x(s0), y(s1), z(s2), w(s3) {}
   Vec4(Vec3 v, Float s) : x(v.x), y(v.y), z(v.z), w(s) {}
 };
+inline Vec3::Vec3(const Vec4& v) : x(v.x), y(v.y), z(v.z) {}
 
 // Component-wise arithmetic, as glm's vector operators.
 inline Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
@@ -219,13 +224,26 @@ struct sampler2DArray {
 using vec2 = Vec2;
 using vec3 = Vec3;
 using vec4 = Vec4;
-using mat3 = glm::mat3; // uniforms only: the fragment functions never multiply by them
+using mat3 = glm::mat3; // uniforms only: a matrix times eight lanes' vectors below
 using mat4 = glm::mat4;
+
+/// glm's mat3 * vec3 (type_mat3x3.inl): row r is m[0][r] x + m[1][r] y + m[2][r] z, left to right.
+inline Vec3 operator*(const glm::mat3& m, Vec3 v) {
+  return {Float(m[0][0]) * v.x + Float(m[1][0]) * v.y + Float(m[2][0]) * v.z,
+          Float(m[0][1]) * v.x + Float(m[1][1]) * v.y + Float(m[2][1]) * v.z,
+          Float(m[0][2]) * v.x + Float(m[1][2]) * v.y + Float(m[2][2]) * v.z};
+}
+/// Row r of glm's mat4 * vec4 (type_mat4x4.inl: the columns times the components, summed in pairs).
+inline Float mat4Row(const glm::mat4& m, int r, const Vec4& v) {
+  return (Float(m[0][r]) * v.x + Float(m[1][r]) * v.y) + (Float(m[2][r]) * v.z + Float(m[3][r]) * v.w);
+}
+inline Vec4 operator*(const glm::mat4& m, Vec4 v) {
+  return {mat4Row(m, 0, v), mat4Row(m, 1, v), mat4Row(m, 2, v), mat4Row(m, 3, v)};
+}
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wunused-parameter"
-#define NPRT_FRAGMENT_ONLY 1
 #define float Float
 #define uint UInt
 #define bool Bool
@@ -233,7 +251,6 @@ using mat4 = glm::mat4;
 #undef bool
 #undef uint
 #undef float
-#undef NPRT_FRAGMENT_ONLY
 #pragma GCC diagnostic pop
 
 } // namespace

@@ -26,6 +26,7 @@
 #include "nprt/raster/shader.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/stats.hpp"
+#include "nprt/raster/vertex_wide.hpp"
 #include "nprt/raster/visibility.hpp"
 
 #include <emmintrin.h>
@@ -168,8 +169,17 @@ template <class Shader> struct DrawCall {
   /// Stage 1 of a draw with shared positions, for positions [first, last): the same, with the
   /// shared varyings only.
   void shadePositions(std::uint32_t first, std::uint32_t last, DrawBuffers<N>& buf) const {
+    std::uint32_t i = first;
+#if defined(NPRT_BUILD_AVX2)
+    if constexpr (requires(VertexLanes<N> & l) { shader.position8(0u, l); })
+      for (VertexLanes<N> lanes; i + 8 <= last; i += 8) {
+        shader.position8(i, lanes);
+        detail::storeVertices8<Shader::kSharedVaryings>(lanes, planes, vp, &buf.verts[i], &buf.projected[i],
+                                                        &buf.outcodes[i]);
+      }
+#endif
     if constexpr (kSplit)
-      for (std::uint32_t i = first; i != last; ++i) {
+      for (; i != last; ++i) {
         Vertex& v = buf.verts[i];
         shader.position(i, v.position, v.varying.data());
         buf.outcodes[i] = planes.outcode(v.position);
@@ -218,7 +228,16 @@ template <class Shader> struct DrawCall {
   /// Stage 1 for vertices [first, last): shaded, outcodes, and those inside every clip plane
   /// projected, once.
   void shadeVertices(std::uint32_t first, std::uint32_t last, Vertex* v, ProjectedVertex* p, std::uint32_t* o) const {
-    for (std::uint32_t i = first; i != last; ++i) {
+    std::uint32_t i = first;
+#if defined(NPRT_BUILD_AVX2)
+    // Eight at a time where the shader can (shader.hpp, vertex8; vertex_wide.hpp).
+    if constexpr (requires(VertexLanes<N> & l) { shader.vertex8(0u, l); })
+      for (VertexLanes<N> lanes; i + 8 <= last; i += 8) {
+        shader.vertex8(i, lanes);
+        detail::storeVertices8<N>(lanes, planes, vp, v + (i - first), p + (i - first), o + (i - first));
+      }
+#endif
+    for (; i != last; ++i) {
       Vertex& x = v[i - first];
       shader.vertex(i, x.position, x.varying.data());
       o[i - first] = planes.outcode(x.position);

@@ -27,6 +27,14 @@
 //                                    // the vertex's own varyings [kSharedVaryings, kVaryings)
 // with vertex(i) giving the same bits as position(positionIndex[i]) and varyings(i) together.
 //
+// In the AVX2 build a shader may also run its vertex stage eight vertices at a time, with the bits
+// of vertex() (and position()) on each (vertex_wide.hpp has VertexLanes, [component][lane]):
+//   void vertex8(std::uint32_t firstVertexId, VertexLanes<kVaryings>& out) const;
+//                                    // vertices first .. first + 7: gl_Position, every varying
+//   void position8(std::uint32_t firstPositionId, VertexLanes<kVaryings>& out) const;
+//                                    // positions first .. first + 7: gl_Position, varyings
+//                                    // [0, kSharedVaryings)
+//
 // A shader that reads screen derivatives of its varyings (GLSL's dFdxFine, dFdyFine: texture LOD
 // from quad derivatives) declares `static constexpr bool kDerivatives = true`; then every lane's
 // dVdx, dVdy hold, for the 2x2 quad (qx, qy) = (x & ~1, y & ~1) the pixel (x, y) belongs to,
