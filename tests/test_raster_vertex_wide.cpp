@@ -9,8 +9,11 @@
 
 #include "nprt/core/random.hpp"
 
+#include <glm/glm.hpp>
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>

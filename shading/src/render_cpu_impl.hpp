@@ -234,12 +234,12 @@ template <class Base, class W, W (*WideVertex)(glsl8::Attributes, glsl8::Uniform
   /// Positions and normals of vertices first .. first + 7 (the others 0, as meshAttributes leaves them).
   static glsl8::Attributes attributes8(std::uint32_t first, const std::vector<glm::vec3>& positions,
                                        const std::vector<glm::vec3>& normals) {
-    alignas(32) float p[3][8], n[3][8];
-    for (int l = 0; l < 8; ++l)
-      for (int c = 0; c < 3; ++c) p[c][l] = positions[first + l][c], n[c][l] = normals[first + l][c];
+    __m256 p[3], n[3];
+    raster::detail::lanesOfVec3(&positions[first], p[0], p[1], p[2]);
+    raster::detail::lanesOfVec3(&normals[first], n[0], n[1], n[2]);
     const glsl8::Float zero(0.0F);
-    return {{lanes(p[0]), lanes(p[1]), lanes(p[2])},
-            {lanes(n[0]), lanes(n[1]), lanes(n[2])},
+    return {{glsl8::Float(p[0]), glsl8::Float(p[1]), glsl8::Float(p[2])},
+            {glsl8::Float(n[0]), glsl8::Float(n[1]), glsl8::Float(n[2])},
             {zero, zero},
             {zero, zero},
             {zero, zero},

@@ -11,11 +11,16 @@
 
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes_avx2.hpp"
 #include "nprt/raster/setup.hpp"
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #if defined(NPRT_BUILD_AVX2)
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -84,7 +89,9 @@ namespace detail {
 /// The vertex stage's outputs of eight vertices first .. first + 7 into v, p, o (each indexed from
 /// the first): gl_Position and varyings [0, K), the outcode, and where it is 0 the projection
 /// (elsewhere p is written too, and never read: setup reads the projection of unclipped
-/// primitives only).
+/// primitives only). The vertices' floats (gl_Position, then the varyings) eight rows at a time,
+/// transposed (the last eight rows overlap the ones before where there are not eight more):
+/// one store a vertex each, not one a float.
 template <int K, int N> [[gnu::always_inline]] inline void storeVertices8(const VertexLanes<N>& in,
                                                                           const ClipPlanes& planes, const Viewport& vp,
                                                                           ClipVertex<N>* v, ProjectedVertex* p,
@@ -93,10 +100,38 @@ template <int K, int N> [[gnu::always_inline]] inline void storeVertices8(const 
   const __m256 z = _mm256_load_ps(in.position[2]), w = _mm256_load_ps(in.position[3]);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(o), outcodes8(planes, x, y, z, w));
   project8(x, y, z, w, vp, p);
-  for (int l = 0; l < 8; ++l) {
-    v[l].position = glm::vec4(in.position[0][l], in.position[1][l], in.position[2][l], in.position[3][l]);
-    for (int k = 0; k < K; ++k) v[l].varying[k] = in.varying[k][l];
+  constexpr int kRows = 4 + K;
+  static_assert(offsetof(ClipVertex<N>, varying) == sizeof(glm::vec4) && K <= N);
+  auto row = [&in](int j) { return j < 4 ? in.position[j] : in.varying[j - 4]; };
+  if constexpr (kRows >= 8) {
+    for (int b = 0; b < kRows; b += 8) {
+      const int start = std::min(b, kRows - 8);
+      __m256 r[8];
+      for (int j = 0; j < 8; ++j) r[j] = _mm256_load_ps(row(start + j));
+      transpose8(r);
+      for (int l = 0; l < 8; ++l) _mm256_storeu_ps(reinterpret_cast<float*>(&v[l]) + start, r[l]);
+    }
+  } else {
+    for (int l = 0; l < 8; ++l)
+      for (int j = 0; j < kRows; ++j) reinterpret_cast<float*>(&v[l])[j] = row(j)[l];
   }
+}
+
+/// Eight consecutive vec3 (p[0] .. p[7], 96 bytes) as x, y, z lanes: three loads, each lane's
+/// component picked from them by a permutation and two blends.
+[[gnu::always_inline]] inline void lanesOfVec3(const glm::vec3* p, __m256& x, __m256& y, __m256& z) {
+  static_assert(sizeof(glm::vec3) == 12);
+  const float* f = &p[0].x;
+  const __m256 a = _mm256_loadu_ps(f), b = _mm256_loadu_ps(f + 8), c = _mm256_loadu_ps(f + 16);
+  // a = x0 y0 z0 x1 y1 z1 x2 y2, b = z2 x3 y3 z3 x4 y4 z4 x5, c = y5 z5 x6 y6 z6 x7 y7 z7
+  const __m256i ix = _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5), iy = _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6);
+  const __m256i iz = _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7);
+  x = _mm256_blend_ps(_mm256_blend_ps(_mm256_permutevar8x32_ps(a, ix), _mm256_permutevar8x32_ps(b, ix), 0x38),
+                      _mm256_permutevar8x32_ps(c, ix), 0xC0);
+  y = _mm256_blend_ps(_mm256_blend_ps(_mm256_permutevar8x32_ps(a, iy), _mm256_permutevar8x32_ps(b, iy), 0x18),
+                      _mm256_permutevar8x32_ps(c, iy), 0xE0);
+  z = _mm256_blend_ps(_mm256_blend_ps(_mm256_permutevar8x32_ps(a, iz), _mm256_permutevar8x32_ps(b, iz), 0x1C),
+                      _mm256_permutevar8x32_ps(c, iz), 0xE0);
 }
 
 } // namespace detail
