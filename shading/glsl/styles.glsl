@@ -56,9 +56,22 @@ Lit litVertex(Attributes a, Uniforms u) {
   return o;
 }
 
+// The normals style's vertex stage: the lit stage's eye-space normal, the one varying its
+// fragment function reads (a GLSL linker drops a varying no fragment reads; the CPU backend
+// interpolates every member of the struct, so the struct holds only what is read).
+struct Normal {
+  vec3 normal;
+};
+
+Normal normalVertex(Attributes a, Uniforms u) {
+  Normal o;
+  o.normal = litVertex(a, u).normal;
+  return o;
+}
+
 // Debug styles: the unit normal as a colour; window depth as grey; the primitive id + 1 in the 24
 // bits of RGB (black stays the background); the diffuse colour unlit.
-vec4 normalsFragment(Lit v, Uniforms u, Textures t, Fragment f) {
+vec4 normalsFragment(Normal v, Uniforms u, Textures t, Fragment f) {
   vec3 n = normalize(v.normal);
   return vec4(n * 0.5F + vec3(0.5F), 1.0F);
 }

@@ -21,7 +21,7 @@
 #include <string_view>
 
 #define NPRT_STYLES(X)                                                                                                 \
-  X(Normals, "normals", Lit, lit, normals, 0)                                                                          \
+  X(Normals, "normals", Normal, normal, normals, 0)                                                                    \
   X(Depth, "depth", Lit, lit, depth, kNoVaryings)                                                                      \
   X(PrimitiveId, "primid", Lit, lit, primitiveId, kNoVaryings)                                                         \
   X(Flat, "flat", Lit, lit, flat, kNoVaryings)                                                                         \
