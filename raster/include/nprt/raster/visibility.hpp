@@ -200,22 +200,11 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
 }
 #endif
 
-/// Pass 1 for one primitive of index `index` in the tile's list: coverage, depth test, depth
-/// write, and ownership of the pixels it writes.
-template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
-                                        const DrawState& state, Framebuffer& fb, TileVisibility& vis,
-                                        TileCounts& counts) {
-  const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
-  const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
-  if (x0 >= x1 || y0 >= y1) return;
+/// Pass 1 pixel by pixel (resolveVisibility, below): for a primitive with no eight-lane path.
+template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
+                                                       const DrawState& state, Framebuffer& fb, TileVisibility& vis,
+                                                       TileCounts& counts, int x0, int x1, int y0, int y1) {
   const bool d32f = fb.depthFormat() == DepthFormat::D32F;
-#if defined(NPRT_BUILD_AVX2)
-  if (t.small && !d32f) {
-    if (t.line) return resolveSmallD24<4, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-    if (x1 - x0 <= 4) return resolveSmallD24<3, 4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-    return resolveSmallD24<3, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-  }
-#endif
   std::uint32_t* depth = fb.pixels().depth;
   const int width = fb.width();
 
@@ -278,6 +267,27 @@ template <int N> void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t
     for (int e = 0; e < 4; ++e) row[e] += t.edgeAt(e).stepY;
   }
   if (wrote) vis.touchBounds(tile, x0, x1, y0, y1);
+}
+
+/// Pass 1 for one primitive of index `index` in the tile's list: coverage, depth test, depth
+/// write, and ownership of the pixels it writes. Inlined into the tile's loop, its paths called:
+/// as a function of its own, its prologue and epilogue (the per-pixel path's stack frame) were
+/// paid by every primitive (coverage 2.92 -> 2.73 ms depth-only, 3.03 -> 2.77 normals, horse at 1080p, one thread).
+template <int N> [[gnu::always_inline]] inline void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t index,
+                                                                      const Tile& tile, const DrawState& state,
+                                                                      Framebuffer& fb, TileVisibility& vis,
+                                                                      TileCounts& counts) {
+  const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
+  const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
+  if (x0 >= x1 || y0 >= y1) return;
+#if defined(NPRT_BUILD_AVX2)
+  if (t.small && fb.depthFormat() != DepthFormat::D32F) {
+    if (t.line) return resolveSmallD24<4, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    if (x1 - x0 <= 4) return resolveSmallD24<3, 4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    return resolveSmallD24<3, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+  }
+#endif
+  resolveByPixel(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
 }
 
 /// The perspective-correct weights (w1, w2) of primitive t at pixel (px, py), as rasterize.hpp
