@@ -8,13 +8,19 @@
 // integers only where the outcode is not 0: setup never reads it.)
 
 #include "nprt/core/random.hpp"
+#include "nprt/raster/state.hpp"
 
 #include <glm/glm.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <immintrin.h>
+
+// Every header whose code must stay baseline first (isa.hpp).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>

@@ -5,15 +5,29 @@
 // (mvp * vec4(position, 1)) and every varying of every style have the same bits in every lane.
 
 #include "nprt/core/random.hpp"
+#include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/state.hpp"
+#include "nprt/raster/texture.hpp"
 #include "nprt/shading/styles.hpp"
 
 #include <glm/glm.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <immintrin.h>
+
+// Every header whose code must stay baseline first, as render_cpu_avx2.cpp includes them.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <span>
+#include <vector>
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define NPRT_BUILD_AVX2 1
