@@ -171,7 +171,8 @@ template <class Shader> struct DrawCall {
   void shadePositions(std::uint32_t first, std::uint32_t last, DrawBuffers<N>& buf) const {
     std::uint32_t i = first;
 #if defined(NPRT_BUILD_AVX2)
-    if constexpr (requires(VertexLanes<N> & l) { shader.position8(0u, l); })
+    // Eight at a time where the shader can (shader.hpp, position8: a split shader's).
+    if constexpr (kSplit && requires(VertexLanes<N> & l) { shader.position8(0u, l); })
       for (VertexLanes<N> lanes; i + 8 <= last; i += 8) {
         shader.position8(i, lanes);
         detail::storeVertices8<Shader::kSharedVaryings>(lanes, planes, vp, &buf.verts[i], &buf.projected[i],
