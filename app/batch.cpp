@@ -5,13 +5,15 @@
 #include "image_io.hpp"
 
 #include "nprt/core/error.hpp"
-#include "nprt/core/hash.hpp"
+#include "nprt/core/file.hpp"
 #include "nprt/core/progress.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <poll.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +25,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 extern char** environ;
@@ -68,8 +71,12 @@ Manifest parseManifest(const std::string& text, const std::string& name) {
       continue;
     }
     for (const nlohmann::json& a : args) job.args.push_back(a.get<std::string>());
-    if (job.args[0] == "batch") {
+    if (subcommandOf(job.args) == "batch") {
       bad("expected a subcommand other than batch (a job may not run a manifest)");
+      continue;
+    }
+    if (const std::string problem = outputPathProblem(job.args); !problem.empty()) {
+      bad(problem);
       continue;
     }
     if (const auto [first, isNew] = firstLine.emplace(job.id, lineNo); !isNew) {
@@ -82,11 +89,7 @@ Manifest parseManifest(const std::string& text, const std::string& name) {
 }
 
 Manifest readManifest(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw FileError(file.string(), 0, std::string("cannot read: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseManifest(text.str(), file.string());
+  return parseManifest(readRegularFile(file, "a manifest (JSON Lines)", std::uintmax_t(1) << 30), file.string());
 }
 
 std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
@@ -103,25 +106,65 @@ std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
   return {i, n};
 }
 
-std::string stagingName(const std::string& id) {
-  std::string safe;
-  for (char c : id.substr(0, 40)) safe += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
-  char hex[17]; // the hash keeps distinct ids that sanitise alike apart
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(id.data(), id.size())));
-  return safe + "-" + hex;
-}
-
 fs::path selfExecutable() { return fs::read_symlink("/proc/self/exe"); }
 
-namespace {
+bool isOutputOption(const std::string& name) { return name == "--out" || name == "--out-dir" || name == "--record"; }
 
-std::string readFile(const fs::path& p, std::size_t limit) {
-  std::ifstream in(p, std::ios::binary);
-  std::string s(limit, '\0');
-  in.read(s.data(), static_cast<std::streamsize>(limit));
-  s.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
-  return s;
+namespace {
+/// The value of every output option in `args`, with its option's name.
+std::vector<std::pair<std::string, std::string>> outputValues(const std::vector<std::string>& args) {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::size_t eq = args[i].find('=');
+    const std::string name = args[i].substr(0, eq);
+    if (!isOutputOption(name)) continue;
+    if (eq != std::string::npos)
+      v.emplace_back(name, args[i].substr(eq + 1));
+    else if (i + 1 < args.size())
+      v.emplace_back(name, args[++i]);
+  }
+  return v;
 }
+
+// The global options that take a value (main.cpp), skipped when looking for the subcommand.
+bool isGlobalOptionWithValue(const std::string& a) { return a == "--threads" || a == "--simd" || a == "--max-memory"; }
+} // namespace
+
+std::string subcommandOf(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (isGlobalOptionWithValue(args[i])) {
+      ++i;
+      continue;
+    }
+    if (!args[i].empty() && args[i][0] == '-') continue;
+    return args[i];
+  }
+  return {};
+}
+
+std::string outputPathProblem(const std::vector<std::string>& args) {
+  for (const auto& [name, value] : outputValues(args)) {
+    const fs::path p(value);
+    auto bad = [&](const std::string& why) {
+      return "expected " + name + " to be a path inside the output folder (" + why + "), found '" + value + "'";
+    };
+    if (value.empty()) return bad("not empty");
+    if (p.is_absolute()) return bad("relative, not absolute");
+    bool first = true;
+    for (const fs::path& part : p.lexically_normal()) {
+      const std::string s = part.string();
+      if (s == "..") return bad("without '..'");
+      if (first && (s == "status.jsonl" || s.rfind(".nprt", 0) == 0))
+        return bad("not status.jsonl or a .nprt* name, which the batch keeps");
+      first = false;
+    }
+    for (const fs::path& part : p)
+      if (part == "..") return bad("without '..'");
+  }
+  return {};
+}
+
+namespace {
 
 /// An input path as the child must see it from its staging folder: absolute.
 std::string resolveInput(const std::string& value, const fs::path& manifestDir, bool mesh) {
@@ -165,45 +208,126 @@ std::string lastErrorLine(const std::string& err) {
   return lastError.empty() ? last : lastError;
 }
 
+/// The regular files under `dir`, relative, sorted; symlinks and other kinds are not outputs.
 std::vector<std::string> filesUnder(const fs::path& dir) {
   std::vector<std::string> files;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir).generic_string());
+    if (e.symlink_status().type() == fs::file_type::regular)
+      files.push_back(fs::relative(e.path(), dir).generic_string());
   std::sort(files.begin(), files.end());
   return files;
 }
 
+/// A child's two pipes read to their ends, keeping the first `limit` bytes of stdout and the last
+/// `limit` of stderr (where its error line is); false when the deadline passed first.
+bool readPipes(int outFd, int errFd, std::string& out, std::string& err, std::size_t limit,
+               std::chrono::steady_clock::time_point deadline, bool hasDeadline) {
+  pollfd fds[2] = {{outFd, POLLIN, 0}, {errFd, POLLIN, 0}};
+  char buf[65536];
+  while (fds[0].fd >= 0 || fds[1].fd >= 0) {
+    int wait = -1;
+    if (hasDeadline) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      wait = static_cast<int>(std::min<long long>(left.count(), 1 << 30));
+    }
+    const int n = ::poll(fds, 2, wait);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error(std::string("batch: poll: ") + std::strerror(errno));
+    for (int k = 0; k < 2; ++k) {
+      if (fds[k].fd < 0 || fds[k].revents == 0) continue;
+      const ssize_t got = ::read(fds[k].fd, buf, sizeof buf);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        fds[k].fd = -1;
+        continue;
+      }
+      std::string& s = k == 0 ? out : err;
+      if (k == 0) {
+        s.append(buf, static_cast<std::size_t>(
+                          std::min<ssize_t>(got, static_cast<ssize_t>(limit - std::min(limit, s.size())))));
+      } else {
+        s.append(buf, static_cast<std::size_t>(got));
+        if (s.size() > 2 * limit) s.erase(0, s.size() - limit);
+      }
+    }
+  }
+  return true;
+}
+
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  explicit Fd(int f) : fd(f) {}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
 } // namespace
 
-JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::path& work, const fs::path& exe,
-                 int threads) {
+JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::path& staging, const fs::path& exe,
+                 int threads, double timeoutSeconds) {
   JobResult r;
   r.id = job.id;
+  const fs::path work = staging / "out";
   fs::remove_all(work);
-  fs::create_directories(work);
-  const fs::path outLog = fs::path(work.string() + ".stdout"), errLog = fs::path(work.string() + ".stderr");
+  fs::create_directory(work);
 
+  // Everything the child needs is made before fork(): after it, only async-signal-safe calls.
   std::vector<std::string> argv{exe.string()};
   if (threads > 0) argv.insert(argv.end(), {"--threads", std::to_string(threads)});
   for (std::string& a : resolvedArgs(job.args, manifestDir)) argv.push_back(std::move(a));
   std::vector<char*> cargv;
   for (std::string& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, kBatchJobEnv, std::strlen(kBatchJobEnv)) != 0 || (*e)[std::strlen(kBatchJobEnv)] != '=')
+      env.emplace_back(*e);
+  env.push_back(std::string(kBatchJobEnv) + "=1");
+  std::vector<char*> cenv;
+  for (std::string& e : env) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+  const std::string workDir = work.string();
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outLog.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errLog.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addchdir_np(&actions, work.c_str());
+  int outPipe[2], errPipe[2];
+  if (::pipe2(outPipe, O_CLOEXEC) != 0) throw Error(std::string("batch: pipe: ") + std::strerror(errno));
+  Fd outRead(outPipe[0]), outWrite(outPipe[1]);
+  if (::pipe2(errPipe, O_CLOEXEC) != 0) throw Error(std::string("batch: pipe: ") + std::strerror(errno));
+  Fd errRead(errPipe[0]), errWrite(errPipe[1]);
+  const pid_t parent = ::getpid();
   const auto t0 = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, cargv[0], &actions, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error(exe.string() + ": cannot start a job: " + std::strerror(rc));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(exe.string() + ": cannot start a job: " + std::strerror(errno));
+  if (pid == 0) {
+    // A process group of its own (killed whole after a timeout), killed when the batch dies.
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int in = ::open("/dev/null", O_RDONLY);
+    if (in < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(outWrite.fd, STDOUT_FILENO) < 0 ||
+        ::dup2(errWrite.fd, STDERR_FILENO) < 0 || ::chdir(workDir.c_str()) != 0)
+      ::_exit(127);
+    ::execve(cargv[0], cargv.data(), cenv.data());
+    ::_exit(127);
   }
+  ::setpgid(pid, pid); // as the child does: whichever runs first
+  ::close(outWrite.fd), outWrite.fd = -1;
+  ::close(errWrite.fd), errWrite.fd = -1;
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(timeoutSeconds));
+  std::string errText;
+  const bool inTime =
+      readPipes(outRead.fd, errRead.fd, r.stdoutText, errText, std::size_t{1} << 20, deadline, timeoutSeconds > 0);
+  if (!inTime) ::kill(-pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  ::kill(-pid, SIGKILL); // whatever the job left running in its group
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (WIFEXITED(status)) {
     r.exitStatus = WEXITSTATUS(status);
@@ -211,11 +335,16 @@ JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::pat
     const char* name = sigabbrev_np(WTERMSIG(status));
     r.signal = std::string("SIG") + (name ? name : std::to_string(WTERMSIG(status)).c_str());
   }
-  r.done = r.exitStatus == 0;
-  r.stdoutText = readFile(outLog, std::size_t{1} << 20);
+  r.done = inTime && r.exitStatus == 0;
   if (!r.done) {
-    r.error = lastErrorLine(readFile(errLog, std::size_t{1} << 20));
-    if (!r.signal.empty()) r.error = "killed by " + r.signal + (r.error.empty() ? "" : " (" + r.error + ")");
+    r.error = lastErrorLine(errText);
+    if (!inTime) {
+      char t[96];
+      std::snprintf(t, sizeof t, "timed out after %g s (--job-timeout)", timeoutSeconds);
+      r.error = t + (r.error.empty() ? "" : " (" + r.error + ")");
+    } else if (!r.signal.empty()) {
+      r.error = "killed by " + r.signal + (r.error.empty() ? "" : " (" + r.error + ")");
+    }
     if (r.error.empty()) r.error = "exit status " + std::to_string(r.exitStatus) + ", nothing on stderr";
   }
   r.outputs = filesUnder(work);
@@ -240,6 +369,10 @@ nlohmann::ordered_json statusJson(const JobResult& r) {
   return j;
 }
 
+std::string statusLine(const JobResult& r) {
+  return statusJson(r).dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 std::map<std::string, std::string> readStatus(const fs::path& statusFile) {
   std::map<std::string, std::string> last;
   std::ifstream in(statusFile);
@@ -251,28 +384,158 @@ std::map<std::string, std::string> readStatus(const fs::path& statusFile) {
   return last;
 }
 
+namespace {
+/// The size of `fd`'s contents up to and including its last newline (0 when it has none).
+off_t wholeLinesSize(int fd, off_t size) {
+  char buf[4096];
+  for (off_t end = size; end > 0;) {
+    const off_t start = std::max<off_t>(0, end - static_cast<off_t>(sizeof buf));
+    const ssize_t got = ::pread(fd, buf, static_cast<std::size_t>(end - start), start);
+    if (got != end - start) return size; // unreadable: leave it as it is
+    for (ssize_t k = got - 1; k >= 0; --k)
+      if (buf[k] == '\n') return start + k + 1;
+    end = start;
+  }
+  return 0;
+}
+} // namespace
+
 void appendStatus(const fs::path& statusFile, const std::string& line) {
-  const int fd = ::open(statusFile.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw FileError(statusFile.string(), 0, std::string("cannot write: ") + std::strerror(errno));
-  ::flock(fd, LOCK_EX);
-  std::string text = line + "\n";
-  // A line cut off by a kill has no newline: end it, so that this one stays a line of its own.
-  char last = '\n';
-  if (const off_t size = ::lseek(fd, 0, SEEK_END); size > 0 && ::pread(fd, &last, 1, size - 1) == 1 && last != '\n')
-    text.insert(text.begin(), '\n');
-  const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
-  const int err = errno;
-  ::flock(fd, LOCK_UN);
-  ::close(fd);
+  const Fd fd(::open(statusFile.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644));
+  if (fd.fd < 0) throw FileError(statusFile.string(), 0, std::string("cannot write: ") + std::strerror(errno));
+  ::flock(fd.fd, LOCK_EX);
+  const std::string text = line + "\n";
+  // Every writer holds the lock and writes whole lines: a tail without its newline is a line cut
+  // off by a kill or a full disk, not a record; it goes.
+  off_t size = ::lseek(fd.fd, 0, SEEK_END);
+  if (const off_t whole = size > 0 ? wholeLinesSize(fd.fd, size) : 0; whole < size && ::ftruncate(fd.fd, whole) == 0)
+    size = whole;
+  const ssize_t wrote = ::write(fd.fd, text.data(), text.size());
+  const bool ok = wrote == static_cast<ssize_t>(text.size()) && ::fsync(fd.fd) == 0;
+  const int err = wrote >= 0 && wrote < static_cast<ssize_t>(text.size()) ? ENOSPC : errno;
+  if (!ok && size >= 0) (void)!::ftruncate(fd.fd, size); // the line whole or not at all
+  ::flock(fd.fd, LOCK_UN);
   if (!ok) throw FileError(statusFile.string(), 0, std::string("cannot write: ") + std::strerror(err));
 }
 
+void moveOutputs(const fs::path& from, const std::vector<std::string>& files, const fs::path& dir) {
+  const Fd root(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (root.fd < 0) throw FileError(dir.string(), 0, std::string("cannot open: ") + std::strerror(errno));
+  for (const std::string& f : files) {
+    const fs::path rel(f);
+    auto fail = [&](const std::string& why) { throw Error("cannot move " + f + " into " + dir.string() + ": " + why); };
+    // Walk the folders one at a time from DIR, each opened with O_NOFOLLOW: a symlink planted in
+    // DIR (to /etc, say) is refused rather than followed.
+    int at = root.fd;
+    std::vector<std::unique_ptr<Fd>> opened;
+    const fs::path parent = rel.parent_path();
+    for (const fs::path& part : parent) {
+      const std::string name = part.string();
+      if (name == ".." || name == "." || name.empty()) fail("expected a plain relative path");
+      if (::mkdirat(at, name.c_str(), 0755) != 0 && errno != EEXIST) fail(name + ": " + std::strerror(errno));
+      const int next = ::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+      if (next < 0)
+        fail((dir / parent).string() + ": " +
+             (errno == ELOOP || errno == ENOTDIR ? std::string("not a folder (a symlink?)") : std::strerror(errno)));
+      opened.push_back(std::make_unique<Fd>(next));
+      at = next;
+    }
+    const std::string name = rel.filename().string();
+    struct stat st {};
+    if (::fstatat(at, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(st.st_mode))
+      fail("a folder of that name is there");
+    // renameat replaces a symlink of that name itself, never its target.
+    if (::renameat(AT_FDCWD, (from / rel).c_str(), at, name.c_str()) != 0) fail(std::strerror(errno));
+  }
+}
+
+namespace {
+
+/// A lock on the output folder, held for the run: an open-file-description lock (fcntl
+/// F_OFD_SETLK) on DIR/.nprt-batch.lock. A whole run locks every byte; shard I of N locks byte
+/// 1 + N(N-1)/2 + I alone, a byte of its own. So two runs of the same work refuse each other,
+/// a whole run refuses every shard, and a cluster's shards share DIR. One file, never removed
+/// (removing a lock file races with the next run's open of it).
+class FolderLock {
+public:
+  FolderLock(const fs::path& out, std::size_t shard, std::size_t shards, bool wait) {
+    const fs::path file = out / ".nprt-batch.lock";
+    fd_.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_.fd < 0)
+      throw FileError(file.string(), 0, std::string("cannot open the batch lock: ") + std::strerror(errno));
+    struct flock l {};
+    l.l_type = F_WRLCK;
+    l.l_whence = SEEK_SET;
+    l.l_start = shards > 1 ? static_cast<off_t>(1 + shards * (shards - 1) / 2 + shard) : 0;
+    l.l_len = shards > 1 ? 1 : 0; // 0: to the end of any file
+    while (::fcntl(fd_.fd, wait ? F_OFD_SETLKW : F_OFD_SETLK, &l) != 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EACCES)
+        throw Error(
+            out.string() + ": another nprt batch is running on this output folder" +
+            (shards > 1 ? " (the whole manifest, or shard " + std::to_string(shard) + "/" + std::to_string(shards) + ")"
+                        : std::string()) +
+            "; wait for it to end, or give --wait");
+      throw FileError(file.string(), 0, std::string("cannot lock: ") + std::strerror(errno));
+    }
+  }
+
+private:
+  Fd fd_;
+};
+
+/// The run's private staging folder, DIR/.nprt-staging-XXXXXX (mkdtemp: mode 0700, a new name
+/// that cannot be a planted symlink), flock'ed while the run lives so that a later run can tell a
+/// killed run's folder (unlocked) from a running shard's; removed with the run.
+class Staging {
+public:
+  explicit Staging(const fs::path& out) {
+    std::string tmpl = (out / ".nprt-staging-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data()))
+      throw FileError(out.string(), 0, std::string("cannot make a staging folder: ") + std::strerror(errno));
+    path_ = tmpl;
+    fd_.fd = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd_.fd >= 0) ::flock(fd_.fd, LOCK_EX);
+  }
+  ~Staging() {
+    std::error_code ec;
+    fs::remove_all(path_, ec); // remove_all removes the links inside, never what they point to
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  const fs::path& path() const { return path_; }
+
+  /// Removes the staging folders of runs that were killed: real folders of ours, not locked.
+  static void removeStale(const fs::path& out) {
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(out, ec)) {
+      if (e.path().filename().string().rfind(".nprt-staging-", 0) != 0) continue;
+      const Fd fd(::open(e.path().c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+      struct stat st {};
+      if (fd.fd < 0 || ::fstat(fd.fd, &st) != 0 || st.st_uid != ::geteuid()) continue;
+      if (::flock(fd.fd, LOCK_EX | LOCK_NB) != 0) continue; // a running shard's
+      fs::remove_all(e.path(), ec);
+    }
+  }
+
+private:
+  fs::path path_;
+  Fd fd_;
+};
+
+} // namespace
+
 int runBatch(const BatchOptions& o, int threads) {
+  if (const char* e = std::getenv(kBatchJobEnv); e && *e)
+    throw UsageError("batch: a batch job may not run a batch (the manifest would run itself)");
   const fs::path manifestPath = o.manifest;
   const Manifest m = readManifest(manifestPath);
   const auto [shard, shards] = o.shard.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parseShard(o.shard);
-  const fs::path out = o.out, status = out / "status.jsonl", staging = out / ".nprt-batch";
-  fs::create_directories(staging);
+  const fs::path out = o.out, status = out / "status.jsonl";
+  fs::create_directories(out);
+  const FolderLock lock(out, shard, shards, o.wait);
+  Staging::removeStale(out);
+  const Staging staging(out);
   const fs::path manifestDir = fs::absolute(manifestPath).parent_path();
   const fs::path exe = selfExecutable();
   std::size_t badLines = 0;
@@ -294,23 +557,19 @@ int runBatch(const BatchOptions& o, int threads) {
       progress.step(job->id + " skipped (done before)");
       continue;
     }
-    const fs::path work = staging / stagingName(job->id);
-    const JobResult r = runJob(*job, manifestDir, work, exe, threads);
-    if (r.done)
-      for (const std::string& f : r.outputs) { // each file was written whole by the job; a rename keeps it so
-        const fs::path to = out / f;
-        fs::create_directories(to.parent_path());
-        fs::rename(work / f, to);
+    JobResult r = runJob(*job, manifestDir, staging.path(), exe, threads, o.jobTimeout);
+    if (r.done) {
+      try {
+        moveOutputs(staging.path() / "out", r.outputs, out);
+      } catch (const Error& e) {
+        r.done = false;
+        r.error = e.what();
       }
-    fs::remove_all(work);
-    fs::remove(work.string() + ".stdout");
-    fs::remove(work.string() + ".stderr");
-    appendStatus(status, statusJson(r).dump());
+    }
+    appendStatus(status, statusLine(r));
     ++(r.done ? done : failed);
     progress.step(job->id + (r.done ? " done" : " failed: " + r.error));
   }
-  std::error_code ec;
-  fs::remove(staging, ec); // only when empty: another shard may be at work in it
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   char rate[64];
   std::snprintf(rate, sizeof rate, "%.1f s, %.2f jobs/s", s, s > 0 ? static_cast<double>(done + failed) / s : 0.0);

@@ -8,6 +8,12 @@
 // whole) and its status line appended to DIR/status.jsonl. A rerun reads status.jsonl, skips what
 // is done and redoes what failed or was cut off. The Dask driver (python/nprt/dask.py) runs the
 // same jobs through the same runJob on its workers and writes the same layout.
+//
+// Confinement: a job's output paths (--out, --out-dir, --record) must be relative and stay inside
+// DIR (no "..", not status.jsonl or a .nprt-* name); the move into DIR never follows a symlink
+// planted there. A run holds a lock on DIR (the whole folder, or its shard), stages in a private
+// mkdtemp folder, removes only what it made, and runs each job in a process group of its own that
+// dies with the batch (PR_SET_PDEATHSIG) or after --job-timeout.
 
 #include <nlohmann/json.hpp>
 
@@ -52,31 +58,49 @@ struct JobResult {
   std::vector<std::string> outputs; ///< files it wrote under its staging folder, relative, sorted
 };
 
-/// Runs `nprt ARGS` (`exe`; --threads N first when threads > 0) with `work` (made empty first) as
-/// its working folder, stdout and stderr to work/../NAME.stdout, .stderr. Input paths (--mesh,
-/// --replay) are resolved first: relative to `manifestDir` when there, else as the command line
-/// looks them up (preprocess::resolveMesh), made absolute. Throws nprt::Error only when the child
-/// cannot be started.
-JobResult runJob(const BatchJob& job, const std::filesystem::path& manifestDir, const std::filesystem::path& work,
-                 const std::filesystem::path& exe, int threads);
+/// The options whose values are paths a job writes (`--out`, `--out-dir`, `--record`).
+bool isOutputOption(const std::string& name);
+/// "" when every output path of `args` stays inside the output folder, else what was expected.
+std::string outputPathProblem(const std::vector<std::string>& args);
+/// The subcommand of a command line (the first word that is not a global option or its value).
+std::string subcommandOf(const std::vector<std::string>& args);
+
+/// Set in every job's environment; `nprt batch` refuses to run where it is set (no nested batch).
+inline constexpr const char* kBatchJobEnv = "NPRT_BATCH_JOB";
+
+/// Runs `nprt ARGS` (`exe`; --threads N first when threads > 0) in `staging`/out (a folder made
+/// there; `staging` is the caller's, private and empty), its stdout and stderr read through pipes,
+/// in a process group of its own, killed after `timeoutSeconds` (0: never) or when this thread
+/// ends. Input paths (--mesh, --replay) are resolved first: relative to `manifestDir` when there,
+/// else as the command line looks them up (preprocess::resolveMesh), made absolute. Throws
+/// nprt::Error only when the child cannot be started.
+JobResult runJob(const BatchJob& job, const std::filesystem::path& manifestDir, const std::filesystem::path& staging,
+                 const std::filesystem::path& exe, int threads, double timeoutSeconds = 0);
 
 /// status.jsonl's line for a result: {"id", "status": "done"|"failed", "exit", "seconds",
 /// "outputs", then "result" (stdout parsed, when it is one JSON value) or "stdout", and "error"}.
 nlohmann::ordered_json statusJson(const JobResult& r);
+/// That line as text, valid UTF-8 JSON whatever bytes the job printed (invalid ones as U+FFFD).
+std::string statusLine(const JobResult& r);
 
 /// DIR/status.jsonl read back: each id's last status ("done" or "failed"); lines that do not
 /// parse (one cut off by a kill) are skipped.
 std::map<std::string, std::string> readStatus(const std::filesystem::path& statusFile);
 
 /// Appends one line to `statusFile` with one write(2) under an flock(2), fsync'ed, so that shards
-/// sharing DIR never interleave; a last line left without its newline (a kill) is ended first.
+/// sharing DIR never interleave: the line is written whole or not at all (a short write is cut
+/// back), and a torn last line left by a kill is removed first.
 void appendStatus(const std::filesystem::path& statusFile, const std::string& line);
 
-/// The folder name of a job's staging area: its id made safe for a file name, and a hash of it.
-std::string stagingName(const std::string& id);
+/// Moves the files of `from` (relative paths `files`) into `dir`, making folders as needed, never
+/// following a symlink inside `dir`; throws nprt::Error naming the path that cannot be moved.
+void moveOutputs(const std::filesystem::path& from, const std::vector<std::string>& files,
+                 const std::filesystem::path& dir);
 
 struct BatchOptions {
   std::string manifest, out, shard;
+  bool wait = false;         ///< wait for another run's lock on --out instead of refusing
+  double jobTimeout = 86400; ///< seconds; a job still running then is killed and failed
 };
 /// 0 when every job of the shard is done (now or before), else 1.
 int runBatch(const BatchOptions& o, int threads);

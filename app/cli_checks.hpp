@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,42 @@ inline CLI::Validator oneOf(std::vector<std::string> names) {
         return "expected one of " + listed + ", found '" + value + "'" + didYouMean(value, names);
       },
       shown);
+}
+
+/// A number, finite, in [lo, hi]. CLI::Range lets NaN through (every comparison with it is false)
+/// and CLI11 reads "inf" and "1e39" into a float as infinity: each is refused here, with the value.
+inline CLI::Validator finiteRange(double lo, double hi) {
+  char shown[64];
+  std::snprintf(shown, sizeof shown, "FINITE in [%g, %g]", lo, hi);
+  return CLI::Validator(
+      [lo, hi](std::string& value) -> std::string {
+        double v = 0;
+        const char* end = value.data() + value.size();
+        const auto [p, ec] = std::from_chars(value.data(), end, v);
+        char range[64];
+        std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+        if (ec != std::errc() || p != end || !std::isfinite(v) || v < lo || v > hi)
+          return std::string("expected a finite number in ") + range + ", found '" + value + "'";
+        return {};
+      },
+      shown);
+}
+
+/// A whole number >= 0 written without a sign: CLI11 reads "-1" into an unsigned as 2^64 - 1.
+inline CLI::Validator unsignedNumber() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        if (!value.empty() && value.find_first_not_of("0123456789") == std::string::npos) return {};
+        return "expected a whole number >= 0, found '" + value + "'";
+      },
+      "UINT");
+}
+
+/// A path that is not empty (an empty --out would write nothing and exit 0).
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string { return value.empty() ? "expected a path, found an empty string" : ""; },
+      "PATH");
 }
 
 } // namespace nprt::app

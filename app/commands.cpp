@@ -19,6 +19,7 @@ void addCompare(CLI::App& app, Commands& c) {
       ->check(oneOf({"cpu,gl", "cpu,embree"}))
       ->capture_default_str();
   c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
+      ->check(nonEmptyPath())
       ->required();
   c.compareCmd
       ->add_option("--fail-coverage", c.compare.failCoverage,
@@ -28,7 +29,7 @@ void addCompare(CLI::App& app, Commands& c) {
   c.compareCmd
       ->add_option("--fail-within1", c.compare.failWithin1,
                    "exit 3 when less than this share (0..1) of pixels is within 1 in every channel (-1: never)")
-      ->check(CLI::Range(-1.0, 1.0));
+      ->check(finiteRange(-1.0, 1.0));
 }
 
 std::string& commandLine() {
@@ -97,7 +98,9 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
                                           "; for `lines`, auto is contour, suggestive, boundary, crease");
   cmd->remove_option(cmd->get_option("--style"));
   cmd->remove_option(cmd->get_option("--line-visibility"));
-  cmd->add_option("--out", o.out, "output drawing (.svg or .pdf), written atomically")->required();
+  cmd->add_option("--out", o.out, "output drawing (.svg or .pdf), written atomically")
+      ->check(nonEmptyPath())
+      ->required();
   cmd->add_option("--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
       ->check(oneOf({"none", "dashed", "grey"}))
       ->capture_default_str();
@@ -115,7 +118,7 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
   cmd->add_option("--taper", o.taper,
                   "pixels over which each open visible path narrows to nothing at its ends (0: no taper); the "
                   "strokes are then filled outlines")
-      ->check(CLI::Range(0.0F, 1e4F))
+      ->check(finiteRange(0.0, 1e4))
       ->capture_default_str();
   cmd->add_option("--smooth", o.smoothing, "passes of (1/4, 1/2, 1/4) smoothing along each path")
       ->check(CLI::Range(0, 16))
@@ -143,7 +146,9 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd->add_option("--backend", c.render.backend, "cpu | gl")
       ->check(oneOf({"cpu", "gl"}))
       ->capture_default_str();
-  c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")->required();
+  c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")
+      ->check(nonEmptyPath())
+      ->required();
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");
@@ -171,10 +176,12 @@ void addCommands(CLI::App& app, Commands& c) {
       ->check(oneOf({"cpu", "gl"}))
       ->capture_default_str();
   c.viewCmd->add_option("--replay", c.view.replay, "a timed script of input events, replayed on a fixed clock (60 Hz)");
-  c.viewCmd->add_option("--record", c.view.record, "write the live run's input events in the replay format");
+  c.viewCmd->add_option("--record", c.view.record, "write the live run's input events in the replay format")
+      ->check(nonEmptyPath());
   c.viewCmd->add_option("--frames", c.view.frames, "with --replay: render this many frames, then quit")
       ->check(CLI::Range(1, 1000000));
-  c.viewCmd->add_option("--out-dir", c.view.outDir, "with --frames: each frame as frame-NNNN.png, poses in poses.txt");
+  c.viewCmd->add_option("--out-dir", c.view.outDir, "with --frames: each frame as frame-NNNN.png, poses in poses.txt")
+      ->check(nonEmptyPath());
   c.viewCmd->footer("Examples:\n"
                     "  nprt view --mesh horse --style pencil          # H in the window lists the keys\n"
                     "  nprt view --mesh horse --replay walk.txt --frames 120 --out-dir frames/");
@@ -191,11 +198,14 @@ void addCommands(CLI::App& app, Commands& c) {
   c.tamCmd = app.add_subcommand("tam", "the pencil style's tonal art map (--hatching tam) as PNGs: every tone at every "
                                        "level, a montage, the tones' means as JSON");
   c.tamCmd->add_option("--out", c.tam.out, "folder for toneT_levelL.png, tam.png (the montage) and tam.json")
+      ->check(nonEmptyPath())
       ->required();
   c.tamCmd->add_option("--tam-size", c.tam.size, "texels per side of the finest level")
       ->check(oneOf({"64", "128", "256", "512", "1024"}))
       ->capture_default_str();
-  c.tamCmd->add_option("--seed", c.tam.seed, "the strokes' and the paper grain's seed")->capture_default_str();
+  c.tamCmd->add_option("--seed", c.tam.seed, "the strokes' and the paper grain's seed")
+      ->check(unsignedNumber())
+      ->capture_default_str();
   c.tamCmd->footer("Examples:\n  nprt tam --out tam/\n  nprt tam --tam-size 512 --seed 2 --out tam512/");
 
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");
@@ -206,6 +216,7 @@ void addCommands(CLI::App& app, Commands& c) {
       ->add_option("--out", c.curvature.out,
                    "FILE.csv (vertex,k1,k2,t1x,t1y,t1z,t2x,t2y,t2z,valid) or FILE.ply (the mesh, k1, k2, T1, T2, valid "
                    "and quality = (k1 + k2) / 2 per vertex)")
+      ->check(nonEmptyPath())
       ->required();
 
   c.curvatureCmd->footer("Examples:\n"
@@ -218,6 +229,7 @@ void addCommands(CLI::App& app, Commands& c) {
                               "curvature-bench --out docs/curvature/");
   c.curvatureBenchCmd->add_flag("--quick", c.curvatureBench.quick, "two resolutions instead of three");
   c.curvatureBenchCmd->add_option("--out", c.curvatureBench.out, "folder for results.csv, results.json, table.md")
+      ->check(nonEmptyPath())
       ->required();
 
   c.batchCmd = app.add_subcommand("batch", "run a manifest of jobs (JSON Lines), each a command line; reruns skip "
@@ -230,16 +242,25 @@ void addCommands(CLI::App& app, Commands& c) {
   c.batchCmd
       ->add_option("--out", c.batch.out,
                    "folder for every job's outputs (paths relative to it) and status.jsonl, one line per job run")
+      ->check(nonEmptyPath())
       ->required();
   c.batchCmd->add_option("--shard", c.batch.shard,
                          "I/N: only every N-th job, from the I-th (0-based; a Slurm array: "
                          "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)");
-  c.batchCmd->footer("Examples:\n"
-                     "  nprt batch --manifest jobs.jsonl --out results/\n"
-                     "  nprt --threads 1 batch --manifest jobs.jsonl --out results/ --shard 2/8\n"
-                     "Mesh paths are taken relative to the manifest's folder, else looked up as --mesh does. A job is "
-                     "done when it exits 0; its files then move into --out. Exit status 1 when a job failed or a line "
-                     "is not a job (the others still run).");
+  c.batchCmd->add_flag("--wait", c.batch.wait, "wait for another batch run on --out to end (default: refuse at once)");
+  c.batchCmd
+      ->add_option("--job-timeout", c.batch.jobTimeout,
+                   "seconds a job may run; then it and its process group are killed and it is failed")
+      ->check(finiteRange(1.0, 1e9))
+      ->capture_default_str();
+  c.batchCmd->footer(
+      "Examples:\n"
+      "  nprt batch --manifest jobs.jsonl --out results/\n"
+      "  nprt --threads 1 batch --manifest jobs.jsonl --out results/ --shard 2/8\n"
+      "Mesh paths are taken relative to the manifest's folder, else looked up as --mesh does. A job is "
+      "done when it exits 0; its files then move into --out. Exit status 1 when a job failed or a line "
+      "is not a job (the others still run). Output paths must stay inside --out (relative, no '..'); one run "
+      "at a time per --out (or per --shard).");
 }
 
 int runCommand(const CLI::App& /*app*/, const Commands& c, int threads) {

@@ -61,9 +61,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "EX,EY,EZ,YAW,PITCH,SPIN: a free camera (eye, yaw and pitch of the view direction, the model's "
                   "spin, degrees), as `nprt view` prints it; overrides --view and --distance");
   cmd->add_option("--distance", s.distance, "eye distance from the centre (unit-sphere model; 0: frame it)")
-      ->check(CLI::Range(0.0F, 1e6F));
+      ->check(finiteRange(0.0, 1e6));
   cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
-      ->check(CLI::Range(1.0F, 170.0F))
+      ->check(finiteRange(1.0, 170.0))
       ->capture_default_str();
   cmd->add_option("--up", s.up,
                   "the model's up axis: x | y | z (default: the mesh's sidecar NAME.nprt says, else y; the horse's "
@@ -81,11 +81,11 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--suggestive-threshold", s.suggestiveThreshold,
                   "suggestive contours where Dw kr > this / feature size^2 (rtsc's sug_thresh; feature size: the "
                   "median edge length)")
-      ->check(CLI::Range(0.0F, 1e6F))
+      ->check(finiteRange(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--apparent-threshold", s.apparentThreshold,
                   "apparent ridges where q1 > this / feature size^2 (rtsc's ar_thresh)")
-      ->check(CLI::Range(0.0F, 1e6F))
+      ->check(finiteRange(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--contour-test", s.contourTest,
                   "contours: kr (only where the radial curvature kr > 0, rtsc's test; the rest is always hidden) | "
@@ -94,18 +94,18 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->capture_default_str();
   cmd->add_option("--ridge-threshold", s.ridgeThreshold,
                   "ridges and valleys where |k| > this / feature size (rtsc's rv_thresh)")
-      ->check(CLI::Range(0.0F, 1e6F))
+      ->check(finiteRange(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--line-width", s.lineWidth, "line width in pixels")
-      ->check(CLI::Range(1.0F, 64.0F))
+      ->check(finiteRange(1.0, 64.0))
       ->capture_default_str();
   cmd->add_option("--line-width-scale", s.lineWidthScale,
                   "0: lines --line-width pixels wide at any distance; D: --line-width x D / camera distance, at most "
                   "--line-width, at least 1 (3.66 is the default view's distance)")
-      ->check(CLI::Range(0.0F, 1e6F))
+      ->check(finiteRange(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--crease-angle", s.creaseAngle, "crease threshold: degrees between face normals")
-      ->check(CLI::Range(0.0F, 180.0F))
+      ->check(finiteRange(0.0, 180.0))
       ->capture_default_str();
   cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
       ->check(oneOf({"depth", "embree"}))
@@ -113,9 +113,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--hatch-scale", s.hatchScale,
                   "pencil: texture repeats per unit length of the normalised model (0: 1 for report, as the report; "
                   "3 for tam)")
-      ->check(CLI::Range(0.0F, 1e3F))
+      ->check(finiteRange(0.0, 1e3))
       ->capture_default_str();
   cmd->add_option("--seed", s.seed, "pencil: seed of the hatch texture (report) or tonal art map and offsets (tam)")
+      ->check(unsignedNumber())
       ->capture_default_str();
   cmd->add_option("--hatching", s.hatching,
                   "pencil: report (the report's method exactly: 3D texture of random lines, three sets averaged) | "
@@ -138,7 +139,7 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--curvature-range", s.curvatureRange,
                   "curvature style: the value at either end of the colour map, in the mesh's units (0: the 95th "
                   "percentile of |value|)")
-      ->check(CLI::Range(0.0F, 1e30F))
+      ->check(finiteRange(0.0, 1e30))
       ->capture_default_str();
 }
 

@@ -333,20 +333,20 @@ std::filesystem::path jobExecutable() {
 }
 
 py::dict runJob(const std::string& id, const std::vector<std::string>& args, const std::string& manifestDir,
-                const std::string& work, int threads) {
+                const std::string& staging, int threads, double timeout) {
   app::BatchJob job;
   job.id = id;
   job.args = args;
   app::JobResult r;
   {
     py::gil_scoped_release free;
-    r = app::runJob(job, manifestDir, work, jobExecutable(), threads);
+    r = app::runJob(job, manifestDir, staging, jobExecutable(), threads, timeout);
   }
   py::dict out;
   out["id"] = r.id;
   out["done"] = r.done;
   out["outputs"] = r.outputs;
-  out["status_line"] = app::statusJson(r).dump();
+  out["status_line"] = app::statusLine(r);
   return out;
 }
 

@@ -408,7 +408,8 @@ TEST_CASE("nprt batch names bad lines by number and runs the good jobs once and 
   CHECK(r.out.find("3 jobs: 2 done, 0 skipped (done before), 1 failed; 2 bad lines") != std::string::npos);
   CHECK(fs::file_size(dir / "out" / "sub" / "a.png") > 0);
   CHECK(!fs::exists(dir / "out" / "d.png"));
-  CHECK(!fs::exists(dir / "out" / ".nprt-batch"));
+  for (const auto& e : fs::directory_iterator(dir / "out")) // the staging folder is gone
+    CHECK(e.path().filename().string().rfind(".nprt-staging-", 0) == std::string::npos);
   std::ifstream status(dir / "out" / "status.jsonl");
   std::vector<nlohmann::json> lines;
   for (std::string l; std::getline(status, l);) lines.push_back(nlohmann::json::parse(l));

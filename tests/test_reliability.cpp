@@ -7,6 +7,7 @@
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -351,4 +352,229 @@ TEST_CASE("Suggestions: edit distance with transpositions, the nearest name only
   CHECK(nprt::nearestName("zzzzzz", styles).empty());
   CHECK(nprt::didYouMean("gooh", styles) == "; did you mean 'gooch'?");
   CHECK(nprt::didYouMean("pencil", styles).empty()); // itself: nothing to suggest
+}
+
+// ---- nprt batch: confined, exclusive, surviving -----------------------------------------------
+
+namespace {
+/// A manifest of `lines` (one JSON object each) in `dir`/jobs.jsonl; its path.
+std::string manifest(const std::filesystem::path& dir, const std::vector<std::string>& lines) {
+  std::ofstream m(dir / "jobs.jsonl");
+  for (const std::string& l : lines) m << l << '\n';
+  return (dir / "jobs.jsonl").string();
+}
+
+std::vector<nlohmann::json> statusLines(const std::filesystem::path& out) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(out / "status.jsonl");
+  for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l)); // throws on a bad line
+  return lines;
+}
+
+const std::string kTiny = R"("--mesh", "eight", "--width", "24", "--height", "16")";
+// A job of a few seconds on this machine: CGAL's degree-4 jets over the horse's 3-rings.
+std::string slowJob(const std::string& out) {
+  return R"({"id": "slow", "args": ["curvature", "--mesh", "horse", "--estimator", "cgal-jet", )"
+         R"("--rings", "3", "--degree", "4", "--out", ")" +
+         out + R"("]})";
+}
+} // namespace
+
+TEST_CASE("batch: a job whose error quotes bytes that are not UTF-8 gets a valid status line; the rest run",
+          "[reliability][batch]") {
+  const auto dir = scratch("batch-utf8");
+  std::ofstream(dir / "bad.ply", std::ios::binary) << "ply\nformat \xff\xfe\x80 1.0\nend_header\n";
+  const std::string m = manifest(dir, {R"({"id": "bad", "args": ["info", "--mesh", "bad.ply"]})",
+                                       R"({"id": "ok", "args": ["render", )" + kTiny + R"(, "--out", "ok.png"]})"});
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  const std::vector<nlohmann::json> lines = statusLines(dir / "out");
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0]["status"] == "failed");
+  CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("bad.ply") && Contains("\xef\xbf\xbd")); // U+FFFD
+  CHECK(lines[1]["status"] == "done");
+  CHECK(std::filesystem::exists(dir / "out" / "ok.png"));
+}
+
+TEST_CASE("batch: output paths outside the output folder are refused with their line", "[reliability][batch]") {
+  const auto dir = scratch("batch-confine");
+  const std::string outside = (dir / "outside.png").string();
+  const std::string m =
+      manifest(dir, {R"({"id": "abs", "args": ["render", )" + kTiny + R"(, "--out", ")" + outside + R"("]})",
+                     R"({"id": "up", "args": ["lines", "--mesh", "eight", "--out", "../../status.jsonl"]})",
+                     R"({"id": "eq", "args": ["render", )" + kTiny + R"(, "--out=sub/../../x.png"]})",
+                     R"({"id": "status", "args": ["render", )" + kTiny + R"(, "--out", "status.jsonl"]})",
+                     R"({"id": "dirs", "args": ["view", "--mesh", "eight", "--out-dir", "/tmp/frames"]})",
+                     R"({"id": "ok", "args": ["render", )" + kTiny + R"(, "--out", "sub/ok.png"]})"});
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("jobs.jsonl:1: expected --out to be a path inside the output folder (relative"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:2: expected --out to be a path inside the output folder (without '..')"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:3: expected --out to be a path inside the output folder (without '..')"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:4: expected --out to be a path inside the output folder (not status.jsonl"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:5: expected --out-dir to be a path inside the output folder (relative"));
+  CHECK_THAT(r.out, Contains("1 jobs: 1 done"));
+  CHECK_FALSE(std::filesystem::exists(outside));
+  const std::vector<nlohmann::json> lines = statusLines(dir / "out");
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0]["outputs"] == nlohmann::json::array({"sub/ok.png"}));
+}
+
+TEST_CASE("batch: no job runs a batch, whatever comes before the command, nor below a job", "[reliability][batch]") {
+  const auto dir = scratch("batch-nested");
+  const std::string m =
+      manifest(dir, {R"({"id": "a", "args": ["--simd", "on", "batch", "--manifest", "jobs.jsonl", "--out", "o"]})",
+                     R"({"id": "b", "args": ["--threads=1", "batch", "--manifest", "x", "--out", "o"]})"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("jobs.jsonl:1: expected a subcommand other than batch"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:2: expected a subcommand other than batch"));
+  const Shell below = shell("NPRT_BATCH_JOB=1 nprt batch --manifest " + m + " --out " + (dir / "out2").string());
+  CHECK(below.status == 2);
+  CHECK_THAT(below.out, Contains("a batch job may not run a batch"));
+}
+
+TEST_CASE("batch: symlinks planted in the output folder are never followed", "[reliability][batch]") {
+  namespace fs = std::filesystem;
+  const auto dir = scratch("batch-symlinks");
+  fs::create_directories(dir / "victim");
+  std::ofstream(dir / "victim" / "keep.txt") << "keep";
+  fs::create_directories(dir / "out");
+  // Every name the batch once used for its staging and logs, a folder a job writes into, and a
+  // file a job writes, each a link into the victim folder.
+  fs::create_directory_symlink(dir / "victim", dir / "out" / ".nprt-batch");
+  fs::create_directory_symlink(dir / "victim", dir / "out" / ".nprt-staging-AAAAAA");
+  fs::create_directory_symlink(dir / "victim", dir / "out" / "sub");
+  fs::create_symlink(dir / "victim" / "keep.txt", dir / "out" / "top.png");
+  const std::string m =
+      manifest(dir, {R"({"id": "into-link", "args": ["render", )" + kTiny + R"(, "--out", "sub/a.png"]})",
+                     R"({"id": "over-link", "args": ["render", )" + kTiny + R"(, "--out", "top.png"]})"});
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
+  CHECK(r.status == 1);
+  CHECK(fs::exists(dir / "victim" / "keep.txt"));
+  CHECK(slurp(dir / "victim" / "keep.txt") == "keep");
+  CHECK_FALSE(fs::exists(dir / "victim" / "a.png"));
+  std::size_t inVictim = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "victim")) ++inVictim;
+  CHECK(inVictim == 1);
+  const std::vector<nlohmann::json> lines = statusLines(dir / "out");
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0]["status"] == "failed");
+  CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("not a folder (a symlink?)"));
+  CHECK(lines[1]["status"] == "done"); // the link itself replaced by the file, its target untouched
+  CHECK(fs::is_regular_file(fs::symlink_status(dir / "out" / "top.png")));
+  CHECK(fs::is_symlink(dir / "out" / ".nprt-batch")); // not ours: left alone
+  CHECK(fs::is_symlink(dir / "out" / ".nprt-staging-AAAAAA"));
+}
+
+TEST_CASE("batch: a second run on the same output folder refuses at once; --wait waits; shards share it",
+          "[reliability][batch]") {
+  namespace fs = std::filesystem;
+  const auto dir = scratch("batch-lock");
+  const std::string m =
+      manifest(dir, {slowJob("slow.csv"), R"({"id": "b", "args": ["render", )" + kTiny + R"(, "--out", "b.png"]})"});
+  const std::string run = "nprt batch --manifest " + m + " --out " + (dir / "out").string();
+  // The first run in the background; the second once the first holds its staging folder.
+  const Shell first =
+      shell("(" + run + " > " + (dir / "first.log").string() + " 2>&1; echo $? > " + (dir / "first.rc").string() +
+            ") & for i in $(seq 200); do ls -a " + (dir / "out").string() +
+            " 2>/dev/null | grep -q nprt-staging && break; sleep 0.05; done; " + run + "; echo second=$?; " + run +
+            " --wait; echo third=$?; wait");
+  CHECK_THAT(first.out, Contains("another nprt batch is running on this output folder") && Contains("second=1"));
+  CHECK_THAT(first.out, Contains("2 skipped (done before)") && Contains("third=0"));
+  CHECK(slurp(dir / "first.rc") == "0\n");
+  const std::vector<nlohmann::json> lines = statusLines(dir / "out");
+  REQUIRE(lines.size() == 2);
+  for (const nlohmann::json& l : lines) {
+    CHECK(l["status"] == "done");
+    for (const auto& f : l["outputs"]) CHECK(fs::file_size(dir / "out" / f.get<std::string>()) > 0);
+  }
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    CHECK(e.path().filename().string().rfind(".nprt-staging-", 0) == std::string::npos);
+  // Two shards at once on one folder: each its own lock, both run.
+  const Shell shards =
+      shell(run + " --shard 0/2 > /dev/null 2>&1 & " + run + " --shard 1/2; echo s1=$?; wait $!; echo s0=$?");
+  CHECK_THAT(shards.out, Contains("s1=0") && Contains("s0=0"));
+}
+
+TEST_CASE("batch: --job-timeout kills a job and its group; killing the batch kills its job", "[reliability][batch]") {
+  const auto dir = scratch("batch-timeout");
+  const std::string m =
+      manifest(dir, {slowJob("killme.csv"), R"({"id": "b", "args": ["render", )" + kTiny + R"(, "--out", "b.png"]})"});
+  const std::string out = (dir / "out").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + out + " --job-timeout 1");
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30));
+  CHECK(r.status == 1);
+  std::vector<nlohmann::json> lines = statusLines(dir / "out");
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0]["status"] == "failed");
+  CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("timed out after 1 s (--job-timeout)"));
+  CHECK(lines[1]["status"] == "done");
+  // kill -9 of the batch while its slow job runs: the job (found by its output name, [k] so that
+  // the pattern does not match this shell's own command line) is gone within a second.
+  const Shell killed =
+      shell("nprt batch --manifest " + m + " --out " + out +
+            "2 > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f \"[k]illme.csv\" > /dev/null && "
+            "echo started && break; sleep 0.05; done; sleep 0.3; kill -9 $b; sleep 1; "
+            "pgrep -f \"[k]illme.csv\" || echo gone");
+  CHECK_THAT(killed.out, Contains("started"));
+  CHECK_THAT(killed.out, Contains("gone"));
+}
+
+TEST_CASE("batch: a full disk fails the job with its reason; status.jsonl never keeps a cut line",
+          "[reliability][batch]") {
+  const auto dir = scratch("batch-full");
+  const std::string m = manifest(
+      dir,
+      {R"({"id": "big", "args": ["render", "--mesh", "camel", "--style", "pencil", "--width", "1920", "--height", "1080", "--out", "big.png"]})",
+       R"({"id": "small", "args": ["info", "--mesh", "eight"]})"});
+  const std::string out = (dir / "out").string();
+  std::filesystem::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "status.jsonl") << R"({"id": "old", "status": "done", "exit": 0})"
+                                              << "\n{\"id\": \"to"; // torn
+  const Shell r = shell("trap \"\" XFSZ; ulimit -f 64; nprt batch --manifest " + m + " --out " + out);
+  CHECK(r.status == 1);
+  const std::vector<nlohmann::json> lines = statusLines(dir / "out"); // every line parses
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0]["id"] == "old");
+  CHECK(lines[1]["status"] == "failed");
+  CHECK_THAT(lines[1]["error"].get<std::string>(), Contains("cannot write: File too large"));
+  CHECK(lines[2]["status"] == "done");
+  // The status line itself past the limit: the batch stops with the reason, the file whole lines.
+  const std::string pad(70000, 'x');
+  std::ofstream(dir / "out" / "status.jsonl", std::ios::app)
+      << R"({"id": "pad", "status": "failed", "p": ")" << pad << "\"}\n";
+  std::filesystem::resize_file(dir / "out" / "status.jsonl", 65536 - 10);
+  const Shell full = shell("trap \"\" XFSZ; ulimit -f 64; nprt batch --manifest " + m + " --out " + out);
+  CHECK(full.status == 1);
+  CHECK_THAT(full.out, Contains("status.jsonl: cannot write: "));
+  std::ifstream in(dir / "out" / "status.jsonl");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  CHECK((text.empty() || text.back() == '\n'));
+}
+
+TEST_CASE("Float options: NaN, infinities, overflow and negative seeds are refused with the option's name",
+          "[reliability][cli]") {
+  const auto dir = scratch("floats");
+  const std::string png = " --out " + (dir / "x.png").string();
+  for (const std::string bad :
+       {"--fov nan", "--fov inf", "--line-width nan", "--distance 1e39", "--line-width-scale -inf",
+        "--crease-angle nan", "--hatch-scale nan", "--curvature-range inf", "--pose 3e38,0,0,0,0,0",
+        "--pose nan,0,0,0,0,0", "--seed -1", "--seed 1.5", "--view nan,0", "--light 0,inf"}) {
+    INFO(bad);
+    const Shell r = shell("nprt render --mesh eight --style pencil " + bad + png);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("nprt: error: --"));
+    CHECK_FALSE(std::filesystem::exists(dir / "x.png"));
+  }
+  for (const char* cmd :
+       {"lines --mesh eight --out \"\"", "compare --mesh eight --out \"\"", "render --mesh eight --out \"\""}) {
+    INFO(cmd);
+    const Shell r = shell(std::string("nprt ") + cmd);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--out: expected a path, found an empty string"));
+  }
 }

@@ -34,6 +34,18 @@ def run(manifest, out, scheduler=None, local=None, job_threads=None, connect_tim
     for _, message in m["errors"]:
         print("nprt: error: " + message, file=log)
     os.makedirs(out, exist_ok=True)
+    try:
+        lock = jobs.lock_folder(out)
+    except RuntimeError as e:
+        print("nprt: error: %s" % e, file=log)
+        return 1
+    try:
+        return _run_locked(m, manifest, out, scheduler, local, job_threads, connect_timeout, log)
+    finally:
+        os.close(lock)
+
+
+def _run_locked(m, manifest, out, scheduler, local, job_threads, connect_timeout, log):
     status = jobs.read_status(os.path.join(out, "status.jsonl"))
     todo = [j for j in m["jobs"] if status.get(j["id"]) != "done"]
     skipped = len(m["jobs"]) - len(todo)
@@ -65,7 +77,11 @@ def run(manifest, out, scheduler=None, local=None, job_threads=None, connect_tim
                 result = fut.result()
             except Exception as e:  # the task itself failed (a worker lost too often, say), not the job
                 result = _fail(job, "dask: %s: %s" % (type(e).__name__, e))
-            jobs.store(result, out)
+            try:
+                jobs.store(result, out)
+            except (OSError, ValueError) as e:  # a planted symlink, a full disk: this job fails, not the run
+                result = _fail(job, "cannot store its outputs: %s" % e)
+                jobs.append_status(os.path.join(out, "status.jsonl"), result["status_line"])
             done += result["done"]
             failed += not result["done"]
             print("nprt: dask: %d/%d %s %s, %.1f s" % (k, len(todo), job["id"], "done" if result["done"] else

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -117,7 +118,54 @@ void setCurvature(Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o,
 
 } // namespace
 
+namespace {
+template <class M> bool finiteMatrix(const M& m) {
+  for (int c = 0; c < M::length(); ++c)
+    for (int r = 0; r < M::col_type::length(); ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+} // namespace
+
+void checkSceneOptions(const SceneOptions& o) {
+  auto in = [](const char* name, double v, double lo, double hi) {
+    if (std::isfinite(v) && v >= lo && v <= hi) return;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s: expected a finite number in [%g, %g], found %g", name, lo, hi, v);
+    throw UsageError(text);
+  };
+  in("--width", o.width, 1, 8192);
+  in("--height", o.height, 1, 8192);
+  in("--fov", o.camera.fovDeg, 1, 170);
+  in("--distance", o.camera.distance, 0, 1e6);
+  in("--view (azimuth)", o.camera.azimuthDeg, -1e6, 1e6);
+  in("--view (elevation)", o.camera.elevationDeg, -1e6, 1e6);
+  in("--light (azimuth)", o.lightAzimuthDeg, -1e6, 1e6);
+  in("--light (elevation)", o.lightElevationDeg, -1e6, 1e6);
+  if (o.pose) {
+    // A free camera farther than 1e6 unit-sphere radii sees nothing and its matrices lose every
+    // digit; angles beyond 1e6 degrees have no fraction left in a float.
+    for (int k = 0; k < 3; ++k) in("--pose (eye)", o.pose->eye[k], -1e6, 1e6);
+    in("--pose (yaw)", o.pose->yawDeg, -1e6, 1e6);
+    in("--pose (pitch)", o.pose->pitchDeg, -1e6, 1e6);
+    in("--pose (spin)", o.pose->spinDeg, -1e6, 1e6);
+  }
+  in("--line-width", o.lineWidth, 1, 64);
+  in("--line-width-scale", o.lineWidthScale, 0, 1e6);
+  in("--crease-angle", o.lineThresholds.creaseDegrees, 0, 180);
+  in("--suggestive-threshold", o.lineThresholds.suggestive, 0, 1e6);
+  in("--ridge-threshold", o.lineThresholds.ridge, 0, 1e6);
+  in("--apparent-threshold", o.lineThresholds.apparent, 0, 1e6);
+  in("--hatch-scale", o.hatchScale, 0, 1e3);
+  in("--curvature-range", o.curvatureRange, 0, 1e30);
+  const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
+  const Camera c = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
+  if (!finiteMatrix(c.view) || !finiteMatrix(c.projection))
+    throw UsageError("the camera (--view, --distance, --pose, --fov) gives a matrix that is not finite");
+}
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
+  checkSceneOptions(o);
   Scene s;
   s.width = o.width;
   s.height = o.height;

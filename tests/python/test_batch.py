@@ -56,13 +56,14 @@ def status_lines(out):
 
 
 def outputs(out):
-    """Every output file under `out` (status.jsonl aside) with the SHA-256 of its bytes."""
+    """Every output file under `out` (the batch's own, status.jsonl and .nprt-*, aside) with the
+    SHA-256 of its bytes."""
     files = {}
     for root, _, names in os.walk(out):
         for n in names:
             p = os.path.join(root, n)
             rel = os.path.relpath(p, out)
-            if rel != "status.jsonl":
+            if rel != "status.jsonl" and not rel.startswith(".nprt-"):
                 files[rel] = hashlib.sha256(open(p, "rb").read()).hexdigest()
     return files
 
@@ -81,7 +82,7 @@ def test_serial_batch_runs_every_job_once(serial):
     assert all(l["status"] == "done" and l["exit"] == 0 and len(l["outputs"]) == 1 for l in lines)
     files = outputs(serial)
     assert len(files) == 48 and all(f.endswith(".png") for f in files)
-    assert not (serial / ".nprt-batch").exists()  # the staging folders are gone
+    assert not list(serial.glob(".nprt-staging-*"))  # the staging folder is gone
 
 
 def test_the_batch_output_is_the_plain_commands_output(serial, manifest, tmp_path):
@@ -106,10 +107,12 @@ def test_rerun_skips_what_is_done_and_redoes_what_was_cut_off(serial, manifest, 
     kept = [l for l in (out / "status.jsonl").read_text().splitlines() if json.loads(l)["id"] != victim["id"]]
     (out / "status.jsonl").write_text("\n".join(kept) + '\n{"id": "' + victim["id"][:4])
     (out / victim["outputs"][0]).unlink()
-    (out / ".nprt-batch" / "leftover").mkdir(parents=True)
+    (out / ".nprt-staging-x1y2z3" / "out").mkdir(parents=True)  # a killed run's
+
     r = batch(manifest, out)
     assert r.returncode == 0 and "1 done, 47 skipped (done before)" in r.stderr, r.stderr
     assert (out / victim["outputs"][0]).read_bytes() == want
+    assert not list(out.glob(".nprt-staging-*"))
     lines = status_lines_tolerant(out)
     assert [l["id"] for l in lines].count(victim["id"]) == 1 and len(lines) == 48
 

@@ -167,6 +167,12 @@ struct Scene {
   std::optional<Marker> marker; ///< drawn last when set
 };
 
+/// Every number of `options` finite and in the range the command line documents, and the camera
+/// it makes finite: the one check that the CLI, the viewer, the sidecar and Python all pass
+/// through (makeScene calls it). Throws nprt::UsageError naming the option and the value.
+void checkSceneOptions(const SceneOptions& options);
+
+/// The scene of a mesh; checkSceneOptions first.
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 
 /// GL_LIGHT0's eye-space position for a light at azimuth, elevation (degrees) from the view
