@@ -8,13 +8,18 @@ add_library(nprt_scene_args STATIC scene_args.cpp)
 target_include_directories(nprt_scene_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nprt_scene_args PUBLIC nprt::shading CLI11::CLI11 PRIVATE nprt_options)
 
+# The batch manifest's parser, apart from the runner (its fuzzer links it alone).
+add_library(nprt_manifest STATIC manifest.cpp)
+target_include_directories(nprt_manifest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nprt_manifest PUBLIC nprt::core PRIVATE nprt_options nlohmann_json::nlohmann_json)
+
 # The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
 # (python/) calls the same functions, so that both give the same bits.
 add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp
                             curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
-target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
+target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
                                PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb
                                        PkgConfig::OIIO)
 

@@ -15,6 +15,8 @@
 // mkdtemp folder, removes only what it made, and runs each job in a process group of its own that
 // dies with the batch (PR_SET_PDEATHSIG) or after --job-timeout.
 
+#include "manifest.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
@@ -24,28 +26,6 @@
 #include <vector>
 
 namespace nprt::app {
-
-struct BatchJob {
-  std::string id;
-  std::vector<std::string> args; ///< after `nprt`: the subcommand, then its options
-  std::size_t line = 0;          ///< in the manifest, from 1
-  std::size_t index = 0;         ///< among the manifest's non-blank lines, from 0 (what --shard splits)
-};
-
-struct Manifest {
-  std::vector<BatchJob> jobs;
-  /// The lines that are not jobs, each "FILE:LINE: what was expected"; with their index (as
-  /// BatchJob::index), so that only the shard that owns a line reports it.
-  std::vector<std::pair<std::size_t, std::string>> errors;
-  std::size_t entries = 0; ///< non-blank lines
-};
-/// Throws nprt::FileError when the file cannot be read; a bad line is an entry of `errors`.
-Manifest readManifest(const std::filesystem::path& file);
-/// The same from text already read (the fuzzers' and the Python module's way in).
-Manifest parseManifest(const std::string& text, const std::string& name);
-
-/// "I/N" -> (I, N), 0 <= I < N; throws nprt::UsageError otherwise.
-std::pair<std::size_t, std::size_t> parseShard(const std::string& text);
 
 struct JobResult {
   std::string id;
@@ -57,13 +37,6 @@ struct JobResult {
   std::string stdoutText;           ///< what it printed (the first 1 MiB)
   std::vector<std::string> outputs; ///< files it wrote under its staging folder, relative, sorted
 };
-
-/// The options whose values are paths a job writes (`--out`, `--out-dir`, `--record`).
-bool isOutputOption(const std::string& name);
-/// "" when every output path of `args` stays inside the output folder, else what was expected.
-std::string outputPathProblem(const std::vector<std::string>& args);
-/// The subcommand of a command line (the first word that is not a global option or its value).
-std::string subcommandOf(const std::vector<std::string>& args);
 
 /// Set in every job's environment; `nprt batch` refuses to run where it is set (no nested batch).
 inline constexpr const char* kBatchJobEnv = "NPRT_BATCH_JOB";

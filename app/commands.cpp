@@ -58,7 +58,8 @@ std::uint64_t& memoryBudget() {
 
 namespace {
 /// Throws, naming the estimate and its parts, when `need` is more than the budget (--max-memory).
-void checkMemory(const std::string& what, const shading::MemoryEstimate& need) {
+void checkMemory(const std::string& what, shading::MemoryEstimate need) {
+  shading::addFootprint(need); // --max-memory bounds the whole process, not only its arrays
   const std::uint64_t budget = memoryBudget();
   if (budget == 0 || need.total() <= budget) return;
   throw Error(what + " needs about " + need.describe() + " (" + std::to_string(need.total()) +

@@ -72,6 +72,7 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
   app.require_subcommand(1);
@@ -88,8 +89,9 @@ int main(int argc, char** argv) {
 
   std::string maxMemory;
   app.add_option("--max-memory", maxMemory,
-                 "refuse a render whose estimated memory is larger, with the estimate (512M, 2G, ...; default: "
-                 "this machine's memory, or its cgroup's limit)");
+                 "refuse a render whose estimated peak resident memory (the whole process: its start-up "
+                 "footprint, threads and arrays) is larger, with the estimate (512M, 2G, ...; default: this "
+                 "machine's memory, or its cgroup's limit)");
 
   nprt::app::Commands commands;
   for (int i = 0; i < argc; ++i) {

@@ -261,7 +261,10 @@ TEST_CASE("Memory: a render is refused exactly when its estimate is over --max-m
     Shell r = shell("nprt " + args + " --max-memory 1");
     CHECK(r.status == 1);
     CHECK_THAT(r.out, Contains("nprt: error: reading " + mesh + " needs about"));
-    r = shell("nprt " + args + " --max-memory " + std::to_string(3 * fileBytes));
+    CHECK_THAT(r.out, Contains("the process at start-up") && Contains("threads and allocator"));
+    const std::uint64_t reading = estimateIn(r.out);
+    CHECK(reading > 3 * fileBytes + (std::uint64_t{16} << 20)); // the footprint is in it
+    r = shell("nprt " + args + " --max-memory " + std::to_string(reading));
     CHECK(r.status == 1);
     CHECK_THAT(r.out, Contains("nprt: error: rendering " + mesh + " at 1920x1080 needs about"));
     const std::uint64_t estimate = estimateIn(r.out);
@@ -274,32 +277,32 @@ TEST_CASE("Memory: a render is refused exactly when its estimate is over --max-m
   CHECK_THAT(shell("nprt info --mesh horse --max-memory 12X").out, Contains("--max-memory: expected a size"));
 }
 
-TEST_CASE("Memory: the estimate bounds what a render holds (peak RSS over a one-pixel render of a tetrahedron)",
+TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshes x four styles x two sizes",
           "[reliability][memory]") {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   SUCCEED("not under a sanitizer: its shadow memory and quarantine are most of the RSS");
 #else
-  // The estimate counts the arrays the code allocates (memory.cpp); what it leaves out (the program,
-  // its libraries, thread stacks, the hatch texture's mipmaps) is the same for every mesh and size,
-  // so it is measured on a one-pixel render of a tetrahedron, with 16 MiB for the allocator's slack.
+  // The estimate counts the arrays the code allocates (memory.cpp) and the process's start-up
+  // footprint with its threads' and allocator's share (shading::addFootprint): a render estimated
+  // under a cgroup's limit must fit in it.
   const auto dir = scratch("memory-rss");
-  const std::string tetra = (dir / "tetra.off").string();
-  std::ofstream(tetra) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/horse.off";
-  for (const char* style : {"normals", "three-tone", "pencil", "curvature"}) {
-    INFO(style);
-    const auto [base, baseStatus] = peakRss("render --mesh " + tetra + " --style " + style +
-                                            " --width 1 --height 1 --out " + (dir / "t.png").string());
-    REQUIRE(baseStatus == 0);
-    const std::string args =
-        "render --mesh " + mesh + " --style " + style + " --width 1920 --height 1080 --out " + (dir / "h.png").string();
-    const std::uint64_t estimate =
-        estimateIn(shell("nprt " + args + " --max-memory " + std::to_string(3 * std::filesystem::file_size(mesh))).out);
-    REQUIRE(estimate > 0);
-    const auto [rss, status] = peakRss(args);
-    REQUIRE(status == 0);
-    INFO("peak RSS " << rss << ", one-pixel render " << base << ", estimate " << estimate);
-    CHECK(rss <= base + estimate + (std::uint64_t{16} << 20));
+  for (const char* name : {"horse", "camel", "bunny"}) {
+    const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/" + name + ".off";
+    for (const char* style : {"normals", "three-tone", "pencil", "curvature"})
+      for (const char* size : {"--width 1920 --height 1080", "--width 512 --height 512"}) {
+        INFO(name << " " << style << " " << size);
+        const std::string args =
+            "render --mesh " + mesh + " --style " + style + " " + size + " --out " + (dir / "h.png").string();
+        // --max-memory 1 fails at reading; that estimate passes reading and names the render's.
+        const std::uint64_t reading = estimateIn(shell("nprt " + args + " --max-memory 1").out);
+        const std::uint64_t estimate =
+            estimateIn(shell("nprt " + args + " --max-memory " + std::to_string(reading)).out);
+        REQUIRE(estimate > 0);
+        const auto [rss, status] = peakRss(args);
+        REQUIRE(status == 0);
+        INFO("peak RSS " << rss << ", estimate " << estimate);
+        CHECK(rss <= estimate);
+      }
   }
 #endif
 }

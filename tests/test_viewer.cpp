@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <cmath>
+
 using namespace nprt;
 using namespace nprt::viewer;
 using Catch::Matchers::Contains;
@@ -112,4 +114,34 @@ TEST_CASE("Replay: the format read back as written; malformed lines named with f
   CHECK_THAT(error("0 mouse down middle\n"), Contains("bad.txt:1: expected a mouse button left or right"));
   CHECK_THAT(error("\n\n0 jump\n"), Contains("bad.txt:3: expected 'key down|up K'"));
   CHECK_THROWS_WITH(readReplay("/nonexistent/replay.txt"), Contains("/nonexistent/replay.txt: cannot open"));
+}
+
+TEST_CASE("Replay: huge drags keep the pose finite; records round-trip; folders and far coordinates refused",
+          "[viewer][reliability]") {
+  // A drag of 1e308 pixels (the reliability issue's item 7) made the pose NaN: black frames.
+  Controls c({{0, 0, 3}, 180, 0, 0}, shading::UpAxis::Y, -30, 30);
+  InputEvent m;
+  m.type = InputEvent::Type::MouseMove, m.x = -1e308, m.y = -1e308;
+  c.apply(m);
+  for (int button : {0, 1}) {
+    m.type = InputEvent::Type::MouseDown, m.button = button;
+    c.apply(m);
+  }
+  m.type = InputEvent::Type::MouseMove, m.x = 1e308, m.y = 1e308;
+  c.apply(m);
+  CHECK(std::isfinite(c.pose().yawDeg));
+  CHECK(c.pose().pitchDeg == -89.0F);
+  CHECK(std::isfinite(c.lightAzimuthDeg()));
+  // The record of the largest coordinates a replay takes reads back as written, never cut.
+  m.x = -1e7, m.y = 9999999.5;
+  const std::string line = formatEvent(m);
+  const std::vector<InputEvent> back = parseReplay(line + "\n", "rec.txt");
+  REQUIRE(back.size() == 1);
+  CHECK(back[0].x == m.x);
+  CHECK(back[0].y == m.y);
+  m.x = 1e308;
+  CHECK(formatEvent(m).size() > 300); // the whole number, not 64 bytes of it
+  CHECK_THROWS_WITH(parseReplay(formatEvent(m) + "\n", "rec.txt"),
+                    Contains("rec.txt:1: expected 'mouse move X Y' with two numbers within +-1e7"));
+  CHECK_THROWS_WITH(readReplay("/tmp"), Contains("/tmp: expected a replay file, found a directory"));
 }

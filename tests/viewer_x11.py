@@ -232,6 +232,15 @@ class ViewerInX(unittest.TestCase):
         self.assertEqual(lines[65].split()[2], "pencil")  # R pressed at 0.7 s: three-tone -> pencil
 
 
+    def test_a_replay_without_quit_ends_at_its_last_event(self):
+        script = os.path.join(self.tmp, "no-quit.txt")
+        with open(script, "w") as f:
+            f.write("0.0 key down w\n0.2 key up w\n")
+        r = run([NPRT, "view", "--mesh", MESH, "--width", "64", "--height", "48", "--replay", script], env=self.env,
+                timeout=60)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+
 class BadInput(unittest.TestCase):
     def test_no_display(self):
         env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}

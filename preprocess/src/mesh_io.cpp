@@ -1,6 +1,7 @@
 #include "nprt/preprocess/mesh_io.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/file.hpp"
 #include "nprt/core/suggest.hpp"
 #include "readers.hpp"
 
@@ -129,9 +130,14 @@ MeshSidecar readSidecar(const fs::path& mesh) {
       }
   }
   if (file.empty()) return s;
+  s = parseSidecar(readRegularFile(file, "a sidecar (key = value lines)", 1 << 20), file.string());
   s.file = file;
-  std::ifstream in(file);
-  if (!in) throw FileError(file.string(), 0, "cannot open the sidecar");
+  return s;
+}
+
+MeshSidecar parseSidecar(const std::string& text, const std::string& name) {
+  MeshSidecar s;
+  std::istringstream in(text);
   std::string line;
   for (std::size_t n = 1; std::getline(in, line); ++n) {
     if (const std::size_t hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -143,10 +149,9 @@ MeshSidecar readSidecar(const fs::path& mesh) {
     if (line.empty()) continue;
     const std::size_t eq = line.find('=');
     const std::string key = trim(line.substr(0, eq)), value = eq == std::string::npos ? "" : trim(line.substr(eq + 1));
-    if (eq == std::string::npos || key != "up")
-      throw FileError(file.string(), n, "expected 'up = x|y|z', found '" + line + "'");
+    if (eq == std::string::npos || key != "up") throw FileError(name, n, "expected 'up = x|y|z', found '" + line + "'");
     if (value != "x" && value != "y" && value != "z")
-      throw FileError(file.string(), n, "expected the up axis x, y or z, found '" + value + "'");
+      throw FileError(name, n, "expected the up axis x, y or z, found '" + value + "'");
     s.up = value;
   }
   return s;

@@ -112,19 +112,73 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   return build.total() > render.total() ? build : render;
 }
 
+namespace {
+/// A cgroup limit file's value; 0 for "max", none or unreadable. v1 says "no limit" with a huge
+/// number (2^63 - 4096), which the minimum below then ignores.
+U limitIn(const std::string& file) {
+  std::ifstream in(file);
+  std::string text;
+  if (!(in >> text) || text == "max") return 0;
+  U limit = 0;
+  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), limit);
+  return ec == std::errc() ? limit : 0;
+}
+} // namespace
+
 std::uint64_t availableMemory() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   U bytes = pages > 0 && page > 0 ? U(pages) * U(page) : 0;
-  // cgroup v2 ("max" when unlimited), then v1.
-  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-    std::ifstream in(path);
-    std::string text;
-    if (!(in >> text) || text == "max") continue;
-    U limit = 0;
-    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), limit);
-    if (ec == std::errc() && limit > 0 && (bytes == 0 || limit < bytes)) bytes = limit;
+  auto lower = [&](U limit) {
+    if (limit > 0 && (bytes == 0 || limit < bytes)) bytes = limit;
+  };
+  // This process's own cgroup (/proc/self/cgroup: "0::/PATH" for v2, "N:memory:/PATH" or
+  // "N:...,memory,...:/PATH" for v1) and every ancestor of it, whose limits bind it too; where the
+  // cgroup file system is mounted for this namespace, PATH's folder is not there and the walk
+  // reaches the mount's root, which is then this cgroup.
+  std::ifstream self("/proc/self/cgroup");
+  for (std::string line; std::getline(self, line);) {
+    const std::size_t c1 = line.find(':'), c2 = c1 == std::string::npos ? c1 : line.find(':', c1 + 1);
+    if (c2 == std::string::npos) continue;
+    const std::string controllers = std::string(",").append(line, c1 + 1, c2 - c1 - 1).append(",");
+    std::string path = line.substr(c2 + 1);
+    const bool v2 = controllers == ",,";
+    if (!v2 && controllers.find(",memory,") == std::string::npos) continue;
+    for (;;) {
+      // Appended, not an operator+ chain: GCC 12 warns falsely (-Wrestrict) on the chain.
+      auto file = [&](const char* root, const char* name) { return std::string(root).append(path).append(name); };
+      if (v2) {
+        lower(limitIn(file("/sys/fs/cgroup", "/memory.max")));
+        lower(limitIn(file("/sys/fs/cgroup/unified", "/memory.max")));
+      } else {
+        lower(limitIn(file("/sys/fs/cgroup/memory", "/memory.limit_in_bytes")));
+      }
+      if (path.empty() || path == "/") break;
+      const std::size_t slash = path.rfind('/');
+      path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+    }
   }
   return bytes;
+}
+
+std::uint64_t residentBytes() {
+  std::ifstream in("/proc/self/statm");
+  U size = 0, resident = 0;
+  const long page = sysconf(_SC_PAGE_SIZE);
+  if (!(in >> size >> resident) || page <= 0) return 0;
+  return resident * U(page);
+}
+
+std::uint64_t& startupFootprint() {
+  static std::uint64_t bytes = 0;
+  return bytes;
+}
+
+void addFootprint(MemoryEstimate& e) {
+  // Rounded up to 16 MiB: the resident size at start-up varies by some 100 KiB from run to run,
+  // and a refusal should not.
+  constexpr U kStep = U{16} << 20;
+  e.parts.push_back({"the process at start-up", (startupFootprint() + kStep - 1) / kStep * kStep});
+  e.parts.push_back({"threads and allocator", kRuntimeBytes});
 }
 
 std::uint64_t parseBytes(const std::string& text) {

@@ -29,12 +29,14 @@ void Controls::apply(const InputEvent& e) {
     mx_ = e.x, my_ = e.y, mouseKnown_ = true;
     if (look_) {
       // Dragging right turns the view right; dragging up looks up (window y grows downwards).
-      pose_.yawDeg = std::fmod(pose_.yawDeg + static_cast<float>(dx) * kLookDegPerPixel, 360.0F);
-      pose_.pitchDeg = std::clamp(pose_.pitchDeg - static_cast<float>(dy) * kLookDegPerPixel, -89.0F, 89.0F);
+      // In double, wrapped before the cast: a drag of 1e308 pixels made the float infinite and
+      // its fmod NaN (black frames).
+      pose_.yawDeg = static_cast<float>(std::fmod(pose_.yawDeg + dx * kLookDegPerPixel, 360.0));
+      pose_.pitchDeg = static_cast<float>(std::clamp(pose_.pitchDeg - dy * kLookDegPerPixel, -89.0, 89.0));
     }
     if (light_) {
-      lightAz_ = std::fmod(lightAz_ + static_cast<float>(dx) * kLightDegPerPixel, 360.0F);
-      lightEl_ = std::clamp(lightEl_ - static_cast<float>(dy) * kLightDegPerPixel, -89.0F, 89.0F);
+      lightAz_ = static_cast<float>(std::fmod(lightAz_ + dx * kLightDegPerPixel, 360.0));
+      lightEl_ = static_cast<float>(std::clamp(lightEl_ - dy * kLightDegPerPixel, -89.0, 89.0));
     }
     break;
   }

@@ -1,6 +1,7 @@
 #include "nprt/viewer/replay.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -52,7 +53,9 @@ std::vector<InputEvent> parseReplay(const std::string& text, const std::string& 
       if (!parseKey(w[3], e.key)) fail("expected a key a-z, 0-9, space or escape, found '" + w[3] + "'");
     } else if (n == 5 && w[1] == "mouse" && w[2] == "move") {
       e.type = InputEvent::Type::MouseMove;
-      if (!parseNumber(w[3], e.x) || !parseNumber(w[4], e.y)) fail("expected 'mouse move X Y' with two numbers");
+      // Window coordinates: a window is at most 8192 pixels, a drag beyond it far less than 1e7.
+      if (!parseNumber(w[3], e.x) || !parseNumber(w[4], e.y) || std::abs(e.x) > 1e7 || std::abs(e.y) > 1e7)
+        fail("expected 'mouse move X Y' with two numbers within +-1e7");
     } else if (n == 4 && w[1] == "mouse" && (w[2] == "down" || w[2] == "up")) {
       e.type = w[2] == "down" ? InputEvent::Type::MouseDown : InputEvent::Type::MouseUp;
       if (w[3] != "left" && w[3] != "right") fail("expected a mouse button left or right, found '" + w[3] + "'");
@@ -75,11 +78,7 @@ std::vector<InputEvent> parseReplay(const std::string& text, const std::string& 
 }
 
 std::vector<InputEvent> readReplay(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw FileError(path, 0, "cannot open the replay file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parseReplay(ss.str(), path);
+  return parseReplay(readRegularFile(path, "a replay file", std::uintmax_t(1) << 30), path);
 }
 
 std::string formatEvent(const InputEvent& e) {
@@ -90,7 +89,7 @@ std::string formatEvent(const InputEvent& e) {
   case InputEvent::Type::KeyDown: return s + " key down " + keyName(e.key);
   case InputEvent::Type::KeyUp: return s + " key up " + keyName(e.key);
   case InputEvent::Type::MouseMove: {
-    char b[64];
+    char b[720]; // two doubles of up to 309 digits each: no record line is ever cut
     std::snprintf(b, sizeof b, " mouse move %.1f %.1f", e.x, e.y);
     return s + b;
   }

@@ -302,6 +302,8 @@ int runViewer(const ViewerOptions& o) {
     } else {
       live.queue.clear(); // a replay ignores the live input
       while (scriptAt < script.size() && script[scriptAt].time <= now) events.push_back(script[scriptAt++]);
+      // A replay ends: at its frame count, at a quit, or at the end of its script.
+      if (o.frames == 0 && scriptAt == script.size()) quit = true;
     }
     // The keys held since the last frame move the eye over [last, now]; then this frame's events.
     controls.advance(dt);

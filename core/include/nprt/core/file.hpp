@@ -23,7 +23,7 @@ inline std::string readRegularFile(const std::filesystem::path& path, const std:
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec && ec != std::errc::no_such_file_or_directory) throw FileError(name, 0, "cannot read: " + ec.message());
-  if (!fs::exists(st)) throw FileError(name, 0, "cannot read: no such file (expected " + what + ")");
+  if (!fs::exists(st)) throw FileError(name, 0, "cannot open: no such file (expected " + what + ")");
   if (fs::is_directory(st)) throw FileError(name, 0, "expected " + what + ", found a directory");
   if (!fs::is_regular_file(st))
     throw FileError(name, 0, "expected " + what + " (a regular file, not a device, pipe or socket)");

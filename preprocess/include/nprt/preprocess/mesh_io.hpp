@@ -53,5 +53,7 @@ struct MeshSidecar {
   std::string up;             ///< "x", "y", "z", or "" (not said)
 };
 MeshSidecar readSidecar(const std::filesystem::path& mesh);
+/// A sidecar's text (`name` for the messages); its fuzzer's way in.
+MeshSidecar parseSidecar(const std::string& text, const std::string& name);
 
 } // namespace nprt::preprocess
