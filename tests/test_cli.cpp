@@ -276,7 +276,7 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
   CHECK(bare.out.find("Subcommands:") != std::string::npos);
 }
 
-TEST_CASE("A mesh's sidecar gives its up axis; --up overrides it; a bad sidecar names its line", "[cli]") {
+TEST_CASE("A mesh's sidecar gives its up axis, --up overrides it, a bad sidecar names its line", "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "sidecar";
   fs::create_directories(dir);
@@ -482,7 +482,7 @@ TEST_CASE("nprt lines writes an SVG of chained paths, a group per type, and prin
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' means; bad sizes exit 2", "[cli][tam]") {
+TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' means, bad sizes exit 2", "[cli][tam]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/tam-out";
   std::filesystem::remove_all(dir);
   const Run r = runNprt("tam --tam-size 64 --seed 3 --out " + dir);

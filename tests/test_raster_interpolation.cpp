@@ -245,7 +245,7 @@ struct Discarding : ClipShader<0> {
 };
 } // namespace
 
-TEST_CASE("Discard keeps the pixel as it was; blending is src a + dst (1 - a)", "[raster][fragment]") {
+TEST_CASE("Discard keeps the pixel as it was, blending is src a + dst (1 - a)", "[raster][fragment]") {
   const int w = 8, h = 8;
   const std::vector<glm::vec4> pos{fromWindow(-1, -1, 0.5, w, h), fromWindow(30, -1, 0.5, w, h),
                                    fromWindow(-1, 30, 0.5, w, h)};

@@ -193,7 +193,7 @@ TEST_CASE("Output paths that cannot be written give one line and exit 1 (not an 
   CHECK_THAT(r.out, Contains("nprt: error: "));
 }
 
-TEST_CASE("A killed run's temporary is removed by the next write to the same path; a live one's is kept",
+TEST_CASE("A killed run's temporary is removed by the next write to the same path, a live one's is kept",
           "[reliability][output]") {
   const auto dir = scratch("stale");
   // A PID that surely ran and ended: a child's, waited for.
@@ -383,7 +383,7 @@ std::string slowJob(const std::string& out) {
 }
 } // namespace
 
-TEST_CASE("batch: a job whose error quotes bytes that are not UTF-8 gets a valid status line; the rest run",
+TEST_CASE("batch: a job whose error quotes bytes that are not UTF-8 gets a valid status line, the rest run",
           "[reliability][batch]") {
   const auto dir = scratch("batch-utf8");
   std::ofstream(dir / "bad.ply", std::ios::binary) << "ply\nformat \xff\xfe\x80 1.0\nend_header\n";
@@ -472,7 +472,7 @@ TEST_CASE("batch: symlinks planted in the output folder are never followed", "[r
   CHECK(fs::is_symlink(dir / "out" / ".nprt-staging-AAAAAA"));
 }
 
-TEST_CASE("batch: a second run on the same output folder refuses at once; --wait waits; shards share it",
+TEST_CASE("batch: a second run on the same output folder refuses at once, --wait waits, shards share it",
           "[reliability][batch]") {
   namespace fs = std::filesystem;
   const auto dir = scratch("batch-lock");
@@ -502,7 +502,8 @@ TEST_CASE("batch: a second run on the same output folder refuses at once; --wait
   CHECK_THAT(shards.out, Contains("s1=0") && Contains("s0=0"));
 }
 
-TEST_CASE("batch: --job-timeout kills a job and its group; killing the batch kills its job", "[reliability][batch]") {
+TEST_CASE("batch: --job-timeout kills a job and its group, and killing the batch kills its job",
+          "[reliability][batch]") {
   const auto dir = scratch("batch-timeout");
   const std::string m =
       manifest(dir, {slowJob("killme.csv"), R"({"id": "b", "args": ["render", )" + kTiny + R"(, "--out", "b.png"]})"});
@@ -527,7 +528,7 @@ TEST_CASE("batch: --job-timeout kills a job and its group; killing the batch kil
   CHECK_THAT(killed.out, Contains("gone"));
 }
 
-TEST_CASE("batch: a full disk fails the job with its reason; status.jsonl never keeps a cut line",
+TEST_CASE("batch: a full disk fails the job with its reason, and status.jsonl never keeps a cut line",
           "[reliability][batch]") {
   const auto dir = scratch("batch-full");
   const std::string m = manifest(
@@ -546,11 +547,13 @@ TEST_CASE("batch: a full disk fails the job with its reason; status.jsonl never 
   CHECK(lines[1]["status"] == "failed");
   CHECK_THAT(lines[1]["error"].get<std::string>(), Contains("cannot write: File too large"));
   CHECK(lines[2]["status"] == "done");
-  // The status line itself past the limit: the batch stops with the reason, the file whole lines.
-  const std::string pad(70000, 'x');
-  std::ofstream(dir / "out" / "status.jsonl", std::ios::app)
-      << R"({"id": "pad", "status": "failed", "p": ")" << pad << "\"}\n";
-  std::filesystem::resize_file(dir / "out" / "status.jsonl", 65536 - 10);
+  // The status line itself past the limit: whole lines up to 10 bytes short of 64 KiB, so the
+  // next line cannot fit; the batch stops with the reason, the file still whole lines.
+  const std::uintmax_t used = std::filesystem::file_size(dir / "out" / "status.jsonl");
+  const std::string head = R"({"id": "pad", "status": "failed", "p": ")", tail = "\"}\n";
+  const std::string pad(65536 - 10 - used - head.size() - tail.size(), 'x');
+  std::ofstream(dir / "out" / "status.jsonl", std::ios::app) << head << pad << tail;
+  REQUIRE(std::filesystem::file_size(dir / "out" / "status.jsonl") == 65536 - 10);
   const Shell full = shell("trap \"\" XFSZ; ulimit -f 64; nprt batch --manifest " + m + " --out " + out);
   CHECK(full.status == 1);
   CHECK_THAT(full.out, Contains("status.jsonl: cannot write: "));

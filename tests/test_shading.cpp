@@ -129,7 +129,7 @@ TEST_CASE("Three-tone without lines: exactly three colours besides the backgroun
   }
 }
 
-TEST_CASE("Lines: boundary lines trace the open mesh's border; line colour only where lines are", "[shading][lines]") {
+TEST_CASE("Lines: boundary lines trace the open mesh's border, line colour only where lines are", "[shading][lines]") {
   shading::SceneOptions o;
   o.width = 320, o.height = 240;
   o.style = shading::Style::Flat;

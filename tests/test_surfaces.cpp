@@ -56,7 +56,7 @@ void checkFrames(const TestSurface& s) {
 }
 } // namespace
 
-TEST_CASE("Ellipsoid: k1, k2 agree with CURVATURE.md's closed-form H and K; meshes of every family",
+TEST_CASE("Ellipsoid: k1, k2 agree with CURVATURE.md's closed-form H and K, meshes of every family",
           "[preprocess][surfaces]") {
   const double a = 2, b = 1.5, c = 1;
   for (Sampling sampling : kAll) {

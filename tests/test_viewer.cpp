@@ -82,7 +82,7 @@ TEST_CASE("Controls: left drag looks, right drag moves the light, Q spins, one-s
   CHECK(c.pressed().empty());
 }
 
-TEST_CASE("Replay: the format read back as written; malformed lines named with file and line", "[viewer]") {
+TEST_CASE("Replay: the format read back as written, malformed lines named with file and line", "[viewer]") {
   const std::string text = "# a flight\n0 key down w\n0.5 key up w\n0.5 mouse move 10.5 20\n0.6 mouse down right\n"
                            "0.7 mouse up right\n1 resize 640 480\n1.25 key down space\n1.5 key down escape\n2 quit\n";
   const std::vector<InputEvent> events = parseReplay(text, "flight.txt");
@@ -116,18 +116,23 @@ TEST_CASE("Replay: the format read back as written; malformed lines named with f
   CHECK_THROWS_WITH(readReplay("/nonexistent/replay.txt"), Contains("/nonexistent/replay.txt: cannot open"));
 }
 
-TEST_CASE("Replay: huge drags keep the pose finite; records round-trip; folders and far coordinates refused",
+TEST_CASE("Replay: huge drags keep the pose finite, records round-trip, folders and far coordinates are refused",
           "[viewer][reliability]") {
   // A drag of 1e308 pixels (the reliability issue's item 7) made the pose NaN: black frames.
   Controls c({{0, 0, 3}, 180, 0, 0}, shading::UpAxis::Y, -30, 30);
   InputEvent m;
-  m.type = InputEvent::Type::MouseMove, m.x = -1e308, m.y = -1e308;
+  m.type = InputEvent::Type::MouseMove, m.x = 0, m.y = 0;
   c.apply(m);
   for (int button : {0, 1}) {
     m.type = InputEvent::Type::MouseDown, m.button = button;
     c.apply(m);
   }
-  m.type = InputEvent::Type::MouseMove, m.x = 1e308, m.y = 1e308;
+  m.type = InputEvent::Type::MouseMove, m.x = 1e308, m.y = 1e308; // a drag of 1e308
+  c.apply(m);
+  CHECK(std::isfinite(c.pose().yawDeg));
+  CHECK(c.pose().pitchDeg == -89.0F);
+  CHECK(std::isfinite(c.lightAzimuthDeg()));
+  m.x = -1e308, m.y = -1e308; // a drag of -2e308: infinite in double, taken as no drag
   c.apply(m);
   CHECK(std::isfinite(c.pose().yawDeg));
   CHECK(c.pose().pitchDeg == -89.0F);

@@ -25,7 +25,9 @@ void Controls::apply(const InputEvent& e) {
   case T::MouseDown: (e.button == 0 ? look_ : light_) = true; break;
   case T::MouseUp: (e.button == 0 ? look_ : light_) = false; break;
   case T::MouseMove: {
-    const double dx = mouseKnown_ ? e.x - mx_ : 0, dy = mouseKnown_ ? e.y - my_ : 0;
+    double dx = mouseKnown_ ? e.x - mx_ : 0, dy = mouseKnown_ ? e.y - my_ : 0;
+    if (!std::isfinite(dx) || !std::isfinite(dy)) dx = dy = 0; // a jump from -1e308 to 1e308: no turn
+
     mx_ = e.x, my_ = e.y, mouseKnown_ = true;
     if (look_) {
       // Dragging right turns the view right; dragging up looks up (window y grows downwards).
