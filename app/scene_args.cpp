@@ -131,6 +131,11 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--tam-size", s.tamSize, "pencil, tam: texels per side of the tonal art map's finest level")
       ->check(oneOf({"64", "128", "256", "512", "1024"}))
       ->capture_default_str();
+  cmd->add_option("--paper-above", s.paperAbove,
+                  "pencil, tam: the tone curve: bare paper where n.l >= this, single hatching down to half of "
+                  "it, cross-hatching below (1: the plain ramp, strokes wherever n.l < 1)")
+      ->check(finiteRange(0.05, 1.0))
+      ->capture_default_str();
   addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
   const auto quantities = shading::curvatureQuantityNames();
   cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
@@ -205,6 +210,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.hatching = shading::parseHatching(a.hatching);
   o.directions = shading::parseDirections(a.directions);
   o.tamSize = a.tamSize;
+  o.paperAbove = a.paperAbove;
   o.estimator = a.estimator.name;
   o.estimatorOptions = estimatorOptions(a.estimator);
   o.curvature = shading::parseCurvatureQuantity(a.curvature);
@@ -263,9 +269,10 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
   else
     unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");
   if (!info.hatching())
-    unread({"--hatch-scale", "--seed", "--hatching", "--directions", "--tam-size"}, "the pencil style reads it");
+    unread({"--hatch-scale", "--seed", "--hatching", "--directions", "--tam-size", "--paper-above"},
+           "the pencil style reads it");
   else if (a.hatching == "report")
-    unread({"--tam-size"}, "the pencil style's tam hatching reads it");
+    unread({"--tam-size", "--paper-above"}, "the pencil style's tam hatching reads it");
   if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
   if (!a.pose.empty())
     for (const char* o : {"--view", "--distance"})

@@ -45,6 +45,7 @@ struct SceneArgs {
   std::string hatching = "tam";
   std::string directions = "auto";
   int tamSize = 256;
+  float paperAbove = 0.75F;
   std::string lineVisibility = "depth";
   EstimatorArgs estimator;
   std::string curvature = "mean"; ///< the curvature style's quantity

@@ -26,11 +26,16 @@ style, the `diffuse` debug style (p = max(n.l, 0) per pixel) and primitive ids, 
   pairs inside one triangle.
 - coherence: the structure tensor of the image (central differences), summed over 17x17 pixel
   windows; (l1 - l2) / (l1 + l2) averaged over window centres 8 px inside the object where the
-  TAM is single hatching (tones 0.5 .. 3 of 6: p in 0.5 .. 0.917).
+  TAM is single hatching (tones 0.5 .. 3 of 6 of its tone curve: p in 0.375 .. 0.6875).
+- banding: the image and tone(p), both blurred (sigma 4 px, within the object), RMS apart over
+  the pixels 6 px inside: wide bands and clumps of strokes.
+- bare paper: the share of object pixels whose 3x3 neighbourhood holds no mark (all >= 0.97),
+  over the lit pixels (p >= 0.8) and over the object; and the object's mean intensity minus its
+  mean p (how much lighter than the diffuse render the drawing is).
 - speed: nprt_bench_raster's pencil and pencil-tam frame times (horse, 1920x1080, 2 threads).
 
-tone(p), the tone the shading asks for: for tam 0.15 + 0.85 p (the map's tone targets, linear in
-p); for the report, its 3D texture's mean at r = p (layer k darker than the lightest holds
+tone(p), the tone the shading asks for: for tam 1 - 0.85 clamp((0.75 - p) / 0.75, 0, 1) (the
+map's tone targets through the default tone curve, --paper-above 0.75); for the report, its 3D texture's mean at r = p (layer k darker than the lightest holds
 min(512, 16 k (k + 1)) of 512 rows, LINEAR in r between layer centres, CLAMP_TO_EDGE).
 Writes OUT/hatching.json, OUT/hatching.md and OUT/hatching/*.png (every render, and one
 comparison image per mesh: report above, tam below, close / default / far left to right).
@@ -62,8 +67,13 @@ def report_tone(p):
     return np.interp(p, centres, intensity)
 
 
+PAPER_ABOVE = 0.75  # the default tone curve (styles.glsl tamTone, --paper-above)
+
+
 def tam_tone(p):
-    return 0.15 + 0.85 * p
+    """The map's target intensity at p: tone x = clamp((a - p) / a, 0, 1) 6 (a = --paper-above),
+    tone k's target 1 - (k / 6) 0.85 (tonal_art_map.hpp), linear between tones."""
+    return 1.0 - 0.85 * np.clip((PAPER_ABOVE - p) / PAPER_ABOVE, 0.0, 1.0)
 
 
 def blur(image, mask, sigma=4.0):
@@ -241,11 +251,24 @@ def metrics_for(V, F, up, method, distance, out_dir, name):
     cross = np.concatenate(jumps["cross"])
     seam = float(cross.mean() / same.mean()) if same.size >= 200 and cross.size >= 200 and same.mean() > 0 else None
 
+    # Banding (the hatching-look issue): the image and the tone it asks for, both blurred (sigma
+    # 4 px), RMS apart over the inner pixels: wide bands and clumps of strokes show here.
+    banding = float(np.sqrt(np.mean((blur(ia, ma)[inner] - bt[inner]) ** 2))) if inner.sum() > 50 else None
+    # Bare paper: pixels whose 3x3 neighbourhood holds no mark (every pixel >= 0.97), over the
+    # object and over its lit part (p >= 0.8); and how much lighter than the diffuse term the
+    # drawing is (mean intensity minus mean p over the object).
+    lit = da["colour"][..., 0] / 255.0
+    bare = erode((ia >= 0.97) | ~ma, 1) & ma
+    paper_lit = float(bare[ma & (lit >= 0.8)].mean()) if (ma & (lit >= 0.8)).sum() > 50 else None
+    paper = float(bare[ma].mean())
+    lighter = float(ia[ma].mean() - lit[ma].mean())
+
     gy, gx = np.gradient(ia)
     jxx, jyy, jxy = box(gx * gx * ma, 8), box(gy * gy * ma, 8), box(gx * gy * ma, 8)
     coh = np.sqrt((jxx - jyy) ** 2 + 4 * jxy ** 2) / np.maximum(jxx + jyy, 1e-12)
     p = da["colour"][..., 0] / 255.0
-    single = erode(ma, 8) & (p > 0.5) & (p < 0.917) & (jxx + jyy > 1e-6)
+    # Single hatching: tones 0.5 .. 3 of 6 of the tam's curve.
+    single = erode(ma, 8) & (p > PAPER_ABOVE * 0.5) & (p < PAPER_ABOVE * (1 - 0.5 / 6)) & (jxx + jyy > 1e-6)
     coherence = float(coh[single].mean()) if single.sum() > 50 else None
     return {
         "mesh": name.split("_")[0], "method": method, "distance": distance,
@@ -253,6 +276,7 @@ def metrics_for(V, F, up, method, distance, out_dir, name):
         "gain_range_over_seeds": spread,
         "seed_tone_difference": seed_diff, "seam_ratio": seam, "seam_pairs": [int(same.size), int(cross.size)],
         "coherence": coherence, "coherence_pixels": int(single.sum()),
+        "banding": banding, "paper_lit": paper_lit, "paper": paper, "lighter_than_diffuse": lighter,
     }
 
 
@@ -317,13 +341,15 @@ def main(argv=None):
     lines = ["# Hatching quality: the report's method and tonal art maps", "",
              f"Measured by `bench/hatch_metrics.py` (definitions in its docstring) on {result['machine']}, "
              f"{result['renderer']}, {WIDTH}x{HEIGHT}, view {VIEW[0]:g},{VIEW[1]:g}, light {LIGHT}, no lines.", "",
-             "| mesh | method | distance | flicker | pixel change | gain | bias | tone seed 1 vs 2 | seam ratio | coherence |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| mesh | method | distance | flicker | pixel change | gain | bias | tone seed 1 vs 2 | seam ratio | "
+             "coherence | banding | bare paper, lit / all | lighter than diffuse |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['mesh']} | {r['method']} | {r['distance']:g} | {fmt(r['flicker'])} | "
                      f"{fmt(r['pixel_change'])} | {fmt(r['gain'])} | "
                      f"{fmt(r['bias'], 3)} | {fmt(r['seed_tone_difference'], 3)} | {fmt(r['seam_ratio'])} | "
-                     f"{fmt(r['coherence'])} |")
+                     f"{fmt(r['coherence'])} | {fmt(r['banding'], 3)} | {fmt(r['paper_lit'])} / {fmt(r['paper'])} | "
+                     f"{fmt(r['lighter_than_diffuse'])} |")
     if "speed" in result:
         s = result["speed"]
         lines += ["", "Frame time (horse, 1920x1080, nprt_bench_raster, median of 11): report "

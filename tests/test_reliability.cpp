@@ -569,7 +569,8 @@ TEST_CASE("Float options: NaN, infinities, overflow and negative seeds are refus
   for (const std::string bad :
        {"--fov nan", "--fov inf", "--line-width nan", "--distance 1e39", "--line-width-scale -inf",
         "--crease-angle nan", "--hatch-scale nan", "--curvature-range inf", "--pose 3e38,0,0,0,0,0",
-        "--pose nan,0,0,0,0,0", "--seed -1", "--seed 1.5", "--view nan,0", "--light 0,inf"}) {
+        "--pose nan,0,0,0,0,0", "--seed -1", "--seed 1.5", "--view nan,0", "--light 0,inf", "--paper-above nan",
+        "--paper-above 0"}) {
     INFO(bad);
     const Shell r = shell("nprt render --mesh eight --style pencil " + bad + png);
     CHECK(r.status == 2);

@@ -49,8 +49,8 @@ template <unsigned Flags, class V, class F> int checkIfFlagged(const char* name,
 // (The CPU backend never interpolates the varyings of a style flagged kNoVaryings.)
 TEST_CASE("Styles flagged kNoVaryings: the colour is the same whatever the varyings", "[shading][styles]") {
   SplitMix64 rng{77};
-  const shading::glsl::Uniforms u{glm::mat4(1.0F), glm::mat3(1.0F), glm::vec3(1, 2, 3), glm::vec3(0.8F, 0.5F, 0.2F),
-                                  256.0F};
+  const shading::glsl::Uniforms u{
+      glm::mat4(1.0F), glm::mat3(1.0F), glm::vec3(1, 2, 3), glm::vec3(0.8F, 0.5F, 0.2F), 256.0F, 0.75F};
   const shading::glsl::Textures t{};
   int flagged = 0;
   using namespace nprt::shading; // the table's flags

@@ -303,3 +303,44 @@ TEST_CASE("k / 255 is q + fma(-q, 255, k) / 255 with q = k (1 / 255), for every 
     CHECK(corrected == x / 255.0F);
   }
 }
+
+TEST_CASE("TAM hatching: the tone curve leaves bare paper exactly where n.l >= --paper-above", "[shading][tam]") {
+  // styles.glsl tamTone: x = 0 for p >= paperAbove, the map's tone 0, which is white paper at
+  // every level; so every pixel whose diffuse term (the same varyings, the same math: the
+  // `diffuse` debug style) is at least paperAbove is 255. With the plain ramp (1) they are not.
+  const preprocess::Mesh& horse = test::sharedMesh("horse");
+  auto render = [&](shading::Style style, float paperAbove) {
+    shading::SceneOptions o;
+    o.width = 320, o.height = 240;
+    o.style = style;
+    o.camera.up = shading::UpAxis::Z;
+    o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+    o.paperAbove = paperAbove;
+    return shading::renderCpu(shading::makeScene(horse, o));
+  };
+  const raster::Framebuffer diffuse = render(shading::Style::Diffuse, 0.75F);
+  for (const float a : {0.75F, 0.5F, 1.0F}) {
+    INFO("paper above " << a);
+    const raster::Framebuffer pencil = render(shading::Style::Pencil, a);
+    std::size_t lit = 0, bare = 0, hatched = 0, dark = 0;
+    for (std::size_t i = 0; i < pencil.colours().size(); ++i) {
+      if (pencil.primitiveIdStorage()[i] == raster::kNoPrimitive) continue;
+      REQUIRE(pencil.primitiveIdStorage()[i] == diffuse.primitiveIdStorage()[i]);
+      const int p = diffuse.colours()[i][0]; // round(255 p)
+      if (p >= static_cast<int>(std::ceil(255 * a + 1))) ++lit, bare += pencil.colours()[i][0] == 255;
+      if (p <= static_cast<int>(std::floor(255 * a / 4))) ++dark, hatched += pencil.colours()[i][0] < 200;
+    }
+    INFO(lit << " lit pixels, " << bare << " bare; " << dark << " dark, " << hatched << " hatched");
+    if (a < 1.0F) {
+      REQUIRE(lit > 500);
+      CHECK(bare == lit);
+    }
+    CHECK(hatched * 2 > dark); // the shadows are hatched
+  }
+  const raster::Framebuffer ramp = render(shading::Style::Pencil, 1.0F);
+  std::size_t marked = 0;
+  for (std::size_t i = 0; i < ramp.colours().size(); ++i)
+    marked += ramp.primitiveIdStorage()[i] != raster::kNoPrimitive && diffuse.colours()[i][0] >= 193 &&
+              ramp.colours()[i][0] < 255;
+  CHECK(marked > 500); // the plain ramp marks the lit side: the check above can fail
+}

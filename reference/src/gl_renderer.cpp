@@ -337,6 +337,7 @@ void setStyleUniforms(const Program& p, const shading::Scene& s, const glm::mat4
   glUniform1i(p.at("textures.hatch"), 0);
   glUniform1i(p.at("textures.tam"), 1);
   glUniform1f(p.at("u.tamSize"), s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F);
+  glUniform1f(p.at("u.paperAbove"), s.paperAbove);
   if (hatchTexture) { // the report's 3D texture on unit 0, or the tonal art map on unit 1
     glActiveTexture(s.tamTexture ? GL_TEXTURE1 : GL_TEXTURE0);
     glBindTexture(s.tamTexture ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_3D, hatchTexture);

@@ -29,6 +29,7 @@ struct Uniforms {
   vec3 lightEye;     // GL_LIGHT0's position in eye space (a point light, w = 1)
   vec3 diffuse;      // the material's diffuse colour
   float tamSize;     // texels per side of the tonal art map's finest level
+  float paperAbove;  // the tonal art map's tone curve: bare paper where n.l >= this (tamTone)
 };
 
 struct Textures {
@@ -181,24 +182,40 @@ Tam tamDy(Tam v) {
 }
 #endif
 
-// One coordinate set's tone: level of detail lambda = log2(rho), rho the larger screen-space
-// length of the texel-scaled derivatives (GL 4.6 eq. 8.5-8.6), clamped to [0, 16] (the
-// texture's own maximum level clamps further); the levels floor(lambda) and floor(lambda) + 1
-// blended by frac(lambda); the channels weighted by `tone`.
+// One coordinate set's tone: level of detail lambda = log2(rho) - kTamLodBias, rho the larger
+// screen-space length of the texel-scaled derivatives (GL 4.6 eq. 8.5-8.6), clamped to [0, 16]
+// (the texture's own maximum level clamps further); the levels floor(lambda) and
+// floor(lambda) + 1 blended by frac(lambda); the channels weighted by `tone`. The bias: at GL's
+// own lambda a level's texel spans 0.5-1 pixel along the axis of larger derivative (more across
+// the other), so the map's 2.4-texel strokes are 1.2-2.4 px there and the level blended in
+// twice that (a 3.9 px median width, measured by the hatching issue); half a level finer they
+// are 0.85-1.7 px blended with 1.7-3.4 (the map's levels nest, so the finer level holds the same
+// strokes: Praun et al. 2001). A whole level sharpens them further but they then alias in motion
+// (bench/hatch_metrics.py's flicker at the far distance: 0.16 on the horse, 0.13 at half a level).
+const float kTamLodBias = 0.5F;
 float tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer, vec4 tone) {
   vec2 ux = dx * size;
   vec2 uy = dy * size;
   float rho = max(sqrt(dot(ux, ux)), sqrt(dot(uy, uy)));
-  float lambda = clamp(log2(rho), 0.0F, 16.0F);
+  float lambda = clamp(log2(rho) - kTamLodBias, 0.0F, 16.0F);
   float d = floor(lambda);
   vec4 a = textureLod(tam, vec3(st, layer), d);
   vec4 b = textureLod(tam, vec3(st, layer), d + 1.0F);
   return dot(mix(a, b, lambda - d), tone);
 }
 
+// The tone curve, as an illustrator hatches (Hertzmann and Zorin 2000: highlights white,
+// midtones single hatching, shadows cross-hatching): bare paper where p >= paperAbove, then
+// linear in p down to the darkest tone at p = 0; tones 1-3 (single hatching) take p from
+// paperAbove to paperAbove / 2, tones 4-6 (cross-hatching) the rest. paperAbove = 1 is the map's
+// plain ramp, x = (1 - p) kTamTones.
+float tamTone(float p, float paperAbove) {
+  return clamp((paperAbove - p) / paperAbove, 0.0F, 1.0F) * kTamTones;
+}
+
 vec4 tamFragment(Tam v, Tam dx, Tam dy, Uniforms u, Textures t, Fragment f) {
   float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
-  float x = (1.0F - p) * kTamTones;
+  float x = tamTone(p, u.paperAbove);
   float layer = mix(0.0F, 1.0F, x > 3.0F);
   float y = x - 3.0F * layer; // 0 .. 3: the channel, fractional between two tones
   vec4 tone = vec4(max(1.0F - abs(y), 0.0F), max(1.0F - abs(y - 1.0F), 0.0F), max(1.0F - abs(y - 2.0F), 0.0F),

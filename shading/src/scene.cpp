@@ -158,6 +158,7 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--apparent-threshold", o.lineThresholds.apparent, 0, 1e6);
   in("--hatch-scale", o.hatchScale, 0, 1e3);
   in("--curvature-range", o.curvatureRange, 0, 1e30);
+  in("--paper-above", o.paperAbove, 0.05, 1);
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
   const Camera c = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
   if (!finiteMatrix(c.view) || !finiteMatrix(c.projection))
@@ -183,6 +184,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   // styles' clear is transparent black.
   s.background = styleInfo(o.style).npr() || styleInfo(o.style).curvature() ? glm::vec4(1.0F) : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
+  s.paperAbove = o.paperAbove;
   s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);
 
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).

@@ -89,6 +89,9 @@ struct SceneOptions {
   Hatching hatching = Hatching::Tam;
   Directions directions = Directions::Auto;
   int tamSize = 256; ///< the tonal art map's finest level (TamParams::size)
+  /// The tonal art map's tone curve (styles.glsl tamTone): bare paper where n.l >= this, single
+  /// hatching down to half of it, cross-hatching below; 1 is the plain ramp x = (1 - n.l) 6.
+  float paperAbove = 0.75F;
   // Curvature style: which quantity (of `estimator`), and the value at either end of the colour
   // map, in the mesh's own units; 0: the 95th percentile of |value| over the valid vertices.
   CurvatureQuantity curvature = CurvatureQuantity::Mean;
@@ -141,6 +144,7 @@ struct Scene {
   // Tonal art map hatching (Style::PencilTam): the map, LINEAR_MIPMAP_LINEAR and REPEAT.
   std::shared_ptr<const raster::Texture> tamTexture;
   raster::Sampler tamSampler;
+  float paperAbove = 0.75F; ///< its tone curve (SceneOptions::paperAbove)
 
   // Curvature style: per vertex, the quantity over `curvatureRange` (-1 and 1 are the colour map's
   // ends; 0 where the estimate is invalid); the range is in the mesh's own units (1/length, or
