@@ -124,9 +124,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(oneOf({"report", "tam"}))
       ->capture_default_str();
   cmd->add_option("--directions", s.directions,
-                  "pencil: stroke directions raw (as estimated) | smooth (line-field smoothing weighted by |k1 - k2|, "
-                  "Hertzmann and Zorin 2000) | auto (raw for report, smooth for tam)")
-      ->check(oneOf({"auto", "raw", "smooth"}))
+                  "pencil: stroke directions raw (as estimated) | smooth (20 local line-field smoothing steps "
+                  "weighted by |k1 - k2|, Hertzmann and Zorin 2000) | global (the smoothest line field aligned "
+                  "with them, one sparse solve: Knoppel et al. 2013) | auto (raw for report, global for tam)")
+      ->check(oneOf({"auto", "raw", "smooth", "global"}))
       ->capture_default_str();
   cmd->add_option("--tam-size", s.tamSize, "pencil, tam: texels per side of the tonal art map's finest level")
       ->check(oneOf({"64", "128", "256", "512", "1024"}))

@@ -30,3 +30,8 @@ set_tests_properties("nprt_bench_raster runs (one frame, no llvmpipe)" PROPERTIE
 add_test(NAME "nprt_bench_lines runs (one view, two meshes, no GL: llvmpipe leaks under LeakSanitizer, see .ci/run)"
          COMMAND nprt_bench_lines --frames 1 --no-gl --meshes eight,fandisk --json ${CMAKE_BINARY_DIR}/bench_lines_smoke.json)
 set_tests_properties("nprt_bench_lines runs (one view, two meshes, no GL: llvmpipe leaks under LeakSanitizer, see .ci/run)" PROPERTIES LABELS "lines;bench")
+add_executable(nprt_bench_field bench_field.cpp)
+target_link_libraries(nprt_bench_field PRIVATE nprt_options nprt::preprocess CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+add_test(NAME "nprt_bench_field runs (one repeat, two meshes)"
+         COMMAND nprt_bench_field --repeats 1 --meshes eight,fandisk --json ${CMAKE_BINARY_DIR}/bench_field_smoke.json)
+set_tests_properties("nprt_bench_field runs (one repeat, two meshes)" PROPERTIES LABELS "preprocess;bench")

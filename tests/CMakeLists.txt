@@ -12,6 +12,7 @@ function(nprt_test name label)
 endfunction()
 
 nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_geometry.cpp test_normals.cpp test_curvature.cpp
+          test_direction_field.cpp
           test_hatch_features.cpp test_study.cpp test_surfaces.cpp)
 target_link_libraries(test_preprocess PRIVATE nprt::preprocess nprt_surfaces nprt_curvature_study)
 

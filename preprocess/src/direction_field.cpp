@@ -5,8 +5,12 @@
 
 #include <glm/glm.hpp>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 namespace nprt::preprocess {
 
@@ -68,6 +72,112 @@ void smoothPrincipalDirections(const std::vector<glm::vec3>& positions, const st
     c.t1[v] = dir[v];
     c.t2[v] = glm::cross(c.normal[v], dir[v]);
   }
+}
+
+} // namespace nprt::preprocess
+
+namespace nprt::preprocess {
+
+void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                               Curvature& c, float length) {
+  using Complex = std::complex<float>; // the solve's precision: directions to 1e-4 need no more
+  const std::size_t n = positions.size();
+  if (n == 0) return;
+  // Each vertex's frame: its own estimate's (t1, normal x t1), any tangent where invalid.
+  std::vector<glm::dvec3> e1(n), e2(n), nv(n);
+  std::vector<double> aniso(n, 0.0), area(n, 0.0);
+  double total = 0;
+  std::size_t valid = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    nv[v] = glm::dvec3(c.normal[v]);
+    glm::dvec3 t = glm::dvec3(c.t1[v]) - glm::dot(glm::dvec3(c.t1[v]), nv[v]) * nv[v];
+    const bool ok = c.valid[v] && glm::dot(t, t) > 1e-24 && std::isfinite(c.k1[v] - c.k2[v]);
+    if (!ok) t = glm::cross(nv[v], std::abs(nv[v].x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+    e1[v] = glm::normalize(t);
+    e2[v] = glm::cross(nv[v], e1[v]);
+    if (ok) aniso[v] = std::abs(static_cast<double>(c.k1[v]) - c.k2[v]), total += aniso[v], ++valid;
+  }
+  const double mean = valid && total > 0 ? total / static_cast<double>(valid) : 1.0;
+  // Cotangent weights per edge (both triangles' halves), vertex areas (a third of each face's).
+  std::vector<Eigen::Triplet<Complex>> entries;
+  entries.reserve(7 * triangles.size());
+  std::vector<double> diagonal(n, 0.0);
+  auto angleIn = [&](std::size_t v, const glm::dvec3& d) { return std::atan2(glm::dot(d, e2[v]), glm::dot(d, e1[v])); };
+  for (const Triangle& t : triangles) {
+    const glm::dvec3 p[3] = {glm::dvec3(positions[t[0]]), glm::dvec3(positions[t[1]]), glm::dvec3(positions[t[2]])};
+    const double a = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+    for (int k = 0; k < 3; ++k) area[t[k]] += a / 3;
+    if (!(a > 0)) continue;
+    for (int k = 0; k < 3; ++k) {
+      // The edge opposite corner k, between i and j; half the cotangent of the angle at k.
+      const Index i = t[(k + 1) % 3], j = t[(k + 2) % 3];
+      const glm::dvec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      const double cot = glm::dot(u, w) / glm::length(glm::cross(u, w));
+      const double wij = std::max(0.5 * cot, 0.0);
+      if (wij == 0) continue;
+      const glm::dvec3 e = glm::dvec3(positions[j]) - glm::dvec3(positions[i]);
+      const double phi = angleIn(i, e) - angleIn(j, e); // transport from j's frame to i's
+      const std::complex<double> r = std::polar(1.0, 2 * phi);
+      // w |u_i - r u_j|^2: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r).
+      diagonal[i] += wij, diagonal[j] += wij;
+      entries.emplace_back(static_cast<int>(i), static_cast<int>(j), Complex(-wij * r));
+      entries.emplace_back(static_cast<int>(j), static_cast<int>(i), Complex(-wij * std::conj(r)));
+    }
+  }
+  const double lambda = 1.0 / (static_cast<double>(length) * length);
+  Eigen::VectorXcf rhs(static_cast<Eigen::Index>(n));
+  for (std::size_t v = 0; v < n; ++v) {
+    const double s = lambda * aniso[v] / mean * area[v];
+    // A vanishing regulariser keeps the system definite on a component with no data (umbilic
+    // everywhere): there the field is the Laplacian's smoothest, fixed by the first vertex.
+    const double eps = 1e-9 * lambda * area[v];
+    entries.emplace_back(static_cast<int>(v), static_cast<int>(v),
+                         Complex(static_cast<float>(diagonal[v] + s + eps), 0));
+    rhs[static_cast<Eigen::Index>(v)] = Complex(static_cast<float>(s + eps), 0);
+  }
+  Eigen::SparseMatrix<Complex> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  A.setFromTriplets(entries.begin(), entries.end());
+  // Conjugate gradients (the matrix is Hermitian positive definite) from the estimate itself
+  // (u = 1 in every frame), preconditioned by the diagonal; a sparse Cholesky gives the same field
+  // but its fill-in made it 0.43 s on the horse.
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<Complex>, Eigen::Lower | Eigen::Upper> solver;
+  solver.setTolerance(1e-4);
+  solver.setMaxIterations(4000);
+  solver.compute(A);
+  const Eigen::VectorXcf u = solver.solveWithGuess(rhs, Eigen::VectorXcf::Ones(static_cast<Eigen::Index>(n)));
+  if (solver.info() != Eigen::Success && solver.info() != Eigen::NoConvergence) return; // left as estimated
+  for (std::size_t v = 0; v < n; ++v) {
+    const Complex z = u[static_cast<Eigen::Index>(v)];
+    if (!(std::abs(z) > 1e-30F) || !std::isfinite(z.real()) || !std::isfinite(z.imag())) continue;
+    const double theta = 0.5 * std::arg(z);
+    const glm::dvec3 d = std::cos(theta) * e1[v] + std::sin(theta) * e2[v];
+    c.t1[v] = glm::vec3(glm::normalize(d));
+    c.t2[v] = glm::cross(c.normal[v], c.t1[v]);
+  }
+}
+
+std::size_t singularFaces(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                          const std::vector<glm::vec3>& t1) {
+  std::size_t count = 0;
+  for (const Triangle& t : triangles) {
+    const glm::dvec3 a(positions[t[0]]), b(positions[t[1]]), cc(positions[t[2]]);
+    const glm::dvec3 nrm = glm::cross(b - a, cc - a);
+    if (!(glm::dot(nrm, nrm) > 0)) continue;
+    const glm::dvec3 f1 = glm::normalize(b - a), f2 = glm::normalize(glm::cross(nrm, b - a));
+    double ang[3];
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 d(t1[t[k]]);
+      ang[k] = 2 * std::atan2(glm::dot(d, f2), glm::dot(d, f1)); // doubled: a line's angle
+    }
+    double turn = 0;
+    for (int k = 0; k < 3; ++k) {
+      double d = ang[(k + 1) % 3] - ang[k];
+      d -= 2 * M_PI * std::round(d / (2 * M_PI));
+      turn += d;
+    }
+    count += std::abs(turn) > M_PI; // a multiple of 2 pi: 0 or not
+  }
+  return count;
 }
 
 } // namespace nprt::preprocess

@@ -28,7 +28,7 @@ glm::vec3 lightEyeFrom(float azimuthDeg, float elevationDeg) {
 
 namespace {
 constexpr std::string_view kHatchings[] = {"report", "tam"};
-constexpr std::string_view kDirections[] = {"auto", "raw", "smooth"};
+constexpr std::string_view kDirections[] = {"auto", "raw", "smooth", "global"};
 template <class E, std::size_t N>
 E parseName(const std::string_view (&names)[N], std::string_view name, const char* what) {
   for (std::size_t i = 0; i < N; ++i)
@@ -209,8 +209,11 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
       preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
       const float scale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
-      const bool smooth = o.directions == Directions::Smooth || (o.directions == Directions::Auto && tam);
-      if (smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
+      // auto: the report's own (raw) directions for its method, the global smoothest aligned field
+      // for the map.
+      const bool global = o.directions == Directions::Global || (o.directions == Directions::Auto && tam);
+      if (o.directions == Directions::Smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
+      if (global) preprocess::globalPrincipalDirections(s.positions, mesh.triangles, c);
       fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)
                : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale);
     }

@@ -28,3 +28,30 @@ void smoothPrincipalDirections(const std::vector<glm::vec3>& positions, const st
                                Curvature& c, int iterations = 20, float fidelity = 0.25F);
 
 } // namespace nprt::preprocess
+
+namespace nprt::preprocess {
+
+/// The smoothest line field aligned with the principal directions (Knoppel, Crane, Pinkall and
+/// Schroder, "Globally Optimal Direction Fields", SIGGRAPH 2013, section 5's smoothest field
+/// under a data term): u, the doubled angle per vertex in its own estimate's frame (so the
+/// estimate is u = 1), minimises
+///   sum over edges ij of w_ij |u_i - r_ij u_j|^2  +  lambda sum over vertices of a_i m_i |u_i - 1|^2
+/// with w_ij the cotangent weights (clamped at 0), r_ij = e^{2i(alpha_i - alpha_j)} the discrete
+/// Levi-Civita transport (alpha_i: the edge's angle in vertex i's tangent frame, so transport
+/// keeps a direction's angle to the edge and r_ji = conj(r_ij)), m_i the vertex area, a_i the
+/// anisotropy |k1 - k2| over its mean (0 where the estimate is invalid), lambda = 1 / length^2.
+/// One sparse Hermitian solve (conjugate gradients to a relative residual of 1e-4, from the
+/// estimate): the minimiser of the energy that smoothPrincipalDirections descends locally, so its
+/// swirls are those the data ask for, not the iteration's. `length` is in the mesh's units; the
+/// default, 5% of the unit sphere, leaves the horse 54 singular faces (the 20 local steps: 197;
+/// nprt_bench_field, docs/hatching-field.md). Replaces c.t1 and c.t2; k1, k2 and the normals stay.
+void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                               Curvature& c, float length = 0.05F);
+
+/// The faces around which the line field t1 (per vertex) turns: its three directions projected
+/// into the face's plane, their doubled angles' wrapped differences summed around it; a face is
+/// singular where the sum is not 0 (an index of +-1/2, +-1, ...). The swirls' count.
+std::size_t singularFaces(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
+                          const std::vector<glm::vec3>& t1);
+
+} // namespace nprt::preprocess

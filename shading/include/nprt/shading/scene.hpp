@@ -48,10 +48,10 @@ glm::vec3 divergingColour(float x);
 enum class Hatching { Report, Tam };
 /// Principal directions for the strokes: as estimated, or smoothed as a line field
 /// (preprocess/direction_field.hpp); Auto is raw for the report's method, smooth for the TAM.
-enum class Directions { Auto, Raw, Smooth };
+enum class Directions { Auto, Raw, Smooth, Global };
 std::string_view hatchingName(Hatching h); ///< "report", "tam"
 Hatching parseHatching(std::string_view name);
-std::string_view directionsName(Directions d); ///< "auto", "raw", "smooth"
+std::string_view directionsName(Directions d); ///< "auto", "raw", "smooth", "global"
 Directions parseDirections(std::string_view name);
 
 struct SceneOptions {
