@@ -38,7 +38,10 @@ int runTam(const TamOptions& o) {
   j["size"] = p.size, j["drawn_levels"] = levels, j["seed"] = p.seed, j["strokes"] = m.strokes.size();
   j["tones"] = nlohmann::ordered_json::array();
   for (int t = 0; t < tones; ++t) {
-    nlohmann::ordered_json tone{{"tone", t}, {"target", m.target(t)}, {"mean_per_level", nlohmann::json::array()}};
+    nlohmann::ordered_json tone{{"tone", t},
+                                {"target", m.target(t)},
+                                {"mean_per_level", nlohmann::json::array()},
+                                {"gap_variation_per_level", nlohmann::json::array()}};
     int y0 = gap;
     for (int l = 0; l < levels; ++l) {
       const int n = m.levelSize(l);
@@ -52,6 +55,10 @@ int runTam(const TamOptions& o) {
           montage[static_cast<std::size_t>(y0 + y) * montageWidth + x0 + x] = px[static_cast<std::size_t>(y) * n + x];
       y0 += n + gap;
       tone["mean_per_level"].push_back(m.mean(t, l));
+      // Single hatching's gaps (TonalArtMap::gapVariation); null for paper and cross-hatching.
+      const float cv = t >= 1 && t <= shading::kTamTones / 2 ? m.gapVariation(t, l) : std::nanf("");
+      tone["gap_variation_per_level"].push_back(std::isfinite(cv) ? nlohmann::ordered_json(cv)
+                                                                  : nlohmann::ordered_json());
     }
     j["tones"].push_back(tone);
   }

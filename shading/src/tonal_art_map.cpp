@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -88,7 +89,66 @@ template <class F> void forEachTexel(const TamStroke& s, int res, float width, F
 /// Graphite is caught by the paper's peaks (Sousa and Buchanan 1999): ink x (0.7 + 0.3 grain).
 float deposit(float ink, float grain) { return ink * (0.7F + 0.3F * grain); }
 
+/// A normalised Gaussian of `sigma` texels over -radius .. radius, radius = min(n / 2, 3 sigma).
+std::vector<float> gaussianKernel(double sigma, int n) {
+  const int radius = std::min(n / 2, static_cast<int>(std::ceil(3 * sigma)));
+  std::vector<float> kernel;
+  float total = 0;
+  for (int k = -radius; k <= radius; ++k)
+    total += kernel.emplace_back(static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma))));
+  for (float& w : kernel) w /= total;
+  return kernel;
+}
+
+/// The image's darkness 1 - intensity blurred across the strokes only (along t for strokes along
+/// s, along s for strokes along t), toroidally, by a Gaussian of `sigma` texels: low where the gap
+/// between strokes is wide (void and cluster, Ulichney 1993), whatever lies along the strokes.
+std::vector<float> blurredAcross(const std::vector<float>& im, int n, bool alongT, double sigma) {
+  const std::vector<float> kernel = gaussianKernel(sigma, n);
+  const int radius = static_cast<int>(kernel.size() / 2);
+  std::vector<float> out(im.size(), 0.0F);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      float s = 0;
+      for (int k = -radius; k <= radius; ++k) {
+        const int yy = alongT ? y : (y + k + n) % n, xx = alongT ? (x + k + n) % n : x;
+        s += kernel[static_cast<std::size_t>(k + radius)] * (1.0F - im[static_cast<std::size_t>(yy) * n + xx]);
+      }
+      out[static_cast<std::size_t>(y) * n + x] = s;
+    }
+  return out;
+}
+
 } // namespace
+
+float TonalArtMap::gapVariation(int tone, int level) const {
+  // Along each column (single hatching runs along s, so its gaps are vertical), the runs of paper
+  // (intensity >= 0.75) between marks, toroidally; their coefficient of variation.
+  const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
+  const int n = levelSize(level);
+  std::vector<double> gaps;
+  for (int x = 0; x < n; ++x) {
+    int first = -1;
+    for (int y = 0; y < n && first < 0; ++y)
+      if (im[static_cast<std::size_t>(y) * n + x] < 0.75F) first = y;
+    if (first < 0) continue;
+    int run = 0;
+    for (int k = 1; k <= n; ++k) {
+      const int y = (first + k) % n;
+      if (im[static_cast<std::size_t>(y) * n + x] >= 0.75F) {
+        ++run;
+      } else {
+        if (run > 0) gaps.push_back(run);
+        run = 0;
+      }
+    }
+  }
+  if (gaps.size() < 2) return std::numeric_limits<float>::quiet_NaN();
+  const double mean = std::accumulate(gaps.begin(), gaps.end(), 0.0) / static_cast<double>(gaps.size());
+  double var = 0;
+  for (double g : gaps) var += (g - mean) * (g - mean);
+  return static_cast<float>(std::sqrt(var / static_cast<double>(gaps.size())) / mean);
+}
 
 float TonalArtMap::mean(int tone, int level) const {
   const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
@@ -144,16 +204,36 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
   };
   for (int tone = 1; tone <= kTamTones; ++tone) {
     const double target = m.target(tone);
+    const bool alongT = tone > kTamTones / 2;
+    // The spacing this tone's strokes would have if even: a stroke's width over the darkness it
+    // adds (its own direction's share: cross-hatching tones add to the single hatching's).
+    const double darkness = alongT ? m.target(kTamTones / 2) - target : 1.0 - target;
+    const double sigma = std::max(1.0, p.strokeWidth / std::max(darkness, 0.05) / 3);
     for (int level = levels - 1; level >= 0; --level) {
       const double area = static_cast<double>(current[static_cast<std::size_t>(level)].size());
+      const int n = m.levelSize(level);
+      // The darkness blurred across the strokes, kept up to date stroke by stroke (each adds its
+      // change in darkness, times the kernel, to the texels across it).
+      std::vector<float> crowding = blurredAcross(current[static_cast<std::size_t>(level)], n, alongT, sigma);
+      const std::vector<float> kernel = gaussianKernel(sigma, n);
+      const int radius = static_cast<int>(kernel.size() / 2);
       for (int guard = 0; guard < 1000000 && sum[static_cast<std::size_t>(level)] / area > target; ++guard) {
+        // Each candidate scored by its darkening per unit of ink (1 on bare paper, less where it
+        // overlaps) less three times the darkness blurred across the strokes under its footprint,
+        // relative to the darkest texel: of strokes that land on paper, the one in the widest gap
+        // wins, so the gaps stay even (single hatching's gap variation at 256 texels 0.71 -> 0.49
+        // in tone 1; three times rather than once: tones 2-3 0.64 -> 0.57).
+        const double densest = *std::max_element(crowding.begin(), crowding.end());
         TamStroke best{};
-        double bestGoodness = -1, bestOwn = 0;
+        double bestGoodness = -1e300, bestOwn = 0;
         for (int c = 0; c < p.candidates; ++c) {
           const TamStroke s = candidate(tone, level);
           double darkening, ink, own;
           effect(s, level, darkening, ink, own);
-          const double goodness = ink > 0 ? darkening / ink : 0;
+          double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
+          forEachTexel(s, n, p.strokeWidth, [&](std::size_t i, float c) { crowd += c * crowding[i], weight += c; });
+          crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
+          const double goodness = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
           if (goodness > bestGoodness) best = s, bestGoodness = goodness, bestOwn = own;
         }
         const double before = sum[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
@@ -165,6 +245,14 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
           forEachTexel(best, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c) {
             const float next = im[i] * (1 - deposit(c, gr[i]));
             s += static_cast<double>(next) - im[i];
+            if (l == level) { // darkness rises by im - next: spread it across the strokes
+              const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
+              for (int k = -radius; k <= radius; ++k) {
+                const int xx = alongT ? (x + k + n) % n : x, yy = alongT ? y : (y + k + n) % n;
+                crowding[static_cast<std::size_t>(yy) * n + xx] +=
+                    kernel[static_cast<std::size_t>(k + radius)] * (im[i] - next);
+              }
+            }
             im[i] = next;
           });
         }

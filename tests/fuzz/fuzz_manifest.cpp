@@ -28,16 +28,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!ids.insert(j.id).second) finding("an id accepted twice");
     if (nprt::app::subcommandOf(j.args) == "batch") finding("a job that runs batch");
     if (!nprt::app::outputPathProblem(j.args).empty()) finding("a job that writes outside its folder");
+    // An independent check of the same promise: every output value relative, non-empty, and no
+    // component "..".
     for (std::size_t i = 0; i < j.args.size(); ++i) {
       const std::string& a = j.args[i];
       const std::size_t eq = a.find('=');
-      const bool out = nprt::app::isOutputOption(a.substr(0, eq));
-      const std::string value = !out                      ? ""
-                                : eq != std::string::npos ? a.substr(eq + 1)
-                                : i + 1 < j.args.size()   ? j.args[i + 1]
-                                                          : "x";
-      if (out && (value.empty() || value[0] == '/' || value.find("..") == 0 || value.find("/../") != std::string::npos))
-        finding("an output path outside the folder was accepted: " + value);
+      if (!nprt::app::isOutputOption(a.substr(0, eq))) continue;
+      const std::string value = eq != std::string::npos ? a.substr(eq + 1)
+                                : i + 1 < j.args.size() ? j.args[i + 1]
+                                                        : "x";
+      bool up = false;
+      for (std::size_t s = 0; s <= value.size();) {
+        const std::size_t e = std::min(value.find('/', s), value.size());
+        up |= value.compare(s, e - s, "..") == 0 && e - s == 2;
+        s = e + 1;
+      }
+      if (value.empty() || value[0] == '/' || up) finding("an output path outside the folder was accepted: " + value);
     }
   }
   return 0;

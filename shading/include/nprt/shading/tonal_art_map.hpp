@@ -5,9 +5,11 @@
 //  - tones nest: a darker tone holds every stroke of the lighter ones (§3.2);
 //  - levels nest: a stroke added to a coarse level is in every finer level too, drawn with the
 //    same width in texels at every level, so strokes keep their width on screen at any distance;
-//  - each stroke is the best of several random candidates, the one that darkens the most per
-//    unit of its own ink over every level it enters (strokes land on white paper: even spacing),
-//    and each level takes strokes until its mean tone is as close as it gets to the tone's target.
+//  - each stroke is the best of several random candidates: the one that darkens the most per
+//    unit of its own ink over every level it enters, less the darkness across the strokes at its
+//    centre blurred over a third of the tone's even spacing (so it lands in the widest gap: void
+//    and cluster), and each level takes strokes until its mean tone is as close as it gets to the
+//    tone's target.
 // Tones 1-3 are single hatching (strokes along s, the texture's horizontal), tones 4-6 add
 // strokes along t (cross-hatching). Strokes look drawn (Sousa and Buchanan 1999; the report's
 // Fig. 10): they taper in width and pressure towards both ends, bend slightly, vary in length,
@@ -30,8 +32,11 @@
 namespace nprt::shading {
 
 struct TamParams {
-  int size = 256;           ///< texels per side of the finest level (a power of two, 16 .. 2048)
-  int drawnLevels = 5;      ///< levels drawn with strokes: size, size / 2, ... (fewer if under 8 texels)
+  int size = 256; ///< texels per side of the finest level (a power of two, 16 .. 2048)
+  /// Levels drawn with strokes: size, size / 2, ... (fewer if under 8 texels). Four: at 16 texels
+  /// one stroke is some 0.08 of a tone, so a fifth level's mean missed its target by up to half
+  /// that, seed by seed, and far renders' tone followed the seed (0.04 between seeds on the horse).
+  int drawnLevels = 4;
   float darkest = 0.15F;    ///< the darkest tone's target mean intensity
   float strokeWidth = 2.4F; ///< texels, at every drawn level
   int candidates = 48;      ///< random strokes tried for each one added
@@ -59,6 +64,9 @@ struct TonalArtMap {
   float target(int tone) const { return 1.0F - static_cast<float>(tone) / kTamTones * (1.0F - params.darkest); }
   int levelSize(int level) const { return params.size >> level; }
   float mean(int tone, int level) const;
+  /// The gaps between strokes along t (single hatching's), as runs of paper (intensity >= 0.75)
+  /// between marks in each column: their coefficient of variation (NaN with fewer than two).
+  float gapVariation(int tone, int level) const;
   /// The texture described above (texels rounded to nearest).
   raster::Texture texture() const;
 };
