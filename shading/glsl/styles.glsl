@@ -192,16 +192,27 @@ Tam tamDy(Tam v) {
 // are 0.85-1.7 px blended with 1.7-3.4 (the map's levels nest, so the finer level holds the same
 // strokes: Praun et al. 2001). A whole level sharpens them further but they then alias in motion
 // (bench/hatch_metrics.py's flicker at the far distance: 0.16 on the horse, 0.13 at half a level).
+// Magnified (lambda < 0, a close view), the strokes would grow with the zoom: instead the finest
+// level is drawn at 2^k and 2^(k+1) times the coordinates, k = floor(-lambda), blended by
+// frac(-lambda), so the map's nested strokes keep their width on screen within an octave
+// (infinite zoom: Benard, Bousseau and Thollot 2009); at most 2^8, where floats keep 15 bits of
+// a repeat's fraction. Unmagnified the two samples are exactly the two levels above.
 const float kTamLodBias = 0.5F;
 float tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer, vec4 tone) {
   vec2 ux = dx * size;
   vec2 uy = dy * size;
   float rho = max(sqrt(dot(ux, ux)), sqrt(dot(uy, uy)));
-  float lambda = clamp(log2(rho) - kTamLodBias, 0.0F, 16.0F);
-  float d = floor(lambda);
-  vec4 a = textureLod(tam, vec3(st, layer), d);
-  vec4 b = textureLod(tam, vec3(st, layer), d + 1.0F);
-  return dot(mix(a, b, lambda - d), tone);
+  float lambda = clamp(log2(rho) - kTamLodBias, -8.0F, 16.0F);
+  bool magnified = lambda < 0.0F;
+  float zoom = max(-lambda, 0.0F);
+  float k = floor(zoom);
+  float d = floor(max(lambda, 0.0F));
+  vec2 stA = st * exp2(k);
+  vec2 stB = stA * mix(1.0F, 2.0F, magnified);
+  float w = mix(max(lambda, 0.0F) - d, zoom - k, magnified);
+  vec4 a = textureLod(tam, vec3(stA, layer), d);
+  vec4 b = textureLod(tam, vec3(stB, layer), mix(d + 1.0F, 0.0F, magnified));
+  return dot(mix(a, b, w), tone);
 }
 
 // The tone curve, as an illustrator hatches (Hertzmann and Zorin 2000: highlights white,

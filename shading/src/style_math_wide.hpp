@@ -72,6 +72,14 @@ inline Float log2(Float a) {
   for (float& e : x) e = std::log2(e);
   return Float(_mm256_load_ps(x));
 }
+/// std::exp2 lane by lane, for the same reason (the pencil style takes it of whole numbers only,
+/// where it is exact).
+inline Float exp2(Float a) {
+  alignas(32) float x[8];
+  _mm256_store_ps(x, a.v);
+  for (float& e : x) e = std::exp2(e);
+  return Float(_mm256_load_ps(x));
+}
 inline Bool operator<(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
 inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
