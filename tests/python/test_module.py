@@ -135,6 +135,12 @@ def test_bad_options_are_refused_as_the_cli_refuses_them(horse, tmp_path):
         (dict(width=0), ["--width", "0"]),
         (dict(lines="silhouete"), ["--lines", "silhouete"]),
         (dict(estimator="taubin"), ["--estimator", "taubin"]),
+        # Numbers that are not finite or out of range: the same single check as the CLI's.
+        (dict(fov=float("nan")), ["--fov", "nan"]),
+        (dict(line_width=float("inf")), ["--line-width", "inf"]),
+        (dict(paper_above=float("nan"), style="pencil"), ["--paper-above", "nan", "--style", "pencil"]),
+        (dict(pose="3e38,0,0,0,0,0"), ["--pose", "3e38,0,0,0,0,0"]),
+        (dict(seed=-1, style="pencil"), ["--seed", "-1", "--style", "pencil"]),
     ]:
         with pytest.raises(ValueError) as e:
             nprt.render(V, F, **keywords)
