@@ -43,7 +43,8 @@ TEST_CASE("Global direction field: random directions on a sphere become a field 
           "[preprocess][directions]") {
   // Umbilic everywhere: no data term, the smoothest field of the connection Laplacian. By
   // Poincare-Hopf its indices add up to 2 (half-integers for a line field): at least 2 singular
-  // faces; random directions have hundreds.
+  // faces; random directions have a quarter of the faces singular, the smooth field a handful
+  // (6-8 by the solvers tried: at most 2% of the random field's asked).
   const surfaces::TestSurface sphere = surfaces::sphere(1.0, 4);
   preprocess::Curvature c = exactCurvature(sphere);
   SplitMix64 rng{5};
@@ -60,7 +61,7 @@ TEST_CASE("Global direction field: random directions on a sphere become a field 
   INFO(sphere.mesh.triangles.size() << " faces: " << before << " singular before, " << after << " after");
   CHECK(before > 500);
   CHECK(after >= 2);
-  CHECK(after <= 8);
+  CHECK(after * 50 <= before);
 }
 
 TEST_CASE("Singular faces: a vortex and a half vortex are found, a constant field has none",

@@ -505,25 +505,26 @@ TEST_CASE("batch: a second run on the same output folder refuses at once, --wait
 TEST_CASE("batch: --job-timeout kills a job and its group, and killing the batch kills its job",
           "[reliability][batch]") {
   const auto dir = scratch("batch-timeout");
-  const std::string m =
-      manifest(dir, {slowJob("killme.csv"), R"({"id": "b", "args": ["render", )" + kTiny + R"(, "--out", "b.png"]})"});
+  // The slow job: the whole curvature benchmark (half a minute here, longer under a sanitizer); a
+  // job that reads a tiny mesh and writes a tiny image stays well inside 4 s, sanitized too.
+  const std::string m = manifest(dir, {R"({"id": "slow", "args": ["curvature-bench", "--quick", "--out", "killme"]})",
+                                       R"({"id": "b", "args": ["render", )" + kTiny + R"(, "--out", "b.png"]})"});
   const std::string out = (dir / "out").string();
   const auto t0 = std::chrono::steady_clock::now();
-  const Shell r = shell("nprt batch --manifest " + m + " --out " + out + " --job-timeout 1");
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + out + " --job-timeout 4");
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30));
   CHECK(r.status == 1);
   std::vector<nlohmann::json> lines = statusLines(dir / "out");
   REQUIRE(lines.size() == 2);
   CHECK(lines[0]["status"] == "failed");
-  CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("timed out after 1 s (--job-timeout)"));
+  CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("timed out after 4 s (--job-timeout)"));
   CHECK(lines[1]["status"] == "done");
   // kill -9 of the batch while its slow job runs: the job (found by its output name, [k] so that
   // the pattern does not match this shell's own command line) is gone within a second.
-  const Shell killed =
-      shell("nprt batch --manifest " + m + " --out " + out +
-            "2 > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f \"[k]illme.csv\" > /dev/null && "
-            "echo started && break; sleep 0.05; done; sleep 0.3; kill -9 $b; sleep 1; "
-            "pgrep -f \"[k]illme.csv\" || echo gone");
+  const Shell killed = shell("nprt batch --manifest " + m + " --out " + out +
+                             "2 > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f \"[k]illme\" > /dev/null && "
+                             "echo started && break; sleep 0.05; done; sleep 0.3; kill -9 $b; sleep 1; "
+                             "pgrep -f \"[k]illme\" || echo gone");
   CHECK_THAT(killed.out, Contains("started"));
   CHECK_THAT(killed.out, Contains("gone"));
 }

@@ -80,7 +80,6 @@ namespace nprt::preprocess {
 
 void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                                Curvature& c, float length) {
-  using Complex = std::complex<float>; // the solve's precision: directions to 1e-4 need no more
   const std::size_t n = positions.size();
   if (n == 0) return;
   // Each vertex's frame: its own estimate's (t1, normal x t1), any tangent where invalid.
@@ -99,8 +98,18 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
   }
   const double mean = valid && total > 0 ? total / static_cast<double>(valid) : 1.0;
   // Cotangent weights per edge (both triangles' halves), vertex areas (a third of each face's).
-  std::vector<Eigen::Triplet<Complex>> entries;
-  entries.reserve(7 * triangles.size());
+  // The Hermitian system in its real form, u_v = x_v + i y_v at rows 2v, 2v + 1: a complex entry
+  // a + ib is the block [a -b; b a] (symmetric as a whole, since the matrix is Hermitian). Real
+  // float rather than complex<float>: Eigen's complex<float> packets load 8-byte pairs at 4-byte
+  // alignment, undefined behaviour that UBSan stops on.
+  std::vector<Eigen::Triplet<float>> entries;
+  entries.reserve(14 * triangles.size());
+  auto block = [&](Index i, Index j, std::complex<double> z) {
+    const int r = 2 * static_cast<int>(i), q = 2 * static_cast<int>(j);
+    const auto a = static_cast<float>(z.real()), b = static_cast<float>(z.imag());
+    entries.emplace_back(r, q, a), entries.emplace_back(r, q + 1, -b);
+    entries.emplace_back(r + 1, q, b), entries.emplace_back(r + 1, q + 1, a);
+  };
   std::vector<double> diagonal(n, 0.0);
   auto angleIn = [&](std::size_t v, const glm::dvec3& d) { return std::atan2(glm::dot(d, e2[v]), glm::dot(d, e1[v])); };
   for (const Triangle& t : triangles) {
@@ -120,34 +129,36 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
       const std::complex<double> r = std::polar(1.0, 2 * phi);
       // w |u_i - r u_j|^2: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r).
       diagonal[i] += wij, diagonal[j] += wij;
-      entries.emplace_back(static_cast<int>(i), static_cast<int>(j), Complex(-wij * r));
-      entries.emplace_back(static_cast<int>(j), static_cast<int>(i), Complex(-wij * std::conj(r)));
+      block(i, j, -wij * r);
+      block(j, i, -wij * std::conj(r));
     }
   }
   const double lambda = 1.0 / (static_cast<double>(length) * length);
-  Eigen::VectorXcf rhs(static_cast<Eigen::Index>(n));
+  Eigen::VectorXf rhs = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(2 * n));
   for (std::size_t v = 0; v < n; ++v) {
     const double s = lambda * aniso[v] / mean * area[v];
     // A vanishing regulariser keeps the system definite on a component with no data (umbilic
     // everywhere): there the field is the Laplacian's smoothest, fixed by the first vertex.
     const double eps = 1e-9 * lambda * area[v];
-    entries.emplace_back(static_cast<int>(v), static_cast<int>(v),
-                         Complex(static_cast<float>(diagonal[v] + s + eps), 0));
-    rhs[static_cast<Eigen::Index>(v)] = Complex(static_cast<float>(s + eps), 0);
+    block(static_cast<Index>(v), static_cast<Index>(v), diagonal[v] + s + eps);
+    rhs[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(s + eps);
   }
-  Eigen::SparseMatrix<Complex> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  Eigen::SparseMatrix<float, Eigen::RowMajor> A(static_cast<Eigen::Index>(2 * n), static_cast<Eigen::Index>(2 * n));
   A.setFromTriplets(entries.begin(), entries.end());
-  // Conjugate gradients (the matrix is Hermitian positive definite) from the estimate itself
+  // Conjugate gradients (the matrix is symmetric positive definite) from the estimate itself
   // (u = 1 in every frame), preconditioned by the diagonal; a sparse Cholesky gives the same field
-  // but its fill-in made it 0.43 s on the horse.
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<Complex>, Eigen::Lower | Eigen::Upper> solver;
+  // but its fill-in made it 0.43 s on the horse. Row-major, so that Eigen's product of the full
+  // matrix runs row by row.
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<float, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> solver;
   solver.setTolerance(1e-4);
   solver.setMaxIterations(4000);
   solver.compute(A);
-  const Eigen::VectorXcf u = solver.solveWithGuess(rhs, Eigen::VectorXcf::Ones(static_cast<Eigen::Index>(n)));
+  Eigen::VectorXf guess = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(2 * n));
+  for (std::size_t v = 0; v < n; ++v) guess[static_cast<Eigen::Index>(2 * v)] = 1.0F;
+  const Eigen::VectorXf u = solver.solveWithGuess(rhs, guess);
   if (solver.info() != Eigen::Success && solver.info() != Eigen::NoConvergence) return; // left as estimated
   for (std::size_t v = 0; v < n; ++v) {
-    const Complex z = u[static_cast<Eigen::Index>(v)];
+    const std::complex<float> z(u[static_cast<Eigen::Index>(2 * v)], u[static_cast<Eigen::Index>(2 * v + 1)]);
     if (!(std::abs(z) > 1e-30F) || !std::isfinite(z.real()) || !std::isfinite(z.imag())) continue;
     const double theta = 0.5 * std::arg(z);
     const glm::dvec3 d = std::cos(theta) * e1[v] + std::sin(theta) * e2[v];

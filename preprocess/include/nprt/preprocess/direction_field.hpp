@@ -40,8 +40,8 @@ namespace nprt::preprocess {
 /// Levi-Civita transport (alpha_i: the edge's angle in vertex i's tangent frame, so transport
 /// keeps a direction's angle to the edge and r_ji = conj(r_ij)), m_i the vertex area, a_i the
 /// anisotropy |k1 - k2| over its mean (0 where the estimate is invalid), lambda = 1 / length^2.
-/// One sparse Hermitian solve (conjugate gradients to a relative residual of 1e-4, from the
-/// estimate): the minimiser of the energy that smoothPrincipalDirections descends locally, so its
+/// One sparse Hermitian solve (conjugate gradients in its real form, to a relative residual of
+/// 1e-4, from the estimate): the minimiser of the energy that smoothPrincipalDirections descends locally, so its
 /// swirls are those the data ask for, not the iteration's. `length` is in the mesh's units; the
 /// default, 5% of the unit sphere, leaves the horse 54 singular faces (the 20 local steps: 197;
 /// nprt_bench_field, docs/hatching-field.md). Replaces c.t1 and c.t2; k1, k2 and the normals stay.
