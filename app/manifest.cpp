@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 bool isOutputOption(const std::string& name) { return name == "--out" || name == "--out-dir" || name == "--record"; }
 
 namespace {
-/// The value of every output option in `args`, with its option's name.
+/// The value of every output option in `args`, with its option's name. The word after `--out`
+/// is taken as its value and still read as a word of its own: in `--out --out=/x` the parser may
+/// take either as the option (fuzz_manifest found the second escaping when it was skipped).
 std::vector<std::pair<std::string, std::string>> outputValues(const std::vector<std::string>& args) {
   std::vector<std::pair<std::string, std::string>> v;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -29,7 +31,7 @@ std::vector<std::pair<std::string, std::string>> outputValues(const std::vector<
     if (eq != std::string::npos)
       v.emplace_back(name, args[i].substr(eq + 1));
     else if (i + 1 < args.size())
-      v.emplace_back(name, args[++i]);
+      v.emplace_back(name, args[i + 1]);
   }
   return v;
 }

@@ -408,6 +408,7 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
                      R"({"id": "eq", "args": ["render", )" + kTiny + R"(, "--out=sub/../../x.png"]})",
                      R"({"id": "status", "args": ["render", )" + kTiny + R"(, "--out", "status.jsonl"]})",
                      R"({"id": "dirs", "args": ["view", "--mesh", "eight", "--out-dir", "/tmp/frames"]})",
+                     R"({"id": "twice", "args": ["render", )" + kTiny + R"(, "--out", "--out=/tmp/x.png"]})",
                      R"({"id": "ok", "args": ["render", )" + kTiny + R"(, "--out", "sub/ok.png"]})"});
   const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
   CHECK(r.status == 1);
@@ -416,6 +417,10 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
   CHECK_THAT(r.out, Contains("jobs.jsonl:3: expected --out to be a path inside the output folder (without '..')"));
   CHECK_THAT(r.out, Contains("jobs.jsonl:4: expected --out to be a path inside the output folder (not status.jsonl"));
   CHECK_THAT(r.out, Contains("jobs.jsonl:5: expected --out-dir to be a path inside the output folder (relative"));
+  CHECK_THAT(
+      r.out,
+      Contains(
+          "jobs.jsonl:6: expected --out to be a path inside the output folder (relative")); // fuzz_manifest's finding
   CHECK_THAT(r.out, Contains("1 jobs: 1 done"));
   CHECK_FALSE(std::filesystem::exists(outside));
   const std::vector<nlohmann::json> lines = statusLines(dir / "out");
