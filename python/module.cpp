@@ -406,6 +406,9 @@ PYBIND11_MODULE(_nprt, m) {
     return names;
   });
   m.def("run_job", &runJob);
+  // status.jsonl's append, nprt batch's own (app/batch.hpp: whole lines under an flock, a torn tail
+  // removed first).
+  m.def("append_status", [](const std::string& file, const std::string& line) { nprt::app::appendStatus(file, line); });
   m.def("read_manifest", &readManifest);
   m.def("executable", [] { return jobExecutable().string(); });
 }

@@ -82,26 +82,9 @@ def write_atomic(path, data, out_dir=None):
 
 
 def append_status(status_file, line):
-    """Appends one line to status.jsonl under an flock, as nprt batch does: one write, fsync'ed, the
-    line whole or not at all; a torn last line (a kill, a full disk) is removed first."""
-    fd = os.open(status_file, os.O_RDWR | os.O_CREAT | os.O_APPEND | os.O_NOFOLLOW, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        data = (line + "\n").encode("utf-8", errors="replace")
-        size = os.fstat(fd).st_size
-        if size > 0 and os.pread(fd, 1, size - 1) != b"\n":
-            head = os.pread(fd, size, 0)
-            size = head.rfind(b"\n") + 1
-            os.ftruncate(fd, size)
-        try:
-            if os.write(fd, data) != len(data):
-                raise OSError(28, "No space left on device", status_file)
-            os.fsync(fd)
-        except BaseException:
-            os.ftruncate(fd, size)
-            raise
-    finally:
-        os.close(fd)
+    """Appends one line to status.jsonl as nprt batch does (app/batch.hpp appendStatus: one write
+    under an flock, fsync'ed, the line whole or not at all; a torn last line removed first)."""
+    _nprt.append_status(str(status_file), line)
 
 
 def lock_folder(out_dir, wait=False):
