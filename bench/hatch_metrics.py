@@ -27,6 +27,11 @@ style, the `diffuse` debug style (p = max(n.l, 0) per pixel) and primitive ids, 
 - coherence: the structure tensor of the image (central differences), summed over 17x17 pixel
   windows; (l1 - l2) / (l1 + l2) averaged over window centres 8 px inside the object where the
   TAM is single hatching (tones 0.5 .. 3 of 6 of its tone curve: p in 0.375 .. 0.6875).
+- one direction: the share of those window centres whose (l1 - l2) / (l1 + l2) >= 0.5 (one
+  direction three times as strong as the other).
+- stroke width and core, over the same single-hatching pixels: the full width at half depth
+  across the strokes at every local minimum across them (strokes(): median and 90th percentile,
+  px), and the median intensity at those minima (a doubled, blurred stroke has a grey core).
 - banding: the image and tone(p), both blurred (sigma 4 px, within the object), RMS apart over
   the pixels 6 px inside: wide bands and clumps of strokes.
 - bare paper: the share of object pixels whose 3x3 neighbourhood holds no mark (all >= 0.97),
@@ -187,6 +192,44 @@ def render(V, F, up, method, distance, azimuth, style="pencil", seed=1):
     return r
 
 
+def strokes(ia, region, jxx, jyy, jxy, step=0.25, reach=12.0):
+    """Stroke width and core over `region`: at every pixel darker than 0.85 that is no lighter
+    than the image 1 px either side across the strokes (the structure tensor's dominant gradient
+    direction, from 17x17 windows), the full width at half depth: walking both ways across in
+    quarter pixels (bilinear) to where the intensity first reaches 1 - (1 - core) / 2, linearly
+    between the two samples that bracket it. Minima whose profile does not come back up to half
+    depth within `reach` px either side (strokes merged into a dark tone) are left out, and
+    counted. Returns (median width, 90th percentile, median core intensity, minima, left out)."""
+    theta = 0.5 * np.arctan2(2 * jxy, jxx - jyy)
+    cx, cy = np.cos(theta), np.sin(theta)  # across the strokes, in (column, row)
+    ys, xs = np.nonzero(region & (ia < 0.85))
+    ux, uy = cx[ys, xs], cy[ys, xs]
+    core = ia[ys, xs]
+    minimum = (core <= bilinear(ia, xs + ux, ys + uy)) & (core <= bilinear(ia, xs - ux, ys - uy))
+    xs, ys, ux, uy, core = xs[minimum], ys[minimum], ux[minimum], uy[minimum], core[minimum]
+    if core.size < 50:
+        return None, None, None, int(core.size), 0
+    half = 1.0 - (1.0 - core) / 2
+    sides = []
+    for sign in (1.0, -1.0):
+        prev = core.copy()
+        dist = np.full(core.shape, np.nan)
+        for k in range(1, int(reach / step) + 1):
+            t = k * step
+            cur = bilinear(ia, xs + sign * t * ux, ys + sign * t * uy)
+            hit = np.isnan(dist) & (cur >= half)
+            frac = (half - prev) / np.maximum(cur - prev, 1e-9)
+            dist[hit] = (t - step + step * np.clip(frac, 0, 1))[hit]
+            prev = cur
+        sides.append(dist)
+    width = sides[0] + sides[1]
+    ok = ~np.isnan(width)
+    if ok.sum() < 50:
+        return None, None, float(np.median(core)), int(core.size), int((~ok).sum())
+    return (float(np.median(width[ok])), float(np.percentile(width[ok], 90)), float(np.median(core[ok])),
+            int(core.size), int((~ok).sum()))
+
+
 def metrics_for(V, F, up, method, distance, out_dir, name):
     tone_of = tam_tone if method == "tam" else report_tone
     focal = (HEIGHT / 2) / np.tan(np.radians(FOV / 2))
@@ -270,12 +313,16 @@ def metrics_for(V, F, up, method, distance, out_dir, name):
     # Single hatching: tones 0.5 .. 3 of 6 of the tam's curve.
     single = erode(ma, 8) & (p > PAPER_ABOVE * 0.5) & (p < PAPER_ABOVE * (1 - 0.5 / 6)) & (jxx + jyy > 1e-6)
     coherence = float(coh[single].mean()) if single.sum() > 50 else None
+    dominant = float((coh[single] >= 0.5).mean()) if single.sum() > 50 else None
+    width, width90, core, minima, merged = strokes(ia, single, jxx, jyy, jxy)
     return {
         "mesh": name.split("_")[0], "method": method, "distance": distance,
         "pixels": int(ma.sum()), "flicker": flicker, "pixel_change": change, "gain": float(gain), "bias": float(bias),
         "gain_range_over_seeds": spread,
         "seed_tone_difference": seed_diff, "seam_ratio": seam, "seam_pairs": [int(same.size), int(cross.size)],
-        "coherence": coherence, "coherence_pixels": int(single.sum()),
+        "coherence": coherence, "coherence_pixels": int(single.sum()), "dominant_direction": dominant,
+        "stroke_width": width, "stroke_width_p90": width90, "stroke_core": core, "stroke_minima": minima,
+        "stroke_minima_merged": merged,
         "banding": banding, "paper_lit": paper_lit, "paper": paper, "lighter_than_diffuse": lighter,
     }
 
@@ -303,6 +350,7 @@ def main(argv=None):
     ap.add_argument("--meshes", default="horse,camel")
     ap.add_argument("--out", default="docs")
     ap.add_argument("--no-speed", action="store_true", help="skip nprt_bench_raster")
+    ap.add_argument("--methods", default="report,tam", help="hatching methods to measure (report,tam)")
     a = ap.parse_args(argv)
     fig = os.path.join(a.out, "hatching")
     os.makedirs(fig, exist_ok=True)
@@ -310,11 +358,13 @@ def main(argv=None):
     for mesh in a.meshes.split(","):
         V, F = nprt.read_mesh(nprt.resolve_mesh(mesh))
         up = "z" if mesh == "horse" else "y"
-        for method in ("report", "tam"):
+        for method in a.methods.split(","):
             for d in DISTANCES:
                 name = f"{mesh}_{method}_{d:g}"
                 print(f"hatch_metrics: {name}", file=sys.stderr, flush=True)
                 rows.append(metrics_for(V, F, up, method, d, fig, name))
+        if a.methods != "report,tam":
+            continue
         tiles = [[Image.open(os.path.join(fig, f"{mesh}_{m}_{d:g}.png")).convert("L") for d in DISTANCES]
                  for m in ("report", "tam")]
         w, h = tiles[0][0].size
@@ -342,13 +392,15 @@ def main(argv=None):
              f"Measured by `bench/hatch_metrics.py` (definitions in its docstring) on {result['machine']}, "
              f"{result['renderer']}, {WIDTH}x{HEIGHT}, view {VIEW[0]:g},{VIEW[1]:g}, light {LIGHT}, no lines.", "",
              "| mesh | method | distance | flicker | pixel change | gain | bias | tone seed 1 vs 2 | seam ratio | "
-             "coherence | banding | bare paper, lit / all | lighter than diffuse |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "coherence | one direction | stroke width, median / p90 px | stroke core | banding | "
+             "bare paper, lit / all | lighter than diffuse |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['mesh']} | {r['method']} | {r['distance']:g} | {fmt(r['flicker'])} | "
                      f"{fmt(r['pixel_change'])} | {fmt(r['gain'])} | "
                      f"{fmt(r['bias'], 3)} | {fmt(r['seed_tone_difference'], 3)} | {fmt(r['seam_ratio'])} | "
-                     f"{fmt(r['coherence'])} | {fmt(r['banding'], 3)} | {fmt(r['paper_lit'])} / {fmt(r['paper'])} | "
+                     f"{fmt(r['coherence'])} | {fmt(r['dominant_direction'])} | {fmt(r['stroke_width'], 1)} / "
+                     f"{fmt(r['stroke_width_p90'], 1)} | {fmt(r['stroke_core'])} | {fmt(r['banding'], 3)} | {fmt(r['paper_lit'])} / {fmt(r['paper'])} | "
                      f"{fmt(r['lighter_than_diffuse'])} |")
     if "speed" in result:
         s = result["speed"]
