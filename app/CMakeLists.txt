@@ -1,7 +1,15 @@
-# Image files at the edge (OpenImageIO): the command line's and the viewer's.
-add_library(nprt_image_io STATIC image_io.cpp)
+# Image files at the edge: PNG by libpng, every other format and text by OpenImageIO in a plugin
+# opened on demand (oiio_plugin.hpp), so that no command pays OpenImageIO's start-up unless it uses it.
+find_package(PNG REQUIRED)
+add_library(nprt_image_io STATIC image_io.cpp png.cpp oiio_loader.cpp)
 target_include_directories(nprt_image_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nprt_image_io PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options PkgConfig::OIIO)
+target_link_libraries(nprt_image_io PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options PNG::PNG ${CMAKE_DL_LIBS})
+target_compile_definitions(nprt_image_io PRIVATE NPRT_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib")
+
+add_library(nprt_oiio MODULE oiio_plugin.cpp)
+target_link_libraries(nprt_oiio PRIVATE nprt_options PkgConfig::OIIO)
+set_target_properties(nprt_oiio PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+                                           CXX_VISIBILITY_PRESET hidden)
 
 # The scene's options and their parser, apart from the commands (the option fuzzer links it alone).
 add_library(nprt_scene_args STATIC scene_args.cpp)
@@ -20,8 +28,9 @@ add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
-                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb
-                                       PkgConfig::OIIO)
+                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb)
+# The plugin is built with every program that may open it.
+add_dependencies(nprt_app nprt_oiio)
 
 # cairo (libcairo2-dev): nprt lines' PDF output.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "cli_checks.hpp"
+#include "oiio_plugin.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -68,7 +69,7 @@ void checkMemory(const std::string& what, shading::MemoryEstimate need) {
 }
 } // namespace
 
-LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
+LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
   l.path = preprocess::resolveMesh(a.mesh);
@@ -82,8 +83,9 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers) {
   {
     const std::uint64_t meshBytes =
         mesh.positions.capacity() * sizeof(glm::vec3) + mesh.triangles.capacity() * sizeof(preprocess::Triangle);
-    const shading::MemoryEstimate need = shading::estimateRenderMemory(
-        mesh.positions.size(), mesh.triangles.size(), so, meshBytes, a.lineVisibility == "embree", framebuffers);
+    shading::MemoryEstimate need = shading::estimateRenderMemory(mesh.positions.size(), mesh.triangles.size(), so,
+                                                                 meshBytes, a.lineVisibility == "embree", framebuffers);
+    if (imagePlugin) need.parts.push_back({"OpenImageIO", kOiioPluginBytes});
     checkMemory("rendering " + l.path.string() + " at " + std::to_string(so.width) + "x" + std::to_string(so.height),
                 need);
   }

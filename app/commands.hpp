@@ -126,8 +126,9 @@ struct LoadedScene {
   shading::Scene scene;
 };
 /// Refuses (nprt::Error, with the estimate) a mesh or render that would need more memory than
-/// memoryBudget(); `framebuffers`: the images held at once (compare: 2).
-LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1);
+/// memoryBudget(); `framebuffers`: the images held at once (compare: 2); `imagePlugin`: the
+/// command will open OpenImageIO (a format beyond PNG, the curvature legend's text).
+LoadedScene loadScene(const SceneArgs& a, int framebuffers = 1, bool imagePlugin = false);
 
 /// lines' work after loading: the drawing (kept in `drawing`), the file unless o.out is empty, and
 /// the figures it prints.

@@ -2,9 +2,10 @@
 
 #include "nprt/core/error.hpp"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include "oiio_plugin.hpp"
+#include "png.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -94,22 +95,27 @@ void writeImage(const fs::path& path, int width, int height, const std::vector<r
   writeBytes(path, encoded);
 }
 
+namespace {
+bool isPng(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".png";
+}
+} // namespace
+
+bool needsImagePlugin(const fs::path& path) { return !isPng(path); }
+
 std::string encodeImage(const fs::path& path, int width, int height, const std::vector<raster::Rgba8>& pixels) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) fail(path, "expected an image file name OpenImageIO can write (.png, .exr, ...)");
-  if (!out->supports("ioproxy")) fail(path, "expected an image format that can be encoded in memory (.png, .exr, ...)");
-  std::vector<unsigned char> encoded;
-  OIIO::Filesystem::IOVecOutput memory(encoded);
-  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-  out->set_ioproxy(&memory);
-  if (!out->open(path.string(), spec)) fail(path, "cannot encode: " + out->geterror());
   // Bottom row first in memory: start at the last row and step backwards.
-  const auto stride = static_cast<OIIO::stride_t>(width) * 4;
+  const auto stride = static_cast<std::ptrdiff_t>(width) * 4;
   const auto* last =
       reinterpret_cast<const unsigned char*>(pixels.data()) + (static_cast<std::size_t>(height) - 1) * stride;
-  const bool written = out->write_image(OIIO::TypeDesc::UINT8, last, 4, -stride);
-  if (!out->close() || !written) fail(path, "cannot encode: " + out->geterror());
-  return {reinterpret_cast<const char*>(encoded.data()), encoded.size()};
+  if (isPng(path)) return encodePng(width, height, 4, last, -stride);
+  std::string out, error;
+  if (!oiioPlugin(("writing " + path.filename().string()).c_str())
+           .encode(path.c_str(), width, height, 4, last, -stride, out, error))
+    fail(path, error);
+  return out;
 }
 
 void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text); }

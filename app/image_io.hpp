@@ -1,5 +1,6 @@
 #pragma once
-// Image files, with OpenImageIO, only here at the edge (ARCHITECTURE.md), and every output file:
+// Image files, only here at the edge (ARCHITECTURE.md): PNG by libpng (png.hpp), every other format
+// by OpenImageIO opened on demand (oiio_plugin.hpp); and every output file:
 // written to a temporary name in the same folder, checked to the last byte and renamed, so that a
 // failure (a full disk, a quota, an I/O error) never leaves a truncated file behind.
 
@@ -18,6 +19,9 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
 inline void writeImage(const std::filesystem::path& path, const raster::Framebuffer& fb) {
   writeImage(path, fb.width(), fb.height(), fb.colours());
 }
+
+/// Whether writing `path` opens OpenImageIO (oiio_plugin.hpp): every format but PNG.
+bool needsImagePlugin(const std::filesystem::path& path);
 
 /// The image encoded in the format `path`'s extension names (nothing is written).
 std::string encodeImage(const std::filesystem::path& path, int width, int height,

@@ -1,7 +1,6 @@
 #include "legend.hpp"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "oiio_plugin.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -10,8 +9,9 @@
 namespace nprt::app {
 
 namespace {
-namespace IBA = OIIO::ImageBufAlgo;
-const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+/// A float colour channel as OpenImageIO stores it in 8 bits (its convert_type: x 255, + 0.5,
+/// truncated, clamped), so that the bar is the one ImageBufAlgo::fill drew.
+unsigned char unorm(float c) { return static_cast<unsigned char>(std::clamp(c * 255.0F + 0.5F, 0.0F, 255.0F)); }
 
 std::string number(double v) {
   char b[32];
@@ -37,28 +37,41 @@ std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, co
   const int text = std::clamp(h / 40, 9, 14);
   const int x0 = w - barW - 5 * text, y0 = (h - barH) / 2; // image coordinates, top left origin
   if (x0 < 0 || barH < 16) return out;                     // no room: an image too small for a legend
-  OIIO::ImageBuf img(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
-  // The framebuffer is bottom row first, the ImageBuf top row first: from the last row, stepping back.
-  const OIIO::ROI all(0, w, 0, h, 0, 1, 0, 4);
-  const auto stride = static_cast<OIIO::stride_t>(w) * 4;
-  raster::Rgba8* last = out.data() + fb.index(0, h - 1);
-  img.set_pixels(all, OIIO::TypeDesc::UINT8, last, 4, -stride);
+  // Image coordinates, top row first, over the bottom-first colours: the last row, stepping back.
+  auto* first = reinterpret_cast<unsigned char*>(out.data() + fb.index(0, h - 1));
+  const std::ptrdiff_t stride = -static_cast<std::ptrdiff_t>(w) * 4;
+  auto set = [&](int x, int y, const unsigned char(&c)[4]) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return; // clipped, as ImageBufAlgo clips
+    std::copy(c, c + 4, first + static_cast<std::ptrdiff_t>(y) * stride + static_cast<std::ptrdiff_t>(x) * 4);
+  };
   for (int y = 0; y < barH; ++y) {
     const float x = 1.0F - 2.0F * (static_cast<float>(y) + 0.5F) / static_cast<float>(barH); // +1 at the top
     const glm::vec3 c = shading::divergingColour(x);
-    const float colour[4] = {c.r, c.g, c.b, 1.0F};
-    IBA::fill(img, colour, OIIO::ROI(x0, x0 + barW, y0 + y, y0 + y + 1, 0, 1, 0, 4));
+    const unsigned char colour[4] = {unorm(c.r), unorm(c.g), unorm(c.b), 255};
+    for (int i = x0; i < x0 + barW; ++i) set(i, y0 + y, colour);
   }
-  const float black[4] = {0, 0, 0, 1}; // on the style's white background
-  IBA::render_box(img, x0 - 1, y0 - 1, x0 + barW, y0 + barH, black);
+  const unsigned char black8[4] = {0, 0, 0, 255}; // on the style's white background
+  // The frame: the outline of the box with corners (x0 - 1, y0 - 1) and (x0 + barW, y0 + barH),
+  // both included (ImageBufAlgo::render_box).
+  for (int i = x0 - 1; i <= x0 + barW; ++i) {
+    set(i, y0 - 1, black8);
+    set(i, y0 + barH, black8);
+  }
+  for (int j = y0 - 1; j <= y0 + barH; ++j) {
+    set(x0 - 1, j, black8);
+    set(x0 + barW, j, black8);
+  }
+  const OiioPlugin& oiio = oiioPlugin("the curvature legend's text");
+  const float black[3] = {0, 0, 0};
+  auto label = [&](int x, int y, const std::string& t, AlignX ax, AlignY ay) {
+    oiio.text(first, stride, w, h, 4, x, y, t.c_str(), text, black, ax, ay);
+  };
   const int tx = x0 + barW + text / 2;
   const double r = s.curvatureRange;
-  IBA::render_text(img, tx, y0, number(r), text, kFont, black, IBA::TextAlignX::Left, IBA::TextAlignY::Center);
-  IBA::render_text(img, tx, y0 + barH / 2, "0", text, kFont, black, IBA::TextAlignX::Left, IBA::TextAlignY::Center);
-  IBA::render_text(img, tx, y0 + barH, number(-r), text, kFont, black, IBA::TextAlignX::Left, IBA::TextAlignY::Center);
-  IBA::render_text(img, x0 + barW / 2, y0 - text, title(s.curvatureQuantity), text, kFont, black,
-                   IBA::TextAlignX::Center, IBA::TextAlignY::Bottom);
-  img.get_pixels(all, OIIO::TypeDesc::UINT8, last, 4, -stride);
+  label(tx, y0, number(r), AlignX::Left, AlignY::Center);
+  label(tx, y0 + barH / 2, "0", AlignX::Left, AlignY::Center);
+  label(tx, y0 + barH, number(-r), AlignX::Left, AlignY::Center);
+  label(x0 + barW / 2, y0 - text, title(s.curvatureQuantity), AlignX::Center, AlignY::Bottom);
   return out;
 }
 

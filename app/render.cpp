@@ -18,7 +18,8 @@
 namespace nprt::app {
 
 int runRender(const RenderOptions& o, int threads) {
-  const LoadedScene loaded = loadScene(o.scene);
+  const bool legend = o.legend && o.scene.style == "curvature";
+  const LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out));
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   // Parsed first, so that a malformed value fails before the render.

@@ -9,11 +9,11 @@ add_library(nprt_surfaces STATIC surfaces/src/surfaces.cpp surfaces/src/triangul
 target_include_directories(nprt_surfaces PUBLIC surfaces/include)
 target_link_libraries(nprt_surfaces PUBLIC nprt::preprocess PRIVATE nprt_options CGAL::CGAL)
 
-# The curvature study: its rows, files, tables and the estimators' montage (PNG by OpenImageIO).
+# The curvature study: its rows, files, tables and the estimators' montage (app/'s image files).
 add_library(nprt_curvature_study STATIC study/src/curvature_study.cpp study/src/montage.cpp)
 target_include_directories(nprt_curvature_study PUBLIC study/include)
 target_link_libraries(nprt_curvature_study PUBLIC nprt_surfaces nprt::raster
-                                           PRIVATE nprt_options nlohmann_json::nlohmann_json PkgConfig::OIIO)
+                                           PRIVATE nprt_options nlohmann_json::nlohmann_json nprt_image_io)
 
 add_executable(nprt_bench_raster bench_raster.cpp)
 target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::reference CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

@@ -102,3 +102,8 @@ if(NPRT_PYTHON)
   set_tests_properties("bench/hatch_metrics.py runs (camel, no timing)" PROPERTIES LABELS "python;bench"
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+
+# Image files: PNG by libpng against OpenImageIO's writer; OpenImageIO loaded only on demand.
+nprt_test(test_image_io cli test_image_io.cpp)
+target_link_libraries(test_image_io PRIVATE nprt_image_io PkgConfig::OIIO)
+add_dependencies(test_image_io nprt)

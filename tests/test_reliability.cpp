@@ -277,7 +277,8 @@ TEST_CASE("Memory: a render is refused exactly when its estimate is over --max-m
   CHECK_THAT(shell("nprt info --mesh horse --max-memory 12X").out, Contains("--max-memory: expected a size"));
 }
 
-TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshes x four styles x two sizes",
+TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshes x four styles x two sizes, "
+          "PNG and EXR",
           "[reliability][memory]") {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   SUCCEED("not under a sanitizer: its shadow memory and quarantine are most of the RSS");
@@ -290,9 +291,11 @@ TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshe
     const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/" + name + ".off";
     for (const char* style : {"normals", "three-tone", "pencil", "curvature"})
       for (const char* size : {"--width 1920 --height 1080", "--width 512 --height 512"}) {
-        INFO(name << " " << style << " " << size);
+        // The curvature legend's text and an EXR open OpenImageIO (app/oiio_plugin.hpp), counted apart.
+        const char* file = std::string(style) == "three-tone" ? "h.exr" : "h.png";
+        INFO(name << " " << style << " " << size << " " << file);
         const std::string args =
-            "render --mesh " + mesh + " --style " + style + " " + size + " --out " + (dir / "h.png").string();
+            "render --mesh " + mesh + " --style " + style + " " + size + " --out " + (dir / file).string();
         // --max-memory 1 fails at reading; that estimate passes reading and names the render's.
         const std::uint64_t reading = estimateIn(shell("nprt " + args + " --max-memory 1").out);
         const std::uint64_t estimate =

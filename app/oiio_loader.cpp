@@ -1,0 +1,68 @@
+// Opening libnprt_oiio.so (oiio_plugin.hpp): beside the object this code is linked into (the nprt
+// executable in bin/, the Python module), in ../lib from there, or in the build tree's lib/;
+// NPRT_PLUGIN_DIR, when set, is looked in first.
+
+#include "oiio_plugin.hpp"
+
+#include "nprt/core/error.hpp"
+
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <vector>
+
+namespace nprt::app {
+
+namespace {
+constexpr const char* kLibrary = "libnprt_oiio.so";
+
+std::vector<std::filesystem::path> candidates() {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("NPRT_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
+  Dl_info self{};
+  if (::dladdr(reinterpret_cast<void*>(&candidates), &self) && self.dli_fname) {
+    const std::filesystem::path here = std::filesystem::path(self.dli_fname).parent_path();
+    dirs.push_back(here);
+    dirs.push_back(here.parent_path() / "lib");
+    dirs.push_back(here.parent_path().parent_path() / "lib"); // python/nprt/_nprt.so in the build tree
+  }
+#ifdef NPRT_PLUGIN_DIR
+  dirs.emplace_back(NPRT_PLUGIN_DIR);
+#endif
+  return dirs;
+}
+
+const OiioPlugin* open(std::string& error) {
+  for (const auto& dir : candidates()) {
+    const std::filesystem::path lib = dir / kLibrary;
+    std::error_code ec;
+    if (!std::filesystem::exists(lib, ec)) continue;
+    void* handle = ::dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      error = lib.string() + ": " + (why ? why : "cannot be opened");
+      return nullptr;
+    }
+    auto entry = reinterpret_cast<const OiioPlugin* (*)()>(::dlsym(handle, "nprt_oiio_plugin"));
+    const OiioPlugin* p = entry ? entry() : nullptr;
+    if (!p || p->abi != kOiioPluginAbi) {
+      error = lib.string() + ": not this build's plugin (rebuild nprt)";
+      return nullptr;
+    }
+    return p; // never closed: OpenImageIO's own threads and plugins live as long as the process
+  }
+  error = std::string(kLibrary) + " not found beside the program, in ../lib or in $NPRT_PLUGIN_DIR";
+  return nullptr;
+}
+} // namespace
+
+const OiioPlugin& oiioPlugin(const char* what) {
+  static std::string error;
+  static const OiioPlugin* plugin = [] { return open(error); }();
+  if (!plugin) throw Error(std::string(what).append(" needs OpenImageIO's plugin: ").append(error));
+  return *plugin;
+}
+
+} // namespace nprt::app

@@ -1,0 +1,62 @@
+// libnprt_oiio.so: the only code of nprt that links OpenImageIO (oiio_plugin.hpp).
+
+#include "oiio_plugin.hpp"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <vector>
+
+namespace {
+using nprt::app::AlignX;
+using nprt::app::AlignY;
+
+const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+bool encode(const char* path, int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride,
+            std::string& out, std::string& error) {
+  auto o = OIIO::ImageOutput::create(path);
+  if (!o) {
+    error = "expected an image file name OpenImageIO can write (.png, .exr, .tif, ...)";
+    return false;
+  }
+  if (!o->supports("ioproxy")) {
+    error = "expected an image format that can be encoded in memory (.png, .exr, .tif, ...)";
+    return false;
+  }
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  o->set_ioproxy(&memory);
+  if (!o->open(path, spec)) {
+    error = "cannot encode: " + o->geterror();
+    return false;
+  }
+  const bool written = o->write_image(OIIO::TypeDesc::UINT8, first, channels, stride);
+  if (!o->close() || !written) {
+    error = "cannot encode: " + o->geterror();
+    return false;
+  }
+  out.assign(reinterpret_cast<const char*>(encoded.data()), encoded.size());
+  return true;
+}
+
+void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, int channels, int x, int y, const char* s,
+          int size, const float* rgb, AlignX ax, AlignY ay) {
+  // Drawn on a copy of the image (render_text blends into what is there) and copied back.
+  OIIO::ImageBuf img(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8));
+  const OIIO::ROI all(0, width, 0, height, 0, 1, 0, channels);
+  img.set_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
+  const float colour[4] = {rgb[0], rgb[1], rgb[2], 1.0F};
+  OIIO::ImageBufAlgo::render_text(img, x, y, s, size, kFont, OIIO::cspan<float>(colour, channels),
+                                  static_cast<OIIO::ImageBufAlgo::TextAlignX>(ax),
+                                  static_cast<OIIO::ImageBufAlgo::TextAlignY>(ay));
+  img.get_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
+}
+
+const nprt::app::OiioPlugin kPlugin{nprt::app::kOiioPluginAbi, encode, text};
+} // namespace
+
+extern "C" __attribute__((visibility("default"))) const nprt::app::OiioPlugin* nprt_oiio_plugin() { return &kPlugin; }

@@ -1,0 +1,106 @@
+// Image files (app/image_io.hpp): PNG by libpng against OpenImageIO's writer, and OpenImageIO
+// loaded only by the commands that need it (app/oiio_plugin.hpp).
+
+#include "image_io.hpp"
+#include "png.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <sys/wait.h>
+#include <tuple>
+#include <vector>
+
+namespace {
+
+/// OpenImageIO's PNG writer, in memory, for the same pixels (top row first, packed), told that
+/// they are unassociated alpha as PNG stores them (else it divides colour by alpha first; nprt's
+/// images are opaque, where the two agree).
+std::string oiioPng(int w, int h, int channels, const std::vector<unsigned char>& px) {
+  auto out = OIIO::ImageOutput::create("x.png");
+  REQUIRE(out);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  out->set_ioproxy(&memory);
+  OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  REQUIRE(out->open("x.png", spec));
+  REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
+  REQUIRE(out->close());
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
+/// A file's pixels, 8-bit, as OpenImageIO decodes them.
+std::vector<unsigned char> decode(const std::string& file, int& w, int& h, int& channels) {
+  auto in = OIIO::ImageInput::open(file);
+  REQUIRE(in);
+  w = in->spec().width, h = in->spec().height, channels = in->spec().nchannels;
+  std::vector<unsigned char> px(static_cast<std::size_t>(w) * h * channels);
+  REQUIRE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, px.data()));
+  return px;
+}
+
+/// nprt with `args` under LD_DEBUG=libs: its exit status, and whether it loaded OpenImageIO.
+std::pair<int, bool> loadsOiio(const std::string& args) {
+  const std::string cmd = "LD_DEBUG=libs " + std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out.find("libOpenImageIO") != std::string::npos};
+}
+
+} // namespace
+
+TEST_CASE("PNG by libpng: byte for byte OpenImageIO's PNG file, RGBA and RGB, noise and gradients, odd sizes",
+          "[image]") {
+  std::mt19937 rng(5);
+  for (const auto& [w, h] : {std::pair{1, 1}, {7, 3}, {64, 48}, {333, 101}})
+    for (const int channels : {4, 3})
+      for (const bool noise : {true, false}) {
+        INFO(w << "x" << h << " channels " << channels << (noise ? " noise" : " gradient"));
+        std::vector<unsigned char> px(static_cast<std::size_t>(w) * h * channels);
+        for (std::size_t i = 0; i < px.size(); ++i)
+          px[i] = noise ? static_cast<unsigned char>(rng() & 0xFF)
+                        : static_cast<unsigned char>((i / channels) % w * 255 / std::max(1, w - 1));
+        const std::string ours =
+            nprt::app::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
+        CHECK(ours == oiioPng(w, h, channels, px));
+        // Bottom row first with a negative stride: the same file as the rows flipped in memory.
+        std::vector<unsigned char> flipped(px.size());
+        const std::size_t row = static_cast<std::size_t>(w) * channels;
+        for (int y = 0; y < h; ++y) std::copy_n(px.begin() + y * row, row, flipped.begin() + (h - 1 - y) * row);
+        CHECK(nprt::app::encodePng(w, h, channels, flipped.data() + (h - 1) * row, -static_cast<std::ptrdiff_t>(row)) ==
+              ours);
+      }
+}
+
+TEST_CASE("nprt loads OpenImageIO only to write a format beyond PNG, and the EXR holds the PNG's pixels", "[image]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/image-io-out/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scene = "render --mesh eight --style three-tone --width 64 --height 48 --out " + dir;
+  CHECK(loadsOiio("--help") == std::pair{0, false});
+  CHECK(loadsOiio("info --mesh eight") == std::pair{0, false});
+  CHECK(loadsOiio(scene + "a.png") == std::pair{0, false});
+  CHECK(loadsOiio(scene + "a.exr") == std::pair{0, true});
+  CHECK(loadsOiio(scene + "a.tif") == std::pair{0, true});
+  int w = 0, h = 0, c = 0, we = 0, he = 0, ce = 0, wt = 0, ht = 0, ct = 0;
+  const auto png = decode(dir + "a.png", w, h, c);
+  CHECK(decode(dir + "a.exr", we, he, ce) == png); // 8-bit values survive EXR's half floats exactly
+  CHECK(decode(dir + "a.tif", wt, ht, ct) == png);
+  CHECK(std::tuple{we, he, ce} == std::tuple{64, 48, 4});
+  // A format nothing can write: one error line naming the file, exit 1, nothing left behind.
+  CHECK(loadsOiio(scene + "a.xyz").first == 1);
+  CHECK_FALSE(std::filesystem::exists(dir + "a.xyz"));
+  std::filesystem::remove_all(dir);
+}
