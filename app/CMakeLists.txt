@@ -23,7 +23,7 @@ target_link_libraries(nprt_manifest PUBLIC nprt::core PRIVATE nprt_options nlohm
 
 # The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
 # (python/) calls the same functions, so that both give the same bits.
-add_library(nprt_app STATIC commands.cpp info.cpp render.cpp compare.cpp compare_report.cpp curvature.cpp
+add_library(nprt_app STATIC commands.cpp info.cpp render.cpp render_sweep.cpp compare.cpp compare_report.cpp curvature.cpp
                             curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
@@ -36,6 +36,6 @@ add_dependencies(nprt_app nprt_oiio)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
 target_link_libraries(nprt_app PRIVATE PkgConfig::CAIRO)
 
-add_executable(nprt main.cpp)
+add_executable(nprt main.cpp huge_pages.cpp)
 target_link_libraries(nprt PRIVATE nprt_options nprt_app CLI11::CLI11 TBB::tbb)
 target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")

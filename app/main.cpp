@@ -5,6 +5,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "huge_pages.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
@@ -72,6 +73,7 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  nprt::app::reexecWithHugePages(argc, argv);                         // before anything is allocated or measured
   nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
