@@ -91,6 +91,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   }
   l.triangles = mesh.triangles.size();
   l.scene = shading::makeScene(mesh, so);
+  l.options = so;
   if (a.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(l.scene);
   return l;
 }
@@ -156,12 +157,29 @@ void addCommands(CLI::App& app, Commands& c) {
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");
   c.renderCmd->add_flag("!--no-legend", c.render.legend, "curvature style: no colour bar in the image");
+  c.renderCmd
+      ->add_option("--turntable", c.render.turntable,
+                   "N views evenly around the model from --view's azimuth, in one process (the scene "
+                   "made once), each to a numbered frame: OUT_0000.png, OUT_0001.png, ...")
+      ->check(CLI::Range(1, 100000));
+  c.renderCmd->add_option("--views", c.render.views,
+                          "AZ0:AZ1:STEP[,EL]: views at azimuths AZ0, AZ0 + STEP, ... below AZ1 (degrees; EL "
+                          "replaces --view's elevation), each to a numbered frame as --turntable");
+  c.renderCmd
+      ->add_option("--animation", c.render.animation,
+                   "with --turntable or --views: the frames as one animation too (.gif, .mp4, .webm: "
+                   "by ffmpeg, found on PATH)")
+      ->check(nonEmptyPath());
+  c.renderCmd->add_option("--fps", c.render.fps, "the animation's frames per second")
+      ->check(finiteRange(0.1, 1000))
+      ->capture_default_str();
   c.renderCmd->footer(
       "Examples:\n"
       "  nprt render --mesh horse --style pencil --out horse.png\n"
       "  nprt render --mesh camel --style three-tone --view 90,10 --lines silhouette,crease --out "
       "c.png\n"
       "  nprt render --mesh horse --style pencil --estimator cgal-jet --rings 3 --degree 4 --out j.png\n"
+      "  nprt render --mesh horse --style three-tone --turntable 36 --animation turn.gif --out turn/h.png\n"
       "  nprt render --mesh horse --style flat --debug-pixel 320,240 --out h.png   # one pixel's "
       "history\n"
       "  nprt render --mesh bunny --style curvature --curvature gaussian --estimator rusinkiewicz2004 --out k.png");

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct RenderOptions {
   std::string out;
   std::string debugPixel; ///< "X,Y" (image coordinates, top left origin): print that pixel's history
   bool legend = true;     ///< the curvature style's colour bar in the image
+  // Many views of one scene in one process (render_sweep.cpp): numbered frames beside `out`.
+  int turntable = 0;     ///< N > 0: N views evenly around the model from --view's azimuth
+  std::string views;     ///< "AZ0:AZ1:STEP[,EL]": views at azimuths AZ0 <= az < AZ1
+  std::string animation; ///< with a sweep: the frames as one animation too (.gif, .mp4, ...: ffmpeg)
+  double fps = 24;       ///< its frame rate
 };
 
 /// "X,Y" -> (X, Y); throws nprt::Error otherwise.
@@ -108,6 +114,18 @@ int runInfo(const InfoOptions& o);
 /// `nprt info --json`'s object for a mesh read from `mesh` (a path, or null for arrays).
 nlohmann::ordered_json meshInfoJson(const preprocess::Mesh& mesh, const std::string& name);
 int runRender(const RenderOptions& o, int threads);
+
+/// The views of --turntable or --views (render_sweep.cpp); no azimuths: one view, --view's.
+struct Sweep {
+  std::vector<float> azimuths;
+  std::optional<float> elevation; ///< --views' EL, else --view's
+};
+/// Throws nprt::UsageError on a malformed or too long sweep; `azimuth`: --view's.
+Sweep sweepOf(const RenderOptions& o, float azimuth);
+/// Frame k of n beside `out`: NAME_0000.EXT, at least four digits.
+std::filesystem::path framePath(const std::filesystem::path& out, std::size_t k, std::size_t n);
+/// Renders every view of the sweep from one scene, each to its numbered frame.
+int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
@@ -124,6 +142,7 @@ struct LoadedScene {
   std::filesystem::path path;
   std::size_t triangles = 0;
   shading::Scene scene;
+  shading::SceneOptions options; ///< what made it, the mesh's up axis resolved
 };
 /// Refuses (nprt::Error, with the estimate) a mesh or render that would need more memory than
 /// memoryBudget(); `framebuffers`: the images held at once (compare: 2); `imagePlugin`: the

@@ -16,7 +16,9 @@ namespace nprt::app {
 
 namespace fs = std::filesystem;
 
-bool isOutputOption(const std::string& name) { return name == "--out" || name == "--out-dir" || name == "--record"; }
+bool isOutputOption(const std::string& name) {
+  return name == "--out" || name == "--out-dir" || name == "--record" || name == "--animation";
+}
 
 namespace {
 /// The value of every output option in `args`, with its option's name. The word after `--out`

@@ -1,4 +1,4 @@
-// `nprt render`: one style, one backend, one image.
+// `nprt render`: one style, one backend, one image (many views: render_sweep.cpp).
 
 #include "commands.hpp"
 #include "image_io.hpp"
@@ -18,6 +18,8 @@
 namespace nprt::app {
 
 int runRender(const RenderOptions& o, int threads) {
+  const Sweep sweep = sweepOf(o, sceneOptions(o.scene).camera.azimuthDeg);
+  if (!sweep.azimuths.empty()) return runRenderSweep(o, sweep, threads);
   const bool legend = o.legend && o.scene.style == "curvature";
   const LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out));
   const shading::Scene& scene = loaded.scene;

@@ -513,3 +513,90 @@ TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' m
   CHECK(runNprt("render --mesh eight --style pencil --hatching paper --out " + dir + "/x.png").status == 2);
   CHECK(runNprt("render --mesh eight --style pencil --directions curly --out " + dir + "/x.png").status == 2);
 }
+
+namespace {
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+/// A PNG's (or GIF's) pixels as RGB, OpenImageIO's decoding.
+std::vector<std::uint8_t> rgbOf(const std::string& file) {
+  OIIO::ImageBuf img(file);
+  REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  const int w = img.spec().width, h = img.spec().height;
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(w) * h * 3);
+  img.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, px.data());
+  return px;
+}
+} // namespace
+
+TEST_CASE("nprt render --views and --turntable: frame k is the single render of view k, byte for byte",
+          "[cli][sweep]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/sweep-out/";
+  std::filesystem::remove_all(dir);
+  // Pencil with view-dependent lines (silhouettes change with the view) and Embree visibility.
+  const std::string scene = "render --mesh horse --style pencil --lines silhouette,crease --line-visibility embree "
+                            "--width 160 --height 120 ";
+  REQUIRE(runNprt(scene + "--views 10:100:45,20 --out " + dir + "v.png").status == 0);
+  const char* views[] = {"10,20", "55,20", "100,20"};
+  for (int k = 0; k < 2; ++k) {
+    INFO(views[k]);
+    REQUIRE(runNprt(scene + "--view " + views[k] + " --out " + dir + "one.png").status == 0);
+    CHECK(fileBytes(dir + "v_000" + std::to_string(k) + ".png") == fileBytes(dir + "one.png"));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir + "v_0002.png")); // AZ1 is not a view
+  // --turntable 4 from --view 30,5: azimuths 30, 120, 210, 300.
+  REQUIRE(runNprt("render --mesh bunny --style curvature --width 96 --height 96 --view 30,5 --turntable 4 --out " +
+                  dir + "t.png")
+              .status == 0);
+  REQUIRE(runNprt("render --mesh bunny --style curvature --width 96 --height 96 --view 210,5 --out " + dir + "one.png")
+              .status == 0);
+  CHECK(fileBytes(dir + "t_0002.png") == fileBytes(dir + "one.png"));
+  CHECK(std::filesystem::exists(dir + "t_0003.png"));
+  CHECK_FALSE(std::filesystem::exists(dir + "t_0004.png"));
+  // Malformed sweeps are usage errors, before anything is read or written.
+  for (const char* bad : {"--views 90:0:10", "--views 0:90:0", "--views 0:90", "--views 0:90:10,95", "--views a:b:c",
+                          "--views 0:1e9:1e-3", "--turntable 0", "--turntable 100001", "--turntable 4 --views 0:90:10",
+                          "--animation a.gif", "--turntable 4 --debug-pixel 1,1", "--turntable 4 --fps 0"}) {
+    INFO(bad);
+    CHECK(runNprt(std::string("render --mesh eight --width 32 --height 32 ") + bad + " --out " + dir + "bad.png")
+              .status == 2);
+  }
+  CHECK_FALSE(std::filesystem::exists(dir + "bad_0000.png"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("nprt render --animation: ffmpeg's GIF holds every frame's pixels, MP4 every frame, no ffmpeg: one error",
+          "[cli][sweep]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/animation-out/";
+  std::filesystem::remove_all(dir);
+  const std::string scene = "render --mesh camel --style three-tone --width 81 --height 61 --turntable 5 ";
+  REQUIRE(runNprt(scene + "--animation " + dir + "a.gif --out " + dir + "f.png").status == 0);
+  REQUIRE(runNprt(scene + "--animation " + dir + "a.mp4 --fps 10 --out " + dir + "g.png").status == 0);
+  // Three-tone has fewer than 256 colours: the GIF's palette (made from every frame) holds them
+  // exactly, so each of its frames is its PNG (frames extracted by ffmpeg).
+  const std::string ffmpeg = "ffmpeg -nostdin -loglevel error -y -i ";
+  REQUIRE(std::system((ffmpeg + dir + "a.gif " + dir + "gif_%d.png").c_str()) == 0);
+  for (int k = 0; k < 5; ++k) {
+    INFO("frame " << k);
+    CHECK(rgbOf(dir + "gif_" + std::to_string(k + 1) + ".png") == rgbOf(dir + "f_000" + std::to_string(k) + ".png"));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir + "gif_6.png"));
+  REQUIRE(std::system((ffmpeg + dir + "a.mp4 " + dir + "mp4_%d.png").c_str()) == 0);
+  CHECK(std::filesystem::exists(dir + "mp4_5.png"));
+  CHECK_FALSE(std::filesystem::exists(dir + "mp4_6.png"));
+  // Without ffmpeg on PATH: exit 1 naming it, before any frame is written.
+  const std::string cmd = "PATH=/nonexistent " + std::string(NPRT_BINARY_DIR) + "/bin/nprt render --mesh eight " +
+                          "--turntable 3 --animation " + dir + "x.gif --out " + dir + "x.png 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int st = pclose(p);
+  CHECK(WEXITSTATUS(st) == 1);
+  CHECK(out.find("needs ffmpeg on PATH") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "x_0000.png"));
+  CHECK_FALSE(std::filesystem::exists(dir + "x.gif"));
+  std::filesystem::remove_all(dir);
+}

@@ -412,6 +412,8 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
                      R"({"id": "status", "args": ["render", )" + kTiny + R"(, "--out", "status.jsonl"]})",
                      R"({"id": "dirs", "args": ["view", "--mesh", "eight", "--out-dir", "/tmp/frames"]})",
                      R"({"id": "twice", "args": ["render", )" + kTiny + R"(, "--out", "--out=/tmp/x.png"]})",
+                     R"({"id": "anim", "args": ["render", )" + kTiny + R"(, "--turntable", "2", "--animation", ")" +
+                         outside + R"(.gif", "--out", "t.png"]})",
                      R"({"id": "ok", "args": ["render", )" + kTiny + R"(, "--out", "sub/ok.png"]})"});
   const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
   CHECK(r.status == 1);
@@ -424,8 +426,10 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
       r.out,
       Contains(
           "jobs.jsonl:6: expected --out to be a path inside the output folder (relative")); // fuzz_manifest's finding
+  CHECK_THAT(r.out, Contains("jobs.jsonl:7: expected --animation to be a path inside the output folder (relative"));
   CHECK_THAT(r.out, Contains("1 jobs: 1 done"));
   CHECK_FALSE(std::filesystem::exists(outside));
+  CHECK_FALSE(std::filesystem::exists(outside + ".gif"));
   const std::vector<nlohmann::json> lines = statusLines(dir / "out");
   REQUIRE(lines.size() == 1);
   CHECK(lines[0]["outputs"] == nlohmann::json::array({"sub/ok.png"}));
