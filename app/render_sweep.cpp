@@ -21,11 +21,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 namespace nprt::app {
@@ -164,7 +167,9 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   if (!o.debugPixel.empty()) throw UsageError("--debug-pixel: one view only, not with --turntable or --views");
   if (!o.scene.pose.empty()) throw UsageError("--pose: a free camera is one view, not with --turntable or --views");
   const bool legend = o.legend && o.scene.style == "curvature";
-  LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out));
+  const std::size_t inFlight = std::max(1U, std::thread::hardware_concurrency());
+  // --max-memory: the frames being written are images held at once too (below).
+  LoadedScene loaded = loadScene(o.scene, 1 + static_cast<int>(inFlight), legend || needsImagePlugin(o.out));
   shading::Scene& scene = loaded.scene;
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
@@ -179,16 +184,26 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t n = sweep.azimuths.size();
   const auto t0 = std::chrono::steady_clock::now();
+  std::deque<std::future<void>> writes;
   for (std::size_t k = 0; k < n; ++k) {
     params.azimuthDeg = sweep.azimuths[k];
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) (void)reference::applyEmbreeLineVisibility(scene, *embree);
     const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
-    const std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
-    writeImage(framePath(o.out, k, n), fb.width(), fb.height(), colours);
+    std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
+    // PNG encoding is one thread's work and takes several times a frame's render (at 1080p about
+    // 50 ms against 10): frames are encoded and written while the next ones render, at most one
+    // per core at once (each holds its image).
+    writes.push_back(std::async(std::launch::async, [path = framePath(o.out, k, n), w = fb.width(), h = fb.height(),
+                                                     c = std::move(colours)] { writeImage(path, w, h, c); }));
+    while (writes.size() > inFlight) {
+      writes.front().get(); // rethrows a failed write
+      writes.pop_front();
+    }
     if (tty) std::cerr << "\rnprt: frame " << k + 1 << "/" << n << std::flush;
   }
+  for (auto& w : writes) w.get();
   if (animation) animation->finish();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (tty) std::cerr << '\n';
