@@ -16,6 +16,7 @@
 #include "nprt/core/suggest.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -28,6 +29,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -138,6 +141,51 @@ template <class T> py::array_t<T> image(int w, int h, int channels) {
   return py::array_t<T>({h, w, channels});
 }
 
+/// One image of a scene, by either backend, with the curvature legend when asked for (the GIL
+/// released by the caller).
+struct Frame {
+  raster::Framebuffer fb;
+  std::vector<raster::Rgba8> colours;
+};
+Frame renderFrame(const shading::Scene& scene, const std::string& backend, bool legend) {
+  std::optional<raster::Framebuffer> fb;
+  if (backend == "gl") {
+    reference::GlContext gl;
+    fb.emplace(reference::renderGl(gl, scene));
+  } else {
+    fb.emplace(shading::renderCpu(scene));
+  }
+  Frame f{std::move(*fb), {}};
+  f.colours =
+      shading::styleInfo(scene.style).curvature() && legend ? app::withCurvatureLegend(f.fb, scene) : f.fb.colours();
+  return f;
+}
+
+/// The frame as numpy arrays, rows top first as the PNG holds them (the framebuffer: bottom first).
+py::dict frameArrays(const Frame& frame) {
+  const raster::Framebuffer& fb = frame.fb;
+  const int w = fb.width(), h = fb.height();
+  auto colour = image<std::uint8_t>(w, h, 4);
+  auto depth = image<float>(w, h, 1);
+  auto primid = image<std::uint32_t>(w, h, 1);
+  auto c = colour.mutable_unchecked<3>();
+  auto d = depth.mutable_unchecked<2>();
+  auto p = primid.mutable_unchecked<2>();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int row = h - 1 - y;
+      const raster::Rgba8 rgba = frame.colours[fb.index(x, row)];
+      for (int k = 0; k < 4; ++k) c(y, x, k) = rgba[k];
+      d(y, x) = fb.depth(x, row);
+      p(y, x) = fb.primitiveId(x, row);
+    }
+  py::dict out;
+  out["colour"] = colour;
+  out["depth"] = depth;
+  out["primid"] = primid;
+  return out;
+}
+
 py::dict render(const py::handle& v, const py::handle& f, const py::dict& kwargs, const std::string& backend,
                 bool legend, int threads) {
   checkOneOf("backend", backend, {"cpu", "gl"});
@@ -146,43 +194,93 @@ py::dict render(const py::handle& v, const py::handle& f, const py::dict& kwargs
   addSceneKeywords(cmd, a);
   parseKeywords(cmd, kwargs);
   preprocess::Mesh mesh = meshArg(v, f);
-  std::optional<raster::Framebuffer> fb;
-  std::vector<raster::Rgba8> colours;
+  std::optional<Frame> frame;
   {
     py::gil_scoped_release free;
     std::optional<parallel::ThreadLimit> limit;
     if (threads > 0) limit.emplace(threads);
-    const app::LoadedScene l = sceneArg(std::move(mesh), a);
-    if (backend == "gl") {
-      reference::GlContext gl;
-      fb.emplace(reference::renderGl(gl, l.scene));
-    } else {
-      fb.emplace(shading::renderCpu(l.scene));
-    }
-    colours = shading::styleInfo(l.scene.style).curvature() && legend ? app::withCurvatureLegend(*fb, l.scene)
-                                                                      : fb->colours();
+    frame.emplace(renderFrame(sceneArg(std::move(mesh), a).scene, backend, legend));
   }
-  const int w = fb->width(), h = fb->height();
-  auto colour = image<std::uint8_t>(w, h, 4);
-  auto depth = image<float>(w, h, 1);
-  auto primid = image<std::uint32_t>(w, h, 1);
-  auto c = colour.mutable_unchecked<3>();
-  auto d = depth.mutable_unchecked<2>();
-  auto p = primid.mutable_unchecked<2>();
-  for (int y = 0; y < h; ++y) // rows top first, as the PNG holds them (the framebuffer: bottom first)
-    for (int x = 0; x < w; ++x) {
-      const int row = h - 1 - y;
-      const raster::Rgba8 rgba = colours[fb->index(x, row)];
-      for (int k = 0; k < 4; ++k) c(y, x, k) = rgba[k];
-      d(y, x) = fb->depth(x, row);
-      p(y, x) = fb->primitiveId(x, row);
-    }
-  py::dict out;
-  out["colour"] = colour;
-  out["depth"] = depth;
-  out["primid"] = primid;
-  return out;
+  return frameArrays(*frame);
 }
+
+/// nprt.Scene: a mesh made into a scene once, every preprocessing product kept (normals,
+/// curvature, directions, hatch coordinates, the tonal art map, the line mesh, Embree's BVH);
+/// each render only sets the size and the camera (shading::setCamera, the view-dependent lines
+/// with it), as `nprt render --turntable` does, so it gives the bits of nprt.render with the same
+/// options (tested). Renders of one Scene from several Python threads take turns.
+class Scene {
+public:
+  Scene(const py::handle& v, const py::handle& f, const py::dict& kwargs) {
+    CLI::App cmd;
+    addSceneKeywords(cmd, args_);
+    parseKeywords(cmd, kwargs);
+    preprocess::Mesh mesh = meshArg(v, f);
+    py::gil_scoped_release free;
+    loaded_ = sceneArg(std::move(mesh), args_);
+    if (args_.lineVisibility == "embree")
+      embree_ = std::make_unique<reference::EmbreeScene>(loaded_.scene.positions, loaded_.scene.indices);
+  }
+
+  py::dict render(const py::dict& view, const std::string& backend, bool legend, int threads) {
+    checkOneOf("backend", backend, {"cpu", "gl"});
+    const shading::SceneOptions so = optionsFor(view);
+    std::optional<Frame> frame;
+    {
+      py::gil_scoped_release free;
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::optional<parallel::ThreadLimit> limit;
+      if (threads > 0) limit.emplace(threads);
+      shading::Scene& s = loaded_.scene;
+      s.width = so.width;
+      s.height = so.height;
+      shading::setCamera(s, cameraOf(so));
+      if (embree_) (void)reference::applyEmbreeLineVisibility(s, *embree_);
+      frame.emplace(renderFrame(s, backend, legend));
+    }
+    return frameArrays(*frame);
+  }
+
+  py::dict camera(const py::dict& view) const {
+    const shading::Camera c = cameraOf(optionsFor(view));
+    auto matrix = [](const glm::mat4& m) {
+      py::array_t<float> a({4, 4});
+      auto r = a.mutable_unchecked<2>();
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) r(i, j) = m[j][i]; // glm is column-major: rows as written on paper
+      return a;
+    };
+    py::dict out;
+    out["view"] = matrix(c.view);
+    out["projection"] = matrix(c.projection);
+    out["near"] = c.near;
+    out["far"] = c.far;
+    out["eye"] = py::make_tuple(c.eye.x, c.eye.y, c.eye.z);
+    return out;
+  }
+
+private:
+  /// The scene's options with the view, pose, width and height given (None: the scene's), parsed
+  /// and checked as the command line's.
+  shading::SceneOptions optionsFor(const py::dict& view) const {
+    app::SceneArgs a = args_;
+    CLI::App cmd;
+    addSceneKeywords(cmd, a);
+    parseKeywords(cmd, view);
+    const shading::SceneOptions so = app::sceneOptions(a);
+    shading::checkSceneOptions(so);
+    return so;
+  }
+  static shading::Camera cameraOf(const shading::SceneOptions& so) {
+    const float aspect = static_cast<float>(so.width) / static_cast<float>(so.height);
+    return so.pose ? shading::poseCamera(*so.pose, so.camera.up, so.camera.fovDeg, aspect)
+                   : shading::orbitCamera(so.camera, aspect);
+  }
+  app::SceneArgs args_;
+  app::LoadedScene loaded_;
+  std::unique_ptr<reference::EmbreeScene> embree_;
+  std::mutex mutex_;
+};
 
 template <class T> py::array_t<T> vector1(const std::vector<T>& v) {
   py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
@@ -396,6 +494,10 @@ PYBIND11_MODULE(_nprt, m) {
     return jsonToPython(nprt::app::meshInfoJson(meshArg(v, f), name));
   });
   m.def("render", &render);
+  py::class_<Scene>(m, "Scene")
+      .def(py::init<const py::handle&, const py::handle&, const py::dict&>())
+      .def("render", &Scene::render)
+      .def("camera", &Scene::camera);
   m.def("curvature", &curvature);
   m.def("compare", &compare);
   m.def("lines", &lines);

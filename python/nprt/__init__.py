@@ -28,7 +28,7 @@ except ImportError as _e:  # pragma: no cover
         "nprt's extension did not load in " + _sys.executable + " (" + str(_e) + "): it is built for Debian's "
         "/usr/bin/python3 by scripts/setup") from _e
 
-__all__ = ["read_mesh", "mesh_info", "render", "curvature", "compare", "test_surface", "test_surface_names",
+__all__ = ["read_mesh", "mesh_info", "render", "Scene", "curvature", "compare", "test_surface", "test_surface_names",
            "run_job", "read_manifest"]
 
 
@@ -62,6 +62,37 @@ def render(V, F, style="normals", width=800, height=600, view=(0, 0), backend="c
     `legend` False: the curvature style without its colour bar (``--no-legend``)."""
     options.update(style=style, width=width, height=height, view=view)
     return _nprt.render(V, F, options, backend, bool(legend), int(threads or 0))
+
+
+class Scene:
+    """V, F made into a scene once, for many renders: every preprocessing product (normals,
+    curvature, directions, hatch coordinates, the tonal art map, lines, Embree's BVH) is kept, and
+    each render only sets the size and the camera, so a turntable costs its frames alone. A render
+    gives the bits ``render(V, F, ...)`` gives with the same options.
+
+        scene = nprt.Scene(V, F, style="pencil", up="z", width=640, height=480)
+        frames = [scene.render(view=(az, 10))["colour"] for az in range(0, 360, 10)]
+        cam = scene.camera(view=(30, 10))      # view and projection matrices, near, far, eye
+
+    `options`: the scene options of ``render``; the view, pose, width and height given to
+    ``render`` or ``camera`` replace the scene's for that call (None: the scene's)."""
+
+    def __init__(self, V, F, style="normals", width=800, height=600, view=(0, 0), **options):
+        options.update(style=style, width=width, height=height, view=view)
+        self._scene = _nprt.Scene(V, F, options)
+
+    def render(self, view=None, pose=None, width=None, height=None, backend="cpu", threads=None, legend=True):
+        """The dict of arrays ``render`` returns, for this view (``(az, el)``), or free camera
+        (``pose``, as ``nprt view`` prints it), at this size."""
+        return self._scene.render(dict(view=view, pose=pose, width=width, height=height), backend, bool(legend),
+                                  int(threads or 0))
+
+    def camera(self, view=None, pose=None, width=None, height=None):
+        """The camera of that render: ``view`` and ``projection`` float32 [4, 4] (rows as written on
+        paper: clip = projection @ view @ [x, y, z, 1] for the normalised model), ``near`` and ``far``
+        (to linearise the depth: z_eye = near far / (far - d (far - near)) for window depth d, GL's
+        default depth range) and ``eye``."""
+        return self._scene.camera(dict(view=view, pose=pose, width=width, height=height))
 
 
 def curvature(V, F, estimator="taubin1995", normals="auto", rings=2, degree=2):

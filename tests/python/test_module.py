@@ -265,3 +265,44 @@ def test_threads_give_the_same_image(horse):
     two = nprt.render(V, F, style="pencil", width=200, height=150, threads=2)
     for k in ("colour", "depth", "primid"):
         assert np.array_equal(one[k], two[k])
+
+
+@pytest.mark.parametrize("style,keywords", [
+    ("pencil", dict(lines="silhouette,crease", line_visibility="embree")),
+    ("curvature", dict(curvature="k1")),
+    ("three-tone", dict(lines="contour")),
+])
+def test_scene_renders_are_render_bit_for_bit_at_every_view_pose_and_size(horse, style, keywords):
+    V, F = horse
+    scene = nprt.Scene(V, F, style=style, up="z", width=160, height=120, **keywords)
+    pose = "0.2,-3,0.5,10,-5,20"
+    for view, size, p in [((30, 10), (160, 120), None), ((200, -20), (97, 131), None), (None, (120, 90), pose),
+                          ((30, 10), (160, 120), None)]:
+        w, h = size
+        got = scene.render(view=view, pose=p, width=w, height=h)
+        want = nprt.render(V, F, style=style, up="z", width=w, height=h, view=view or (0, 0), pose=p, **keywords)
+        for k in ("colour", "depth", "primid"):
+            assert np.array_equal(got[k], want[k]), (style, view, size, p, k)
+
+
+def test_scene_camera_projects_the_depth_buffer(horse):
+    V, F = horse
+    scene = nprt.Scene(V, F, style="flat", up="z")
+    r = scene.render(view=(40, 15), width=200, height=150)
+    cam = scene.camera(view=(40, 15), width=200, height=150)
+    assert cam["view"].shape == (4, 4) and cam["projection"].shape == (4, 4)
+    # A drawn pixel's window depth, unprojected through the matrices, lies in [near, far] in front
+    # of the eye, and the linearised depth from near and far is that point's eye-space distance.
+    ys, xs = np.nonzero(r["primid"] != 0xFFFFFFFF)
+    y, x = ys[len(ys) // 2], xs[len(xs) // 2]
+    d = float(r["depth"][y, x])
+    ndc = np.array([(x + 0.5) / 200 * 2 - 1, 1 - (y + 0.5) / 150 * 2, 2 * d - 1, 1.0])
+    eye = np.linalg.inv(cam["projection"]) @ ndc
+    eye /= eye[3]
+    n, f = cam["near"], cam["far"]
+    assert n < -eye[2] < f
+    assert abs(n * f / (f - d * (f - n)) - (-eye[2])) < 1e-4 * f
+    with pytest.raises(ValueError, match="--width"):
+        scene.render(width=0)
+    with pytest.raises(TypeError, match="unexpected keyword|got an unexpected"):
+        scene.render(style="pencil")
