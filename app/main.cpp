@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -55,7 +56,7 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
         const std::string where = sub ? "nprt " + sub->get_name() + " --help" : "nprt --help";
         return "unknown option '" + name + "'" + nprt::didYouMean(name, names) + " ('" + where + "' lists them)";
       }
-      if (t.find('=') == std::string::npos && o->get_type_size_max() > 0) ++i; // its value
+      if (t.find('=') == std::string::npos && o->get_items_expected_max() > 0) ++i; // its value (a flag has none)
       continue;
     }
     if (t.empty() || t[0] == '-' || sub) continue; // a short option, a negative number, a value
@@ -95,6 +96,17 @@ int main(int argc, char** argv) {
                  "footprint, threads and arrays) is larger, with the estimate (512M, 2G, ...; default: this "
                  "machine's memory, or its cgroup's limit)");
 
+  std::string cacheDir, cacheMax;
+  bool noCache = false;
+  app.add_option("--cache", cacheDir,
+                 "the folder of cached preprocessing products (default: $XDG_CACHE_HOME/nprt or ~/.cache/nprt; "
+                 "also NPRT_CACHE_DIR)")
+      ->check(nprt::app::nonEmptyPath());
+  app.add_flag("--no-cache", noCache, "neither read nor write cached products (also NPRT_CACHE=off)");
+  app.add_option("--cache-max", cacheMax,
+                 "the cache folder's bound; the least recently used entries go first (default 2G; also "
+                 "NPRT_CACHE_MAX)");
+
   nprt::app::Commands commands;
   for (int i = 0; i < argc; ++i) {
     nprt::app::commandLine().append(i ? " " : "").append(i ? shellQuoted(argv[i]) : "nprt");
@@ -124,6 +136,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (simd == "off") nprt::raster::setSimdEnabled(false);
+    // Through the environment, so that batch jobs and other child processes share the choice.
+    if (!cacheMax.empty()) ::setenv("NPRT_CACHE_MAX", std::to_string(nprt::shading::parseBytes(cacheMax)).c_str(), 1);
+    if (!cacheDir.empty()) ::setenv("NPRT_CACHE_DIR", cacheDir.c_str(), 1);
+    if (noCache) ::setenv("NPRT_CACHE", "off", 1);
     nprt::app::memoryBudget() =
         maxMemory.empty() ? nprt::shading::availableMemory() : nprt::shading::parseBytes(maxMemory);
     std::optional<nprt::parallel::ThreadLimit> limit;

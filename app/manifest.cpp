@@ -17,7 +17,8 @@ namespace nprt::app {
 namespace fs = std::filesystem;
 
 bool isOutputOption(const std::string& name) {
-  return name == "--out" || name == "--out-dir" || name == "--record" || name == "--animation";
+  // --cache writes too: a job's cache folder is held to the output folder as its outputs are.
+  return name == "--out" || name == "--out-dir" || name == "--record" || name == "--animation" || name == "--cache";
 }
 
 namespace {
@@ -39,7 +40,9 @@ std::vector<std::pair<std::string, std::string>> outputValues(const std::vector<
 }
 
 // The global options that take a value (main.cpp), skipped when looking for the subcommand.
-bool isGlobalOptionWithValue(const std::string& a) { return a == "--threads" || a == "--simd" || a == "--max-memory"; }
+bool isGlobalOptionWithValue(const std::string& a) {
+  return a == "--threads" || a == "--simd" || a == "--max-memory" || a == "--cache" || a == "--cache-max";
+}
 } // namespace
 
 std::string subcommandOf(const std::vector<std::string>& args) {

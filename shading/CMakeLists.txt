@@ -17,7 +17,7 @@ endif()
 # Same float operations in both builds: never contract a * b + c into an FMA behind our back.
 target_compile_options(nprt_shading PRIVATE -ffp-contract=off)
 target_include_directories(nprt_shading PUBLIC include)
-target_link_libraries(nprt_shading PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options)
+target_link_libraries(nprt_shading PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options nprt::cache)
 
 # The GLSL sources as C++ string constants, for the GL backend.
 set(NPRT_GLSL_STYLES_FILE ${CMAKE_CURRENT_SOURCE_DIR}/glsl/styles.glsl)

@@ -56,8 +56,8 @@ set_source_files_properties(test_shading_vertex_wide.cpp PROPERTIES COMPILE_OPTI
 target_link_libraries(test_shading PRIVATE nprt::shading)
 
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.
-nprt_test(test_reliability reliability test_reliability.cpp)
-target_link_libraries(test_reliability PRIVATE nprt::preprocess nlohmann_json::nlohmann_json)
+nprt_test(test_reliability reliability test_reliability.cpp test_cache.cpp)
+target_link_libraries(test_reliability PRIVATE nprt::preprocess nprt::cache nlohmann_json::nlohmann_json)
 add_dependencies(test_reliability nprt)
 
 # Hashes of every style's buffers on three meshes, two sizes, three views: output that speed work

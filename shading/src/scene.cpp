@@ -1,5 +1,6 @@
 #include "nprt/shading/scene.hpp"
 
+#include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/direction_field.hpp"
@@ -205,10 +206,30 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     // Each array is sized once and each temporary freed as soon as it is used: at 6 M triangles
     // these are hundreds of megabytes each (README, "Resources").
     std::vector<preprocess::FaceHatch> fh;
-    {
+    // On disk (core/cache.hpp): the curvature estimate, the direction field's solve and the
+    // offsets' are most of a pencil scene's making, and the coordinates depend only on the
+    // normalised mesh and these options.
+    const float hatchScale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
+    cache::KeyBuilder key("hatch");
+    key.bytes(s.positions.data(), s.positions.size() * sizeof(glm::vec3))
+        .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
+        .text(o.estimator)
+        .value(o.estimatorOptions.normals)
+        .value(o.estimatorOptions.rings)
+        .value(o.estimatorOptions.degree)
+        .value(o.directions)
+        .value(hatchScale)
+        .value(o.seed)
+        .value(tam);
+    const cache::Key hatchKey = key.key();
+    if (const auto bytes = cache::load("hatch", hatchKey);
+        bytes && bytes->size() == mesh.triangles.size() * sizeof(preprocess::FaceHatch)) {
+      fh.resize(mesh.triangles.size());
+      std::memcpy(fh.data(), bytes->data(), bytes->size());
+    } else {
       preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-      const float scale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
+      const float scale = hatchScale;
       // auto: the report's own (raw) directions for its method, the global smoothest aligned field
       // for the map.
       const bool global = o.directions == Directions::Global || (o.directions == Directions::Auto && tam);
@@ -216,6 +237,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
       if (global) preprocess::globalPrincipalDirections(s.positions, mesh.triangles, c);
       fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)
                : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale);
+      cache::store("hatch", hatchKey,
+                   {reinterpret_cast<const char*>(fh.data()), fh.size() * sizeof(preprocess::FaceHatch)});
     }
     // fh[f][3k + set] is corner k's coordinate set `set`: corner k's six floats, in the order of
     // Scene::hatch, so the faces' coordinates are the corners' vertex attributes as they stand.

@@ -1,14 +1,17 @@
 #include "nprt/shading/tonal_art_map.hpp"
 
+#include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/random.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -288,14 +291,61 @@ raster::Texture TonalArtMap::texture() const {
   return raster::Texture(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, std::move(chain));
 }
 
+namespace {
+/// The texture's levels as bytes (each: width, height, depth, then its texels), and back; nothing
+/// back from bytes that are not such levels.
+std::string levelBytes(const raster::Texture& t) {
+  std::string out;
+  for (int l = 0; l < t.levelCount(); ++l) {
+    const raster::TextureLevel& v = t.level(l);
+    const std::int32_t dims[3] = {v.width, v.height, v.depth};
+    out.append(reinterpret_cast<const char*>(dims), sizeof dims);
+    out.append(reinterpret_cast<const char*>(v.texels.data()), v.texels.size());
+  }
+  return out;
+}
+std::optional<std::vector<raster::TextureLevel>> levelsOf(const std::string& bytes) {
+  std::vector<raster::TextureLevel> levels;
+  for (std::size_t at = 0; at < bytes.size();) {
+    std::int32_t dims[3];
+    if (bytes.size() - at < sizeof dims) return std::nullopt;
+    std::memcpy(dims, bytes.data() + at, sizeof dims);
+    at += sizeof dims;
+    if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || dims[0] > 4096 || dims[1] > 4096 || dims[2] > 16)
+      return std::nullopt;
+    const std::size_t n = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]) * 4;
+    if (bytes.size() - at < n) return std::nullopt;
+    levels.push_back(
+        {dims[0],
+         dims[1],
+         dims[2],
+         {bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + n)}});
+    at += n;
+  }
+  if (levels.empty()) return std::nullopt;
+  return levels;
+}
+} // namespace
+
 std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
   using Key = std::tuple<int, int, float, float, int, std::uint64_t>;
   static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const raster::Texture>> cache;
+  static std::map<Key, std::shared_ptr<const raster::Texture>> memory;
   const Key key{p.size, p.drawnLevels, p.darkest, p.strokeWidth, p.candidates, p.seed};
   const std::lock_guard lock(mutex);
-  auto& t = cache[key];
-  if (!t) t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
+  auto& t = memory[key];
+  if (t) return t;
+  // On disk (core/cache.hpp): drawing the map is ~180 ms of a pencil render at the default size,
+  // and it depends on its parameters alone.
+  cache::KeyBuilder k("tam");
+  k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.candidates).value(p.seed);
+  const cache::Key ck = k.key();
+  if (const auto bytes = cache::load("tam", ck))
+    if (auto levels = levelsOf(*bytes))
+      return t = std::make_shared<const raster::Texture>(raster::TextureTarget::Tex2DArray,
+                                                         raster::TextureFormat::RGBA8, std::move(*levels));
+  t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
+  cache::store("tam", ck, levelBytes(*t));
   return t;
 }
 

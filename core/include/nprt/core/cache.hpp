@@ -1,0 +1,71 @@
+#pragma once
+// The on-disk cache of preprocessing products (the latency issue): what makeScene computes from a
+// mesh and its options (hatch coordinates with their direction field and offsets solves) and
+// what it computes from options alone (the tonal art map), stored once and read back by later
+// processes, byte for byte what they would compute.
+//
+// - Keys: XXH3-128 of the product's kind, this build's identity (the ELF build-id of the object
+//   holding this code, so that any change of the program is a new key) and every input the
+//   product reads (the mesh's floats and indices, the options); a KeyBuilder adds them.
+// - Entries: DIR/KIND-KEY.bin, a header (magic, key, payload size, the payload's XXH3-128) and the
+//   payload. Written to a unique temporary in DIR and renamed, so concurrent writers and a kill -9
+//   never leave a half entry; one that fails its checks is ignored (and removed) and rebuilt.
+// - Bounded: after each store the oldest entries (by modification time, touched on every hit)
+//   are removed until the folder holds at most maxBytes (least recently used eviction).
+// - Where: --cache DIR (NPRT_CACHE_DIR), else $XDG_CACHE_HOME/nprt, else ~/.cache/nprt;
+//   --no-cache (NPRT_CACHE=off) turns it off, --cache-max (NPRT_CACHE_MAX, bytes) bounds it. The
+//   command line sets the variables, so that child processes (batch jobs) share the choice. Failing to read or write
+//   the cache is never an error: the product is computed as if there were none.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace nprt::cache {
+
+struct Key {
+  std::uint64_t high = 0, low = 0;
+  std::string hex() const;
+  bool operator==(const Key&) const = default;
+};
+
+/// The inputs of a product, hashed as they are added (the kind and the build's identity first).
+class KeyBuilder {
+public:
+  explicit KeyBuilder(std::string_view kind);
+  ~KeyBuilder();
+  KeyBuilder(const KeyBuilder&) = delete;
+  KeyBuilder& operator=(const KeyBuilder&) = delete;
+  KeyBuilder& bytes(const void* data, std::size_t n);
+  template <class T> KeyBuilder& value(const T& v) { return bytes(&v, sizeof v); }
+  KeyBuilder& text(std::string_view s);
+  Key key() const;
+
+private:
+  void* state_;
+};
+
+struct Settings {
+  bool enabled = true;
+  std::filesystem::path dir; ///< empty: the default folder (above)
+  std::uint64_t maxBytes = 2ULL << 30;
+};
+/// Sets where and whether the process caches (tests); otherwise the environment's, read at the
+/// first use.
+void configure(const Settings& settings);
+/// The folder in use, or empty when caching is off.
+std::filesystem::path folder();
+
+/// The payload stored under (kind, key), verified; nothing when absent, off or damaged.
+std::optional<std::string> load(std::string_view kind, const Key& key);
+/// Stores the payload (atomically; best effort), then evicts down to the size bound.
+void store(std::string_view kind, const Key& key, std::string_view payload);
+
+/// This build's identity: the build-id of the object holding this code (hex), or, without one,
+/// a hash of that file's bytes.
+const std::string& buildIdentity();
+
+} // namespace nprt::cache

@@ -1,0 +1,168 @@
+// The on-disk cache (core/cache.hpp): verified entries, least recently used eviction, atomic
+// writes under concurrency, and renders that give the same bytes cold, warm and without it.
+
+#include "run_nprt.hpp"
+
+#include "nprt/core/cache.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nprt::cache::Key;
+using nprt::cache::KeyBuilder;
+
+namespace {
+fs::path freshFolder(const std::string& name) {
+  const fs::path d = fs::path(NPRT_BINARY_DIR) / "cache-tests" / name;
+  fs::remove_all(d);
+  return d;
+}
+void use(const fs::path& dir, std::uint64_t maxBytes = 1ULL << 30) { nprt::cache::configure({true, dir, maxBytes}); }
+Key keyOf(const std::string& s) {
+  KeyBuilder k("test");
+  k.text(s);
+  return k.key();
+}
+std::string bytesOf(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+std::size_t entries(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".bin";
+  return n;
+}
+} // namespace
+
+TEST_CASE("cache: keys differ with every input, entries come back verified, a damaged one is dropped",
+          "[reliability][cache]") {
+  CHECK(keyOf("a") == keyOf("a"));
+  CHECK_FALSE(keyOf("a") == keyOf("b"));
+  {
+    KeyBuilder x("test"), y("test");
+    x.text("ab").text("c");
+    y.text("a").text("bc");
+    CHECK_FALSE(x.key() == y.key()); // lengths are hashed with the texts
+  }
+  CHECK_FALSE(nprt::cache::buildIdentity().empty());
+  const fs::path dir = freshFolder("verify");
+  use(dir);
+  const std::string payload(100000, 'x');
+  CHECK_FALSE(nprt::cache::load("t", keyOf("one")));
+  nprt::cache::store("t", keyOf("one"), payload);
+  REQUIRE(nprt::cache::load("t", keyOf("one")) == payload);
+  const fs::path file = dir / ("t-" + keyOf("one").hex() + ".bin");
+  REQUIRE(fs::exists(file));
+  // One byte of the payload changed: the checksum fails, the entry is removed, nothing returned.
+  std::string bytes = bytesOf(file);
+  bytes[bytes.size() / 2] ^= 1;
+  std::ofstream(file, std::ios::binary) << bytes;
+  CHECK_FALSE(nprt::cache::load("t", keyOf("one")));
+  CHECK_FALSE(fs::exists(file));
+  // Cut short (a writer killed mid-write would never rename, but a disk can lose a tail).
+  nprt::cache::store("t", keyOf("one"), payload);
+  fs::resize_file(file, fs::file_size(file) - 10);
+  CHECK_FALSE(nprt::cache::load("t", keyOf("one")));
+  // Another key's entry under this key's name.
+  nprt::cache::store("t", keyOf("two"), payload);
+  fs::rename(dir / ("t-" + keyOf("two").hex() + ".bin"), file);
+  CHECK_FALSE(nprt::cache::load("t", keyOf("one")));
+  // Off: nothing read or written.
+  nprt::cache::configure({false, dir, 1ULL << 30});
+  nprt::cache::store("t", keyOf("three"), payload);
+  CHECK_FALSE(fs::exists(dir / ("t-" + keyOf("three").hex() + ".bin")));
+  use(dir);
+  CHECK_FALSE(nprt::cache::load("t", keyOf("three")));
+}
+
+TEST_CASE("cache: the folder is bounded, the least recently used entry goes first, stale temporaries go",
+          "[reliability][cache]") {
+  const fs::path dir = freshFolder("lru");
+  const std::string payload(1000, 'y');
+  const std::uint64_t entry = 1000 + 48; // payload and header
+  use(dir, 3 * entry);
+  for (const char* k : {"a", "b", "c"}) nprt::cache::store("t", keyOf(k), payload);
+  REQUIRE(entries(dir) == 3);
+  // Ages set apart explicitly (a file system's clock may be coarse): a oldest, then b, then c.
+  const auto now = fs::file_time_type::clock::now();
+  for (const auto& [k, age] : {std::pair{"a", 30}, {"b", 20}, {"c", 10}})
+    fs::last_write_time(dir / ("t-" + keyOf(k).hex() + ".bin"), now - std::chrono::seconds(age));
+  REQUIRE(nprt::cache::load("t", keyOf("a"))); // a is used: now the most recent
+  std::ofstream(dir / ".tmp-1-0") << "a killed writer's half entry";
+  fs::last_write_time(dir / ".tmp-1-0", now - std::chrono::hours(2));
+  nprt::cache::store("t", keyOf("d"), payload); // 4 entries over a bound of 3: b goes
+  CHECK(entries(dir) == 3);
+  CHECK(nprt::cache::load("t", keyOf("a")));
+  CHECK_FALSE(nprt::cache::load("t", keyOf("b")));
+  CHECK(nprt::cache::load("t", keyOf("c")));
+  CHECK(nprt::cache::load("t", keyOf("d")));
+  CHECK_FALSE(fs::exists(dir / ".tmp-1-0"));
+}
+
+TEST_CASE("cache: concurrent writers and readers of one key only ever see the whole entry", "[reliability][cache]") {
+  const fs::path dir = freshFolder("race");
+  use(dir);
+  std::string payload(1 << 20, '\0');
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<char>(i * 131 % 251);
+  std::atomic<int> bad{0}, seen{0}, writing{2};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      if (t % 2 == 0) { // writers: the same key again and again (each a temporary, then a rename)
+        for (int i = 0; i < 40; ++i) nprt::cache::store("t", keyOf("shared"), payload);
+        --writing;
+        return;
+      }
+      while (writing > 0) // readers: while the writers write, and once after
+        if (const auto got = nprt::cache::load("t", keyOf("shared"))) {
+          ++seen;
+          if (*got != payload) ++bad;
+        }
+    });
+  for (auto& t : threads) t.join();
+  REQUIRE(nprt::cache::load("t", keyOf("shared")) == payload);
+  CHECK(bad == 0);
+  CHECK(seen > 0);
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().rfind(".tmp-", 0) != 0);
+}
+
+TEST_CASE("cache: every style renders the same bytes without the cache, cold and warm", "[reliability][cache]") {
+  const fs::path dir = freshFolder("renders");
+  const std::string out = (fs::path(NPRT_BINARY_DIR) / "cache-tests" / "r").string();
+  int index = 0;
+  for (const char* style : {"pencil", "pencil --hatching report", "pencil --directions smooth", "three-tone",
+                            "curvature", "gooch --lines silhouette,crease"}) {
+    INFO(style);
+    const std::string scene = std::string(" render --mesh horse --width 200 --height 150 --view 30,10 --style ") +
+                              style + " --out " + out + std::to_string(index++);
+    REQUIRE(nprt::test::runNprt("--no-cache" + scene + "-none.png").status == 0);
+    REQUIRE(nprt::test::runNprt("--cache " + dir.string() + scene + "-cold.png").status == 0);
+    REQUIRE(nprt::test::runNprt("--cache " + dir.string() + scene + "-warm.png").status == 0);
+    const std::string none = bytesOf(out + "-none.png");
+    CHECK(bytesOf(out + "-cold.png") == none);
+    CHECK(bytesOf(out + "-warm.png") == none);
+  }
+  // The pencil styles stored their products; each entry damaged, the render is still the same.
+  REQUIRE(entries(dir) >= 3);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::string b = bytesOf(e.path());
+    b[b.size() - 1] ^= 0x55;
+    std::ofstream(e.path(), std::ios::binary) << b;
+  }
+  const std::string scene = " render --mesh horse --width 200 --height 150 --view 30,10 --style pencil --out " + out;
+  REQUIRE(nprt::test::runNprt("--cache " + dir.string() + scene + "-damaged.png").status == 0);
+  CHECK(bytesOf(out + "-damaged.png") == bytesOf(out + "0-none.png"));
+  // --no-cache writes nothing.
+  const fs::path unused = freshFolder("unused");
+  REQUIRE(nprt::test::runNprt("--no-cache --cache " + unused.string() + scene + "-x.png").status == 0);
+  CHECK_FALSE(fs::exists(unused));
+}
