@@ -4,6 +4,7 @@
 #include "oiio_plugin.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/stages.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/memory.hpp"
@@ -79,7 +80,10 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   std::error_code ec;
   const std::uint64_t fileBytes = std::filesystem::file_size(l.path, ec);
   if (!ec) checkMemory("reading " + l.path.string(), {{{"file and mesh", 3 * fileBytes}}});
-  const preprocess::Mesh mesh = preprocess::readMesh(l.path);
+  const preprocess::Mesh mesh = [&] {
+    const Stage stage("read");
+    return preprocess::readMesh(l.path);
+  }();
   {
     const std::uint64_t meshBytes =
         mesh.positions.capacity() * sizeof(glm::vec3) + mesh.triangles.capacity() * sizeof(preprocess::Triangle);
@@ -90,9 +94,15 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
                 need);
   }
   l.triangles = mesh.triangles.size();
-  l.scene = shading::makeScene(mesh, so);
+  {
+    const Stage stage("scene");
+    l.scene = shading::makeScene(mesh, so);
+  }
   l.options = so;
-  if (a.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(l.scene);
+  if (a.lineVisibility == "embree") {
+    const Stage stage("embree line visibility");
+    (void)reference::applyEmbreeLineVisibility(l.scene);
+  }
   return l;
 }
 

@@ -1,6 +1,7 @@
 #include "image_io.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/stages.hpp"
 
 #include "oiio_plugin.hpp"
 #include "png.hpp"
@@ -10,6 +11,7 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -91,7 +93,9 @@ void writeImage(const fs::path& path, int width, int height, const std::vector<r
   // Encoded in memory, then written by writeBytes: an image library's own file writes need not
   // report a failed write (OpenImageIO's PNG writer committed a 64 KiB truncated file on a full
   // disk, with success), ours check every byte.
+  Stage stage("encode");
   const std::string encoded = encodeImage(path, width, height, pixels);
+  stage.next("write");
   writeBytes(path, encoded);
 }
 

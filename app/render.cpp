@@ -10,6 +10,8 @@
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 
+#include "nprt/core/stages.hpp"
+
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -30,7 +32,9 @@ int runRender(const RenderOptions& o, int threads) {
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
+  Stage stage("render");
   const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
+  stage.stop();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
     writeImage(o.out, fb.width(), fb.height(), withCurvatureLegend(fb, scene));

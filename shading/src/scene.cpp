@@ -2,6 +2,7 @@
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
+#include "nprt/core/stages.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/direction_field.hpp"
 #include "nprt/preprocess/feature_edges.hpp"
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 
 namespace nprt::shading {
@@ -171,6 +173,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Scene s;
   s.width = o.width;
   s.height = o.height;
+  Stage stage("scene: normals");
   const preprocess::Normalisation normalisation = preprocess::unitSphereNormalisation(mesh.positions);
   s.positions = preprocess::applyNormalisation(mesh.positions, normalisation);
   s.normals = preprocess::vertexNormals(s.positions, mesh.triangles, preprocess::NormalWeighting::Area);
@@ -189,6 +192,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);
 
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
+  stage.next("scene: lines");
   if (o.lines.any()) {
     s.lineSource = std::make_shared<const preprocess::LineMesh>(
         preprocess::makeLineMesh(s.positions, mesh.triangles, o.lines, o.lineThresholds));
@@ -199,7 +203,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     s.lineColour = o.lineColour;
   }
 
+  stage.next("scene: curvature style");
   if (styleInfo(o.style).curvature()) setCurvature(s, mesh, o, normalisation.scale);
+  stage.next("scene: hatching");
 
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (styleInfo(o.style).hatching()) {
@@ -227,6 +233,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
       fh.resize(mesh.triangles.size());
       std::memcpy(fh.data(), bytes->data(), bytes->size());
     } else {
+      const Stage computed("scene: hatching, computed (not cached)");
       preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
       const float scale = hatchScale;

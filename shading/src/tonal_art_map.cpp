@@ -3,6 +3,7 @@
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/random.hpp"
+#include "nprt/core/stages.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -344,6 +345,7 @@ std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
     if (auto levels = levelsOf(*bytes))
       return t = std::make_shared<const raster::Texture>(raster::TextureTarget::Tex2DArray,
                                                          raster::TextureFormat::RGBA8, std::move(*levels));
+  const Stage stage("scene: tonal art map, drawn (not cached)");
   t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
   cache::store("tam", ck, levelBytes(*t));
   return t;

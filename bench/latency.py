@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""What a user waits for: whole commands timed from outside (the latency issue).
+
+    bench/latency.py [--build build] [--repeats 9] [--out docs]
+
+Each command is run `--repeats` times as a new process (exec to exit, wall clock, the median and
+the spread), beside a C "hello world" compiled here and timed the same way in the same run, and
+run once more under LD_DEBUG=libs to count the shared libraries it loads (OpenImageIO's among
+them or not). Renders are of the horse, 2 threads, to PNG in a temporary folder, each with
+--no-cache (every preprocessing product computed) and with a warm cache (core/cache.hpp: the
+products of an earlier run read back). Writes
+OUT/latency.json and OUT/latency.md; run on an otherwise idle machine.
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+HORSE = "../shared/meshes/horse.off"
+
+
+def timed(cmd, repeats, env=None):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, check=True)
+        times.append(time.perf_counter() - t)
+    return 1000 * statistics.median(times), 1000 * min(times), 1000 * max(times)
+
+
+def libraries(cmd, env=None):
+    """The shared objects the dynamic loader opened (LD_DEBUG=libs, 'calling init' lines), in the
+    process that runs the command: nprt re-executes itself once for huge pages (app/huge_pages.hpp),
+    and the tunable it adds is given here so that the first image's loading is not counted twice."""
+    e = dict(env or os.environ, LD_DEBUG="libs", GLIBC_TUNABLES="glibc.malloc.hugetlb=1")
+    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=e, text=True, errors="replace")
+    inits = [line.split("calling init:")[1].strip() for line in r.stderr.splitlines() if "calling init:" in line]
+    return len(inits), any("libOpenImageIO" in x for x in inits)
+
+
+TOP = ("read", "scene", "embree line visibility", "render", "encode", "write")
+
+
+def stages(cmd, env=None):
+    """The command's stage totals (NPRT_STAGES=1: core/stages.hpp), ms; {} for other programs."""
+    e = dict(env or os.environ, NPRT_STAGES="1")
+    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=e, text=True, errors="replace")
+    for line in r.stderr.splitlines():
+        if line.startswith("nprt: stages "):
+            return json.loads(line[len("nprt: stages "):])
+    return {}
+
+
+def breakdown(st, total):
+    """'read 28 · scene 585 (hatching 339 ...) · ... · other 40': the top-level stages, the
+    scene's parts that took time, and the rest of the wall time (exec, loading, exit)."""
+    if not st:
+        return "-"
+    parts = []
+    for name in TOP:
+        if name not in st:
+            continue
+        text = f"{name} {st[name]:.0f}"
+        if name == "scene":
+            inner = [f"{k[len('scene: '):]} {v:.0f}" for k, v in st.items() if k.startswith("scene: ") and v >= 1]
+            if inner:
+                text += " (" + ", ".join(inner) + ")"
+        parts.append(text)
+    parts.append(f"other {max(total - sum(st.get(n, 0) for n in TOP), 0):.0f}")
+    return " · ".join(parts)
+
+
+def plot(rows, machine, path):
+    """Each nprt render's wall time as stacked bars of its stages (the rest: exec, loading, exit)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    # A sweep's frames are encoded on several threads at once: its stages add up to more than its
+    # wall time, so it is in the table only.
+    shown = [r for r in rows if r["stages_ms"] and "--views" not in r["command"]]
+    colours = dict(zip(TOP + ("other",), plt.get_cmap("tab10").colors))
+    fig, ax = plt.subplots(figsize=(10, 0.42 * len(shown) + 1.6))
+    for i, r in enumerate(shown):
+        left = 0.0
+        st = r["stages_ms"]
+        for name in TOP + ("other",):
+            w = st.get(name, 0.0) if name != "other" else max(r["median_ms"] - sum(st.get(n, 0) for n in TOP), 0)
+            if w <= 0:
+                continue
+            ax.barh(i, w, left=left, color=colours[name], label=name if i == 0 or name not in
+                    ax.get_legend_handles_labels()[1] else None)
+            left += w
+    ax.set_yticks(range(len(shown)), [r["command"] for r in shown], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel("wall ms (stages from one more run, NPRT_STAGES=1)")
+    ax.set_title(f"nprt commands, exec to exit: {machine}", fontsize=10)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--repeats", type=int, default=9)
+    ap.add_argument("--out", default="docs")
+    a = ap.parse_args(argv)
+    nprt = os.path.join(a.build, "bin", "nprt")
+    with tempfile.TemporaryDirectory() as d:
+        hello = os.path.join(d, "hello")
+        with open(hello + ".c", "w") as f:
+            f.write('#include <stdio.h>\nint main(void) { puts("hello"); return 0; }\n')
+        subprocess.run(["cc", "-O2", hello + ".c", "-o", hello], check=True)
+        py_env = dict(os.environ, PYTHONPATH=os.path.join(a.build, "python"))
+        cache = os.path.join(d, "cache")
+        cold = [nprt, "--no-cache", "--threads", "2", "render", "--mesh", HORSE, "--view", "90,10"]
+        warm = [nprt, "--cache", cache, "--threads", "2", "render", "--mesh", HORSE, "--view", "90,10"]
+        hd = ["--width", "1920", "--height", "1080"]
+        sq = ["--width", "512", "--height", "512"]
+        out = lambda name: ["--out", os.path.join(d, name)]  # noqa: E731
+        scene36 = ("import nprt; V, F = nprt.read_mesh('horse'); s = nprt.Scene(V, F, style='pencil', up='z', "
+                   "width=640, height=480); [s.render(view=(a, 10)) for a in range(0, 360, 10)]")
+        cases = [("C hello world", [hello], None),
+                 ("nprt --version", [nprt, "--version"], None),
+                 ("nprt --help", [nprt, "--help"], None),
+                 ("nprt info --mesh horse", [nprt, "info", "--mesh", HORSE], None)]
+        for style, args in (("three-tone", ["--style", "three-tone"]),
+                            ("pencil (report)", ["--style", "pencil", "--hatching", "report"]),
+                            ("pencil (default)", ["--style", "pencil"])):
+            for size, dims in (("512x512", sq), ("1920x1080", hd)):
+                cases.append((f"render {style} {size}, no cache", cold + args + dims + out("a.png"), None))
+                cases.append((f"render {style} {size}, warm cache", warm + args + dims + out("b.png"), None))
+        cases += [
+            ("render three-tone 512x512 to EXR", cold + ["--style", "three-tone"] + sq + out("e.exr"), None),
+            ("render pencil 640x480 --views 0:360:10,10 (36 frames)",
+             warm + ["--style", "pencil", "--width", "640", "--height", "480", "--views", "0:360:10,10"] +
+             out("t/f.png"), None),
+            ("python3 -c 'pass'", ["/usr/bin/python3", "-c", "pass"], None),
+            ("python3 -c 'import nprt'", ["/usr/bin/python3", "-c", "import nprt"], py_env),
+            ("python3: nprt.Scene, 36 pencil frames 640x480", ["/usr/bin/python3", "-c", scene36],
+             dict(py_env, NPRT_CACHE_DIR=cache)),
+        ]
+        rows = []
+        for name, cmd, env in cases:
+            print(f"latency: {name}", file=sys.stderr, flush=True)
+            med, lo, hi = timed(cmd, a.repeats, env)
+            n, oiio = libraries(cmd, env)
+            st = stages(cmd, env) if cmd[0] == nprt else {}
+            rows.append({"command": name, "argv": cmd, "median_ms": med, "min_ms": lo, "max_ms": hi,
+                         "libraries": n, "openimageio": oiio, "stages_ms": st})
+    hello_ms = rows[0]["median_ms"]
+    model = platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    result = {"machine": f"{model}, {os.cpu_count()} cores", "repeats": a.repeats, "rows": rows}
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "latency.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    lines = ["# Latency: whole commands, exec to exit", "",
+             f"Measured by `bench/latency.py` on {result['machine']}, median of {a.repeats} runs (min - max), "
+             "CPU backend, horse, 2 threads, PNG unless named.", "",
+             "| command | wall ms | min - max | / hello | shared libraries | OpenImageIO | stages, ms (one more run) |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['command']} | {r['median_ms']:.1f} | {r['min_ms']:.1f} - {r['max_ms']:.1f} | "
+                     f"{r['median_ms'] / hello_ms:.1f} | {r['libraries']} | {'yes' if r['openimageio'] else 'no'} | "
+                     f"{breakdown(r['stages_ms'], r['median_ms'])} |")
+    lines += ["", "![where the time goes](latency.png)"]
+    with open(os.path.join(a.out, "latency.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    plot(rows, result["machine"], os.path.join(a.out, "latency.png"))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
