@@ -28,7 +28,8 @@ add_library(nprt_app STATIC commands.cpp info.cpp render.cpp render_sweep.cpp co
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
-                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study CLI11::CLI11 TBB::tbb)
+                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study nprt::cache CLI11::CLI11
+                                       TBB::tbb)
 # The plugin is built with every program that may open it.
 add_dependencies(nprt_app nprt_oiio)
 

@@ -3,13 +3,16 @@
 #include "cli_checks.hpp"
 #include "oiio_plugin.hpp"
 
+#include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/stages.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/memory.hpp"
 
+#include <cctype>
 #include <charconv>
+#include <cstring>
 #include <iostream>
 
 namespace nprt::app {
@@ -70,6 +73,40 @@ void checkMemory(const std::string& what, shading::MemoryEstimate need) {
 }
 } // namespace
 
+preprocess::Mesh readMeshCached(const std::filesystem::path& path) {
+  const std::string bytes = preprocess::readMeshFile(path);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  cache::KeyBuilder key("mesh");
+  key.text(ext).bytes(bytes.data(), bytes.size());
+  const cache::Key k = key.key();
+  // The payload: vertex and triangle counts, the reader's three counts, the positions, the triangles.
+  using Count = std::uint64_t;
+  if (const auto cached = cache::load("mesh", k); cached && cached->size() >= 5 * sizeof(Count)) {
+    Count c[5];
+    std::memcpy(c, cached->data(), sizeof c);
+    if (c[0] <= cached->size() && c[1] <= cached->size() &&
+        cached->size() == sizeof c + c[0] * sizeof(glm::vec3) + c[1] * sizeof(preprocess::Triangle)) {
+      preprocess::Mesh m;
+      m.positions.resize(c[0]);
+      m.triangles.resize(c[1]);
+      std::memcpy(m.positions.data(), cached->data() + sizeof c, c[0] * sizeof(glm::vec3));
+      std::memcpy(m.triangles.data(), cached->data() + sizeof c + c[0] * sizeof(glm::vec3),
+                  c[1] * sizeof(preprocess::Triangle));
+      m.inputFaces = c[2], m.degenerateFaces = c[3], m.duplicateFaces = c[4];
+      m.source = path.string();
+      return m;
+    }
+  }
+  preprocess::Mesh m = preprocess::readMeshFromMemory(bytes, path.string(), path.extension().string());
+  const Count c[5] = {m.positions.size(), m.triangles.size(), m.inputFaces, m.degenerateFaces, m.duplicateFaces};
+  std::string payload(reinterpret_cast<const char*>(c), sizeof c);
+  payload.append(reinterpret_cast<const char*>(m.positions.data()), m.positions.size() * sizeof(glm::vec3));
+  payload.append(reinterpret_cast<const char*>(m.triangles.data()), m.triangles.size() * sizeof(preprocess::Triangle));
+  cache::store("mesh", k, payload);
+  return m;
+}
+
 LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
@@ -82,7 +119,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   if (!ec) checkMemory("reading " + l.path.string(), {{{"file and mesh", 3 * fileBytes}}});
   const preprocess::Mesh mesh = [&] {
     const Stage stage("read");
-    return preprocess::readMesh(l.path);
+    return readMeshCached(l.path);
   }();
   {
     const std::uint64_t meshBytes =

@@ -98,7 +98,7 @@ bool endsWith(const std::string& s, std::string_view suffix) {
 
 int runCurvature(const CurvatureOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
-  const preprocess::Mesh mesh = preprocess::readMesh(path);
+  const preprocess::Mesh mesh = readMeshCached(path);
   const preprocess::EstimatorOptions e = estimatorOptions(o.estimator);
   const preprocess::Curvature c = preprocess::estimateCurvature(o.estimator.name, mesh.positions, mesh.triangles, e);
   std::string lower = o.out;

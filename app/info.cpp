@@ -36,7 +36,7 @@ nlohmann::ordered_json meshInfoJson(const preprocess::Mesh& mesh, const std::str
 
 int runInfo(const InfoOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
-  const nlohmann::ordered_json j = meshInfoJson(preprocess::readMesh(path), path.string());
+  const nlohmann::ordered_json j = meshInfoJson(readMeshCached(path), path.string());
   if (o.json) {
     std::cout << j.dump() << '\n';
   } else {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -165,4 +166,39 @@ TEST_CASE("cache: every style renders the same bytes without the cache, cold and
   const fs::path unused = freshFolder("unused");
   REQUIRE(nprt::test::runNprt("--no-cache --cache " + unused.string() + scene + "-x.png").status == 0);
   CHECK_FALSE(fs::exists(unused));
+}
+
+TEST_CASE("cache: a mesh read back from the cache is the mesh parsed, in every format", "[reliability][cache]") {
+  const fs::path dir = freshFolder("meshes");
+  const std::string src = NPRT_SOURCE_DIR;
+  for (const std::string& mesh :
+       {src + "/../shared/meshes/horse.off", src + "/../shared/meshes/mesh_with_border.off",
+        src + "/tests/fuzz/corpus/obj/quad.obj", src + "/tests/fuzz/corpus/ply/tetra_be_extra.ply",
+        src + "/tests/fuzz/corpus/stl/tetra_binary.stl"}) {
+    INFO(mesh);
+    const std::string info = " info --json --mesh " + mesh;
+    const nprt::test::Run none = nprt::test::runNprt("--no-cache" + info);
+    REQUIRE(none.status == 0);
+    CHECK(nprt::test::runNprt("--cache " + dir.string() + info).out == none.out); // cold: parsed, stored
+    CHECK(nprt::test::runNprt("--cache " + dir.string() + info).out == none.out); // warm: read back
+    const std::string out = (fs::path(NPRT_BINARY_DIR) / "cache-tests" / "c").string();
+    const std::string curv = " curvature --estimator rusinkiewicz2004 --mesh " + mesh + " --out " + out;
+    REQUIRE(nprt::test::runNprt("--no-cache" + curv + "-none.csv").status == 0);
+    REQUIRE(nprt::test::runNprt("--cache " + dir.string() + curv + "-warm.csv").status == 0);
+    CHECK(bytesOf(out + "-warm.csv") == bytesOf(out + "-none.csv"));
+  }
+  // A changed file is another key: its own numbers, not the cached ones.
+  const fs::path copy = dir.parent_path() / "changed.off";
+  fs::copy_file(src + "/../shared/meshes/eight.off", copy, fs::copy_options::overwrite_existing);
+  const std::string before =
+      nprt::test::runNprt("--cache " + dir.string() + " info --json --mesh " + copy.string()).out;
+  { // the first vertex (the line after the header and the counts) moved
+    std::istringstream in(bytesOf(copy));
+    std::string text, line;
+    for (int k = 0; std::getline(in, line); ++k) text.append(k == 2 ? std::string("9 9 9") : line).append("\n");
+    std::ofstream(copy, std::ios::binary) << text;
+  }
+  const std::string after = nprt::test::runNprt("--cache " + dir.string() + " info --json --mesh " + copy.string()).out;
+  CHECK(after == nprt::test::runNprt("--no-cache info --json --mesh " + copy.string()).out);
+  CHECK(after != before);
 }

@@ -28,7 +28,7 @@ Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::st
   throw FileError(name, 0, "expected a mesh file ending in .off, .obj, .ply or .stl");
 }
 
-Mesh readMesh(const fs::path& path) {
+std::string readMeshFile(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw FileError(name, 0, "expected a mesh file, found a directory");
@@ -44,7 +44,11 @@ Mesh readMesh(const fs::path& path) {
   std::string bytes(static_cast<std::size_t>(size), '\0');
   f.read(bytes.data(), static_cast<std::streamsize>(size));
   if (f.bad() || static_cast<std::uintmax_t>(f.gcount()) != size) throw FileError(name, 0, "read error");
-  return readMeshFromMemory(bytes, name, path.extension().string());
+  return bytes;
+}
+
+Mesh readMesh(const fs::path& path) {
+  return readMeshFromMemory(readMeshFile(path), path.string(), path.extension().string());
 }
 
 namespace {

@@ -26,6 +26,8 @@ namespace nprt::preprocess {
 
 /// Reads a mesh, choosing the format by extension (.off .obj .ply .stl, any case). Throws FileError.
 Mesh readMesh(const std::filesystem::path& path);
+/// The bytes readMesh parses: a regular file's, read whole (FileError otherwise).
+std::string readMeshFile(const std::filesystem::path& path);
 
 /// Reads a mesh from bytes already in memory; `name` is used in messages, `ext` chooses the format.
 Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext);
