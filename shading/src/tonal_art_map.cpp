@@ -2,6 +2,7 @@
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
+#include "nprt/core/parallel.hpp"
 #include "nprt/core/random.hpp"
 #include "nprt/core/stages.hpp"
 
@@ -206,6 +207,8 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
       if (l == level) ownDarkening = d;
     }
   };
+  std::vector<TamStroke> candidates(static_cast<std::size_t>(p.candidates));
+  std::vector<double> goodness(candidates.size()), owns(candidates.size());
   for (int tone = 1; tone <= kTamTones; ++tone) {
     const double target = m.target(tone);
     const bool alongT = tone > kTamTones / 2;
@@ -228,18 +231,26 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
         // wins, so the gaps stay even (single hatching's gap variation at 256 texels 0.71 -> 0.49
         // in tone 1; three times rather than once: tones 2-3 0.64 -> 0.57).
         const double densest = *std::max_element(crowding.begin(), crowding.end());
-        TamStroke best{};
-        double bestGoodness = -1e300, bestOwn = 0;
-        for (int c = 0; c < p.candidates; ++c) {
-          const TamStroke s = candidate(tone, level);
-          double darkening, ink, own;
-          effect(s, level, darkening, ink, own);
-          double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
-          forEachTexel(s, n, p.strokeWidth, [&](std::size_t i, float c) { crowd += c * crowding[i], weight += c; });
-          crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
-          const double goodness = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
-          if (goodness > bestGoodness) best = s, bestGoodness = goodness, bestOwn = own;
-        }
+        // The candidates drawn in order, scored in parallel (each score reads the images alone),
+        // the first best kept: the map of one thread (the drawing was 220 ms of a pencil render).
+        for (int c = 0; c < p.candidates; ++c) candidates[static_cast<std::size_t>(c)] = candidate(tone, level);
+        parallel::forRange<std::size_t>(0, candidates.size(), 8, [&](parallel::Range<std::size_t> r) {
+          for (std::size_t c = r.begin(); c < r.end(); ++c) {
+            const TamStroke& s = candidates[c];
+            double darkening, ink, own;
+            effect(s, level, darkening, ink, own);
+            double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
+            forEachTexel(s, n, p.strokeWidth, [&](std::size_t i, float k) { crowd += k * crowding[i], weight += k; });
+            crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
+            goodness[c] = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
+            owns[c] = own;
+          }
+        });
+        std::size_t pick = 0;
+        for (std::size_t c = 1; c < candidates.size(); ++c)
+          if (goodness[c] > goodness[pick]) pick = c;
+        const TamStroke best = candidates[pick];
+        const double bestOwn = owns[pick];
         const double before = sum[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
         if (target - after > before - target) break; // stopping here is nearer the target
         for (int l = level; l >= 0; --l) {
