@@ -105,6 +105,33 @@ def plot(rows, machine, path):
     fig.savefig(path, dpi=110)
 
 
+def batch_rate(nprt, d, repeats, threads="1", kind="48"):
+    """jobs/s of `nprt --threads T batch`, a fresh output folder each run, the cache warm: "48"
+    is tests/python/test_batch.py's manifest (4 meshes x 3 styles x 4 views, 160x120), "20" the
+    latency issue's 20 default-pencil views of the horse at 640x480."""
+    lines = []
+    if kind == "48":
+        jobs = [(mesh, style, view, "160", "120") for mesh in ("horse", "camel", "data/models/fandisk.off", "bunny")
+                for style in ("three-tone", "pencil", "normals") for view in ("0,0", "90,10", "200,-20", "300,40")]
+    else:
+        jobs = [("horse", "pencil", f"{18 * k},10", "640", "480") for k in range(20)]
+    for mesh, style, view, w, h in jobs:
+        i = f"{os.path.basename(mesh).split('.')[0]}-{style}-{view.replace(',', '_')}"
+        lines.append(json.dumps({"id": i, "args": ["render", "--mesh", mesh, "--style", style, "--view", view,
+                                                   "--width", w, "--height", h, "--out", i + ".png"]}))
+    manifest = os.path.join(d, f"jobs{kind}.jsonl")
+    with open(manifest, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    times = []
+    for k in range(repeats + 1):  # the first fills the cache
+        out = os.path.join(d, f"batch{kind}-{k}")
+        t = time.perf_counter()
+        subprocess.run([nprt, "--threads", threads, "batch", "--manifest", manifest, "--out", out],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+        times.append(time.perf_counter() - t)
+    return len(lines) / statistics.median(times[1:])
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", default="build")
@@ -146,6 +173,9 @@ def main(argv=None):
             ("python3: nprt.Scene, 36 pencil frames 640x480", ["/usr/bin/python3", "-c", scene36],
              dict(py_env, NPRT_CACHE_DIR=cache)),
         ]
+        print("latency: batch", file=sys.stderr, flush=True)
+        rate = batch_rate(nprt, d, 3)
+        rate20 = batch_rate(nprt, d, 3, threads="2", kind="20")
         rows = []
         for name, cmd, env in cases:
             print(f"latency: {name}", file=sys.stderr, flush=True)
@@ -161,7 +191,8 @@ def main(argv=None):
             model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
     except (OSError, StopIteration):
         pass
-    result = {"machine": f"{model}, {os.cpu_count()} cores", "repeats": a.repeats, "rows": rows}
+    result = {"machine": f"{model}, {os.cpu_count()} cores", "repeats": a.repeats, "rows": rows,
+              "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20}
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "latency.json"), "w") as f:
         json.dump(result, f, indent=1)
@@ -174,7 +205,10 @@ def main(argv=None):
         lines.append(f"| {r['command']} | {r['median_ms']:.1f} | {r['min_ms']:.1f} - {r['max_ms']:.1f} | "
                      f"{r['median_ms'] / hello_ms:.1f} | {r['libraries']} | {'yes' if r['openimageio'] else 'no'} | "
                      f"{breakdown(r['stages_ms'], r['median_ms'])} |")
-    lines += ["", "![where the time goes](latency.png)"]
+    lines += ["", f"`nprt --threads 1 batch`, 48 jobs (4 meshes x 3 styles x 4 views, 160x120; each job a "
+              f"process, the cache warm), median of 3: {rate:.1f} jobs/s; `nprt --threads 2 batch`, 20 "
+              f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s.", "",
+              "![where the time goes](latency.png)"]
     with open(os.path.join(a.out, "latency.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     plot(rows, result["machine"], os.path.join(a.out, "latency.png"))
