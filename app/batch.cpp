@@ -1,13 +1,16 @@
-// `nprt batch` (batch.hpp): the manifest, one job in a child process, status.jsonl, the loop.
+// `nprt batch` (batch.hpp): the manifest, a job in a child process or in the batch's worker,
+// status.jsonl, the loop.
 
 #include "batch.hpp"
 
 #include "image_io.hpp"
 
+#include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/file.hpp"
 #include "nprt/core/progress.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/raster/simd.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -26,6 +29,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 extern char** environ;
@@ -139,6 +143,60 @@ struct Fd {
   }
 };
 
+/// The part of a result both ways of running a job share: its error line from how it ended.
+void finishResult(JobResult& r, bool inTime, const std::string& errText, double timeoutSeconds) {
+  r.done = inTime && r.exitStatus == 0;
+  if (r.done) return;
+  r.error = lastErrorLine(errText);
+  if (!inTime) {
+    char t[96];
+    std::snprintf(t, sizeof t, "timed out after %g s (--job-timeout)", timeoutSeconds);
+    r.error = t + (r.error.empty() ? "" : " (" + r.error + ")");
+  } else if (!r.signal.empty()) {
+    r.error = "killed by " + r.signal + (r.error.empty() ? "" : " (" + r.error + ")");
+  }
+  if (r.error.empty()) r.error = "exit status " + std::to_string(r.exitStatus) + ", nothing on stderr";
+}
+
+/// How a child ended, into the result: its exit status or the signal's name.
+void endedWith(JobResult& r, int status) {
+  if (WIFEXITED(status)) {
+    r.exitStatus = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    const char* name = sigabbrev_np(WTERMSIG(status));
+    r.signal = std::string("SIG") + (name ? name : std::to_string(WTERMSIG(status)).c_str());
+  }
+}
+
+/// The environment of every job: this process's, with kBatchJobEnv set (no nested batch).
+std::vector<std::string> jobEnvironment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, kBatchJobEnv, std::strlen(kBatchJobEnv)) != 0 || (*e)[std::strlen(kBatchJobEnv)] != '=')
+      env.emplace_back(*e);
+  env.push_back(std::string(kBatchJobEnv) + "=1");
+  return env;
+}
+
+/// Appends what `fd` has now (it is non-blocking) to `s`, at most up to `limit` bytes kept from
+/// the start (`keepTail`: the last `limit` kept); false at its end (the writer closed it).
+bool drain(int fd, std::string& s, std::size_t limit, bool keepTail) {
+  char buf[65536];
+  for (;;) {
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) return true; // EAGAIN: nothing more for now
+    if (got == 0) return false;
+    if (!keepTail) {
+      s.append(buf, static_cast<std::size_t>(
+                        std::min<ssize_t>(got, static_cast<ssize_t>(limit - std::min(limit, s.size())))));
+    } else {
+      s.append(buf, static_cast<std::size_t>(got));
+      if (s.size() > 2 * limit) s.erase(0, s.size() - limit);
+    }
+  }
+}
+
 } // namespace
 
 JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::path& staging, const fs::path& exe,
@@ -156,11 +214,7 @@ JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::pat
   std::vector<char*> cargv;
   for (std::string& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
-  std::vector<std::string> env;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, kBatchJobEnv, std::strlen(kBatchJobEnv)) != 0 || (*e)[std::strlen(kBatchJobEnv)] != '=')
-      env.emplace_back(*e);
-  env.push_back(std::string(kBatchJobEnv) + "=1");
+  std::vector<std::string> env = jobEnvironment();
   std::vector<char*> cenv;
   for (std::string& e : env) cenv.push_back(e.data());
   cenv.push_back(nullptr);
@@ -201,26 +255,201 @@ JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::pat
   }
   ::kill(-pid, SIGKILL); // whatever the job left running in its group
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (WIFEXITED(status)) {
-    r.exitStatus = WEXITSTATUS(status);
-  } else if (WIFSIGNALED(status)) {
-    const char* name = sigabbrev_np(WTERMSIG(status));
-    r.signal = std::string("SIG") + (name ? name : std::to_string(WTERMSIG(status)).c_str());
-  }
-  r.done = inTime && r.exitStatus == 0;
-  if (!r.done) {
-    r.error = lastErrorLine(errText);
-    if (!inTime) {
-      char t[96];
-      std::snprintf(t, sizeof t, "timed out after %g s (--job-timeout)", timeoutSeconds);
-      r.error = t + (r.error.empty() ? "" : " (" + r.error + ")");
-    } else if (!r.signal.empty()) {
-      r.error = "killed by " + r.signal + (r.error.empty() ? "" : " (" + r.error + ")");
-    }
-    if (r.error.empty()) r.error = "exit status " + std::to_string(r.exitStatus) + ", nothing on stderr";
-  }
+  endedWith(r, status);
+  finishResult(r, inTime, errText, timeoutSeconds);
   r.outputs = filesUnder(work);
   return r;
+}
+
+BatchWorker::BatchWorker(fs::path exe, int threads, fs::path out)
+    : exe_(std::move(exe)), out_dir_(std::move(out)), threads_(threads) {}
+
+BatchWorker::~BatchWorker() { stop(); }
+
+void BatchWorker::stop() {
+  if (pid_ > 0) {
+    ::kill(-pid_, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  pid_ = -1;
+  for (int* fd : {&jobs_, &out_, &err_, &results_})
+    if (*fd >= 0) ::close(*fd), *fd = -1;
+}
+
+void BatchWorker::start() {
+  // Everything the child needs is made before fork(): after it, only async-signal-safe calls.
+  // The output folder on the worker's command line names it for ps and pgrep; it reads nothing else.
+  std::vector<std::string> argv{exe_.string(), "--batch-worker", out_dir_.string()};
+  std::vector<char*> cargv;
+  for (std::string& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  std::vector<std::string> env = jobEnvironment();
+  std::vector<char*> cenv;
+  for (std::string& e : env) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+  int p[4][2]; // jobs in, stdout, stderr, results out
+  for (auto& q : p)
+    if (::pipe2(q, O_CLOEXEC) != 0) throw Error(std::string("batch: pipe: ") + std::strerror(errno));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(exe_.string() + ": cannot start a worker: " + std::strerror(errno));
+  if (pid == 0) {
+    // A process group of its own (killed whole after a timeout), killed when the batch dies; the
+    // jobs on fd 3, their results on fd 4, stdin /dev/null (a job reads no job lines).
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int in = ::open("/dev/null", O_RDONLY);
+    if (in < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(p[1][1], STDOUT_FILENO) < 0 ||
+        ::dup2(p[2][1], STDERR_FILENO) < 0 || ::dup2(p[0][0], 3) < 0 || ::dup2(p[3][1], 4) < 0)
+      ::_exit(127);
+    ::execve(cargv[0], cargv.data(), cenv.data());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid); // as the child does: whichever runs first
+  ::close(p[0][0]), ::close(p[1][1]), ::close(p[2][1]), ::close(p[3][1]);
+  pid_ = pid, jobs_ = p[0][1], out_ = p[1][0], err_ = p[2][0], results_ = p[3][0];
+  for (int fd : {out_, err_, results_}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+}
+
+JobResult BatchWorker::run(const BatchJob& job, const fs::path& manifestDir, const fs::path& staging,
+                           double timeoutSeconds) {
+  JobResult r;
+  r.id = job.id;
+  const fs::path work = staging / "out";
+  fs::remove_all(work);
+  fs::create_directory(work);
+  nlohmann::json args = nlohmann::json::array();
+  if (threads_ > 0) args.push_back("--threads"), args.push_back(std::to_string(threads_));
+  for (std::string& a : resolvedArgs(job.args, manifestDir)) args.push_back(std::move(a));
+  const std::string line = nlohmann::json{{"dir", work.string()}, {"args", args}}.dump() + "\n";
+  // A worker that died since its last job (its pipe broken) is replaced once.
+  for (int attempt = 0;; ++attempt) {
+    if (pid_ < 0) start();
+    std::size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(jobs_, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+    if (done == line.size()) break;
+    stop();
+    if (attempt == 1) throw Error(exe_.string() + ": the batch worker does not take jobs");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(timeoutSeconds));
+  constexpr std::size_t limit = std::size_t{1} << 20;
+  std::string errText, result;
+  bool finished = false, died = false, inTime = true;
+  while (!finished && !died) {
+    int wait = -1;
+    if (timeoutSeconds > 0) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) {
+        inTime = false;
+        break;
+      }
+      wait = static_cast<int>(std::min<long long>(left.count(), 1 << 30));
+    }
+    pollfd fds[3] = {{out_, POLLIN, 0}, {err_, POLLIN, 0}, {results_, POLLIN, 0}};
+    const int n = ::poll(fds, 3, wait);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error(std::string("batch: poll: ") + std::strerror(errno));
+    if (fds[0].revents) drain(out_, r.stdoutText, limit, false);
+    if (fds[1].revents) drain(err_, errText, limit, true);
+    if (fds[2].revents) {
+      died = !drain(results_, result, limit, false);
+      finished = result.find('\n') != std::string::npos;
+    }
+  }
+  if (finished) { // what the job printed is in the pipes already: the worker flushed before its result
+    drain(out_, r.stdoutText, limit, false);
+    drain(err_, errText, limit, true);
+    try {
+      r.exitStatus = nlohmann::json::parse(result.substr(0, result.find('\n'))).at("exit").get<int>();
+    } catch (const std::exception&) {
+      finished = false, died = true;
+    }
+  }
+  if (!finished) {
+    // Timed out, or the worker ended mid-job (a crash, an exit): its group killed, its end read,
+    // and the next job starts a new worker.
+    if (!inTime) ::kill(-pid_, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    while (drain(out_, r.stdoutText, limit, false)) {
+    }
+    while (drain(err_, errText, limit, true)) {
+    }
+    endedWith(r, status);
+    stop();
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finishResult(r, inTime, errText, timeoutSeconds);
+  r.outputs = filesUnder(work);
+  return r;
+}
+
+int runBatchWorker(int (*run)(int, char**)) {
+  // What a job may change for the next one is put back before each: the streams' format, the
+  // SIMD switch, the cache's settings (the CLI sets them through the environment).
+  const std::ios::fmtflags outFlags = std::cout.flags(), errFlags = std::cerr.flags();
+  const std::streamsize outPrecision = std::cout.precision(), errPrecision = std::cerr.precision();
+  const bool simd = raster::simdEnabled();
+  std::vector<std::pair<std::string, std::optional<std::string>>> env;
+  for (const char* name : {"NPRT_CACHE", "NPRT_CACHE_DIR", "NPRT_CACHE_MAX"}) {
+    const char* v = std::getenv(name);
+    env.emplace_back(name, v ? std::optional<std::string>(v) : std::nullopt);
+  }
+  FILE* jobs = ::fdopen(3, "r");
+  if (!jobs) return 127;
+  char* buf = nullptr;
+  std::size_t cap = 0;
+  for (ssize_t n; (n = ::getline(&buf, &cap, jobs)) > 0;) {
+    int status = 1;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(std::string(buf, static_cast<std::size_t>(n)));
+      for (const auto& [name, value] : env)
+        value ? ::setenv(name.c_str(), value->c_str(), 1) : ::unsetenv(name.c_str());
+      cache::configure(cache::settingsFromEnvironment());
+      raster::setSimdEnabled(simd);
+      std::cout.flags(outFlags), std::cerr.flags(errFlags);
+      std::cout.precision(outPrecision), std::cerr.precision(errPrecision);
+      std::cout.clear(), std::cerr.clear();
+      const std::string dir = j.at("dir").get<std::string>();
+      std::vector<std::string> args{"nprt"};
+      for (const auto& a : j.at("args")) args.push_back(a.get<std::string>());
+      if (::chdir(dir.c_str()) != 0) {
+        std::cerr << "nprt: error: " << dir << ": cannot enter the job's folder: " << std::strerror(errno) << '\n';
+      } else {
+        std::vector<char*> argv;
+        for (std::string& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        status = run(static_cast<int>(args.size()), argv.data());
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "nprt: error: batch worker: " << e.what() << '\n';
+    }
+    std::cout.flush(), std::cerr.flush();
+    std::fflush(nullptr);
+    const std::string result = "{\"exit\": " + std::to_string(status) + "}\n";
+    std::size_t done = 0;
+    while (done < result.size()) {
+      const ssize_t w = ::write(4, result.data() + done, result.size() - done);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) return 1; // the batch is gone
+      done += static_cast<std::size_t>(w);
+    }
+  }
+  std::free(buf);
+  return 0;
 }
 
 nlohmann::ordered_json statusJson(const JobResult& r) {
@@ -422,6 +651,8 @@ int runBatch(const BatchOptions& o, int threads) {
   char task[64] = "nprt: batch"; // snprintf: GCC 12 warns falsely (-Wrestrict) on the operator+ chain
   if (shards > 1) std::snprintf(task, sizeof task, "nprt: batch %zu/%zu", shard, shards);
   Progress progress(task, mine.size());
+  std::signal(SIGPIPE, SIG_IGN); // a worker that died is a failed job, not the end of the batch
+  BatchWorker worker(exe, threads, out);
   const auto t0 = std::chrono::steady_clock::now();
   for (const BatchJob* job : mine) {
     if (auto it = before.find(job->id); it != before.end() && it->second == "done") {
@@ -429,7 +660,7 @@ int runBatch(const BatchOptions& o, int threads) {
       progress.step(job->id + " skipped (done before)");
       continue;
     }
-    JobResult r = runJob(*job, manifestDir, staging.path(), exe, threads, o.jobTimeout);
+    JobResult r = worker.run(*job, manifestDir, staging.path(), o.jobTimeout);
     if (r.done) {
       try {
         moveOutputs(staging.path() / "out", r.outputs, out);

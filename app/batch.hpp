@@ -1,7 +1,8 @@
 #pragma once
 // `nprt batch`: a manifest of jobs, one JSON object per line, each a command line as `nprt` takes
 // it ({"id": "cow-pencil", "args": ["render", "--mesh", "cow.off", "--out", "cow.png"]}), run one
-// after another, each in a child process (a job that fails, or crashes, takes nothing else down).
+// after another in the batch's worker process (BatchWorker: a job that fails, or crashes, takes
+// nothing else down; a crash or a timeout costs a new worker).
 //
 // A job runs in a staging folder of its own, so that every relative output path lands there;
 // only when it exits 0 are its files moved into the output folder (renames: each file appears
@@ -23,6 +24,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 namespace nprt::app {
@@ -49,6 +51,38 @@ inline constexpr const char* kBatchJobEnv = "NPRT_BATCH_JOB";
 /// nprt::Error only when the child cannot be started.
 JobResult runJob(const BatchJob& job, const std::filesystem::path& manifestDir, const std::filesystem::path& staging,
                  const std::filesystem::path& exe, int threads, double timeoutSeconds = 0);
+
+/// The worker `nprt batch` runs its jobs in: one long-lived process (`nprt --batch-worker DIR`,
+/// with kBatchJobEnv set) that runs job after job in itself, so that a job pays no process start
+/// and no loading of nprt's libraries, and finds its mesh's products in memory or in the cache.
+/// runJob's promises hold: the job runs in `staging`/out with its input paths resolved, its
+/// stdout and stderr are its own (the worker flushes both before it reports the job's exit
+/// status on its result pipe), a --job-timeout kills the worker's group, and the worker dies with
+/// the batch (PR_SET_PDEATHSIG). A job that crashes, exits or times out ends the worker: that job
+/// fails with its signal, status or the timeout, and the next job starts a new worker.
+class BatchWorker {
+public:
+  BatchWorker(std::filesystem::path exe, int threads, std::filesystem::path out);
+  ~BatchWorker();
+  BatchWorker(const BatchWorker&) = delete;
+  BatchWorker& operator=(const BatchWorker&) = delete;
+  JobResult run(const BatchJob& job, const std::filesystem::path& manifestDir, const std::filesystem::path& staging,
+                double timeoutSeconds = 0);
+
+private:
+  void start();
+  void stop();
+  std::filesystem::path exe_, out_dir_;
+  int threads_;
+  pid_t pid_ = -1;
+  int jobs_ = -1, out_ = -1, err_ = -1, results_ = -1;
+};
+
+/// The worker's side (main.cpp, for `nprt --batch-worker`): reads jobs on fd 3, one JSON line each
+/// ({"dir", "args"}), runs each as `run(argc, argv)` (main's own dispatch) in its folder, and
+/// after each writes {"exit": N} on fd 4. What a job may change for the next (the streams'
+/// format, the SIMD switch, the cache's settings) is put back before each.
+int runBatchWorker(int (*run)(int, char**));
 
 /// status.jsonl's line for a result: {"id", "status": "done"|"failed", "exit", "seconds",
 /// "outputs", then "result" (stdout parsed, when it is one JSON value) or "stdout", and "error"}.

@@ -3,10 +3,12 @@
 // usage errors (CLI11's, a mistyped command, option or value: nprt::UsageError) with status 2,
 // a mistyped name answered with the nearest known one ("did you mean ...?").
 
+#include "batch.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "huge_pages.hpp"
 
+#include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
 #include "nprt/core/suggest.hpp"
@@ -73,9 +75,10 @@ std::string unknownName(CLI::App& app, int argc, char** argv) {
 }
 } // namespace
 
-int main(int argc, char** argv) {
-  nprt::app::reexecWithHugePages(argc, argv);                         // before anything is allocated or measured
-  nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it
+/// One command line, parsed and run: main's, and each job's in a batch worker (batch.hpp).
+int runMain(int argc, char** argv) {
+  nprt::app::commandLine().clear();
+  nprt::app::commandArgs().clear();
   CLI::App app{"nprt: a testbed for non-photorealistic rendering (three-tone, pencil hatching)"};
   app.set_version_flag("--version", "nprt " NPRT_VERSION);
   app.require_subcommand(1);
@@ -140,6 +143,7 @@ int main(int argc, char** argv) {
     if (!cacheMax.empty()) ::setenv("NPRT_CACHE_MAX", std::to_string(nprt::shading::parseBytes(cacheMax)).c_str(), 1);
     if (!cacheDir.empty()) ::setenv("NPRT_CACHE_DIR", cacheDir.c_str(), 1);
     if (noCache) ::setenv("NPRT_CACHE", "off", 1);
+    nprt::cache::configure(nprt::cache::settingsFromEnvironment());
     nprt::app::memoryBudget() =
         maxMemory.empty() ? nprt::shading::availableMemory() : nprt::shading::parseBytes(maxMemory);
     std::optional<nprt::parallel::ThreadLimit> limit;
@@ -160,4 +164,13 @@ int main(int argc, char** argv) {
     std::cerr << "nprt: error: " << e.what() << '\n';
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  nprt::app::reexecWithHugePages(argc, argv);                         // before anything is allocated or measured
+  nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it
+  // A batch's worker (batch.hpp): only under a batch, which sets kBatchJobEnv.
+  if (argc >= 2 && std::string(argv[1]) == "--batch-worker" && std::getenv(nprt::app::kBatchJobEnv))
+    return nprt::app::runBatchWorker(&runMain);
+  return runMain(argc, argv);
 }

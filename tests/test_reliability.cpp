@@ -531,14 +531,79 @@ TEST_CASE("batch: --job-timeout kills a job and its group, and killing the batch
   CHECK(lines[0]["status"] == "failed");
   CHECK_THAT(lines[0]["error"].get<std::string>(), Contains("timed out after 4 s (--job-timeout)"));
   CHECK(lines[1]["status"] == "done");
-  // kill -9 of the batch while its slow job runs: the job (found by its output name, [k] so that
-  // the pattern does not match this shell's own command line) is gone within a second.
+  // kill -9 of the batch while its slow job runs: the worker running it (found by the batch's
+  // output folder on its command line, [b] so that the pattern does not match this shell's own
+  // command line) is gone within a second.
+  const std::string worker =
+      std::string("\"[b]atch-worker ").append(out).append("2\""); // appended: GCC 12's -Wrestrict
   const Shell killed = shell("nprt batch --manifest " + m + " --out " + out +
-                             "2 > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f \"[k]illme\" > /dev/null && "
+                             "2 > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f " + worker +
+                             " > /dev/null && "
                              "echo started && break; sleep 0.05; done; sleep 0.3; kill -9 $b; sleep 1; "
-                             "pgrep -f \"[k]illme\" || echo gone");
+                             "pgrep -f " +
+                             worker + " || echo gone");
   CHECK_THAT(killed.out, Contains("started"));
   CHECK_THAT(killed.out, Contains("gone"));
+}
+
+TEST_CASE("batch: jobs run in one worker give the files and lines of jobs run alone; a crash costs one job",
+          "[reliability][batch]") {
+  const auto dir = scratch("batch-worker");
+  // Six jobs of three styles, two meshes, a --simd off job between two others, stdout JSON, an
+  // error: each job's files and status line as when it runs as a process of its own.
+  const std::vector<std::vector<std::string>> jobs = {
+      {"render", "--mesh", "eight", "--style", "pencil", "--width", "96", "--height", "72", "--out", "a.png"},
+      {"--simd", "off", "render", "--mesh", "eight", "--style", "three-tone", "--width", "96", "--height", "72",
+       "--out", "b.png"},
+      {"render", "--mesh", "eight", "--style", "gooch", "--lines", "silhouette", "--width", "96", "--height", "72",
+       "--out", "c.png"},
+      {"info", "--json", "--mesh", "eight"},
+      {"render", "--mesh", "nosuchmesh", "--out", "d.png"},
+      {"render", "--mesh", "fandisk", "--style", "curvature", "--width", "96", "--height", "72", "--out", "e.png"}};
+  std::vector<std::string> lines;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    nlohmann::json j{{"id", std::string("j").append(std::to_string(k))}, {"args", jobs[k]}};
+    lines.push_back(j.dump());
+  }
+  const std::string m = manifest(dir, lines);
+  const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
+  CHECK(r.status == 1); // the missing mesh
+  const std::vector<nlohmann::json> status = statusLines(dir / "out");
+  REQUIRE(status.size() == jobs.size());
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    INFO("job " << k);
+    std::string cmd = "cd " + (dir / "alone").string() + " && nprt";
+    for (const std::string& a : jobs[k]) cmd += " " + a;
+    std::filesystem::create_directories(dir / "alone");
+    const Shell alone = shell(cmd);
+    CHECK(status[k]["exit"] == alone.status);
+    for (const auto& f : status[k]["outputs"]) {
+      const std::string name = f.get<std::string>();
+      std::ifstream a(dir / "out" / name, std::ios::binary), b(dir / "alone" / name, std::ios::binary);
+      CHECK(std::string(std::istreambuf_iterator<char>(a), {}) == std::string(std::istreambuf_iterator<char>(b), {}));
+    }
+  }
+  CHECK(status[3]["result"]["vertices"] == 315);
+  CHECK_THAT(status[4]["error"].get<std::string>(), Contains("nosuchmesh"));
+  CHECK(status[5]["status"] == "done");
+  // The worker killed by SIGSEGV mid-job (as a crash would end it): that job fails with the
+  // signal, the next one runs in a new worker.
+  std::filesystem::create_directories(dir / "crash");
+  const std::string slow =
+      manifest(dir / "crash", {R"({"id": "slow", "args": ["curvature-bench", "--quick", "--out", "x"]})",
+                               R"({"id": "after", "args": ["render", )" + kTiny + R"(, "--out", "a.png"]})"});
+  const std::string out = (dir / "crash" / "out").string();
+  const std::string worker = std::string("\"[b]atch-worker ").append(out).append("\"");
+  const Shell crash = shell("nprt batch --manifest " + slow + " --out " + out +
+                            " > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f " + worker +
+                            " > /dev/null && break; sleep 0.05; done; sleep 0.5; pkill -SEGV -f " + worker +
+                            "; wait $b; echo batch $?");
+  CHECK_THAT(crash.out, Contains("batch 1"));
+  const std::vector<nlohmann::json> after = statusLines(dir / "crash" / "out");
+  REQUIRE(after.size() == 2);
+  CHECK(after[0]["status"] == "failed");
+  CHECK_THAT(after[0]["error"].get<std::string>(), Contains("killed by SIGSEGV"));
+  CHECK(after[1]["status"] == "done");
 }
 
 TEST_CASE("batch: a full disk fails the job with its reason, and status.jsonl never keeps a cut line",

@@ -34,20 +34,25 @@ std::mutex& settingsMutex() {
   return m;
 }
 Settings& settings() {
-  static Settings s = [] {
-    Settings d;
-    const char* env = std::getenv("NPRT_CACHE");
-    if (env && (std::string(env) == "off" || std::string(env) == "0")) d.enabled = false;
-    if (const char* dir = std::getenv("NPRT_CACHE_DIR"); dir && *dir) d.dir = dir;
-    if (const char* max = std::getenv("NPRT_CACHE_MAX"); max && *max) {
-      char* end = nullptr;
-      const unsigned long long v = std::strtoull(max, &end, 10);
-      if (end && *end == '\0') d.maxBytes = v;
-    }
-    return d;
-  }();
+  static Settings s = settingsFromEnvironment();
   return s;
 }
+} // namespace
+
+Settings settingsFromEnvironment() {
+  Settings d;
+  const char* env = std::getenv("NPRT_CACHE");
+  if (env && (std::string(env) == "off" || std::string(env) == "0")) d.enabled = false;
+  if (const char* dir = std::getenv("NPRT_CACHE_DIR"); dir && *dir) d.dir = dir;
+  if (const char* max = std::getenv("NPRT_CACHE_MAX"); max && *max) {
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(max, &end, 10);
+    if (end && *end == '\0') d.maxBytes = v;
+  }
+  return d;
+}
+
+namespace {
 
 fs::path defaultFolder() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x == '/') return fs::path(x) / "nprt";

@@ -31,6 +31,7 @@ bool simdActive() {
 }
 
 void setSimdEnabled(bool on) { enabled().store(on, std::memory_order_relaxed); }
+bool simdEnabled() { return enabled().load(std::memory_order_relaxed); }
 
 std::string_view simdName() { return simdActive() ? "avx2" : "scalar"; }
 

@@ -53,9 +53,10 @@ struct Settings {
   std::filesystem::path dir; ///< empty: the default folder (above)
   std::uint64_t maxBytes = 2ULL << 30;
 };
-/// Sets where and whether the process caches (tests); otherwise the environment's, read at the
-/// first use.
+/// Sets where and whether the process caches; until then, settingsFromEnvironment()'s.
 void configure(const Settings& settings);
+/// NPRT_CACHE, NPRT_CACHE_DIR and NPRT_CACHE_MAX as they are now (the command line sets them).
+Settings settingsFromEnvironment();
 /// The folder in use, or empty when caching is off.
 std::filesystem::path folder();
 

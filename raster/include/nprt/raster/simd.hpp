@@ -11,6 +11,8 @@ namespace nprt::raster {
 bool simdActive();
 /// Enables or disables the SIMD path for this process (tests, `nprt --simd off`).
 void setSimdEnabled(bool enabled);
+/// The switch setSimdEnabled sets (its start: NPRT_SIMD).
+bool simdEnabled();
 /// "avx2" or "scalar": what simdActive() chooses, for reports.
 std::string_view simdName();
 
