@@ -408,6 +408,9 @@ int runBatchWorker(int (*run)(int, char**)) {
     const char* v = std::getenv(name);
     env.emplace_back(name, v ? std::optional<std::string>(v) : std::nullopt);
   }
+  // Jobs of one mesh find its products in memory (core/cache.hpp's memory layer, and the line
+  // mesh kept with it): counted in each job's --max-memory estimate (commands.cpp).
+  cache::keepInMemory(kWorkerMemoryCache);
   FILE* jobs = ::fdopen(3, "r");
   if (!jobs) return 127;
   char* buf = nullptr;

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -83,6 +84,8 @@ private:
 /// after each writes {"exit": N} on fd 4. What a job may change for the next (the streams'
 /// format, the SIMD switch, the cache's settings) is put back before each.
 int runBatchWorker(int (*run)(int, char**));
+/// What the worker keeps of the cache in memory (cache::keepInMemory).
+inline constexpr std::uint64_t kWorkerMemoryCache = 256ULL << 20;
 
 /// status.jsonl's line for a result: {"id", "status": "done"|"failed", "exit", "seconds",
 /// "outputs", then "result" (stdout parsed, when it is one JSON value) or "stdout", and "error"}.

@@ -65,6 +65,8 @@ namespace {
 /// Throws, naming the estimate and its parts, when `need` is more than the budget (--max-memory).
 void checkMemory(const std::string& what, shading::MemoryEstimate need) {
   shading::addFootprint(need); // --max-memory bounds the whole process, not only its arrays
+  if (const std::uint64_t kept = cache::inMemoryBytes(); kept > 0)
+    need.parts.push_back({"the cache kept in memory", kept}); // a batch worker's (batch.hpp)
   const std::uint64_t budget = memoryBudget();
   if (budget == 0 || need.total() <= budget) return;
   throw Error(what + " needs about " + need.describe() + " (" + std::to_string(need.total()) +

@@ -202,3 +202,26 @@ TEST_CASE("cache: a mesh read back from the cache is the mesh parsed, in every f
   CHECK(after == nprt::test::runNprt("--no-cache info --json --mesh " + copy.string()).out);
   CHECK(after != before);
 }
+
+TEST_CASE("cache: the memory layer serves what was stored or loaded, bounded, least recently used out",
+          "[reliability][cache]") {
+  const fs::path dir = freshFolder("memory");
+  use(dir);
+  const std::string payload(1000, 'm');
+  nprt::cache::keepInMemory(2500); // two entries of 1000 bytes, not three
+  nprt::cache::store("t", keyOf("a"), payload);
+  nprt::cache::store("t", keyOf("b"), payload);
+  fs::remove_all(dir);                                  // the files gone: only the memory layer can answer now
+  CHECK(nprt::cache::load("t", keyOf("a")) == payload); // a is the most recent now
+  nprt::cache::store("t", keyOf("c"), payload);         // the folder is made again; b goes from memory
+  fs::remove_all(dir);
+  CHECK(nprt::cache::load("t", keyOf("a")) == payload);
+  CHECK_FALSE(nprt::cache::load("t", keyOf("b")));
+  CHECK(nprt::cache::load("t", keyOf("c")) == payload);
+  nprt::cache::configure({false, dir, 1ULL << 30}); // off: not from memory either
+  CHECK_FALSE(nprt::cache::load("t", keyOf("a")));
+  use(dir);
+  nprt::cache::keepInMemory(0); // a one-shot command's setting: nothing kept
+  CHECK(nprt::cache::inMemoryBytes() == 0);
+  CHECK_FALSE(nprt::cache::load("t", keyOf("a")));
+}

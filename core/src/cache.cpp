@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -114,6 +115,57 @@ std::string buildIdOf(const void* address) {
 }
 } // namespace
 
+namespace {
+/// The memory layer: entries by "KIND-KEY", each with the tick of its last use.
+struct Memory {
+  std::mutex mutex;
+  std::uint64_t limit = 0, bytes = 0, tick = 0;
+  std::map<std::string, std::pair<std::string, std::uint64_t>> entries;
+  void put(const std::string& name, std::string_view payload) {
+    const std::lock_guard lock(mutex);
+    if (limit == 0 || payload.size() > limit) return;
+    auto [it, fresh] = entries.try_emplace(name);
+    if (!fresh) bytes -= it->second.first.size();
+    it->second = {std::string(payload), ++tick};
+    bytes += payload.size();
+    shrink();
+  }
+  /// The least recently used entries out until the rest fit (the mutex held).
+  void shrink() {
+    while (bytes > limit && !entries.empty()) {
+      auto oldest = entries.begin();
+      for (auto e = entries.begin(); e != entries.end(); ++e)
+        if (e->second.second < oldest->second.second) oldest = e;
+      bytes -= oldest->second.first.size();
+      entries.erase(oldest);
+    }
+  }
+  std::optional<std::string> get(const std::string& name) {
+    const std::lock_guard lock(mutex);
+    const auto it = entries.find(name);
+    if (it == entries.end()) return std::nullopt;
+    it->second.second = ++tick;
+    return it->second.first;
+  }
+};
+Memory& memory() {
+  static Memory m;
+  return m;
+}
+} // namespace
+
+void keepInMemory(std::uint64_t bytes) {
+  Memory& m = memory();
+  const std::lock_guard lock(m.mutex);
+  m.limit = bytes;
+  m.shrink();
+}
+
+std::uint64_t inMemoryBytes() {
+  const std::lock_guard lock(memory().mutex);
+  return memory().limit;
+}
+
 std::string Key::hex() const { return cache::hex(high) + cache::hex(low); }
 
 const std::string& buildIdentity() {
@@ -167,6 +219,8 @@ std::optional<std::string> load(std::string_view kind, const Key& key) {
   const fs::path dir = folder();
   if (dir.empty()) return std::nullopt;
   const fs::path path = entryPath(dir, kind, key);
+  const std::string name = path.filename().string();
+  if (auto hit = memory().get(name)) return hit;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) return std::nullopt;
   std::string payload;
@@ -193,12 +247,14 @@ std::optional<std::string> load(std::string_view kind, const Key& key) {
     return std::nullopt;
   }
   ::utimensat(AT_FDCWD, path.c_str(), nullptr, 0); // used now: the last to be evicted
+  memory().put(name, payload);
   return payload;
 }
 
 void store(std::string_view kind, const Key& key, std::string_view payload) {
   const fs::path dir = folder();
   if (dir.empty()) return;
+  memory().put(entryPath(dir, kind, key).filename().string(), payload);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -168,6 +169,41 @@ void checkSceneOptions(const SceneOptions& o) {
     throw UsageError("the camera (--view, --distance, --pose, --fov) gives a matrix that is not finite");
 }
 
+namespace {
+/// makeLineMesh's result, shared with the next scenes of the same normalised mesh and line
+/// options while the cache keeps entries in memory (cache::keepInMemory: the batch worker, whose
+/// jobs of one mesh then find it made; the last four kept).
+std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::vec3>& positions,
+                                                        const std::vector<preprocess::Triangle>& triangles,
+                                                        preprocess::LineTypeSet types,
+                                                        const preprocess::LineThresholds& t) {
+  if (cache::inMemoryBytes() == 0)
+    return std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+  cache::KeyBuilder k("lines");
+  k.bytes(positions.data(), positions.size() * sizeof(glm::vec3))
+      .bytes(triangles.data(), triangles.size() * sizeof(preprocess::Triangle))
+      .value(types.bits)
+      .value(t.suggestive)
+      .value(t.ridge)
+      .value(t.apparent)
+      .value(t.creaseDegrees)
+      .value(t.contourTest);
+  const cache::Key key = k.key();
+  static std::mutex mutex;
+  static std::vector<std::pair<cache::Key, std::shared_ptr<const preprocess::LineMesh>>> recent;
+  {
+    const std::lock_guard lock(mutex);
+    for (const auto& [kk, m] : recent)
+      if (kk == key) return m;
+  }
+  auto made = std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+  const std::lock_guard lock(mutex);
+  recent.insert(recent.begin(), {key, made});
+  if (recent.size() > 4) recent.pop_back();
+  return made;
+}
+} // namespace
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   checkSceneOptions(o);
   Scene s;
@@ -194,8 +230,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   // Lines: feature edges of the normalised mesh; silhouettes for this eye (model = world here).
   stage.next("scene: lines");
   if (o.lines.any()) {
-    s.lineSource = std::make_shared<const preprocess::LineMesh>(
-        preprocess::makeLineMesh(s.positions, mesh.triangles, o.lines, o.lineThresholds));
+    s.lineSource = lineMeshFor(s.positions, mesh.triangles, o.lines, o.lineThresholds);
     s.lineWidth = o.lineWidth, s.lineWidthScale = o.lineWidthScale;
     s.lineState.depthFunc = raster::DepthFunc::LEqual;
     s.lineState.depthWrite = false;

@@ -65,6 +65,13 @@ std::optional<std::string> load(std::string_view kind, const Key& key);
 /// Stores the payload (atomically; best effort), then evicts down to the size bound.
 void store(std::string_view kind, const Key& key, std::string_view payload);
 
+/// A long-lived process (the batch worker, the viewer) keeps up to `bytes` of entries in memory
+/// too, most recently used first, in front of the folder (0, the default: none, so that a
+/// one-shot command holds no second copy of what it loaded). Off with the cache.
+void keepInMemory(std::uint64_t bytes);
+/// The bytes keepInMemory allows (0: the memory layer is off).
+std::uint64_t inMemoryBytes();
+
 /// This build's identity: the build-id of the object holding this code (hex), or, without one,
 /// a hash of that file's bytes.
 const std::string& buildIdentity();
