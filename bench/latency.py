@@ -205,8 +205,8 @@ def main(argv=None):
         lines.append(f"| {r['command']} | {r['median_ms']:.1f} | {r['min_ms']:.1f} - {r['max_ms']:.1f} | "
                      f"{r['median_ms'] / hello_ms:.1f} | {r['libraries']} | {'yes' if r['openimageio'] else 'no'} | "
                      f"{breakdown(r['stages_ms'], r['median_ms'])} |")
-    lines += ["", f"`nprt --threads 1 batch`, 48 jobs (4 meshes x 3 styles x 4 views, 160x120; each job a "
-              f"process, the cache warm), median of 3: {rate:.1f} jobs/s; `nprt --threads 2 batch`, 20 "
+    lines += ["", f"`nprt --threads 1 batch`, 48 jobs (4 meshes x 3 styles x 4 views, 160x120; in the batch's worker, "
+              f"the cache warm), median of 3: {rate:.1f} jobs/s; `nprt --threads 2 batch`, 20 "
               f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s.", "",
               "![where the time goes](latency.png)"]
     with open(os.path.join(a.out, "latency.md"), "w") as f:
