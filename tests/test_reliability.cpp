@@ -586,8 +586,9 @@ TEST_CASE("batch: jobs run in one worker give the files and lines of jobs run al
   CHECK(status[3]["result"]["vertices"] == 315);
   CHECK_THAT(status[4]["error"].get<std::string>(), Contains("nosuchmesh"));
   CHECK(status[5]["status"] == "done");
-  // The worker killed by SIGSEGV mid-job (as a crash would end it): that job fails with the
-  // signal, the next one runs in a new worker.
+  // The worker aborted mid-job (SIGABRT, as a failed assertion ends it; not SIGSEGV, which
+  // AddressSanitizer's handler turns into exit status 1): that job fails with the signal, the
+  // next one runs in a new worker.
   std::filesystem::create_directories(dir / "crash");
   const std::string slow =
       manifest(dir / "crash", {R"({"id": "slow", "args": ["curvature-bench", "--quick", "--out", "x"]})",
@@ -596,13 +597,13 @@ TEST_CASE("batch: jobs run in one worker give the files and lines of jobs run al
   const std::string worker = std::string("\"[b]atch-worker ").append(out).append("\"");
   const Shell crash = shell("nprt batch --manifest " + slow + " --out " + out +
                             " > /dev/null 2>&1 & b=$!; for i in $(seq 200); do pgrep -f " + worker +
-                            " > /dev/null && break; sleep 0.05; done; sleep 0.5; pkill -SEGV -f " + worker +
+                            " > /dev/null && break; sleep 0.05; done; sleep 0.5; pkill -ABRT -f " + worker +
                             "; wait $b; echo batch $?");
   CHECK_THAT(crash.out, Contains("batch 1"));
   const std::vector<nlohmann::json> after = statusLines(dir / "crash" / "out");
   REQUIRE(after.size() == 2);
   CHECK(after[0]["status"] == "failed");
-  CHECK_THAT(after[0]["error"].get<std::string>(), Contains("killed by SIGSEGV"));
+  CHECK_THAT(after[0]["error"].get<std::string>(), Contains("killed by SIGABRT"));
   CHECK(after[1]["status"] == "done");
 }
 
