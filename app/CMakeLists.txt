@@ -1,7 +1,7 @@
 # Image files at the edge: PNG by libpng, every other format and text by OpenImageIO in a plugin
 # opened on demand (oiio_plugin.hpp), so that no command pays OpenImageIO's start-up unless it uses it.
 find_package(PNG REQUIRED)
-add_library(nprt_image_io STATIC image_io.cpp png.cpp oiio_loader.cpp)
+add_library(nprt_image_io STATIC image_io.cpp png.cpp plugins.cpp)
 target_include_directories(nprt_image_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nprt_image_io PUBLIC nprt::raster nprt::preprocess PRIVATE nprt_options PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(nprt_image_io PRIVATE NPRT_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib")
@@ -33,9 +33,13 @@ target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::prepro
 # The plugin is built with every program that may open it.
 add_dependencies(nprt_app nprt_oiio)
 
-# cairo (libcairo2-dev): nprt lines' PDF output.
+# cairo (libcairo2-dev): nprt lines' PDF output, in a plugin opened on demand (pdf_plugin.hpp).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
-target_link_libraries(nprt_app PRIVATE PkgConfig::CAIRO)
+add_library(nprt_pdf MODULE pdf_plugin.cpp)
+target_link_libraries(nprt_pdf PRIVATE nprt_options PkgConfig::CAIRO)
+set_target_properties(nprt_pdf PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+                                          CXX_VISIBILITY_PRESET hidden)
+add_dependencies(nprt_app nprt_pdf)
 
 add_executable(nprt main.cpp huge_pages.cpp)
 target_link_libraries(nprt PRIVATE nprt_options nprt_app CLI11::CLI11 TBB::tbb)

@@ -5,13 +5,12 @@
 
 #include "commands.hpp"
 #include "image_io.hpp"
+#include "pdf_plugin.hpp"
 #include "system_info.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/reference/line_drawing.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo.h>
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -119,69 +118,48 @@ struct StrokeStyle {
   bool hidden, dashed, grey, tapered;
 };
 
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-/// The drawing as PDF through cairo (points = pixels), the fill image underneath when given.
+/// The drawing as PDF (points = pixels), the fill image underneath when given: described here,
+/// drawn by cairo in its plugin (pdf_plugin.hpp).
 std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeStyle>& styles, float taper,
                      const raster::Framebuffer* fill) {
-  std::string bytes;
-  cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(appendToString, &bytes, d.width, d.height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  std::vector<unsigned char> argb;
-  cairo_surface_t* image = nullptr;
-  if (fill) { // premultiplied ARGB32, top row first
-    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, d.width);
-    argb.assign(static_cast<std::size_t>(stride) * d.height, 0);
+  PdfDrawing page;
+  page.width = d.width, page.height = d.height;
+  if (fill) { // premultiplied ARGB32, top row first, cairo's stride for the width (4 bytes a pixel)
+    page.stride = 4 * d.width;
+    page.argb.assign(static_cast<std::size_t>(page.stride) * d.height, 0);
     for (int y = 0; y < d.height; ++y)
       for (int x = 0; x < d.width; ++x) {
         const raster::Rgba8 c = fill->colours()[fill->index(x, d.height - 1 - y)];
         const auto pm = [&](int v) { return static_cast<std::uint32_t>((v * c[3] + 127) / 255); };
         const std::uint32_t px = static_cast<std::uint32_t>(c[3]) << 24 | pm(c[0]) << 16 | pm(c[1]) << 8 | pm(c[2]);
-        std::memcpy(&argb[static_cast<std::size_t>(y) * stride + 4 * static_cast<std::size_t>(x)], &px, 4);
+        std::memcpy(&page.argb[static_cast<std::size_t>(y) * page.stride + 4 * static_cast<std::size_t>(x)], &px, 4);
       }
-    image = cairo_image_surface_create_for_data(argb.data(), CAIRO_FORMAT_ARGB32, d.width, d.height, stride);
-    cairo_set_source_surface(cr, image, 0, 0);
-    cairo_paint(cr);
   }
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  auto flat = [](const auto& points) {
+    std::vector<float> v;
+    for (const auto& p : points) v.push_back(p.x), v.push_back(p.y);
+    return v;
+  };
   for (const bool hiddenPass : {true, false})
     for (std::size_t i = 0; i < d.paths.size(); ++i) {
       const reference::DrawnPath& p = d.paths[i];
       const StrokeStyle& st = styles[i];
       if (st.hidden != hiddenPass) continue;
+      PdfItem item;
       if (st.tapered) {
-        for (const auto& ring : taperedOutline(p, st.width, taper)) {
-          for (std::size_t k = 0; k < ring.size(); ++k)
-            (k == 0 ? cairo_move_to : cairo_line_to)(cr, ring[k].x, ring[k].y);
-          cairo_close_path(cr);
-        }
-        cairo_set_source_rgb(cr, 0, 0, 0);
-        cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-        cairo_fill(cr);
-        continue;
+        item.fill = true;
+        for (const auto& ring : taperedOutline(p, st.width, taper)) item.rings.push_back(flat(ring));
+      } else {
+        item.rings.push_back(flat(p.points));
+        item.closed = p.closed;
+        item.grey = !st.hidden ? 0.0 : (st.grey ? 0xa0 / 255.0 : 0x60 / 255.0);
+        item.width = st.width;
+        if (st.dashed) item.dash[0] = 4.0 * st.width, item.dash[1] = 3.0 * st.width; // the SVG's 2 w and 1.5 w
       }
-      for (std::size_t k = 0; k < p.points.size(); ++k)
-        (k == 0 ? cairo_move_to : cairo_line_to)(cr, p.points[k].x, p.points[k].y);
-      if (p.closed) cairo_close_path(cr);
-      const double grey = !st.hidden ? 0.0 : (st.grey ? 0xa0 / 255.0 : 0x60 / 255.0);
-      cairo_set_source_rgb(cr, grey, grey, grey);
-      cairo_set_line_width(cr, st.width);
-      const double dash[2] = {4.0 * st.width, 3.0 * st.width}; // the SVG's 2 w and 1.5 w at its full width
-      cairo_set_dash(cr, dash, st.dashed ? 2 : 0, 0);
-      cairo_stroke(cr);
+      page.items.push_back(std::move(item));
     }
-  cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const cairo_status_t status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (image) cairo_surface_destroy(image);
-  if (status != CAIRO_STATUS_SUCCESS) throw Error(std::string("cairo: ") + cairo_status_to_string(status));
+  std::string bytes, error;
+  if (!pdfPlugin().render(page, bytes, error)) throw Error(error);
   return bytes;
 }
 

@@ -47,8 +47,8 @@ std::vector<unsigned char> decode(const std::string& file, int& w, int& h, int& 
   return px;
 }
 
-/// nprt with `args` under LD_DEBUG=libs: its exit status, and whether it loaded OpenImageIO.
-std::pair<int, bool> loadsOiio(const std::string& args) {
+/// nprt with `args` under LD_DEBUG=libs: its exit status, and whether it loaded `library`.
+std::pair<int, bool> loads(const std::string& args, const std::string& library) {
   const std::string cmd = "LD_DEBUG=libs " + std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
@@ -56,8 +56,9 @@ std::pair<int, bool> loadsOiio(const std::string& args) {
   std::array<char, 4096> buf{};
   for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
   const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out.find("libOpenImageIO") != std::string::npos};
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out.find(library) != std::string::npos};
 }
+std::pair<int, bool> loadsOiio(const std::string& args) { return loads(args, "libOpenImageIO"); }
 
 } // namespace
 
@@ -84,7 +85,8 @@ TEST_CASE("PNG by libpng: byte for byte OpenImageIO's PNG file, RGBA and RGB, no
       }
 }
 
-TEST_CASE("nprt loads OpenImageIO only to write a format beyond PNG, and the EXR holds the PNG's pixels", "[image]") {
+TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds the PNG's pixels), cairo only for PDF",
+          "[image]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/image-io-out/";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -99,6 +101,12 @@ TEST_CASE("nprt loads OpenImageIO only to write a format beyond PNG, and the EXR
   CHECK(decode(dir + "a.exr", we, he, ce) == png); // 8-bit values survive EXR's half floats exactly
   CHECK(decode(dir + "a.tif", wt, ht, ct) == png);
   CHECK(std::tuple{we, he, ce} == std::tuple{64, 48, 4});
+  // cairo (with its X11 and font libraries) only for a PDF: not for the SVG, nor for renders.
+  const std::string lines = "lines --mesh eight --width 64 --height 48 --out " + dir;
+  CHECK(loads(lines + "l.svg", "libcairo") == std::pair{0, false});
+  CHECK(loads(scene + "b.png", "libcairo") == std::pair{0, false});
+  CHECK(loads(lines + "l.pdf", "libcairo") == std::pair{0, true});
+  CHECK(std::filesystem::file_size(dir + "l.pdf") > 0);
   // A format nothing can write: one error line naming the file, exit 1, nothing left behind.
   CHECK(loadsOiio(scene + "a.xyz").first == 1);
   CHECK_FALSE(std::filesystem::exists(dir + "a.xyz"));

@@ -1,8 +1,9 @@
-// Opening libnprt_oiio.so (oiio_plugin.hpp): beside the object this code is linked into (the nprt
-// executable in bin/, the Python module), in ../lib from there, or in the build tree's lib/;
-// NPRT_PLUGIN_DIR, when set, is looked in first.
+// Opening nprt's plugins, libnprt_oiio.so (oiio_plugin.hpp) and libnprt_pdf.so (pdf_plugin.hpp):
+// beside the object this code is linked into (the nprt executable in bin/, the Python module), in
+// ../lib from there, or in the build tree's lib/; NPRT_PLUGIN_DIR, when set, is looked in first.
 
 #include "oiio_plugin.hpp"
+#include "pdf_plugin.hpp"
 
 #include "nprt/core/error.hpp"
 
@@ -16,8 +17,6 @@
 namespace nprt::app {
 
 namespace {
-constexpr const char* kLibrary = "libnprt_oiio.so";
-
 std::vector<std::filesystem::path> candidates() {
   std::vector<std::filesystem::path> dirs;
   if (const char* env = std::getenv("NPRT_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
@@ -34,9 +33,10 @@ std::vector<std::filesystem::path> candidates() {
   return dirs;
 }
 
-const OiioPlugin* open(std::string& error) {
+/// The plugin `library`'s table, from its `entry` function, when its abi is `abi`.
+template <class Table> const Table* open(const char* library, const char* entry, int abi, std::string& error) {
   for (const auto& dir : candidates()) {
-    const std::filesystem::path lib = dir / kLibrary;
+    const std::filesystem::path lib = dir / library;
     std::error_code ec;
     if (!std::filesystem::exists(lib, ec)) continue;
     void* handle = ::dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -45,23 +45,30 @@ const OiioPlugin* open(std::string& error) {
       error = lib.string() + ": " + (why ? why : "cannot be opened");
       return nullptr;
     }
-    auto entry = reinterpret_cast<const OiioPlugin* (*)()>(::dlsym(handle, "nprt_oiio_plugin"));
-    const OiioPlugin* p = entry ? entry() : nullptr;
-    if (!p || p->abi != kOiioPluginAbi) {
+    auto get = reinterpret_cast<const Table* (*)()>(::dlsym(handle, entry));
+    const Table* p = get ? get() : nullptr;
+    if (!p || p->abi != abi) {
       error = lib.string() + ": not this build's plugin (rebuild nprt)";
       return nullptr;
     }
-    return p; // never closed: OpenImageIO's own threads and plugins live as long as the process
+    return p; // never closed: a library's own threads and state live as long as the process
   }
-  error = std::string(kLibrary) + " not found beside the program, in ../lib or in $NPRT_PLUGIN_DIR";
+  error = std::string(library) + " not found beside the program, in ../lib or in $NPRT_PLUGIN_DIR";
   return nullptr;
 }
 } // namespace
 
 const OiioPlugin& oiioPlugin(const char* what) {
   static std::string error;
-  static const OiioPlugin* plugin = [] { return open(error); }();
+  static const OiioPlugin* plugin = open<OiioPlugin>("libnprt_oiio.so", "nprt_oiio_plugin", kOiioPluginAbi, error);
   if (!plugin) throw Error(std::string(what).append(" needs OpenImageIO's plugin: ").append(error));
+  return *plugin;
+}
+
+const PdfPlugin& pdfPlugin() {
+  static std::string error;
+  static const PdfPlugin* plugin = open<PdfPlugin>("libnprt_pdf.so", "nprt_pdf_plugin", kPdfPluginAbi, error);
+  if (!plugin) throw Error(std::string("writing a PDF needs cairo's plugin: ").append(error));
   return *plugin;
 }
 
