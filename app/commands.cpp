@@ -207,6 +207,11 @@ void addCommands(CLI::App& app, Commands& c) {
                           "pipeline, every primitive there with each stage's values");
   c.renderCmd->add_flag("!--no-legend", c.render.legend, "curvature style: no colour bar in the image");
   c.renderCmd
+      ->add_option("--depth-out", c.render.depthOut,
+                   "the window depth as a float image too (.exr, .tif; channel Z: 0 near, 1 far and where "
+                   "nothing was drawn)")
+      ->check(nonEmptyPath());
+  c.renderCmd
       ->add_option("--turntable", c.render.turntable,
                    "N views evenly around the model from --view's azimuth, in one process (the scene "
                    "made once), each to a numbered frame: OUT_0000.png, OUT_0001.png, ...")

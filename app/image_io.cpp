@@ -122,6 +122,19 @@ std::string encodeImage(const fs::path& path, int width, int height, const std::
   return out;
 }
 
+void writeDepth(const fs::path& path, const raster::Framebuffer& fb) {
+  const int w = fb.width(), h = fb.height();
+  std::vector<float> depth(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) // top row first (the framebuffer: bottom first)
+    for (int x = 0; x < w; ++x) depth[static_cast<std::size_t>(y) * w + x] = fb.depth(x, h - 1 - y);
+  if (isPng(path)) fail(path, "expected a float image format for depth (.exr, .tif), not PNG");
+  std::string out, error;
+  if (!oiioPlugin(("writing " + path.filename().string()).c_str())
+           .encodeFloat(path.c_str(), w, h, 1, depth.data(), static_cast<std::ptrdiff_t>(w) * 4, out, error))
+    fail(path, error);
+  writeBytes(path, out);
+}
+
 void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text); }
 
 void writeBytes(const fs::path& path, std::string_view bytes) {

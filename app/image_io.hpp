@@ -20,6 +20,12 @@ inline void writeImage(const std::filesystem::path& path, const raster::Framebuf
   writeImage(path, fb.width(), fb.height(), fb.colours());
 }
 
+/// The framebuffer's window depth (GL's depth buffer as float: 0 at the near plane, 1 at the far
+/// plane and where nothing was drawn; D24 values k / (2^24 - 1)), top row first, as a one-channel
+/// float image (channel Z) in the format `path` names (.exr, .tif): by OpenImageIO, written as
+/// writeImage writes.
+void writeDepth(const std::filesystem::path& path, const raster::Framebuffer& fb);
+
 /// Whether writing `path` opens OpenImageIO (oiio_plugin.hpp): every format but PNG.
 bool needsImagePlugin(const std::filesystem::path& path);
 

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 bool isOutputOption(const std::string& name) {
   // --cache writes too: a job's cache folder is held to the output folder as its outputs are.
-  return name == "--out" || name == "--out-dir" || name == "--record" || name == "--animation" || name == "--cache";
+  return name == "--out" || name == "--out-dir" || name == "--record" || name == "--animation" || name == "--cache" ||
+         name == "--depth-out";
 }
 
 namespace {

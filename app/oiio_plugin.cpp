@@ -15,8 +15,9 @@ using nprt::app::AlignY;
 
 const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-bool encode(const char* path, int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride,
-            std::string& out, std::string& error) {
+/// One encoder for both pixel types: `type` is what `first` holds and what the file stores.
+bool encodeAs(const char* path, int width, int height, int channels, OIIO::TypeDesc type, const void* first,
+              std::ptrdiff_t stride, std::string& out, std::string& error) {
   auto o = OIIO::ImageOutput::create(path);
   if (!o) {
     error = "expected an image file name OpenImageIO can write (.png, .exr, .tif, ...)";
@@ -28,19 +29,30 @@ bool encode(const char* path, int width, int height, int channels, const unsigne
   }
   std::vector<unsigned char> encoded;
   OIIO::Filesystem::IOVecOutput memory(encoded);
-  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(width, height, channels, type);
+  if (channels == 1 && type == OIIO::TypeDesc::FLOAT) spec.channelnames = {"Z"};
   o->set_ioproxy(&memory);
   if (!o->open(path, spec)) {
     error = "cannot encode: " + o->geterror();
     return false;
   }
-  const bool written = o->write_image(OIIO::TypeDesc::UINT8, first, channels, stride);
+  const bool written = o->write_image(type, first, static_cast<OIIO::stride_t>(channels * type.size()), stride);
   if (!o->close() || !written) {
     error = "cannot encode: " + o->geterror();
     return false;
   }
   out.assign(reinterpret_cast<const char*>(encoded.data()), encoded.size());
   return true;
+}
+
+bool encode(const char* path, int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride,
+            std::string& out, std::string& error) {
+  return encodeAs(path, width, height, channels, OIIO::TypeDesc::UINT8, first, stride, out, error);
+}
+
+bool encodeFloat(const char* path, int width, int height, int channels, const float* first, std::ptrdiff_t stride,
+                 std::string& out, std::string& error) {
+  return encodeAs(path, width, height, channels, OIIO::TypeDesc::FLOAT, first, stride, out, error);
 }
 
 void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, int channels, int x, int y, const char* s,
@@ -56,7 +68,7 @@ void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, in
   img.get_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
 }
 
-const nprt::app::OiioPlugin kPlugin{nprt::app::kOiioPluginAbi, encode, text};
+const nprt::app::OiioPlugin kPlugin{nprt::app::kOiioPluginAbi, encode, encodeFloat, text};
 } // namespace
 
 extern "C" __attribute__((visibility("default"))) const nprt::app::OiioPlugin* nprt_oiio_plugin() { return &kPlugin; }

@@ -24,12 +24,15 @@ struct OiioPlugin {
   /// The image encoded in the format `path`'s extension names (nothing is written).
   bool (*encode)(const char* path, int width, int height, int channels, const unsigned char* first,
                  std::ptrdiff_t stride, std::string& out, std::string& error);
+  /// The same for 32-bit float pixels (`stride` in bytes), a one-channel image named Z (a depth).
+  bool (*encodeFloat)(const char* path, int width, int height, int channels, const float* first, std::ptrdiff_t stride,
+                      std::string& out, std::string& error);
   /// `text` drawn in DejaVu Sans at `size` px, colour `rgb`, anchored at (x, y) (no font: nothing).
   void (*text)(unsigned char* first, std::ptrdiff_t stride, int width, int height, int channels, int x, int y,
                const char* text, int size, const float* rgb, AlignX ax, AlignY ay);
 };
 
-inline constexpr int kOiioPluginAbi = 1;
+inline constexpr int kOiioPluginAbi = 2;
 
 /// The resident memory the plugin adds once opened, with OpenImageIO and its libraries (127 MB
 /// measured on Debian 12: `/usr/bin/time -f %M` of a 64x48 render to .exr against .png), rounded

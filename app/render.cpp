@@ -23,7 +23,7 @@ int runRender(const RenderOptions& o, int threads) {
   const Sweep sweep = sweepOf(o, sceneOptions(o.scene).camera.azimuthDeg);
   if (!sweep.azimuths.empty()) return runRenderSweep(o, sweep, threads);
   const bool legend = o.legend && o.scene.style == "curvature";
-  const LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out));
+  const LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out) || !o.depthOut.empty());
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   // Parsed first, so that a malformed value fails before the render.
@@ -41,6 +41,7 @@ int runRender(const RenderOptions& o, int threads) {
   } else {
     writeImage(o.out, fb);
   }
+  if (!o.depthOut.empty()) writeDepth(o.depthOut, fb);
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
             << o.backend

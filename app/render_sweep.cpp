@@ -169,7 +169,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   const bool legend = o.legend && o.scene.style == "curvature";
   const std::size_t inFlight = std::max(1U, std::thread::hardware_concurrency());
   // --max-memory: the frames being written are images held at once too (below).
-  LoadedScene loaded = loadScene(o.scene, 1 + static_cast<int>(inFlight), legend || needsImagePlugin(o.out));
+  LoadedScene loaded =
+      loadScene(o.scene, 1 + static_cast<int>(inFlight), legend || needsImagePlugin(o.out) || !o.depthOut.empty());
   shading::Scene& scene = loaded.scene;
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
@@ -192,6 +193,7 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
+    if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
     // PNG encoding is one thread's work and takes several times a frame's render (at 1080p about
     // 50 ms against 10): frames are encoded and written while the next ones render, at most one
     // per core at once (each holds its image).

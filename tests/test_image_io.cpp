@@ -10,6 +10,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -101,6 +102,40 @@ TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds th
   CHECK(decode(dir + "a.exr", we, he, ce) == png); // 8-bit values survive EXR's half floats exactly
   CHECK(decode(dir + "a.tif", wt, ht, ct) == png);
   CHECK(std::tuple{we, he, ce} == std::tuple{64, 48, 4});
+  // --depth-out: the window depth as float (channel Z), exactly 1 where nothing was drawn (the
+  // primid image's black), inside (0, 1) elsewhere, every value a D24 step: the float nearest
+  // k / (2^24 - 1) for a whole k.
+  REQUIRE(loads("render --mesh eight --style primid --width 64 --height 48 --view 30,20 --depth-out " + dir +
+                    "z.exr --out " + dir + "id.png",
+                "libOpenImageIO") == std::pair{0, true});
+  int wz = 0, hz = 0, cz = 0;
+  {
+    auto in = OIIO::ImageInput::open(dir + "z.exr");
+    REQUIRE(in);
+    CHECK(in->spec().format == OIIO::TypeDesc::FLOAT);
+    REQUIRE(in->spec().nchannels == 1);
+    CHECK(in->spec().channelnames[0] == "Z");
+    wz = in->spec().width, hz = in->spec().height;
+    std::vector<float> z(static_cast<std::size_t>(wz) * hz);
+    REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, z.data()));
+    const auto id = decode(dir + "id.png", w, h, cz);
+    REQUIRE(std::tuple{w, h} == std::tuple{wz, hz});
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const bool none = id[4 * i] == 0 && id[4 * i + 1] == 0 && id[4 * i + 2] == 0;
+      if (none) {
+        CHECK(z[i] == 1.0F);
+        continue;
+      }
+      ++drawn;
+      CHECK(z[i] > 0.0F);
+      CHECK(z[i] < 1.0F);
+      const double k = std::round(static_cast<double>(z[i]) * 16777215.0);
+      CHECK(z[i] == static_cast<float>(k / 16777215.0));
+    }
+    CHECK(drawn > 100);
+  }
+  CHECK(loads("render --mesh eight --depth-out " + dir + "z.png --out " + dir + "q.png", "x").first == 1);
   // cairo (with its X11 and font libraries) only for a PDF: not for the SVG, nor for renders.
   const std::string lines = "lines --mesh eight --width 64 --height 48 --out " + dir;
   CHECK(loads(lines + "l.svg", "libcairo") == std::pair{0, false});

@@ -414,6 +414,8 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
                      R"({"id": "twice", "args": ["render", )" + kTiny + R"(, "--out", "--out=/tmp/x.png"]})",
                      R"({"id": "anim", "args": ["render", )" + kTiny + R"(, "--turntable", "2", "--animation", ")" +
                          outside + R"(.gif", "--out", "t.png"]})",
+                     R"({"id": "depth", "args": ["render", )" + kTiny + R"(, "--depth-out", ")" + outside +
+                         R"(.exr", "--out", "t.png"]})",
                      R"({"id": "ok", "args": ["render", )" + kTiny + R"(, "--out", "sub/ok.png"]})"});
   const Shell r = shell("nprt batch --manifest " + m + " --out " + (dir / "out").string());
   CHECK(r.status == 1);
@@ -427,9 +429,11 @@ TEST_CASE("batch: output paths outside the output folder are refused with their 
       Contains(
           "jobs.jsonl:6: expected --out to be a path inside the output folder (relative")); // fuzz_manifest's finding
   CHECK_THAT(r.out, Contains("jobs.jsonl:7: expected --animation to be a path inside the output folder (relative"));
+  CHECK_THAT(r.out, Contains("jobs.jsonl:8: expected --depth-out to be a path inside the output folder (relative"));
   CHECK_THAT(r.out, Contains("1 jobs: 1 done"));
   CHECK_FALSE(std::filesystem::exists(outside));
   CHECK_FALSE(std::filesystem::exists(outside + ".gif"));
+  CHECK_FALSE(std::filesystem::exists(outside + ".exr"));
   const std::vector<nlohmann::json> lines = statusLines(dir / "out");
   REQUIRE(lines.size() == 1);
   CHECK(lines[0]["outputs"] == nlohmann::json::array({"sub/ok.png"}));
