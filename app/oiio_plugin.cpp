@@ -15,9 +15,22 @@ using nprt::app::AlignY;
 
 const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
+/// OpenImageIO and OpenEXR on the calling thread alone: nprt's images are one or a few at a time,
+/// and thread pools left running at exit made LeakSanitizer fail now and then ("encountered a
+/// fatal error") in the sanitizer build. -1: OpenEXR's pool off.
+void singleThreaded() {
+  static const bool set = [] {
+    OIIO::attribute("threads", 1);
+    OIIO::attribute("exr_threads", -1);
+    return true;
+  }();
+  (void)set;
+}
+
 /// One encoder for both pixel types: `type` is what `first` holds and what the file stores.
 bool encodeAs(const char* path, int width, int height, int channels, OIIO::TypeDesc type, const void* first,
               std::ptrdiff_t stride, std::string& out, std::string& error) {
+  singleThreaded();
   auto o = OIIO::ImageOutput::create(path);
   if (!o) {
     error = "expected an image file name OpenImageIO can write (.png, .exr, .tif, ...)";
@@ -57,6 +70,7 @@ bool encodeFloat(const char* path, int width, int height, int channels, const fl
 
 void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, int channels, int x, int y, const char* s,
           int size, const float* rgb, AlignX ax, AlignY ay) {
+  singleThreaded();
   // Drawn on a copy of the image (render_text blends into what is there) and copied back.
   OIIO::ImageBuf img(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8));
   const OIIO::ROI all(0, width, 0, height, 0, 1, 0, channels);

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <tuple>
@@ -57,7 +58,18 @@ std::pair<int, bool> loads(const std::string& args, const std::string& library) 
   std::array<char, 4096> buf{};
   for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
   const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out.find(library) != std::string::npos};
+  const int status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  if (status != 0) { // what went wrong, without the loader's lines
+    std::string said;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);)
+      if (line.find("nprt") != std::string::npos || line.find("ERROR") != std::string::npos ||
+          line.find("runtime error") != std::string::npos || line.find("Sanitizer") != std::string::npos ||
+          line.find("#") == 4)
+        said += line + '\n';
+    UNSCOPED_INFO(args << ": exit " << status << "\n" << said);
+  }
+  return {status, out.find(library) != std::string::npos};
 }
 std::pair<int, bool> loadsOiio(const std::string& args) { return loads(args, "libOpenImageIO"); }
 
