@@ -197,6 +197,30 @@ bool drain(int fd, std::string& s, std::size_t limit, bool keepTail) {
   }
 }
 
+/// Starts `cargv` with `cenv` in a process group of its own (killed whole after a timeout) that
+/// is killed when the batch dies, stdin /dev/null, each `dups` pair's first fd as its second, in
+/// `dir` when not null. Everything is made before fork(): after it, only async-signal-safe calls.
+pid_t spawnInGroup(const std::vector<char*>& cargv, const std::vector<char*>& cenv,
+                   const std::vector<std::pair<int, int>>& dups, const char* dir, const std::string& what) {
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(std::string(cargv[0]) + ": cannot start " + what + ": " + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int in = ::open("/dev/null", O_RDONLY);
+    if (in < 0 || ::dup2(in, STDIN_FILENO) < 0) ::_exit(127);
+    for (const auto& [from, to] : dups)
+      if (::dup2(from, to) < 0) ::_exit(127);
+    if (dir && ::chdir(dir) != 0) ::_exit(127);
+    ::execve(cargv[0], cargv.data(), cenv.data());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid); // as the child does: whichever runs first
+  return pid;
+}
+
 } // namespace
 
 JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::path& staging, const fs::path& exe,
@@ -225,23 +249,9 @@ JobResult runJob(const BatchJob& job, const fs::path& manifestDir, const fs::pat
   Fd outRead(outPipe[0]), outWrite(outPipe[1]);
   if (::pipe2(errPipe, O_CLOEXEC) != 0) throw Error(std::string("batch: pipe: ") + std::strerror(errno));
   Fd errRead(errPipe[0]), errWrite(errPipe[1]);
-  const pid_t parent = ::getpid();
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error(exe.string() + ": cannot start a job: " + std::strerror(errno));
-  if (pid == 0) {
-    // A process group of its own (killed whole after a timeout), killed when the batch dies.
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    const int in = ::open("/dev/null", O_RDONLY);
-    if (in < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(outWrite.fd, STDOUT_FILENO) < 0 ||
-        ::dup2(errWrite.fd, STDERR_FILENO) < 0 || ::chdir(workDir.c_str()) != 0)
-      ::_exit(127);
-    ::execve(cargv[0], cargv.data(), cenv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid); // as the child does: whichever runs first
+  const pid_t pid =
+      spawnInGroup(cargv, cenv, {{outWrite.fd, STDOUT_FILENO}, {errWrite.fd, STDERR_FILENO}}, workDir.c_str(), "a job");
   ::close(outWrite.fd), outWrite.fd = -1;
   ::close(errWrite.fd), errWrite.fd = -1;
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -292,23 +302,10 @@ void BatchWorker::start() {
   int p[4][2]; // jobs in, stdout, stderr, results out
   for (auto& q : p)
     if (::pipe2(q, O_CLOEXEC) != 0) throw Error(std::string("batch: pipe: ") + std::strerror(errno));
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error(exe_.string() + ": cannot start a worker: " + std::strerror(errno));
-  if (pid == 0) {
-    // A process group of its own (killed whole after a timeout), killed when the batch dies; the
-    // jobs on fd 3, their results on fd 4, stdin /dev/null (a job reads no job lines).
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    const int in = ::open("/dev/null", O_RDONLY);
-    if (in < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(p[1][1], STDOUT_FILENO) < 0 ||
-        ::dup2(p[2][1], STDERR_FILENO) < 0 || ::dup2(p[0][0], 3) < 0 || ::dup2(p[3][1], 4) < 0)
-      ::_exit(127);
-    ::execve(cargv[0], cargv.data(), cenv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid); // as the child does: whichever runs first
+  // The jobs on fd 3, their results on fd 4 (stdin is /dev/null: a job reads no job lines).
+  const pid_t pid =
+      spawnInGroup(cargv, cenv, {{p[1][1], STDOUT_FILENO}, {p[2][1], STDERR_FILENO}, {p[0][0], 3}, {p[3][1], 4}},
+                   nullptr, "a worker");
   ::close(p[0][0]), ::close(p[1][1]), ::close(p[2][1]), ::close(p[3][1]);
   pid_ = pid, jobs_ = p[0][1], out_ = p[1][0], err_ = p[2][0], results_ = p[3][0];
   for (int fd : {out_, err_, results_}) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);

@@ -49,7 +49,6 @@ comparison image per mesh: report above, tam below, close / default / far left t
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -58,6 +57,9 @@ import numpy as np
 from PIL import Image
 
 import nprt
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from machine import machine  # noqa: E402
 
 DISTANCES = [1.2, 3.66, 14.6]
 WIDTH, HEIGHT, FOV = 800, 600, 35.0
@@ -373,14 +375,8 @@ def main(argv=None):
             for j, t in enumerate(row):
                 sheet.paste(t, (j * w, i * h))
         sheet.resize((3 * w // 2, h)).save(os.path.join(fig, f"{mesh}_report_vs_tam.png"))
-    model = platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
     result = {
-        "machine": f"{model}, {os.cpu_count()} cores",
+        "machine": machine(),
         "renderer": "nprt CPU backend", "size": [WIDTH, HEIGHT], "view": VIEW, "light": LIGHT, "fov": FOV,
         "rows": rows,
     }

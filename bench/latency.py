@@ -15,12 +15,14 @@ OUT/latency.json and OUT/latency.md; run on an otherwise idle machine.
 import argparse
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from machine import machine  # noqa: E402
 
 HORSE = "../shared/meshes/horse.off"
 
@@ -185,13 +187,7 @@ def main(argv=None):
             rows.append({"command": name, "argv": cmd, "median_ms": med, "min_ms": lo, "max_ms": hi,
                          "libraries": n, "openimageio": oiio, "stages_ms": st})
     hello_ms = rows[0]["median_ms"]
-    model = platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    result = {"machine": f"{model}, {os.cpu_count()} cores", "repeats": a.repeats, "rows": rows,
+    result = {"machine": machine(), "repeats": a.repeats, "rows": rows,
               "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20}
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "latency.json"), "w") as f:
