@@ -144,6 +144,13 @@ TEST_CASE("Replay: huge drags keep the pose finite, records round-trip, folders 
   REQUIRE(back.size() == 1);
   CHECK(back[0].x == m.x);
   CHECK(back[0].y == m.y);
+  // The latest time a replay takes reads back exactly; a later one (fuzz_replay's finding: 4.4e41 s was
+  // cut to 31 characters and read back as another, earlier time) is refused.
+  m.time = 1e7;
+  CHECK(parseReplay(formatEvent(m) + "\n", "rec.txt").at(0).time == 1e7);
+  CHECK_THROWS_WITH(parseReplay("1e7 quit\n4.4e41 quit\n", "rec.txt"),
+                    Contains("rec.txt:2: expected a time in seconds in [0, 1e7], found '4.4e41'"));
+  m.time = 0;
   m.x = 1e308;
   CHECK(formatEvent(m).size() > 300); // the whole number, not 64 bytes of it
   CHECK_THROWS_WITH(parseReplay(formatEvent(m) + "\n", "rec.txt"),

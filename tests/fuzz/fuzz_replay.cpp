@@ -33,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Controls controls({{0, 0, 3}, 180, 0, 0}, nprt::shading::UpAxis::Y, -30, 30);
   for (std::size_t i = 0; i < events.size(); ++i) {
     const InputEvent& e = events[i];
-    if (!std::isfinite(e.time) || e.time < 0 || (i > 0 && e.time < events[i - 1].time)) finding("a bad time accepted");
+    if (!std::isfinite(e.time) || e.time < 0 || e.time > 1e7 || (i > 0 && e.time < events[i - 1].time))
+      finding("a bad time accepted");
     if (!std::isfinite(e.x) || !std::isfinite(e.y) || std::abs(e.x) > 1e7 || std::abs(e.y) > 1e7)
       finding("a coordinate out of range accepted");
     controls.apply(e);

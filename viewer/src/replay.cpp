@@ -45,7 +45,10 @@ std::vector<InputEvent> parseReplay(const std::string& text, const std::string& 
     if (w.empty()) continue;
     auto fail = [&](const std::string& what) -> void { throw FileError(name, lineNo, what); };
     InputEvent e;
-    if (!parseNumber(w[0], e.time) || e.time < 0) fail("expected a time in seconds (>= 0), found '" + w[0] + "'");
+    // A session is recorded in seconds from its start; 1e7 s (four months) bounds any real one and keeps the
+    // record's fixed-point time exact to its four decimals.
+    if (!parseNumber(w[0], e.time) || e.time < 0 || e.time > 1e7)
+      fail("expected a time in seconds in [0, 1e7], found '" + w[0] + "'");
     if (!events.empty() && e.time < events.back().time) fail("expected times that do not decrease");
     const std::size_t n = w.size();
     if (n == 4 && w[1] == "key" && (w[2] == "down" || w[2] == "up")) {
@@ -82,7 +85,7 @@ std::vector<InputEvent> readReplay(const std::string& path) {
 }
 
 std::string formatEvent(const InputEvent& e) {
-  char t[32];
+  char t[32]; // a time is at most 1e7 (parseReplay): 13 characters
   std::snprintf(t, sizeof t, "%.4f", e.time);
   std::string s = t;
   switch (e.type) {

@@ -30,7 +30,7 @@ struct InputEvent {
 };
 
 /// Reads a replay file; throws nprt::FileError with its line on anything malformed (times must
-/// not decrease).
+/// lie in [0, 1e7] seconds and not decrease).
 std::vector<InputEvent> readReplay(const std::string& path);
 /// The same from text (`name` for messages).
 std::vector<InputEvent> parseReplay(const std::string& text, const std::string& name);
