@@ -1,12 +1,10 @@
 #include "nprt/preprocess/direction_field.hpp"
 
+#include "connection_laplacian.hpp"
 #include "nprt/core/parallel.hpp"
 #include "one_rings.hpp"
 
 #include <glm/glm.hpp>
-
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/Sparse>
 
 #include <algorithm>
 #include <cmath>
@@ -97,20 +95,10 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
     if (ok) aniso[v] = std::abs(static_cast<double>(c.k1[v]) - c.k2[v]), total += aniso[v], ++valid;
   }
   const double mean = valid && total > 0 ? total / static_cast<double>(valid) : 1.0;
-  // Cotangent weights per edge (both triangles' halves), vertex areas (a third of each face's).
-  // The Hermitian system in its real form, u_v = x_v + i y_v at rows 2v, 2v + 1: a complex entry
-  // a + ib is the block [a -b; b a] (symmetric as a whole, since the matrix is Hermitian). Real
-  // float rather than complex<float>: Eigen's complex<float> packets load 8-byte pairs at 4-byte
-  // alignment, undefined behaviour that UBSan stops on.
-  std::vector<Eigen::Triplet<float>> entries;
-  entries.reserve(14 * triangles.size());
-  auto block = [&](Index i, Index j, std::complex<double> z) {
-    const int r = 2 * static_cast<int>(i), q = 2 * static_cast<int>(j);
-    const auto a = static_cast<float>(z.real()), b = static_cast<float>(z.imag());
-    entries.emplace_back(r, q, a), entries.emplace_back(r, q + 1, -b);
-    entries.emplace_back(r + 1, q, b), entries.emplace_back(r + 1, q + 1, a);
-  };
-  std::vector<double> diagonal(n, 0.0);
+  // Cotangent weights per edge (both triangles' halves), vertex areas (a third of each face's);
+  // the energy as a connection Laplacian (connection_laplacian.hpp).
+  std::vector<ConnectionTerm> terms;
+  terms.reserve(3 * triangles.size());
   auto angleIn = [&](std::size_t v, const glm::dvec3& d) { return std::atan2(glm::dot(d, e2[v]), glm::dot(d, e1[v])); };
   for (const Triangle& t : triangles) {
     const glm::dvec3 p[3] = {glm::dvec3(positions[t[0]]), glm::dvec3(positions[t[1]]), glm::dvec3(positions[t[2]])};
@@ -126,30 +114,23 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
       if (wij == 0) continue;
       const glm::dvec3 e = glm::dvec3(positions[j]) - glm::dvec3(positions[i]);
       const double phi = angleIn(i, e) - angleIn(j, e); // transport from j's frame to i's
-      const std::complex<double> r = std::polar(1.0, 2 * phi);
-      // w |u_i - r u_j|^2: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r).
-      diagonal[i] += wij, diagonal[j] += wij;
-      block(i, j, -wij * r);
-      block(j, i, -wij * std::conj(r));
+      terms.push_back({i, j, wij, std::polar(1.0, 2 * phi)});
     }
   }
   const double lambda = 1.0 / (static_cast<double>(length) * length);
   Eigen::VectorXf rhs = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(2 * n));
-  for (std::size_t v = 0; v < n; ++v) {
-    const double s = lambda * aniso[v] / mean * area[v];
-    // A vanishing regulariser keeps the system definite on a component with no data (umbilic
-    // everywhere): there the field is the Laplacian's smoothest, fixed by the first vertex.
-    const double eps = 1e-9 * lambda * area[v];
-    block(static_cast<Index>(v), static_cast<Index>(v), diagonal[v] + s + eps);
-    rhs[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(s + eps);
-  }
-  Eigen::SparseMatrix<float, Eigen::RowMajor> A(static_cast<Eigen::Index>(2 * n), static_cast<Eigen::Index>(2 * n));
-  A.setFromTriplets(entries.begin(), entries.end());
-  // Conjugate gradients (the matrix is symmetric positive definite) from the estimate itself
-  // (u = 1 in every frame), preconditioned by the diagonal; a sparse Cholesky gives the same field
-  // but its fill-in made it 0.43 s on the horse. Row-major, so that Eigen's product of the full
-  // matrix runs row by row.
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<float, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> solver;
+  // The data term s |u_v - 1|^2, s the vertex's share of the anisotropy; a vanishing regulariser
+  // keeps the system definite on a component with no data (umbilic everywhere): there the field
+  // is the Laplacian's smoothest, fixed by the first vertex.
+  auto dataWeight = [&](std::size_t v) { return lambda * aniso[v] / mean * area[v]; };
+  auto regulariser = [&](std::size_t v) { return 1e-9 * lambda * area[v]; };
+  for (std::size_t v = 0; v < n; ++v)
+    rhs[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(dataWeight(v) + regulariser(v));
+  const Eigen::SparseMatrix<float, Eigen::RowMajor> A = connectionMatrix(
+      n, terms, [&](std::size_t v, double weights) { return weights + dataWeight(v) + regulariser(v); });
+  // Conjugate gradients from the estimate itself (u = 1 in every frame); a sparse Cholesky gives
+  // the same field but its fill-in made it 0.43 s on the horse.
+  ConnectionSolver solver;
   solver.setTolerance(1e-4);
   solver.setMaxIterations(4000);
   solver.compute(A);
