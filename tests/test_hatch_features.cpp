@@ -89,32 +89,73 @@ glm::vec2 setMismatch(const std::vector<FaceHatch>& h) {
 }
 } // namespace
 
-TEST_CASE("Seamless hatch coordinates: every vertex's set agrees where the frames do", "[preprocess][hatch]") {
-  SECTION("a flat patch with one frame: the sets are one linear map, exactly") {
+namespace {
+/// Per face: whether its three sets are one chart (the same values at every corner).
+bool oneChart(const FaceHatch& f) {
+  for (int c = 0; c < 3; ++c)
+    if (f[3 * c + 1] != f[3 * c] || f[3 * c + 2] != f[3 * c]) return false;
+  return true;
+}
+/// The linear map of a one-chart face from its corner 0's frame (scale (d . T1, d . T2), d in the
+/// tangent plane) to the chart's values: columns M (1, 0) and M (0, 1).
+glm::dmat2 chartMap(const FaceHatch& f, const Triangle& tr, const std::vector<glm::vec3>& p,
+                    const std::vector<glm::vec3>& n, const std::vector<glm::vec3>& t1, const std::vector<glm::vec3>& t2,
+                    float scale) {
+  auto local = [&](int c) {
+    glm::dvec3 d = glm::dvec3(p[tr[c]]) - glm::dvec3(p[tr[0]]);
+    d -= glm::dot(d, glm::dvec3(n[tr[0]])) * glm::dvec3(n[tr[0]]);
+    return double(scale) * glm::dvec2(glm::dot(d, glm::dvec3(t1[tr[0]])), glm::dot(d, glm::dvec3(t2[tr[0]])));
+  };
+  const glm::dmat2 from(local(1), local(2));
+  const glm::dmat2 to(glm::dvec2(f[3]) - glm::dvec2(f[0]), glm::dvec2(f[6]) - glm::dvec2(f[0]));
+  return to * glm::inverse(from);
+}
+} // namespace
+
+TEST_CASE("Seamless hatch coordinates: one chart per face, continuous modulo whole tiles", "[preprocess][hatch]") {
+  SECTION("a flat patch with one frame: one linear map, exactly") {
     const TestSurface s = hyperbolicParaboloid(8);
     std::vector<glm::vec3> p = s.mesh.positions;
     for (glm::vec3& v : p) v.z = 0; // flattened
     const std::vector<glm::vec3> n(p.size(), {0, 0, 1}), t1(p.size(), glm::normalize(glm::vec3(1, 1, 0))),
         t2(p.size(), glm::normalize(glm::vec3(-1, 1, 0)));
     const auto h = seamlessHatchCoordinates(p, s.mesh.triangles, n, t1, t2, 3.0F, 5);
-    CHECK(glm::length(setMismatch(h)) < 1e-5F);
-    // Half of the frames flipped (T1 is a line): combing undoes it, the sets still agree.
+    for (std::size_t f = 0; f < h.size(); ++f) {
+      REQUIRE(oneChart(h[f]));
+      const glm::dmat2 m = chartMap(h[f], s.mesh.triangles[f], p, n, t1, t2, 3.0F);
+      CHECK(std::abs(m[0][0] - 1) + std::abs(m[0][1]) + std::abs(m[1][0]) + std::abs(m[1][1] - 1) < 1e-3);
+    }
+    // Half of the frames flipped (T1 is a line): combing undoes it, still one chart everywhere.
     std::vector<glm::vec3> f1 = t1, f2 = t2;
     for (std::size_t v = 0; v < p.size(); v += 2) f1[v] = -f1[v], f2[v] = -f2[v];
     CHECK(glm::length(setMismatch(seamlessHatchCoordinates(p, s.mesh.triangles, n, f1, f2, 3.0F, 5))) < 1e-5F);
     // No set starts at (0, 0), and another seed moves the whole parametrisation.
     const auto other = seamlessHatchCoordinates(p, s.mesh.triangles, n, t1, t2, 3.0F, 6);
-    CHECK(glm::length(h[0][0] - other[0][0]) > 1e-3F);
+    CHECK(glm::length(apart(h[0][0], other[0][0])) > 1e-3F);
   }
-  SECTION("a cylinder, T1 around it: neighbours disagree only by the tangent planes' turn") {
+  SECTION("a cylinder, T1 around it: a whole number of tiles around, the same value at a vertex") {
     const TestSurface s = cylinder(1.0, 2.0, 64, 16);
-    const auto h = seamlessHatchCoordinates(s.mesh.positions, s.mesh.triangles, s.normal, s.t1, s.t2, 1.0F, 1);
-    // One edge around is 2 pi / 64 = 0.098 long; projecting it onto the neighbour's plane shortens
-    // it by 1 - cos(2 pi / 64) ~ 0.5%: mismatches of a few 1e-4 tiles, far below a texel (1/256).
-    const glm::vec2 m = setMismatch(h);
-    CHECK(m.y < 1e-3F);
-    // Along the strokes the 2 pi tiles around cannot close (least squares over the reals, not
-    // modulo a tile): they spread evenly over the 64 edges around, 2 pi / 64 = 0.098 each.
-    CHECK(m.x < 0.1F);
+    const auto& tris = s.mesh.triangles;
+    const auto h = seamlessHatchCoordinates(s.mesh.positions, tris, s.normal, s.t1, s.t2, 1.0F, 1);
+    // Around, the edges ask for 64 chords projected onto the tangent planes, 64 2 sin(pi / 64)
+    // cos(pi / 64) = 6.278 tiles in all: a chart modulo tiles must close with a whole number, the
+    // nearest being 6, so s runs at 6 / 6.278 of what was asked on every face (within 1%), t (along the
+    // axis, no curl) exactly at it. The least squares over the reals, before, could not close
+    // at all and spread the 6.28 tiles over the 64 edges as a mismatch between the sets.
+    const double around = 64 * 2 * std::sin(M_PI / 64) * std::cos(M_PI / 64);
+    std::vector<glm::vec2> at(s.mesh.positions.size(), glm::vec2(NAN));
+    for (std::size_t f = 0; f < h.size(); ++f) {
+      REQUIRE(oneChart(h[f]));
+      const glm::dmat2 m = chartMap(h[f], tris[f], s.mesh.positions, s.normal, s.t1, s.t2, 1.0F);
+      CHECK(std::abs(m[0][0]) == Approx(6 / around).epsilon(0.01)); // along the strokes, either way
+      CHECK(std::abs(m[1][1]) == Approx(1).epsilon(0.01));
+      CHECK(std::abs(m[0][1]) + std::abs(m[1][0]) < 0.01);
+      // Every face's value at a vertex the same modulo whole tiles: strokes continue across edges.
+      for (int c = 0; c < 3; ++c) {
+        glm::vec2& first = at[tris[f][c]];
+        if (std::isnan(first.x)) first = h[f][3 * c];
+        CHECK(glm::length(apart(first, h[f][3 * c])) < 1e-4F);
+      }
+    }
   }
 }

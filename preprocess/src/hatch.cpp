@@ -1,14 +1,31 @@
 #include "nprt/preprocess/hatch_coordinates.hpp"
 
+#include "connection_laplacian.hpp"
 #include "nprt/core/parallel.hpp"
 #include "nprt/core/random.hpp"
 #include "one_rings.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
 #include <glm/glm.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 namespace nprt::preprocess {
+
+namespace {
+/// The inverse iteration's shift (against a vertex's cotangent weights, about 3.5 in all) and steps: on
+/// the horse, 2 steps of 100 conjugate-gradient iterations draw the same strokes as 4 of 200
+/// (bench/hatch_metrics.py within 0.01 on every figure but the far view's one-direction share)
+/// in a sixth of the time.
+constexpr double kShift = 1e-3;
+constexpr int kInverseSteps = 2;
+/// A face takes one chart where each edge's phase difference is within this many times its
+/// length of what the edge asks: 92% of the horse's faces, 81% of the camel's (at 0.5 fewer, and
+/// their strokes came out ghosted again; unbounded, the faces at a pattern's zeros were a grey
+/// blur).
+constexpr double kStretch = 1.0;
+} // namespace
 
 std::vector<FaceHatch> hatchCoordinates(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                                         const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& t1,
@@ -36,7 +53,8 @@ std::vector<FaceHatch> seamlessHatchCoordinates(const std::vector<glm::vec3>& po
                                                 int iterations) {
   const std::size_t n = positions.size();
   const OneRings rings(n, triangles);
-  // Combing by breadth-first search, component by component, in index order.
+  // Combing by breadth-first search, component by component, in index order; the search tree's
+  // phases (exact along its edges) start the stripe patterns below.
   std::vector<float> sign(n, 0.0F);
   std::vector<glm::dvec2> offset(n, glm::dvec2(0.0));
   std::vector<Index> queue;
@@ -51,7 +69,7 @@ std::vector<FaceHatch> seamlessHatchCoordinates(const std::vector<glm::vec3>& po
     const glm::dvec3 nv(normals[a]);
     return d - glm::dot(d, nv) * nv;
   };
-  // The edge's equation o_b - o_a = d_ab, or nothing where the combed directions disagree.
+  // What the edge asks, o_b - o_a = d_ab, or nothing where the combed directions disagree.
   auto target = [&](Index a, Index b, glm::dvec2& d) {
     if (sign[a] * sign[b] * glm::dot(t1[a], t1[b]) <= 0.0F) return false;
     d = 0.5 * (frame(a, tangent(a, b)) - frame(b, tangent(b, a)));
@@ -74,42 +92,92 @@ std::vector<FaceHatch> seamlessHatchCoordinates(const std::vector<glm::vec3>& po
       }
     }
   }
-  // The least-squares offsets: L o = r, L the graph Laplacian of the agreeing edges, r their
-  // requests' divergence; conjugate gradients from the tree's solution (a tiny diagonal term
-  // fixes each component's free constant near where the tree put it).
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(n), 2), guess(rhs);
-  constexpr double kAnchor = 1e-9;
-  for (std::size_t a = 0; a < n; ++a) {
-    const auto ia = static_cast<Eigen::Index>(a);
-    double degree = kAnchor;
-    for (std::size_t k = rings.start[a]; k < rings.start[a + 1]; ++k) {
-      const Index b = rings.at[k];
+  // The edges whose combed frames agree, each with the difference it asks for (o_b - o_a) and
+  // each of its triangles' halves of the cotangent weight (clamped at 0, as the line field's):
+  // the discrete Dirichlet energy, which a mesh's diagonals do not bias (with equal weights the
+  // cylinder's stripes came out sheared by its triangulation).
+  struct Edge {
+    Index a, b;
+    double w;
+    glm::dvec2 d;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * triangles.size());
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Index a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+      const glm::dvec3 o(positions[t[k]]);
+      const glm::dvec3 u = glm::dvec3(positions[a]) - o, v = glm::dvec3(positions[b]) - o;
+      const double area2 = glm::length(glm::cross(u, v));
+      const double w = area2 > 0 ? std::max(0.5 * glm::dot(u, v) / area2, 0.0) : 0.0;
       glm::dvec2 d;
-      if (!target(b, static_cast<Index>(a), d)) continue; // d: o_a - o_b
-      degree += 1;
-      entries.emplace_back(ia, static_cast<Eigen::Index>(b), -1.0);
-      rhs(ia, 0) += d.x, rhs(ia, 1) += d.y;
+      if (w > 0 && target(a, b, d)) edges.push_back({a, b, w, d});
     }
-    entries.emplace_back(ia, ia, degree);
-    rhs(ia, 0) += kAnchor * offset[a].x, rhs(ia, 1) += kAnchor * offset[a].y;
-    guess(ia, 0) = offset[a].x, guess(ia, 1) = offset[a].y;
-  }
-  Eigen::SparseMatrix<double> laplacian(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  laplacian.setFromTriplets(entries.begin(), entries.end());
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-  cg.setMaxIterations(iterations);
-  cg.setTolerance(1e-10);
-  cg.compute(laplacian);
-  const Eigen::MatrixX2d solved = cg.solveWithGuess(rhs, guess);
-  for (std::size_t v = 0; v < n; ++v)
-    offset[v] = glm::dvec2(solved(static_cast<Eigen::Index>(v), 0), solved(static_cast<Eigen::Index>(v), 1));
+  // One stripe pattern for s and one for t (Knoppel, Crane, Pinkall and Schroder 2015): a unit
+  // complex psi_v per vertex, psi_b ~ e^{2 pi i d} psi_a along every agreeing edge, the texture
+  // coordinate arg(psi) / 2 pi. Only the coordinates modulo a tile matter (the map repeats), so the
+  // field's curl, which no real-valued parametrisation absorbs (least squares over the reals
+  // shrank the strokes' length around the horse's barrel to half), goes into whole tiles and the
+  // pattern's few zeros. psi is the smallest eigenvector of the connection Laplacian, by inverse
+  // iteration from the search tree's phases (exact along the tree: the error sits on the cut).
+  std::array<std::vector<double>, 2> phase{std::vector<double>(n), std::vector<double>(n)};
+  parallel::forEach<int>(0, 2, [&](int axis) {
+    std::vector<ConnectionTerm> terms;
+    terms.reserve(edges.size());
+    for (const Edge& e : edges) terms.push_back({e.b, e.a, e.w, std::polar(1.0, 2 * M_PI * e.d[axis])});
+    ConnectionSolver solver;
+    solver.setTolerance(1e-3);
+    solver.setMaxIterations(iterations);
+    const auto A = connectionMatrix(n, terms, [&](std::size_t, double w) { return w + kShift; });
+    solver.compute(A); // keeps a reference to A
+    Eigen::VectorXf x(static_cast<Eigen::Index>(2 * n));
+    for (std::size_t v = 0; v < n; ++v) {
+      const double angle = 2 * M_PI * offset[v][axis];
+      x[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(std::cos(angle));
+      x[static_cast<Eigen::Index>(2 * v + 1)] = static_cast<float>(std::sin(angle));
+    }
+    for (int step = 0; step < kInverseSteps; ++step) {
+      Eigen::VectorXf y = solver.solveWithGuess(x, x);
+      const float norm = y.norm();
+      if (!(norm > 0) || !std::isfinite(norm)) break; // kept as it was
+      x = y * (std::sqrt(static_cast<float>(n)) / norm);
+    }
+    for (std::size_t v = 0; v < n; ++v)
+      phase[static_cast<std::size_t>(axis)][v] =
+          std::atan2(x[static_cast<Eigen::Index>(2 * v + 1)], x[static_cast<Eigen::Index>(2 * v)]) / (2 * M_PI);
+  });
+  auto phaseAt = [&](Index v) { return glm::dvec2(phase[0][v], phase[1][v]); };
   std::vector<FaceHatch> out(triangles.size());
   for (std::size_t f = 0; f < triangles.size(); ++f) {
     const Triangle& tr = triangles[f];
+    // One chart for the whole face where its edges agree and the patterns have no zero in it:
+    // each corner's phase moved by whole tiles to the nearest of what the edge from corner 0
+    // asks; all three sets the same, so the shader's blend of them is that one chart and no
+    // stroke is drawn twice.
+    glm::dvec2 d1, d2, d12;
+    if (target(tr[0], tr[1], d1) && target(tr[0], tr[2], d2) && target(tr[1], tr[2], d12)) {
+      const glm::dvec2 p0 = phaseAt(tr[0]);
+      auto unwrap = [&](Index c, glm::dvec2 d) {
+        const glm::dvec2 p = phaseAt(c);
+        return p + glm::round(p0 + d - p);
+      };
+      const glm::dvec2 p1 = unwrap(tr[1], d1), p2 = unwrap(tr[2], d2);
+      // Near a zero of a pattern its phase turns fast (the chart's strokes would be squeezed into
+      // a grey blur by the level of detail): there too, unless every edge's phase difference is
+      // close to what the edge asks (kStretch; a whole tile off means a zero inside).
+      auto close = [&](glm::dvec2 got, glm::dvec2 asked) {
+        return glm::length(got - asked) <= kStretch * glm::length(asked);
+      };
+      if (close(p1 - p0, d1) && close(p2 - p0, d2) && close(p2 - p1, d12)) {
+        for (int s = 0; s < 3; ++s)
+          out[f][s] = glm::vec2(p0), out[f][3 + s] = glm::vec2(p1), out[f][6 + s] = glm::vec2(p2);
+        continue;
+      }
+    }
+    // Elsewhere (across a comb seam, around a zero) each corner's own chart, blended.
     for (int s = 0; s < 3; ++s) {
       const Index a = tr[s];
-      for (int c = 0; c < 3; ++c) out[f][3 * c + s] = glm::vec2(frame(a, tangent(a, tr[c])) + offset[a]);
+      for (int c = 0; c < 3; ++c) out[f][3 * c + s] = glm::vec2(frame(a, tangent(a, tr[c])) + phaseAt(a));
     }
   }
   return out;
