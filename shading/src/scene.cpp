@@ -269,16 +269,20 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
       std::memcpy(fh.data(), bytes->data(), bytes->size());
     } else {
       const Stage computed("scene: hatching, computed (not cached)");
+      Stage step("scene: hatching: curvature");
       preprocess::Curvature c =
           preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
       const float scale = hatchScale;
       // auto: the report's own (raw) directions for its method, the global smoothest aligned field
       // for the map.
       const bool global = o.directions == Directions::Global || (o.directions == Directions::Auto && tam);
+      step.next("scene: hatching: direction field");
       if (o.directions == Directions::Smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
       if (global) preprocess::globalPrincipalDirections(s.positions, mesh.triangles, c);
+      step.next("scene: hatching: parametrisation");
       fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)
                : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale);
+      step.stop();
       cache::store("hatch", hatchKey,
                    {reinterpret_cast<const char*>(fh.data()), fh.size() * sizeof(preprocess::FaceHatch)});
     }
