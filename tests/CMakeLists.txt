@@ -65,16 +65,19 @@ add_dependencies(test_reliability nprt)
 add_executable(nprt_render_hashes render_hashes.cpp)
 target_link_libraries(nprt_render_hashes PRIVATE nprt_options nprt::shading TBB::tbb)
 target_compile_definitions(nprt_render_hashes PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The SIMD path (AVX2, where the CPU has it) at several thread counts, and the scalar path.
+# The SIMD path (AVX2, where the CPU has it) at several thread counts, and the scalar path; with
+# the cache off, so that each run makes its own preprocessing (curvature, field, stripe patterns)
+# at its own thread count rather than reading what another run stored.
 foreach(threads 1 2 3 7)
   add_test(NAME "render hashes unchanged, ${threads} threads"
            COMMAND nprt_render_hashes --threads ${threads} --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/render_hashes.txt)
-  set_tests_properties("render hashes unchanged, ${threads} threads" PROPERTIES LABELS "raster;golden")
+  set_tests_properties("render hashes unchanged, ${threads} threads" PROPERTIES LABELS "raster;golden"
+                                                                          ENVIRONMENT "NPRT_CACHE=off")
 endforeach()
 add_test(NAME "render hashes unchanged, scalar path (NPRT_SIMD=off), 2 threads"
          COMMAND nprt_render_hashes --threads 2 --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/render_hashes.txt)
 set_tests_properties("render hashes unchanged, scalar path (NPRT_SIMD=off), 2 threads"
-                     PROPERTIES LABELS "raster;golden" ENVIRONMENT "NPRT_SIMD=off")
+                     PROPERTIES LABELS "raster;golden" ENVIRONMENT "NPRT_SIMD=off;NPRT_CACHE=off")
 
 # The viewer: its controls and replay format here; the window in a real X server (Xvfb started
 # by the test, xdotool, ImageMagick) by viewer_x11.py, with Debian's own python3.

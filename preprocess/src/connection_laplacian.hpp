@@ -1,19 +1,22 @@
 #pragma once
 // The energy sum_e w_e |u_i - r_e u_j|^2 + sum_v d_v |u_v|^2 over complex values u_v, one per
-// vertex, r_e a unit complex number per edge (a connection: how j's frame turns into i's), as the
-// Hermitian matrix of its quadratic form in real form: u_v = x_v + i y_v at rows 2v, 2v + 1, a
-// complex entry a + ib the block [a -b; b a] (symmetric as a whole). Used for the smoothest line
-// field (Knoppel, Crane, Pinkall and Schroder 2013: r = e^{2 i phi}, the doubled transport angle)
-// and for stripe patterns (Knoppel, Crane, Pinkall and Schroder 2015: r = e^{i omega}, the phase a
-// stripe advances along the edge). Real float rather than complex<float>: Eigen's complex<float>
-// packets load 8-byte pairs at 4-byte alignment, undefined behaviour that UBSan stops on.
+// vertex, r_e a unit complex number per edge (a connection: how j's frame turns into i's): its
+// Hermitian positive definite matrix, in compressed rows of complex entries, and conjugate
+// gradients on it. Used for the smoothest line field (Knoppel, Crane, Pinkall and Schroder 2013:
+// r = e^{2 i phi}, the doubled transport angle) and for stripe patterns (Knoppel, Crane, Pinkall
+// and Schroder 2015: r = e^{i omega}, the phase a stripe advances along the edge).
+//
+// Ours rather than Eigen's sparse matrix: Eigen's complex<float> packets load 8-byte pairs at
+// 4-byte alignment (undefined behaviour that UBSan stops on), and its real form of the complex
+// matrix (2 x 2 blocks) moved four times the bytes per product: 1.75 ms a product on the horse.
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/preprocess/mesh.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
-
+#include <algorithm>
+#include <cmath>
 #include <complex>
+#include <utility>
 #include <vector>
 
 namespace nprt::preprocess {
@@ -24,36 +27,151 @@ struct ConnectionTerm {
   std::complex<double> r;
 };
 
-/// The matrix above over n vertices; the terms' blocks are entered in their order, then the
-/// diagonal blocks in vertex order, vertex v's being diagonal(v, W_v) for W_v the sum of its terms'
-/// weights (W_v + d_v, in whatever order of additions the caller keeps).
-template <class Diagonal> Eigen::SparseMatrix<float, Eigen::RowMajor>
-connectionMatrix(std::size_t n, const std::vector<ConnectionTerm>& terms, const Diagonal& diagonalOf) {
-  std::vector<Eigen::Triplet<float>> entries;
-  entries.reserve(8 * terms.size() + 4 * n);
-  auto block = [&](Index i, Index j, std::complex<double> z) {
-    const int r = 2 * static_cast<int>(i), q = 2 * static_cast<int>(j);
-    const auto a = static_cast<float>(z.real()), b = static_cast<float>(z.imag());
-    entries.emplace_back(r, q, a), entries.emplace_back(r, q + 1, -b);
-    entries.emplace_back(r + 1, q, b), entries.emplace_back(r + 1, q + 1, a);
-  };
-  std::vector<double> diagonal(n, 0.0);
-  for (const ConnectionTerm& t : terms) {
-    // w |u_i - r u_j|^2: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r).
-    diagonal[t.i] += t.w, diagonal[t.j] += t.w;
-    block(t.i, t.j, -t.w * t.r);
-    block(t.j, t.i, -t.w * std::conj(t.r));
+/// A complex number as two floats, multiplied by hand (std::complex's operator* checks for
+/// infinities through a library call).
+struct Complex {
+  float re = 0, im = 0;
+};
+
+struct ConnectionMatrix {
+  std::vector<std::size_t> start; ///< row v's off-diagonal entries: [start[v], start[v + 1])
+  std::vector<Index> column;
+  std::vector<Complex> value;
+  std::vector<float> diagonal; ///< real: the matrix is Hermitian
+
+  std::size_t size() const { return diagonal.size(); }
+  /// y = A x, rows in parallel (each row's sum in its own order: the same bits on any threads).
+  void multiply(const std::vector<Complex>& x, std::vector<Complex>& y) const {
+    parallel::forRange<std::size_t>(0, size(), 1024, [&](parallel::Range<std::size_t> rows) {
+      for (std::size_t v = rows.begin(); v < rows.end(); ++v) {
+        float re = diagonal[v] * x[v].re, im = diagonal[v] * x[v].im;
+        for (std::size_t k = start[v]; k < start[v + 1]; ++k) {
+          const Complex a = value[k], b = x[column[k]];
+          re += a.re * b.re - a.im * b.im, im += a.re * b.im + a.im * b.re;
+        }
+        y[v] = {re, im};
+      }
+    });
   }
-  for (std::size_t v = 0; v < n; ++v) block(static_cast<Index>(v), static_cast<Index>(v), diagonalOf(v, diagonal[v]));
-  const auto size = static_cast<Eigen::Index>(2 * n);
-  Eigen::SparseMatrix<float, Eigen::RowMajor> A(size, size);
-  A.setFromTriplets(entries.begin(), entries.end());
-  return A;
+};
+
+/// The matrix above over n vertices: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r)
+/// for each term (an edge's terms summed in double, in their order), vertex v's diagonal being
+/// diagonalOf(v, W_v) for W_v the sum of its terms' weights.
+template <class Diagonal>
+ConnectionMatrix connectionMatrix(std::size_t n, const std::vector<ConnectionTerm>& terms, const Diagonal& diagonalOf) {
+  // Each term's two entries bucketed by row in the terms' order, then each row's (a dozen or so)
+  // sorted by column, stably, and the same column's summed in that order.
+  std::vector<std::size_t> at(n + 1, 0);
+  std::vector<double> weights(n, 0.0);
+  for (const ConnectionTerm& t : terms) ++at[t.i + 1], ++at[t.j + 1], weights[t.i] += t.w, weights[t.j] += t.w;
+  for (std::size_t v = 0; v < n; ++v) at[v + 1] += at[v];
+  std::vector<std::pair<Index, std::complex<double>>> entries(at[n]);
+  {
+    std::vector<std::size_t> fill(at.begin(), at.end() - 1);
+    for (const ConnectionTerm& t : terms) {
+      entries[fill[t.i]++] = {t.j, -t.w * t.r};
+      entries[fill[t.j]++] = {t.i, -t.w * std::conj(t.r)};
+    }
+  }
+  ConnectionMatrix m;
+  m.start.assign(n + 1, 0);
+  m.column.reserve(entries.size() / 2);
+  m.value.reserve(entries.size() / 2);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto first = entries.begin() + static_cast<std::ptrdiff_t>(at[v]);
+    const auto last = entries.begin() + static_cast<std::ptrdiff_t>(at[v + 1]);
+    std::stable_sort(first, last, [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto k = first; k != last;) {
+      std::complex<double> sum = 0;
+      auto e = k;
+      for (; e != last && e->first == k->first; ++e) sum += e->second;
+      m.column.push_back(k->first);
+      m.value.push_back({static_cast<float>(sum.real()), static_cast<float>(sum.imag())});
+      k = e;
+    }
+    m.start[v + 1] = m.column.size();
+  }
+  m.diagonal.resize(n);
+  for (std::size_t v = 0; v < n; ++v) m.diagonal[v] = static_cast<float>(diagonalOf(v, weights[v]));
+  return m;
 }
 
-/// Conjugate gradients on it (symmetric positive definite), preconditioned by the diagonal;
-/// row-major, so that Eigen's product of the full matrix runs row by row.
-using ConnectionSolver =
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<float, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper>;
+/// Sums f(v) over [0, n) in fixed chunks of kChunk, each chunk's partial in double on any thread,
+/// the partials added in chunk order: the same bits whatever the thread count.
+inline constexpr std::size_t kChunk = 4096;
+/// body(c, first, last) for every chunk c = [first, last) of [0, n), in parallel.
+template <class F> void forChunks(std::size_t n, const F& body) {
+  parallel::forEach<std::size_t>(0, (n + kChunk - 1) / kChunk,
+                                 [&](std::size_t c) { body(c, c * kChunk, std::min(n, (c + 1) * kChunk)); });
+}
+template <class F> double chunkedSum(std::size_t n, const F& f) {
+  std::vector<double> partial((n + kChunk - 1) / kChunk, 0.0);
+  forChunks(n, [&](std::size_t c, std::size_t first, std::size_t last) {
+    double s = 0;
+    for (std::size_t v = first; v < last; ++v) s += f(v);
+    partial[c] = s;
+  });
+  double total = 0;
+  for (double s : partial) total += s;
+  return total;
+}
+
+/// Preconditioned conjugate gradients (Jacobi: the diagonal) for A x = b from x's value, until
+/// |b - A x| <= tolerance |b| or after maxIterations; returns the iterations taken. Each
+/// iteration is the product and two passes over the vectors (the updates of x and r, the
+/// preconditioning and both dot products fused in one).
+inline int conjugateGradients(const ConnectionMatrix& A, const std::vector<Complex>& b, std::vector<Complex>& x,
+                              double tolerance, int maxIterations) {
+  const std::size_t n = A.size();
+  std::vector<Complex> r(n), z(n), p(n), q(n);
+  std::vector<float> inverse(n);
+  for (std::size_t v = 0; v < n; ++v) inverse[v] = A.diagonal[v] > 0 ? 1.0F / A.diagonal[v] : 1.0F;
+  auto norm2 = [](Complex c) { return double(c.re) * c.re + double(c.im) * c.im; };
+  auto dot = [](Complex a, Complex c) { return double(a.re) * c.re + double(a.im) * c.im; }; // Re(a^H c)
+  const double bb = chunkedSum(n, [&](std::size_t v) { return norm2(b[v]); });
+  if (!(bb > 0)) {
+    std::fill(x.begin(), x.end(), Complex{});
+    return 0;
+  }
+  const double threshold = tolerance * tolerance * bb;
+  A.multiply(x, q);
+  double rr = 0, rz = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    r[v] = {b[v].re - q[v].re, b[v].im - q[v].im};
+    z[v] = {inverse[v] * r[v].re, inverse[v] * r[v].im};
+    rr += norm2(r[v]), rz += dot(r[v], z[v]);
+  }
+  if (rr <= threshold) return 0;
+  p = z;
+  std::vector<double> rrPart((n + kChunk - 1) / kChunk), rzPart(rrPart.size());
+  for (int it = 1; it <= maxIterations; ++it) {
+    A.multiply(p, q);
+    const double pq = chunkedSum(n, [&](std::size_t v) { return dot(p[v], q[v]); }); // real: A is Hermitian
+    if (!(pq > 0)) return it;
+    const auto alpha = static_cast<float>(rz / pq);
+    forChunks(n, [&](std::size_t c, std::size_t first, std::size_t last) {
+      double sr = 0, sz = 0;
+      for (std::size_t v = first; v < last; ++v) {
+        x[v].re += alpha * p[v].re, x[v].im += alpha * p[v].im;
+        r[v].re -= alpha * q[v].re, r[v].im -= alpha * q[v].im;
+        z[v] = {inverse[v] * r[v].re, inverse[v] * r[v].im};
+        sr += norm2(r[v]), sz += dot(r[v], z[v]);
+      }
+      rrPart[c] = sr, rzPart[c] = sz;
+    });
+    rr = 0;
+    double next = 0;
+    for (std::size_t c = 0; c < rrPart.size(); ++c) rr += rrPart[c], next += rzPart[c];
+    if (rr <= threshold) return it;
+    const auto beta = static_cast<float>(next / rz);
+    rz = next;
+    parallel::forRange<std::size_t>(0, n, kChunk, [&](parallel::Range<std::size_t> range) {
+      for (std::size_t v = range.begin(); v < range.end(); ++v)
+        p[v] = {z[v].re + beta * p[v].re, z[v].im + beta * p[v].im};
+    });
+  }
+  return maxIterations;
+}
 
 } // namespace nprt::preprocess

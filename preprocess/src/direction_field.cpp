@@ -118,28 +118,21 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
     }
   }
   const double lambda = 1.0 / (static_cast<double>(length) * length);
-  Eigen::VectorXf rhs = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(2 * n));
+  std::vector<Complex> rhs(n);
   // The data term s |u_v - 1|^2, s the vertex's share of the anisotropy; a vanishing regulariser
   // keeps the system definite on a component with no data (umbilic everywhere): there the field
   // is the Laplacian's smoothest, fixed by the first vertex.
   auto dataWeight = [&](std::size_t v) { return lambda * aniso[v] / mean * area[v]; };
   auto regulariser = [&](std::size_t v) { return 1e-9 * lambda * area[v]; };
-  for (std::size_t v = 0; v < n; ++v)
-    rhs[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(dataWeight(v) + regulariser(v));
-  const Eigen::SparseMatrix<float, Eigen::RowMajor> A = connectionMatrix(
+  for (std::size_t v = 0; v < n; ++v) rhs[v].re = static_cast<float>(dataWeight(v) + regulariser(v));
+  const ConnectionMatrix A = connectionMatrix(
       n, terms, [&](std::size_t v, double weights) { return weights + dataWeight(v) + regulariser(v); });
   // Conjugate gradients from the estimate itself (u = 1 in every frame); a sparse Cholesky gives
   // the same field but its fill-in made it 0.43 s on the horse.
-  ConnectionSolver solver;
-  solver.setTolerance(1e-4);
-  solver.setMaxIterations(4000);
-  solver.compute(A);
-  Eigen::VectorXf guess = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(2 * n));
-  for (std::size_t v = 0; v < n; ++v) guess[static_cast<Eigen::Index>(2 * v)] = 1.0F;
-  const Eigen::VectorXf u = solver.solveWithGuess(rhs, guess);
-  if (solver.info() != Eigen::Success && solver.info() != Eigen::NoConvergence) return; // left as estimated
+  std::vector<Complex> u(n, Complex{1.0F, 0.0F});
+  conjugateGradients(A, rhs, u, 1e-4, 4000);
   for (std::size_t v = 0; v < n; ++v) {
-    const std::complex<float> z(u[static_cast<Eigen::Index>(2 * v)], u[static_cast<Eigen::Index>(2 * v + 1)]);
+    const std::complex<float> z(u[v].re, u[v].im);
     if (!(std::abs(z) > 1e-30F) || !std::isfinite(z.real()) || !std::isfinite(z.imag())) continue;
     const double theta = 0.5 * std::arg(z);
     const glm::dvec3 d = std::cos(theta) * e1[v] + std::sin(theta) * e2[v];

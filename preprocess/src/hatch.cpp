@@ -125,26 +125,23 @@ std::vector<FaceHatch> seamlessHatchCoordinates(const std::vector<glm::vec3>& po
     std::vector<ConnectionTerm> terms;
     terms.reserve(edges.size());
     for (const Edge& e : edges) terms.push_back({e.b, e.a, e.w, std::polar(1.0, 2 * M_PI * e.d[axis])});
-    ConnectionSolver solver;
-    solver.setTolerance(1e-3);
-    solver.setMaxIterations(iterations);
-    const auto A = connectionMatrix(n, terms, [&](std::size_t, double w) { return w + kShift; });
-    solver.compute(A); // keeps a reference to A
-    Eigen::VectorXf x(static_cast<Eigen::Index>(2 * n));
+    const ConnectionMatrix A = connectionMatrix(n, terms, [&](std::size_t, double w) { return w + kShift; });
+    std::vector<Complex> x(n), y(n);
     for (std::size_t v = 0; v < n; ++v) {
       const double angle = 2 * M_PI * offset[v][axis];
-      x[static_cast<Eigen::Index>(2 * v)] = static_cast<float>(std::cos(angle));
-      x[static_cast<Eigen::Index>(2 * v + 1)] = static_cast<float>(std::sin(angle));
+      x[v] = {static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle))};
     }
     for (int step = 0; step < kInverseSteps; ++step) {
-      Eigen::VectorXf y = solver.solveWithGuess(x, x);
-      const float norm = y.norm();
+      y = x; // the solve starts from its right-hand side
+      conjugateGradients(A, x, y, 1e-3, iterations);
+      double norm = 0;
+      for (const Complex& c : y) norm += double(c.re) * c.re + double(c.im) * c.im;
       if (!(norm > 0) || !std::isfinite(norm)) break; // kept as it was
-      x = y * (std::sqrt(static_cast<float>(n)) / norm);
+      const auto k = static_cast<float>(std::sqrt(static_cast<double>(n) / norm));
+      for (std::size_t v = 0; v < n; ++v) x[v] = {k * y[v].re, k * y[v].im};
     }
     for (std::size_t v = 0; v < n; ++v)
-      phase[static_cast<std::size_t>(axis)][v] =
-          std::atan2(x[static_cast<Eigen::Index>(2 * v + 1)], x[static_cast<Eigen::Index>(2 * v)]) / (2 * M_PI);
+      phase[static_cast<std::size_t>(axis)][v] = std::atan2(x[v].im, x[v].re) / (2 * M_PI);
   });
   auto phaseAt = [&](Index v) { return glm::dvec2(phase[0][v], phase[1][v]); };
   std::vector<FaceHatch> out(triangles.size());

@@ -5,7 +5,6 @@
 #include "nprt/preprocess/mesh.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <vector>
 
 namespace nprt::preprocess {
@@ -14,19 +13,28 @@ struct OneRings {
   std::vector<std::size_t> start;
   std::vector<Index> at;
   OneRings(std::size_t vertices, const std::vector<Triangle>& triangles) : start(vertices + 1, 0) {
-    std::vector<std::pair<Index, Index>> edges;
-    edges.reserve(6 * triangles.size());
+    // Each directed edge bucketed by its first vertex (a counting sort), then each bucket sorted
+    // and its repeats dropped: a sort of a dozen entries a vertex instead of one of all 6 per face.
+    std::vector<std::size_t> bucket(vertices + 1, 0);
     for (const Triangle& t : triangles)
-      for (int k = 0; k < 3; ++k) {
-        const Index a = t[k], b = t[(k + 1) % 3];
-        if (a != b) edges.emplace_back(a, b), edges.emplace_back(b, a);
-      }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& e : edges) ++start[e.first + 1];
-    for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
-    at.reserve(edges.size());
-    for (const auto& e : edges) at.push_back(e.second);
+      for (int k = 0; k < 3; ++k)
+        if (const Index a = t[k], b = t[(k + 1) % 3]; a != b) ++bucket[a + 1], ++bucket[b + 1];
+    for (std::size_t v = 0; v < vertices; ++v) bucket[v + 1] += bucket[v];
+    std::vector<Index> all(bucket[vertices]);
+    {
+      std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
+      for (const Triangle& t : triangles)
+        for (int k = 0; k < 3; ++k)
+          if (const Index a = t[k], b = t[(k + 1) % 3]; a != b) all[fill[a]++] = b, all[fill[b]++] = a;
+    }
+    at.reserve(all.size() / 2);
+    for (std::size_t v = 0; v < vertices; ++v) {
+      const auto first = all.begin() + static_cast<std::ptrdiff_t>(bucket[v]);
+      const auto last = all.begin() + static_cast<std::ptrdiff_t>(bucket[v + 1]);
+      std::sort(first, last);
+      at.insert(at.end(), first, std::unique(first, last));
+      start[v + 1] = at.size();
+    }
   }
 };
 
