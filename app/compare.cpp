@@ -123,7 +123,7 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
   return c;
 }
 
-/// report.json without its pixel list: README, "nprt compare", defines every key.
+/// report.json without its pixel list: docs/guides/usage.md defines every key.
 nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& loaded, const Comparison& c,
                                   int threads) {
   const reference::CompareMetrics& m = c.m;

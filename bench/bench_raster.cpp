@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", jsonPath, "write every number as JSON");
   app.footer(
       "Examples:\n  nprt_bench_raster --frames 21 --json docs/bench.json\n  nprt_bench_raster --passes pencil --no-gl "
-      "--threads 2\n  scripts/bench   # the README's table, docs/bench.md");
+      "--threads 2\n  scripts/bench   # docs/bench.md and docs/guides/speed.md's table");
   CLI11_PARSE(app, argc, argv);
   int w = 0, h = 0;
   if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {

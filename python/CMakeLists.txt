@@ -1,4 +1,4 @@
-# The Python module: `import nprt` (python/nprt/, README "Python"). Built with Debian's pybind11 for
+# The Python module: `import nprt` (python/nprt/, docs/guides/python.md). Built with Debian's pybind11 for
 # Debian's own python3 (/usr/bin/python3, whose numpy, pytest and distributed are Debian's), into
 # build/python/nprt beside the package's .py files; scripts/setup puts build/python on that
 # interpreter's path.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Midpoint subdivision of an OFF mesh, k times (each triangle into 4), written as binary PLY:
-the large inputs of the memory and speed measurements (README, "Resources").
+the large inputs of the memory and speed measurements (docs/guides/reliability.md).
    scripts/subdivide_mesh.py ../shared/meshes/horse.off 3 /tmp/horse-6m.ply   # 6.2 M triangles
 Debian's python3 and numpy."""
 import sys

@@ -30,7 +30,8 @@ TEST_CASE("Embree: primitive ids agree with ray casts on the shared meshes, 8 vi
       mismatched += m.primIdMismatch + m.coverageMismatch;
     }
   INFO(mismatched << " of " << covered << " covered pixels differ");
-  CHECK(static_cast<double>(mismatched) <= 1e-4 * static_cast<double>(covered) * 3); // README: 99.99% at 1080p
+  CHECK(static_cast<double>(mismatched) <=
+        1e-4 * static_cast<double>(covered) * 3); // docs/guides/fidelity.md: 99.99% at 1080p
 }
 
 TEST_CASE("Embree: random triangle soups", "[embree]") {

@@ -245,7 +245,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   // Pencil: T1 (Taubin's by default, the report's choice), hatch coordinates per face corner, the texture.
   if (styleInfo(o.style).hatching()) {
     // Each array is sized once and each temporary freed as soon as it is used: at 6 M triangles
-    // these are hundreds of megabytes each (README, "Resources").
+    // these are hundreds of megabytes each (docs/guides/reliability.md).
     std::vector<preprocess::FaceHatch> fh;
     // On disk (core/cache.hpp): the curvature estimate, the direction field's solve and the
     // offsets' are most of a pencil scene's making, and the coordinates depend only on the
