@@ -201,8 +201,8 @@ template <class Base, class W, W (*WideVertex)(glsl8::Attributes, glsl8::Uniform
   // The vertex stage eight vertices at a time (raster/shader.hpp, vertex8 and position8): vertex()
   // and position() lane by lane, the same attributes through the same operations (the wide vertex
   // function), so the same bits (test_shading_vertex_wide compares the functions, test_shading the
-  // images of the two paths). Vertex stage 0.32 -> 0.12 ms (depth-only, horse at 1080p, one thread),
-  // 0.47 -> 0.16 (normals), 0.45 -> 0.21 (pencil's positions).
+  // images of the two paths). One at a time, a vertex took some 28 cycles, a branch per clip plane
+  // among them.
   [[gnu::flatten]] void vertex8(std::uint32_t first, raster::VertexLanes<Base::kVaryings>& out) const {
     const StyleInputs& in = this->in;
     glsl8::Attributes a = attributes8(first, in.scene->positions, in.scene->normals);

@@ -193,7 +193,7 @@ struct sampler3D {
 
 /// Always inlined, the specialised filter with it: called, its eight-lane arguments and result
 /// went through memory, and GCC inlined one of pencil's three calls or none as pass 2 changed
-/// elsewhere (the pencil style's shading 4.52 -> 4.05 ms inlined, horse 1080p, one thread).
+/// elsewhere (measured: the pencil style's shading a tenth slower when called).
 [[gnu::always_inline]] inline Vec4 texture(const sampler3D& s, Vec3 str) {
   if (!s.linear) return textureByLane(s, str);
   __m256 c[4];

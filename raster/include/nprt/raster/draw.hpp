@@ -311,7 +311,7 @@ template <class Shader> struct DrawCall {
       // The lines that setup writes of the records eight ahead (their first three: what pass 1
       // reads, then the vertex ids and interpolation's fields), fetched for writing: the
       // records come to 17 MB a frame on the horse, and without it the stores waited for each
-      // line's read for ownership (setup 2.96 -> 2.73 ms depth-only, 3.32 -> 2.90 pencil).
+      // line's read for ownership (measured: setup 8-14% slower without it).
       constexpr std::size_t kAhead = 8;
       static_assert(sizeof(SetupTriangle<N>) >= 3 * 64);
       if (first + kAhead + 4 <= out.capacity()) // within the allocation (the first frame grows it)

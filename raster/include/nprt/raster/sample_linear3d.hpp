@@ -153,7 +153,7 @@ private:
   /// Texels i and i + 1 of eight lanes: two gathers of four 8-byte pairs, split into the lanes'
   /// first and second texels (the same floats as two 4-byte gathers). GCC 12's avx2intrin.h
   /// passes _mm256_undefined_pd() as the gather's source, which -Wmaybe-uninitialized flags (a
-  /// false positive; the masked form with a zero source measured slower: 4.56 -> 4.69 ms).
+  /// false positive; the masked form with a zero source measured slower).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   [[gnu::always_inline]] static void gatherPairs(const float* texels, __m256i i, __m256& first, __m256& second) {

@@ -95,8 +95,8 @@ template <int N> struct alignas(64) SetupTriangle {
     /// and kept beside the records (the chunk's, draw.hpp), not in them: a record is three cache
     /// lines whatever the varying count, and most records (a deferred draw's) have none. A record's
     /// size is memory that setup writes and coverage reads by the line, or whose lines the
-    /// hardware prefetchers fetch unasked (measured on the horse at 1080p, one thread: coverage
-    /// 3.30 -> 3.06 ms, the pencil frame 13.1 -> 12.8, with its 384-byte records made 192).
+    /// hardware prefetchers fetch unasked (measured on the horse at 1080p: 384-byte records made
+    /// coverage some 8% slower than these 192-byte ones).
     /// As bytes: a pointer's alignment would make the record 64 bytes more.
     unsigned char planesAt[sizeof(const VaryingPlanes<N>*)];
   };

@@ -127,7 +127,7 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
   // Bounds of at most 4 pixel centres and none covered: rejected. Centre j of a bound w pixels
   // wide is (j mod w, j div w) from its corner, for j below w h. Tested for every group of four,
   // with or without such a lane: which groups have one follows no pattern, and the branch,
-  // mispredicted, cost more than the test (setup 2.83 -> 2.72 ms on the horse).
+  // mispredicted, cost more than the test (measured on the horse).
   const __m128i w = _mm_add_epi32(_mm_sub_epi32(maxPX, minPX), _mm_set1_epi32(1));
   const __m128i cells = _mm_mullo_epi32(w, _mm_add_epi32(_mm_sub_epi32(maxPY, minPY), _mm_set1_epi32(1)));
   const unsigned tinyBits = signBits(_mm_cmpgt_epi32(_mm_set1_epi32(5), cells)) & accept;
@@ -173,8 +173,7 @@ setupTrianglesCoverage4(const ProjectedVertex* const (&v)[4][3], int count, cons
 
   // The accepted lanes' records, field runs by the vector: each run's four lanes transposed into
   // one vector per record (the layout asserted below), rather than some thirty scalar fields a
-  // record, each a load and a store (setup 2.60 -> 2.35 ms on the horse at 1080p, depth-only, one
-  // thread).
+  // record, each a load and a store (a tenth of setup's time on the horse, measured).
   static_assert(offsetof(SetupTriangle<N>, edge) == 0 && sizeof(Edge) == 24 && offsetof(SetupTriangle<N>, minX) == 72 &&
                 offsetof(SetupTriangle<N>, minY) == 76 && offsetof(SetupTriangle<N>, maxX) == 80 &&
                 offsetof(SetupTriangle<N>, maxY) == 84 && offsetof(SetupTriangle<N>, z0) == 88 &&

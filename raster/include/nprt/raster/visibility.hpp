@@ -142,7 +142,7 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
       // every lane masked, the loads and stores below touch nothing, and on a dense mesh which
       // groups are empty follows no pattern (half the triangles face away, behind the other
       // half; small ones cover few of their bounds' pixels), so the branches were mispredicted
-      // (coverage 3.09 -> 2.92 ms, depth-only, horse at 1080p, one thread).
+      // (measured: coverage some 6% slower with them).
       // The y term per lane: fy = py + dy + 0.5 exactly in float.
       const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(py), dy)), half);
       const __m256d zyLo = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fy)), ty0));
@@ -272,7 +272,7 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
 /// Pass 1 for one primitive of index `index` in the tile's list: coverage, depth test, depth
 /// write, and ownership of the pixels it writes. Inlined into the tile's loop, its paths called:
 /// as a function of its own, its prologue and epilogue (the per-pixel path's stack frame) were
-/// paid by every primitive (coverage 2.92 -> 2.73 ms depth-only, 3.03 -> 2.77 normals, horse at 1080p, one thread).
+/// paid by every primitive (measured: coverage 7-9% slower on the horse).
 template <int N> [[gnu::always_inline]] inline void resolveVisibility(const SetupTriangle<N>& t, std::uint32_t index,
                                                                       const Tile& tile, const DrawState& state,
                                                                       Framebuffer& fb, TileVisibility& vis,
@@ -336,7 +336,7 @@ void interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int p
 /// operations in the same order, eight lanes wide (depth, weights) or a lane's varyings wide (the
 /// planes, up to eight varyings a vector, then transposed into q's [varying][lane] order). The
 /// records' fields come in by rows, two loads a lane, transposed.
-/// Kept out of line: inlined into the tile function, it ran slower (three-tone's pass 2: 1.7 -> 2.1 ms).
+/// Kept out of line: inlined into the tile function, it ran slower (three-tone's pass 2 by a quarter).
 template <bool kVaryings, int N>
 [[gnu::noinline]] void interpolate8(const SetupTriangle<N>* const (&t)[8], const VaryingPlanes<N>* const (&v)[8],
                                     const int (&px)[8], const int (&py)[8], FragmentLanes<N, 8>& q) {
