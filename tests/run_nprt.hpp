@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace nprt::test {
 
@@ -15,9 +17,17 @@ struct Run {
   std::string out;
 };
 
-/// nprt with `args`; stderr goes to the output too when `mergeErr`, else to /dev/null.
+/// nprt with `args`; stderr goes to the output too when `mergeErr`. Otherwise it is kept aside and,
+/// when nprt exits non-zero, attached to the test's next assertion (UNSCOPED_INFO), so that a
+/// failed `REQUIRE(runNprt(...).status == 0)` says why.
 inline Run runNprt(const std::string& args, bool mergeErr = false) {
-  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + (mergeErr ? " 2>&1" : " 2>/dev/null");
+  char errPath[] = "/tmp/nprt-test-stderr-XXXXXX";
+  const int fd = mergeErr ? -1 : mkstemp(errPath);
+  if (fd >= 0) close(fd);
+  const std::string cmd = std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args +
+                          (mergeErr  ? " 2>&1"
+                           : fd >= 0 ? std::string(" 2>") + errPath
+                                     : " 2>/dev/null");
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -25,7 +35,19 @@ inline Run runNprt(const std::string& args, bool mergeErr = false) {
   std::size_t n = 0;
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
   const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  const Run run{WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  if (fd >= 0) {
+    if (run.status != 0) {
+      std::string err;
+      if (FILE* e = std::fopen(errPath, "r")) {
+        while ((n = fread(buf.data(), 1, buf.size(), e)) > 0 && err.size() < 20000) err.append(buf.data(), n);
+        std::fclose(e);
+      }
+      UNSCOPED_INFO("nprt " << args << "\nexited " << run.status << ", its stderr:\n" << err);
+    }
+    std::remove(errPath);
+  }
+  return run;
 }
 
 } // namespace nprt::test
