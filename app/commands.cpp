@@ -113,7 +113,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
   l.path = preprocess::resolveMesh(a.mesh);
-  so.camera.up = meshUpAxis(a, l.path);
+  applySidecar(a, l.path, so);
   // Reading holds the file's bytes and the mesh made of them (for every format at most as large
   // again as the bytes, but binary STL's merge table: twice).
   std::error_code ec;

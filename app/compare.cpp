@@ -48,8 +48,10 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["pose"] = a.pose;
   s["distance"] = a.distance;
   s["fov"] = a.fov;
-  const shading::UpAxis up = meshUpAxis(a, mesh);
-  s["up"] = up == shading::UpAxis::X ? "x" : up == shading::UpAxis::Z ? "z" : "y";
+  shading::SceneOptions o = sceneOptions(a);
+  applySidecar(a, mesh, o);
+  s["up"] = std::string(shading::upAxisName(o.camera.up));
+  s["rotate"] = {o.rotateDeg.x, o.rotateDeg.y, o.rotateDeg.z};
   s["cull"] = a.cull;
   s["light"] = a.light;
   s["lines"] = a.lines;

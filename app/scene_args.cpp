@@ -8,6 +8,7 @@
 #include "nprt/core/error.hpp"
 #include "nprt/core/suggest.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 
@@ -66,9 +67,12 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
       ->check(finiteRange(1.0, 170.0))
       ->capture_default_str();
   cmd->add_option("--up", s.up,
-                  "the model's up axis: x | y | z (default: the mesh's sidecar NAME.nprt says, else y; the horse's "
-                  "says z)")
-      ->check(oneOf({"x", "y", "z"}));
+                  "the model's up axis: x | y | z | -x | -y | -z (+x ... too; default: the mesh's sidecar NAME.nprt "
+                  "says, else y; the horse's says z)")
+      ->check(oneOf({"x", "y", "z", "+x", "+y", "+z", "-x", "-y", "-z"}));
+  cmd->add_option("--rotate", s.rotate,
+                  "RX,RY,RZ: turn the model about its centre by RX degrees about x, then RY about y, then RZ about "
+                  "z (its own axes; before --up; default: the sidecar's, else none)");
   cmd->add_option("--cull", s.cull, "face culling: none | back")->check(oneOf({"none", "back"}))->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
@@ -164,25 +168,42 @@ std::pair<float, float> parsePair(const std::string& text, const char* what) {
 }
 } // namespace
 
-shading::Pose parsePose(const std::string& text) {
-  float v[6];
+namespace {
+/// N comma-separated finite numbers, else a usage error `what: expected <expected>, found '...'`.
+template <std::size_t N>
+std::array<float, N> parseNumbers(const std::string& text, const char* what, const char* expected) {
+  std::array<float, N> v{};
   std::size_t start = 0;
-  for (int i = 0; i < 6; ++i) {
-    const std::size_t end = i < 5 ? text.find(',', start) : text.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t end = i + 1 < N ? text.find(',', start) : text.size();
     if (end == std::string::npos)
-      throw UsageError("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+      throw UsageError(std::string(what).append(": expected ").append(expected).append(", found '").append(text) + "'");
     const std::string_view part = std::string_view(text).substr(start, end - start);
     auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v[i]);
     if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i]))
-      throw UsageError("--pose: expected six numbers EX,EY,EZ,YAW,PITCH,SPIN, found '" + text + "'");
+      throw UsageError(std::string(what).append(": expected ").append(expected).append(", found '").append(text) + "'");
     start = end + 1;
   }
+  return v;
+}
+} // namespace
+
+shading::Pose parsePose(const std::string& text) {
+  const auto v = parseNumbers<6>(text, "--pose", "six numbers EX,EY,EZ,YAW,PITCH,SPIN");
   return {{v[0], v[1], v[2]}, v[3], v[4], v[5]};
 }
 
-shading::UpAxis meshUpAxis(const SceneArgs& a, const std::filesystem::path& mesh) {
-  const std::string up = a.up.empty() ? preprocess::readSidecar(mesh).up : a.up;
-  return up == "x" ? shading::UpAxis::X : up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
+glm::vec3 parseRotation(const std::string& text) {
+  const auto v = parseNumbers<3>(text, "--rotate", "three angles RX,RY,RZ in degrees");
+  return {v[0], v[1], v[2]};
+}
+
+void applySidecar(const SceneArgs& a, const std::filesystem::path& mesh, shading::SceneOptions& o) {
+  if (!a.up.empty() && !a.rotate.empty()) return; // both given: the sidecar says nothing more
+  const preprocess::MeshSidecar side = preprocess::readSidecar(mesh);
+  const std::string up = a.up.empty() ? side.up : a.up;
+  o.camera.up = shading::parseUpAxis(up).value_or(shading::UpAxis::Y);
+  if (a.rotate.empty() && side.rotate) o.rotateDeg = {(*side.rotate)[0], (*side.rotate)[1], (*side.rotate)[2]};
 }
 
 shading::SceneOptions sceneOptions(const SceneArgs& a) {
@@ -195,7 +216,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   if (!a.pose.empty()) o.pose = parsePose(a.pose);
   o.camera.distance = a.distance;
   o.camera.fovDeg = a.fov;
-  o.camera.up = a.up == "x" ? shading::UpAxis::X : a.up == "z" ? shading::UpAxis::Z : shading::UpAxis::Y;
+  o.camera.up = shading::parseUpAxis(a.up).value_or(shading::UpAxis::Y);
+  if (!a.rotate.empty()) o.rotateDeg = parseRotation(a.rotate);
   o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
   o.lineWidth = a.lineWidth;
   o.lineWidthScale = a.lineWidthScale;

@@ -31,7 +31,8 @@ struct SceneArgs {
   std::string view = "0,0";
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
-  std::string up; ///< "x", "y", "z"; empty: the mesh's sidecar (preprocess::readSidecar), else "y"
+  std::string up;     ///< "x", "-y", ... (shading::parseUpAxis); empty: the mesh's sidecar, else "y"
+  std::string rotate; ///< "RX,RY,RZ" degrees; empty: the mesh's sidecar, else none
   std::string cull = "none";
   std::string light = "-30,30";
   std::string lines = "auto";
@@ -54,11 +55,14 @@ struct SceneArgs {
 
 /// "EX,EY,EZ,YAW,PITCH,SPIN" -> a pose; throws nprt::Error otherwise.
 shading::Pose parsePose(const std::string& text);
+/// "RX,RY,RZ" -> degrees; throws nprt::Error otherwise.
+glm::vec3 parseRotation(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
-/// The up axis of that mesh: --up, else its sidecar's (preprocess::readSidecar), else y.
-shading::UpAxis meshUpAxis(const SceneArgs& a, const std::filesystem::path& mesh);
 shading::SceneOptions sceneOptions(const SceneArgs& a);
+/// What the mesh's sidecar (preprocess::readSidecar) says where the command line does not: the up
+/// axis (else y) and the rotation (else none).
+void applySidecar(const SceneArgs& a, const std::filesystem::path& mesh, shading::SceneOptions& o);
 
 /// --mesh, --style, --width ... on `cmd`, into `s`.
 void addSceneOptions(CLI::App* cmd, SceneArgs& s);

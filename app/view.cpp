@@ -11,7 +11,7 @@ int runView(const ViewOptions& o, int threads) {
   viewer::ViewerOptions v;
   v.scene = sceneOptions(o.scene);
   v.mesh = preprocess::resolveMesh(o.scene.mesh);
-  v.scene.camera.up = meshUpAxis(o.scene, v.mesh);
+  applySidecar(o.scene, v.mesh, v.scene);
   v.embreeLines = o.scene.lineVisibility == "embree";
   v.backend = o.backend;
   v.replay = o.replay, v.record = o.record, v.frames = o.frames, v.outDir = o.outDir;

@@ -299,7 +299,8 @@ TEST_CASE("A mesh's sidecar gives its up axis, --up overrides it, a bad sidecar 
   std::ofstream(dir / "eight.nprt") << "up = z\nupp = y\n";
   const Run bad = runNprt(scene + "--out " + (dir / "bad.png").string(), true);
   CHECK(bad.status == 1);
-  CHECK(bad.out == "nprt: error: " + (dir / "eight.nprt").string() + ":2: expected 'up = x|y|z', found 'upp = y'\n");
+  CHECK(bad.out == "nprt: error: " + (dir / "eight.nprt").string() +
+                       ":2: expected 'up = AXIS' or 'rotate = RX,RY,RZ', found 'upp = y'\n");
   fs::remove(dir / "eight.nprt");
 }
 
@@ -599,4 +600,90 @@ TEST_CASE("nprt render --animation: ffmpeg's GIF holds every frame's pixels, MP4
   CHECK_FALSE(std::filesystem::exists(dir + "x_0000.png"));
   CHECK_FALSE(std::filesystem::exists(dir + "x.gif"));
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+/// Pixels where two primitive-id renders (RGB, w x h) differ, and whether each such pixel lies on
+/// an edge: both of its ids appear among its 3x3 neighbours in the other image (a pixel centre
+/// that an edge of two triangles passes within a rounding of, which either may take).
+struct IdDifference {
+  std::size_t differing = 0, offEdge = 0;
+};
+IdDifference idDifference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int w, int h) {
+  auto id = [&](const std::vector<std::uint8_t>& im, int x, int y) {
+    const std::size_t i = 3 * (static_cast<std::size_t>(y) * w + x);
+    return (im[i] << 16) | (im[i + 1] << 8) | im[i + 2];
+  };
+  auto near = [&](const std::vector<std::uint8_t>& im, int x, int y, int v) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (x + dx >= 0 && x + dx < w && y + dy >= 0 && y + dy < h && id(im, x + dx, y + dy) == v) return true;
+    return false;
+  };
+  IdDifference d;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (id(a, x, y) != id(b, x, y)) {
+        ++d.differing;
+        d.offEdge += !(near(a, x, y, id(b, x, y)) && near(b, x, y, id(a, x, y)));
+      }
+  return d;
+}
+} // namespace
+
+TEST_CASE("Orientation: --up -y is --up y upside down, --rotate composes with --up, the sidecar says both", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "orientation";
+  fs::create_directories(dir);
+  const int w = 160, h = 120;
+  const std::string scene = "render --mesh fandisk --style primid --width 160 --height 120 ";
+  auto ids = [&](const std::string& extra, const std::string& name) {
+    REQUIRE(runNprt(scene + extra + " --out " + (dir / name).string()).status == 0);
+    return rgbOf((dir / name).string());
+  };
+  const std::vector<std::uint8_t> up = ids("--up y", "y.png");
+  // From the front (view 0,0) a negative axis's frame is the positive one's turned half a turn
+  // about the view direction: the image turned upside down, pixel (x, y) at (w-1-x, h-1-y).
+  std::vector<std::uint8_t> down = ids("--up -y", "-y.png"), turned(down.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        turned[3 * (static_cast<std::size_t>(y) * w + x) + c] =
+            down[3 * (static_cast<std::size_t>(h - 1 - y) * w + (w - 1 - x)) + c];
+  const IdDifference flip = idDifference(up, turned, w, h);
+  CHECK(flip.offEdge == 0);
+  CHECK(flip.differing < 20); // of some 2,300 covered pixels: the edges' ties, not the shape
+  CHECK(up != down);
+  // 90 degrees about x takes the fandisk's y (up) to z and its z (front) to -y: with --up z (front
+  // -y) it is the same view, up to the rotation's float rounding.
+  const IdDifference rot = idDifference(up, ids("--rotate 90,0,0 --up z", "rot.png"), w, h);
+  CHECK(rot.offEdge == 0);
+  CHECK(rot.differing < 20);
+  CHECK(fileBytes((dir / "y.png").string()) ==
+        (ids("--up y --rotate 0,0,0", "zero.png"), fileBytes((dir / "zero.png").string())));
+  // The sidecar says either, the command line overrides it.
+  fs::copy_file(nprt::test::sharedMeshes() / "fandisk.off", dir / "fandisk.off", fs::copy_options::overwrite_existing);
+  const std::string local =
+      "render --mesh " + (dir / "fandisk.off").string() + " --style primid --width 160 --height 120 ";
+  std::ofstream(dir / "fandisk.nprt") << "up = -y\nrotate = 0, 0, 0 # none\n";
+  REQUIRE(runNprt(local + "--out " + (dir / "side.png").string()).status == 0);
+  CHECK(rgbOf((dir / "side.png").string()) == down);
+  std::ofstream(dir / "fandisk.nprt") << "rotate = 90,0,0\nup = +z\n";
+  REQUIRE(runNprt(local + "--out " + (dir / "side-rot.png").string()).status == 0);
+  CHECK(fileBytes((dir / "side-rot.png").string()) == fileBytes((dir / "rot.png").string()));
+  REQUIRE(runNprt(local + "--rotate 0,0,0 --up y --out " + (dir / "side-over.png").string()).status == 0);
+  CHECK(rgbOf((dir / "side-over.png").string()) == up);
+  for (const auto& [text, message] :
+       {std::pair{"up = y\nrotate = 90,0\n",
+                  ":2: expected three angles RX,RY,RZ in degrees (within +-1e6), found '90,0'"},
+        {"rotate = 1e9,0,0\n", ":1: expected three angles RX,RY,RZ in degrees (within +-1e6), found '1e9,0,0'"},
+        {"up = --y\n", ":1: expected the up axis x, y, z, -x, -y or -z, found '--y'"}}) {
+    std::ofstream(dir / "fandisk.nprt") << text;
+    const Run bad = runNprt(local + "--out " + (dir / "bad.png").string(), true);
+    CHECK(bad.status == 1);
+    CHECK_THAT(bad.out, Catch::Matchers::Contains((dir / "fandisk.nprt").string() + message));
+  }
+  fs::remove(dir / "fandisk.nprt");
+  for (const char* bad : {"--up w", "--up --y", "--rotate 1,2", "--rotate a,b,c", "--rotate 1,2,nan"})
+    CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
 }

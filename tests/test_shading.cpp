@@ -425,3 +425,34 @@ TEST_CASE("Curvature style: Moreland's cool-to-warm map at its entries, clamped 
     CHECK(down.b > down.r);
   }
 }
+
+TEST_CASE("Orientation: signed up axes name their frames, rotations apply about x, then y, then z", "[shading]") {
+  using shading::UpAxis;
+  for (UpAxis up : {UpAxis::X, UpAxis::Y, UpAxis::Z, UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ}) {
+    INFO(shading::upAxisName(up));
+    CHECK(shading::parseUpAxis(shading::upAxisName(up)) == up);
+    const shading::Frame f = shading::frameOf(up);
+    CHECK(glm::dot(f.up, f.front) == 0.0F);
+    CHECK(glm::dot(f.up, f.right) == 0.0F);
+    CHECK(glm::dot(f.front, f.right) == 0.0F);
+  }
+  CHECK(shading::parseUpAxis("+z") == UpAxis::Z);
+  CHECK_FALSE(shading::parseUpAxis("-w"));
+  CHECK_FALSE(shading::parseUpAxis("--y"));
+  CHECK_FALSE(shading::parseUpAxis(""));
+  // A negative axis: its positive one's frame turned half a turn about front.
+  for (auto [pos, neg] : {std::pair{UpAxis::X, UpAxis::NegX}, {UpAxis::Y, UpAxis::NegY}, {UpAxis::Z, UpAxis::NegZ}}) {
+    const shading::Frame p = shading::frameOf(pos), n = shading::frameOf(neg);
+    CHECK(n.up == -p.up);
+    CHECK(n.front == p.front);
+    CHECK(n.right == -p.right);
+  }
+  // 90 degrees about x takes y to z; about y, z to x; about z, x to y. In order, (90, 90, 0) takes
+  // y to z (about x first) and then z to x (about y): x. The other order would leave y at z.
+  auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) < 1e-6F; };
+  CHECK(near(shading::modelRotation({90, 0, 0}) * glm::vec3(0, 1, 0), {0, 0, 1}));
+  CHECK(near(shading::modelRotation({0, 90, 0}) * glm::vec3(0, 0, 1), {1, 0, 0}));
+  CHECK(near(shading::modelRotation({0, 0, 90}) * glm::vec3(1, 0, 0), {0, 1, 0}));
+  CHECK(near(shading::modelRotation({90, 90, 0}) * glm::vec3(0, 1, 0), {1, 0, 0}));
+  CHECK(near(shading::modelRotation({0, 90, 90}) * glm::vec3(0, 0, 1), {0, 1, 0}));
+}

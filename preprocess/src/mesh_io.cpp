@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -153,10 +155,27 @@ MeshSidecar parseSidecar(const std::string& text, const std::string& name) {
     if (line.empty()) continue;
     const std::size_t eq = line.find('=');
     const std::string key = trim(line.substr(0, eq)), value = eq == std::string::npos ? "" : trim(line.substr(eq + 1));
-    if (eq == std::string::npos || key != "up") throw FileError(name, n, "expected 'up = x|y|z', found '" + line + "'");
-    if (value != "x" && value != "y" && value != "z")
-      throw FileError(name, n, "expected the up axis x, y or z, found '" + value + "'");
-    s.up = value;
+    if (eq == std::string::npos || (key != "up" && key != "rotate"))
+      throw FileError(name, n, "expected 'up = AXIS' or 'rotate = RX,RY,RZ', found '" + line + "'");
+    if (key == "up") {
+      static const char* const axes[] = {"x", "y", "z", "+x", "+y", "+z", "-x", "-y", "-z"};
+      if (std::find(std::begin(axes), std::end(axes), value) == std::end(axes))
+        throw FileError(name, n, "expected the up axis x, y, z, -x, -y or -z, found '" + value + "'");
+      s.up = value[0] == '+' ? value.substr(1) : value;
+      continue;
+    }
+    std::array<float, 3> r{};
+    std::size_t at = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t end = k < 2 ? value.find(',', at) : value.size();
+      const std::string part = end == std::string::npos ? std::string() : trim(value.substr(at, end - at));
+      auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), r[static_cast<std::size_t>(k)]);
+      if (part.empty() || ec != std::errc() || p != part.data() + part.size() ||
+          !(std::abs(r[static_cast<std::size_t>(k)]) <= 1e6F))
+        throw FileError(name, n, "expected three angles RX,RY,RZ in degrees (within +-1e6), found '" + value + "'");
+      at = end + 1;
+    }
+    s.rotate = r;
   }
   return s;
 }

@@ -8,11 +8,35 @@
 
 namespace nprt::shading {
 
+std::optional<UpAxis> parseUpAxis(std::string_view name) {
+  const bool negative = !name.empty() && name.front() == '-';
+  if (!name.empty() && (name.front() == '-' || name.front() == '+')) name.remove_prefix(1);
+  if (name == "x") return negative ? UpAxis::NegX : UpAxis::X;
+  if (name == "y") return negative ? UpAxis::NegY : UpAxis::Y;
+  if (name == "z") return negative ? UpAxis::NegZ : UpAxis::Z;
+  return std::nullopt;
+}
+
+std::string_view upAxisName(UpAxis up) {
+  switch (up) {
+  case UpAxis::X: return "x";
+  case UpAxis::Z: return "z";
+  case UpAxis::NegX: return "-x";
+  case UpAxis::NegY: return "-y";
+  case UpAxis::NegZ: return "-z";
+  case UpAxis::Y: break;
+  }
+  return "y";
+}
+
 Frame frameOf(UpAxis up) {
   // Front (azimuth 0) and right (azimuth 90) directions in the plane orthogonal to up.
   switch (up) {
   case UpAxis::X: return {{1, 0, 0}, {0, 0, 1}, {0, 1, 0}};
   case UpAxis::Z: return {{0, 0, 1}, {0, -1, 0}, {1, 0, 0}};
+  case UpAxis::NegX: return {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}};
+  case UpAxis::NegY: return {{0, -1, 0}, {0, 0, 1}, {-1, 0, 0}};
+  case UpAxis::NegZ: return {{0, 0, -1}, {0, -1, 0}, {-1, 0, 0}};
   case UpAxis::Y: break;
   }
   return {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}};

@@ -146,6 +146,7 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--view (elevation)", o.camera.elevationDeg, -1e6, 1e6);
   in("--light (azimuth)", o.lightAzimuthDeg, -1e6, 1e6);
   in("--light (elevation)", o.lightElevationDeg, -1e6, 1e6);
+  for (int k = 0; k < 3; ++k) in("--rotate", o.rotateDeg[k], -1e6, 1e6);
   if (o.pose) {
     // A free camera farther than 1e6 unit-sphere radii sees nothing and its matrices lose every
     // digit; angles beyond 1e6 degrees have no fraction left in a float.
@@ -204,6 +205,13 @@ std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::v
 }
 } // namespace
 
+glm::mat3 modelRotation(const glm::vec3& degrees) {
+  const glm::mat4 x = glm::rotate(glm::mat4(1.0F), glm::radians(degrees.x), glm::vec3(1, 0, 0));
+  const glm::mat4 y = glm::rotate(glm::mat4(1.0F), glm::radians(degrees.y), glm::vec3(0, 1, 0));
+  const glm::mat4 z = glm::rotate(glm::mat4(1.0F), glm::radians(degrees.z), glm::vec3(0, 0, 1));
+  return glm::mat3(z * y * x);
+}
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   checkSceneOptions(o);
   Scene s;
@@ -212,6 +220,10 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   Stage stage("scene: normals");
   const preprocess::Normalisation normalisation = preprocess::unitSphereNormalisation(mesh.positions);
   s.positions = preprocess::applyNormalisation(mesh.positions, normalisation);
+  if (o.rotateDeg != glm::vec3(0.0F)) { // no rotation: the positions' bits as they were
+    const glm::mat3 r = modelRotation(o.rotateDeg);
+    for (glm::vec3& p : s.positions) p = r * p;
+  }
   s.normals = preprocess::vertexNormals(s.positions, mesh.triangles, preprocess::NormalWeighting::Area);
   s.indices.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());

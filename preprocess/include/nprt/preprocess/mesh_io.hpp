@@ -16,8 +16,10 @@
 
 #include "nprt/preprocess/mesh.hpp"
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -51,8 +53,9 @@ std::filesystem::path resolveMesh(const std::string& pathOrName);
 ///   up = x | y | z     the model's up axis (`--up` overrides it)
 /// No sidecar: every field empty. A malformed one: nprt::FileError naming its line.
 struct MeshSidecar {
-  std::filesystem::path file; ///< the sidecar read, or empty
-  std::string up;             ///< "x", "y", "z", or "" (not said)
+  std::filesystem::path file;                 ///< the sidecar read, or empty
+  std::string up;                             ///< "x", "y", "z", "-x", "-y", "-z" (canonical), or "" (not said)
+  std::optional<std::array<float, 3>> rotate; ///< `rotate = RX,RY,RZ` (degrees, as --rotate)
 };
 MeshSidecar readSidecar(const std::filesystem::path& mesh);
 /// A sidecar's text (`name` for the messages); its fuzzer's way in.

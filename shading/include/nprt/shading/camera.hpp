@@ -8,9 +8,18 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include <optional>
+#include <string_view>
+
 namespace nprt::shading {
 
-enum class UpAxis { X, Y, Z };
+/// The model's up axis, either way along it: a Y-down mesh stands with NegY.
+enum class UpAxis { X, Y, Z, NegX, NegY, NegZ };
+
+/// "x", "y", "z" (or "+x", ...) and "-x", "-y", "-z"; nullopt for anything else.
+std::optional<UpAxis> parseUpAxis(std::string_view name);
+/// The canonical spelling: "x", "y", "z", "-x", "-y", "-z".
+std::string_view upAxisName(UpAxis up);
 
 struct CameraParams {
   float azimuthDeg = 0.0F;
@@ -41,7 +50,10 @@ struct Pose {
   float yawDeg = 0.0F, pitchDeg = 0.0F, spinDeg = 0.0F;
 };
 
-/// The up, front and right directions of an up axis (front: azimuth 0; right: azimuth 90).
+/// The up, front and right directions of an up axis (front: azimuth 0; right: azimuth 90). A
+/// negative axis is its positive one's frame turned half a turn about front (up and right
+/// negated), so that the view from the front of a mesh with --up -y is the view with --up y
+/// turned upside down.
 struct Frame {
   glm::vec3 up, front, right;
 };

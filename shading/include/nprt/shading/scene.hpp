@@ -60,6 +60,9 @@ struct SceneOptions {
   /// When set, the camera is this free pose (the viewer's; `render --pose`) rather than the orbit
   /// camera of `camera` (whose up axis and field of view still apply).
   std::optional<Pose> pose;
+  /// The model turned about its centre before anything else (--rotate RX,RY,RZ, degrees): about
+  /// x by RX, then about y by RY, then about z by RZ, the mesh's own fixed axes (R = Rz Ry Rx).
+  glm::vec3 rotateDeg{0.0F};
   Style style = Style::Normals;
   raster::CullMode cull = raster::CullMode::None;
   glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
@@ -106,6 +109,9 @@ Style programStyle(const SceneOptions& options);
 /// eye's distance from the model's centre, clamped to [min(1, width), width]
 /// (SceneOptions::lineWidthScale).
 float lineWidthAt(float width, float scale, const Camera& camera);
+
+/// SceneOptions::rotateDeg's matrix, Rz Ry Rx.
+glm::mat3 modelRotation(const glm::vec3& degrees);
 
 /// The silhouette, boundary and crease edges: the report's lines, and `--lines auto` for the NPR styles.
 preprocess::LineTypeSet featureEdgeLines();
