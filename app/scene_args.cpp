@@ -8,7 +8,9 @@
 #include "nprt/core/error.hpp"
 #include "nprt/core/suggest.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 
@@ -73,6 +75,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--rotate", s.rotate,
                   "RX,RY,RZ: turn the model about its centre by RX degrees about x, then RY about y, then RZ about "
                   "z (its own axes; before --up; default: the sidecar's, else none)");
+  cmd->add_option("--background", s.background,
+                  "none (transparent: the PNG's alpha is 0 where nothing is drawn) | #RRGGBB (default: white paper "
+                  "for the drawing styles, transparent for the debug styles)");
   cmd->add_option("--cull", s.cull, "face culling: none | back")->check(oneOf({"none", "back"}))->capture_default_str();
   cmd->add_option("--light", s.light, "AZ,EL: light direction in degrees from the view direction")
       ->capture_default_str();
@@ -198,6 +203,16 @@ glm::vec3 parseRotation(const std::string& text) {
   return {v[0], v[1], v[2]};
 }
 
+glm::vec4 parseBackground(const std::string& text) {
+  if (text == "none") return glm::vec4(0.0F);
+  const bool hex = text.size() == 7 && text[0] == '#' && std::all_of(text.begin() + 1, text.end(), [](char c) {
+                     return std::isxdigit(static_cast<unsigned char>(c));
+                   });
+  if (!hex) throw UsageError("--background: expected none or #RRGGBB, found '" + text + "'");
+  auto channel = [&](int k) { return static_cast<float>(std::stoi(text.substr(1 + 2 * k, 2), nullptr, 16)) / 255.0F; };
+  return {channel(0), channel(1), channel(2), 1.0F};
+}
+
 void applySidecar(const SceneArgs& a, const std::filesystem::path& mesh, shading::SceneOptions& o) {
   if (!a.up.empty() && !a.rotate.empty()) return; // both given: the sidecar says nothing more
   const preprocess::MeshSidecar side = preprocess::readSidecar(mesh);
@@ -218,6 +233,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.camera.fovDeg = a.fov;
   o.camera.up = shading::parseUpAxis(a.up).value_or(shading::UpAxis::Y);
   if (!a.rotate.empty()) o.rotateDeg = parseRotation(a.rotate);
+  if (!a.background.empty()) o.background = parseBackground(a.background);
   o.cull = a.cull == "back" ? raster::CullMode::Back : raster::CullMode::None;
   o.lineWidth = a.lineWidth;
   o.lineWidthScale = a.lineWidthScale;

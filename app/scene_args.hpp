@@ -31,8 +31,9 @@ struct SceneArgs {
   std::string view = "0,0";
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
-  std::string up;     ///< "x", "-y", ... (shading::parseUpAxis); empty: the mesh's sidecar, else "y"
-  std::string rotate; ///< "RX,RY,RZ" degrees; empty: the mesh's sidecar, else none
+  std::string up;         ///< "x", "-y", ... (shading::parseUpAxis); empty: the mesh's sidecar, else "y"
+  std::string rotate;     ///< "RX,RY,RZ" degrees; empty: the mesh's sidecar, else none
+  std::string background; ///< "none" | "#RRGGBB"; empty: the style's own
   std::string cull = "none";
   std::string light = "-30,30";
   std::string lines = "auto";
@@ -57,6 +58,8 @@ struct SceneArgs {
 shading::Pose parsePose(const std::string& text);
 /// "RX,RY,RZ" -> degrees; throws nprt::Error otherwise.
 glm::vec3 parseRotation(const std::string& text);
+/// "none" -> transparent black, "#RRGGBB" -> that colour, opaque; throws nprt::UsageError otherwise.
+glm::vec4 parseBackground(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

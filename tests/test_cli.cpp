@@ -687,3 +687,41 @@ TEST_CASE("Orientation: --up -y is --up y upside down, --rotate composes with --
   for (const char* bad : {"--up w", "--up --y", "--rotate 1,2", "--rotate a,b,c", "--rotate 1,2,nan"})
     CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
 }
+
+TEST_CASE("Background: none leaves the PNG transparent where nothing is drawn, #RRGGBB fills it", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "background";
+  fs::create_directories(dir);
+  auto rgba = [&](const std::string& extra, const std::string& name) {
+    const fs::path out = dir / name;
+    REQUIRE(
+        runNprt("render --mesh camel --style three-tone --width 120 --height 90 " + extra + " --out " + out.string())
+            .status == 0);
+    OIIO::ImageBuf img(out.string());
+    REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
+    REQUIRE(img.spec().nchannels == 4);
+    std::vector<std::array<std::uint8_t, 4>> px(120 * 90);
+    img.get_pixels(OIIO::ROI(0, 120, 0, 90, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, px.data());
+    return px;
+  };
+  const auto paper = rgba("", "paper.png"), none = rgba("--background none", "none.png"),
+             blue = rgba("--background '#3366cc'", "blue.png");
+  std::size_t drawn = 0, empty = 0;
+  for (std::size_t i = 0; i < paper.size(); ++i) {
+    if (none[i][3] == 255) { // drawn: the same pixel on every background (no blending here)
+      ++drawn;
+      CHECK(paper[i] == none[i]);
+      CHECK(blue[i] == none[i]);
+    } else {
+      ++empty;
+      CHECK(none[i] == std::array<std::uint8_t, 4>{0, 0, 0, 0});
+      CHECK(paper[i] == std::array<std::uint8_t, 4>{255, 255, 255, 255});
+      CHECK(blue[i] == std::array<std::uint8_t, 4>{0x33, 0x66, 0xcc, 255});
+    }
+  }
+  CHECK(drawn > 500);
+  CHECK(empty > 5000);
+  for (const char* bad : {"red", "#12345", "#1234567", "#gg0000", "3366cc"})
+    CHECK(runNprt(std::string("render --mesh camel --background '") + bad + "' --out " + (dir / "x.png").string())
+              .status == 2);
+}

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <sys/wait.h>
 
@@ -243,4 +244,43 @@ TEST_CASE("nprt compare: the page's --debug-pixel command is the compare's own, 
                   "30,10 --debug-pixel {X},{Y} --backend gl --out pixel.png\"") != std::string::npos);
   for (const char* file : {"cpu.png", "gl.png", "diff.png", "overlay.png", "report.json"})
     CHECK(std::filesystem::exists(dir + "/" + file));
+}
+
+TEST_CASE("GL: backgrounds, signed up axes and rotations agree with the CPU backend", "[gl]") {
+  struct Case {
+    shading::Style style;
+    std::optional<glm::vec4> background;
+    shading::UpAxis up;
+    glm::vec3 rotate;
+  };
+  const glm::vec4 blue(0.2F, 0.4F, 0.6F, 1.0F);
+  for (const Case& c : {Case{shading::Style::ThreeTone, glm::vec4(0.0F), shading::UpAxis::NegY, {0, 0, 0}},
+                        Case{shading::Style::Normals, blue, shading::UpAxis::Z, {90, 0, 30}},
+                        Case{shading::Style::Gooch, std::nullopt, shading::UpAxis::NegX, {0, -45, 0}}}) {
+    INFO(shading::styleName(c.style) << " up " << shading::upAxisName(c.up));
+    shading::SceneOptions o;
+    o.width = 240, o.height = 180, o.style = c.style;
+    o.camera.azimuthDeg = 60, o.camera.elevationDeg = 15;
+    o.camera.up = c.up, o.rotateDeg = c.rotate, o.background = c.background;
+    const shading::Scene s = shading::makeScene(sharedMesh("camel"), o);
+    const Result r = compareWithGl(s);
+    CHECK(r.m.coverageMismatch == 0);
+    CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);
+    CHECK(static_cast<double>(r.m.identicalPixels) >= 0.999 * static_cast<double>(r.m.pixels));
+    // Where nothing is drawn both hold the background exactly.
+    const raster::Framebuffer a = shading::renderCpu(s), b = reference::renderGl(gl(), s);
+    const glm::vec4 bg = c.background.value_or(glm::vec4(shading::styleInfo(c.style).npr() ? 1.0F : 0.0F));
+    const raster::Rgba8 want{static_cast<std::uint8_t>(bg.r * 255 + 0.5F), static_cast<std::uint8_t>(bg.g * 255 + 0.5F),
+                             static_cast<std::uint8_t>(bg.b * 255 + 0.5F),
+                             static_cast<std::uint8_t>(bg.a * 255 + 0.5F)};
+    std::size_t empty = 0, wrong = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        if (a.primitiveId(x, y) == raster::kNoPrimitive) {
+          ++empty;
+          wrong += !(a.colour(x, y) == want) + !(b.colour(x, y) == want);
+        }
+    CHECK(empty > 1000);
+    CHECK(wrong == 0);
+  }
 }

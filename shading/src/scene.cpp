@@ -147,6 +147,8 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--light (azimuth)", o.lightAzimuthDeg, -1e6, 1e6);
   in("--light (elevation)", o.lightElevationDeg, -1e6, 1e6);
   for (int k = 0; k < 3; ++k) in("--rotate", o.rotateDeg[k], -1e6, 1e6);
+  if (o.background)
+    for (int k = 0; k < 4; ++k) in("--background", (*o.background)[k], 0, 1);
   if (o.pose) {
     // A free camera farther than 1e6 unit-sphere radii sees nothing and its matrices lose every
     // digit; angles beyond 1e6 degrees have no fraction left in a float.
@@ -234,7 +236,9 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.state.cull = o.cull;
   // White paper for the NPR styles and behind the curvature style's colours and legend; the debug
   // styles' clear is transparent black.
-  s.background = styleInfo(o.style).npr() || styleInfo(o.style).curvature() ? glm::vec4(1.0F) : glm::vec4(0.0F);
+  s.background = o.background                                                 ? *o.background
+                 : styleInfo(o.style).npr() || styleInfo(o.style).curvature() ? glm::vec4(1.0F)
+                                                                              : glm::vec4(0.0F);
   s.diffuse = o.diffuse;
   s.paperAbove = o.paperAbove;
   s.lightEye = lightEyeFrom(o.lightAzimuthDeg, o.lightElevationDeg);

@@ -63,6 +63,9 @@ struct SceneOptions {
   /// The model turned about its centre before anything else (--rotate RX,RY,RZ, degrees): about
   /// x by RX, then about y by RY, then about z by RZ, the mesh's own fixed axes (R = Rz Ry Rx).
   glm::vec3 rotateDeg{0.0F};
+  /// The clear colour, RGBA in [0, 1] (--background none | #RRGGBB); unset: the style's own (white
+  /// paper for the NPR and curvature styles, transparent black for the debug styles).
+  std::optional<glm::vec4> background;
   Style style = Style::Normals;
   raster::CullMode cull = raster::CullMode::None;
   glm::vec3 diffuse{0.85F, 0.55F, 0.25F}; ///< material colour (a warm diffuse, as in the report)
