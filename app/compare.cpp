@@ -48,6 +48,8 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["pose"] = a.pose;
   s["distance"] = a.distance;
   s["fov"] = a.fov;
+  s["projection"] = a.projection;
+  s["ortho_height"] = a.orthoHeight;
   shading::SceneOptions o = sceneOptions(a);
   applySidecar(a, mesh, o);
   s["up"] = std::string(shading::upAxisName(o.camera.up));

@@ -68,6 +68,13 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--fov", s.fov, "vertical field of view in degrees")
       ->check(finiteRange(1.0, 170.0))
       ->capture_default_str();
+  cmd->add_option("--projection", s.projection, "perspective | ortho (orthographic: parallel view rays)")
+      ->check(oneOf({"perspective", "ortho"}))
+      ->capture_default_str();
+  cmd->add_option("--ortho-height", s.orthoHeight,
+                  "ortho: the view's height in model units (the model fills the unit sphere; 0: frame it, 2.2 "
+                  "across the image's smaller side)")
+      ->check(finiteRange(0.0, 1e6));
   cmd->add_option("--up", s.up,
                   "the model's up axis: x | y | z | -x | -y | -z (+x ... too; default: the mesh's sidecar NAME.nprt "
                   "says, else y; the horse's says z)")
@@ -231,6 +238,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   if (!a.pose.empty()) o.pose = parsePose(a.pose);
   o.camera.distance = a.distance;
   o.camera.fovDeg = a.fov;
+  o.camera.projection = a.projection == "ortho" ? shading::Projection::Orthographic : shading::Projection::Perspective;
+  o.camera.orthoHeight = a.orthoHeight;
   o.camera.up = shading::parseUpAxis(a.up).value_or(shading::UpAxis::Y);
   if (!a.rotate.empty()) o.rotateDeg = parseRotation(a.rotate);
   if (!a.background.empty()) o.background = parseBackground(a.background);
@@ -313,6 +322,10 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
   else if (a.hatching == "report")
     unread({"--tam-size", "--paper-above"}, "the pencil style's tam hatching reads it");
   if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
+  if (a.projection == "ortho" && given("--fov"))
+    w.push_back("--fov does nothing with --projection ortho (--ortho-height sets its size)");
+  if (a.projection != "ortho" && given("--ortho-height"))
+    w.push_back("--ortho-height does nothing without --projection ortho");
   if (!a.pose.empty())
     for (const char* o : {"--view", "--distance"})
       if (given(o)) w.push_back(std::string(o) + " does nothing with --pose (the pose places the camera)");

@@ -31,6 +31,8 @@ struct SceneArgs {
   std::string view = "0,0";
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
+  std::string projection = "perspective"; ///< perspective | ortho
+  float orthoHeight = 0;                  ///< ortho: the view's height in model units; 0: frame the model
   std::string up;         ///< "x", "-y", ... (shading::parseUpAxis); empty: the mesh's sidecar, else "y"
   std::string rotate;     ///< "RX,RY,RZ" degrees; empty: the mesh's sidecar, else none
   std::string background; ///< "none" | "#RRGGBB"; empty: the style's own

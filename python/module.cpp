@@ -273,8 +273,7 @@ private:
   }
   static shading::Camera cameraOf(const shading::SceneOptions& so) {
     const float aspect = static_cast<float>(so.width) / static_cast<float>(so.height);
-    return so.pose ? shading::poseCamera(*so.pose, so.camera.up, so.camera.fovDeg, aspect)
-                   : shading::orbitCamera(so.camera, aspect);
+    return so.pose ? shading::poseCamera(*so.pose, so.camera, aspect) : shading::orbitCamera(so.camera, aspect);
   }
   app::SceneArgs args_;
   app::LoadedScene loaded_;

@@ -284,3 +284,26 @@ TEST_CASE("GL: backgrounds, signed up axes and rotations agree with the CPU back
     CHECK(wrong == 0);
   }
 }
+
+TEST_CASE("GL: the orthographic camera agrees with the CPU backend, lines included", "[gl]") {
+  for (const shading::Style style : {shading::Style::Normals, shading::Style::ThreeTone, shading::Style::Pencil})
+    for (const char* mesh : {"horse", "camel"}) {
+      INFO(shading::styleName(style) << " " << mesh);
+      shading::SceneOptions o;
+      o.width = 240, o.height = 180, o.style = style;
+      o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+      o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
+      o.camera.projection = shading::Projection::Orthographic;
+      if (style == shading::Style::ThreeTone) o.lines = shading::featureEdgeLines();
+      const shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
+      if (o.lines.any()) CHECK(!s.linePoints.empty());
+      const Result r = compareWithGl(s);
+      CHECK(r.m.coverageMismatch == 0);
+      if (style == shading::Style::Pencil) { // the map's trilinear filtering, float on both sides
+        CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
+      } else {
+        CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);
+        CHECK(static_cast<double>(r.m.identicalPixels) >= 0.999 * static_cast<double>(r.m.pixels));
+      }
+    }
+}

@@ -70,6 +70,16 @@ TEST_CASE("Silhouette edges of a sphere lie where the normal is orthogonal to th
     CHECK(std::abs(glm::dot(glm::normalize(m), glm::normalize(eye - m))) < 0.08);
   }
   CHECK(count >= 40); // a closed loop around the sphere, ~2 pi / 0.06 edges
+  // An orthographic view along z: the contour generator is the equator z = 0 exactly.
+  const auto ortho = silhouetteEdges(e, s.mesh.positions, s.mesh.triangles, Viewpoint::towards({0, 0, 1}));
+  int orthoCount = 0;
+  for (std::size_t i = 0; i < ortho.size(); ++i) {
+    if (!ortho[i]) continue;
+    ++orthoCount;
+    const glm::vec3 m = 0.5F * (s.mesh.positions[e.vertices[i][0]] + s.mesh.positions[e.vertices[i][1]]);
+    CHECK(std::abs(glm::normalize(m).z) < 0.08);
+  }
+  CHECK(orthoCount >= 40);
 }
 
 namespace {

@@ -259,7 +259,7 @@ TEST_CASE("every line type comes out the same, in the same order, on 1, 2 and 3 
     return parallel::withThreads(threads, [&] {
       const preprocess::LineMesh m = preprocess::makeLineMesh(mesh.positions, mesh.triangles, all);
       preprocess::LineSegments s;
-      preprocess::extractLines(m, {0.3F, 0.2F, 0.4F}, s);
+      preprocess::extractLines(m, glm::vec3(0.3F, 0.2F, 0.4F), s);
       return s;
     });
   };

@@ -456,3 +456,50 @@ TEST_CASE("Orientation: signed up axes name their frames, rotations apply about 
   CHECK(near(shading::modelRotation({90, 90, 0}) * glm::vec3(0, 1, 0), {1, 0, 0}));
   CHECK(near(shading::modelRotation({0, 90, 90}) * glm::vec3(0, 0, 1), {0, 1, 0}));
 }
+
+TEST_CASE("Orthographic camera: the image does not depend on the distance, depth is the eye plane's distance",
+          "[shading]") {
+  shading::SceneOptions o;
+  o.width = 200, o.height = 150, o.style = shading::Style::Normals;
+  o.camera.azimuthDeg = 40, o.camera.elevationDeg = 20;
+  o.camera.projection = shading::Projection::Orthographic;
+  const preprocess::Mesh& mesh = sharedMesh("fandisk");
+  o.camera.distance = 3;
+  const shading::Scene near = shading::makeScene(mesh, o);
+  o.camera.distance = 6;
+  const shading::Scene far = shading::makeScene(mesh, o);
+  const raster::Framebuffer a = shading::renderCpu(near), b = shading::renderCpu(far);
+  // Moving the eye along the view direction moves nothing across the image: eye-space x and y
+  // are the same up to the last bit of lookAt's normalised direction, so the same triangles win
+  // but where a pixel centre lies within that rounding of an edge.
+  std::size_t covered = 0, differ = 0;
+  double worst = 0;
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      if (a.primitiveId(x, y) != b.primitiveId(x, y)) ++differ;
+      if (a.primitiveId(x, y) == raster::kNoPrimitive || a.primitiveId(x, y) != b.primitiveId(x, y)) continue;
+      ++covered;
+      // Window depth is linear in the distance d from the eye's plane: d = near + z (far - near).
+      const double da = near.camera.near + a.depth(x, y) * (near.camera.far - near.camera.near);
+      const double db = far.camera.near + b.depth(x, y) * (far.camera.far - far.camera.near);
+      worst = std::max(worst, std::abs(db - da - 3.0));
+    }
+  CHECK(differ * 1000 <= covered);
+  CHECK(covered > 3000);
+  // D24 steps of (far - near) / 2^24 = 1.3e-7 and float rounding of the projection: 1e-5.
+  CHECK(worst < 1e-5);
+  // The perspective camera at the same distances draws the fandisk at two sizes.
+  o.camera.projection = shading::Projection::Perspective;
+  std::size_t coveredNear = 0, coveredFar = 0;
+  {
+    o.camera.distance = 3;
+    const raster::Framebuffer pn = shading::renderCpu(shading::makeScene(mesh, o));
+    o.camera.distance = 6;
+    const raster::Framebuffer pf = shading::renderCpu(shading::makeScene(mesh, o));
+    for (int y = 0; y < o.height; ++y)
+      for (int x = 0; x < o.width; ++x)
+        coveredNear += pn.primitiveId(x, y) != raster::kNoPrimitive,
+            coveredFar += pf.primitiveId(x, y) != raster::kNoPrimitive;
+  }
+  CHECK(coveredNear > 3 * coveredFar);
+}

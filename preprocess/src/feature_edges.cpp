@@ -47,13 +47,15 @@ FeatureEdges featureEdges(MeshGeometry& g, float creaseDegrees) {
 }
 
 std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vector<glm::vec3>& positions,
-                                          const std::vector<Triangle>& triangles, const glm::vec3& eye) {
+                                          const std::vector<Triangle>& triangles, const Viewpoint& view) {
   // Each face's side once (a viewer pays this every frame), then each edge compares its two.
   std::vector<std::uint8_t> facing(triangles.size());
   parallel::forRange<std::size_t>(0, triangles.size(), 4096, [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = triangles[f];
-      facing[f] = glm::dot(faceCross(positions, t), glm::dvec3(eye) - glm::dvec3(positions[t[0]])) > 0;
+      const glm::dvec3 v =
+          view.direction ? glm::dvec3(view.eye) : glm::dvec3(view.eye) - glm::dvec3(positions[t[0]]); // in double
+      facing[f] = glm::dot(faceCross(positions, t), v) > 0;
     }
   });
   std::vector<std::uint8_t> s(e.vertices.size(), 0);

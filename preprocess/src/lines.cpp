@@ -265,14 +265,14 @@ namespace {
 /// Judd et al. 2007, as rtsc computes it: per vertex the view-dependent curvature q1 and its
 /// direction t1 (world), then Dt1 q1 from the one ring; per face the zero crossings of Dt1 q1
 /// where q1 is a maximum along t1 and above the threshold.
-void apparentRidges(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
+void apparentRidges(const LineMesh& m, const Viewpoint& view, LineSegments& out) {
   const std::size_t nv = m.positions.size();
   const Curvature& c = m.curvature;
   std::vector<float> q1(nv, 0.0F), ndotv(nv, 0.0F), dq(nv, 0.0F);
   std::vector<glm::vec3> t1(nv, glm::vec3(0.0F));
   parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const glm::vec3 v = glm::normalize(eye - m.positions[i]);
+      const glm::vec3 v = glm::normalize(view.from(m.positions[i]));
       const float nd = glm::dot(v, m.curvature.normal[i]);
       const float u = glm::dot(v, c.t1[i]), w = glm::dot(v, c.t2[i]), sin2 = u * u + w * w;
       ndotv[i] = nd;
@@ -379,14 +379,14 @@ float segmentCurvature(const LineMesh& m, const LineSegments& s, std::size_t i) 
   return n ? sum / static_cast<float>(n) : 0.0F;
 }
 
-void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
+void extractLines(const LineMesh& m, const Viewpoint& view, LineSegments& out) {
   out.clear();
   const LineTypeSet types = m.types;
   // Mesh-edge lines in edge order, each edge once, typed by the first that applies (silhouette,
   // boundary, crease): the segments the renderers drew before the other types existed.
   if (types.has(LineType::Silhouette) || types.has(LineType::Boundary) || types.has(LineType::Crease)) {
     const std::vector<std::uint8_t> sil = types.has(LineType::Silhouette)
-                                              ? silhouetteEdges(m.edges, m.positions, m.triangles, eye)
+                                              ? silhouetteEdges(m.edges, m.positions, m.triangles, view)
                                               : std::vector<std::uint8_t>(m.edges.vertices.size(), 0);
     const bool boundaries = types.has(LineType::Boundary), creases = types.has(LineType::Crease);
     for (std::size_t e = 0; e < sil.size(); ++e) {
@@ -411,7 +411,7 @@ void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
     const Curvature& c = m.curvature;
     parallel::forRange<std::size_t>(0, nv, 4096, [&](const auto& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const glm::vec3 v = glm::normalize(eye - m.positions[i]);
+        const glm::vec3 v = glm::normalize(view.from(m.positions[i]));
         const float nd = glm::dot(v, m.curvature.normal[i]);
         const float u = glm::dot(v, c.t1[i]), w = glm::dot(v, c.t2[i]), u2 = u * u, w2 = w * w;
         ndotv[i] = nd;
@@ -442,7 +442,7 @@ void extractLines(const LineMesh& m, const glm::vec3& eye, LineSegments& out) {
       });
   }
   if (types.has(LineType::Ridge) || types.has(LineType::Valley)) out.append(m.ridges);
-  if (types.has(LineType::ApparentRidge)) apparentRidges(m, eye, out);
+  if (types.has(LineType::ApparentRidge)) apparentRidges(m, view, out);
 }
 
 } // namespace nprt::preprocess

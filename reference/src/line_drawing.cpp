@@ -72,8 +72,8 @@ LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o, cons
       piecesOfEdge.push_back(static_cast<std::size_t>(n));
       for (int k = 0; k < n; ++k) {
         const glm::vec3 m = a + (static_cast<float>(k) + 0.5F) / static_cast<float>(n) * (b - a);
-        from.push_back(m + tol * glm::normalize(s.camera.eye - m));
-        to.push_back(s.camera.eye);
+        from.push_back(m + tol * glm::normalize(s.camera.viewpoint().from(m)));
+        to.push_back(towardsViewer(s.camera, m));
       }
     }
   }
@@ -109,7 +109,9 @@ LineDrawing drawLines(const shading::Scene& s, const LineDrawingOptions& o, cons
       if (!ok) return;
       if (!path.points.empty() && path.points.back() == q) return;
       path.points.push_back(q);
-      path.depths.push_back(glm::length(s.camera.eye - p));
+      // Distance from the eye, or for an orthographic camera from the eye's plane.
+      path.depths.push_back(s.camera.orthographic ? glm::dot(s.camera.eye - p, s.camera.toViewer)
+                                                  : glm::length(s.camera.eye - p));
     };
     for (std::size_t e = 0; e < edges; ++e, ++edgeIndex) {
       const glm::vec3 a = pts[e], b = pts[(e + 1) % pts.size()];

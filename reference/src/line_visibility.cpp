@@ -41,9 +41,9 @@ LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& s, const EmbreeSce
                           : tolerance;
     for (int k = 0; k < n; ++k) {
       const glm::vec3 m = a + (static_cast<float>(k) + 0.5F) / static_cast<float>(n) * (b - a);
-      const glm::vec3 dir = glm::normalize(s.camera.eye - m);
+      const glm::vec3 dir = glm::normalize(s.camera.viewpoint().from(m));
       from.push_back(m + tol * dir);
-      to.push_back(s.camera.eye);
+      to.push_back(towardsViewer(s.camera, m));
     }
   }
   firstPiece.push_back(from.size());

@@ -55,9 +55,17 @@ float framingDistance(const CameraParams& p, float aspect) {
   const float halfMin = std::min(fov / 2, std::atan(std::tan(fov / 2) * aspect));
   return p.distance > 0 ? p.distance : 1.1F / std::sin(halfMin);
 }
+/// The projection of `p`'s lens: perspective by its field of view, or orthographic with its
+/// height (the unit sphere's 2.2 across the smaller side when 0).
+glm::mat4 projectionOf(const CameraParams& p, float aspect, float near, float far) {
+  if (p.projection == Projection::Perspective) return glm::perspective(glm::radians(p.fovDeg), aspect, near, far);
+  const float h = 0.5F * (p.orthoHeight > 0 ? p.orthoHeight : 2.2F / std::min(1.0F, aspect));
+  return glm::ortho(-h * aspect, h * aspect, -h, h, near, far);
+}
 } // namespace
 
-Camera poseCamera(const Pose& pose, UpAxis upAxis, float fovDeg, float aspect) {
+Camera poseCamera(const Pose& pose, const CameraParams& p, float aspect) {
+  const UpAxis upAxis = p.up;
   const Frame f = frameOf(upAxis);
   const glm::mat4 spin = glm::rotate(glm::mat4(1.0F), glm::radians(pose.spinDeg), f.up);
   const glm::vec3 forward = directionOf(upAxis, pose.yawDeg, pose.pitchDeg);
@@ -72,7 +80,9 @@ Camera poseCamera(const Pose& pose, UpAxis upAxis, float fovDeg, float aspect) {
   // (for silhouettes) is inverse(spin) * eye.
   c.view = glm::lookAt(pose.eye, pose.eye + forward, camUp) * spin;
   c.eye = glm::vec3(glm::inverse(spin) * glm::vec4(pose.eye, 1.0F));
-  c.projection = glm::perspective(glm::radians(fovDeg), aspect, c.near, c.far);
+  c.orthographic = p.projection == Projection::Orthographic;
+  c.toViewer = -glm::normalize(glm::vec3(glm::inverse(spin) * glm::vec4(forward, 0.0F)));
+  c.projection = projectionOf(p, aspect, c.near, c.far);
   return c;
 }
 
@@ -87,7 +97,6 @@ Pose orbitPose(const CameraParams& p, float aspect) {
 
 Camera orbitCamera(const CameraParams& p, float aspect) {
   const Frame f = frameOf(p.up);
-  const float fov = glm::radians(p.fovDeg);
   const float distance = framingDistance(p, aspect);
   const float el = glm::radians(p.elevationDeg);
   Camera c;
@@ -98,7 +107,9 @@ Camera orbitCamera(const CameraParams& p, float aspect) {
   // Elevation of +-90 degrees looks along up: use front as the up vector there.
   const glm::vec3 camUp = std::abs(std::cos(el)) < 1e-4F ? -std::copysign(1.0F, std::sin(el)) * f.front : f.up;
   c.view = glm::lookAt(c.eye, glm::vec3(0.0F), camUp);
-  c.projection = glm::perspective(fov, aspect, c.near, c.far);
+  c.orthographic = p.projection == Projection::Orthographic;
+  c.toViewer = glm::normalize(c.eye);
+  c.projection = projectionOf(p, aspect, c.near, c.far);
   return c;
 }
 

@@ -78,7 +78,7 @@ void updateLines(Scene& s) {
   const float width = lineWidthAt(s.lineWidth, s.lineWidthScale, s.camera);
   s.state.offsetFactor = 1.5F * width, s.state.offsetUnits = 1.0F;
   s.lineState.lineWidth = width;
-  preprocess::extractLines(*s.lineSource, s.camera.eye, s.lineSegments);
+  preprocess::extractLines(*s.lineSource, s.camera.viewpoint(), s.lineSegments);
   s.linePoints = s.lineSegments.points;
 }
 
@@ -142,6 +142,7 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--height", o.height, 1, 8192);
   in("--fov", o.camera.fovDeg, 1, 170);
   in("--distance", o.camera.distance, 0, 1e6);
+  in("--ortho-height", o.camera.orthoHeight, 0, 1e6);
   in("--view (azimuth)", o.camera.azimuthDeg, -1e6, 1e6);
   in("--view (elevation)", o.camera.elevationDeg, -1e6, 1e6);
   in("--light (azimuth)", o.lightAzimuthDeg, -1e6, 1e6);
@@ -167,7 +168,7 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--curvature-range", o.curvatureRange, 0, 1e30);
   in("--paper-above", o.paperAbove, 0.05, 1);
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
-  const Camera c = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
+  const Camera c = o.pose ? poseCamera(*o.pose, o.camera, aspect) : orbitCamera(o.camera, aspect);
   if (!finiteMatrix(c.view) || !finiteMatrix(c.projection))
     throw UsageError("the camera (--view, --distance, --pose, --fov) gives a matrix that is not finite");
 }
@@ -230,7 +231,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   s.indices.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
-  s.camera = o.pose ? poseCamera(*o.pose, o.camera.up, o.camera.fovDeg, aspect) : orbitCamera(o.camera, aspect);
+  s.camera = o.pose ? poseCamera(*o.pose, o.camera, aspect) : orbitCamera(o.camera, aspect);
   s.style = programStyle(o);
   const bool tam = s.style == Style::PencilTam;
   s.state.cull = o.cull;

@@ -366,7 +366,7 @@ int runViewer(const ViewerOptions& o) {
     scene.width = panel, scene.height = height;
     scene.lightEye = shading::lightEyeFrom(controls.lightAzimuthDeg(), controls.lightElevationDeg());
     const auto t0 = std::chrono::steady_clock::now();
-    shading::setCamera(scene, shading::poseCamera(controls.pose(), o.scene.camera.up, o.scene.camera.fovDeg,
+    shading::setCamera(scene, shading::poseCamera(controls.pose(), o.scene.camera,
                                                   static_cast<float>(panel) / static_cast<float>(height)));
     if (o.embreeLines && !scene.linePoints.empty()) (void)reference::applyEmbreeLineVisibility(scene);
     scene.marker.reset();

@@ -28,9 +28,25 @@ FeatureEdges featureEdges(const std::vector<glm::vec3>& positions, const std::ve
 /// The same on a mesh whose geometry is shared (its connectivity is built once).
 FeatureEdges featureEdges(MeshGeometry& geometry, float creaseDegrees = kDefaultCreaseDegrees);
 
-/// Per edge: 1 where one face faces the eye and the other does not (a face faces the eye when
-/// dot(normal, eye - corner) > 0).
+/// Where the view comes from: an eye point (a perspective camera), or for an orthographic camera
+/// the unit direction towards the viewer that every point shares.
+struct Viewpoint {
+  glm::vec3 eye{0.0F}; ///< the eye point, or the direction when `direction`
+  bool direction = false;
+  Viewpoint() = default;
+  Viewpoint(const glm::vec3& eyePoint) : eye(eyePoint) {} // NOLINT: an eye point is a viewpoint
+  static Viewpoint towards(const glm::vec3& unit) {
+    Viewpoint v;
+    v.eye = unit, v.direction = true;
+    return v;
+  }
+  /// The vector from p towards the viewer (not normalised).
+  glm::vec3 from(const glm::vec3& p) const { return direction ? eye : eye - p; }
+};
+
+/// Per edge: 1 where one face faces the viewer and the other does not (a face faces it when
+/// dot(normal, view vector at its first corner) > 0).
 std::vector<std::uint8_t> silhouetteEdges(const FeatureEdges& e, const std::vector<glm::vec3>& positions,
-                                          const std::vector<Triangle>& triangles, const glm::vec3& eye);
+                                          const std::vector<Triangle>& triangles, const Viewpoint& view);
 
 } // namespace nprt::preprocess

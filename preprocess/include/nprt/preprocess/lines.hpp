@@ -101,10 +101,11 @@ void checkThresholds(const LineThresholds& t);
 LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
                       LineTypeSet types, const LineThresholds& thresholds = {});
 
-/// The segments of every type in mesh.types for an eye at `eye` (model space), in a fixed order
-/// (by type, then face or edge): the same for every thread count. Ridges and valleys do not depend
-/// on the eye (they are found once, in makeLineMesh, and copied).
-void extractLines(const LineMesh& mesh, const glm::vec3& eye, LineSegments& out);
+/// The segments of every type in mesh.types for a viewpoint (model space: an eye point, or an
+/// orthographic camera's direction), in a fixed order (by type, then face or edge): the same for
+/// every thread count. Ridges and valleys do not depend on the view (they are found once, in
+/// makeLineMesh, and copied).
+void extractLines(const LineMesh& mesh, const Viewpoint& view, LineSegments& out);
 
 /// The ridges and valleys alone (what makeLineMesh keeps).
 LineSegments ridgesAndValleys(const LineMesh& mesh);

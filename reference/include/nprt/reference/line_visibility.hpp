@@ -27,6 +27,12 @@ class EmbreeScene;
 
 /// Segment i's rays start at lineTolerance(scene, its type, tolerance).
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& scene, float tolerance = kLineTolerance);
+
+/// Where a visibility ray from model point m ends: the eye, or for an orthographic camera the
+/// point 3 units towards the viewer (beyond the unit sphere the model fills).
+inline glm::vec3 towardsViewer(const shading::Camera& c, const glm::vec3& m) {
+  return c.orthographic ? m + 3.0F * c.toViewer : c.eye;
+}
 /// The same against a BVH of the scene's triangles built once (a viewer's, for every view).
 LineVisibilityStats applyEmbreeLineVisibility(shading::Scene& scene, const EmbreeScene& embree,
                                               float tolerance = kLineTolerance);

@@ -4,6 +4,8 @@
 // elevation above the equator, looking at the centre. Matrices are GL's (column-major,
 // right-handed eye space looking down -z, clip depth -w..w).
 
+#include "nprt/preprocess/feature_edges.hpp"
+
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
@@ -21,12 +23,18 @@ std::optional<UpAxis> parseUpAxis(std::string_view name);
 /// The canonical spelling: "x", "y", "z", "-x", "-y", "-z".
 std::string_view upAxisName(UpAxis up);
 
+enum class Projection { Perspective, Orthographic };
+
 struct CameraParams {
   float azimuthDeg = 0.0F;
   float elevationDeg = 0.0F;
   float distance = 0.0F; ///< 0: frame the unit sphere (distance = 1.1 / sin(fov / 2))
-  float fovDeg = 35.0F;  ///< vertical field of view
+  float fovDeg = 35.0F;  ///< vertical field of view (perspective)
   UpAxis up = UpAxis::Y;
+  Projection projection = Projection::Perspective;
+  /// The orthographic view's height in model units (the model fills the unit sphere); 0: frame
+  /// the unit sphere as the perspective camera does, 2.2 across the smaller side.
+  float orthoHeight = 0.0F;
 };
 
 struct Camera {
@@ -34,6 +42,12 @@ struct Camera {
   glm::mat4 projection{1.0F};
   glm::vec3 eye{0.0F};
   float near = 0.1F, far = 10.0F;
+  bool orthographic = false;
+  glm::vec3 toViewer{0.0F, 0.0F, 1.0F}; ///< model frame: the unit vector from the scene to the eye
+  /// What view-dependent lines and silhouettes are found for: the eye point, or the direction.
+  preprocess::Viewpoint viewpoint() const {
+    return orthographic ? preprocess::Viewpoint::towards(toViewer) : preprocess::Viewpoint(eye);
+  }
 };
 
 /// The camera for a viewport of aspect width / height.
@@ -64,7 +78,8 @@ glm::vec3 directionOf(UpAxis up, float yawDeg, float pitchDeg);
 
 /// The camera of a pose. Near and far hug the unit sphere as the orbit camera's do; near never
 /// below 1% of the eye's distance, nor below 0.005 when the eye is inside the model's sphere.
-Camera poseCamera(const Pose& pose, UpAxis up, float fovDeg, float aspect);
+/// The lens (field of view or orthographic height) and up axis are `p`'s.
+Camera poseCamera(const Pose& pose, const CameraParams& p, float aspect);
 
 /// The pose that looks as orbitCamera(p, aspect) does: the start of the viewer.
 Pose orbitPose(const CameraParams& p, float aspect);
