@@ -236,7 +236,27 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
         for (int c = 0; c < p.candidates; ++c) candidates[static_cast<std::size_t>(c)] = candidate(tone, level);
         parallel::forRange<std::size_t>(0, candidates.size(), 8, [&](parallel::Range<std::size_t> r) {
           for (std::size_t c = r.begin(); c < r.end(); ++c) {
-            const TamStroke& s = candidates[c];
+            TamStroke& s = candidates[c];
+            // Moved across its direction, within half the even spacing, to where the blurred
+            // darkness along it is least: into the middle of the gap it landed in (void and
+            // cluster, Ulichney 1993), rather than wherever the draw put it in that gap.
+            const int reach = static_cast<int>(std::lround(1.5 * sigma));
+            float& across = alongT ? s.cx : s.cy;
+            const float along = alongT ? s.cy : s.cx;
+            double least = std::numeric_limits<double>::infinity();
+            int best = 0;
+            for (int k = -reach; k <= reach; ++k) {
+              double sum = 0;
+              for (int j = 0; j < 9; ++j) {
+                const float a = along + s.length * (static_cast<float>(j) / 8.0F - 0.5F);
+                const int ia = static_cast<int>(std::floor(a * static_cast<float>(n))) & (n - 1);
+                const int ib = (static_cast<int>(std::floor(across * static_cast<float>(n))) + k) & (n - 1);
+                sum += crowding[alongT ? static_cast<std::size_t>(ia) * n + ib : static_cast<std::size_t>(ib) * n + ia];
+              }
+              if (sum < least) least = sum, best = k;
+            }
+            across = across + static_cast<float>(best) / static_cast<float>(n);
+            across -= std::floor(across);
             double darkening, ink, own;
             effect(s, level, darkening, ink, own);
             double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted

@@ -8,8 +8,9 @@
 //  - each stroke is the best of several random candidates: the one that darkens the most per
 //    unit of its own ink over every level it enters, less the darkness across the strokes at its
 //    centre blurred over a third of the tone's even spacing (so it lands in the widest gap: void
-//    and cluster), and each level takes strokes until its mean tone is as close as it gets to the
-//    tone's target.
+//    and cluster), each candidate first moved across its direction, within half that spacing, to
+//    where that blurred darkness along it is least (the middle of its gap); each level takes
+//    strokes until its mean tone is as close as it gets to the tone's target.
 // Tones 1-3 are single hatching (strokes along s, the texture's horizontal), tones 4-6 add
 // strokes along t (cross-hatching). Strokes look drawn (Sousa and Buchanan 1999; the report's
 // Fig. 10): they taper in width and pressure towards both ends, bend slightly, vary in length,
