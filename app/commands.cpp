@@ -35,6 +35,9 @@ void addCompare(CLI::App& app, Commands& c) {
       ->add_option("--fail-within1", c.compare.failWithin1,
                    "exit 3 when less than this share (0..1) of pixels is within 1 in every channel (-1: never)")
       ->check(finiteRange(-1.0, 1.0));
+  c.compareCmd->add_flag("--fail-unexplained", c.compare.failUnexplained,
+                         "exit 3 when any pixel differs in primitive for none of the report's reasons (an edge within "
+                         "a snapping step, a depth tie, a line pixel: report.json's mismatch_unexplained)");
 }
 
 std::string& commandLine() {

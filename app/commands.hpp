@@ -47,8 +47,9 @@ struct CompareOptions {
   SceneArgs scene;
   std::string backends = "cpu,gl";
   std::string out;
-  long long failCoverage = -1; ///< exit 3 when more pixels than this differ in primitive (-1: never)
-  double failWithin1 = -1;     ///< exit 3 when fewer than this share of pixels are within 1 (-1: never)
+  long long failCoverage = -1;  ///< exit 3 when more pixels than this differ in primitive (-1: never)
+  double failWithin1 = -1;      ///< exit 3 when fewer than this share of pixels are within 1 (-1: never)
+  bool failUnexplained = false; ///< exit 3 when any pixel's primitive differs for no reason found
 };
 
 struct LinesOptions {

@@ -219,6 +219,11 @@ int summarise(const CompareOptions& o, const Comparison& c) {
               << ", less than --fail-within1 " << o.failWithin1 << '\n';
     status = 3;
   }
+  if (o.failUnexplained && c.why.unexplained > 0) {
+    std::cerr << "nprt: compare: " << c.why.unexplained << " pixels differ in primitive for no reason found "
+              << "(--fail-unexplained)\n";
+    status = 3;
+  }
   return status;
 }
 

@@ -41,6 +41,7 @@ std::string debugPixelCommand(const std::vector<std::string>& args, bool gl) {
       continue;
     }
     if (inCompare) {
+      if (a == "--fail-unexplained") continue; // a flag: no value follows
       bool dropped = false;
       for (const char* o : {"--out", "--backends", "--fail-coverage", "--fail-within1"}) {
         const std::string opt = o;

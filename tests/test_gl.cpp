@@ -230,12 +230,14 @@ TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and c
   }
   CHECK(runNprt(scene + " --fail-coverage " + std::to_string(n)).status == 0);
   CHECK(runNprt(scene + " --fail-within1 1").status == (j["within1_share"].get<double>() < 1 ? 3 : 0));
+  const Run unexplained = runNprt(scene + " --fail-unexplained", true);
+  CHECK(unexplained.status == (j["mismatch_unexplained"].get<std::size_t>() > 0 ? 3 : 0));
 }
 
 TEST_CASE("nprt compare: the page's --debug-pixel command is the compare's own, as a render", "[gl][cli]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-command";
   REQUIRE(runNprt("--threads 1 compare --mesh eight --width 64 --height 48 --out=" + dir +
-                  " --fail-within1 0 --style 'three-tone' --backends cpu,gl --view 30,10")
+                  " --fail-within1 0 --fail-unexplained --style 'three-tone' --backends cpu,gl --view 30,10")
               .status == 0);
   std::ifstream f(dir + "/report.html");
   const std::string page((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
