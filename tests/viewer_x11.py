@@ -160,6 +160,24 @@ class ViewerInX(unittest.TestCase):
         v.key("e")
         v.wait_for(lambda text: len(re.findall(r"^fps: [0-9.]+, [0-9.]+ ms/frame .* backend gl", text, re.M)) >= 2)
 
+    def test_h_lists_the_keys_in_the_title_bar_and_on_the_terminal(self):
+        v = self.viewer("--style", "flat")
+        name = lambda: v.xdo("getwindowname", v.window).strip()
+        self.assertIn("H: keys", name())
+        v.key("h")
+        v.wait_for(lambda text: "the report's own keys" in text)
+        t0 = time.time()
+        while "keys: drag look" not in name() and time.time() - t0 < 10:
+            time.sleep(0.1)
+        self.assertIn("R style", name())
+        time.sleep(1.5)  # the frame-rate title, once a second, leaves the keys alone
+        self.assertIn("keys: drag look", name())
+        v.key("h")
+        t0 = time.time()
+        while "FPS - H: keys" not in name() and time.time() - t0 < 10:
+            time.sleep(0.1)
+        self.assertIn("FPS - H: keys", name())
+
     def test_o_shows_the_light_sphere_where_the_light_is(self):
         v = self.viewer("--style", "flat")
         plain = v.capture(os.path.join(self.tmp, "no-sphere.png"))

@@ -42,8 +42,13 @@ const char* kHelp = R"(nprt view controls (lowercase keys):
   right drag    move the light           O             hide / show the light's sphere
   P             screenshot (PNG of exactly what the window shows)
   C             split view: CPU | GL | difference, mismatches in the title bar
-  H             this help                Esc           quit
+  H             this help, and the keys in the title bar (toggle)      Esc   quit
+Left drag, W A S D, Z, space, Q, E and R are the report's own keys.
 )";
+
+/// The keys in one line, for the title bar (H): the window shows them, not only the terminal.
+const char* kTitleKeys = "keys: drag look | W A S D Z space move | Q spin | E fps | R style | B backend | L lines | "
+                         "T estimator | right drag light | O sphere | P screenshot | C split | H help | Esc quit";
 
 /// The styles R cycles through: every style of the table but the primitive-id and diffuse debug styles.
 std::vector<shading::Style> cycleStyles() {
@@ -181,7 +186,7 @@ int runViewer(const ViewerOptions& o) {
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_SAMPLES, 0);
   glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_FALSE);
-  GLFWwindow* window = glfwCreateWindow(o.scene.width, o.scene.height, "nprt view", nullptr, nullptr);
+  GLFWwindow* window = glfwCreateWindow(o.scene.width, o.scene.height, "nprt view - H: keys", nullptr, nullptr);
   if (!window) throw Error("view: the display offers no OpenGL 4.5 core context: " + glfwMessage);
   struct WindowGuard {
     GLFWwindow* w;
@@ -242,7 +247,7 @@ int runViewer(const ViewerOptions& o) {
   for (std::size_t i = 0; i < estimators.size(); ++i)
     if (estimators[i] == o.scene.estimator) estimator = i;
   const bool linesAvailable = o.scene.lines.any();
-  bool lines = linesAvailable, printFps = false, split = false, marker = true;
+  bool lines = linesAvailable, printFps = false, split = false, marker = true, titleKeys = false;
   // The light's sphere: a subdivided icosahedron, placed each frame 1.2 model radii out from the
   // centre in the light's direction (the light itself is 100 units away, off screen).
   preprocess::Mesh sphere;
@@ -318,7 +323,11 @@ int runViewer(const ViewerOptions& o) {
       switch (k) {
       case 27: quit = true; break;
       case 'e': printFps = !printFps; break;
-      case 'h': std::cout << kHelp; break;
+      case 'h':
+        std::cout << kHelp;
+        titleKeys = !titleKeys;
+        if (titleKeys) glfwSetWindowTitle(window, (std::string("nprt view - ") + kTitleKeys).c_str());
+        break;
       case 'o':
         marker = !marker;
         std::cout << "light sphere: " << (marker ? "shown" : "hidden") << "\n";
@@ -469,9 +478,9 @@ int runViewer(const ViewerOptions& o) {
             height);
       std::fflush(stdout);
       fpsSince = wall, fpsFrames = linesMs = renderMs = presentMs = 0;
-      if (!split) {
+      if (!split && !titleKeys) {
         char title[256];
-        std::snprintf(title, sizeof title, "nprt view - %s - %s - %s - %.0f FPS", meshName.c_str(),
+        std::snprintf(title, sizeof title, "nprt view - %s - %s - %s - %.0f FPS - H: keys", meshName.c_str(),
                       std::string(shading::styleName(style)).c_str(), backend.c_str(), fps);
         glfwSetWindowTitle(window, title);
       }
