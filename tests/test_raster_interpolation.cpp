@@ -92,7 +92,7 @@ TEST_CASE("Depth: linear in window space, stored as round(z (2^24 - 1))", "[rast
     st.depthFunc = raster::DepthFunc::Always;
     raster::drawTriangles(fb, st, s, 3, std::vector<std::uint32_t>{0, 1, 2});
     const float zw = static_cast<float>(2.0 * z - 1.0) * 0.5F + 0.5F; // what the viewport transform computes
-    const auto expected = static_cast<std::uint32_t>(std::nearbyint(double(zw) * 16777215.0));
+    const auto expected = static_cast<std::uint32_t>(std::nearbyint(double(zw) * raster::kD24Max));
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) CHECK(fb.depthBits(x, y) == expected);
   }
@@ -105,7 +105,7 @@ TEST_CASE("Depth: linear in window space, stored as round(z (2^24 - 1))", "[rast
   for (int y = 0; y < h; ++y)
     for (int x = 0; x + y < 15; ++x) {
       const double exact = 0.1 + 0.8 * (x + 0.5) / 16 + 0.4 * (y + 0.5) / 16;
-      CHECK(std::abs(double(fb.depthBits(x, y)) - exact * 16777215.0) <= 1.0);
+      CHECK(std::abs(double(fb.depthBits(x, y)) - exact * raster::kD24Max) <= 1.0);
     }
 }
 
@@ -151,7 +151,7 @@ TEST_CASE("Polygon offset: units move depth by r = 1 / (2^24 - 1), factor by the
   CHECK(depthAt(0.25, 0.25, 0, 4, 2, 2) - depthAt(0.25, 0.25, 0, 0, 2, 2) == 4);
   CHECK(depthAt(0.25, 0.25, 0, -3, 2, 2) - depthAt(0.25, 0.25, 0, 0, 2, 2) == -3);
   // Slope dz/dx = 0.4 / 16 per pixel: factor 2 adds 0.05 (in D24 steps, within rounding).
-  const double expected = 2 * 0.4 / 16 * 16777215.0;
+  const double expected = 2 * 0.4 / 16 * raster::kD24Max;
   CHECK(std::abs(depthAt(0.3, 0.7, 2, 0, 3, 3) - depthAt(0.3, 0.7, 0, 0, 3, 3) - expected) <= 2.0);
 }
 

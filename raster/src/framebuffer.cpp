@@ -8,7 +8,7 @@ namespace nprt::raster {
 
 std::uint32_t depthToD24(float z) {
   // In double: z * (2^24 - 1) is not exact in float for z near 1.
-  return static_cast<std::uint32_t>(std::nearbyint(static_cast<double>(std::clamp(z, 0.0F, 1.0F)) * 16777215.0));
+  return static_cast<std::uint32_t>(std::nearbyint(static_cast<double>(std::clamp(z, 0.0F, 1.0F)) * kD24Max));
 }
 
 Framebuffer::Framebuffer(int width, int height, DepthFormat depth, bool primitiveIds)
@@ -31,7 +31,7 @@ void Framebuffer::clear(Rgba8 c, float d) {
 
 float Framebuffer::depth(int x, int y) const {
   const std::uint32_t b = depth_[index(x, y)];
-  if (depthFormat_ == DepthFormat::D24) return static_cast<float>(b / 16777215.0);
+  if (depthFormat_ == DepthFormat::D24) return static_cast<float>(b / kD24Max);
   float f;
   std::memcpy(&f, &b, 4);
   return f;

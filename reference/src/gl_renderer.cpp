@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -117,7 +118,11 @@ GLuint link(const std::string& vs, const std::string& fs) {
 
 void check(const char* where) {
   const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw Error(std::string("OpenGL error 0x") + std::to_string(e) + " in " + where);
+  if (e != GL_NO_ERROR) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%04X", static_cast<unsigned>(e)); // as GL's headers spell them
+    throw Error(std::string("OpenGL error ").append(hex).append(" in ").append(where));
+  }
 }
 
 GLenum depthFunc(raster::DepthFunc f) {

@@ -11,6 +11,10 @@ namespace nprt::raster {
 
 enum class DepthFormat { D24, D32F };
 
+/// D24's largest value, 2^24 - 1: a fixed-point depth is round(z (2^24 - 1)) (GL 4.6 section
+/// 2.3.5.1, the conversion of a float in [0, 1] to an unsigned normalised integer of b bits).
+inline constexpr double kD24Max = 16777215.0;
+
 using Rgba8 = std::array<std::uint8_t, 4>;
 
 /// The primitive-id value of a pixel no triangle wrote.

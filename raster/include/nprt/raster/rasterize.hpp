@@ -43,7 +43,7 @@ inline bool depthPasses(DepthFunc f, bool d32f, std::uint32_t incoming, std::uin
 
 inline std::uint32_t depthValue(bool d32f, double z) {
   z = std::clamp(z, 0.0, 1.0); // GL clamps window depth to the depth range before storing
-  if (!d32f) return static_cast<std::uint32_t>(roundToInt64(z * 16777215.0));
+  if (!d32f) return static_cast<std::uint32_t>(roundToInt64(z * kD24Max));
   const float f = static_cast<float>(z);
   std::uint32_t bits;
   std::memcpy(&bits, &f, 4);

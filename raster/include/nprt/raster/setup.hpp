@@ -18,6 +18,7 @@
 //    does; only coverage uses the snapped ones.
 
 #include "nprt/raster/clip.hpp"
+#include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/state.hpp"
@@ -180,7 +181,7 @@ pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewpo
 /// D24 (Mesa's util_get_depth_format_mrd); for D32F 2^(e - 23) with e the exponent of the largest
 /// |z| of the triangle (GL 4.6 §14.6.5).
 inline float minimumResolvableDifference(bool d32f, float maxAbsZ) {
-  if (!d32f) return 1.0F / 16777215.0F;
+  if (!d32f) return 1.0F / static_cast<float>(kD24Max); // 2^24 - 1 is exact in float
   int e = 0;
   std::frexp(maxAbsZ, &e); // maxAbsZ = m 2^e, m in [0.5, 1): IEEE exponent is e - 1
   return std::ldexp(1.0F, e - 1 - 23);

@@ -115,7 +115,7 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
   const bool lequal = state.depthFunc == DepthFunc::LEqual, always = state.depthFunc == DepthFunc::Always;
   const __m256d z0 = _mm256_set1_pd(t.z0), dzdx = _mm256_set1_pd(t.dzdx), dzdy = _mm256_set1_pd(t.dzdy);
   const __m256d tx0 = _mm256_set1_pd(t.x0), ty0 = _mm256_set1_pd(t.y0);
-  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(16777215.0);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(kD24Max);
   const __m256 half = _mm256_set1_ps(0.5F);
   const std::uint32_t indexBits = index;
   int anyPassed = 0;
