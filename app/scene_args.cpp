@@ -166,37 +166,28 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
 }
 
 namespace {
-std::pair<float, float> parsePair(const std::string& text, const char* what) {
-  const std::size_t comma = text.find(',');
-  float a = 0, b = 0;
-  auto parse = [&](std::string_view s, float& v) {
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
-  };
-  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), a) ||
-      !parse(std::string_view(text).substr(comma + 1), b))
-    throw UsageError(std::string(what) + ": expected two numbers AZ,EL, found '" + text + "'");
-  return {a, b};
-}
-} // namespace
-
-namespace {
 /// N comma-separated finite numbers, else a usage error `what: expected <expected>, found '...'`.
 template <std::size_t N>
 std::array<float, N> parseNumbers(const std::string& text, const char* what, const char* expected) {
+  auto fail = [&] {
+    throw UsageError(std::string(what).append(": expected ").append(expected).append(", found '").append(text) + "'");
+  };
   std::array<float, N> v{};
   std::size_t start = 0;
   for (std::size_t i = 0; i < N; ++i) {
     const std::size_t end = i + 1 < N ? text.find(',', start) : text.size();
-    if (end == std::string::npos)
-      throw UsageError(std::string(what).append(": expected ").append(expected).append(", found '").append(text) + "'");
+    if (end == std::string::npos) fail();
     const std::string_view part = std::string_view(text).substr(start, end - start);
     auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v[i]);
-    if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i]))
-      throw UsageError(std::string(what).append(": expected ").append(expected).append(", found '").append(text) + "'");
+    if (ec != std::errc() || p != part.data() + part.size() || !std::isfinite(v[i])) fail();
     start = end + 1;
   }
   return v;
+}
+
+std::pair<float, float> parsePair(const std::string& text, const char* what) {
+  const auto v = parseNumbers<2>(text, what, "two numbers AZ,EL");
+  return {v[0], v[1]};
 }
 } // namespace
 
