@@ -446,9 +446,12 @@ int main(int argc, char** argv) {
     const int varyings = pencil ? 12 : 6;
     const int style = r.pass == "flat" ? 0 : r.pass == "normals" ? 15 : r.pass == "three-tone" ? 30 : pencil ? 216 : 0;
     const int flops = r.pass == "depth-only" ? 0 : 24 + 4 * varyings + 16 + style;
+    // Trilinear samples of 8 texels, three per fragment; the tonal art map's one where the face
+    // has one chart (styles.glsl's tamFragment), three elsewhere.
+    const std::string fetches = r.pass.rfind("pencil-tam", 0) == 0 ? "8-24" : pencil ? "24" : "0";
     std::cout << "| " << r.pass << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
               << fmt("%.1f MB", double(r.setupBytes) / 1e6) << " | " << fmt("%.1f MB", double(r.vertexBytes) / 1e6)
-              << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << (pencil ? 24 : 0) << " | " << flops
+              << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops
               << " |\n";
   }
 

@@ -23,9 +23,13 @@
 namespace nprt::shading::glsl8 {
 namespace {
 
+/// A GLSL `if (b)` runs its body for the whole group of lanes when b holds on any of them: a body
+/// may only assign what a per-lane mix(x, y, b) after it selects (styles.glsl's tamFragment).
 struct Bool {
   __m256 m; ///< all ones where true
+  explicit operator bool() const { return _mm256_movemask_ps(m) != 0; }
 };
+inline Bool operator||(Bool a, Bool b) { return {_mm256_or_ps(a.m, b.m)}; }
 
 // Constructors from scalars are constexpr (GCC's vector brace initialisation): the GLSL source's
 // constants at namespace scope are then constant-initialised, so no AVX instruction runs at
@@ -94,6 +98,10 @@ struct Vec2 {
 };
 
 inline Vec2 operator*(Vec2 a, Float s) { return {a.x * s, a.y * s}; }
+/// GLSL's vector != (and glm's): any component different, NaN unequal to everything.
+inline Bool operator!=(Vec2 a, Vec2 b) {
+  return {_mm256_or_ps(_mm256_cmp_ps(a.x.v, b.x.v, _CMP_NEQ_UQ), _mm256_cmp_ps(a.y.v, b.y.v, _CMP_NEQ_UQ))};
+}
 inline Float dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 
 struct Vec4;
