@@ -284,7 +284,11 @@ void addCommands(CLI::App& app, Commands& c) {
   c.tamCmd->add_option("--seed", c.tam.seed, "the strokes' and the paper grain's seed")
       ->check(unsignedNumber())
       ->capture_default_str();
-  c.tamCmd->footer("Examples:\n  nprt tam --out tam/\n  nprt tam --tam-size 512 --seed 2 --out tam512/");
+  c.tamCmd->add_option("--pencil", c.tam.pencil, "the strokes' grade, 6H .. H, F, HB, B .. 8B")->capture_default_str();
+  c.tamCmd->add_option("--paper", c.tam.paper, "TOOTH,DEPTH: the paper's grain in texels (1 .. 32), its depth (0 .. 1)")
+      ->capture_default_str();
+  c.tamCmd->footer("Examples:\n  nprt tam --out tam/\n  nprt tam --tam-size 512 --seed 2 --out tam512/\n"
+                   "  nprt tam --pencil 6H --paper 6,0.8 --out tam6h/");
 
   c.curvatureCmd = app.add_subcommand("curvature", "principal curvature per vertex, as CSV or PLY, and its summary");
   c.curvatureCmd->add_option("--mesh", c.curvature.mesh, "mesh file, or a name looked up in NPRT_MODEL_PATH")

@@ -67,6 +67,8 @@ struct TamOptions {
   std::string out;
   int size = 256;
   std::uint64_t seed = 1;
+  std::string pencil = "2B";
+  std::string paper = "4,0.5";
 };
 
 struct CurvatureOptions {

@@ -64,6 +64,8 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["seed"] = a.seed;
   s["hatching"] = a.hatching;
   s["directions"] = a.directions;
+  s["pencil"] = a.pencil;
+  s["paper"] = a.paper;
   s["estimator"] = a.estimator.name;
   s["normals"] = a.estimator.normals;
   s["rings"] = a.estimator.rings;

@@ -7,12 +7,14 @@
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/suggest.hpp"
+#include "nprt/shading/tonal_art_map.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <tuple>
 
 namespace nprt::app {
 
@@ -153,6 +155,14 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "it, cross-hatching below (1: the plain ramp, strokes wherever n.l < 1)")
       ->check(finiteRange(0.05, 1.0))
       ->capture_default_str();
+  cmd->add_option("--pencil", s.pencil,
+                  "pencil, tam: the grade the map's strokes are drawn with, 6H .. H, F, HB, B .. 8B (harder: "
+                  "lighter and grainier; softer: darker and smoother)")
+      ->capture_default_str();
+  cmd->add_option("--paper", s.paper,
+                  "pencil, tam: TOOTH,DEPTH of the paper under the strokes: its grain's size in texels of the "
+                  "map (1 .. 32) and how deep its valleys lie below its peaks (0 smooth .. 1)")
+      ->capture_default_str();
   addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
   const auto quantities = shading::curvatureQuantityNames();
   cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
@@ -199,6 +209,11 @@ shading::Pose parsePose(const std::string& text) {
 glm::vec3 parseRotation(const std::string& text) {
   const auto v = parseNumbers<3>(text, "--rotate", "three angles RX,RY,RZ in degrees");
   return {v[0], v[1], v[2]};
+}
+
+std::pair<float, float> parsePaper(const std::string& text) {
+  const auto v = parseNumbers<2>(text, "--paper", "TOOTH,DEPTH (two numbers)");
+  return {v[0], v[1]};
 }
 
 glm::vec4 parseBackground(const std::string& text) {
@@ -250,6 +265,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.directions = shading::parseDirections(a.directions);
   o.tamSize = a.tamSize;
   o.paperAbove = a.paperAbove;
+  o.pencilGrade = shading::parsePencilGrade(a.pencil);
+  std::tie(o.paperTooth, o.paperDepth) = parsePaper(a.paper);
   o.estimator = a.estimator.name;
   o.estimatorOptions = estimatorOptions(a.estimator);
   o.curvature = shading::parseCurvatureQuantity(a.curvature);
@@ -308,10 +325,11 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
   else
     unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");
   if (!info.hatching())
-    unread({"--hatch-scale", "--seed", "--hatching", "--directions", "--tam-size", "--paper-above"},
-           "the pencil style reads it");
+    unread(
+        {"--hatch-scale", "--seed", "--hatching", "--directions", "--tam-size", "--paper-above", "--pencil", "--paper"},
+        "the pencil style reads it");
   else if (a.hatching == "report")
-    unread({"--tam-size", "--paper-above"}, "the pencil style's tam hatching reads it");
+    unread({"--tam-size", "--paper-above", "--pencil", "--paper"}, "the pencil style's tam hatching reads it");
   if (!info.curvature()) unread({"--curvature", "--curvature-range"}, "the curvature style reads it");
   if (a.projection == "ortho" && given("--fov"))
     w.push_back("--fov does nothing with --projection ortho (--ortho-height sets its size)");

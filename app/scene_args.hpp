@@ -50,6 +50,8 @@ struct SceneArgs {
   std::string directions = "auto";
   int tamSize = 256;
   float paperAbove = 0.75F;
+  std::string pencil = "2B";
+  std::string paper = "4,0.5";
   std::string lineVisibility = "depth";
   EstimatorArgs estimator;
   std::string curvature = "mean"; ///< the curvature style's quantity
@@ -62,6 +64,9 @@ shading::Pose parsePose(const std::string& text);
 glm::vec3 parseRotation(const std::string& text);
 /// "none" -> transparent black, "#RRGGBB" -> that colour, opaque; throws nprt::UsageError otherwise.
 glm::vec4 parseBackground(const std::string& text);
+/// "TOOTH,DEPTH" -> the paper's tooth (texels) and depth; throws nprt::UsageError otherwise (the
+/// ranges are checked where the map is made).
+std::pair<float, float> parsePaper(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "image_io.hpp"
+#include "scene_args.hpp"
 
 #include "nprt/shading/tonal_art_map.hpp"
 
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 
 namespace nprt::app {
 
@@ -26,6 +28,8 @@ raster::Rgba8 grey(float v) {
 int runTam(const TamOptions& o) {
   shading::TamParams p;
   p.size = o.size, p.seed = o.seed;
+  p.grade = shading::parsePencilGrade(o.pencil);
+  std::tie(p.tooth, p.toothDepth) = parsePaper(o.paper);
   const shading::TonalArtMap m = shading::makeTonalArtMap(p);
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
@@ -36,6 +40,7 @@ int runTam(const TamOptions& o) {
   std::vector<raster::Rgba8> montage(static_cast<std::size_t>(montageWidth) * montageHeight, {200, 200, 200, 255});
   nlohmann::ordered_json j;
   j["size"] = p.size, j["drawn_levels"] = levels, j["seed"] = p.seed, j["strokes"] = m.strokes.size();
+  j["pencil"] = o.pencil, j["paper"] = o.paper;
   j["tones"] = nlohmann::ordered_json::array();
   for (int t = 0; t < tones; ++t) {
     nlohmann::ordered_json tone{{"tone", t},

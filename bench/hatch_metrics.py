@@ -39,8 +39,9 @@ style, the `diffuse` debug style (p = max(n.l, 0) per pixel) and primitive ids, 
   mean p (how much lighter than the diffuse render the drawing is).
 - speed: nprt_bench_raster's pencil and pencil-tam frame times (horse, 1920x1080, 2 threads).
 
-tone(p), the tone the shading asks for: for tam 1 - 0.85 clamp((0.75 - p) / 0.75, 0, 1) (the
-map's tone targets through the default tone curve, --paper-above 0.75); for the report, its 3D texture's mean at r = p (layer k darker than the lightest holds
+tone(p), the tone the shading asks for: for tam 1 - span clamp((0.75 - p) / 0.75, 0, 1) (the
+map's tone targets through the default tone curve, --paper-above 0.75; span 1 minus the darkest
+tone's target, as `nprt tam` gives it); for the report, its 3D texture's mean at r = p (layer k darker than the lightest holds
 min(512, 16 k (k + 1)) of 512 rows, LINEAR in r between layer centres, CLAMP_TO_EDGE).
 Writes OUT/hatching.json, OUT/hatching.md and OUT/hatching/*.png (every render, and one
 comparison image per mesh: report above, tam below, close / default / far left to right).
@@ -75,12 +76,23 @@ def report_tone(p):
 
 
 PAPER_ABOVE = 0.75  # the default tone curve (styles.glsl tamTone, --paper-above)
+PENCIL = "2B"  # the tam maps' grade (--pencil)
+
+
+def tam_span():
+    """1 minus the darkest tone's target of the default map, as `nprt tam` reports it (the
+    pencil's grade sets it: tonal_art_map.hpp)."""
+    exe = os.path.join(os.path.dirname(nprt._nprt.executable()), "nprt")
+    with tempfile.TemporaryDirectory() as d:
+        out = subprocess.run([exe, "tam", "--tam-size", "64", "--pencil", PENCIL, "--out", d], check=True,
+                             capture_output=True, text=True)
+    return 1.0 - json.loads(out.stdout)["tones"][-1]["target"]
 
 
 def tam_tone(p):
     """The map's target intensity at p: tone x = clamp((a - p) / a, 0, 1) 6 (a = --paper-above),
-    tone k's target 1 - (k / 6) 0.85 (tonal_art_map.hpp), linear between tones."""
-    return 1.0 - 0.85 * np.clip((PAPER_ABOVE - p) / PAPER_ABOVE, 0.0, 1.0)
+    tone k's target 1 - (k / 6) span (tonal_art_map.hpp), linear between tones."""
+    return 1.0 - TAM_SPAN * np.clip((PAPER_ABOVE - p) / PAPER_ABOVE, 0.0, 1.0)
 
 
 def blur(image, mask, sigma=4.0):
@@ -189,6 +201,8 @@ def render(V, F, up, method, distance, azimuth, style="pencil", seed=1):
     options = dict(up=up, distance=distance, fov=FOV, light=LIGHT, lines="none", seed=seed)
     if style == "pencil":
         options["hatching"] = method
+        if method == "tam":
+            options["pencil"] = PENCIL
     r = nprt.render(V, F, style=style, width=WIDTH, height=HEIGHT, view=(azimuth, VIEW[1]), threads=None,
                     **options)
     return r
@@ -353,7 +367,11 @@ def main(argv=None):
     ap.add_argument("--out", default="docs")
     ap.add_argument("--no-speed", action="store_true", help="skip nprt_bench_raster")
     ap.add_argument("--methods", default="report,tam", help="hatching methods to measure (report,tam)")
+    ap.add_argument("--pencil", default="2B", help="the tam maps' grade (nprt render --pencil)")
     a = ap.parse_args(argv)
+    global TAM_SPAN, PENCIL
+    PENCIL = a.pencil
+    TAM_SPAN = tam_span()
     fig = os.path.join(a.out, "hatching")
     os.makedirs(fig, exist_ok=True)
     rows = []

@@ -333,6 +333,11 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
       {"--style pencil --hatching report --tam-size 128",
        "nprt: warning: --tam-size does nothing for the style pencil (the pencil style's tam hatching reads it)\n"},
       {"--style pencil --directions smooth --tam-size 128 --line-width-scale 3.66", ""},
+      {"--style pencil --hatching report --pencil 6H",
+       "nprt: warning: --pencil does nothing for the style pencil (the pencil style's tam hatching reads it)\n"},
+      {"--style three-tone --paper 6,0.8",
+       "nprt: warning: --paper does nothing for the style three-tone (the pencil style reads it)\n"},
+      {"--style pencil --pencil 8B --paper 6,0.8 --tam-size 64", ""},
   };
   for (const Case& c : cases) {
     INFO(c.args);
@@ -511,6 +516,17 @@ TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' m
   CHECK(std::filesystem::exists(dir + "/tam.png"));
   CHECK(std::filesystem::exists(dir + "/tam.json"));
   CHECK(runNprt("tam --tam-size 100 --out " + dir).status == 2);
+  // The graphite's options: named in the JSON; bad grades and papers exit 2 with what was expected.
+  const Run soft = runNprt("tam --tam-size 64 --pencil 6B --paper 8,0.9 --out " + dir);
+  REQUIRE(soft.status == 0);
+  CHECK(nlohmann::json::parse(soft.out)["pencil"] == "6B");
+  for (const char* bad : {"--pencil 9B", "--pencil hb", "--paper 4", "--paper 0.5,0.5", "--paper 4,2", "--paper x,1"}) {
+    INFO(bad);
+    const Run r = runNprt("tam --tam-size 64 --out " + dir + " " + bad + " 2>&1", true);
+    CHECK(r.status == 2);
+    CHECK(r.out.find("expected") != std::string::npos);
+    CHECK(runNprt("render --mesh eight --style pencil " + std::string(bad) + " --out " + dir + "/x.png").status == 2);
+  }
   CHECK(runNprt("render --mesh eight --style pencil --hatching paper --out " + dir + "/x.png").status == 2);
   CHECK(runNprt("render --mesh eight --style pencil --directions curly --out " + dir + "/x.png").status == 2);
 }

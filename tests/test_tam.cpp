@@ -344,3 +344,78 @@ TEST_CASE("TAM hatching: the tone curve leaves bare paper exactly where n.l >= -
               ramp.colours()[i][0] < 255;
   CHECK(marked > 500); // the plain ramp marks the lit side: the check above can fail
 }
+
+TEST_CASE("Graphite: untouched valleys, layering towards the grade's blackest, softer darker", "[shading][tam]") {
+  CHECK(shading::parsePencilGrade("6H") == 0);
+  CHECK(shading::parsePencilGrade("H") == 5);
+  CHECK(shading::parsePencilGrade("F") == 6);
+  CHECK(shading::parsePencilGrade("HB") == 7);
+  CHECK(shading::parsePencilGrade("2B") == 9);
+  CHECK(shading::parsePencilGrade("8B") == 15);
+  for (int g = 0; g < shading::kPencilGrades; ++g) CHECK(shading::parsePencilGrade(shading::pencilGradeName(g)) == g);
+  CHECK_THROWS_WITH(shading::parsePencilGrade("9B"), Catch::Contains("6H .. H, F, HB, B .. 8B"));
+  CHECK_THROWS_WITH(shading::parsePencilGrade("1H"), Catch::Contains("found '1H'"));
+  for (int g = 0; g < shading::kPencilGrades; ++g) {
+    INFO(shading::pencilGradeName(g));
+    const shading::Graphite lead = shading::Graphite::ofGrade(g);
+    // No coverage, no pressure: nothing. Paper lower than the lead reaches: nothing, exactly.
+    CHECK(lead.apply(0.7F, 0.0F, 1.0F, 1.0F) == 0.7F);
+    CHECK(lead.apply(0.7F, 1.0F, 0.0F, 1.0F) == 0.7F);
+    CHECK(lead.apply(1.0F, 1.0F, 0.5F, 1.0F - 0.5F * lead.reach - 1e-3F) == 1.0F);
+    // Pass after pass on a peak: I_k = (1 - b) + b (1 - fill c)^k, never past 1 - b.
+    float intensity = 1.0F;
+    for (int k = 1; k <= 40; ++k) {
+      const float before = intensity;
+      intensity = lead.apply(intensity, 0.8F, 1.0F, 1.0F);
+      const double expected = (1.0 - lead.blackest) + lead.blackest * std::pow(1.0 - lead.fill * 0.8, k);
+      CHECK(intensity == Approx(expected).margin(1e-5));
+      CHECK(intensity <= before);
+      CHECK(intensity >= 1.0F - lead.blackest - 1e-6F);
+    }
+    // Lighter pressure marks less, and only higher paper.
+    CHECK(lead.apply(1.0F, 1.0F, 0.4F, 0.8F) > lead.apply(1.0F, 1.0F, 1.0F, 0.8F));
+    if (g > 0) { // a softer lead: deeper, fuller, blacker
+      const shading::Graphite harder = shading::Graphite::ofGrade(g - 1);
+      CHECK(lead.reach > harder.reach);
+      CHECK(lead.fill > harder.fill);
+      CHECK(lead.blackest > harder.blackest);
+      for (const float h : {0.55F, 0.7F, 0.85F, 1.0F})
+        CHECK(lead.apply(1.0F, 1.0F, 0.9F, h) <= harder.apply(1.0F, 1.0F, 0.9F, h));
+    }
+  }
+}
+
+TEST_CASE("Graphite maps: each grade's tones on target, never past its blackest, harder lighter", "[shading][tam]") {
+  float previousDarkest = 2.0F;
+  for (const char* grade : {"6H", "HB", "8B"}) {
+    INFO(grade);
+    shading::TamParams p;
+    p.size = 64, p.grade = shading::parsePencilGrade(grade);
+    const shading::TonalArtMap m = shading::makeTonalArtMap(p);
+    const float floor = 1.0F - shading::Graphite::ofGrade(p.grade).blackest;
+    for (int t = 1; t <= shading::kTamTones; ++t)
+      for (int l = 0; l < m.params.drawnLevels; ++l) {
+        for (float v : m.images[t][l]) REQUIRE(v >= floor - 1e-6F);
+        // Within half the largest stroke's darkening at that level: 0.9 n long, 2.4 texels wide,
+        // at most the grade's blackest, over n^2 texels.
+        const double n = m.levelSize(l);
+        INFO("tone " << t << " level " << l);
+        CHECK(std::abs(m.mean(t, l) - m.target(t)) <= 0.5 * 0.9 * n * 2.4 * (1.0 - floor) / (n * n));
+      }
+    // The darkest tone's target: 1 - (1 - darkest) b / b(8B), so an 8B map keeps darkest itself.
+    CHECK(m.target(shading::kTamTones) < previousDarkest);
+    previousDarkest = m.target(shading::kTamTones);
+  }
+  CHECK(previousDarkest == Approx(shading::TamParams{}.darkest).margin(1e-6));
+  // The same grade and paper, the same map; another paper, another.
+  shading::TamParams p;
+  p.size = 64;
+  const shading::TonalArtMap a = shading::makeTonalArtMap(p);
+  CHECK(shading::makeTonalArtMap(p).images == a.images);
+  p.tooth = 8;
+  CHECK(shading::makeTonalArtMap(p).images != a.images);
+  p.tooth = 0.5F;
+  CHECK_THROWS_WITH(shading::makeTonalArtMap(p), Catch::Contains("paper tooth"));
+  p.tooth = 4, p.toothDepth = 1.5F;
+  CHECK_THROWS_WITH(shading::makeTonalArtMap(p), Catch::Contains("depth in [0, 1]"));
+}

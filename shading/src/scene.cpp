@@ -167,6 +167,10 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--hatch-scale", o.hatchScale, 0, 1e3);
   in("--curvature-range", o.curvatureRange, 0, 1e30);
   in("--paper-above", o.paperAbove, 0.05, 1);
+  in("--paper (tooth)", o.paperTooth, 1, 32);
+  in("--paper (depth)", o.paperDepth, 0, 1);
+  if (o.pencilGrade < 0 || o.pencilGrade >= kPencilGrades)
+    throw UsageError("--pencil: expected a grade 6H .. 8B, found index " + std::to_string(o.pencilGrade));
   const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
   const Camera c = o.pose ? poseCamera(*o.pose, o.camera, aspect) : orbitCamera(o.camera, aspect);
   if (!finiteMatrix(c.view) || !finiteMatrix(c.projection))
@@ -325,6 +329,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
     if (tam) {
       TamParams tp;
       tp.size = o.tamSize, tp.seed = o.seed;
+      tp.grade = o.pencilGrade, tp.tooth = o.paperTooth, tp.toothDepth = o.paperDepth;
       s.tamTexture = tonalArtMapTexture(tp);
       s.tamSampler.minFilter = raster::Filter::LinearMipmapLinear;
       s.tamSampler.magFilter = raster::Filter::Linear;

@@ -21,14 +21,14 @@ namespace nprt::shading {
 
 namespace {
 
-/// The paper's grain at the finest level: two octaves of smooth value noise on toroidal lattices
-/// (64 and 128 cells a tile), in [0, 1]; coarser levels take its box averages, so the grain's
-/// mean is the same at every level.
-std::vector<float> paperGrain(int size, std::uint64_t seed) {
+/// The paper's height at the finest level: two octaves of smooth value noise on toroidal lattices
+/// (a cell `tooth` texels wide, and half that), stretched to [0, 1] and scaled to
+/// [1 - depth, 1]; coarser levels take its box averages, so its mean is the same at every level.
+std::vector<float> paperHeight(int size, float tooth, float depth, std::uint64_t seed) {
   std::vector<float> g(static_cast<std::size_t>(size) * size, 0.0F);
   SplitMix64 random{seed ^ 0x5eed9a9e5ULL};
-  float total = 0.0F;
-  for (const auto& [cells, amplitude] : {std::pair{64, 1.0F}, std::pair{128, 0.5F}}) {
+  const int coarse = std::max(1, static_cast<int>(std::lround(static_cast<float>(size) / tooth)));
+  for (const auto& [cells, amplitude] : {std::pair{coarse, 1.0F}, std::pair{2 * coarse, 0.5F}}) {
     const int n = std::min(cells, size);
     std::vector<float> lattice(static_cast<std::size_t>(n) * n);
     for (float& v : lattice) v = static_cast<float>(random.uniform());
@@ -43,9 +43,10 @@ std::vector<float> paperGrain(int size, std::uint64_t seed) {
         const float bottom = at(i, j + 1) + a * (at(i + 1, j + 1) - at(i, j + 1));
         g[static_cast<std::size_t>(y) * size + x] += amplitude * (top + b * (bottom - top));
       }
-    total += amplitude;
   }
-  for (float& v : g) v /= total;
+  const auto [lo, hi] = std::minmax_element(g.begin(), g.end());
+  const float low = *lo, span = *hi - *lo;
+  for (float& v : g) v = 1.0F - depth * (span > 0 ? 1.0F - (v - low) / span : 0.0F);
   return g;
 }
 
@@ -61,8 +62,8 @@ std::vector<float> halve(const std::vector<float>& src, int size) {
   return dst;
 }
 
-/// Calls f(texel index, ink) for every texel a stroke touches at a level of `res` texels a side:
-/// ink = coverage x pressure, before the grain. The stroke runs along a (s, or t for alongT) and
+/// Calls f(texel index, coverage, pressure) for every texel a stroke touches at a level of `res`
+/// texels a side. The stroke runs along a (s, or t for alongT) and
 /// is `width` texels across at its middle; both taper over the last 18% of its length at either
 /// end. Coordinates wrap (the tile is toroidal).
 template <class F> void forEachTexel(const TamStroke& s, int res, float width, F&& f) {
@@ -86,13 +87,10 @@ template <class F> void forEachTexel(const TamStroke& s, int res, float width, F
       const float cover = std::clamp(half + 0.5F - std::abs(static_cast<float>(b) - centre), 0.0F, 1.0F);
       if (cover <= 0) continue;
       const int i = s.alongT ? (b & mask) : (a & mask), j = s.alongT ? (a & mask) : (b & mask);
-      f(static_cast<std::size_t>(j) * res + i, cover * pressure);
+      f(static_cast<std::size_t>(j) * res + i, cover, pressure);
     }
   }
 }
-
-/// Graphite is caught by the paper's peaks (Sousa and Buchanan 1999): ink x (0.7 + 0.3 grain).
-float deposit(float ink, float grain) { return ink * (0.7F + 0.3F * grain); }
 
 /// A normalised Gaussian of `sigma` texels over -radius .. radius, radius = min(n / 2, 3 sigma).
 std::vector<float> gaussianKernel(double sigma, int n) {
@@ -125,6 +123,47 @@ std::vector<float> blurredAcross(const std::vector<float>& im, int n, bool along
 }
 
 } // namespace
+
+int parsePencilGrade(const std::string& name) {
+  for (int g = 0; g < kPencilGrades; ++g)
+    if (pencilGradeName(g) == name) return g;
+  throw UsageError("expected a pencil grade 6H .. H, F, HB, B .. 8B, found '" + name + "'");
+}
+
+std::string pencilGradeName(int grade) {
+  if (grade < 5) return std::to_string(6 - grade) + "H";
+  if (grade == 5) return "H";
+  if (grade == 6) return "F";
+  if (grade == 7) return "HB";
+  if (grade == 8) return "B";
+  return std::to_string(grade - 7) + "B";
+}
+
+// Sousa and Buchanan 2000 observe, from 9H to 8B: more graphite and less clay, so a softer lead
+// crumbles into the paper's valleys under the same pressure (reach), leaves more of itself per
+// pass (fill) and a darker, less grey mark when the tooth is full (blackest). The three grow
+// linearly with softness here, between a 6H that marks the upper third of the tooth and stays
+// grey (0.6) and an 8B that reaches all of it and nearly black (0.98).
+Graphite Graphite::ofGrade(int grade) {
+  const float s = static_cast<float>(grade) / static_cast<float>(kPencilGrades - 1);
+  return {0.5F + 0.4F * s, 0.8F + 0.15F * s, 0.65F + 0.33F * s};
+}
+
+// The lead touches the paper down to 1 - pressure x reach, fully over the upper half of that
+// reach (it flattens on the peaks) and less and less below; a pass fills `fill` x coverage x
+// contact of the room left in the tooth: filled share G' = G + a (1 - G), intensity 1 - blackest G.
+float Graphite::apply(float intensity, float cover, float pressure, float height) const {
+  const float depth = pressure * reach;
+  if (depth <= 0) return intensity;
+  const float contact = std::clamp((height - (1.0F - depth)) / (0.5F * depth), 0.0F, 1.0F);
+  const float a = cover * contact * fill;
+  return intensity - a * (intensity - (1.0F - blackest));
+}
+
+float TonalArtMap::target(int tone) const {
+  const float b = Graphite::ofGrade(params.grade).blackest / Graphite::ofGrade(kPencilGrades - 1).blackest;
+  return 1.0F - static_cast<float>(tone) / kTamTones * (1.0F - params.darkest) * b;
+}
 
 float TonalArtMap::gapVariation(int tone, int level) const {
   // Along each column (single hatching runs along s, so its gaps are vertical), the runs of paper
@@ -167,14 +206,18 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
   if (p.drawnLevels < 1) throw UsageError("expected at least one drawn level, found " + std::to_string(p.drawnLevels));
   if (!(p.darkest >= 0.0F && p.darkest < 1.0F) || !(p.strokeWidth >= 0.5F && p.strokeWidth <= 8.0F) || p.candidates < 1)
     throw UsageError("expected darkest in [0, 1), stroke width in [0.5, 8] texels and at least one candidate");
+  if (p.grade < 0 || p.grade >= kPencilGrades || !(p.tooth >= 1.0F && p.tooth <= 32.0F) ||
+      !(p.toothDepth >= 0.0F && p.toothDepth <= 1.0F))
+    throw UsageError("expected a pencil grade 6H .. 8B, a paper tooth of 1 .. 32 texels and a depth in [0, 1]");
+  const Graphite graphite = Graphite::ofGrade(p.grade);
   TonalArtMap m;
   m.params = p;
   while (m.params.drawnLevels > 1 && (p.size >> (m.params.drawnLevels - 1)) < 8) --m.params.drawnLevels;
   const int levels = m.params.drawnLevels;
-  std::vector<std::vector<float>> grain{paperGrain(p.size, p.seed)};
-  for (int l = 1; l < levels; ++l) grain.push_back(halve(grain.back(), m.levelSize(l - 1)));
+  std::vector<std::vector<float>> height{paperHeight(p.size, p.tooth, p.toothDepth, p.seed)};
+  for (int l = 1; l < levels; ++l) height.push_back(halve(height.back(), m.levelSize(l - 1)));
   std::vector<std::vector<float>> current;
-  for (int l = 0; l < levels; ++l) current.emplace_back(grain[static_cast<std::size_t>(l)].size(), 1.0F);
+  for (int l = 0; l < levels; ++l) current.emplace_back(height[static_cast<std::size_t>(l)].size(), 1.0F);
   m.images.push_back(current); // tone 0: the paper
   std::vector<double> sum;
   for (int l = 0; l < levels; ++l) sum.push_back(static_cast<double>(current[static_cast<std::size_t>(l)].size()));
@@ -191,16 +234,16 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
     s.tone = tone, s.level = level;
     return s;
   };
-  // A stroke's darkening and its ink on levels `level` .. 0 (it enters every finer level).
+  // A stroke's darkening and its ink (what it would darken on bare paper) on levels `level` .. 0
+  // (it enters every finer level).
   auto effect = [&](const TamStroke& s, int level, double& darkening, double& ink, double& ownDarkening) {
     darkening = ink = ownDarkening = 0;
     for (int l = level; l >= 0; --l) {
       const auto& im = current[static_cast<std::size_t>(l)];
-      const auto& gr = grain[static_cast<std::size_t>(l)];
+      const auto& gr = height[static_cast<std::size_t>(l)];
       double d = 0, k = 0;
-      forEachTexel(s, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c) {
-        const float a = deposit(c, gr[i]);
-        d += im[i] * a, k += a;
+      forEachTexel(s, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c, float pr) {
+        d += im[i] - graphite.apply(im[i], c, pr, gr[i]), k += 1.0F - graphite.apply(1.0F, c, pr, gr[i]);
       });
       const double area = static_cast<double>(im.size());
       darkening += d / area, ink += k / area;
@@ -260,7 +303,8 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
             double darkening, ink, own;
             effect(s, level, darkening, ink, own);
             double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
-            forEachTexel(s, n, p.strokeWidth, [&](std::size_t i, float k) { crowd += k * crowding[i], weight += k; });
+            forEachTexel(s, n, p.strokeWidth,
+                         [&](std::size_t i, float c, float pr) { crowd += c * pr * crowding[i], weight += c * pr; });
             crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
             goodness[c] = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
             owns[c] = own;
@@ -272,13 +316,14 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
         const TamStroke best = candidates[pick];
         const double bestOwn = owns[pick];
         const double before = sum[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
-        if (target - after > before - target) break; // stopping here is nearer the target
+        // Stopping here is nearer the target (or the tooth is full: nothing darkens any more).
+        if (bestOwn <= 0 || target - after > before - target) break;
         for (int l = level; l >= 0; --l) {
           auto& im = current[static_cast<std::size_t>(l)];
-          const auto& gr = grain[static_cast<std::size_t>(l)];
+          const auto& gr = height[static_cast<std::size_t>(l)];
           double& s = sum[static_cast<std::size_t>(l)];
-          forEachTexel(best, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c) {
-            const float next = im[i] * (1 - deposit(c, gr[i]));
+          forEachTexel(best, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c, float pr) {
+            const float next = graphite.apply(im[i], c, pr, gr[i]);
             s += static_cast<double>(next) - im[i];
             if (l == level) { // darkness rises by im - next: spread it across the strokes
               const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
@@ -360,10 +405,10 @@ std::optional<std::vector<raster::TextureLevel>> levelsOf(const std::string& byt
 } // namespace
 
 std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
-  using Key = std::tuple<int, int, float, float, int, std::uint64_t>;
+  using Key = std::tuple<int, int, float, float, int, std::uint64_t, int, float, float>;
   static std::mutex mutex;
   static std::map<Key, std::shared_ptr<const raster::Texture>> memory;
-  const Key key{p.size, p.drawnLevels, p.darkest, p.strokeWidth, p.candidates, p.seed};
+  const Key key{p.size, p.drawnLevels, p.darkest, p.strokeWidth, p.candidates, p.seed, p.grade, p.tooth, p.toothDepth};
   const std::lock_guard lock(mutex);
   auto& t = memory[key];
   if (t) return t;
@@ -371,6 +416,7 @@ std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
   // and it depends on its parameters alone.
   cache::KeyBuilder k("tam");
   k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.candidates).value(p.seed);
+  k.value(p.grade).value(p.tooth).value(p.toothDepth);
   const cache::Key ck = k.key();
   if (const auto bytes = cache::load("tam", ck))
     if (auto levels = levelsOf(*bytes))

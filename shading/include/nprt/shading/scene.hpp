@@ -98,6 +98,10 @@ struct SceneOptions {
   /// The tonal art map's tone curve (styles.glsl tamTone): bare paper where n.l >= this, single
   /// hatching down to half of it, cross-hatching below; 1 is the plain ramp x = (1 - n.l) 6.
   float paperAbove = 0.75F;
+  /// The tonal art map's graphite (TamParams): the pencil's grade (2B), the paper's tooth in
+  /// texels of the map's finest level, and its depth.
+  int pencilGrade = 9;
+  float paperTooth = 4.0F, paperDepth = 0.5F;
   // Curvature style: which quantity (of `estimator`), and the value at either end of the colour
   // map, in the mesh's own units; 0: the 95th percentile of |value| over the valid vertices.
   CurvatureQuantity curvature = CurvatureQuantity::Mean;

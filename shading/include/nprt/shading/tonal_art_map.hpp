@@ -14,12 +14,18 @@
 // Tones 1-3 are single hatching (strokes along s, the texture's horizontal), tones 4-6 add
 // strokes along t (cross-hatching). Strokes look drawn (Sousa and Buchanan 1999; the report's
 // Fig. 10): they taper in width and pressure towards both ends, bend slightly, vary in length,
-// angle and pressure, and deposit graphite by a paper grain. All of it is seeded (SplitMix64, an
-// explicit mapping): the same map on every machine.
+// angle and pressure, and lay graphite on a paper's tooth by an observational model after Sousa
+// and Buchanan ("Observational models of graphite pencil materials", Computer Graphics Forum
+// 19(1), 2000): the paper a height field, the pencil's grade its softness, which sets how deep
+// into the tooth the lead reaches at a pressure, how much of the tooth's room one pass fills, and
+// how dark a tooth full of graphite is; each pass fills a share of the room left (layering:
+// strokes over strokes darken less and less, never past the grade's blackest). Light pressure
+// (a stroke's tapered ends) marks the tooth's peaks alone, so the grain shows; hard leads stay
+// grey and grainy, soft ones go dark and smooth. All of it is seeded (SplitMix64, an explicit
+// mapping): the same map on every machine.
 //
-// Stroke k's ink at a texel: coverage x pressure (tapering to 0.4 of it at the ends) x
-// (0.7 + 0.3 grain); intensity multiplies by (1 - ink).
-// Tone k's target mean intensity is 1 - (k / 6) (1 - darkest): tone 0 is the white paper itself.
+// Tone k's target mean intensity is 1 - (k / 6) (1 - darkest) b / b(8B), b the grade's blackest:
+// tone 0 is the white paper itself, and a harder pencil's darkest tone is lighter.
 // The texture (for styles.glsl's tamFragment): RGBA8, a 2D array of two layers, layer 0 holding
 // tones 0-3 in R, G, B, A and layer 1 tones 3-6, with its full mip chain; the levels coarser than
 // the drawn ones are box-filtered from the coarsest drawn level.
@@ -28,9 +34,28 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace nprt::shading {
+
+/// Pencil grades, hardest first: 6H .. H, F, HB, B .. 8B (grade index 0 .. 15).
+inline constexpr int kPencilGrades = 16;
+/// The index of a grade's name ("2B"); throws nprt::UsageError naming the grades otherwise.
+int parsePencilGrade(const std::string& name);
+std::string pencilGradeName(int grade);
+
+/// The graphite model's constants for a grade (Sousa and Buchanan 2000's observations, as
+/// proportions: softness s = grade / 15 from 6H to 8B).
+struct Graphite {
+  float reach;    ///< how far below the paper's peaks the lead touches at full pressure (0 .. 1 of a unit tooth)
+  float fill;     ///< share of a tooth's remaining room one full-contact pass fills
+  float blackest; ///< darkness of a tooth full of graphite
+  static Graphite ofGrade(int grade);
+  /// A texel's intensity after one pass of the lead: coverage `cover`, pressure `pressure`, over
+  /// paper of height `height` (1 at the peaks, 1 - depth in the deepest valleys).
+  float apply(float intensity, float cover, float pressure, float height) const;
+};
 
 struct TamParams {
   int size = 256; ///< texels per side of the finest level (a power of two, 16 .. 2048)
@@ -42,6 +67,9 @@ struct TamParams {
   float strokeWidth = 2.4F; ///< texels, at every drawn level
   int candidates = 48;      ///< random strokes tried for each one added
   std::uint64_t seed = 1;
+  int grade = 9;           ///< the pencil's grade (2B: parsePencilGrade)
+  float tooth = 4.0F;      ///< the paper's grain size, in texels of the finest level (1 .. 32)
+  float toothDepth = 0.5F; ///< how deep its valleys lie below its peaks, 0 (smooth) .. 1
 };
 
 inline constexpr int kTamTones = 6; ///< dark tones; styles.glsl's kTamTones and its two layers
@@ -62,7 +90,7 @@ struct TonalArtMap {
   /// level l being (size >> l)^2 texels, row-major; tone 0 is all white.
   std::vector<std::vector<std::vector<float>>> images;
   std::vector<TamStroke> strokes; ///< in the order chosen
-  float target(int tone) const { return 1.0F - static_cast<float>(tone) / kTamTones * (1.0F - params.darkest); }
+  float target(int tone) const;
   int levelSize(int level) const { return params.size >> level; }
   float mean(int tone, int level) const;
   /// The gaps between strokes along t (single hatching's), as runs of paper (intensity >= 0.75)
