@@ -39,8 +39,13 @@ std::string encodePng(int width, int height, int channels, const unsigned char* 
     throw Error("cannot encode a PNG: " + (sink.error.empty() ? std::string("out of memory") : sink.error));
   }
   png_set_write_fn(png, &sink, append, flush);
-  png_set_compression_level(png, 6);
+  // One filter, Up, at zlib level 4, chosen by measurement on 1080p renders of every style:
+  // libpng's default adaptive choice among the five filters per row was over half of the
+  // encoding, and levels 5-6 a tenth more, for files 2-7% smaller; levels 1-3 (zlib's fast
+  // matcher) double the three-tone files.
+  png_set_compression_level(png, 4);
   png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

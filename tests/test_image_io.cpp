@@ -1,4 +1,4 @@
-// Image files (app/image_io.hpp): PNG by libpng against OpenImageIO's writer, and OpenImageIO
+// Image files (app/image_io.hpp): PNG by libpng against OpenImageIO's reader, and OpenImageIO
 // loaded only by the commands that need it (app/oiio_plugin.hpp).
 
 #include "image_io.hpp"
@@ -8,6 +8,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <zlib.h>
 
 #include <array>
 #include <cmath>
@@ -22,21 +23,40 @@
 
 namespace {
 
-/// OpenImageIO's PNG writer, in memory, for the same pixels (top row first, packed), told that
-/// they are unassociated alpha as PNG stores them (else it divides colour by alpha first; nprt's
-/// images are opaque, where the two agree).
-std::string oiioPng(int w, int h, int channels, const std::vector<unsigned char>& px) {
-  auto out = OIIO::ImageOutput::create("x.png");
-  REQUIRE(out);
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput memory(bytes);
-  out->set_ioproxy(&memory);
-  OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  REQUIRE(out->open("x.png", spec));
-  REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
-  REQUIRE(out->close());
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+/// A PNG in memory as OpenImageIO decodes it (an independent reader): 8-bit pixels, top row first.
+std::vector<unsigned char> oiioDecode(const std::string& png, int& w, int& h, int& channels) {
+  OIIO::Filesystem::IOMemReader memory(png.data(), png.size());
+  auto in = OIIO::ImageInput::create("png");
+  REQUIRE(in);
+  REQUIRE(in->set_ioproxy(&memory));
+  OIIO::ImageSpec spec, config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  INFO(OIIO::geterror());
+  REQUIRE(in->open("x.png", spec, config));
+  w = in->spec().width, h = in->spec().height, channels = in->spec().nchannels;
+  std::vector<unsigned char> px(static_cast<std::size_t>(w) * h * channels);
+  REQUIRE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, px.data()));
+  return px;
+}
+
+/// The filter type byte of every row of a PNG (its IDAT chunks inflated; each row is a filter
+/// byte and then width x channels bytes).
+std::vector<int> rowFilters(const std::string& png, int w, int h, int channels) {
+  std::string idat;
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(png[i])); };
+    const std::uint32_t n = byte(at) << 24 | byte(at + 1) << 16 | byte(at + 2) << 8 | byte(at + 3);
+    if (png.compare(at + 4, 4, "IDAT") == 0) idat.append(png, at + 8, n);
+    at += 12 + n;
+  }
+  const std::size_t row = 1 + static_cast<std::size_t>(w) * channels;
+  std::vector<unsigned char> raw(row * h);
+  uLongf size = raw.size();
+  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
+  REQUIRE(size == raw.size());
+  std::vector<int> filters;
+  for (int y = 0; y < h; ++y) filters.push_back(raw[y * row]);
+  return filters;
 }
 
 /// A file's pixels, 8-bit, as OpenImageIO decodes them.
@@ -75,7 +95,7 @@ std::pair<int, bool> loadsOiio(const std::string& args) { return loads(args, "li
 
 } // namespace
 
-TEST_CASE("PNG by libpng: byte for byte OpenImageIO's PNG file, RGBA and RGB, noise and gradients, odd sizes",
+TEST_CASE("PNG by libpng: OpenImageIO decodes the same pixels, every row filtered Up, RGBA and RGB, odd sizes",
           "[image]") {
   std::mt19937 rng(5);
   for (const auto& [w, h] : {std::pair{1, 1}, {7, 3}, {64, 48}, {333, 101}})
@@ -88,7 +108,13 @@ TEST_CASE("PNG by libpng: byte for byte OpenImageIO's PNG file, RGBA and RGB, no
                         : static_cast<unsigned char>((i / channels) % w * 255 / std::max(1, w - 1));
         const std::string ours =
             nprt::app::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
-        CHECK(ours == oiioPng(w, h, channels, px));
+        int rw = 0, rh = 0, rc = 0;
+        CHECK(oiioDecode(ours, rw, rh, rc) == px);
+        CHECK(std::tuple{rw, rh, rc} == std::tuple{w, h, channels});
+        // The encoding chosen in png.cpp: filter type 2 (Up, PNG spec 9.2) on every row; an image
+        // one row high has no prior row, and libpng writes it with None (0).
+        const std::vector<int> up(static_cast<std::size_t>(h), h == 1 ? 0 : 2);
+        CHECK(rowFilters(ours, w, h, channels) == up);
         // Bottom row first with a negative stride: the same file as the rows flipped in memory.
         std::vector<unsigned char> flipped(px.size());
         const std::size_t row = static_cast<std::size_t>(w) * channels;
