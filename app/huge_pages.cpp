@@ -23,7 +23,8 @@ void reexecWithHugePages(int argc, char** argv) {
   std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string line;
   if (!std::getline(mode, line) || line.find("[never]") != std::string::npos) return;
-  const std::string value = current.empty() ? "glibc.malloc.hugetlb=1" : current + ":glibc.malloc.hugetlb=1";
+  const std::string ours = "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864";
+  const std::string value = current.empty() ? ours : current + ":" + ours;
   if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
   ::execv("/proc/self/exe", argv);
   // The exec failed (no /proc, say): go on without, as before.
