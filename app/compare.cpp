@@ -44,6 +44,7 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["style"] = a.style;
   s["width"] = a.width;
   s["height"] = a.height;
+  s["supersample"] = a.supersample;
   s["view"] = a.view;
   s["pose"] = a.pose;
   s["distance"] = a.distance;

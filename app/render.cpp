@@ -9,7 +9,9 @@
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
+#include "nprt/shading/supersample.hpp"
 
+#include "nprt/core/error.hpp"
 #include "nprt/core/stages.hpp"
 
 #include <chrono>
@@ -28,12 +30,15 @@ int runRender(const RenderOptions& o, int threads) {
   const auto& path = loaded.path;
   // Parsed first, so that a malformed value fails before the render.
   const std::pair<int, int> pixel = o.debugPixel.empty() ? std::pair{0, 0} : parsePixel(o.debugPixel);
+  if (!o.debugPixel.empty() && scene.supersample > 1)
+    throw UsageError("--debug-pixel traces one sample a pixel: not with --supersample");
   if (!o.debugPixel.empty()) checkDebugPixel(scene, pixel.first, pixel.second); // before anything is written
   std::unique_ptr<reference::GlContext> gl;
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
   Stage stage("render");
-  const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
+  const raster::Framebuffer fb =
+      shading::resolveSupersample(gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene), scene.supersample);
   stage.stop();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
@@ -43,8 +48,11 @@ int runRender(const RenderOptions& o, int threads) {
   }
   if (!o.depthOut.empty()) writeDepth(o.depthOut, fb);
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
-            << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
-            << o.backend
+            << shading::styleName(scene.style) << ", " << fb.width() << "x" << fb.height()
+            << (scene.supersample > 1 ? " (" + std::to_string(scene.supersample) + "x" +
+                                            std::to_string(scene.supersample) + " samples a pixel)"
+                                      : std::string())
+            << ", backend " << o.backend
             << (o.backend == "cpu" ? std::string(" (") + std::string(raster::simdName()) + ")" : std::string()) << ", "
             << threads << " threads, " << ms << " ms -> " << o.out << '\n';
   if (o.debugPixel.empty()) return 0;

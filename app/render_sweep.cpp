@@ -15,6 +15,7 @@
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/camera.hpp"
+#include "nprt/shading/supersample.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -178,7 +179,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   if (o.scene.lineVisibility == "embree")
     embree = std::make_unique<reference::EmbreeScene>(scene.positions, scene.indices);
   std::optional<Animation> animation;
-  if (!o.animation.empty()) animation.emplace(o.animation, scene.width, scene.height, o.fps);
+  const int frameWidth = scene.width / scene.supersample, frameHeight = scene.height / scene.supersample;
+  if (!o.animation.empty()) animation.emplace(o.animation, frameWidth, frameHeight, o.fps);
   shading::CameraParams params = loaded.options.camera;
   if (sweep.elevation) params.elevationDeg = *sweep.elevation;
   const float aspect = static_cast<float>(scene.width) / static_cast<float>(scene.height);
@@ -190,7 +192,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     params.azimuthDeg = sweep.azimuths[k];
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) (void)reference::applyEmbreeLineVisibility(scene, *embree);
-    const raster::Framebuffer fb = gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene);
+    const raster::Framebuffer fb = shading::resolveSupersample(
+        gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene), scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
     if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
@@ -210,8 +213,7 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (tty) std::cerr << '\n';
   std::cerr << "nprt: rendered " << loaded.path.string() << " (" << loaded.triangles << " triangles), style "
-            << shading::styleName(scene.style) << ", " << scene.width << "x" << scene.height << ", backend "
-            << o.backend
+            << shading::styleName(scene.style) << ", " << frameWidth << "x" << frameHeight << ", backend " << o.backend
             << (o.backend == "cpu" ? std::string(" (") + std::string(raster::simdName()) + ")" : std::string()) << ", "
             << threads << " threads, " << n << " views in " << ms << " ms (" << ms / static_cast<double>(n)
             << " ms a view, images written) -> " << framePath(o.out, 0, n).string() << " .. "

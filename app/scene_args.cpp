@@ -61,6 +61,11 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--style", s.style, shading::styleList())->check(oneOf(styles))->capture_default_str();
   cmd->add_option("--width", s.width, "image width in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
   cmd->add_option("--height", s.height, "image height in pixels")->check(CLI::Range(1, 8192))->capture_default_str();
+  cmd->add_option("--supersample", s.supersample,
+                  "N: render N x N samples a pixel and box-filter them in linear light (1 .. 4; lines and hatching "
+                  "keep their width in pixels)")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
   cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
   cmd->add_option("--pose", s.pose,
                   "EX,EY,EZ,YAW,PITCH,SPIN: a free camera (eye, yaw and pitch of the view direction, the model's "
@@ -265,6 +270,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.directions = shading::parseDirections(a.directions);
   o.tamSize = a.tamSize;
   o.paperAbove = a.paperAbove;
+  o.supersample = a.supersample;
   o.pencilGrade = shading::parsePencilGrade(a.pencil);
   std::tie(o.paperTooth, o.paperDepth) = parsePaper(a.paper);
   o.estimator = a.estimator.name;

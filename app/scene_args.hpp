@@ -28,6 +28,7 @@ struct SceneArgs {
   std::string mesh;
   std::string style = "normals";
   int width = 800, height = 600;
+  int supersample = 1;
   std::string view = "0,0";
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;

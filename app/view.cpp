@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/viewer/viewer.hpp"
 
@@ -10,6 +11,7 @@ namespace nprt::app {
 int runView(const ViewOptions& o, int threads) {
   viewer::ViewerOptions v;
   v.scene = sceneOptions(o.scene);
+  if (v.scene.supersample != 1) throw UsageError("--supersample: the viewer draws one sample a pixel");
   v.mesh = preprocess::resolveMesh(o.scene.mesh);
   applySidecar(o.scene, v.mesh, v.scene);
   v.embreeLines = o.scene.lineVisibility == "embree";

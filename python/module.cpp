@@ -20,6 +20,7 @@
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
+#include "nprt/shading/supersample.hpp"
 #include "nprt/surfaces/surfaces.hpp"
 
 #include <pybind11/numpy.h>
@@ -155,7 +156,7 @@ Frame renderFrame(const shading::Scene& scene, const std::string& backend, bool 
   } else {
     fb.emplace(shading::renderCpu(scene));
   }
-  Frame f{std::move(*fb), {}};
+  Frame f{shading::resolveSupersample(*fb, scene.supersample), {}};
   f.colours =
       shading::styleInfo(scene.style).curvature() && legend ? app::withCurvatureLegend(f.fb, scene) : f.fb.colours();
   return f;
@@ -232,8 +233,8 @@ public:
       std::optional<parallel::ThreadLimit> limit;
       if (threads > 0) limit.emplace(threads);
       shading::Scene& s = loaded_.scene;
-      s.width = so.width;
-      s.height = so.height;
+      s.width = so.width * s.supersample;
+      s.height = so.height * s.supersample;
       shading::setCamera(s, cameraOf(so));
       if (embree_) (void)reference::applyEmbreeLineVisibility(s, *embree_);
       frame.emplace(renderFrame(s, backend, legend));

@@ -1,5 +1,5 @@
 # nprt::shading — the styles (written once for both backends: glsl/*.glsl), the Scene, the camera.
-add_library(nprt_shading src/camera.cpp src/styles.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp src/tonal_art_map.cpp src/memory.cpp)
+add_library(nprt_shading src/camera.cpp src/styles.cpp src/scene.cpp src/render_cpu.cpp src/hatch_texture.cpp src/tonal_art_map.cpp src/memory.cpp src/supersample.cpp)
 add_library(nprt::shading ALIAS nprt_shading)
 # The CPU backend's second build for AVX2 + FMA (x86-64 only), chosen at run time (raster/simd.hpp).
 # It switches the target with GCC's `#pragma GCC target`; a clang build (the fuzzers) keeps the

@@ -741,3 +741,33 @@ TEST_CASE("Background: none leaves the PNG transparent where nothing is drawn, #
     CHECK(runNprt(std::string("render --mesh camel --background '") + bad + "' --out " + (dir / "x.png").string())
               .status == 2);
 }
+
+TEST_CASE("Supersample: a W x H image on both backends; 1 is no supersampling; bad values exit 2", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "supersample";
+  fs::create_directories(dir);
+  const std::string scene = "render --mesh camel --style three-tone --width 120 --height 90 ";
+  for (const char* backend : {"cpu", "gl"}) {
+    INFO(backend);
+    const fs::path out = dir / (std::string(backend) + ".png");
+    const Run r = runNprt(scene + "--supersample 3 --backend " + backend + " --out " + out.string() + " 2>&1");
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("120x90 (3x3 samples a pixel)") != std::string::npos);
+    OIIO::ImageBuf img(out.string());
+    REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
+    CHECK(std::pair{img.spec().width, img.spec().height} == std::pair{120, 90});
+    // Edges are blended: more distinct colours than three tones, lines and paper.
+    std::vector<std::array<std::uint8_t, 4>> px(120 * 90);
+    img.get_pixels(OIIO::ROI(0, 120, 0, 90, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, px.data());
+    CHECK(std::set<std::array<std::uint8_t, 4>>(px.begin(), px.end()).size() > 20);
+  }
+  REQUIRE(runNprt(scene + "--out " + (dir / "one.png").string()).status == 0);
+  REQUIRE(runNprt(scene + "--supersample 1 --out " + (dir / "one-given.png").string()).status == 0);
+  CHECK(fileBytes((dir / "one.png").string()) == fileBytes((dir / "one-given.png").string()));
+  for (const char* bad : {"--supersample 5", "--supersample 0", "--supersample x", "--supersample 4 --width 2049",
+                          "--supersample 4 --line-width 64", "--supersample 2 --debug-pixel 10,10"}) {
+    INFO(bad);
+    CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
+  }
+  CHECK(runNprt("view --mesh camel --supersample 2").status == 2);
+}

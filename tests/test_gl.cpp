@@ -7,6 +7,7 @@
 #include "nprt/reference/explain.hpp"
 #include "nprt/reference/gl_context.hpp"
 #include "nprt/reference/gl_renderer.hpp"
+#include "nprt/shading/supersample.hpp"
 #include "scene_support.hpp"
 
 #include "run_nprt.hpp"
@@ -307,5 +308,31 @@ TEST_CASE("GL: the orthographic camera agrees with the CPU backend, lines includ
         CHECK(r.m.within1Pixels + r.m.primIdMismatch >= r.m.pixels);
         CHECK(static_cast<double>(r.m.identicalPixels) >= 0.999 * static_cast<double>(r.m.pixels));
       }
+    }
+}
+
+TEST_CASE("GL: supersampled scenes agree with the CPU backend, sample for sample and resolved", "[gl]") {
+  for (const shading::Style style : {shading::Style::ThreeTone, shading::Style::Pencil, shading::Style::Normals})
+    for (const raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back}) {
+      INFO(shading::styleName(style) << " cull " << (cull == raster::CullMode::Back ? "back" : "none"));
+      shading::SceneOptions o;
+      o.width = 160, o.height = 120, o.style = style, o.cull = cull, o.supersample = 2;
+      o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+      o.camera.up = shading::UpAxis::Z;
+      if (style != shading::Style::Normals) o.lines = shading::featureEdgeLines();
+      const shading::Scene s = shading::makeScene(sharedMesh("horse"), o);
+      const Result r = compareWithGl(s); // the 320 x 240 samples
+      CHECK(r.m.coverageMismatch == 0);
+      CHECK(static_cast<double>(r.m.within1Pixels) >= 0.999 * static_cast<double>(r.m.pixels));
+      const raster::Framebuffer a = shading::resolveSupersample(shading::renderCpu(s), 2);
+      const raster::Framebuffer b = shading::resolveSupersample(reference::renderGl(gl(), s), 2);
+      REQUIRE(a.width() == 160);
+      std::size_t within1 = 0;
+      for (std::size_t i = 0; i < a.colours().size(); ++i) {
+        int d = 0;
+        for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(a.colours()[i][k] - b.colours()[i][k]));
+        within1 += d <= 1;
+      }
+      CHECK(static_cast<double>(within1) >= 0.999 * static_cast<double>(a.colours().size()));
     }
 }

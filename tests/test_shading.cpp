@@ -2,11 +2,13 @@
 // lines drawn where the feature edges are, and the pixel trace of --debug-pixel.
 
 #include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++, the module's own test
+#include "nprt/core/error.hpp"
 #include "nprt/core/random.hpp"
 #include "nprt/preprocess/icosphere.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/raster/trace.hpp"
 #include "nprt/shading/hatch_texture.hpp"
+#include "nprt/shading/supersample.hpp"
 #include "scene_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -502,4 +504,57 @@ TEST_CASE("Orthographic camera: the image does not depend on the distance, depth
             coveredFar += pf.primitiveId(x, y) != raster::kNoPrimitive;
   }
   CHECK(coveredNear > 3 * coveredFar);
+}
+
+TEST_CASE("Supersample: the samples are the larger render's, resolved in linear light", "[shading][supersample]") {
+  // The resolve's arithmetic: sRGB decode and encode are inverse on every byte; a block of one
+  // colour resolves to it; black and white half and half to the encoding of 0.5 (188, not 128);
+  // transparent samples add no colour, only alpha; the depth is the nearest sample's.
+  raster::Framebuffer fb(4, 2);
+  for (int k = 0; k < 256; ++k) {
+    const auto v = static_cast<std::uint8_t>(k);
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x) fb.colour(x, y) = {v, v, v, 255};
+    fb.colour(2, 0) = fb.colour(3, 1) = {0, 0, 0, 255};
+    fb.colour(3, 0) = fb.colour(2, 1) = {255, 255, 255, 255};
+    const raster::Framebuffer r = shading::resolveSupersample(fb, 2);
+    REQUIRE(r.width() == 2);
+    CHECK(r.colour(0, 0) == raster::Rgba8{v, v, v, 255});
+    CHECK(r.colour(1, 0) == raster::Rgba8{188, 188, 188, 255});
+  }
+  fb.colour(0, 0) = fb.colour(1, 1) = {200, 40, 10, 255};
+  fb.colour(1, 0) = fb.colour(0, 1) = {0, 0, 0, 0};
+  fb.depthStorage() = {900, 500, 7, 8, 700, 600, 9, 10};
+  const raster::Framebuffer r = shading::resolveSupersample(fb, 2);
+  CHECK(r.colour(0, 0) == raster::Rgba8{200, 40, 10, 128});
+  CHECK(r.depthBits(0, 0) == 500);
+  CHECK(r.depthBits(1, 0) == 7);
+  CHECK_THROWS(shading::resolveSupersample(raster::Framebuffer(3, 2), 2));
+
+  // A scene of N x N samples is the scene N times as large, lines N times as wide, the map's
+  // level of detail the final image's: without lines, the same bits as that render.
+  shading::SceneOptions o;
+  o.width = 90, o.height = 60, o.style = shading::Style::ThreeTone;
+  o.camera.azimuthDeg = 40, o.camera.elevationDeg = 15;
+  shading::SceneOptions big = o;
+  big.width = 270, big.height = 180;
+  o.supersample = 3;
+  const preprocess::Mesh& camel = sharedMesh("camel");
+  const shading::Scene s = shading::makeScene(camel, o);
+  CHECK(std::pair{s.width, s.height} == std::pair{270, 180});
+  const raster::Framebuffer samples = shading::renderCpu(s), plain = shading::renderCpu(shading::makeScene(camel, big));
+  CHECK(samples.colours() == plain.colours());
+  CHECK(samples.depthStorage() == plain.depthStorage());
+  o.lines = big.lines = shading::featureEdgeLines();
+  CHECK(shading::makeScene(camel, o).lineState.lineWidth == 3 * shading::makeScene(camel, big).lineState.lineWidth);
+  o.style = big.style = shading::Style::Pencil;
+  CHECK(shading::makeScene(camel, o).tamScale() == 3.0F * 256.0F);
+  CHECK(shading::makeScene(camel, big).tamScale() == 256.0F);
+  // Limits: 1 .. 4, at most 8192 samples across, lines at most 255 samples wide.
+  for (const auto& [n, width, line] : {std::tuple{5, 90, 2.0F}, {0, 90, 2.0F}, {4, 2049, 2.0F}, {4, 90, 64.0F}}) {
+    INFO(n << " " << width << " " << line);
+    shading::SceneOptions bad = o;
+    bad.supersample = n, bad.width = width, bad.lineWidth = line;
+    CHECK_THROWS_AS(shading::makeScene(camel, bad), UsageError);
+  }
 }

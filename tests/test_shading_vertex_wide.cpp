@@ -67,7 +67,7 @@ template <class V, V (*Scalar)(glsl::Attributes, glsl::Uniforms), class W,
 unsigned differingLanes(const Inputs& in) {
   static_assert(sizeof(W) == 8 * sizeof(V));
   const glsl8::Uniforms wu{in.u.modelView, in.u.normalMatrix, in.u.lightEye,
-                           in.u.diffuse,   in.u.tamSize,      in.u.paperAbove};
+                           in.u.diffuse,   in.u.tamScale,     in.u.paperAbove};
   const glsl8::Attributes wa = lanesOf(in.a);
   const W wv = Wide(wa, wu);
   const glsl8::Vec4 clip = in.mvp * glsl8::Vec4(wa.position, glsl8::Float(1.0F));
@@ -122,7 +122,7 @@ TEST_CASE("Vertex functions over eight lanes: every style's varyings and gl_Posi
       for (int r = 0; r < 3; ++r) in.u.normalMatrix[c][r] = value(range);
     in.u.lightEye = {value(range), value(range), value(range)};
     in.u.diffuse = {value(1), value(1), value(1)};
-    in.u.tamSize = 256;
+    in.u.tamScale = 256;
     in.u.paperAbove = 0.75F;
     for (nprt::shading::glsl::Attributes& a : in.a) {
       a.position = {value(range), value(range), value(range)};

@@ -58,7 +58,8 @@ def render(V, F, style="normals", width=800, height=600, view=(0, 0), backend="c
     `options`: every scene option of ``nprt render --help`` as a keyword (up, light, lines, cull, fov,
     distance, pose, line_width, line_width_scale, crease_angle, line_visibility, hatch_scale, seed, hatching,
     directions, tam_size, paper_above, pencil, paper, estimator, normals,
-    rings, degree, curvature, curvature_range). `backend` "cpu" or "gl"; `threads` None: all cores;
+    rings, degree, curvature, curvature_range, supersample: the colour resolved, the depth the
+    nearest sample's, no primitive ids). `backend` "cpu" or "gl"; `threads` None: all cores;
     `legend` False: the curvature style without its colour bar (``--no-legend``)."""
     options.update(style=style, width=width, height=height, view=view)
     return _nprt.render(V, F, options, backend, bool(legend), int(threads or 0))

@@ -341,7 +341,7 @@ void setStyleUniforms(const Program& p, const shading::Scene& s, const glm::mat4
   glUniform3fv(p.at("u.diffuse"), 1, glm::value_ptr(s.diffuse));
   glUniform1i(p.at("textures.hatch"), 0);
   glUniform1i(p.at("textures.tam"), 1);
-  glUniform1f(p.at("u.tamSize"), s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F);
+  glUniform1f(p.at("u.tamScale"), s.tamScale());
   glUniform1f(p.at("u.paperAbove"), s.paperAbove);
   if (hatchTexture) { // the report's 3D texture on unit 0, or the tonal art map on unit 1
     glActiveTexture(s.tamTexture ? GL_TEXTURE1 : GL_TEXTURE0);

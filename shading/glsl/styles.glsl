@@ -28,7 +28,7 @@ struct Uniforms {
   mat3 normalMatrix; // transpose(inverse(mat3(modelView)))
   vec3 lightEye;     // GL_LIGHT0's position in eye space (a point light, w = 1)
   vec3 diffuse;      // the material's diffuse colour
-  float tamSize;     // texels per side of the tonal art map's finest level
+  float tamScale;    // the tonal art map's texels per coordinate repeat, for its LOD (Scene::tamScale)
   float paperAbove;  // the tonal art map's tone curve: bare paper where n.l >= this (tamTone)
 };
 
@@ -231,15 +231,15 @@ vec4 tamFragment(Tam v, Tam dx, Tam dy, Uniforms u, Textures t, Fragment f) {
   float y = x - 3.0F * layer; // 0 .. 3: the channel, fractional between two tones
   vec4 tone = vec4(max(1.0F - abs(y), 0.0F), max(1.0F - abs(y - 1.0F), 0.0F), max(1.0F - abs(y - 2.0F), 0.0F),
                    max(1.0F - abs(y - 3.0F), 0.0F));
-  float m = tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamSize, layer, tone);
+  float m = tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamScale, layer, tone);
   // Where the face has one chart (hatch.cpp gives its three sets the same values, so they
   // interpolate to the same bits) the blend would draw the same strokes three times: one sample.
   // The body computes every lane of a group when any needs it (style_math_wide.hpp), and `split`
   // selects per lane.
   bool split = v.st0 != v.st1 || v.st1 != v.st2;
   if (split) {
-    float b = tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamSize, layer, tone);
-    float c = tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamSize, layer, tone);
+    float b = tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamScale, layer, tone);
+    float c = tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamScale, layer, tone);
     m = mix(m, v.weights.x * m + v.weights.y * b + v.weights.z * c, split);
   }
   return vec4(m, m, m, 1.0F);

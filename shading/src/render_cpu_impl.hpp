@@ -30,12 +30,8 @@ struct StyleInputs {
   explicit StyleInputs(const Scene& s)
       : scene(&s), mvp(s.camera.projection * s.camera.view), uniforms{s.camera.view, normalMatrix(s.camera.view),
                                                                       s.lightEye,    s.diffuse,
-                                                                      tamSize(s),    s.paperAbove},
+                                                                      s.tamScale(),  s.paperAbove},
         textures{{s.hatchTexture.get(), s.hatchSampler}, {s.tamTexture.get(), s.tamSampler}} {}
-
-  static float tamSize(const Scene& s) {
-    return s.tamTexture ? static_cast<float>(s.tamTexture->level(0).width) : 0.0F;
-  }
 
   /// What cornerAttributes(i) reads, on its way into the cache.
   void prefetchCorner(std::uint32_t i) const {
@@ -194,7 +190,7 @@ template <class Base, class W, W (*WideVertex)(glsl8::Attributes, glsl8::Uniform
 
   explicit WideStyleShader(const Base& b)
       : Base(b), uniforms{b.in.uniforms.modelView, b.in.uniforms.normalMatrix, b.in.uniforms.lightEye,
-                          b.in.uniforms.diffuse,   b.in.uniforms.tamSize,      b.in.uniforms.paperAbove},
+                          b.in.uniforms.diffuse,   b.in.uniforms.tamScale,     b.in.uniforms.paperAbove},
         textures{{b.in.textures.hatch.texture, b.in.textures.hatch.sampler, b.in.textures.hatch.linear},
                  {b.in.textures.tam.texture, b.in.textures.tam.sampler, b.in.textures.tam.linear}} {}
 

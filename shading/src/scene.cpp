@@ -53,6 +53,10 @@ Style programStyle(const SceneOptions& o) {
   return tam ? Style::PencilTam : o.style;
 }
 
+float Scene::tamScale() const {
+  return tamTexture ? static_cast<float>(tamTexture->level(0).width * supersample) : 0.0F;
+}
+
 float lineWidthAt(float width, float scale, const Camera& camera) {
   if (!(scale > 0.0F)) return width;
   const float distance = glm::length(camera.eye);
@@ -75,7 +79,7 @@ void updateLines(Scene& s) {
   // line pixels that Embree's ray casts of the centre line see (IoU 0.815, camel 0.835); with
   // 1.5 w the two agree on 0.967 / 0.987 / 0.982 (horse, camel, fandisk; test_embree), and
   // factors above it start to show lines through thin parts.
-  const float width = lineWidthAt(s.lineWidth, s.lineWidthScale, s.camera);
+  const float width = lineWidthAt(s.lineWidth, s.lineWidthScale, s.camera) * static_cast<float>(s.supersample);
   s.state.offsetFactor = 1.5F * width, s.state.offsetUnits = 1.0F;
   s.lineState.lineWidth = width;
   preprocess::extractLines(*s.lineSource, s.camera.viewpoint(), s.lineSegments);
@@ -138,8 +142,19 @@ void checkSceneOptions(const SceneOptions& o) {
     std::snprintf(text, sizeof text, "%s: expected a finite number in [%g, %g], found %g", name, lo, hi, v);
     throw UsageError(text);
   };
-  in("--width", o.width, 1, 8192);
-  in("--height", o.height, 1, 8192);
+  in("--width", o.width, 1, raster::kMaxFramebufferExtent);
+  in("--height", o.height, 1, raster::kMaxFramebufferExtent);
+  in("--supersample", o.supersample, 1, 4);
+  // The framebuffer's largest side (the rasterizer's fixed-point budget, setup.hpp) and the
+  // widest line llvmpipe draws (GL_ALIASED_LINE_WIDTH_RANGE up to 255), so that both backends
+  // draw every scene.
+  if (std::max(o.width, o.height) * o.supersample > raster::kMaxFramebufferExtent)
+    throw UsageError("--supersample " + std::to_string(o.supersample) + ": at most " +
+                     std::to_string(raster::kMaxFramebufferExtent) + " samples across, found " +
+                     std::to_string(std::max(o.width, o.height) * o.supersample));
+  if (o.lineWidth * static_cast<float>(o.supersample) > 255.0F)
+    throw UsageError("--line-width x --supersample: at most 255 samples wide, found " +
+                     std::to_string(o.lineWidth * static_cast<float>(o.supersample)));
   in("--fov", o.camera.fovDeg, 1, 170);
   in("--distance", o.camera.distance, 0, 1e6);
   in("--ortho-height", o.camera.orthoHeight, 0, 1e6);
@@ -222,8 +237,9 @@ glm::mat3 modelRotation(const glm::vec3& degrees) {
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   checkSceneOptions(o);
   Scene s;
-  s.width = o.width;
-  s.height = o.height;
+  s.supersample = o.supersample;
+  s.width = o.width * o.supersample;
+  s.height = o.height * o.supersample;
   Stage stage("scene: normals");
   const preprocess::Normalisation normalisation = preprocess::unitSphereNormalisation(mesh.positions);
   s.positions = preprocess::applyNormalisation(mesh.positions, normalisation);

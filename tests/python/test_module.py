@@ -57,6 +57,7 @@ def test_mesh_info_is_info_json(horse, tmp_path):
     ("three-tone", []),
     ("curvature", ["--curvature", "gaussian", "--estimator", "rusinkiewicz2004"]),
     ("primid", ["--cull", "back"]),
+    ("pencil", ["--supersample", "2"]),
 ])
 def test_render_is_the_cli_render_bit_for_bit(horse, tmp_path, style, extra):
     out = tmp_path / (style + ".png")
@@ -67,6 +68,16 @@ def test_render_is_the_cli_render_bit_for_bit(horse, tmp_path, style, extra):
     r = nprt.render(V, F, style=style, width=160, height=120, view=(30, 10), up="z", **keywords)
     assert r["colour"].shape == (120, 160, 4) and r["colour"].dtype == np.uint8
     assert np.array_equal(r["colour"], png(out))
+
+
+def test_supersampled_scene_renders_as_render_does_without_primitive_ids(horse):
+    r = nprt.render(*horse, style="three-tone", width=80, height=60, view=(30, 10), up="z", supersample=3)
+    scene = nprt.Scene(*horse, style="three-tone", width=40, height=30, up="z", supersample=3)
+    s = scene.render(view=(30, 10), width=80, height=60)
+    assert r["colour"].shape == (60, 80, 4)
+    assert np.array_equal(r["colour"], s["colour"])
+    assert np.all(r["primid"] == 0xFFFFFFFF)  # a resolved pixel has no one primitive
+    assert r["depth"].min() < 1.0  # the nearest sample's depth
 
 
 def test_render_gl_backend_is_the_cli_gl_render(horse, tmp_path):

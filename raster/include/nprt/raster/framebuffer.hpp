@@ -17,6 +17,11 @@ inline constexpr double kD24Max = 16777215.0;
 
 using Rgba8 = std::array<std::uint8_t, 4>;
 
+/// The largest framebuffer side nprt draws (the command line's --width and --height, and the
+/// samples across of --supersample): with the guard band it bounds every window coordinate
+/// (setup.hpp's fixed-point budget).
+inline constexpr int kMaxFramebufferExtent = 8192;
+
 /// The primitive-id value of a pixel no triangle wrote.
 inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
 

@@ -7,7 +7,8 @@
 //    subtracting the half-pixel offset, rounding to nearest even (llvmpipe's cvtps2dq), so pixel
 //    centres fall on multiples of 256.
 //  - The guard band (clip.hpp) keeps |x|, |y| < 2^14 pixels: fixed coordinates below 2^22, edge
-//    deltas below 2^23, edge-function products below 2^46: exact in int64 with room to spare.
+//    deltas below 2^23, edge-function products below 2^46: exact in int64 with room to spare
+//    (static_asserts below, from the framebuffer's largest side and the guard band).
 //  - Coverage: a pixel centre p is inside when every edge function E_i(p) > 0, or = 0 on an edge
 //    that owns its pixels. llvmpipe's tie-break (measured into an FBO, GL-RULES.md): left and
 //    bottom edges are inclusive in window coordinates (y up). For a counter-clockwise triangle the
@@ -37,6 +38,14 @@ inline namespace NPRT_ISA {
 
 inline constexpr int kSubpixelBits = 8;
 inline constexpr std::int64_t kFixedOne = 1 << kSubpixelBits;
+
+/// Window coordinates lie within the guard band about the viewport's centre (which lies within
+/// half the largest framebuffer side of the origin): below 2^kWindowBits pixels in magnitude.
+inline constexpr int kWindowBits = 14;
+static_assert(kMaxFramebufferExtent / 2 + static_cast<int>(kGuardPixels) < (1 << kWindowBits),
+              "window coordinates inside the guard band stay below 2^14 pixels");
+static_assert(kWindowBits + kSubpixelBits < 31, "snapped coordinates fit an int32");
+static_assert(2 * (kWindowBits + kSubpixelBits + 1) < 63, "edge deltas' products fit an int64");
 
 struct Viewport {
   int x = 0, y = 0, width = 1, height = 1;
@@ -118,6 +127,8 @@ static_assert(sizeof(SetupTriangle<32>) == 3 * 64);
 
 /// Snapped extent (1/256 pixel) below which a primitive's edge functions fit 32 bits: 64 pixels.
 inline constexpr std::int64_t kSmallExtent = std::int64_t{1} << 14;
+static_assert(2 * kSmallExtent * (kSmallExtent + 4 * kFixedOne) < (std::int64_t{1} << 30),
+              "a small primitive's edge functions over its bounds fit an int32");
 
 struct WindowVertex {
   float x, y, z, invW;

@@ -56,6 +56,9 @@ Directions parseDirections(std::string_view name);
 
 struct SceneOptions {
   int width = 800, height = 600;
+  /// Rendered at N x N samples a pixel (N x the width and height, lines N x as wide, the tonal
+  /// art map's level of detail the final image's) and resolved by resolveSupersample: 1 .. 4.
+  int supersample = 1;
   CameraParams camera;
   /// When set, the camera is this free pose (the viewer's; `render --pose`) rather than the orbit
   /// camera of `camera` (whose up axis and field of view still apply).
@@ -133,7 +136,8 @@ struct Marker {
 };
 
 struct Scene {
-  int width = 0, height = 0;
+  int width = 0, height = 0;          ///< the framebuffer's: SceneOptions' times supersample
+  int supersample = 1;                ///< SceneOptions::supersample
   std::vector<glm::vec3> positions;   ///< #V, model space = the unit-sphere-normalised mesh
   std::vector<glm::vec3> normals;     ///< #V unit vertex normals (area-weighted)
   std::vector<std::uint32_t> indices; ///< 3 #F
@@ -156,6 +160,10 @@ struct Scene {
   raster::Sampler hatchSampler;
   // Tonal art map hatching (Style::PencilTam): the map, LINEAR_MIPMAP_LINEAR and REPEAT.
   std::shared_ptr<const raster::Texture> tamTexture;
+  /// styles.glsl's u.tamScale: the map's texels per repeat of the hatch coordinates as its level
+  /// of detail counts them, its finest level's size times supersample (so the level chosen is the
+  /// final image's, and strokes keep their width in it); 0 without a map.
+  float tamScale() const;
   raster::Sampler tamSampler;
   float paperAbove = 0.75F; ///< its tone curve (SceneOptions::paperAbove)
 

@@ -1,0 +1,18 @@
+#pragma once
+// The resolve of a supersampled render (SceneOptions::supersample): each pixel of the final image
+// the box filter of its N x N samples, in linear light. The colour buffer holds sRGB-encoded
+// values (nprt writes them to PNG as they are), so the samples are decoded with the sRGB transfer
+// function (IEC 61966-2-1), weighted by their alpha (a transparent background's samples add no
+// colour), averaged, and encoded again: an edge half covered by a black line on white paper is
+// then half as bright as the paper, as it would look, where averaging the encoded values would
+// make it darker (0.5 encoded is 0.21 of the light) and the lines look heavier than their width.
+// The depth of a pixel is its nearest sample's; the resolved image has no primitive ids.
+
+#include "nprt/raster/framebuffer.hpp"
+
+namespace nprt::shading {
+
+/// `samples` (width and height multiples of n, n >= 1) resolved to width / n x height / n.
+raster::Framebuffer resolveSupersample(const raster::Framebuffer& samples, int n);
+
+} // namespace nprt::shading
