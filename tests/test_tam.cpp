@@ -123,12 +123,15 @@ TEST_CASE("Tonal art map: tones nest, levels nest, every tone near its target", 
   CHECK(checked > m.strokes.size()); // coarse strokes were checked at several levels
   // Single hatching for tones 1-3, strokes along t (cross-hatching) from tone 4 on.
   for (const shading::TamStroke& s : m.strokes) CHECK(s.alongT == (s.tone > 3));
-  // Each level's mean within half a stroke's ink of the target: a stroke at level l darkens about
-  // (length x width x ink) / size_l^2, at most 0.55 x 1.6 x 1 / 16 = 0.055 on the 16-texel level.
+  // Each level's mean within half a stroke's darkening of the target (a level stops at whichever
+  // stroke count is nearer): a stroke is at most 0.65 size_l long and 2.4 texels wide, at most
+  // the grade's blackest dark, over size_l^2 texels.
+  const double blackest = shading::Graphite::ofGrade(m.params.grade).blackest;
   for (int t = 0; t <= shading::kTamTones; ++t)
     for (int l = 0; l < levels; ++l) {
+      const double n = m.levelSize(l);
       INFO("tone " << t << " level " << l << " mean " << m.mean(t, l) << " target " << m.target(t));
-      CHECK(std::abs(m.mean(t, l) - m.target(t)) <= (l < 3 ? 0.01 : 0.03));
+      CHECK(std::abs(m.mean(t, l) - m.target(t)) <= 0.5 * 0.65 * n * 2.4 * blackest / (n * n));
     }
 }
 
@@ -396,11 +399,11 @@ TEST_CASE("Graphite maps: each grade's tones on target, never past its blackest,
     for (int t = 1; t <= shading::kTamTones; ++t)
       for (int l = 0; l < m.params.drawnLevels; ++l) {
         for (float v : m.images[t][l]) REQUIRE(v >= floor - 1e-6F);
-        // Within half the largest stroke's darkening at that level: 0.9 n long, 2.4 texels wide,
+        // Within half the largest stroke's darkening at that level: 0.65 n long, 2.4 texels wide,
         // at most the grade's blackest, over n^2 texels.
         const double n = m.levelSize(l);
         INFO("tone " << t << " level " << l);
-        CHECK(std::abs(m.mean(t, l) - m.target(t)) <= 0.5 * 0.9 * n * 2.4 * (1.0 - floor) / (n * n));
+        CHECK(std::abs(m.mean(t, l) - m.target(t)) <= 0.5 * 0.65 * n * 2.4 * (1.0 - floor) / (n * n));
       }
     // The darkest tone's target: 1 - (1 - darkest) b / b(8B), so an 8B map keeps darkest itself.
     CHECK(m.target(shading::kTamTones) < previousDarkest);

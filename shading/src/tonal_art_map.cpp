@@ -226,8 +226,11 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
   auto candidate = [&](int tone, int level) {
     TamStroke s;
     s.cx = static_cast<float>(random.uniform()), s.cy = static_cast<float>(random.uniform());
-    s.length = static_cast<float>(random.uniform(0.5, 0.9));
-    s.angle = static_cast<float>(random.uniform(-0.04, 0.04));
+    // A third to two thirds of a tile long, within 0.06 rad of the axis: longer and straighter
+    // strokes, continued across faces by the one-chart parametrisation, joined into stripes that
+    // ran around the body at the default distance (zebra stripes, looked at on the horse).
+    s.length = static_cast<float>(random.uniform(0.35, 0.65));
+    s.angle = static_cast<float>(random.uniform(-0.06, 0.06));
     s.bend = static_cast<float>(random.uniform(-0.008, 0.008));
     s.pressure = static_cast<float>(random.uniform(0.85, 1.0));
     s.alongT = tone > kTamTones / 2;
