@@ -42,7 +42,7 @@ struct SceneArgs {
   std::string lines = "auto";
   float lineWidth = 2.0F;
   float lineWidthScale = 0.0F;
-  float creaseAngle = 40.0F;
+  float creaseAngle = preprocess::kDefaultCreaseDegrees;
   float suggestiveThreshold = 0.01F, ridgeThreshold = 0.1F, apparentThreshold = 0.1F; ///< rtsc's (lines.hpp)
   std::string contourTest = "kr";
   float hatchScale = 0.0F;

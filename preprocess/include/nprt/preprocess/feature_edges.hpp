@@ -10,9 +10,12 @@
 
 namespace nprt::preprocess {
 
-/// The default crease threshold: the angle between the two face normals, in degrees. 40 degrees
-/// keeps the fandisk's and the horse's hooves' sharp edges and leaves the smooth body alone.
-inline constexpr float kDefaultCreaseDegrees = 40.0F;
+/// The default crease threshold: the angle between the two face normals, in degrees, measured
+/// (bench/crease_study.py, docs/crease-angle.md): the fandisk's designed edges stay from 30 to 70
+/// degrees (710 edges at 40, 699 at 60, 693 at 70), the quad torus's facets to 60, while the
+/// smooth meshes' false creases fall steadily (horse 698 at 40, 289 at 60; bunny 539, 110); 60
+/// keeps every CAD feature but 11 of the fandisk's and drops 59-80% of the speckle.
+inline constexpr float kDefaultCreaseDegrees = 60.0F;
 
 struct FeatureEdges {
   std::vector<std::array<Index, 2>> vertices; ///< every manifold edge, once
