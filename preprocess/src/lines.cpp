@@ -175,8 +175,12 @@ float medianEdgeLength(const std::vector<glm::vec3>& positions, const std::vecto
   return std::sqrt(*mid);
 }
 
+bool needsFeatureEdges(LineTypeSet types) {
+  return types.has(LineType::Silhouette) || types.has(LineType::Boundary) || types.has(LineType::Crease);
+}
+
 LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                      LineTypeSet types, const LineThresholds& thresholds) {
+                      LineTypeSet types, const LineThresholds& thresholds, const FeatureEdges* edges) {
   checkThresholds(thresholds);
   LineMesh m;
   m.positions = positions;
@@ -184,8 +188,7 @@ LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector
   m.types = types;
   m.thresholds = thresholds;
   MeshGeometry g(m.positions, m.triangles);
-  if (types.has(LineType::Silhouette) || types.has(LineType::Boundary) || types.has(LineType::Crease))
-    m.edges = featureEdges(g, thresholds.creaseDegrees);
+  if (needsFeatureEdges(types)) m.edges = edges ? *edges : featureEdges(g, thresholds.creaseDegrees);
   if (types.needsCurvature()) {
     m.curvature = rusinkiewicz2004(g, NormalWeighting::Max1999);
     m.derivatives = curvatureDerivatives(g, m.curvature);

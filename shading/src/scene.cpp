@@ -193,18 +193,65 @@ void checkSceneOptions(const SceneOptions& o) {
 }
 
 namespace {
-/// makeLineMesh's result, shared with the next scenes of the same normalised mesh and line
-/// options while the cache keeps entries in memory (cache::keepInMemory: the batch worker, whose
-/// jobs of one mesh then find it made; the last four kept).
+/// Feature edges as cache bytes: their count, then the vertex pairs, face pairs and flags.
+std::string edgeBytes(const preprocess::FeatureEdges& e) {
+  const std::uint64_t n = e.vertices.size();
+  std::string out(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(e.vertices.data()), n * sizeof e.vertices[0]);
+  out.append(reinterpret_cast<const char*>(e.faces.data()), n * sizeof e.faces[0]);
+  out.append(reinterpret_cast<const char*>(e.boundary.data()), n);
+  out.append(reinterpret_cast<const char*>(e.crease.data()), n);
+  return out;
+}
+/// Their edges back, or nothing when the bytes are not such a record of `triangles`' edges.
+std::optional<preprocess::FeatureEdges> edgesOf(const std::string& bytes, std::size_t triangles) {
+  std::uint64_t n = 0;
+  if (bytes.size() < sizeof n) return std::nullopt;
+  std::memcpy(&n, bytes.data(), sizeof n);
+  const std::uint64_t record = 2 * sizeof(std::array<preprocess::Index, 2>) + 2;
+  if (n > 3 * std::uint64_t{triangles} || bytes.size() != sizeof n + n * record) return std::nullopt;
+  preprocess::FeatureEdges e;
+  e.vertices.resize(n), e.faces.resize(n), e.boundary.resize(n), e.crease.resize(n);
+  const char* at = bytes.data() + sizeof n;
+  auto take = [&](void* to, std::size_t size) { std::memcpy(to, at, size), at += size; };
+  take(e.vertices.data(), n * sizeof e.vertices[0]);
+  take(e.faces.data(), n * sizeof e.faces[0]);
+  take(e.boundary.data(), n);
+  take(e.crease.data(), n);
+  return e;
+}
+
+/// makeLineMesh's result. Its feature edges come from the disk cache when there and go into it
+/// when made (core/cache.hpp: the connectivity and the crease test are most of the default line
+/// set's making, and depend on the normalised mesh and the crease angle alone). The whole line
+/// mesh is shared with the next scenes of the same normalised mesh and line options while the
+/// cache keeps entries in memory (cache::keepInMemory: the batch worker, whose jobs of one mesh
+/// then find it made; the last four kept).
 std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::vec3>& positions,
                                                         const std::vector<preprocess::Triangle>& triangles,
                                                         preprocess::LineTypeSet types,
                                                         const preprocess::LineThresholds& t) {
-  if (cache::inMemoryBytes() == 0)
-    return std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+  const auto bytesOf = [&](cache::KeyBuilder& k) -> cache::KeyBuilder& {
+    return k.bytes(positions.data(), positions.size() * sizeof(glm::vec3))
+        .bytes(triangles.data(), triangles.size() * sizeof(preprocess::Triangle));
+  };
+  auto make = [&] {
+    if (!preprocess::needsFeatureEdges(types))
+      return std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+    preprocess::checkThresholds(t); // before its value keys anything
+    cache::KeyBuilder ek("edges");
+    const cache::Key edgeKey = bytesOf(ek).value(t.creaseDegrees).key();
+    if (const auto bytes = cache::load("edges", edgeKey))
+      if (const auto edges = edgesOf(*bytes, triangles.size()))
+        return std::make_shared<const preprocess::LineMesh>(
+            preprocess::makeLineMesh(positions, triangles, types, t, &*edges));
+    auto m = std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+    cache::store("edges", edgeKey, edgeBytes(m->edges));
+    return m;
+  };
+  if (cache::inMemoryBytes() == 0) return make();
   cache::KeyBuilder k("lines");
-  k.bytes(positions.data(), positions.size() * sizeof(glm::vec3))
-      .bytes(triangles.data(), triangles.size() * sizeof(preprocess::Triangle))
+  bytesOf(k)
       .value(types.bits)
       .value(t.suggestive)
       .value(t.ridge)
@@ -219,7 +266,7 @@ std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::v
     for (const auto& [kk, m] : recent)
       if (kk == key) return m;
   }
-  auto made = std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
+  auto made = make();
   const std::lock_guard lock(mutex);
   recent.insert(recent.begin(), {key, made});
   if (recent.size() > 4) recent.pop_back();

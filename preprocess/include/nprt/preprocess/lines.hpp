@@ -98,8 +98,13 @@ struct LineMesh {
 /// Throws nprt::Error for a threshold that is negative or not finite, or a crease angle outside 0..180.
 void checkThresholds(const LineThresholds& t);
 
+/// `edges`, when given, are featureEdges(positions, triangles, thresholds.creaseDegrees) made
+/// before (a cache's), used instead of making them again.
 LineMesh makeLineMesh(const std::vector<glm::vec3>& positions, const std::vector<Triangle>& triangles,
-                      LineTypeSet types, const LineThresholds& thresholds = {});
+                      LineTypeSet types, const LineThresholds& thresholds = {}, const FeatureEdges* edges = nullptr);
+
+/// Whether a line set reads the feature edges (silhouettes, boundaries, creases).
+bool needsFeatureEdges(LineTypeSet types);
 
 /// The segments of every type in mesh.types for a viewpoint (model space: an eye point, or an
 /// orthographic camera's direction), in a fixed order (by type, then face or edge): the same for
