@@ -73,7 +73,8 @@ code{background:#eee;padding:1px 4px;font-size:12px}
 p{margin:4px 0}
 .panels{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start;margin-top:8px}
 .panel{margin:0;border:1px solid #999;background:#fff}
-.panel figcaption{font-weight:bold;font-size:13px;padding:4px 6px;background:#e4e4e4;border-bottom:1px solid #999}
+.panel figcaption{font-weight:bold;font-size:13px;padding:4px 6px;background:#e4e4e4;border-bottom:1px solid #999;
+  white-space:nowrap;overflow:hidden;text-overflow:ellipsis}
 .view{position:relative;overflow:hidden;cursor:grab;background:#fff}
 .view img{position:absolute;left:0;top:0;transform-origin:0 0;image-rendering:pixelated;user-select:none;
   -webkit-user-drag:none;pointer-events:none}
@@ -91,9 +92,10 @@ tr.row{cursor:pointer} tr.row:hover{background:#ffffe0} tr.sel{background:#fff3b
 <h1>nprt compare: cpu vs @@B@@</h1>
 <p><code id="command"></code></p>
 <p id="headline"></p>
-<p class="keys">Every panel shows the same place: wheel or + / - to zoom (1x to 64x, about the cursor), drag to
-pan, 0 for the whole image, F to flip the flip panel (it shows @@B@@ while the mouse is over it), N / P for the
-next / previous mismatch; a row of the table zooms to its pixel. The address keeps the pixel (#pixel=X,Y).</p>
+<p class="keys">Every panel shows the same place, three side by side at a size that fits the window: wheel or
++ / - to zoom (up to 64x, about the cursor), 1 for full size (one image pixel a screen pixel), 0 for the whole
+image, drag to pan, F to flip the flip panel (it shows @@B@@ while the mouse is over it), N / P for the next /
+previous mismatch; a row of the table zooms to its pixel. The address keeps the pixel (#pixel=X,Y).</p>
 <div class="panels" id="panels"></div>
 <h2>Mismatched pixels</h2>
 <p id="listed"></p>
@@ -109,7 +111,11 @@ next / previous mismatch; a row of the table zooms to its pixel. The address kee
 <script>
 const R = @@DATA@@, B = "@@B@@", CMD = @@CMD@@;
 const W = R.width, H = R.height;
-const S = {zoom: 1, cx: W / 2, cy: H / 2, flip: false, hover: false, pixel: null, selected: -1};
+// The panels' size: three across the window (body margins 2 x 16, gaps 2 x 12, borders 6 x 1),
+// never larger than the image; the whole image at zoom FIT, full size at zoom 1.
+const FIT = Math.min(1, (innerWidth - 32 - 24 - 6) / (3 * W));
+const VW = Math.max(1, Math.floor(W * FIT)), VH = Math.max(1, Math.floor(H * FIT));
+const S = {zoom: FIT, cx: W / 2, cy: H / 2, flip: false, hover: false, pixel: null, selected: -1};
 const CLASSES = {
   "edge": "centre at an edge: the pixel centre lies within one snapping step (1/256 px; Embree 1e-3 px) of an " +
     "edge of either triangle, where float snapping may fall either way",
@@ -143,9 +149,10 @@ const PANELS = [
 const views = [];
 for (const p of PANELS) {
   const fig = el("figure", {class: "panel", "data-name": p.name});
-  const cap = el("figcaption", {}, p.label);
+  const cap = el("figcaption", {title: p.label}, p.label);
   const view = el("div", {class: "view"});
-  view.style.width = W + "px", view.style.height = H + "px";
+  view.style.width = VW + "px", view.style.height = VH + "px";
+  fig.style.width = VW + "px"; // a long caption is cut (whole on hover) rather than widening its panel
   const img = el("img", {src: p.src, width: W, height: H, alt: p.name});
   const mark = el("div", {class: "mark"});
   view.append(img, mark), fig.append(cap, view);
@@ -170,21 +177,21 @@ for (const p of PANELS) {
 
 // The image point under (vx, vy) of a view stays there.
 function zoomAbout(f, vx, vy) {
-  const z = Math.min(64, Math.max(1, S.zoom * f));
-  const ix = S.cx + (vx - W / 2) / S.zoom, iy = S.cy + (vy - H / 2) / S.zoom;
-  S.cx = ix - (vx - W / 2) / z, S.cy = iy - (vy - H / 2) / z, S.zoom = z;
+  const z = Math.min(64, Math.max(FIT, S.zoom * f));
+  const ix = S.cx + (vx - VW / 2) / S.zoom, iy = S.cy + (vy - VH / 2) / S.zoom;
+  S.cx = ix - (vx - VW / 2) / z, S.cy = iy - (vy - VH / 2) / z, S.zoom = z;
   apply();
 }
 
 function apply() {
-  const z = S.zoom, tx = W / 2 - S.cx * z, ty = H / 2 - S.cy * z;
+  const z = S.zoom, tx = VW / 2 - S.cx * z, ty = VH / 2 - S.cy * z;
   const flipped = S.flip || S.hover;
   for (const v of views) {
     v.img.style.transform = "translate(" + tx + "px," + ty + "px) scale(" + z + ")";
     if (v.p.name === "flip") {
       const src = flipped ? B + ".png" : "cpu.png";
       if (v.img.getAttribute("src") !== src) v.img.setAttribute("src", src);
-      v.cap.textContent = "flip: showing " + (flipped ? B : "cpu") + " (hover or F for " + (flipped ? "cpu" : B) + ")";
+      v.cap.textContent = v.cap.title = "flip: showing " + (flipped ? B : "cpu") + " (hover or F for " + (flipped ? "cpu" : B) + ")";
     }
     for (const r of v.rings || []) { // the overlay's rings: a mismatch is findable at any zoom
       const s = Math.max(14, 3 * z);
@@ -202,7 +209,7 @@ function apply() {
   }
   // The page's state, for tests and for anyone who reads the DOM: zoom, centre and each panel's place.
   document.getElementById("state").textContent = JSON.stringify({
-    zoom: S.zoom, cx: S.cx, cy: S.cy, flip: flipped, pixel: S.pixel, selected: S.selected, hash: location.hash,
+    zoom: S.zoom, fit: FIT, cx: S.cx, cy: S.cy, flip: flipped, pixel: S.pixel, selected: S.selected, hash: location.hash,
     panels: views.map((v) => {
       const r = v.view.getBoundingClientRect();
       return {name: v.p.name, label: v.cap.textContent, x: r.left, y: r.top, width: r.width, height: r.height};
@@ -303,9 +310,10 @@ for (const k in facts) {
 
 addEventListener("keydown", (e) => {
   if (e.key === "f" || e.key === "F") S.flip = !S.flip;
-  else if (e.key === "+" || e.key === "=") return zoomAbout(2, W / 2, H / 2);
-  else if (e.key === "-") return zoomAbout(0.5, W / 2, H / 2);
-  else if (e.key === "0") S.zoom = 1, S.cx = W / 2, S.cy = H / 2;
+  else if (e.key === "+" || e.key === "=") return zoomAbout(2, VW / 2, VH / 2);
+  else if (e.key === "-") return zoomAbout(0.5, VW / 2, VH / 2);
+  else if (e.key === "0") S.zoom = FIT, S.cx = W / 2, S.cy = H / 2;
+  else if (e.key === "1") S.zoom = 1;
   else if ((e.key === "n" || e.key === "p") && rows.length)
     return select((S.selected + (e.key === "n" ? 1 : rows.length - 1)) % rows.length, false);
   else return;

@@ -6,7 +6,8 @@ A three-tone horse with lines (1024x768, view 225,0) has line pixels where the b
 the DOM (the row's own click handler), and with #pixel=X,Y&flip=gl. From the page's DOM (its
 #state element: zoom, centre, every panel's rectangle and label) and from a screenshot (PIL reads
 its pixels) the test checks that:
-  - the five panels are labelled, at full resolution (W x H each) and do not overlap;
+  - the five panels are labelled, three side by side within a laptop's window (1440 x 900), each
+    the image scaled to fit (the page's fit x W by fit x H, fit < 1 here), and do not overlap;
   - the click zoomed every panel to 16x on that row's pixel, put it in the address, and the pixel
     at each panel's centre in the screenshot is that image's pixel: cpu.png's in the cpu panel,
     gl.png's in the gl panel (the two differ there), red in the overlay;
@@ -26,7 +27,7 @@ import tempfile
 from PIL import Image
 
 W, H = 1024, 768
-WINDOW = (2200, 1800)
+WINDOW = (1440, 900)
 
 
 def chromium():
@@ -97,8 +98,13 @@ def main():
     labels = {p["name"]: p["label"] for p in s["panels"]}
     assert labels["cpu"].startswith("cpu: nprt") and labels["gl"].startswith("gl: llvmpipe"), labels
     assert labels["flip"].startswith("flip: showing cpu"), labels["flip"]
+    fit = s["fit"]
+    assert 0 < fit < 1 and fit == (WINDOW[0] - 62) / (3 * W), fit
     for p in s["panels"]:
-        assert (p["width"], p["height"]) == (W, H), p
+        assert (p["width"], p["height"]) == (int(W * fit), int(H * fit)), p
+    first = s["panels"][:3]
+    assert len({p["y"] for p in first}) == 1, ("the first three panels are not side by side", first)
+    assert max(p["x"] + p["width"] for p in s["panels"]) <= WINDOW[0], ("a panel wider than the window", s["panels"])
     for i, a in enumerate(s["panels"]):
         for b in s["panels"][i + 1:]:
             apart = (a["x"] + a["width"] <= b["x"] or b["x"] + b["width"] <= a["x"] or
