@@ -35,7 +35,8 @@ style, the `diffuse` debug style (p = max(n.l, 0) per pixel) and primitive ids, 
 - banding: the image and tone(p), both blurred (sigma 4 px, within the object), RMS apart over
   the pixels 6 px inside: wide bands and clumps of strokes.
 - bare paper: the share of object pixels whose 3x3 neighbourhood holds no mark (all >= 0.97),
-  over the lit pixels (p >= 0.8) and over the object; and the object's mean intensity minus its
+  over the lit pixels (p >= 0.8) and over the object, and over the object at nprt's default light
+  (-30,30; the other figures use 70,20); and the object's mean intensity minus its
   mean p (how much lighter than the diffuse render the drawing is).
 - speed: nprt_bench_raster's pencil and pencil-tam frame times (horse, 1920x1080, 2 threads).
 
@@ -65,6 +66,7 @@ from machine import machine  # noqa: E402
 DISTANCES = [1.2, 3.66, 14.6]
 WIDTH, HEIGHT, FOV = 800, 600, 35.0
 VIEW, LIGHT = (90.0, 10.0), "70,20"
+DEFAULT_LIGHT = "-30,30"  # nprt's own (--light), for the bare paper the hatching issue asks of it
 
 
 def report_tone(p):
@@ -197,8 +199,8 @@ def bilinear(image, x, y):
             + fx * fy * image[y0 + 1, x0 + 1])
 
 
-def render(V, F, up, method, distance, azimuth, style="pencil", seed=1):
-    options = dict(up=up, distance=distance, fov=FOV, light=LIGHT, lines="none", seed=seed)
+def render(V, F, up, method, distance, azimuth, style="pencil", seed=1, light=None):
+    options = dict(up=up, distance=distance, fov=FOV, light=light or LIGHT, lines="none", seed=seed)
     if style == "pencil":
         options["hatching"] = method
         if method == "tam":
@@ -321,6 +323,10 @@ def metrics_for(V, F, up, method, distance, out_dir, name):
     paper_lit = float(bare[ma & (lit >= 0.8)].mean()) if (ma & (lit >= 0.8)).sum() > 50 else None
     paper = float(bare[ma].mean())
     lighter = float(ia[ma].mean() - lit[ma].mean())
+    # The same share at nprt's default light (the hatching issue's "at the default light").
+    d = render(V, F, up, method, distance, VIEW[0], light=DEFAULT_LIGHT)
+    md = d["primid"] != none
+    paper_default = float((erode((d["colour"][..., 0] / 255.0 >= 0.97) | ~md, 1) & md)[md].mean())
 
     gy, gx = np.gradient(ia)
     jxx, jyy, jxy = box(gx * gx * ma, 8), box(gy * gy * ma, 8), box(gx * gy * ma, 8)
@@ -339,7 +345,8 @@ def metrics_for(V, F, up, method, distance, out_dir, name):
         "coherence": coherence, "coherence_pixels": int(single.sum()), "dominant_direction": dominant,
         "stroke_width": width, "stroke_width_p90": width90, "stroke_core": core, "stroke_minima": minima,
         "stroke_minima_merged": merged,
-        "banding": banding, "paper_lit": paper_lit, "paper": paper, "lighter_than_diffuse": lighter,
+        "banding": banding, "paper_lit": paper_lit, "paper": paper, "paper_default_light": paper_default,
+        "lighter_than_diffuse": lighter,
     }
 
 
@@ -407,14 +414,15 @@ def main(argv=None):
              f"{result['renderer']}, {WIDTH}x{HEIGHT}, view {VIEW[0]:g},{VIEW[1]:g}, light {LIGHT}, no lines.", "",
              "| mesh | method | distance | flicker | pixel change | gain | bias | tone seed 1 vs 2 | seam ratio | "
              "coherence | one direction | stroke width, median / p90 px | stroke core | banding | "
-             "bare paper, lit / all | lighter than diffuse |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "bare paper, lit / all | bare paper, default light | lighter than diffuse |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['mesh']} | {r['method']} | {r['distance']:g} | {fmt(r['flicker'])} | "
                      f"{fmt(r['pixel_change'])} | {fmt(r['gain'])} | "
                      f"{fmt(r['bias'], 3)} | {fmt(r['seed_tone_difference'], 3)} | {fmt(r['seam_ratio'])} | "
                      f"{fmt(r['coherence'])} | {fmt(r['dominant_direction'])} | {fmt(r['stroke_width'], 1)} / "
                      f"{fmt(r['stroke_width_p90'], 1)} | {fmt(r['stroke_core'])} | {fmt(r['banding'], 3)} | {fmt(r['paper_lit'])} / {fmt(r['paper'])} | "
+                     f"{fmt(r['paper_default_light'])} | "
                      f"{fmt(r['lighter_than_diffuse'])} |")
     if "speed" in result:
         s = result["speed"]
