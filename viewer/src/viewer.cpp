@@ -2,6 +2,7 @@
 
 #include "image_io.hpp"
 #include "nprt/core/error.hpp"
+#include "nprt/core/stages.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/icosphere.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -22,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -165,6 +167,7 @@ std::string fmtLight(float az, float el) {
 } // namespace
 
 int runViewer(const ViewerOptions& o) {
+  const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
   // Everything that can be wrong with the input is found before a window opens.
   std::vector<InputEvent> script;
   if (!o.replay.empty()) script = readReplay(o.replay);
@@ -177,9 +180,40 @@ int runViewer(const ViewerOptions& o) {
     if (!record) throw FileError(o.record, 0, "cannot write the record file");
     record << "# nprt view --record: time in seconds, then the event (nprt view --replay reads it)\n";
   }
+  Stage stage("view: mesh");
   const preprocess::Mesh mesh = preprocess::readMesh(o.mesh);
+  shading::checkSceneOptions(o.scene);
+
+  // The scenes' options: one per (style, estimator, lines), the estimator only for the styles
+  // that estimate curvature.
+  const auto estimators = preprocess::estimatorNames();
+  using SceneKey = std::tuple<shading::Style, std::size_t, bool>;
+  auto optionsFor = [&](const SceneKey& key) {
+    shading::SceneOptions so = o.scene;
+    so.style = std::get<0>(key);
+    so.estimator = std::string(estimators[std::get<1>(key)]);
+    if (so.estimator != o.scene.estimator)
+      so.estimatorOptions.normals = preprocess::defaultNormalWeighting(so.estimator);
+    so.lines = std::get<2>(key) ? o.scene.lines : preprocess::LineTypeSet{};
+    return so;
+  };
+  std::size_t estimator = 0;
+  for (std::size_t i = 0; i < estimators.size(); ++i)
+    if (estimators[i] == o.scene.estimator) estimator = i;
+  auto keyOf = [&](shading::Style st, bool withLines) {
+    return SceneKey{st, shading::styleInfo(st).estimatesCurvature() ? estimator : 0, withLines};
+  };
+  // The first scene is made on another thread while the window and its GL context open (some
+  // 150 ms on llvmpipe under Xvfb, as long as a cold pencil scene's solves).
+  const SceneKey firstKey = keyOf(o.scene.style, o.scene.lines.any());
+  auto firstScene = std::async(std::launch::async, [&, so = optionsFor(firstKey)] {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto scene = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
+    return std::pair{std::move(scene), secondsSince(t0)};
+  });
   const std::string meshName = o.mesh.stem().string();
 
+  stage.next("view: window and GL context");
   GlfwSession glfw;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
@@ -241,11 +275,7 @@ int runViewer(const ViewerOptions& o) {
   Controls controls(o.scene.pose ? *o.scene.pose : shading::orbitPose(o.scene.camera, aspect0), o.scene.camera.up,
                     o.scene.lightAzimuthDeg, o.scene.lightElevationDeg);
   const std::vector<shading::Style> styleCycle = cycleStyles();
-  const auto estimators = preprocess::estimatorNames();
   shading::Style style = o.scene.style;
-  std::size_t estimator = 0;
-  for (std::size_t i = 0; i < estimators.size(); ++i)
-    if (estimators[i] == o.scene.estimator) estimator = i;
   const bool linesAvailable = o.scene.lines.any();
   bool lines = linesAvailable, printFps = false, split = false, marker = true, titleKeys = false;
   // The light's sphere: a subdivided icosahedron, placed each frame 1.2 model radii out from the
@@ -260,26 +290,29 @@ int runViewer(const ViewerOptions& o) {
 
   // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
-  std::map<std::tuple<shading::Style, std::size_t, bool>, std::unique_ptr<shading::Scene>> scenes;
+  std::map<SceneKey, std::unique_ptr<shading::Scene>> scenes;
   auto sceneNow = [&]() -> shading::Scene& {
-    const auto key = std::make_tuple(style, shading::styleInfo(style).estimatesCurvature() ? estimator : 0, lines);
+    const SceneKey key = keyOf(style, lines);
     auto& s = scenes[key];
     if (!s) {
-      shading::SceneOptions so = o.scene;
-      so.style = style;
-      so.estimator = std::string(estimators[std::get<1>(key)]);
-      if (so.estimator != o.scene.estimator)
-        so.estimatorOptions.normals = preprocess::defaultNormalWeighting(so.estimator);
-      so.lines = lines ? o.scene.lines : preprocess::LineTypeSet{};
-      const auto t0 = std::chrono::steady_clock::now();
-      s = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
+      const shading::SceneOptions so = optionsFor(key);
+      double seconds = 0;
+      if (firstScene.valid() && key == firstKey) {
+        std::tie(s, seconds) = firstScene.get();
+      } else {
+        const auto t0 = std::chrono::steady_clock::now();
+        s = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
+        seconds = secondsSince(t0);
+      }
       std::cout << "scene: " << shading::styleName(style) << (lines ? " with lines" : "") << ", estimator "
-                << so.estimator << ", made in " << secondsSince(t0) * 1e3 << " ms\n";
+                << so.estimator << ", made in " << seconds * 1e3 << " ms\n";
     }
     return *s;
   };
 
+  stage.next("view: GL programs");
   reference::GlRenderer gl;
+  stage.stop();
   const shading::Scene* uploaded = nullptr;
   Presenter presenter;
   raster::Framebuffer cpuFrame(1, 1, raster::DepthFormat::D24, true);
@@ -463,6 +496,9 @@ int runViewer(const ViewerOptions& o) {
     glfwSwapBuffers(window);
     glfwPollEvents();
     const double tPresent = secondsSince(t2);
+    if (frame == 0) // what the issue of latency asks of the viewer: start to the first frame shown
+      std::cout << "first frame: " << secondsSince(started) * 1e3 << " ms after the viewer started (render "
+                << tRender * 1e3 << " ms, present " << tPresent * 1e3 << " ms)\n";
 
     ++frame;
     if (o.frames > 0 && frame >= static_cast<std::size_t>(o.frames)) quit = true;
