@@ -42,5 +42,5 @@ set_target_properties(nprt_pdf PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY 
 add_dependencies(nprt_app nprt_pdf)
 
 add_executable(nprt main.cpp huge_pages.cpp)
-target_link_libraries(nprt PRIVATE nprt_options nprt_app CLI11::CLI11 TBB::tbb)
+target_link_libraries(nprt PRIVATE nprt_options nprt_app nprt_tam_builtin CLI11::CLI11 TBB::tbb)
 target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")

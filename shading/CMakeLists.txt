@@ -25,3 +25,14 @@ file(READ ${NPRT_GLSL_STYLES_FILE} NPRT_GLSL_STYLES)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${NPRT_GLSL_STYLES_FILE})
 configure_file(glsl_sources.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/nprt/shading/glsl_sources.hpp @ONLY)
 target_include_directories(nprt_shading PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The default tonal art map, drawn once at build time and linked into the programs that render
+# (tonal_art_map.cpp finds it through weak symbols; without it, as in the tests, the map is drawn).
+add_executable(nprt_make_tam tools/make_tam.cpp)
+target_link_libraries(nprt_make_tam PRIVATE nprt_options nprt_shading)
+set(NPRT_TAM_BLOB ${CMAKE_CURRENT_BINARY_DIR}/tam_default.bin)
+add_custom_command(OUTPUT ${NPRT_TAM_BLOB} COMMAND nprt_make_tam ${NPRT_TAM_BLOB} DEPENDS nprt_make_tam
+                   COMMENT "Drawing the default tonal art map")
+add_library(nprt_tam_builtin OBJECT tam_builtin.cpp)
+target_compile_definitions(nprt_tam_builtin PRIVATE NPRT_TAM_BLOB="${NPRT_TAM_BLOB}")
+set_source_files_properties(tam_builtin.cpp PROPERTIES OBJECT_DEPENDS ${NPRT_TAM_BLOB})

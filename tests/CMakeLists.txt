@@ -51,6 +51,7 @@ target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_js
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
 nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex_wide.cpp)
+target_link_libraries(test_shading PRIVATE nprt_tam_builtin) # the built-in default map, checked against a drawn one
 # Compiled for AVX2 inside, with the shading module's float rules (shading/CMakeLists.txt).
 set_source_files_properties(test_shading_vertex_wide.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(test_shading PRIVATE nprt::shading)

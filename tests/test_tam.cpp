@@ -422,3 +422,13 @@ TEST_CASE("Graphite maps: each grade's tones on target, never past its blackest,
   p.tooth = 4, p.toothDepth = 1.5F;
   CHECK_THROWS_WITH(shading::makeTonalArtMap(p), Catch::Contains("depth in [0, 1]"));
 }
+
+TEST_CASE("The built-in default map is the map drawn now, level for level", "[shading][tam]") {
+  REQUIRE(shading::tonalArtMapBuiltIn()); // this test program links it, as nprt does
+  const std::string builtIn = shading::tonalArtMapBytes(*shading::tonalArtMapTexture());
+  CHECK(builtIn == shading::tonalArtMapBytes(defaultMap().texture()));
+  // Other parameters are never the built-in map.
+  shading::TamParams p;
+  p.size = 64;
+  CHECK(shading::tonalArtMapBytes(*shading::tonalArtMapTexture(p)) != builtIn);
+}

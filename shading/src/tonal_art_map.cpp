@@ -371,10 +371,17 @@ raster::Texture TonalArtMap::texture() const {
   return raster::Texture(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, std::move(chain));
 }
 
-namespace {
-/// The texture's levels as bytes (each: width, height, depth, then its texels), and back; nothing
-/// back from bytes that are not such levels.
-std::string levelBytes(const raster::Texture& t) {
+// The default map, drawn at build time by nprt_make_tam and linked into nprt and the Python
+// module (shading/tam_builtin.cpp); weak, so that a program without it (the generator itself,
+// the tests) has null here and draws the map.
+extern "C" {
+extern const char nprt_builtin_tam[] __attribute__((weak));
+extern const char nprt_builtin_tam_end[] __attribute__((weak));
+}
+
+bool tonalArtMapBuiltIn() { return nprt_builtin_tam != nullptr; }
+
+std::string tonalArtMapBytes(const raster::Texture& t) {
   std::string out;
   for (int l = 0; l < t.levelCount(); ++l) {
     const raster::TextureLevel& v = t.level(l);
@@ -384,6 +391,9 @@ std::string levelBytes(const raster::Texture& t) {
   }
   return out;
 }
+
+namespace {
+/// tonalArtMapBytes' levels back; nothing from bytes that are not such levels.
 std::optional<std::vector<raster::TextureLevel>> levelsOf(const std::string& bytes) {
   std::vector<raster::TextureLevel> levels;
   for (std::size_t at = 0; at < bytes.size();) {
@@ -415,6 +425,14 @@ std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
   const std::lock_guard lock(mutex);
   auto& t = memory[key];
   if (t) return t;
+  auto texture = [](std::vector<raster::TextureLevel> levels) {
+    return std::make_shared<const raster::Texture>(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8,
+                                                   std::move(levels));
+  };
+  if (p == TamParams{} && nprt_builtin_tam != nullptr) {
+    const Stage stage("scene: tonal art map, built in");
+    if (auto levels = levelsOf(std::string(nprt_builtin_tam, nprt_builtin_tam_end))) return t = texture(*levels);
+  }
   // On disk (core/cache.hpp): drawing the map is ~180 ms of a pencil render at the default size,
   // and it depends on its parameters alone.
   cache::KeyBuilder k("tam");
@@ -422,12 +440,10 @@ std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
   k.value(p.grade).value(p.tooth).value(p.toothDepth);
   const cache::Key ck = k.key();
   if (const auto bytes = cache::load("tam", ck))
-    if (auto levels = levelsOf(*bytes))
-      return t = std::make_shared<const raster::Texture>(raster::TextureTarget::Tex2DArray,
-                                                         raster::TextureFormat::RGBA8, std::move(*levels));
+    if (auto levels = levelsOf(*bytes)) return t = texture(std::move(*levels));
   const Stage stage("scene: tonal art map, drawn (not cached)");
   t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
-  cache::store("tam", ck, levelBytes(*t));
+  cache::store("tam", ck, tonalArtMapBytes(*t));
   return t;
 }
 

@@ -70,6 +70,7 @@ struct TamParams {
   int grade = 9;           ///< the pencil's grade (2B: parsePencilGrade)
   float tooth = 4.0F;      ///< the paper's grain size, in texels of the finest level (1 .. 32)
   float toothDepth = 0.5F; ///< how deep its valleys lie below its peaks, 0 (smooth) .. 1
+  bool operator==(const TamParams&) const = default;
 };
 
 inline constexpr int kTamTones = 6; ///< dark tones; styles.glsl's kTamTones and its two layers
@@ -104,7 +105,16 @@ struct TonalArtMap {
 TonalArtMap makeTonalArtMap(const TamParams& params = {});
 
 /// The texture of makeTonalArtMap(params), built once per distinct params and kept (thread-safe):
-/// the viewer and a batch of renders pay for the map once.
+/// the viewer and a batch of renders pay for the map once. The default map is built in to the
+/// programs that render (drawn at build time: shading/tools/make_tam.cpp); others come from the
+/// disk cache or are drawn.
 std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& params = {});
+
+/// Whether this program has the default map built in (nprt and the Python module do).
+bool tonalArtMapBuiltIn();
+
+/// A texture's levels as bytes (each: width, height, depth, then its texels): the disk cache's and
+/// the built-in map's format.
+std::string tonalArtMapBytes(const raster::Texture& texture);
 
 } // namespace nprt::shading
