@@ -197,8 +197,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
     if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
-    // PNG encoding is one thread's work and takes several times a frame's render (at 1080p about
-    // 50 ms against 10): frames are encoded and written while the next ones render, at most one
+    // PNG encoding is one thread's work and takes longer than a frame's render (at 1080p about
+    // 25 ms against 10): frames are encoded and written while the next ones render, at most one
     // per core at once (each holds its image).
     writes.push_back(std::async(std::launch::async, [path = framePath(o.out, k, n), w = fb.width(), h = fb.height(),
                                                      c = std::move(colours)] { writeImage(path, w, h, c); }));
