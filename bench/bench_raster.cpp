@@ -451,8 +451,7 @@ int main(int argc, char** argv) {
     const std::string fetches = r.pass.rfind("pencil-tam", 0) == 0 ? "8-24" : pencil ? "24" : "0";
     std::cout << "| " << r.pass << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
               << fmt("%.1f MB", double(r.setupBytes) / 1e6) << " | " << fmt("%.1f MB", double(r.vertexBytes) / 1e6)
-              << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops
-              << " |\n";
+              << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops << " |\n";
   }
 
   // Preprocessing per stage (once per mesh, or per estimator; the viewer pays it on a mesh change).
