@@ -163,6 +163,7 @@ nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& lo
   j["mismatch_unexplained"] = c.why.unexplained;
   if (c.gl) {
     j["depth_mismatch"] = m.depthMismatch;
+    j["depth_max_steps"] = m.depthMaxSteps;
     j["gl_renderer"] = c.gl->renderer();
     j["gl_version"] = c.gl->version();
     j["gl_platform"] = c.gl->platform();

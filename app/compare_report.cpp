@@ -288,7 +288,11 @@ const FIGURES = [
   ["mismatch_pixels", "pixels whose primitive differs: coverage_mismatch + primid_mismatch, and the four classes' sum"],
   ["coverage_mismatch", "covered by one backend only"], ["primid_mismatch", "covered by both, by different primitives"],
   ["primid_agreement", "share of covered_cpu whose primitive agrees"],
-  ["depth_mismatch", "gl: same primitive, D24 depths more than 2 steps apart"]];
+  ["depth_mismatch", "gl: same primitive, D24 depths more than 2 steps apart. llvmpipe evaluates each pixel's " +
+   "depth from float plane equations, nprt from double ones rounded once (raster/setup.hpp), so the two part by " +
+   "up to depth_max_steps; no colour reads the depth, and the depth test between two primitives this close is " +
+   "what mismatch_depth_tie explains"],
+  ["depth_max_steps", "gl: the largest D24 difference where both show the same primitive"]];
 const figures = document.getElementById("figures");
 for (const [k, what] of FIGURES) {
   if (!(k in R)) continue;

@@ -220,6 +220,11 @@ TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and c
                  j["mismatch_line"].get<std::size_t>() + j["mismatch_unexplained"].get<std::size_t>());
   CHECK(j["mismatches"].size() == n);
   CHECK(j["identical_share"].is_number());
+  // Depth: counted where both show the same primitive, so the largest difference there is above 2
+  // steps exactly when some pixel is counted.
+  CHECK((j["depth_mismatch"].get<std::size_t>() > 0) == (j["depth_max_steps"].get<long>() > 2));
+  CHECK(j["depth_mismatch"].get<std::size_t>() <=
+        j["covered_cpu"].get<std::size_t>() - j["primid_mismatch"].get<std::size_t>());
   CHECK(j["command"].get<std::string>().find("nprt compare --mesh horse") == 0);
   CHECK(j["scene"]["up"] == "z"); // the horse's sidecar
   for (const auto& m : j["mismatches"]) {

@@ -40,8 +40,11 @@ CompareMetrics compareImages(const raster::Framebuffer& a, const raster::Framebu
     if (inA != inB) ++m.coverageMismatch;
     if (inA && inB) {
       m.primIdMismatch += pa[i] != pb[i];
-      const auto da = static_cast<long>(a.depthStorage()[i]), db = static_cast<long>(b.depthStorage()[i]);
-      m.depthMismatch += std::labs(da - db) > 2;
+      if (pa[i] == pb[i]) {
+        const long steps = std::labs(static_cast<long>(a.depthStorage()[i]) - static_cast<long>(b.depthStorage()[i]));
+        m.depthMismatch += steps > 2;
+        m.depthMaxSteps = std::max(m.depthMaxSteps, steps);
+      }
     }
     if (diff) {
       if (inA != inB)

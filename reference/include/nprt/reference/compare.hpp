@@ -20,7 +20,8 @@ struct CompareMetrics {
   int maxChannelDiff = 0;
   double psnrDb = 0;              ///< over RGB; infinity when identical
   std::size_t primIdMismatch = 0; ///< covered by both, different primitive ids
-  std::size_t depthMismatch = 0;  ///< covered by both, D24 depth differs by more than 2 steps
+  std::size_t depthMismatch = 0;  ///< the same primitive in both, D24 depths more than 2 steps apart
+  long depthMaxSteps = 0;         ///< the largest D24 difference where both show the same primitive
 };
 
 /// Compares a (e.g. CPU) with b (e.g. GL); both need primitive ids. `diff` (optional) receives a
