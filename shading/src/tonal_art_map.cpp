@@ -10,12 +10,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <mutex>
 #include <numeric>
 #include <optional>
 #include <string>
-#include <tuple>
+#include <utility>
 
 namespace nprt::shading {
 
@@ -142,8 +141,8 @@ std::string pencilGradeName(int grade) {
 // Sousa and Buchanan 2000 observe, from 9H to 8B: more graphite and less clay, so a softer lead
 // crumbles into the paper's valleys under the same pressure (reach), leaves more of itself per
 // pass (fill) and a darker, less grey mark when the tooth is full (blackest). The three grow
-// linearly with softness here, between a 6H that marks the upper third of the tooth and stays
-// grey (0.6) and an 8B that reaches all of it and nearly black (0.98).
+// linearly with softness here, between a 6H that reaches half way down the tooth and stays grey
+// (0.65) and an 8B that reaches nine tenths of it and goes nearly black (0.98).
 Graphite Graphite::ofGrade(int grade) {
   const float s = static_cast<float>(grade) / static_cast<float>(kPencilGrades - 1);
   return {0.5F + 0.4F * s, 0.8F + 0.15F * s, 0.65F + 0.33F * s};
@@ -418,33 +417,36 @@ std::optional<std::vector<raster::TextureLevel>> levelsOf(const std::string& byt
 } // namespace
 
 std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
-  using Key = std::tuple<int, int, float, float, int, std::uint64_t, int, float, float>;
   static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const raster::Texture>> memory;
-  const Key key{p.size, p.drawnLevels, p.darkest, p.strokeWidth, p.candidates, p.seed, p.grade, p.tooth, p.toothDepth};
+  static std::vector<std::pair<TamParams, std::shared_ptr<const raster::Texture>>> memory;
   const std::lock_guard lock(mutex);
-  auto& t = memory[key];
-  if (t) return t;
+  for (const auto& [q, t] : memory)
+    if (q == p) return t;
   auto texture = [](std::vector<raster::TextureLevel> levels) {
     return std::make_shared<const raster::Texture>(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8,
                                                    std::move(levels));
   };
-  if (p == TamParams{} && nprt_builtin_tam != nullptr) {
-    const Stage stage("scene: tonal art map, built in");
-    if (auto levels = levelsOf(std::string(nprt_builtin_tam, nprt_builtin_tam_end))) return t = texture(*levels);
-  }
-  // On disk (core/cache.hpp): drawing the map is ~180 ms of a pencil render at the default size,
-  // and it depends on its parameters alone.
-  cache::KeyBuilder k("tam");
-  k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.candidates).value(p.seed);
-  k.value(p.grade).value(p.tooth).value(p.toothDepth);
-  const cache::Key ck = k.key();
-  if (const auto bytes = cache::load("tam", ck))
-    if (auto levels = levelsOf(*bytes)) return t = texture(std::move(*levels));
-  const Stage stage("scene: tonal art map, drawn (not cached)");
-  t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
-  cache::store("tam", ck, tonalArtMapBytes(*t));
-  return t;
+  auto made = [&]() -> std::shared_ptr<const raster::Texture> {
+    if (p == TamParams{} && nprt_builtin_tam != nullptr) {
+      const Stage stage("scene: tonal art map, built in");
+      if (auto levels = levelsOf(std::string(nprt_builtin_tam, nprt_builtin_tam_end)))
+        return texture(std::move(*levels));
+    }
+    // On disk (core/cache.hpp): drawing the map is ~180 ms of a pencil render at the default size,
+    // and it depends on its parameters alone.
+    cache::KeyBuilder k("tam");
+    k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.candidates).value(p.seed);
+    k.value(p.grade).value(p.tooth).value(p.toothDepth);
+    const cache::Key ck = k.key();
+    if (const auto bytes = cache::load("tam", ck))
+      if (auto levels = levelsOf(*bytes)) return texture(std::move(*levels));
+    const Stage stage("scene: tonal art map, drawn (not cached)");
+    auto t = std::make_shared<const raster::Texture>(makeTonalArtMap(p).texture());
+    cache::store("tam", ck, tonalArtMapBytes(*t));
+    return t;
+  }();
+  memory.emplace_back(p, made); // after the map is made: parameters it refuses are not kept
+  return made;
 }
 
 } // namespace nprt::shading
