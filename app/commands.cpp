@@ -85,29 +85,28 @@ preprocess::Mesh readMeshCached(const std::filesystem::path& path) {
   cache::KeyBuilder key("mesh");
   key.text(ext).bytes(bytes.data(), bytes.size());
   const cache::Key k = key.key();
-  // The payload: vertex and triangle counts, the reader's three counts, the positions, the triangles.
-  using Count = std::uint64_t;
-  if (const auto cached = cache::load("mesh", k); cached && cached->size() >= 5 * sizeof(Count)) {
-    Count c[5];
-    std::memcpy(c, cached->data(), sizeof c);
-    if (c[0] <= cached->size() && c[1] <= cached->size() &&
-        cached->size() == sizeof c + c[0] * sizeof(glm::vec3) + c[1] * sizeof(preprocess::Triangle)) {
-      preprocess::Mesh m;
-      m.positions.resize(c[0]);
-      m.triangles.resize(c[1]);
-      std::memcpy(m.positions.data(), cached->data() + sizeof c, c[0] * sizeof(glm::vec3));
-      std::memcpy(m.triangles.data(), cached->data() + sizeof c + c[0] * sizeof(glm::vec3),
-                  c[1] * sizeof(preprocess::Triangle));
-      m.inputFaces = c[2], m.degenerateFaces = c[3], m.duplicateFaces = c[4];
+  // The payload: the positions, the triangles and the reader's three counts.
+  if (const auto cached = cache::load("mesh", k)) {
+    preprocess::Mesh m;
+    cache::PayloadReader r(*cached);
+    if (r.array(m.positions)
+            .array(m.triangles)
+            .value(m.inputFaces)
+            .value(m.degenerateFaces)
+            .value(m.duplicateFaces)
+            .complete()) {
       m.source = path.string();
       return m;
     }
   }
   preprocess::Mesh m = preprocess::readMeshFromMemory(bytes, path.string(), path.extension().string());
-  const Count c[5] = {m.positions.size(), m.triangles.size(), m.inputFaces, m.degenerateFaces, m.duplicateFaces};
-  std::string payload(reinterpret_cast<const char*>(c), sizeof c);
-  payload.append(reinterpret_cast<const char*>(m.positions.data()), m.positions.size() * sizeof(glm::vec3));
-  payload.append(reinterpret_cast<const char*>(m.triangles.data()), m.triangles.size() * sizeof(preprocess::Triangle));
+  const std::string payload = cache::PayloadWriter()
+                                  .array(m.positions)
+                                  .array(m.triangles)
+                                  .value(m.inputFaces)
+                                  .value(m.degenerateFaces)
+                                  .value(m.duplicateFaces)
+                                  .bytes;
   cache::store("mesh", k, payload);
   return m;
 }

@@ -225,3 +225,25 @@ TEST_CASE("cache: the memory layer serves what was stored or loaded, bounded, le
   CHECK(nprt::cache::inMemoryBytes() == 0);
   CHECK_FALSE(nprt::cache::load("t", keyOf("a")));
 }
+
+TEST_CASE("cache: payloads read back what was written, and refuse short or lying bytes", "[reliability][cache]") {
+  const std::vector<float> a{1.5F, -2.0F, 3.25F};
+  const std::vector<std::uint8_t> b{7, 8};
+  const std::string bytes = nprt::cache::PayloadWriter().array(a).value(std::uint32_t{42}).array(b).bytes;
+  CHECK(bytes.size() == 8 + 12 + 4 + 8 + 2);
+  std::vector<float> ra;
+  std::uint32_t rv = 0;
+  std::vector<std::uint8_t> rb;
+  CHECK(nprt::cache::PayloadReader(bytes).array(ra).value(rv).array(rb).complete());
+  CHECK(ra == a);
+  CHECK(rv == 42);
+  CHECK(rb == b);
+  // One byte short: not ok; one byte over: ok but not complete.
+  CHECK_FALSE(nprt::cache::PayloadReader(bytes.substr(0, bytes.size() - 1)).array(ra).value(rv).array(rb).ok());
+  CHECK_FALSE(nprt::cache::PayloadReader(bytes + "x").array(ra).value(rv).array(rb).complete());
+  // A count larger than the bytes left is refused before anything is allocated.
+  const std::string lying = nprt::cache::PayloadWriter().value(std::uint64_t{1} << 60).bytes;
+  std::vector<double> huge;
+  CHECK_FALSE(nprt::cache::PayloadReader(lying).array(huge).ok());
+  CHECK(huge.empty());
+}

@@ -193,31 +193,16 @@ void checkSceneOptions(const SceneOptions& o) {
 }
 
 namespace {
-/// Feature edges as cache bytes: their count, then the vertex pairs, face pairs and flags.
+/// Feature edges as cache bytes, and back (nothing from bytes that are not such a record).
 std::string edgeBytes(const preprocess::FeatureEdges& e) {
-  const std::uint64_t n = e.vertices.size();
-  std::string out(reinterpret_cast<const char*>(&n), sizeof n);
-  out.append(reinterpret_cast<const char*>(e.vertices.data()), n * sizeof e.vertices[0]);
-  out.append(reinterpret_cast<const char*>(e.faces.data()), n * sizeof e.faces[0]);
-  out.append(reinterpret_cast<const char*>(e.boundary.data()), n);
-  out.append(reinterpret_cast<const char*>(e.crease.data()), n);
-  return out;
+  return cache::PayloadWriter().array(e.vertices).array(e.faces).array(e.boundary).array(e.crease).bytes;
 }
-/// Their edges back, or nothing when the bytes are not such a record of `triangles`' edges.
-std::optional<preprocess::FeatureEdges> edgesOf(const std::string& bytes, std::size_t triangles) {
-  std::uint64_t n = 0;
-  if (bytes.size() < sizeof n) return std::nullopt;
-  std::memcpy(&n, bytes.data(), sizeof n);
-  const std::uint64_t record = 2 * sizeof(std::array<preprocess::Index, 2>) + 2;
-  if (n > 3 * std::uint64_t{triangles} || bytes.size() != sizeof n + n * record) return std::nullopt;
+std::optional<preprocess::FeatureEdges> edgesOf(const std::string& bytes) {
   preprocess::FeatureEdges e;
-  e.vertices.resize(n), e.faces.resize(n), e.boundary.resize(n), e.crease.resize(n);
-  const char* at = bytes.data() + sizeof n;
-  auto take = [&](void* to, std::size_t size) { std::memcpy(to, at, size), at += size; };
-  take(e.vertices.data(), n * sizeof e.vertices[0]);
-  take(e.faces.data(), n * sizeof e.faces[0]);
-  take(e.boundary.data(), n);
-  take(e.crease.data(), n);
+  cache::PayloadReader r(bytes);
+  const std::size_t n =
+      r.array(e.vertices).array(e.faces).array(e.boundary).array(e.crease).ok() ? e.vertices.size() : 0;
+  if (!r.complete() || e.faces.size() != n || e.boundary.size() != n || e.crease.size() != n) return std::nullopt;
   return e;
 }
 
@@ -242,7 +227,7 @@ std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::v
     cache::KeyBuilder ek("edges");
     const cache::Key edgeKey = bytesOf(ek).value(t.creaseDegrees).key();
     if (const auto bytes = cache::load("edges", edgeKey))
-      if (const auto edges = edgesOf(*bytes, triangles.size()))
+      if (const auto edges = edgesOf(*bytes))
         return std::make_shared<const preprocess::LineMesh>(
             preprocess::makeLineMesh(positions, triangles, types, t, &*edges));
     auto m = std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));

@@ -19,10 +19,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
 namespace nprt::cache {
 
@@ -64,6 +67,52 @@ std::filesystem::path folder();
 std::optional<std::string> load(std::string_view kind, const Key& key);
 /// Stores the payload (atomically; best effort), then evicts down to the size bound.
 void store(std::string_view kind, const Key& key, std::string_view payload);
+
+/// A payload of plain values and arrays, each array as its element count and then its bytes: what
+/// store() takes for a product made of such arrays (the parsed mesh, the lines' feature edges).
+class PayloadWriter {
+public:
+  template <class T> PayloadWriter& value(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    return *this;
+  }
+  template <class T> PayloadWriter& array(const std::vector<T>& v) {
+    value(std::uint64_t{v.size()});
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    return *this;
+  }
+  std::string bytes;
+};
+
+/// Reads what a PayloadWriter wrote, in the same order. Once a value or an array does not fit
+/// what is left, nothing more is read and ok() is false; complete() is ok() with every byte read.
+class PayloadReader {
+public:
+  explicit PayloadReader(std::string_view bytes) : rest_(bytes) {}
+  template <class T> PayloadReader& value(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (!ok_ || rest_.size() < sizeof v) return ok_ = false, *this;
+    std::memcpy(&v, rest_.data(), sizeof v);
+    rest_.remove_prefix(sizeof v);
+    return *this;
+  }
+  template <class T> PayloadReader& array(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    value(n);
+    if (!ok_ || n > rest_.size() / sizeof(T)) return ok_ = false, *this; // never a huge allocation
+    v.resize(n);
+    std::memcpy(v.data(), rest_.data(), n * sizeof(T));
+    rest_.remove_prefix(n * sizeof(T));
+    return *this;
+  }
+  bool ok() const { return ok_; }
+  bool complete() const { return ok_ && rest_.empty(); }
+
+private:
+  std::string_view rest_;
+  bool ok_ = true;
+};
 
 /// A long-lived process (the batch worker, the viewer) keeps up to `bytes` of entries in memory
 /// too, most recently used first, in front of the folder (0, the default: none, so that a
