@@ -37,8 +37,10 @@ int runRender(const RenderOptions& o, int threads) {
   if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
   const auto t0 = std::chrono::steady_clock::now();
   Stage stage("render");
-  const raster::Framebuffer fb =
-      shading::resolveSupersample(gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene), scene.supersample);
+  const raster::Framebuffer fb = shading::resolveSupersample(
+      gl ? reference::renderGl(*gl, scene)
+         : shading::renderCpu(scene, o.debugPixel.empty() ? shading::PrimitiveIds::Drop : shading::PrimitiveIds::Keep),
+      scene.supersample);
   stage.stop();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb

@@ -193,7 +193,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) (void)reference::applyEmbreeLineVisibility(scene, *embree);
     const raster::Framebuffer fb = shading::resolveSupersample(
-        gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene), scene.supersample);
+        gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop),
+        scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
     if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames

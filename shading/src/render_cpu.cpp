@@ -39,8 +39,8 @@ std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triang
 }
 } // namespace detail
 
-raster::Framebuffer renderCpu(const Scene& s) {
-  raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, true);
+raster::Framebuffer renderCpu(const Scene& s, PrimitiveIds ids) {
+  raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, ids == PrimitiveIds::Keep);
   renderCpu(s, fb);
   return fb;
 }

@@ -27,7 +27,7 @@ std::uint8_t encoded(double linear) {
 }
 } // namespace
 
-raster::Framebuffer resolveSupersample(const raster::Framebuffer& s, int n) {
+raster::Framebuffer resolveSupersample(raster::Framebuffer s, int n) {
   if (n < 1 || s.width() % n != 0 || s.height() % n != 0)
     throw Error("resolveSupersample: a framebuffer of whole N x N blocks expected");
   if (n == 1) return s;

@@ -215,8 +215,12 @@ void setCamera(Scene& scene, const Camera& camera);
 /// The primid style's colour of a primitive id, as unorm8 (the id + 1 in RGB).
 raster::Rgba8 primitiveIdRgba8(std::uint32_t id);
 
-/// Renders with the CPU rasterizer: colour, D24 depth and primitive ids.
-raster::Framebuffer renderCpu(const Scene& scene);
+/// Which buffers a render keeps beyond colour and depth.
+enum class PrimitiveIds { Keep, Drop };
+
+/// Renders with the CPU rasterizer: colour, D24 depth and (unless dropped: a command that only
+/// writes the image saves their memory, whose first touch is a good part of its time) primitive ids.
+raster::Framebuffer renderCpu(const Scene& scene, PrimitiveIds ids = PrimitiveIds::Keep);
 /// The same into an existing framebuffer of the scene's size (cleared first). With a trace, only
 /// its pixel is rendered, every fragment there recorded (raster/trace.hpp): the same values at
 /// that pixel as the full render.

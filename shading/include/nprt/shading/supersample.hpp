@@ -12,7 +12,8 @@
 
 namespace nprt::shading {
 
-/// `samples` (width and height multiples of n, n >= 1) resolved to width / n x height / n.
-raster::Framebuffer resolveSupersample(const raster::Framebuffer& samples, int n);
+/// `samples` (width and height multiples of n, n >= 1) resolved to width / n x height / n; with
+/// n = 1, `samples` itself (moved in and out, not copied).
+raster::Framebuffer resolveSupersample(raster::Framebuffer samples, int n);
 
 } // namespace nprt::shading
