@@ -1,6 +1,8 @@
 #pragma once
-// PNG encoding by libpng itself, so that writing the everyday format loads no more than libpng and
-// zlib (OpenImageIO, for every other format, is a plugin opened on demand: oiio_plugin.hpp).
+// PNG encoding: the file framed by libpng, its image data deflated by zlib in strips at once, so
+// that writing the everyday format loads no more than libpng and zlib (OpenImageIO, for every
+// other format, is a plugin opened on demand: oiio_plugin.hpp) and takes a fraction of one core's
+// time.
 
 #include <cstddef>
 #include <string>
@@ -9,10 +11,12 @@ namespace nprt::app {
 
 /// 8-bit RGBA (channels 4) or RGB (3) pixels as a PNG file's bytes. `first` is the top row,
 /// `stride` the bytes from one row to the next below it (negative for a bottom-first buffer).
-/// The file is the one OpenImageIO 2.4 wrote for the same pixels (its PNG writer's settings:
-/// zlib level 6, the default strategy, libpng's adaptive filters, an oFFs chunk of (0, 0) pixels),
-/// so images and their hashes did not change when nprt stopped loading OpenImageIO for PNGs.
-/// Pixels are stored as given: alpha unassociated, as PNG defines it.
+/// Every row is filtered Up (PNG spec 9.2; the first against a row of zeros, an image one row high
+/// None), the
+/// rows are deflated at zlib level 4 in strips of about 256 KiB, each strip primed with the 32 KiB
+/// before it (pigz's scheme, so that a strip loses almost nothing against one stream), and there
+/// is an oFFs chunk of (0, 0) pixels. The strips depend on the image's size only: the same bytes
+/// for every thread count. Pixels are stored as given: alpha unassociated, as PNG defines it.
 std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride);
 
 } // namespace nprt::app

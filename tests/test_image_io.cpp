@@ -1,8 +1,10 @@
-// Image files (app/image_io.hpp): PNG by libpng against OpenImageIO's reader, and OpenImageIO
+// Image files (app/image_io.hpp): PNG by libpng and zlib against OpenImageIO's reader, and OpenImageIO
 // loaded only by the commands that need it (app/oiio_plugin.hpp).
 
 #include "image_io.hpp"
 #include "png.hpp"
+
+#include "nprt/core/parallel.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -95,10 +97,11 @@ std::pair<int, bool> loadsOiio(const std::string& args) { return loads(args, "li
 
 } // namespace
 
-TEST_CASE("PNG by libpng: OpenImageIO decodes the same pixels, every row filtered Up, RGBA and RGB, odd sizes",
+TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA and RGB, odd sizes, any threads",
           "[image]") {
   std::mt19937 rng(5);
-  for (const auto& [w, h] : {std::pair{1, 1}, {7, 3}, {64, 48}, {333, 101}})
+  // 1500 x 200 RGBA is 5 strips of 43 rows (png.cpp), the last one short; 333 x 101 RGB one.
+  for (const auto& [w, h] : {std::pair{1, 1}, {7, 3}, {64, 48}, {333, 101}, {1500, 200}})
     for (const int channels : {4, 3})
       for (const bool noise : {true, false}) {
         INFO(w << "x" << h << " channels " << channels << (noise ? " noise" : " gradient"));
@@ -121,6 +124,10 @@ TEST_CASE("PNG by libpng: OpenImageIO decodes the same pixels, every row filtere
         for (int y = 0; y < h; ++y) std::copy_n(px.begin() + y * row, row, flipped.begin() + (h - 1 - y) * row);
         CHECK(nprt::app::encodePng(w, h, channels, flipped.data() + (h - 1) * row, -static_cast<std::ptrdiff_t>(row)) ==
               ours);
+        // The strips are the image's, not the threads': the same file on one thread.
+        CHECK(nprt::parallel::withThreads(1, [&] {
+                return nprt::app::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
+              }) == ours);
       }
 }
 
