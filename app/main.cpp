@@ -25,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #ifndef NPRT_VERSION
 #define NPRT_VERSION "0.0.0"
 #endif
@@ -166,8 +168,21 @@ int runMain(int argc, char** argv) {
   }
 }
 
+namespace {
+/// The huge-page exec (huge_pages.hpp) from the executable's pre-initialisation array, which the
+/// dynamic loader runs before any library's initialisers (ELF gABI, DT_PREINIT_ARRAY): the first
+/// process then pays only for mapping the libraries, not for starting them (Embree's, TBB's and
+/// the C++ library's static objects), which took most of its 8 ms. The C library has not yet set
+/// its `environ` then (its start-up does, after the initialisers): it is set here from the
+/// loader's own pointer, the value it is about to get.
+void beforeLibraries(int argc, char** argv, char** envp) {
+  environ = envp;
+  nprt::app::reexecWithHugePages(argc, argv);
+}
+[[gnu::used, gnu::section(".preinit_array")]] void (*const kBeforeLibraries)(int, char**, char**) = beforeLibraries;
+} // namespace
+
 int main(int argc, char** argv) {
-  nprt::app::reexecWithHugePages(argc, argv);                         // before anything is allocated or measured
   nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it
   // A batch's worker (batch.hpp): only under a batch, which sets kBatchJobEnv.
   if (argc >= 2 && std::string(argv[1]) == "--batch-worker" && std::getenv(nprt::app::kBatchJobEnv))

@@ -41,47 +41,85 @@ constexpr std::size_t kStripBytes = std::size_t{1} << 18;
 /// Deflate's window (RFC 1951): a strip may refer this far back into the strip before it.
 constexpr std::size_t kWindow = 32768;
 
-/// Raw deflate of data[begin, end), primed with the window before `begin`; `last` ends the stream
-/// (the final block), any other strip ends on a byte boundary with an empty stored block
-/// (Z_SYNC_FLUSH), so that the strips' outputs concatenate into one deflate stream.
-std::string deflateStrip(const unsigned char* data, std::size_t begin, std::size_t end, bool last) {
+/// The rows [y0, y1) of the image filtered (PNG spec 7.3), appended to `out`: each its filter type
+/// byte and its bytes, all rows Up (the first against a row of zeros, as libpng writes it, or None
+/// when it is the only row).
+struct Rows {
+  const unsigned char* first;
+  std::ptrdiff_t stride;
+  int height;
+  std::size_t pixelBytes;
+
+  std::size_t rowBytes() const { return pixelBytes + 1; }
+  void filter(int y0, int y1, std::vector<unsigned char>& out) const {
+    for (int y = y0; y < y1; ++y) {
+      const unsigned char* row = first + static_cast<std::ptrdiff_t>(y) * stride;
+      out.push_back(height == 1 ? 0 : 2);
+      if (y == 0) {
+        out.insert(out.end(), row, row + pixelBytes);
+        continue;
+      }
+      const unsigned char* above = row - stride;
+      const std::size_t at = out.size();
+      out.resize(at + pixelBytes);
+      for (std::size_t i = 0; i < pixelBytes; ++i) out[at + i] = static_cast<unsigned char>(row[i] - above[i]);
+    }
+  }
+};
+
+/// One strip's raw deflate and the Adler-32 of its filtered bytes.
+struct Strip {
+  std::string deflated;
+  uLong adler = 0;
+  std::size_t length = 0;
+};
+
+/// Rows [y0, y1) filtered and deflated raw, primed with the filtered window before them; `last`
+/// ends the stream (the final block), any other strip ends on a byte boundary with an empty stored
+/// block (Z_SYNC_FLUSH), so that the strips' outputs concatenate into one deflate stream. The
+/// filtered bytes and the output pass through the thread's scratch, reused strip after strip:
+/// fresh pages cost more here than the filtering (the kernel zeroes each one).
+Strip deflateStrip(const Rows& rows, int y0, int y1, bool last) {
+  thread_local std::vector<unsigned char> filtered, out;
+  const int windowRows = static_cast<int>((kWindow + rows.rowBytes() - 1) / rows.rowBytes());
+  filtered.clear();
+  rows.filter(std::max(0, y0 - windowRows), y1, filtered);
+  const std::size_t length = static_cast<std::size_t>(y1 - y0) * rows.rowBytes();
+  const unsigned char* data = filtered.data() + (filtered.size() - length);
   z_stream z{};
   if (deflateInit2(&z, kLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
     throw Error("cannot encode a PNG: zlib could not start");
-  const std::size_t primed = std::min(begin, kWindow);
-  if (primed > 0) deflateSetDictionary(&z, data + begin - primed, static_cast<uInt>(primed));
-  std::string out(deflateBound(&z, static_cast<uLong>(end - begin)) + 16, '\0');
-  z.next_in = const_cast<Bytef*>(data + begin);
-  z.avail_in = static_cast<uInt>(end - begin);
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  const std::size_t primed = std::min<std::size_t>(filtered.size() - length, kWindow);
+  if (primed > 0) deflateSetDictionary(&z, data - primed, static_cast<uInt>(primed));
+  out.resize(deflateBound(&z, static_cast<uLong>(length)) + 16);
+  z.next_in = const_cast<Bytef*>(data);
+  z.avail_in = static_cast<uInt>(length);
+  z.next_out = out.data();
   z.avail_out = static_cast<uInt>(out.size());
   const int status = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   const std::size_t written = out.size() - z.avail_out;
   deflateEnd(&z);
   if (status != (last ? Z_STREAM_END : Z_OK) || z.avail_in != 0) throw Error("cannot encode a PNG: zlib failed");
-  out.resize(written);
-  return out;
+  return {std::string(reinterpret_cast<const char*>(out.data()), written),
+          adler32(adler32(0, nullptr, 0), data, static_cast<uInt>(length)), length};
 }
 
 /// The zlib stream (RFC 1950) of the filtered rows: a header, the strips, the Adler-32 of them all.
-std::string zlibStream(const std::vector<unsigned char>& raw, std::size_t rowBytes) {
-  const std::size_t rowsPerStrip = std::max<std::size_t>(1, kStripBytes / rowBytes);
-  const std::size_t rows = raw.size() / rowBytes, strips = (rows + rowsPerStrip - 1) / rowsPerStrip;
-  std::vector<std::string> parts(strips);
-  std::vector<uLong> adler(strips);
-  parallel::forEach(std::size_t{0}, strips, [&](std::size_t s) {
-    const std::size_t begin = s * rowsPerStrip * rowBytes, end = std::min(raw.size(), begin + rowsPerStrip * rowBytes);
-    parts[s] = deflateStrip(raw.data(), begin, end, s + 1 == strips);
-    adler[s] = adler32(adler32(0, nullptr, 0), raw.data() + begin, static_cast<uInt>(end - begin));
+std::string zlibStream(const Rows& rows) {
+  const int rowsPerStrip = static_cast<int>(std::max<std::size_t>(1, kStripBytes / rows.rowBytes()));
+  const int strips = (rows.height + rowsPerStrip - 1) / rowsPerStrip;
+  std::vector<Strip> parts(static_cast<std::size_t>(strips));
+  parallel::forEach(0, strips, [&](int s) {
+    parts[static_cast<std::size_t>(s)] =
+        deflateStrip(rows, s * rowsPerStrip, std::min(rows.height, (s + 1) * rowsPerStrip), s + 1 == strips);
   });
   // CMF 0x78: deflate with a 32 KiB window; FLG 0x5E: level 2-5's FLEVEL 1, no dictionary, and
   // the check bits that make 0x785E a multiple of 31.
   std::string z = "\x78\x5E";
   uLong sum = adler32(0, nullptr, 0);
-  for (std::size_t s = 0; s < strips; ++s) {
-    z += parts[s];
-    const std::size_t length = std::min(raw.size() - s * rowsPerStrip * rowBytes, rowsPerStrip * rowBytes);
-    sum = adler32_combine(sum, adler[s], static_cast<z_off_t>(length));
+  for (const Strip& p : parts) {
+    z += p.deflated;
+    sum = adler32_combine(sum, p.adler, static_cast<z_off_t>(p.length));
   }
   for (int shift = 24; shift >= 0; shift -= 8) z += static_cast<char>((sum >> shift) & 0xFF);
   return z;
@@ -89,24 +127,8 @@ std::string zlibStream(const std::vector<unsigned char>& raw, std::size_t rowByt
 } // namespace
 
 std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride) {
-  // The filtered image (PNG spec 7.3): each row its filter type byte and its filtered bytes.
-  const std::size_t pixelBytes = static_cast<std::size_t>(width) * channels, rowBytes = pixelBytes + 1;
-  std::vector<unsigned char> raw(rowBytes * static_cast<std::size_t>(height));
-  parallel::forRange<int>(0, height, 64, [&](const auto& r) {
-    for (int y = r.begin(); y < r.end(); ++y) {
-      unsigned char* out = raw.data() + static_cast<std::size_t>(y) * rowBytes;
-      const unsigned char* row = first + static_cast<std::ptrdiff_t>(y) * stride;
-      if (y == 0) { // Up against a row of zeros (as libpng writes it), or None for a single row
-        out[0] = height == 1 ? 0 : 2;
-        std::copy_n(row, pixelBytes, out + 1);
-        continue;
-      }
-      const unsigned char* above = row - stride;
-      out[0] = 2; // Up: each byte less the byte above it, modulo 256
-      for (std::size_t i = 0; i < pixelBytes; ++i) out[1 + i] = static_cast<unsigned char>(row[i] - above[i]);
-    }
-  });
-  const std::string idat = zlibStream(raw, rowBytes);
+  const std::string idat =
+      zlibStream(Rows{first, stride, height, static_cast<std::size_t>(width) * static_cast<std::size_t>(channels)});
 
   Sink sink;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, onError, onWarning);
