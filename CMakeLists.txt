@@ -26,12 +26,11 @@ else()
   set(nprt_python_default ON)
 endif()
 option(NPRT_PYTHON "Build the Python module (pybind11-dev, for /usr/bin/python3)" ${nprt_python_default})
-if(NPRT_PYTHON)
-  # The static libraries are linked into the module too. -fno-semantic-interposition keeps calls
-  # between them direct, as in the executables (PIC alone would route them through the PLT).
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
-endif()
+# The static libraries are linked into modules too (the Python module, the OpenGL plugin).
+# -fno-semantic-interposition keeps calls between them direct, as in the executables (PIC alone
+# would route them through the PLT).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 
 # CTest first: CGAL's config declares option(BUILD_TESTING ... OFF), which would otherwise win on
 # a fresh configure and silently drop every test.

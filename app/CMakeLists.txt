@@ -24,11 +24,11 @@ target_link_libraries(nprt_manifest PUBLIC nprt::core PRIVATE nprt_options nlohm
 # The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
 # (python/) calls the same functions, so that both give the same bits.
 add_library(nprt_app STATIC commands.cpp info.cpp render.cpp render_sweep.cpp compare.cpp compare_report.cpp curvature.cpp
-                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp)
+                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp gl_backend.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
-                               PRIVATE nprt_options nprt::viewer nprt_image_io nprt_curvature_study nprt::cache CLI11::CLI11
+                               PRIVATE nprt_options nprt_viewer_input nprt_image_io nprt_curvature_study nprt::cache CLI11::CLI11
                                        TBB::tbb)
 # The plugin is built with every program that may open it.
 add_dependencies(nprt_app nprt_oiio)
@@ -40,6 +40,13 @@ target_link_libraries(nprt_pdf PRIVATE nprt_options PkgConfig::CAIRO)
 set_target_properties(nprt_pdf PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
                                           CXX_VISIBILITY_PRESET hidden)
 add_dependencies(nprt_app nprt_pdf)
+
+# OpenGL and the viewer (libepoxy, GLFW, X11), in a plugin opened on demand (gl_plugin.hpp).
+add_library(nprt_glplugin MODULE gl_plugin.cpp)
+target_link_libraries(nprt_glplugin PRIVATE nprt_options nprt::viewer nprt::gl nprt_tam_builtin)
+set_target_properties(nprt_glplugin PROPERTIES OUTPUT_NAME nprt_gl PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+                                               CXX_VISIBILITY_PRESET hidden)
+add_dependencies(nprt_app nprt_glplugin)
 
 add_executable(nprt main.cpp huge_pages.cpp)
 target_link_libraries(nprt PRIVATE nprt_options nprt_app nprt_tam_builtin CLI11::CLI11 TBB::tbb)

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "compare_report.hpp"
+#include "gl_plugin.hpp"
 #include "image_io.hpp"
 #include "system_info.hpp"
 
@@ -12,8 +13,6 @@
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/explain.hpp"
-#include "nprt/reference/gl_context.hpp"
-#include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 
 #include <nlohmann/json.hpp>
@@ -82,7 +81,7 @@ namespace {
 /// The two images of one compare run, and the mismatches between them, classified.
 struct Comparison {
   std::string nameB; ///< "gl" or "embree"
-  std::unique_ptr<reference::GlContext> gl;
+  std::unique_ptr<GlBackend> gl;
   raster::Framebuffer a{1, 1}, b{1, 1}; ///< cpu's, and the other backend's
   std::vector<raster::Rgba8> diff;
   reference::CompareMetrics m;
@@ -96,11 +95,11 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
   const shading::Scene& scene = loaded.scene;
   Comparison c;
   c.nameB = embree ? "embree" : "gl";
-  if (!embree) c.gl = std::make_unique<reference::GlContext>(); // fails first, with its reason, before any work
+  if (!embree) c.gl = std::make_unique<GlBackend>(); // fails first, with its reason, before any work
   c.a = shading::renderCpu(scene);
   const std::vector<glm::vec3> window = reference::windowSpaceVertices(scene);
   c.b = embree ? reference::EmbreeScene(window, scene.indices).primitiveIdImage(scene.width, scene.height)
-               : reference::renderGl(*c.gl, scene);
+               : c.gl->render(scene);
   if (embree) // colour the ray-cast ids as the primid style does, so the colour figures mean the same
     for (std::size_t i = 0; i < c.b.colours().size(); ++i) {
       const std::uint32_t id = c.b.primitiveIdStorage()[i];

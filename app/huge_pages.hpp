@@ -8,7 +8,8 @@
 // huge pages too (with the default 128 KiB growths a render still took some 5,000 faults, and
 // 700 with this: its render stage about a third as long; resident memory the same, since the
 // padding is only address space until touched). glibc reads its tunables only at exec, so nprt
-// executes itself once more with them added to GLIBC_TUNABLES (about 8 ms), unless the variable
+// executes itself once more with them added to GLIBC_TUNABLES (from main.cpp's pre-initialisation
+// function, before the libraries start: C calls only, no allocation of note), unless the variable
 // already names hugetlb (a user's own choice, or the second exec), the kernel's THP mode is
 // `never`, the command only prints help or the version, or the build is a sanitizer's (its own
 // allocator).

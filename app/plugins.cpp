@@ -1,7 +1,9 @@
-// Opening nprt's plugins, libnprt_oiio.so (oiio_plugin.hpp) and libnprt_pdf.so (pdf_plugin.hpp):
+// Opening nprt's plugins, libnprt_oiio.so (oiio_plugin.hpp), libnprt_pdf.so (pdf_plugin.hpp) and
+// libnprt_gl.so (gl_plugin.hpp):
 // beside the object this code is linked into (the nprt executable in bin/, the Python module), in
 // ../lib from there, or in the build tree's lib/; NPRT_PLUGIN_DIR, when set, is looked in first.
 
+#include "plugins.hpp"
 #include "oiio_plugin.hpp"
 #include "pdf_plugin.hpp"
 
@@ -32,9 +34,9 @@ std::vector<std::filesystem::path> candidates() {
 #endif
   return dirs;
 }
+} // namespace
 
-/// The plugin `library`'s table, from its `entry` function, when its abi is `abi`.
-template <class Table> const Table* open(const char* library, const char* entry, int abi, std::string& error) {
+const void* openPlugin(const char* library, const char* entry, int abi, std::string& error) {
   for (const auto& dir : candidates()) {
     const std::filesystem::path lib = dir / library;
     std::error_code ec;
@@ -45,9 +47,9 @@ template <class Table> const Table* open(const char* library, const char* entry,
       error = lib.string() + ": " + (why ? why : "cannot be opened");
       return nullptr;
     }
-    auto get = reinterpret_cast<const Table* (*)()>(::dlsym(handle, entry));
-    const Table* p = get ? get() : nullptr;
-    if (!p || p->abi != abi) {
+    auto get = reinterpret_cast<const void* (*)()>(::dlsym(handle, entry));
+    const void* p = get ? get() : nullptr;
+    if (!p || *static_cast<const int*>(p) != abi) { // every table starts with its abi
       error = lib.string() + ": not this build's plugin (rebuild nprt)";
       return nullptr;
     }
@@ -56,18 +58,19 @@ template <class Table> const Table* open(const char* library, const char* entry,
   error = std::string(library) + " not found beside the program, in ../lib or in $NPRT_PLUGIN_DIR";
   return nullptr;
 }
-} // namespace
 
 const OiioPlugin& oiioPlugin(const char* what) {
   static std::string error;
-  static const OiioPlugin* plugin = open<OiioPlugin>("libnprt_oiio.so", "nprt_oiio_plugin", kOiioPluginAbi, error);
+  static const OiioPlugin* plugin =
+      static_cast<const OiioPlugin*>(openPlugin("libnprt_oiio.so", "nprt_oiio_plugin", kOiioPluginAbi, error));
   if (!plugin) throw Error(std::string(what).append(" needs OpenImageIO's plugin: ").append(error));
   return *plugin;
 }
 
 const PdfPlugin& pdfPlugin() {
   static std::string error;
-  static const PdfPlugin* plugin = open<PdfPlugin>("libnprt_pdf.so", "nprt_pdf_plugin", kPdfPluginAbi, error);
+  static const PdfPlugin* plugin =
+      static_cast<const PdfPlugin*>(openPlugin("libnprt_pdf.so", "nprt_pdf_plugin", kPdfPluginAbi, error));
   if (!plugin) throw Error(std::string("writing a PDF needs cairo's plugin: ").append(error));
   return *plugin;
 }

@@ -1,13 +1,12 @@
 // `nprt render`: one style, one backend, one image (many views: render_sweep.cpp).
 
 #include "commands.hpp"
+#include "gl_plugin.hpp"
 #include "image_io.hpp"
 #include "legend.hpp"
 
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/raster/simd.hpp"
-#include "nprt/reference/gl_context.hpp"
-#include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/supersample.hpp"
 
@@ -33,12 +32,12 @@ int runRender(const RenderOptions& o, int threads) {
   if (!o.debugPixel.empty() && scene.supersample > 1)
     throw UsageError("--debug-pixel traces one sample a pixel: not with --supersample");
   if (!o.debugPixel.empty()) checkDebugPixel(scene, pixel.first, pixel.second); // before anything is written
-  std::unique_ptr<reference::GlContext> gl;
-  if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
+  std::unique_ptr<GlBackend> gl;
+  if (o.backend == "gl") gl = std::make_unique<GlBackend>();
   const auto t0 = std::chrono::steady_clock::now();
   Stage stage("render");
   const raster::Framebuffer fb = shading::resolveSupersample(
-      gl ? reference::renderGl(*gl, scene)
+      gl ? gl->render(scene)
          : shading::renderCpu(scene, o.debugPixel.empty() ? shading::PrimitiveIds::Drop : shading::PrimitiveIds::Keep),
       scene.supersample);
   stage.stop();

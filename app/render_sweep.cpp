@@ -5,14 +5,13 @@
 // `nprt render --view AZ_k,EL` gives, byte for byte (tested), at the cost of the frame alone.
 
 #include "commands.hpp"
+#include "gl_plugin.hpp"
 #include "image_io.hpp"
 #include "legend.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/reference/embree_visibility.hpp"
-#include "nprt/reference/gl_context.hpp"
-#include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/camera.hpp"
 #include "nprt/shading/supersample.hpp"
@@ -173,8 +172,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   LoadedScene loaded =
       loadScene(o.scene, 1 + static_cast<int>(inFlight), legend || needsImagePlugin(o.out) || !o.depthOut.empty());
   shading::Scene& scene = loaded.scene;
-  std::unique_ptr<reference::GlContext> gl;
-  if (o.backend == "gl") gl = std::make_unique<reference::GlContext>();
+  std::unique_ptr<GlBackend> gl;
+  if (o.backend == "gl") gl = std::make_unique<GlBackend>();
   std::unique_ptr<reference::EmbreeScene> embree;
   if (o.scene.lineVisibility == "embree")
     embree = std::make_unique<reference::EmbreeScene>(scene.positions, scene.indices);
@@ -193,8 +192,7 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) (void)reference::applyEmbreeLineVisibility(scene, *embree);
     const raster::Framebuffer fb = shading::resolveSupersample(
-        gl ? reference::renderGl(*gl, scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop),
-        scene.supersample);
+        gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop), scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
     if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames

@@ -1,6 +1,7 @@
 // `nprt view`: the interactive viewer (viewer/), started with `nprt render`'s scene options.
 
 #include "commands.hpp"
+#include "gl_plugin.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -18,7 +19,7 @@ int runView(const ViewOptions& o, int threads) {
   v.backend = o.backend;
   v.replay = o.replay, v.record = o.record, v.frames = o.frames, v.outDir = o.outDir;
   v.threads = threads;
-  return viewer::runViewer(v);
+  return runViewerPlugin(v);
 }
 
 } // namespace nprt::app

@@ -8,6 +8,7 @@
 #include "batch.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "gl_plugin.hpp"
 #include "legend.hpp"
 #include "scene_args.hpp"
 
@@ -17,8 +18,6 @@
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/embree_visibility.hpp"
-#include "nprt/reference/gl_context.hpp"
-#include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/supersample.hpp"
 #include "nprt/surfaces/surfaces.hpp"
@@ -151,12 +150,12 @@ struct Frame {
 Frame renderFrame(const shading::Scene& scene, const std::string& backend, bool legend) {
   std::optional<raster::Framebuffer> fb;
   if (backend == "gl") {
-    reference::GlContext gl;
-    fb.emplace(reference::renderGl(gl, scene));
+    app::GlBackend gl;
+    fb.emplace(gl.render(scene));
   } else {
     fb.emplace(shading::renderCpu(scene));
   }
-  Frame f{shading::resolveSupersample(*fb, scene.supersample), {}};
+  Frame f{shading::resolveSupersample(std::move(*fb), scene.supersample), {}};
   f.colours =
       shading::styleInfo(scene.style).curvature() && legend ? app::withCurvatureLegend(f.fb, scene) : f.fb.colours();
   return f;

@@ -47,7 +47,7 @@ add_test(NAME "compare report in headless Chromium: labelled panels, a clicked m
                  ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties("compare report in headless Chromium: labelled panels, a clicked mismatch zoomed, the flip"
                      PROPERTIES LABELS "gl;cli")
-target_link_libraries(test_gl PRIVATE nprt::reference nlohmann_json::nlohmann_json)
+target_link_libraries(test_gl PRIVATE nprt::gl nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::reference)
 nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex_wide.cpp)

@@ -131,7 +131,8 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
       }
 }
 
-TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds the PNG's pixels), cairo only for PDF",
+TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds the PNG's pixels), cairo only for PDF, "
+          "OpenGL only for the GL backend",
           "[image]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/image-io-out/";
   std::filesystem::remove_all(dir);
@@ -187,6 +188,12 @@ TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds th
   CHECK(loads(scene + "b.png", "libcairo") == std::pair{0, false});
   CHECK(loads(lines + "l.pdf", "libcairo") == std::pair{0, true});
   CHECK(std::filesystem::file_size(dir + "l.pdf") > 0);
+  // OpenGL's libraries (libepoxy; GLFW and X11 with it) only for the GL backend (gl_plugin.hpp).
+  CHECK(loads("--help", "libepoxy") == std::pair{0, false});
+  CHECK(loads("info --mesh eight", "libglfw") == std::pair{0, false});
+  CHECK(loads(scene + "c.png", "libepoxy") == std::pair{0, false});
+  CHECK(loads(scene + "c.png", "libnprt_gl") == std::pair{0, false});
+  CHECK(loads(scene + "g.png --backend gl", "libepoxy") == std::pair{0, true});
   // A format nothing can write: one error line naming the file, exit 1, nothing left behind.
   CHECK(loadsOiio(scene + "a.xyz").first == 1);
   CHECK_FALSE(std::filesystem::exists(dir + "a.xyz"));
