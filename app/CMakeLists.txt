@@ -24,7 +24,8 @@ target_link_libraries(nprt_manifest PUBLIC nprt::core PRIVATE nprt_options nlohm
 # The subcommands, as a library: the `nprt` executable is main.cpp over it, and the Python module
 # (python/) calls the same functions, so that both give the same bits.
 add_library(nprt_app STATIC commands.cpp info.cpp render.cpp render_sweep.cpp compare.cpp compare_report.cpp curvature.cpp
-                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp gl_backend.cpp)
+                            curvature_bench.cpp debug_pixel.cpp legend.cpp view.cpp batch.cpp lines.cpp tam.cpp gl_backend.cpp
+                            embree_backend.cpp)
 target_include_directories(nprt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nprt_app PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # python/nprt/plots.py
 target_link_libraries(nprt_app PUBLIC nprt_scene_args nprt_manifest nprt::preprocess nprt::shading nprt::reference nlohmann_json::nlohmann_json
@@ -47,6 +48,13 @@ target_link_libraries(nprt_glplugin PRIVATE nprt_options nprt::viewer nprt::gl n
 set_target_properties(nprt_glplugin PROPERTIES OUTPUT_NAME nprt_gl PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
                                                CXX_VISIBILITY_PRESET hidden)
 add_dependencies(nprt_app nprt_glplugin)
+
+# Embree's ray casting, in a plugin opened on demand (embree_plugin.hpp).
+add_library(nprt_embreeplugin MODULE embree_plugin.cpp)
+target_link_libraries(nprt_embreeplugin PRIVATE nprt_options nprt::embree)
+set_target_properties(nprt_embreeplugin PROPERTIES OUTPUT_NAME nprt_embree PREFIX "lib"
+                                                   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib CXX_VISIBILITY_PRESET hidden)
+add_dependencies(nprt_app nprt_embreeplugin)
 
 add_executable(nprt main.cpp huge_pages.cpp)
 target_link_libraries(nprt PRIVATE nprt_options nprt_app nprt_tam_builtin CLI11::CLI11 TBB::tbb)

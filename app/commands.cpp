@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "embree_plugin.hpp"
 
 #include "cli_checks.hpp"
 #include "oiio_plugin.hpp"
@@ -142,7 +143,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   l.options = so;
   if (a.lineVisibility == "embree") {
     const Stage stage("embree line visibility");
-    (void)reference::applyEmbreeLineVisibility(l.scene);
+    applyEmbreeLineVisibility(l.scene);
   }
   return l;
 }

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "compare_report.hpp"
+#include "embree_plugin.hpp"
 #include "gl_plugin.hpp"
 #include "image_io.hpp"
 #include "system_info.hpp"
@@ -98,8 +99,7 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
   if (!embree) c.gl = std::make_unique<GlBackend>(); // fails first, with its reason, before any work
   c.a = shading::renderCpu(scene);
   const std::vector<glm::vec3> window = reference::windowSpaceVertices(scene);
-  c.b = embree ? reference::EmbreeScene(window, scene.indices).primitiveIdImage(scene.width, scene.height)
-               : c.gl->render(scene);
+  c.b = embree ? EmbreeBackend(window, scene.indices).primitiveIdImage(scene.width, scene.height) : c.gl->render(scene);
   if (embree) // colour the ray-cast ids as the primid style does, so the colour figures mean the same
     for (std::size_t i = 0; i < c.b.colours().size(); ++i) {
       const std::uint32_t id = c.b.primitiveIdStorage()[i];

@@ -4,6 +4,7 @@
 // drawing's figures as one JSON object.
 
 #include "commands.hpp"
+#include "embree_plugin.hpp"
 #include "image_io.hpp"
 #include "pdf_plugin.hpp"
 #include "system_info.hpp"
@@ -192,7 +193,7 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   reference::LineDrawingOptions lo;
   lo.hidden = o.hidden != "none";
   lo.smoothing = o.smoothing;
-  drawingOut = reference::drawLines(scene, lo);
+  drawingOut = app::drawLines(scene, lo); // qualified: not ADL's reference::drawLines
   const reference::LineDrawing& drawing = drawingOut;
 
   std::optional<raster::Framebuffer> fill;

@@ -5,6 +5,7 @@
 // `nprt render --view AZ_k,EL` gives, byte for byte (tested), at the cost of the frame alone.
 
 #include "commands.hpp"
+#include "embree_plugin.hpp"
 #include "gl_plugin.hpp"
 #include "image_io.hpp"
 #include "legend.hpp"
@@ -174,9 +175,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   shading::Scene& scene = loaded.scene;
   std::unique_ptr<GlBackend> gl;
   if (o.backend == "gl") gl = std::make_unique<GlBackend>();
-  std::unique_ptr<reference::EmbreeScene> embree;
-  if (o.scene.lineVisibility == "embree")
-    embree = std::make_unique<reference::EmbreeScene>(scene.positions, scene.indices);
+  std::unique_ptr<EmbreeBackend> embree;
+  if (o.scene.lineVisibility == "embree") embree = std::make_unique<EmbreeBackend>(scene.positions, scene.indices);
   std::optional<Animation> animation;
   const int frameWidth = scene.width / scene.supersample, frameHeight = scene.height / scene.supersample;
   if (!o.animation.empty()) animation.emplace(o.animation, frameWidth, frameHeight, o.fps);
@@ -190,7 +190,7 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   for (std::size_t k = 0; k < n; ++k) {
     params.azimuthDeg = sweep.azimuths[k];
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
-    if (embree) (void)reference::applyEmbreeLineVisibility(scene, *embree);
+    if (embree) embree->applyLineVisibility(scene);
     const raster::Framebuffer fb = shading::resolveSupersample(
         gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop), scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();

@@ -16,9 +16,9 @@ target_link_libraries(nprt_curvature_study PUBLIC nprt_surfaces nprt::raster
                                            PRIVATE nprt_options nlohmann_json::nlohmann_json nprt_image_io)
 
 add_executable(nprt_bench_raster bench_raster.cpp)
-target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::gl CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::gl nprt::embree CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(nprt_bench_lines bench_lines.cpp)
-target_link_libraries(nprt_bench_lines PRIVATE nprt_options nprt::shading nprt::gl CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(nprt_bench_lines PRIVATE nprt_options nprt::shading nprt::gl nprt::embree CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(nprt_bench_curvature bench_curvature_speed.cpp)
 target_link_libraries(nprt_bench_curvature PRIVATE nprt_options nprt_curvature_study TBB::tbb)
 

@@ -13,7 +13,7 @@ set(nprt_python_dir ${CMAKE_BINARY_DIR}/python/nprt)
 pybind11_add_module(nprt_python MODULE NO_EXTRAS module.cpp) # NO_EXTRAS: no LTO, no strip (as the other targets)
 set_target_properties(nprt_python PROPERTIES OUTPUT_NAME _nprt LIBRARY_OUTPUT_DIRECTORY ${nprt_python_dir}
                                              CXX_VISIBILITY_PRESET hidden)
-target_link_libraries(nprt_python PRIVATE nprt_options nprt_app nprt_tam_builtin nprt_surfaces CLI11::CLI11)
+target_link_libraries(nprt_python PRIVATE nprt_options nprt_app nprt::embree nprt_tam_builtin nprt_surfaces CLI11::CLI11)
 # The jobs of run_job (and so of python3 -m nprt.dask) run this build's executable.
 target_compile_definitions(nprt_python PRIVATE NPRT_EXECUTABLE="$<TARGET_FILE:nprt>")
 add_dependencies(nprt_python nprt)

@@ -18,7 +18,7 @@ target_link_libraries(test_preprocess PRIVATE nprt::preprocess nprt_surfaces npr
 
 # Line drawings against exact geometry (the lines issue): label `lines`.
 nprt_test(test_lines lines test_lines.cpp test_line_drawing.cpp)
-target_link_libraries(test_lines PRIVATE nprt::reference nprt_surfaces)
+target_link_libraries(test_lines PRIVATE nprt::embree nprt_surfaces)
 # nprt lines' SVG, rasterised by rsvg-convert, against the raster line render of the same views.
 add_test(NAME "nprt lines: the SVG rasterised agrees with the raster lines on four meshes"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lines_svg.py $<TARGET_FILE:nprt>)
@@ -49,7 +49,7 @@ set_tests_properties("compare report in headless Chromium: labelled panels, a cl
                      PROPERTIES LABELS "gl;cli")
 target_link_libraries(test_gl PRIVATE nprt::gl nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
-target_link_libraries(test_embree PRIVATE nprt::reference)
+target_link_libraries(test_embree PRIVATE nprt::embree)
 nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex_wide.cpp)
 target_link_libraries(test_shading PRIVATE nprt_tam_builtin) # the built-in default map, checked against a drawn one
 # Compiled for AVX2 inside, with the shading module's float rules (shading/CMakeLists.txt).

@@ -132,7 +132,7 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
 }
 
 TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds the PNG's pixels), cairo only for PDF, "
-          "OpenGL only for the GL backend",
+          "OpenGL only for the GL backend, Embree only to cast rays",
           "[image]") {
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/image-io-out/";
   std::filesystem::remove_all(dir);
@@ -194,6 +194,10 @@ TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds th
   CHECK(loads(scene + "c.png", "libepoxy") == std::pair{0, false});
   CHECK(loads(scene + "c.png", "libnprt_gl") == std::pair{0, false});
   CHECK(loads(scene + "g.png --backend gl", "libepoxy") == std::pair{0, true});
+  // Embree only where rays are cast (embree_plugin.hpp): ray-cast line visibility, nprt lines.
+  CHECK(loads(scene + "e.png", "libembree") == std::pair{0, false});
+  CHECK(loads(scene + "e.png --line-visibility embree", "libembree") == std::pair{0, true});
+  CHECK(loads(lines + "e.svg", "libembree") == std::pair{0, true});
   // A format nothing can write: one error line naming the file, exit 1, nothing left behind.
   CHECK(loadsOiio(scene + "a.xyz").first == 1);
   CHECK_FALSE(std::filesystem::exists(dir + "a.xyz"));

@@ -10,5 +10,5 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 add_library(nprt_viewer src/viewer.cpp)
 add_library(nprt::viewer ALIAS nprt_viewer)
 target_include_directories(nprt_viewer PUBLIC include)
-target_link_libraries(nprt_viewer PUBLIC nprt_viewer_input nprt::gl
+target_link_libraries(nprt_viewer PUBLIC nprt_viewer_input nprt::gl nprt::embree
                                   PRIVATE nprt_options nprt_image_io PkgConfig::GLFW3 PkgConfig::EPOXY TBB::tbb)

@@ -182,21 +182,4 @@ raster::Framebuffer EmbreeScene::primitiveIdImage(int width, int height) const {
   return fb;
 }
 
-std::vector<glm::vec3> windowSpaceVertices(const shading::Scene& s) {
-  const glm::mat4 mvp = s.camera.projection * s.camera.view; // as the CPU vertex stage computes it
-  const raster::Viewport vp{0, 0, s.width, s.height};
-  std::vector<glm::vec3> out(s.positions.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const glm::vec4 c = mvp * glm::vec4(s.positions[i], 1.0F);
-    if (!(c.w > 0.0F)) {
-      out[i] = glm::vec3(std::numeric_limits<float>::quiet_NaN());
-      continue;
-    }
-    const raster::WindowVertex w = raster::toWindow(c, vp);
-    out[i] = {static_cast<float>(raster::snap(w.x)) / raster::kFixedOne + 0.5F,
-              static_cast<float>(raster::snap(w.y)) / raster::kFixedOne + 0.5F, w.z};
-  }
-  return out;
-}
-
 } // namespace nprt::reference

@@ -10,13 +10,6 @@
 
 namespace nprt::reference {
 
-double DrawnPath::length() const {
-  double l = 0;
-  for (std::size_t i = 1; i < points.size(); ++i) l += glm::length(points[i] - points[i - 1]);
-  if (closed && points.size() > 2) l += glm::length(points.front() - points.back());
-  return l;
-}
-
 namespace {
 
 /// (1/4, 1/2, 1/4) passes over the points; an open path keeps its ends.
