@@ -1,4 +1,4 @@
-// `nprt curvature-bench`: the curvature study (bench/study/curvature_study.hpp: every estimator
+// `nprt curvature-bench`: the curvature study (study/curvature_study.hpp: every estimator
 // configuration against exact curvature, CGAL's jet fitting as the peer) run and written out:
 // results.csv, results.json, then table.md and the plots (error_vs_edge, error_vs_edge_jittered,
 // error_vs_noise, speed, each .png and .svg, drawn by matplotlib: python/nprt/plots.py) from

@@ -1,19 +1,5 @@
-# Benchmarks, and what they and the tests measure against: the analytic test surfaces and the
-# curvature study. Neither library is part of the renderer (preprocess, raster, shading): only the
-# tests, the benches and `nprt curvature-bench` link them.
-
-# The analytic test surfaces with their exact curvature (the ground truth), and CGAL's Delaunay
-# triangulations for the irregular family.
-find_package(CGAL REQUIRED)
-add_library(nprt_surfaces STATIC surfaces/src/surfaces.cpp surfaces/src/triangulate.cpp)
-target_include_directories(nprt_surfaces PUBLIC surfaces/include)
-target_link_libraries(nprt_surfaces PUBLIC nprt::preprocess PRIVATE nprt_options CGAL::CGAL)
-
-# The curvature study: its rows, files, tables and the estimators' montage (app/'s image files).
-add_library(nprt_curvature_study STATIC study/src/curvature_study.cpp study/src/montage.cpp)
-target_include_directories(nprt_curvature_study PUBLIC study/include)
-target_link_libraries(nprt_curvature_study PUBLIC nprt_surfaces nprt::raster
-                                           PRIVATE nprt_options nlohmann_json::nlohmann_json nprt_image_io)
+# Benchmarks: each reports ratios against a peer measured in the same run (llvmpipe for the
+# rasterizer, Embree for ray-cast visibility, CGAL for curvature).
 
 add_executable(nprt_bench_raster bench_raster.cpp)
 target_link_libraries(nprt_bench_raster PRIVATE nprt_options nprt::shading nprt::gl nprt::embree CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

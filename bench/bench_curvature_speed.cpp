@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   std::printf("%s (%zu vertices), median of 7 runs, normals included\n\n| estimator | threads | ms | M "
               "vertices/s | x %s |\n|---|---|---|---|---|\n",
               name.c_str(), m.positions.size(), nprt::study::kPeer);
-  // The study's configurations (bench/study); CGAL's jet fitting is the peer: every row's speed
+  // The study's configurations (study); CGAL's jet fitting is the peer: every row's speed
   // is also given as a ratio to it, so it runs first.
   std::vector<nprt::study::Configuration> estimators = nprt::study::configurations();
   std::stable_partition(estimators.begin(), estimators.end(),

@@ -33,7 +33,7 @@ target_link_libraries(nprt_preprocess PUBLIC nprt_mesh_io nprt::core glm::glm PR
 target_compile_definitions(nprt_preprocess PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # CGAL (libcgal-dev, header-only) with Eigen (libeigen3-dev) for its jet fitting: the curvature
-# benchmark's peer (bench/surfaces uses CGAL's Delaunay triangulations as well); Eigen's sparse
+# benchmark's peer (surfaces uses CGAL's Delaunay triangulations as well); Eigen's sparse
 # Cholesky also solves the global direction field (direction_field.cpp).
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.1 REQUIRED)

@@ -1,4 +1,4 @@
-// The curvature study's files (bench/study): one field list writes both, and what is written
+// The curvature study's files (study): one field list writes both, and what is written
 // reads back as it was.
 
 #include "nprt/core/error.hpp"

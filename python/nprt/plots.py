@@ -26,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
-NOISE = {"noise 0.1%": 0.001, "noise 1%": 0.01, "noise 10%": 0.1}  # bench/study: the families' noise / mean edge
+NOISE = {"noise 0.1%": 0.001, "noise 1%": 0.01, "noise 10%": 0.1}  # study: the families' noise / mean edge
 
 
 def plain(v, _pos=None):
