@@ -3,7 +3,7 @@
 
 #include "batch.hpp"
 
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"

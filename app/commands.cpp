@@ -2,7 +2,7 @@
 #include "embree_plugin.hpp"
 
 #include "cli_checks.hpp"
-#include "oiio_plugin.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
@@ -131,7 +131,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
         mesh.positions.capacity() * sizeof(glm::vec3) + mesh.triangles.capacity() * sizeof(preprocess::Triangle);
     shading::MemoryEstimate need = shading::estimateRenderMemory(mesh.positions.size(), mesh.triangles.size(), so,
                                                                  meshBytes, a.lineVisibility == "embree", framebuffers);
-    if (imagePlugin) need.parts.push_back({"OpenImageIO", kOiioPluginBytes});
+    if (imagePlugin) need.parts.push_back({"OpenImageIO", imageio::kOiioPluginBytes});
     checkMemory("rendering " + l.path.string() + " at " + std::to_string(so.width) + "x" + std::to_string(so.height),
                 need);
   }

@@ -6,7 +6,7 @@
 #include "compare_report.hpp"
 #include "embree_plugin.hpp"
 #include "gl_plugin.hpp"
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 #include "system_info.hpp"
 
 #include "nprt/core/error.hpp"
@@ -245,12 +245,12 @@ nlohmann::ordered_json compareScene(const CompareOptions& o, LoadedScene& loaded
   j["mismatches"] = std::move(list);
   if (!o.out.empty()) {
     const std::filesystem::path dir = o.out;
-    writeImage(dir / "cpu.png", c.a);
-    writeImage(dir / (c.nameB + ".png"), c.b);
-    writeImage(dir / "diff.png", c.m.width, c.m.height, c.diff);
-    writeImage(dir / "overlay.png", c.m.width, c.m.height, overlayImage(c.a, c.b, c.mismatches));
-    writeText(dir / "report.json", j.dump(2) + "\n");
-    writeText(dir / "report.html", compareHtml(j, c.nameB, debugPixelCommand(commandArgs(), !embree)));
+    imageio::writeImage(dir / "cpu.png", c.a);
+    imageio::writeImage(dir / (c.nameB + ".png"), c.b);
+    imageio::writeImage(dir / "diff.png", c.m.width, c.m.height, c.diff);
+    imageio::writeImage(dir / "overlay.png", c.m.width, c.m.height, overlayImage(c.a, c.b, c.mismatches));
+    imageio::writeText(dir / "report.json", j.dump(2) + "\n");
+    imageio::writeText(dir / "report.html", compareHtml(j, c.nameB, debugPixelCommand(commandArgs(), !embree)));
   }
   status = summarise(o, c);
   return j;

@@ -4,7 +4,7 @@
 // summary statistics of the valid vertices on stdout.
 
 #include "commands.hpp"
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -104,11 +104,11 @@ int runCurvature(const CurvatureOptions& o) {
   std::string lower = o.out;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
   if (endsWith(lower, ".ply"))
-    writeBytes(o.out, curvaturePly(mesh, c,
-                                   "nprt curvature, " + o.estimator.name + " of " + path.filename().string() +
-                                       ": k1 >= k2 per vertex, quality = (k1 + k2) / 2"));
+    imageio::writeBytes(o.out, curvaturePly(mesh, c,
+                                            "nprt curvature, " + o.estimator.name + " of " + path.filename().string() +
+                                                ": k1 >= k2 per vertex, quality = (k1 + k2) / 2"));
   else
-    writeText(o.out, curvatureCsv(c));
+    imageio::writeText(o.out, curvatureCsv(c));
   const auto invalid = std::count(c.valid.begin(), c.valid.end(), std::uint8_t{0});
   if (invalid > 0)
     std::cerr << "nprt: " << invalid << " of " << c.k1.size()

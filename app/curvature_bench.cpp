@@ -6,7 +6,7 @@
 // by side).
 
 #include "commands.hpp"
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 #include "system_info.hpp"
 
 #include "nprt/core/allocator.hpp"
@@ -87,14 +87,14 @@ int runCurvatureBench(const CurvatureBenchOptions& o, int threads) {
       study::run(o.quick, threads, [&](const std::string& what) { progress.step("meshes: " + what); });
 
   const std::filesystem::path dir = o.out;
-  writeText(dir / "results.csv", study::toCsv(rows));
-  writeText(dir / "results.json", study::toJson(rows));
+  imageio::writeText(dir / "results.csv", study::toCsv(rows));
+  imageio::writeText(dir / "results.json", study::toJson(rows));
   // Everything below is made from results.json as written, as anyone re-plotting it would.
   const std::vector<study::Row> read = study::readJson(dir / "results.json");
   drawPlots(dir, cpuModel() + ", " + study::threadsLabel(threads));
   writeHorseMontage(dir / "horse_pencil_estimators.png", est, o.quick, progress);
   const std::string md = study::tableMarkdown(read, cpuModel(), threads, o.quick);
-  writeText(dir / "table.md", md);
+  imageio::writeText(dir / "table.md", md);
   std::cout << md;
   return 0;
 }

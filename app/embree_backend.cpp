@@ -1,7 +1,7 @@
 // The Embree plugin's side in nprt (embree_plugin.hpp): opening it, and its functions as C++ calls.
 
 #include "embree_plugin.hpp"
-#include "plugins.hpp"
+#include "nprt/imageio/plugins.hpp"
 
 #include "nprt/core/error.hpp"
 
@@ -9,8 +9,8 @@ namespace nprt::app {
 
 const EmbreePlugin& embreePlugin(const char* what) {
   static std::string error;
-  static const auto* plugin =
-      static_cast<const EmbreePlugin*>(openPlugin("libnprt_embree.so", "nprt_embree_plugin", kEmbreePluginAbi, error));
+  static const auto* plugin = static_cast<const EmbreePlugin*>(
+      imageio::openPlugin("libnprt_embree.so", "nprt_embree_plugin", kEmbreePluginAbi, error));
   if (!plugin) throw Error(std::string(what).append(" needs the Embree plugin: ").append(error));
   return *plugin;
 }

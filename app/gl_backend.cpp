@@ -1,7 +1,7 @@
 // The OpenGL plugin's side in nprt (gl_plugin.hpp): opening it, and its functions as C++ calls.
 
 #include "gl_plugin.hpp"
-#include "plugins.hpp"
+#include "nprt/imageio/plugins.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/viewer/viewer.hpp"
@@ -11,7 +11,7 @@ namespace nprt::app {
 const GlPlugin& glPlugin(const char* what) {
   static std::string error;
   static const auto* plugin =
-      static_cast<const GlPlugin*>(openPlugin("libnprt_gl.so", "nprt_gl_plugin", kGlPluginAbi, error));
+      static_cast<const GlPlugin*>(imageio::openPlugin("libnprt_gl.so", "nprt_gl_plugin", kGlPluginAbi, error));
   if (!plugin) throw Error(std::string(what).append(" needs the OpenGL plugin: ").append(error));
   return *plugin;
 }

@@ -1,6 +1,6 @@
 #include "legend.hpp"
 
-#include "oiio_plugin.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -61,17 +61,17 @@ std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, co
     set(x0 - 1, j, black8);
     set(x0 + barW, j, black8);
   }
-  const OiioPlugin& oiio = oiioPlugin("the curvature legend's text");
+  const imageio::OiioPlugin& oiio = imageio::oiioPlugin("the curvature legend's text");
   const float black[3] = {0, 0, 0};
-  auto label = [&](int x, int y, const std::string& t, AlignX ax, AlignY ay) {
+  auto label = [&](int x, int y, const std::string& t, imageio::AlignX ax, imageio::AlignY ay) {
     oiio.text(first, stride, w, h, 4, x, y, t.c_str(), text, black, ax, ay);
   };
   const int tx = x0 + barW + text / 2;
   const double r = s.curvatureRange;
-  label(tx, y0, number(r), AlignX::Left, AlignY::Center);
-  label(tx, y0 + barH / 2, "0", AlignX::Left, AlignY::Center);
-  label(tx, y0 + barH, number(-r), AlignX::Left, AlignY::Center);
-  label(x0 + barW / 2, y0 - text, title(s.curvatureQuantity), AlignX::Center, AlignY::Bottom);
+  label(tx, y0, number(r), imageio::AlignX::Left, imageio::AlignY::Center);
+  label(tx, y0 + barH / 2, "0", imageio::AlignX::Left, imageio::AlignY::Center);
+  label(tx, y0 + barH, number(-r), imageio::AlignX::Left, imageio::AlignY::Center);
+  label(x0 + barW / 2, y0 - text, title(s.curvatureQuantity), imageio::AlignX::Center, imageio::AlignY::Bottom);
   return out;
 }
 

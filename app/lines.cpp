@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "embree_plugin.hpp"
-#include "image_io.hpp"
-#include "pdf_plugin.hpp"
+#include "nprt/imageio/image_io.hpp"
+#include "nprt/imageio/pdf_plugin.hpp"
 #include "system_info.hpp"
 
 #include "nprt/core/error.hpp"
@@ -123,7 +123,7 @@ struct StrokeStyle {
 /// drawn by cairo in its plugin (pdf_plugin.hpp).
 std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeStyle>& styles, float taper,
                      const raster::Framebuffer* fill) {
-  PdfDrawing page;
+  imageio::PdfDrawing page;
   page.width = d.width, page.height = d.height;
   if (fill) { // premultiplied ARGB32, top row first, cairo's stride for the width (4 bytes a pixel)
     page.stride = 4 * d.width;
@@ -146,7 +146,7 @@ std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeSt
       const reference::DrawnPath& p = d.paths[i];
       const StrokeStyle& st = styles[i];
       if (st.hidden != hiddenPass) continue;
-      PdfItem item;
+      imageio::PdfItem item;
       if (st.tapered) {
         item.fill = true;
         for (const auto& ring : taperedOutline(p, st.width, taper)) item.rings.push_back(flat(ring));
@@ -160,7 +160,7 @@ std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeSt
       page.items.push_back(std::move(item));
     }
   std::string bytes, error;
-  if (!pdfPlugin().render(page, bytes, error)) throw Error(error);
+  if (!imageio::pdfPlugin().render(page, bytes, error)) throw Error(error);
   return bytes;
 }
 
@@ -236,7 +236,7 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   if (o.out.empty()) {
     // No file (the Python module's lines() without out): the figures and paths only.
   } else if (pdf) {
-    writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
+    imageio::writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
   } else {
     std::string svg;
     svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
@@ -252,7 +252,7 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
     else
       svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) +
              "\" height=\"" + std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," +
-             base64(encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
+             base64(imageio::encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
     // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
     for (const bool hiddenPass : {true, false}) {
       for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
@@ -284,7 +284,7 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
       }
     }
     svg += "</svg>\n";
-    writeText(o.out, svg);
+    imageio::writeText(o.out, svg);
   }
 
   // The figures: paths (visible, hidden), closed ones, mean length, per type.

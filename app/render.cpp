@@ -2,8 +2,8 @@
 
 #include "commands.hpp"
 #include "gl_plugin.hpp"
-#include "image_io.hpp"
 #include "legend.hpp"
+#include "nprt/imageio/image_io.hpp"
 
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/raster/simd.hpp"
@@ -24,7 +24,7 @@ int runRender(const RenderOptions& o, int threads) {
   const Sweep sweep = sweepOf(o, sceneOptions(o.scene).camera.azimuthDeg);
   if (!sweep.azimuths.empty()) return runRenderSweep(o, sweep, threads);
   const bool legend = o.legend && o.scene.style == "curvature";
-  const LoadedScene loaded = loadScene(o.scene, 1, legend || needsImagePlugin(o.out) || !o.depthOut.empty());
+  const LoadedScene loaded = loadScene(o.scene, 1, legend || imageio::needsImagePlugin(o.out) || !o.depthOut.empty());
   const shading::Scene& scene = loaded.scene;
   const auto& path = loaded.path;
   // Parsed first, so that a malformed value fails before the render.
@@ -43,11 +43,11 @@ int runRender(const RenderOptions& o, int threads) {
   stage.stop();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
-    writeImage(o.out, fb.width(), fb.height(), withCurvatureLegend(fb, scene));
+    imageio::writeImage(o.out, fb.width(), fb.height(), withCurvatureLegend(fb, scene));
   } else {
-    writeImage(o.out, fb);
+    imageio::writeImage(o.out, fb);
   }
-  if (!o.depthOut.empty()) writeDepth(o.depthOut, fb);
+  if (!o.depthOut.empty()) imageio::writeDepth(o.depthOut, fb);
   std::cerr << "nprt: rendered " << path.string() << " (" << loaded.triangles << " triangles), style "
             << shading::styleName(scene.style) << ", " << fb.width() << "x" << fb.height()
             << (scene.supersample > 1 ? " (" + std::to_string(scene.supersample) + "x" +

@@ -7,8 +7,8 @@
 #include "commands.hpp"
 #include "embree_plugin.hpp"
 #include "gl_plugin.hpp"
-#include "image_io.hpp"
 #include "legend.hpp"
+#include "nprt/imageio/image_io.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/raster/simd.hpp"
@@ -170,8 +170,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   const bool legend = o.legend && o.scene.style == "curvature";
   const std::size_t inFlight = std::max(1U, std::thread::hardware_concurrency());
   // --max-memory: the frames being written are images held at once too (below).
-  LoadedScene loaded =
-      loadScene(o.scene, 1 + static_cast<int>(inFlight), legend || needsImagePlugin(o.out) || !o.depthOut.empty());
+  LoadedScene loaded = loadScene(o.scene, 1 + static_cast<int>(inFlight),
+                                 legend || imageio::needsImagePlugin(o.out) || !o.depthOut.empty());
   shading::Scene& scene = loaded.scene;
   std::unique_ptr<GlBackend> gl;
   if (o.backend == "gl") gl = std::make_unique<GlBackend>();
@@ -195,12 +195,12 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
         gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop), scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
-    if (!o.depthOut.empty()) writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
+    if (!o.depthOut.empty()) imageio::writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
     // PNG encoding is one thread's work and takes longer than a frame's render (at 1080p about
     // 25 ms against 10): frames are encoded and written while the next ones render, at most one
     // per core at once (each holds its image).
     writes.push_back(std::async(std::launch::async, [path = framePath(o.out, k, n), w = fb.width(), h = fb.height(),
-                                                     c = std::move(colours)] { writeImage(path, w, h, c); }));
+                                                     c = std::move(colours)] { imageio::writeImage(path, w, h, c); }));
     while (writes.size() > inFlight) {
       writes.front().get(); // rethrows a failed write
       writes.pop_front();

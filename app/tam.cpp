@@ -3,7 +3,7 @@
 // top to bottom at their own sizes), and the tones' targets and measured means as JSON.
 
 #include "commands.hpp"
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 #include "scene_args.hpp"
 
 #include "nprt/shading/tonal_art_map.hpp"
@@ -53,7 +53,7 @@ int runTam(const TamOptions& o) {
       const auto& im = m.images[static_cast<std::size_t>(t)][static_cast<std::size_t>(l)];
       std::vector<raster::Rgba8> px(im.size());
       std::transform(im.begin(), im.end(), px.begin(), grey);
-      writeImage(dir / ("tone" + std::to_string(t) + "_level" + std::to_string(l) + ".png"), n, n, px);
+      imageio::writeImage(dir / ("tone" + std::to_string(t) + "_level" + std::to_string(l) + ".png"), n, n, px);
       const int x0 = gap + t * (p.size + gap);
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x)
@@ -67,8 +67,8 @@ int runTam(const TamOptions& o) {
     }
     j["tones"].push_back(tone);
   }
-  writeImage(dir / "tam.png", montageWidth, montageHeight, montage);
-  writeText(dir / "tam.json", j.dump(2) + "\n");
+  imageio::writeImage(dir / "tam.png", montageWidth, montageHeight, montage);
+  imageio::writeText(dir / "tam.json", j.dump(2) + "\n");
   std::cout << j.dump(2) << '\n';
   return 0;
 }

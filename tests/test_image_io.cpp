@@ -1,8 +1,8 @@
-// Image files (app/image_io.hpp): PNG by libpng and zlib against OpenImageIO's reader, and OpenImageIO
-// loaded only by the commands that need it (app/oiio_plugin.hpp).
+// Image files (imageio/image_io.hpp): PNG by libpng and zlib against OpenImageIO's reader, and OpenImageIO
+// loaded only by the commands that need it (imageio/oiio_plugin.hpp).
 
-#include "image_io.hpp"
-#include "png.hpp"
+#include "nprt/imageio/image_io.hpp"
+#include "nprt/imageio/png.hpp"
 
 #include "nprt/core/parallel.hpp"
 
@@ -110,7 +110,7 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
           px[i] = noise ? static_cast<unsigned char>(rng() & 0xFF)
                         : static_cast<unsigned char>((i / channels) % w * 255 / std::max(1, w - 1));
         const std::string ours =
-            nprt::app::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
+            nprt::imageio::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
         int rw = 0, rh = 0, rc = 0;
         CHECK(oiioDecode(ours, rw, rh, rc) == px);
         CHECK(std::tuple{rw, rh, rc} == std::tuple{w, h, channels});
@@ -122,11 +122,11 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
         std::vector<unsigned char> flipped(px.size());
         const std::size_t row = static_cast<std::size_t>(w) * channels;
         for (int y = 0; y < h; ++y) std::copy_n(px.begin() + y * row, row, flipped.begin() + (h - 1 - y) * row);
-        CHECK(nprt::app::encodePng(w, h, channels, flipped.data() + (h - 1) * row, -static_cast<std::ptrdiff_t>(row)) ==
-              ours);
+        CHECK(nprt::imageio::encodePng(w, h, channels, flipped.data() + (h - 1) * row,
+                                       -static_cast<std::ptrdiff_t>(row)) == ours);
         // The strips are the image's, not the threads': the same file on one thread.
         CHECK(nprt::parallel::withThreads(1, [&] {
-                return nprt::app::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
+                return nprt::imageio::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
               }) == ours);
       }
 }

@@ -291,7 +291,7 @@ TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshe
     const std::string mesh = std::string(NPRT_SOURCE_DIR) + "/../shared/meshes/" + name + ".off";
     for (const char* style : {"normals", "three-tone", "pencil", "curvature"})
       for (const char* size : {"--width 1920 --height 1080", "--width 512 --height 512"}) {
-        // The curvature legend's text and an EXR open OpenImageIO (app/oiio_plugin.hpp), counted apart.
+        // The curvature legend's text and an EXR open OpenImageIO (imageio/oiio_plugin.hpp), counted apart.
         const char* file = std::string(style) == "three-tone" ? "h.exr" : "h.png";
         INFO(name << " " << style << " " << size << " " << file);
         const std::string args =

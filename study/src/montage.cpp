@@ -2,9 +2,9 @@
 
 #include "nprt/core/error.hpp"
 
-#include "image_io.hpp"
-#include "oiio_plugin.hpp"
-#include "png.hpp"
+#include "nprt/imageio/image_io.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
+#include "nprt/imageio/png.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,8 @@
 namespace nprt::study {
 
 namespace {
-using nprt::app::AlignX;
-using nprt::app::AlignY;
+using nprt::imageio::AlignX;
+using nprt::imageio::AlignY;
 const float kBlack[3] = {0, 0, 0};
 } // namespace
 
@@ -26,7 +26,7 @@ void writeMontage(const std::filesystem::path& path, const std::string& title, c
   const int rows = (static_cast<int>(tiles.size()) + columns - 1) / columns;
   const int w = columns * tw, h = head + rows * (th + label);
   std::vector<unsigned char> img(static_cast<std::size_t>(w) * h * 3, 255); // white, top row first
-  const nprt::app::OiioPlugin& oiio = nprt::app::oiioPlugin("the montage's labels");
+  const nprt::imageio::OiioPlugin& oiio = nprt::imageio::oiioPlugin("the montage's labels");
   auto text = [&](int x, int y, const std::string& s, int size, AlignX ax) { // no font: no text, still a plot
     oiio.text(img.data(), static_cast<std::ptrdiff_t>(w) * 3, w, h, 3, x, y, s.c_str(), size, kBlack, ax,
               AlignY::Center);
@@ -43,7 +43,7 @@ void writeMontage(const std::filesystem::path& path, const std::string& title, c
                   img.begin() + (static_cast<std::ptrdiff_t>(y0 + label + y) * w + x0 + x) * 3);
       }
   }
-  nprt::app::writeBytes(path, nprt::app::encodePng(w, h, 3, img.data(), static_cast<std::ptrdiff_t>(w) * 3));
+  nprt::imageio::writeBytes(path, nprt::imageio::encodePng(w, h, 3, img.data(), static_cast<std::ptrdiff_t>(w) * 3));
 }
 
 } // namespace nprt::study

@@ -1,8 +1,8 @@
 #include "nprt/viewer/viewer.hpp"
 
-#include "image_io.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/stages.hpp"
+#include "nprt/imageio/image_io.hpp"
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/icosphere.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -486,13 +486,13 @@ int runViewer(const ViewerOptions& o) {
       if (screenshot) {
         const std::filesystem::path path = (o.outDir.empty() ? std::filesystem::path(".") : o.outDir) /
                                            ("nprt-view-" + std::to_string(++screenshots) + ".png");
-        app::writeImage(path, width, height, shown);
+        nprt::imageio::writeImage(path, width, height, shown);
         std::cout << "screenshot: " << path.string() << "\n";
       }
       if (poses.is_open() && frame < static_cast<std::size_t>(o.frames)) {
         char name[64];
         std::snprintf(name, sizeof name, "frame-%04zu.png", frame);
-        app::writeImage(o.outDir / name, width, height, shown);
+        nprt::imageio::writeImage(o.outDir / name, width, height, shown);
         poses << name << " " << poseText(controls.pose()) << " " << shading::styleName(style) << " " << backend << " "
               << width << "x" << height << " " << (lines ? "lines" : "nolines") << " "
               << fmtLight(controls.lightAzimuthDeg(), controls.lightElevationDeg()) << " " << estimators[estimator]

@@ -1,6 +1,6 @@
 #pragma once
 // Rendered images side by side with their labels, as one PNG (the labels in DejaVu Sans from
-// fonts-dejavu-core, by OpenImageIO opened on demand: app/oiio_plugin.hpp). The benchmarks' plots
+// fonts-dejavu-core, by OpenImageIO opened on demand: imageio/oiio_plugin.hpp). The benchmarks' plots
 // are matplotlib's (python/nprt/plots.py).
 
 #include "nprt/raster/framebuffer.hpp"

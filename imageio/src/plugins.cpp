@@ -3,9 +3,9 @@
 // beside the object this code is linked into (the nprt executable in bin/, the Python module), in
 // ../lib from there, or in the build tree's lib/; NPRT_PLUGIN_DIR, when set, is looked in first.
 
-#include "plugins.hpp"
-#include "oiio_plugin.hpp"
-#include "pdf_plugin.hpp"
+#include "nprt/imageio/plugins.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
+#include "nprt/imageio/pdf_plugin.hpp"
 
 #include "nprt/core/error.hpp"
 
@@ -16,7 +16,7 @@
 #include <mutex>
 #include <vector>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 namespace {
 std::vector<std::filesystem::path> candidates() {
@@ -75,4 +75,4 @@ const PdfPlugin& pdfPlugin() {
   return *plugin;
 }
 
-} // namespace nprt::app
+} // namespace nprt::imageio

@@ -1,12 +1,12 @@
 // libnprt_pdf.so: the only code of nprt that links cairo (pdf_plugin.hpp).
 
-#include "pdf_plugin.hpp"
+#include "nprt/imageio/pdf_plugin.hpp"
 
 #include <cairo-pdf.h>
 #include <cairo.h>
 
 namespace {
-using nprt::app::PdfDrawing;
+using nprt::imageio::PdfDrawing;
 
 cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
@@ -27,7 +27,7 @@ bool render(const PdfDrawing& d, std::string& bytes, std::string& error) {
   }
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  for (const nprt::app::PdfItem& item : d.items) {
+  for (const nprt::imageio::PdfItem& item : d.items) {
     for (const std::vector<float>& ring : item.rings) {
       for (std::size_t k = 0; k + 1 < ring.size(); k += 2)
         (k == 0 ? cairo_move_to : cairo_line_to)(cr, ring[k], ring[k + 1]);
@@ -56,7 +56,7 @@ bool render(const PdfDrawing& d, std::string& bytes, std::string& error) {
   return true;
 }
 
-const nprt::app::PdfPlugin kPlugin{nprt::app::kPdfPluginAbi, render};
+const nprt::imageio::PdfPlugin kPlugin{nprt::imageio::kPdfPluginAbi, render};
 } // namespace
 
-extern "C" __attribute__((visibility("default"))) const nprt::app::PdfPlugin* nprt_pdf_plugin() { return &kPlugin; }
+extern "C" __attribute__((visibility("default"))) const nprt::imageio::PdfPlugin* nprt_pdf_plugin() { return &kPlugin; }

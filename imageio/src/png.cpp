@@ -1,4 +1,4 @@
-#include "png.hpp"
+#include "nprt/imageio/png.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/parallel.hpp"
@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 namespace {
 struct Sink {
@@ -157,4 +157,4 @@ std::string encodePng(int width, int height, int channels, const unsigned char* 
   return std::move(sink.bytes);
 }
 
-} // namespace nprt::app
+} // namespace nprt::imageio

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <string>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 /// 8-bit RGBA (channels 4) or RGB (3) pixels as a PNG file's bytes. `first` is the top row,
 /// `stride` the bytes from one row to the next below it (negative for a bottom-first buffer).
@@ -19,4 +19,4 @@ namespace nprt::app {
 /// for every thread count. Pixels are stored as given: alpha unassociated, as PNG defines it.
 std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride);
 
-} // namespace nprt::app
+} // namespace nprt::imageio

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 /// One thing drawn: a filled set of rings (black, nonzero winding) or a stroked polyline.
 struct PdfItem {
@@ -40,4 +40,4 @@ inline constexpr int kPdfPluginAbi = 1;
 /// cannot be opened.
 const PdfPlugin& pdfPlugin();
 
-} // namespace nprt::app
+} // namespace nprt::imageio

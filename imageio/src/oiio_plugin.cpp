@@ -1,6 +1,6 @@
 // libnprt_oiio.so: the only code of nprt that links OpenImageIO (oiio_plugin.hpp).
 
-#include "oiio_plugin.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
@@ -10,8 +10,8 @@
 #include <vector>
 
 namespace {
-using nprt::app::AlignX;
-using nprt::app::AlignY;
+using nprt::imageio::AlignX;
+using nprt::imageio::AlignY;
 
 const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
@@ -82,7 +82,9 @@ void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, in
   img.get_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
 }
 
-const nprt::app::OiioPlugin kPlugin{nprt::app::kOiioPluginAbi, encode, encodeFloat, text};
+const nprt::imageio::OiioPlugin kPlugin{nprt::imageio::kOiioPluginAbi, encode, encodeFloat, text};
 } // namespace
 
-extern "C" __attribute__((visibility("default"))) const nprt::app::OiioPlugin* nprt_oiio_plugin() { return &kPlugin; }
+extern "C" __attribute__((visibility("default"))) const nprt::imageio::OiioPlugin* nprt_oiio_plugin() {
+  return &kPlugin;
+}

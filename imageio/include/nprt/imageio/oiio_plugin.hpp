@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 /// Text alignment about the anchor point, as OpenImageIO's ImageBufAlgo::render_text takes it.
 enum class AlignX { Left, Right, Center };
@@ -43,4 +43,4 @@ inline constexpr std::uint64_t kOiioPluginBytes = 144ULL << 20;
 /// the reason when it cannot be opened (`what` says what needed it).
 const OiioPlugin& oiioPlugin(const char* what);
 
-} // namespace nprt::app
+} // namespace nprt::imageio

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 /// RGBA8 pixels, bottom row first (GL's order); flipped once here, to top row first.
 void writeImage(const std::filesystem::path& path, int width, int height, const std::vector<raster::Rgba8>& pixels);
@@ -42,4 +42,4 @@ void writeText(const std::filesystem::path& path, const std::string& text);
 /// Temporaries left by a killed earlier write to the same path are removed first.
 void writeBytes(const std::filesystem::path& path, std::string_view bytes);
 
-} // namespace nprt::app
+} // namespace nprt::imageio

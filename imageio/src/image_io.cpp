@@ -1,10 +1,10 @@
-#include "image_io.hpp"
+#include "nprt/imageio/image_io.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/stages.hpp"
 
-#include "oiio_plugin.hpp"
-#include "png.hpp"
+#include "nprt/imageio/oiio_plugin.hpp"
+#include "nprt/imageio/png.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace nprt::app {
+namespace nprt::imageio {
 
 namespace fs = std::filesystem;
 
@@ -162,4 +162,4 @@ void writeBytes(const fs::path& path, std::string_view bytes) {
   commit(tmp, path);
 }
 
-} // namespace nprt::app
+} // namespace nprt::imageio
