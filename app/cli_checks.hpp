@@ -3,6 +3,7 @@
 // and the nearest valid value ("did you mean ...?", core/suggest.hpp). A failed check is a usage
 // error: exit status 2.
 
+#include "nprt/core/names.hpp"
 #include "nprt/core/suggest.hpp"
 
 #include <CLI/CLI.hpp>
@@ -29,6 +30,17 @@ inline CLI::Validator oneOf(std::vector<std::string> names) {
         return "expected one of " + listed + ", found '" + value + "'" + didYouMean(value, names);
       },
       shown);
+}
+
+/// An option naming a value of enum E (core/names.hpp): checked against E's names as oneOf does,
+/// stored as the enum, its default shown by name.
+template <class E>
+CLI::Option* addNamedOption(CLI::App* cmd, const std::string& flag, E& value, const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          flag, [&value](const std::string& name) { value = *fromName<E>(name); }, help)
+      ->check(oneOf(allNames<E>()))
+      ->default_str(std::string(nameOf(value)));
 }
 
 /// A number, finite, in [lo, hi]. CLI::Range lets NaN through (every comparison with it is false)

@@ -21,9 +21,7 @@ namespace nprt::app {
 void addCompare(CLI::App& app, Commands& c) {
   c.compareCmd = app.add_subcommand("compare", "render with two backends and compare pixel by pixel");
   addSceneOptions(c.compareCmd, c.compare.scene);
-  c.compareCmd->add_option("--backends", c.compare.backends, "cpu,gl | cpu,embree (needs --style primid)")
-      ->check(oneOf({"cpu,gl", "cpu,embree"}))
-      ->capture_default_str();
+  addNamedOption(c.compareCmd, "--backends", c.compare.backends, "cpu,gl | cpu,embree (needs --style primid)");
   c.compareCmd->add_option("--out", c.compare.out, "folder for cpu.png, gl.png, diff.png, report.json, report.html")
       ->check(nonEmptyPath())
       ->required();
@@ -129,8 +127,9 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   {
     const std::uint64_t meshBytes =
         mesh.positions.capacity() * sizeof(glm::vec3) + mesh.triangles.capacity() * sizeof(preprocess::Triangle);
-    shading::MemoryEstimate need = shading::estimateRenderMemory(mesh.positions.size(), mesh.triangles.size(), so,
-                                                                 meshBytes, a.lineVisibility == "embree", framebuffers);
+    shading::MemoryEstimate need =
+        shading::estimateRenderMemory(mesh.positions.size(), mesh.triangles.size(), so, meshBytes,
+                                      a.lineVisibility == LineVisibility::Embree, framebuffers);
     if (imagePlugin) need.parts.push_back({"OpenImageIO", imageio::kOiioPluginBytes});
     checkMemory("rendering " + l.path.string() + " at " + std::to_string(so.width) + "x" + std::to_string(so.height),
                 need);
@@ -141,7 +140,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
     l.scene = shading::makeScene(mesh, so);
   }
   l.options = so;
-  if (a.lineVisibility == "embree") {
+  if (a.lineVisibility == LineVisibility::Embree) {
     const Stage stage("embree line visibility");
     applyEmbreeLineVisibility(l.scene);
   }
@@ -157,17 +156,13 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
   cmd->add_option("--out", o.out, "output drawing (.svg or .pdf), written atomically")
       ->check(nonEmptyPath())
       ->required();
-  cmd->add_option("--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey")
-      ->check(oneOf({"none", "dashed", "grey"}))
-      ->capture_default_str();
+  addNamedOption(cmd, "--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey");
   cmd->add_option("--fill", o.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
       ->check(oneOf({"none", "three-tone", "pencil"}))
       ->capture_default_str();
-  cmd->add_option("--line-style", o.lineStyle,
-                  "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
-                  "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width")
-      ->check(oneOf({"uniform", "depth", "curvature"}))
-      ->capture_default_str();
+  addNamedOption(cmd, "--line-style", o.lineStyle,
+                 "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
+                 "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width");
   cmd->add_option("--format", o.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
       ->check(oneOf({"auto", "svg", "pdf"}))
       ->capture_default_str();
@@ -199,9 +194,7 @@ void addCommands(CLI::App& app, Commands& c) {
 
   c.renderCmd = app.add_subcommand("render", "render a mesh in one style to an image");
   addSceneOptions(c.renderCmd, c.render.scene);
-  c.renderCmd->add_option("--backend", c.render.backend, "cpu | gl")
-      ->check(oneOf({"cpu", "gl"}))
-      ->capture_default_str();
+  addNamedOption(c.renderCmd, "--backend", c.render.backend, "cpu | gl");
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")
       ->check(nonEmptyPath())
       ->required();
@@ -250,9 +243,7 @@ void addCommands(CLI::App& app, Commands& c) {
   c.view.scene.width = 1280, c.view.scene.height = 720;
   c.viewCmd->get_option("--width")->default_str("1280");
   c.viewCmd->get_option("--height")->default_str("720");
-  c.viewCmd->add_option("--backend", c.view.backend, "cpu | gl (B switches it live)")
-      ->check(oneOf({"cpu", "gl"}))
-      ->capture_default_str();
+  addNamedOption(c.viewCmd, "--backend", c.view.backend, "cpu | gl (B switches it live)");
   c.viewCmd->add_option("--replay", c.view.replay, "a timed script of input events, replayed on a fixed clock (60 Hz)");
   c.viewCmd->add_option("--record", c.view.record, "write the live run's input events in the replay format")
       ->check(nonEmptyPath());

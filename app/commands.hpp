@@ -9,9 +9,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace nprt::app {
@@ -23,7 +25,7 @@ struct InfoOptions {
 
 struct RenderOptions {
   SceneArgs scene;
-  std::string backend = "cpu";
+  shading::Backend backend = shading::Backend::Cpu;
   std::string out;
   std::string debugPixel; ///< "X,Y" (image coordinates, top left origin): print that pixel's history
   bool legend = true;     ///< the curvature style's colour bar in the image
@@ -43,21 +45,32 @@ void checkDebugPixel(const shading::Scene& scene, int x, int y);
 /// checks that its replay ends as `full` (the CPU render of `scene`) has it; 1 if not.
 int debugPixel(const shading::Scene& scene, const raster::Framebuffer& full, int x, int y);
 
+/// compare --backends: the CPU image against OpenGL's or against Embree's ray casts.
+enum class ComparePeer { Gl, Embree };
+constexpr std::array<std::string_view, 2> namesOf(ComparePeer) { return {"cpu,gl", "cpu,embree"}; }
+
 struct CompareOptions {
   SceneArgs scene;
-  std::string backends = "cpu,gl";
+  ComparePeer backends = ComparePeer::Gl;
   std::string out;
   long long failCoverage = -1;  ///< exit 3 when more pixels than this differ in primitive (-1: never)
   double failWithin1 = -1;      ///< exit 3 when fewer than this share of pixels are within 1 (-1: never)
   bool failUnexplained = false; ///< exit 3 when any pixel's primitive differs for no reason found
 };
 
+/// nprt lines --hidden: lines with QI > 0 left out, dashed or grey.
+enum class HiddenLines { None, Dashed, Grey };
+constexpr std::array<std::string_view, 3> namesOf(HiddenLines) { return {"none", "dashed", "grey"}; }
+/// nprt lines --line-style: every stroke as wide, nearer ones wider, or over more curved surface wider.
+enum class LineWidths { Uniform, Depth, Curvature };
+constexpr std::array<std::string_view, 3> namesOf(LineWidths) { return {"uniform", "depth", "curvature"}; }
+
 struct LinesOptions {
   SceneArgs scene;
   std::string out;
-  std::string hidden = "none";       ///< none | dashed | grey: lines with QI > 0
-  std::string fill = "none";         ///< none | three-tone | pencil: the raster style underneath
-  std::string lineStyle = "uniform"; ///< uniform | depth: stroke widths
+  HiddenLines hidden = HiddenLines::None;
+  std::string fill = "none"; ///< none | three-tone | pencil: the raster style underneath
+  LineWidths lineStyle = LineWidths::Uniform;
   int smoothing = 1;
   std::string format = "auto"; ///< auto (by --out's extension) | svg | pdf
   float taper = 0;             ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
@@ -84,7 +97,7 @@ struct CurvatureBenchOptions {
 
 struct ViewOptions {
   SceneArgs scene;
-  std::string backend = "cpu";
+  shading::Backend backend = shading::Backend::Cpu;
   std::string replay, record, outDir;
   int frames = 0;
 };

@@ -10,6 +10,7 @@
 #include "system_info.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/embree_visibility.hpp"
@@ -60,7 +61,7 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene
   s["lines"] = a.lines;
   s["line_width"] = a.lineWidth;
   s["crease_angle"] = a.creaseAngle;
-  s["line_visibility"] = a.lineVisibility;
+  s["line_visibility"] = nameOf(a.lineVisibility);
   s["hatch_scale"] = a.hatchScale;
   s["seed"] = a.seed;
   s["hatching"] = a.hatching;
@@ -233,9 +234,7 @@ int summarise(const CompareOptions& o, const Comparison& c) {
 } // namespace
 
 nlohmann::ordered_json compareScene(const CompareOptions& o, LoadedScene& loaded, int threads, int& status) {
-  if (o.backends != "cpu,gl" && o.backends != "cpu,embree")
-    throw nprt::UsageError("--backends: expected cpu,gl or cpu,embree, found '" + o.backends + "'");
-  const bool embree = o.backends == "cpu,embree";
+  const bool embree = o.backends == ComparePeer::Embree;
   if (embree && loaded.scene.style != shading::Style::PrimitiveId)
     throw nprt::UsageError("--backends cpu,embree needs --style primid");
   const Comparison c = compareBackends(loaded, embree);

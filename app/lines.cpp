@@ -191,7 +191,7 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   const SceneArgs args = linesSceneArgs(o);
   shading::Scene& scene = loaded.scene;
   reference::LineDrawingOptions lo;
-  lo.hidden = o.hidden != "none";
+  lo.hidden = o.hidden != HiddenLines::None;
   lo.smoothing = o.smoothing;
   drawingOut = app::drawLines(scene, lo); // qualified: not ADL's reference::drawLines
   const reference::LineDrawing& drawing = drawingOut;
@@ -210,9 +210,9 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   for (const auto& p : drawing.paths) {
     double sum = 0;
     for (float z : p.depths) sum += z;
-    measure.push_back(o.lineStyle == "curvature" ? p.curvature
-                      : p.depths.empty()         ? 1.0F
-                                                 : static_cast<float>(sum / p.depths.size()));
+    measure.push_back(o.lineStyle == LineWidths::Curvature ? p.curvature
+                      : p.depths.empty()                   ? 1.0F
+                                                           : static_cast<float>(sum / p.depths.size()));
   }
   float median = 1.0F;
   if (!measure.empty()) {
@@ -225,11 +225,11 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
     const bool hidden = drawing.paths[i].qi > 0;
     float scale = 1.0F;
-    if (o.lineStyle == "depth" && measure[i] > 0) scale = median / measure[i];
-    if (o.lineStyle == "curvature" && median > 0) scale = measure[i] / median;
+    if (o.lineStyle == LineWidths::Depth && measure[i] > 0) scale = median / measure[i];
+    if (o.lineStyle == LineWidths::Curvature && median > 0) scale = measure[i] / median;
     const float width = w * std::clamp(scale, 0.5F, 2.0F);
-    styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == "dashed",
-                      hidden && o.hidden == "grey", !hidden && o.taper > 0});
+    styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == HiddenLines::Dashed,
+                      hidden && o.hidden == HiddenLines::Grey, !hidden && o.taper > 0});
   }
 
   const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
@@ -268,16 +268,18 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
             continue;
           }
           group += "<path d=\"" + pathData(p) + "\"";
-          if (o.lineStyle != "uniform") group += " stroke-width=\"" + number(st.width) + "\"";
+          if (o.lineStyle != LineWidths::Uniform) group += " stroke-width=\"" + number(st.width) + "\"";
           group += "/>\n";
         }
         if (group.empty()) continue;
         const std::string name(preprocess::lineTypeName(type));
         if (hiddenPass)
-          svg += "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" + (o.hidden == "grey" ? "a0a0a0" : "606060") +
-                 "\" stroke-width=\"" + number(0.5 * w) + "\"" +
-                 (o.hidden == "dashed" ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\"" : "") +
-                 " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
+          svg +=
+              "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" +
+              (o.hidden == HiddenLines::Grey ? "a0a0a0" : "606060") + "\" stroke-width=\"" + number(0.5 * w) + "\"" +
+              (o.hidden == HiddenLines::Dashed ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\""
+                                               : "") +
+              " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
         else
           svg += "<g id=\"" + name + "\" fill=\"none\" stroke=\"black\" stroke-width=\"" + number(w) +
                  "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";

@@ -11,6 +11,7 @@
 #include "nprt/shading/supersample.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/core/stages.hpp"
 
 #include <chrono>
@@ -33,7 +34,7 @@ int runRender(const RenderOptions& o, int threads) {
     throw UsageError("--debug-pixel traces one sample a pixel: not with --supersample");
   if (!o.debugPixel.empty()) checkDebugPixel(scene, pixel.first, pixel.second); // before anything is written
   std::unique_ptr<GlBackend> gl;
-  if (o.backend == "gl") gl = std::make_unique<GlBackend>();
+  if (o.backend == shading::Backend::Gl) gl = std::make_unique<GlBackend>();
   const auto t0 = std::chrono::steady_clock::now();
   Stage stage("render");
   const raster::Framebuffer fb = shading::resolveSupersample(
@@ -53,9 +54,10 @@ int runRender(const RenderOptions& o, int threads) {
             << (scene.supersample > 1 ? " (" + std::to_string(scene.supersample) + "x" +
                                             std::to_string(scene.supersample) + " samples a pixel)"
                                       : std::string())
-            << ", backend " << o.backend
-            << (o.backend == "cpu" ? std::string(" (") + std::string(raster::simdName()) + ")" : std::string()) << ", "
-            << threads << " threads, " << ms << " ms -> " << o.out << '\n';
+            << ", backend " << nameOf(o.backend)
+            << (o.backend == shading::Backend::Cpu ? std::string(" (") + std::string(raster::simdName()) + ")"
+                                                   : std::string())
+            << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
   if (o.debugPixel.empty()) return 0;
   // The trace is the CPU pipeline's; with --backend gl, GL's pixel is printed beside it.
   const int status = debugPixel(scene, gl ? shading::renderCpu(scene) : fb, pixel.first, pixel.second);

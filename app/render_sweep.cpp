@@ -11,6 +11,7 @@
 #include "nprt/imageio/image_io.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/raster/simd.hpp"
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -174,9 +175,10 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
                                  legend || imageio::needsImagePlugin(o.out) || !o.depthOut.empty());
   shading::Scene& scene = loaded.scene;
   std::unique_ptr<GlBackend> gl;
-  if (o.backend == "gl") gl = std::make_unique<GlBackend>();
+  if (o.backend == shading::Backend::Gl) gl = std::make_unique<GlBackend>();
   std::unique_ptr<EmbreeBackend> embree;
-  if (o.scene.lineVisibility == "embree") embree = std::make_unique<EmbreeBackend>(scene.positions, scene.indices);
+  if (o.scene.lineVisibility == LineVisibility::Embree)
+    embree = std::make_unique<EmbreeBackend>(scene.positions, scene.indices);
   std::optional<Animation> animation;
   const int frameWidth = scene.width / scene.supersample, frameHeight = scene.height / scene.supersample;
   if (!o.animation.empty()) animation.emplace(o.animation, frameWidth, frameHeight, o.fps);
@@ -212,9 +214,11 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (tty) std::cerr << '\n';
   std::cerr << "nprt: rendered " << loaded.path.string() << " (" << loaded.triangles << " triangles), style "
-            << shading::styleName(scene.style) << ", " << frameWidth << "x" << frameHeight << ", backend " << o.backend
-            << (o.backend == "cpu" ? std::string(" (") + std::string(raster::simdName()) + ")" : std::string()) << ", "
-            << threads << " threads, " << n << " views in " << ms << " ms (" << ms / static_cast<double>(n)
+            << shading::styleName(scene.style) << ", " << frameWidth << "x" << frameHeight << ", backend "
+            << nameOf(o.backend)
+            << (o.backend == shading::Backend::Cpu ? std::string(" (") + std::string(raster::simdName()) + ")"
+                                                   : std::string())
+            << ", " << threads << " threads, " << n << " views in " << ms << " ms (" << ms / static_cast<double>(n)
             << " ms a view, images written) -> " << framePath(o.out, 0, n).string() << " .. "
             << framePath(o.out, n - 1, n).string() << (o.animation.empty() ? "" : ", " + o.animation) << '\n';
   return 0;

@@ -130,9 +130,8 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
   cmd->add_option("--crease-angle", s.creaseAngle, "crease threshold: degrees between face normals")
       ->check(finiteRange(0.0, 180.0))
       ->capture_default_str();
-  cmd->add_option("--line-visibility", s.lineVisibility, "depth (depth buffer, both backends) | embree (ray casts)")
-      ->check(oneOf({"depth", "embree"}))
-      ->capture_default_str();
+  addNamedOption(cmd, "--line-visibility", s.lineVisibility,
+                 "depth (depth buffer, both backends) | embree (ray casts)");
   cmd->add_option("--hatch-scale", s.hatchScale,
                   "pencil: texture repeats per unit length of the normalised model (0: 1 for report, as the report; "
                   "3 for tam)")

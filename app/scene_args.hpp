@@ -7,12 +7,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace nprt::app {
+
+/// --line-visibility: the lines hidden where the depth buffer says (both backends), or by rays.
+enum class LineVisibility { Depth, Embree };
+constexpr std::array<std::string_view, 2> namesOf(LineVisibility) { return {"depth", "embree"}; }
 
 /// A curvature estimator and its parameters (`render --style pencil`, `curvature`).
 struct EstimatorArgs {
@@ -53,7 +59,7 @@ struct SceneArgs {
   float paperAbove = 0.75F;
   std::string pencil = "2B";
   std::string paper = "4,0.5";
-  std::string lineVisibility = "depth";
+  LineVisibility lineVisibility = LineVisibility::Depth;
   EstimatorArgs estimator;
   std::string curvature = "mean"; ///< the curvature style's quantity
   float curvatureRange = 0.0F;    ///< its colour map's range; 0: automatic

@@ -15,7 +15,7 @@ int runView(const ViewOptions& o, int threads) {
   if (v.scene.supersample != 1) throw UsageError("--supersample: the viewer draws one sample a pixel");
   v.mesh = preprocess::resolveMesh(o.scene.mesh);
   applySidecar(o.scene, v.mesh, v.scene);
-  v.embreeLines = o.scene.lineVisibility == "embree";
+  v.embreeLines = o.scene.lineVisibility == LineVisibility::Embree;
   v.backend = o.backend;
   v.replay = o.replay, v.record = o.record, v.frames = o.frames, v.outDir = o.outDir;
   v.threads = threads;

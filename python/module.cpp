@@ -13,6 +13,7 @@
 #include "scene_args.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/core/parallel.hpp"
 #include "nprt/core/suggest.hpp"
 #include "nprt/preprocess/curvature.hpp"
@@ -74,6 +75,12 @@ void checkOneOf(const char* what, std::string value, std::vector<std::string> na
     throw py::value_error(std::string(what) + ": " + error);
 }
 
+/// A keyword naming a value of enum E (core/names.hpp), checked as the command line checks it.
+template <class E> E namedArg(const char* what, const std::string& value) {
+  checkOneOf(what, value, allNames<E>());
+  return *fromName<E>(value);
+}
+
 /// A keyword's value as the command line would spell it: sequences as a comma list.
 std::string optionValue(const py::handle& value) {
   if (py::isinstance<py::bool_>(value)) throw py::value_error("expected a number or a string, found a bool");
@@ -132,7 +139,7 @@ app::LoadedScene sceneArg(preprocess::Mesh mesh, app::SceneArgs& a) {
   l.path = "<arrays>";
   l.triangles = mesh.triangles.size();
   l.scene = shading::makeScene(mesh, so);
-  if (a.lineVisibility == "embree") (void)reference::applyEmbreeLineVisibility(l.scene);
+  if (a.lineVisibility == app::LineVisibility::Embree) (void)reference::applyEmbreeLineVisibility(l.scene);
   return l;
 }
 
@@ -147,9 +154,9 @@ struct Frame {
   raster::Framebuffer fb;
   std::vector<raster::Rgba8> colours;
 };
-Frame renderFrame(const shading::Scene& scene, const std::string& backend, bool legend) {
+Frame renderFrame(const shading::Scene& scene, shading::Backend backend, bool legend) {
   std::optional<raster::Framebuffer> fb;
-  if (backend == "gl") {
+  if (backend == shading::Backend::Gl) {
     app::GlBackend gl;
     fb.emplace(gl.render(scene));
   } else {
@@ -188,7 +195,7 @@ py::dict frameArrays(const Frame& frame) {
 
 py::dict render(const py::handle& v, const py::handle& f, const py::dict& kwargs, const std::string& backend,
                 bool legend, int threads) {
-  checkOneOf("backend", backend, {"cpu", "gl"});
+  const auto renderer = namedArg<shading::Backend>("backend", backend);
   app::SceneArgs a;
   CLI::App cmd;
   addSceneKeywords(cmd, a);
@@ -199,7 +206,7 @@ py::dict render(const py::handle& v, const py::handle& f, const py::dict& kwargs
     py::gil_scoped_release free;
     std::optional<parallel::ThreadLimit> limit;
     if (threads > 0) limit.emplace(threads);
-    frame.emplace(renderFrame(sceneArg(std::move(mesh), a).scene, backend, legend));
+    frame.emplace(renderFrame(sceneArg(std::move(mesh), a).scene, renderer, legend));
   }
   return frameArrays(*frame);
 }
@@ -218,12 +225,12 @@ public:
     preprocess::Mesh mesh = meshArg(v, f);
     py::gil_scoped_release free;
     loaded_ = sceneArg(std::move(mesh), args_);
-    if (args_.lineVisibility == "embree")
+    if (args_.lineVisibility == app::LineVisibility::Embree)
       embree_ = std::make_unique<reference::EmbreeScene>(loaded_.scene.positions, loaded_.scene.indices);
   }
 
   py::dict render(const py::dict& view, const std::string& backend, bool legend, int threads) {
-    checkOneOf("backend", backend, {"cpu", "gl"});
+    const auto renderer = namedArg<shading::Backend>("backend", backend);
     const shading::SceneOptions so = optionsFor(view);
     std::optional<Frame> frame;
     {
@@ -236,7 +243,7 @@ public:
       s.height = so.height * s.supersample;
       shading::setCamera(s, cameraOf(so));
       if (embree_) (void)reference::applyEmbreeLineVisibility(s, *embree_);
-      frame.emplace(renderFrame(s, backend, legend));
+      frame.emplace(renderFrame(s, renderer, legend));
     }
     return frameArrays(*frame);
   }
@@ -342,7 +349,7 @@ py::object jsonToPython(const nlohmann::ordered_json& j) { return py::module_::i
 py::object compare(const py::handle& v, const py::handle& f, const py::dict& kwargs, const std::string& backends,
                    const std::string& out, int threads) {
   app::CompareOptions o;
-  o.backends = backends;
+  o.backends = namedArg<app::ComparePeer>("backends", backends);
   o.out = out;
   CLI::App cmd;
   addSceneKeywords(cmd, o.scene);

@@ -1,6 +1,7 @@
 #include "nprt/viewer/viewer.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/core/stages.hpp"
 #include "nprt/imageio/image_io.hpp"
 #include "nprt/preprocess/curvature.hpp"
@@ -175,7 +176,6 @@ int runViewer(const ViewerOptions& o) {
   if (!o.replay.empty()) script = readReplay(o.replay);
   if (o.frames > 0 && o.replay.empty()) throw Error("view: --frames needs --replay");
   if (!o.outDir.empty() && o.frames == 0) throw Error("view: --out-dir needs --replay and --frames");
-  if (o.backend != "cpu" && o.backend != "gl") throw Error("view: --backend: expected cpu or gl");
   std::ofstream record;
   if (!o.record.empty()) {
     record.open(o.record);
@@ -288,7 +288,7 @@ int runViewer(const ViewerOptions& o) {
     sphere.positions.emplace_back(glm::normalize(glm::dvec3(glm::vec3(q))) *
                                   0.04); // as the test sphere of radius 0.04 has them
   sphere.triangles = ico.triangles;
-  std::string backend = o.backend;
+  shading::Backend backend = o.backend;
 
   // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
@@ -331,7 +331,8 @@ int runViewer(const ViewerOptions& o) {
     poses.open(o.outDir / "poses.txt");
   }
   std::string lastPose = poseText(controls.pose());
-  std::cout << "pose: " << lastPose << "\nstyle: " << shading::styleName(style) << "\nbackend: " << backend << "\n"
+  std::cout << "pose: " << lastPose << "\nstyle: " << shading::styleName(style) << "\nbackend: " << nameOf(backend)
+            << "\n"
             << std::flush;
   double lastTime = 0;
 
@@ -377,8 +378,8 @@ int runViewer(const ViewerOptions& o) {
         std::cout << "split: " << (split ? "on" : "off") << "\n";
         break;
       case 'b':
-        backend = backend == "cpu" ? "gl" : "cpu";
-        std::cout << "backend: " << backend << "\n";
+        backend = backend == shading::Backend::Cpu ? shading::Backend::Gl : shading::Backend::Cpu;
+        std::cout << "backend: " << nameOf(backend) << "\n";
         break;
       case 'l':
         if (linesAvailable) lines = !lines;
@@ -467,7 +468,7 @@ int runViewer(const ViewerOptions& o) {
                     static_cast<unsigned long long>(m.pixels - m.within1Pixels),
                     100.0 * static_cast<double>(m.within1Pixels) / static_cast<double>(m.pixels));
       glfwSetWindowTitle(window, title);
-    } else if (backend == "cpu") {
+    } else if (backend == shading::Backend::Cpu) {
       renderCpu();
       tRender = secondsSince(t1);
       presenter.draw(width, height, std::as_const(cpuFrame).colours());
@@ -493,8 +494,8 @@ int runViewer(const ViewerOptions& o) {
         char name[64];
         std::snprintf(name, sizeof name, "frame-%04zu.png", frame);
         nprt::imageio::writeImage(o.outDir / name, width, height, shown);
-        poses << name << " " << poseText(controls.pose()) << " " << shading::styleName(style) << " " << backend << " "
-              << width << "x" << height << " " << (lines ? "lines" : "nolines") << " "
+        poses << name << " " << poseText(controls.pose()) << " " << shading::styleName(style) << " " << nameOf(backend)
+              << " " << width << "x" << height << " " << (lines ? "lines" : "nolines") << " "
               << fmtLight(controls.lightAzimuthDeg(), controls.lightElevationDeg()) << " " << estimators[estimator]
               << (marker ? " light-sphere" : "") << "\n";
       }
@@ -525,14 +526,14 @@ int runViewer(const ViewerOptions& o) {
         std::printf(
             "fps: %.1f, %.2f ms/frame (lines for the view %.2f ms, render %.2f ms, present %.2f ms), backend %s, "
             "%dx%d\n",
-            fps, 1e3 / fps, linesMs / fpsFrames, renderMs / fpsFrames, presentMs / fpsFrames, backend.c_str(), width,
-            height);
+            fps, 1e3 / fps, linesMs / fpsFrames, renderMs / fpsFrames, presentMs / fpsFrames,
+            std::string(nameOf(backend)).c_str(), width, height);
       std::fflush(stdout);
       fpsSince = wall, fpsFrames = linesMs = renderMs = presentMs = 0;
       if (!split && !titleKeys) {
         char title[256];
         std::snprintf(title, sizeof title, "nprt view - %s - %s - %s - %.0f FPS - H: keys", meshName.c_str(),
-                      std::string(shading::styleName(style)).c_str(), backend.c_str(), fps);
+                      std::string(shading::styleName(style)).c_str(), std::string(nameOf(backend)).c_str(), fps);
         glfwSetWindowTitle(window, title);
       }
     }

@@ -215,6 +215,10 @@ void setCamera(Scene& scene, const Camera& camera);
 /// The primid style's colour of a primitive id, as unorm8 (the id + 1 in RGB).
 raster::Rgba8 primitiveIdRgba8(std::uint32_t id);
 
+/// Which renderer draws a scene: the CPU pipeline, or OpenGL (reference/gl_renderer.hpp).
+enum class Backend { Cpu, Gl };
+constexpr std::array<std::string_view, 2> namesOf(Backend) { return {"cpu", "gl"}; }
+
 /// Which buffers a render keeps beyond colour and depth.
 enum class PrimitiveIds { Keep, Drop };
 

@@ -19,10 +19,10 @@ struct ViewerOptions {
   std::filesystem::path mesh;
   shading::SceneOptions scene; ///< the start: style, camera (as `nprt render` frames it), light, lines, estimator
   bool embreeLines = false;    ///< --line-visibility embree: ray-cast line visibility, per frame
-  std::string backend = "cpu"; ///< cpu | gl
-  std::string replay;          ///< a timed script of input events, replayed on a fixed clock
-  std::string record;          ///< write the live run's events in the replay format
-  int frames = 0;              ///< with --replay: render this many frames (writing each to outDir), then quit
+  shading::Backend backend = shading::Backend::Cpu;
+  std::string replay; ///< a timed script of input events, replayed on a fixed clock
+  std::string record; ///< write the live run's events in the replay format
+  int frames = 0;     ///< with --replay: render this many frames (writing each to outDir), then quit
   std::filesystem::path outDir;
   int threads = 0;
 };
