@@ -198,6 +198,12 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd->add_option("--out", c.render.out, "output image (.png), written atomically")
       ->check(nonEmptyPath())
       ->required();
+  c.renderCmd
+      ->add_option("--bit-depth", c.render.bitDepth,
+                   "bits a sample of the image: 8 | 16 (PNG or TIFF; with --supersample the resolve's "
+                   "averages kept to 1/65535, without it the 8-bit values widened exactly)")
+      ->check(CLI::IsMember({8, 16}))
+      ->capture_default_str();
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");

@@ -30,6 +30,7 @@ struct RenderOptions {
   std::string debugPixel; ///< "X,Y" (image coordinates, top left origin): print that pixel's history
   bool legend = true;     ///< the curvature style's colour bar in the image
   std::string depthOut;   ///< the window depth as a float image too (.exr, .tif)
+  int bitDepth = 8;       ///< 8 or 16 bits a sample in `out` (16: the supersample resolve's precision)
   // Many views of one scene in one process (render_sweep.cpp): numbered frames beside `out`.
   int turntable = 0;     ///< N > 0: N views evenly around the model from --view's azimuth
   std::string views;     ///< "AZ0:AZ1:STEP[,EL]": views at azimuths AZ0 <= az < AZ1

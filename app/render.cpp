@@ -22,6 +22,8 @@
 namespace nprt::app {
 
 int runRender(const RenderOptions& o, int threads) {
+  if (o.bitDepth == 16 && o.legend && o.scene.style == "curvature")
+    throw UsageError("--bit-depth 16: the curvature legend is drawn at 8 bits (add --no-legend)");
   const Sweep sweep = sweepOf(o, sceneOptions(o.scene).camera.azimuthDeg);
   if (!sweep.azimuths.empty()) return runRenderSweep(o, sweep, threads);
   const bool legend = o.legend && o.scene.style == "curvature";
@@ -37,13 +39,17 @@ int runRender(const RenderOptions& o, int threads) {
   if (o.backend == shading::Backend::Gl) gl = std::make_unique<GlBackend>();
   const auto t0 = std::chrono::steady_clock::now();
   Stage stage("render");
-  const raster::Framebuffer fb = shading::resolveSupersample(
+  raster::Framebuffer samples =
       gl ? gl->render(scene)
-         : shading::renderCpu(scene, o.debugPixel.empty() ? shading::PrimitiveIds::Drop : shading::PrimitiveIds::Keep),
-      scene.supersample);
+         : shading::renderCpu(scene, o.debugPixel.empty() ? shading::PrimitiveIds::Drop : shading::PrimitiveIds::Keep);
+  std::vector<raster::Rgba16> wide; // --bit-depth 16: resolved from the samples before they are moved on
+  if (o.bitDepth == 16) wide = shading::resolveSupersample16(samples, scene.supersample);
+  const raster::Framebuffer fb = shading::resolveSupersample(std::move(samples), scene.supersample);
   stage.stop();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
+  if (o.bitDepth == 16) {
+    imageio::writeImage16(o.out, fb.width(), fb.height(), wide);
+  } else if (shading::styleInfo(scene.style).curvature() && o.legend) { // the traced pixel is checked against fb
     imageio::writeImage(o.out, fb.width(), fb.height(), withCurvatureLegend(fb, scene));
   } else {
     imageio::writeImage(o.out, fb);

@@ -193,16 +193,23 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
     params.azimuthDeg = sweep.azimuths[k];
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) embree->applyLineVisibility(scene);
-    const raster::Framebuffer fb = shading::resolveSupersample(
-        gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop), scene.supersample);
+    raster::Framebuffer samples = gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop);
+    std::vector<raster::Rgba16> wide; // --bit-depth 16
+    if (o.bitDepth == 16) wide = shading::resolveSupersample16(samples, scene.supersample);
+    const raster::Framebuffer fb = shading::resolveSupersample(std::move(samples), scene.supersample);
     std::vector<raster::Rgba8> colours = legend ? withCurvatureLegend(fb, scene) : fb.colours();
     if (animation) animation->add(colours);
     if (!o.depthOut.empty()) imageio::writeDepth(framePath(o.depthOut, k, n), fb); // numbered as the frames
-    // PNG encoding is one thread's work and takes longer than a frame's render (at 1080p about
-    // 25 ms against 10): frames are encoded and written while the next ones render, at most one
-    // per core at once (each holds its image).
+    // A frame's encoding takes longer than its render (at 1080p about 13 ms against a three-tone
+    // frame's 4, on two threads): frames are encoded and written while the next ones render, at most one per core
+    // at once (each holds its image).
     writes.push_back(std::async(std::launch::async, [path = framePath(o.out, k, n), w = fb.width(), h = fb.height(),
-                                                     c = std::move(colours)] { imageio::writeImage(path, w, h, c); }));
+                                                     c = std::move(colours), c16 = std::move(wide)] {
+      if (c16.empty())
+        imageio::writeImage(path, w, h, c);
+      else
+        imageio::writeImage16(path, w, h, c16);
+    }));
     while (writes.size() > inFlight) {
       writes.front().get(); // rethrows a failed write
       writes.pop_front();

@@ -71,6 +71,20 @@ std::vector<unsigned char> decode(const std::string& file, int& w, int& h, int& 
   return px;
 }
 
+/// A file's RGBA pixels as stored (alpha unassociated, as PNG defines it), read by OpenImageIO as
+/// T (8 or 16 bits), with the file's own bits a sample.
+template <class T> std::vector<T> decodeStored(const std::string& file, int& w, int& h, int& bits) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(file, &config);
+  REQUIRE(in);
+  w = in->spec().width, h = in->spec().height, bits = static_cast<int>(in->spec().format.size()) * 8;
+  REQUIRE(in->spec().nchannels == 4);
+  std::vector<T> px(static_cast<std::size_t>(w) * h * 4);
+  REQUIRE(in->read_image(0, 0, 0, -1, sizeof(T) == 2 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8, px.data()));
+  return px;
+}
+
 /// nprt with `args` under LD_DEBUG=libs: its exit status, and whether it loaded `library`.
 std::pair<int, bool> loads(const std::string& args, const std::string& library) {
   const std::string cmd = "LD_DEBUG=libs " + std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + " 2>&1";
@@ -129,6 +143,66 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
                 return nprt::imageio::encodePng(w, h, channels, px.data(), static_cast<std::ptrdiff_t>(w) * channels);
               }) == ours);
       }
+}
+
+TEST_CASE("16-bit PNG: OpenImageIO decodes the same samples, several strips, any threads", "[image]") {
+  std::mt19937 rng(7);
+  for (const auto& [w, h] : {std::pair{1, 1}, {5, 3}, {900, 120}}) { // 900 x 120 RGBA16: 17 strips of 7 rows
+    INFO(w << "x" << h);
+    std::vector<std::uint16_t> px(static_cast<std::size_t>(w) * h * 4);
+    for (auto& v : px) v = static_cast<std::uint16_t>(rng() & 0xFFFF);
+    const auto row = static_cast<std::ptrdiff_t>(w) * 4;
+    const std::string ours = nprt::imageio::encodePng16(w, h, 4, px.data(), row);
+    const std::string path = std::string(NPRT_BINARY_DIR) + "/png16.png";
+    {
+      std::FILE* f = std::fopen(path.c_str(), "wb");
+      REQUIRE(f);
+      REQUIRE(std::fwrite(ours.data(), 1, ours.size(), f) == ours.size());
+      std::fclose(f);
+    }
+    int rw = 0, rh = 0, bits = 0;
+    CHECK(decodeStored<std::uint16_t>(path, rw, rh, bits) == px);
+    CHECK(std::tuple{rw, rh, bits} == std::tuple{w, h, 16});
+    CHECK(nprt::parallel::withThreads(1, [&] { return nprt::imageio::encodePng16(w, h, 4, px.data(), row); }) == ours);
+    std::filesystem::remove(path);
+  }
+}
+
+TEST_CASE("render --bit-depth 16: the 8-bit image widened exactly at one sample a pixel, the resolve's averages to "
+          "1/65535 with more (within half an 8-bit step of the 8-bit image), PNG and TIFF",
+          "[image]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/bit-depth-out/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const int n : {1, 2}) {
+    const std::string scene = "render --mesh bunny --style pencil --width 120 --height 90 --supersample " +
+                              std::to_string(n) + " --out " + dir;
+    REQUIRE(loads(scene + "a.png", "x").first == 0);
+    int w = 0, h = 0, b8 = 0;
+    const std::vector<unsigned char> narrow = decodeStored<unsigned char>(dir + "a.png", w, h, b8);
+    REQUIRE(b8 == 8);
+    for (const char* ext : {".png", ".tif"}) {
+      INFO("supersample " << n << ", " << ext);
+      REQUIRE(loads(scene + "b" + ext + " --bit-depth 16", "x").first == 0);
+      int w16 = 0, h16 = 0, bits = 0;
+      const std::vector<std::uint16_t> wide = decodeStored<std::uint16_t>(dir + "b" + ext, w16, h16, bits);
+      REQUIRE(std::tuple{w16, h16, bits} == std::tuple{w, h, 16});
+      std::size_t finer = 0; // samples that no 8-bit value widens to
+      double worst = 0;
+      for (std::size_t i = 0; i < wide.size(); ++i) {
+        if (n == 1) CHECK(wide[i] == narrow[i] * 257);
+        worst = std::max(worst, std::abs(wide[i] / 257.0 - narrow[i]));
+        finer += wide[i] % 257 != 0;
+      }
+      // Both round the same average v: |v16 / 257 - 255 v| <= 0.5 / 257 and |v8 - 255 v| <= 0.5.
+      CHECK(worst <= 0.5 + 0.5 / 257 + 1e-9);
+      if (n == 2) CHECK(finer > 100); // the precision is there: the 4-sample averages between 8-bit steps
+    }
+  }
+  // The curvature legend is drawn at 8 bits: refused, nothing written.
+  CHECK(loads("render --mesh eight --style curvature --bit-depth 16 --out " + dir + "k.png", "x").first == 2);
+  CHECK_FALSE(std::filesystem::exists(dir + "k.png"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds the PNG's pixels), cairo only for PDF, "

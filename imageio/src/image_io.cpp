@@ -122,6 +122,21 @@ std::string encodeImage(const fs::path& path, int width, int height, const std::
   return out;
 }
 
+void writeImage16(const fs::path& path, int width, int height, const std::vector<raster::Rgba16>& pixels) {
+  Stage stage("encode");
+  const auto stride = static_cast<std::ptrdiff_t>(width) * 4; // samples
+  const std::uint16_t* last = pixels.data()->data() + (static_cast<std::size_t>(height) - 1) * stride;
+  std::string out;
+  if (isPng(path)) {
+    out = encodePng16(width, height, 4, last, -stride);
+  } else if (std::string error; !oiioPlugin(("writing " + path.filename().string()).c_str())
+                                     .encode16(path.c_str(), width, height, 4, last, -stride * 2, out, error)) {
+    fail(path, error);
+  }
+  stage.next("write");
+  writeBytes(path, out);
+}
+
 void writeDepth(const fs::path& path, const raster::Framebuffer& fb) {
   const int w = fb.width(), h = fb.height();
   std::vector<float> depth(static_cast<std::size_t>(w) * h);

@@ -63,6 +63,11 @@ bool encode(const char* path, int width, int height, int channels, const unsigne
   return encodeAs(path, width, height, channels, OIIO::TypeDesc::UINT8, first, stride, out, error);
 }
 
+bool encode16(const char* path, int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride,
+              std::string& out, std::string& error) {
+  return encodeAs(path, width, height, channels, OIIO::TypeDesc::UINT16, first, stride, out, error);
+}
+
 bool encodeFloat(const char* path, int width, int height, int channels, const float* first, std::ptrdiff_t stride,
                  std::string& out, std::string& error) {
   return encodeAs(path, width, height, channels, OIIO::TypeDesc::FLOAT, first, stride, out, error);
@@ -82,7 +87,7 @@ void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, in
   img.get_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
 }
 
-const nprt::imageio::OiioPlugin kPlugin{nprt::imageio::kOiioPluginAbi, encode, encodeFloat, text};
+const nprt::imageio::OiioPlugin kPlugin{nprt::imageio::kOiioPluginAbi, encode, encode16, encodeFloat, text};
 } // namespace
 
 extern "C" __attribute__((visibility("default"))) const nprt::imageio::OiioPlugin* nprt_oiio_plugin() {

@@ -124,11 +124,11 @@ std::string zlibStream(const Rows& rows) {
   for (int shift = 24; shift >= 0; shift -= 8) z += static_cast<char>((sum >> shift) & 0xFF);
   return z;
 }
-} // namespace
-
-std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride) {
-  const std::string idat =
-      zlibStream(Rows{first, stride, height, static_cast<std::size_t>(width) * static_cast<std::size_t>(channels)});
+/// The PNG of rows already in the file's sample layout (`depth` bits a sample, bytes big-endian).
+std::string encodeRows(int width, int height, int channels, int depth, const unsigned char* first,
+                       std::ptrdiff_t stride) {
+  const std::string idat = zlibStream(
+      Rows{first, stride, height, static_cast<std::size_t>(width) * static_cast<std::size_t>(channels) * (depth / 8)});
 
   Sink sink;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, onError, onWarning);
@@ -141,7 +141,7 @@ std::string encodePng(int width, int height, int channels, const unsigned char* 
     throw Error("cannot encode a PNG: " + (sink.error.empty() ? std::string("out of memory") : sink.error));
   }
   png_set_write_fn(png, &sink, append, flush);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), depth,
                channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
@@ -155,6 +155,23 @@ std::string encodePng(int width, int height, int channels, const unsigned char* 
   png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
   png_destroy_write_struct(&png, &info);
   return std::move(sink.bytes);
+}
+} // namespace
+
+std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride) {
+  return encodeRows(width, height, channels, 8, first, stride);
+}
+
+std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride) {
+  const std::size_t row = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
+  std::vector<unsigned char> bytes(2 * row * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    const std::uint16_t* in = first + static_cast<std::ptrdiff_t>(y) * stride;
+    unsigned char* out = bytes.data() + 2 * row * static_cast<std::size_t>(y);
+    for (std::size_t i = 0; i < row; ++i)
+      out[2 * i] = static_cast<unsigned char>(in[i] >> 8), out[2 * i + 1] = static_cast<unsigned char>(in[i] & 0xFF);
+  }
+  return encodeRows(width, height, channels, 16, bytes.data(), static_cast<std::ptrdiff_t>(2 * row));
 }
 
 } // namespace nprt::imageio

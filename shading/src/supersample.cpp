@@ -21,21 +21,17 @@ const std::array<double, 256>& linearOf() {
   }();
   return table;
 }
-std::uint8_t encoded(double linear) {
+/// IEC 61966-2-1's encoding of a linear value, in [0, 1].
+double encodedUnit(double linear) {
   const double v = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-  return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+  return std::clamp(v, 0.0, 1.0);
 }
-} // namespace
 
-raster::Framebuffer resolveSupersample(raster::Framebuffer s, int n) {
-  if (n < 1 || s.width() % n != 0 || s.height() % n != 0)
-    throw Error("resolveSupersample: a framebuffer of whole N x N blocks expected");
-  if (n == 1) return s;
+/// Each output pixel's box filter of its n x n samples, in linear light (alpha-weighted), as
+/// `emit(index, rgb encoded in [0, 1], coverage in [0, 1], nearest depth bits)`.
+template <class Emit> void resolveBlocks(const raster::Framebuffer& s, int n, const Emit& emit) {
   const int w = s.width() / n, h = s.height() / n;
-  raster::Framebuffer out(w, h, s.depthFormat());
   const auto& lin = linearOf();
-  auto& colours = out.colours();
-  auto& depth = out.depthStorage();
   const double samples = static_cast<double>(n) * n;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -49,11 +45,41 @@ raster::Framebuffer resolveSupersample(raster::Framebuffer s, int n) {
           alpha += a;
           nearest = std::min(nearest, s.depthBits(x * n + i, y * n + j));
         }
-      raster::Rgba8& o = colours[out.index(x, y)];
-      for (int k = 0; k < 3; ++k) o[k] = alpha > 0 ? encoded(rgb[k] / alpha) : 0;
-      o[3] = static_cast<std::uint8_t>(std::lround(alpha / samples * 255.0));
-      depth[out.index(x, y)] = nearest;
+      double out[3];
+      for (int k = 0; k < 3; ++k) out[k] = alpha > 0 ? encodedUnit(rgb[k] / alpha) : 0.0;
+      emit(static_cast<std::size_t>(y) * w + x, out, alpha / samples, nearest);
     }
+}
+} // namespace
+
+raster::Framebuffer resolveSupersample(raster::Framebuffer s, int n) {
+  if (n < 1 || s.width() % n != 0 || s.height() % n != 0)
+    throw Error("resolveSupersample: a framebuffer of whole N x N blocks expected");
+  if (n == 1) return s;
+  raster::Framebuffer out(s.width() / n, s.height() / n, s.depthFormat());
+  auto& colours = out.colours();
+  auto& depth = out.depthStorage();
+  resolveBlocks(s, n, [&](std::size_t i, const double(&rgb)[3], double coverage, std::uint32_t nearest) {
+    for (int k = 0; k < 3; ++k) colours[i][k] = static_cast<std::uint8_t>(std::lround(rgb[k] * 255.0));
+    colours[i][3] = static_cast<std::uint8_t>(std::lround(coverage * 255.0));
+    depth[i] = nearest;
+  });
+  return out;
+}
+
+std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& s, int n) {
+  if (n < 1 || s.width() % n != 0 || s.height() % n != 0)
+    throw Error("resolveSupersample16: a framebuffer of whole N x N blocks expected");
+  std::vector<raster::Rgba16> out(static_cast<std::size_t>(s.width() / n) * static_cast<std::size_t>(s.height() / n));
+  if (n == 1) {
+    for (std::size_t i = 0; i < out.size(); ++i)
+      for (int k = 0; k < 4; ++k) out[i][k] = static_cast<std::uint16_t>(s.colours()[i][k] * 257);
+    return out;
+  }
+  resolveBlocks(s, n, [&](std::size_t i, const double(&rgb)[3], double coverage, std::uint32_t) {
+    for (int k = 0; k < 3; ++k) out[i][k] = static_cast<std::uint16_t>(std::lround(rgb[k] * 65535.0));
+    out[i][3] = static_cast<std::uint16_t>(std::lround(coverage * 65535.0));
+  });
   return out;
 }
 

@@ -20,6 +20,9 @@ inline void writeImage(const std::filesystem::path& path, const raster::Framebuf
   writeImage(path, fb.width(), fb.height(), fb.colours());
 }
 
+/// RGBA16 pixels, bottom row first, as 16-bit PNG or through OpenImageIO (.tif, ...) as 16 bits.
+void writeImage16(const std::filesystem::path& path, int width, int height, const std::vector<raster::Rgba16>& pixels);
+
 /// The framebuffer's window depth (GL's depth buffer as float: 0 at the near plane, 1 at the far
 /// plane and where nothing was drawn; D24 values k / (2^24 - 1)), top row first, as a one-channel
 /// float image (channel Z) in the format `path` names (.exr, .tif): by OpenImageIO, written as

@@ -24,6 +24,9 @@ struct OiioPlugin {
   /// The image encoded in the format `path`'s extension names (nothing is written).
   bool (*encode)(const char* path, int width, int height, int channels, const unsigned char* first,
                  std::ptrdiff_t stride, std::string& out, std::string& error);
+  /// The same for 16-bit pixels (`stride` in bytes).
+  bool (*encode16)(const char* path, int width, int height, int channels, const std::uint16_t* first,
+                   std::ptrdiff_t stride, std::string& out, std::string& error);
   /// The same for 32-bit float pixels (`stride` in bytes), a one-channel image named Z (a depth).
   bool (*encodeFloat)(const char* path, int width, int height, int channels, const float* first, std::ptrdiff_t stride,
                       std::string& out, std::string& error);
@@ -32,7 +35,7 @@ struct OiioPlugin {
                const char* text, int size, const float* rgb, AlignX ax, AlignY ay);
 };
 
-inline constexpr int kOiioPluginAbi = 2;
+inline constexpr int kOiioPluginAbi = 3;
 
 /// The resident memory the plugin adds once opened, with OpenImageIO and its libraries (127 MB
 /// measured on Debian 12: `/usr/bin/time -f %M` of a 64x48 render to .exr against .png), rounded

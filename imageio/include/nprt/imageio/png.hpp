@@ -5,6 +5,7 @@
 // time.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace nprt::imageio {
@@ -18,5 +19,8 @@ namespace nprt::imageio {
 /// is an oFFs chunk of (0, 0) pixels. The strips depend on the image's size only: the same bytes
 /// for every thread count. Pixels are stored as given: alpha unassociated, as PNG defines it.
 std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride);
+/// The same at 16 bits a sample (`first` and `stride` in samples, host order; the file stores them
+/// big-endian, PNG spec 7.1).
+std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride);
 
 } // namespace nprt::imageio

@@ -16,6 +16,9 @@ enum class DepthFormat { D24, D32F };
 inline constexpr double kD24Max = 16777215.0;
 
 using Rgba8 = std::array<std::uint8_t, 4>;
+/// 16-bit RGBA, for output only (the framebuffer is RGBA8, as GL's): a supersampled render's
+/// resolve keeps its averages' precision in it (shading/supersample.hpp).
+using Rgba16 = std::array<std::uint16_t, 4>;
 
 /// The largest framebuffer side nprt draws (the command line's --width and --height, and the
 /// samples across of --supersample): with the guard band it bounds every window coordinate

@@ -10,10 +10,15 @@
 
 #include "nprt/raster/framebuffer.hpp"
 
+#include <vector>
+
 namespace nprt::shading {
 
 /// `samples` (width and height multiples of n, n >= 1) resolved to width / n x height / n; with
 /// n = 1, `samples` itself (moved in and out, not copied).
 raster::Framebuffer resolveSupersample(raster::Framebuffer samples, int n);
+/// The same resolve's colours at 16 bits (bottom row first): the averages rounded to 1/65535
+/// instead of 1/255. With n = 1, each 8-bit value widened exactly (v x 257).
+std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& samples, int n);
 
 } // namespace nprt::shading
