@@ -23,8 +23,7 @@
 namespace nprt::preprocess {
 
 namespace {
-constexpr std::string_view kNames[kLineTypeCount] = {"silhouette", "boundary", "crease", "contour",
-                                                     "suggestive", "ridge",    "valley", "apparent-ridge"};
+constexpr auto kNames = namesOf(LineType{});
 
 // Keys: 2 bits of kind, 62 of payload.
 enum KeyKind : std::uint64_t { kVertex = 0, kEdge = 1, kFace = 2, kClip = 3 };
@@ -126,7 +125,7 @@ void isolineInFace(const LineMesh& m, Index face, LineType type, const std::vect
 std::string_view lineTypeName(LineType t) { return kNames[static_cast<int>(t)]; }
 
 const std::vector<std::string_view>& lineTypeNames() {
-  static const std::vector<std::string_view> names(std::begin(kNames), std::end(kNames));
+  static const std::vector<std::string_view> names(kNames.begin(), kNames.end());
   return names;
 }
 
@@ -134,11 +133,6 @@ std::optional<LineType> findLineType(std::string_view name) {
   for (int i = 0; i < kLineTypeCount; ++i)
     if (kNames[i] == name) return static_cast<LineType>(i);
   return std::nullopt;
-}
-
-bool throughFaces(LineType t) {
-  return t == LineType::Contour || t == LineType::Suggestive || t == LineType::Ridge || t == LineType::Valley ||
-         t == LineType::ApparentRidge;
 }
 
 bool LineTypeSet::needsCurvature() const {

@@ -35,11 +35,41 @@
 
 namespace nprt::preprocess {
 
-enum class LineType : std::uint8_t { Silhouette, Boundary, Crease, Contour, Suggestive, Ridge, Valley, ApparentRidge };
-inline constexpr int kLineTypeCount = 8;
+/// The line types, one table line each: the enum's name, the name users type, and where the lines
+/// lie: along mesh edges (found per edge from its two faces) or through faces (zero sets of a
+/// per-vertex quantity, found per face). A new type is its line here and its extraction below.
+#define NPRT_LINE_TYPES(X)                                                                                             \
+  X(Silhouette, "silhouette", Edges)                                                                                   \
+  X(Boundary, "boundary", Edges)                                                                                       \
+  X(Crease, "crease", Edges)                                                                                           \
+  X(Contour, "contour", Faces)                                                                                         \
+  X(Suggestive, "suggestive", Faces)                                                                                   \
+  X(Ridge, "ridge", Faces)                                                                                             \
+  X(Valley, "valley", Faces)                                                                                           \
+  X(ApparentRidge, "apparent-ridge", Faces)
+
+#define NPRT_LINE_TYPE_ENUM(e, name, where) e,
+enum class LineType : std::uint8_t { NPRT_LINE_TYPES(NPRT_LINE_TYPE_ENUM) };
+#undef NPRT_LINE_TYPE_ENUM
+#define NPRT_LINE_TYPE_ONE(e, name, where) +1
+inline constexpr int kLineTypeCount = 0 NPRT_LINE_TYPES(NPRT_LINE_TYPE_ONE);
+#undef NPRT_LINE_TYPE_ONE
+
+/// The names users type, in the enum's order (core/names.hpp's convention).
+constexpr std::array<std::string_view, kLineTypeCount> namesOf(LineType) {
+#define NPRT_LINE_TYPE_NAME(e, name, where) name,
+  return {NPRT_LINE_TYPES(NPRT_LINE_TYPE_NAME)};
+#undef NPRT_LINE_TYPE_NAME
+}
 
 /// The curves through faces (not mesh edges): contour, suggestive, ridge, valley, apparent-ridge.
-bool throughFaces(LineType t);
+constexpr bool throughFaces(LineType t) {
+  enum Where { Edges, Faces };
+#define NPRT_LINE_TYPE_WHERE(e, name, where) where,
+  constexpr Where kWhere[] = {NPRT_LINE_TYPES(NPRT_LINE_TYPE_WHERE)};
+#undef NPRT_LINE_TYPE_WHERE
+  return kWhere[static_cast<int>(t)] == Faces;
+}
 
 std::string_view lineTypeName(LineType t); ///< "silhouette", ..., "valley"
 /// Every name, in the enum's order.
