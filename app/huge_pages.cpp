@@ -7,6 +7,7 @@
 
 namespace nprt::app {
 
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 namespace {
 /// Whether the kernel's THP mode (the file's bracketed choice) is other than `never`.
 bool transparentHugePages() {
@@ -18,6 +19,7 @@ bool transparentHugePages() {
   return n > 0 && std::strstr(mode, "[never]") == nullptr;
 }
 } // namespace
+#endif
 
 void reexecWithHugePages(int argc, char** argv) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
