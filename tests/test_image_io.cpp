@@ -85,9 +85,10 @@ template <class T> std::vector<T> decodeStored(const std::string& file, int& w, 
   return px;
 }
 
-/// nprt with `args` under LD_DEBUG=libs: its exit status, and whether it loaded `library`.
-std::pair<int, bool> loads(const std::string& args, const std::string& library) {
-  const std::string cmd = "LD_DEBUG=libs " + std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + " 2>&1";
+/// nprt with `args` under LD_DEBUG=libs (and the variables `env`, "NAME=VALUE ..."): its exit
+/// status, and whether it loaded `library`.
+std::pair<int, bool> loads(const std::string& args, const std::string& library, const std::string& env = "") {
+  const std::string cmd = env + " LD_DEBUG=libs " + std::string(NPRT_BINARY_DIR) + "/bin/nprt " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -267,7 +268,8 @@ TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds th
   CHECK(loads("info --mesh eight", "libglfw") == std::pair{0, false});
   CHECK(loads(scene + "c.png", "libepoxy") == std::pair{0, false});
   CHECK(loads(scene + "c.png", "libnprt_gl") == std::pair{0, false});
-  CHECK(loads(scene + "g.png --backend gl", "libepoxy") == std::pair{0, true});
+  // (llvmpipe leaves two blocks allocated after a draw, which LeakSanitizer would report: .ci/run)
+  CHECK(loads(scene + "g.png --backend gl", "libepoxy", "ASAN_OPTIONS=detect_leaks=0") == std::pair{0, true});
   // Embree only where rays are cast (embree_plugin.hpp): ray-cast line visibility, nprt lines.
   CHECK(loads(scene + "e.png", "libembree") == std::pair{0, false});
   CHECK(loads(scene + "e.png --line-visibility embree", "libembree") == std::pair{0, true});
