@@ -2,7 +2,6 @@
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/names.hpp"
-#include "nprt/core/parallel.hpp"
 #include "nprt/core/stages.hpp"
 #include "nprt/imageio/image_io.hpp"
 #include "nprt/preprocess/curvature.hpp"
@@ -215,13 +214,6 @@ int runViewer(const ViewerOptions& o) {
     return std::pair{std::move(scene), secondsSince(t0)};
   });
   const std::string meshName = o.mesh.stem().string();
-  // The scenes made ahead after the first frame (scene_prefetch.hpp). Declared before the window,
-  // so that at quit the window closes first and only then is the scene being made waited for.
-  // On one thread (the worker's, at a lower priority: scene_prefetch.hpp), so that the frames and
-  // the X server that shows them keep the other cores; a scene is the same on any thread count.
-  ScenePrefetch<SceneKey> ahead([&](const SceneKey& key) {
-    return parallel::withThreads(1, [&] { return shading::makeScene(mesh, optionsFor(key)); });
-  });
 
   stage.next("view: window and GL context");
   GlfwSession glfw;
@@ -301,6 +293,7 @@ int runViewer(const ViewerOptions& o) {
   // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
   std::map<SceneKey, std::unique_ptr<shading::Scene>> scenes;
+  ScenePrefetch<SceneKey> ahead([&](const SceneKey& key) { return shading::makeScene(mesh, optionsFor(key)); });
   auto sceneNow = [&]() -> shading::Scene& {
     const SceneKey key = keyOf(style, lines);
     auto& s = scenes[key];

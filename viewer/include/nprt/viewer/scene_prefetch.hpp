@@ -20,9 +20,6 @@
 #include <utility>
 #include <vector>
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 namespace nprt::viewer {
 
 template <class Key> class ScenePrefetch {
@@ -65,9 +62,6 @@ public:
 
 private:
   void run() {
-    // Background work: this thread at a lower priority (Linux: a thread's own nice value), so that
-    // it takes what the interactive threads leave.
-    (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
     for (;;) {
       Key key;
       {
