@@ -3,16 +3,12 @@
 #include "nprt/core/error.hpp"
 #include "nprt/viewer/controls.hpp"
 #include "nprt/viewer/replay.hpp"
-#include "nprt/viewer/scene_prefetch.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <glm/geometric.hpp>
 
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
-#include <vector>
 
 using namespace nprt;
 using namespace nprt::viewer;
@@ -160,50 +156,4 @@ TEST_CASE("Replay: huge drags keep the pose finite, records round-trip, folders 
   CHECK_THROWS_WITH(parseReplay(formatEvent(m) + "\n", "rec.txt"),
                     Contains("rec.txt:1: expected 'mouse move X Y' with two numbers within +-1e7"));
   CHECK_THROWS_WITH(readReplay("/tmp"), Contains("/tmp: expected a replay file, found a directory"));
-}
-
-TEST_CASE("ScenePrefetch: scenes made ahead in order, one asked for while made waited for, one not begun left to "
-          "the caller, a failed one too",
-          "[viewer]") {
-  std::mutex m;
-  std::condition_variable cv;
-  bool release = false;
-  std::vector<int> made; // the keys whose scene the worker began, in order
-  ScenePrefetch<int> ahead([&](const int& key) {
-    {
-      std::unique_lock lock(m);
-      made.push_back(key);
-      if (key == 1) cv.wait(lock, [&] { return release; }); // key 1 holds the worker until released
-    }
-    if (key == 3) throw Error("no scene for 3");
-    shading::Scene s;
-    s.width = 10 * key; // tells the scenes apart
-    return s;
-  });
-  ahead.start({1, 2, 3, 4});
-  for (;;) { // the worker is inside key 1
-    const std::lock_guard lock(m);
-    if (!made.empty()) break;
-  }
-  CHECK_FALSE(ahead.take(4).scene); // not begun: left to the caller, and off the queue
-  {
-    const std::lock_guard lock(m);
-    release = true;
-  }
-  cv.notify_all();
-  const auto one = ahead.take(1); // waited for while being made
-  REQUIRE(one.scene);
-  CHECK(one.scene->width == 10);
-  CHECK(one.seconds >= 0);
-  const auto two = ahead.take(2);
-  REQUIRE(two.scene);
-  CHECK(two.scene->width == 20);
-  for (;;) { // the worker has begun key 3 (so that take(3) finds it begun, not queued)
-    const std::lock_guard lock(m);
-    if (made.size() == 3) break;
-  }
-  CHECK_FALSE(ahead.take(3).scene); // its make threw: the caller makes it again and sees the error
-  CHECK_FALSE(ahead.take(2).scene); // taken once
-  const std::lock_guard lock(m);
-  CHECK(made == std::vector<int>{1, 2, 3}); // 4 never begun
 }

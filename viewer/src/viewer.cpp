@@ -11,7 +11,6 @@
 #include "nprt/reference/gl_renderer.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/viewer/controls.hpp"
-#include "nprt/viewer/scene_prefetch.hpp"
 
 #include <epoxy/gl.h>
 // epoxy first: GLFW must not include its own GL header.
@@ -20,7 +19,6 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -293,25 +291,21 @@ int runViewer(const ViewerOptions& o) {
   // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch
   // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
   std::map<SceneKey, std::unique_ptr<shading::Scene>> scenes;
-  ScenePrefetch<SceneKey> ahead([&](const SceneKey& key) { return shading::makeScene(mesh, optionsFor(key)); });
   auto sceneNow = [&]() -> shading::Scene& {
     const SceneKey key = keyOf(style, lines);
     auto& s = scenes[key];
     if (!s) {
       const shading::SceneOptions so = optionsFor(key);
       double seconds = 0;
-      const char* how = "";
       if (firstScene.valid() && key == firstKey) {
         std::tie(s, seconds) = firstScene.get();
-      } else if (auto made = ahead.take(key); made.scene) {
-        s = std::move(made.scene), seconds = made.seconds, how = " ahead";
       } else {
         const auto t0 = std::chrono::steady_clock::now();
         s = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
         seconds = secondsSince(t0);
       }
       std::cout << "scene: " << shading::styleName(style) << (lines ? " with lines" : "") << ", estimator "
-                << so.estimator << ", made" << how << " in " << seconds * 1e3 << " ms\n";
+                << so.estimator << ", made in " << seconds * 1e3 << " ms\n";
     }
     return *s;
   };
@@ -503,18 +497,9 @@ int runViewer(const ViewerOptions& o) {
     glfwSwapBuffers(window);
     glfwPollEvents();
     const double tPresent = secondsSince(t2);
-    if (frame == 0) { // what the issue of latency asks of the viewer: start to the first frame shown
+    if (frame == 0) // what the issue of latency asks of the viewer: start to the first frame shown
       std::cout << "first frame: " << secondsSince(started) * 1e3 << " ms after the viewer started (render "
                 << tRender * 1e3 << " ms, present " << tPresent * 1e3 << " ms)\n";
-      // Then the scenes R reaches next, in its order, with this frame's estimator and lines.
-      std::vector<SceneKey> next;
-      const auto at = std::find(styleCycle.begin(), styleCycle.end(), style) - styleCycle.begin();
-      for (std::size_t k = 1; k < styleCycle.size(); ++k) {
-        const SceneKey key = keyOf(styleCycle[(static_cast<std::size_t>(at) + k) % styleCycle.size()], lines);
-        if (!scenes.count(key)) next.push_back(key);
-      }
-      ahead.start(std::move(next));
-    }
 
     ++frame;
     if (o.frames > 0 && frame >= static_cast<std::size_t>(o.frames)) quit = true;
