@@ -441,7 +441,7 @@ int main(int argc, char** argv) {
     const double fbBytes = 12.0 * static_cast<double>(r.pixels); // RGBA8 + D24 + primitive id, each once
     const double total = fbBytes + 2.0 * double(r.setupBytes) + 2.0 * double(r.vertexBytes); // written and read back
     const bool pencil = r.pass.rfind("pencil", 0) == 0;
-    // Interpolation: 24 + 4 per varying (visibility.hpp, interpolateLane); colour conversion 16.
+    // Interpolation: 24 + 4 per varying (visibility.hpp, interpolate); colour conversion 16.
     // Styles: flat 0, normals 15, three-tone 30, pencil 30 + 3 x 62 per trilinear sample.
     const int varyings = pencil ? 12 : 6;
     const int style = r.pass == "flat" ? 0 : r.pass == "normals" ? 15 : r.pass == "three-tone" ? 30 : pencil ? 216 : 0;

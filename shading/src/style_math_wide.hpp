@@ -8,6 +8,7 @@
 // arithmetic: each lane gets the bits the scalar build (style_math.hpp) gets. `float`, `uint` and `bool` in the GLSL
 // source name the 8-lane types here (macros around the #include, nothing after them).
 
+#include "nprt/raster/lanes.hpp"
 #include "nprt/raster/sample_linear3d.hpp"
 #include "nprt/raster/sample_linear_array.hpp"
 #include "nprt/raster/texture.hpp"
@@ -23,48 +24,12 @@
 namespace nprt::shading::glsl8 {
 namespace {
 
-/// A GLSL `if (b)` runs its body for the whole group of lanes when b holds on any of them: a body
-/// may only assign what a per-lane mix(x, y, b) after it selects (styles.glsl's tamFragment).
-struct Bool {
-  __m256 m; ///< all ones where true
-  explicit operator bool() const { return _mm256_movemask_ps(m) != 0; }
-};
-inline Bool operator||(Bool a, Bool b) { return {_mm256_or_ps(a.m, b.m)}; }
+// The lanes themselves, with their arithmetic, comparisons and select (b ? y : x): raster's
+// eight-lane types (lanes.hpp), which the pipeline's own steps use.
+using Bool = raster::lanes8::Bool;
+using Float = raster::lanes8::Float;
+using UInt = raster::lanes8::UInt;
 
-// Constructors from scalars are constexpr (GCC's vector brace initialisation): the GLSL source's
-// constants at namespace scope are then constant-initialised, so no AVX instruction runs at
-// start-up on a machine without AVX2.
-struct Float {
-  __m256 v;
-  Float() = default;
-  constexpr Float(float x) : v{x, x, x, x, x, x, x, x} {} // NOLINT: GLSL's literals are floats
-  constexpr explicit Float(__m256 x) : v(x) {}
-  explicit Float(struct UInt u);
-};
-
-struct UInt {
-  __m256i v;
-  constexpr UInt(unsigned x) // NOLINT
-      : v{static_cast<long long>((std::uint64_t{x} << 32) | x), static_cast<long long>((std::uint64_t{x} << 32) | x),
-          static_cast<long long>((std::uint64_t{x} << 32) | x), static_cast<long long>((std::uint64_t{x} << 32) | x)} {}
-  constexpr explicit UInt(__m256i x) : v(x) {}
-};
-inline UInt operator+(UInt a, UInt b) { return UInt(_mm256_add_epi32(a.v, b.v)); }
-inline UInt operator&(UInt a, UInt b) { return UInt(_mm256_and_si256(a.v, b.v)); }
-inline UInt operator>>(UInt a, unsigned n) { return UInt(_mm256_srli_epi32(a.v, static_cast<int>(n))); }
-/// float(uint), correctly rounded as the scalar conversion: the high and low 16 bits are exact
-/// floats, and their sum is rounded once.
-inline Float::Float(UInt u) {
-  const __m256 hi = _mm256_cvtepi32_ps(_mm256_srli_epi32(u.v, 16));
-  const __m256 lo = _mm256_cvtepi32_ps(_mm256_and_si256(u.v, _mm256_set1_epi32(0xFFFF)));
-  v = _mm256_add_ps(_mm256_mul_ps(hi, _mm256_set1_ps(65536.0F)), lo);
-}
-
-inline Float operator+(Float a, Float b) { return Float(_mm256_add_ps(a.v, b.v)); }
-inline Float operator-(Float a, Float b) { return Float(_mm256_sub_ps(a.v, b.v)); }
-inline Float operator*(Float a, Float b) { return Float(_mm256_mul_ps(a.v, b.v)); }
-inline Float operator/(Float a, Float b) { return Float(_mm256_div_ps(a.v, b.v)); }
-inline Float operator-(Float a) { return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0F))); }
 inline Float abs(Float a) { return Float(_mm256_andnot_ps(_mm256_set1_ps(-0.0F), a.v)); }
 /// std::floor per lane (roundps toward -infinity: exact, as floor is).
 inline Float floor(Float a) { return Float(_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)); }
@@ -84,13 +49,6 @@ inline Float exp2(Float a) {
   for (float& e : x) e = std::exp2(e);
   return Float(_mm256_load_ps(x));
 }
-inline Bool operator<(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
-inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
-inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
-inline Bool operator>=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
-/// b ? y : x, lane by lane.
-inline Float select(Float x, Float y, Bool b) { return Float(_mm256_blendv_ps(x.v, y.v, b.m)); }
-
 struct Vec2 {
   Float x, y;
   Vec2() = default;

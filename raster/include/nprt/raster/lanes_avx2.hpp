@@ -17,11 +17,13 @@ namespace nprt::raster {
 inline namespace NPRT_ISA {
 namespace detail {
 
-/// r[j][l] = r[l][j] for eight rows of eight floats.
-[[gnu::always_inline]] inline void transpose8(__m256 (&r)[8]) {
+[[gnu::always_inline]] inline __m256& vec(__m256& v) { return v; }
+/// r[j][l] = r[l][j] for eight rows of eight floats (__m256, or a type whose vec() is its __m256:
+/// lanes.hpp's Float, transposed in place, which GCC otherwise moved through the stack).
+template <class V> [[gnu::always_inline]] inline void transpose8(V (&r)[8]) {
   __m256 t[8], u[8];
   for (int i = 0; i < 8; i += 2)
-    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+    t[i] = _mm256_unpacklo_ps(vec(r[i]), vec(r[i + 1])), t[i + 1] = _mm256_unpackhi_ps(vec(r[i]), vec(r[i + 1]));
   for (int i = 0; i < 8; i += 4) {
     u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
     u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
@@ -29,8 +31,8 @@ namespace detail {
     u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
   }
   for (int i = 0; i < 4; ++i) {
-    r[i] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x20);
-    r[i + 4] = _mm256_permute2f128_ps(u[i], u[i + 4], 0x31);
+    vec(r[i]) = _mm256_permute2f128_ps(u[i], u[i + 4], 0x20);
+    vec(r[i + 4]) = _mm256_permute2f128_ps(u[i], u[i + 4], 0x31);
   }
 }
 /// r[j][l] = r[l][j] for four rows of four doubles.

@@ -16,11 +16,13 @@
 // rows of four for bounds at most 4 pixels wide); larger ones on the exact 64-bit functions, pixel
 // by pixel. Pass 2 takes kLanes pixels at once (shader.hpp), and in the AVX2 build lists the
 // written pixels eight owners at a time (compressLanes) and interpolates eight at once
-// (interpolate8: the same operations, lane for lane); with colour writes off it only writes
+// (`interpolate`, one template over the lane width: the same operations, lane for lane); with
+// colour writes off it only writes
 // primitive ids, eight pixels at a time in the AVX2 build (writePrimitiveIds).
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes.hpp"
 #include "nprt/raster/lanes_avx2.hpp"
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
@@ -37,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace nprt::raster {
@@ -290,116 +293,108 @@ template <int N> [[gnu::always_inline]] inline void resolveVisibility(const Setu
   resolveByPixel(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
 }
 
-/// The perspective-correct weights (w1, w2) of primitive t at pixel (px, py), as rasterize.hpp
-/// computes them for a quad lane (helper lanes included).
-template <int N> glm::vec2 pixelWeights(const SetupTriangle<N>& t, int px, int py) {
-  const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
-  const float dx = fx - t.x0, dy = fy - t.y0;
-  const float l1 = t.b1x * dx + t.b1y * dy, l2 = t.b2x * dx + t.b2y * dy;
-  const float l0 = 1.0F - l1 - l2;
-  const float p0 = l0 * t.invW[0], p1 = l1 * t.invW[1], p2 = l2 * t.invW[2];
-  const float inv = 1.0F / (p0 + p1 + p2);
-  return {p1 * inv, p2 * inv};
-}
-
-/// One lane of pass 2: the built-ins and (kVaryings) the interpolants of primitive t at pixel
-/// (px, py), as rasterize.hpp computes them for a quad lane; for a shader with derivatives, also those at the pixel's
-/// quad neighbours in x and in y, and their differences (shader.hpp).
-template <bool kDerivatives, int kFrom, bool kVaryings, int N, int L>
-void interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int px, int py, FragmentLanes<N, L>& q,
-                     int lane) {
-  const float fx = static_cast<float>(px) + 0.5F, fy = static_cast<float>(py) + 0.5F;
-  q.fragCoordX[lane] = fx;
-  q.fragCoordY[lane] = fy;
-  q.fragDepth[lane] = static_cast<float>(t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0));
-  q.primitiveId[lane] = t.primitiveId;
-  q.frontFacing[lane] = t.frontFacing;
-  if constexpr (!kVaryings) return; // the shader reads none (shader.hpp, readsVaryings)
-  const glm::vec2 w = pixelWeights(t, px, py);
-  for (int k = 0; k < N; ++k) q.varying[k][lane] = v.v0[k] + w[0] * v.d1[k] + w[1] * v.d2[k];
-  if constexpr (kDerivatives) {
-    const glm::vec2 wx = pixelWeights(t, px ^ 1, py), wy = pixelWeights(t, px, py ^ 1);
-    const bool left = (px & 1) == 0, top = (py & 1) == 0;
-    for (int k = kFrom; k < N; ++k) {
-      const float here = q.varying[k][lane];
-      const float vx = v.v0[k] + wx[0] * v.d1[k] + wx[1] * v.d2[k];
-      const float vy = v.v0[k] + wy[0] * v.d1[k] + wy[1] * v.d2[k];
-      q.dVdx[k][lane] = left ? vx - here : here - vx;
-      q.dVdy[k][lane] = top ? vy - here : here - vy;
+/// Pass 2's interpolation, written once over the lane type L (lanes.hpp), W = L::kWidth lanes at
+/// a time: lane l of q (from `base`) gets the built-ins and (kVaryings) the interpolants of
+/// primitive t[l] with planes v[l] at pixel (px[l], py[l]), and for a shader with derivatives also
+/// those at the pixel's quad neighbours in x and in y, and their differences (shader.hpp), by the
+/// operations rasterize.hpp performs for a quad lane, in its order. The records' fields come in by
+/// rows (a transpose: z0, dzdx, dzdy, (x0, y0); b1x, b1y, b2x, b2y, invW[3]); a lane's varyings are
+/// computed side by side, up to W a vector, then transposed into q's [varying][lane] order.
+template <class L, bool kDerivatives, int kFrom, bool kVaryings, int N, int Q>
+[[gnu::always_inline]] inline void interpolate(const SetupTriangle<N>* const (&t)[L::kWidth],
+                                               const VaryingPlanes<N>* const (&v)[L::kWidth], const int* px,
+                                               const int* py, FragmentLanes<N, Q>& q, int base) {
+  using F = typename L::Float;
+  using D = typename L::Double;
+  constexpr int W = L::kWidth;
+  using S = SetupTriangle<N>;
+  static_assert(offsetof(S, dzdx) == offsetof(S, z0) + 8 && offsetof(S, dzdy) == offsetof(S, z0) + 16 &&
+                offsetof(S, x0) == offsetof(S, z0) + 24 && offsetof(S, y0) == offsetof(S, z0) + 28);
+  static_assert(offsetof(S, b1y) == offsetof(S, b1x) + 4 && offsetof(S, b2x) == offsetof(S, b1x) + 8 &&
+                offsetof(S, b2y) == offsetof(S, b1x) + 12 && offsetof(S, invW) == offsetof(S, b1x) + 16 &&
+                offsetof(S, b1x) + 32 <= sizeof(S)); // a row of eight floats stays in the record
+  const F fx = L::fromInts(px) + F(0.5F), fy = L::fromInts(py) + F(0.5F);
+  L::store(q.fragCoordX + base, fx);
+  L::store(q.fragCoordY + base, fy);
+  D depth[3];
+  F x0, y0;
+  L::rowsThenPair([&](int l) { return &t[l]->z0; }, depth, x0, y0);
+  // (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, rounded to float.
+  const D z = (depth[0] + depth[1] * (L::widen(fx) - L::widen(x0))) + depth[2] * (L::widen(fy) - L::widen(y0));
+  L::store(q.fragDepth + base, L::narrow(z));
+  for (int l = 0; l < W; ++l) q.primitiveId[base + l] = t[l]->primitiveId, q.frontFacing[base + l] = t[l]->frontFacing;
+  if constexpr (kVaryings) { // else the shader reads none (shader.hpp, readsVaryings)
+    F b[7];
+    L::rows([&](int l) { return &t[l]->b1x; }, b);
+    // The perspective-correct weights (w1, w2) at window position (x, y).
+    auto weights = [&](F x, F y, F& w1, F& w2) {
+      const F dx = x - x0, dy = y - y0;
+      const F l1 = b[0] * dx + b[1] * dy, l2 = b[2] * dx + b[3] * dy;
+      const F l0 = F(1.0F) - l1 - l2;
+      const F p0 = l0 * b[4], p1 = l1 * b[5], p2 = l2 * b[6];
+      const F inv = F(1.0F) / (p0 + p1 + p2);
+      w1 = p1 * inv, w2 = p2 * inv;
+    };
+    // v0 + w1 d1 + w2 d2 of varyings kFirst .. N - 1 into out[k] + base (kFirst a constant: with
+    // a variable first varying, GCC copied the last chunk through the stack piece by piece).
+    auto varyings = [&]<int kFirst>(std::integral_constant<int, kFirst>, F w1, F w2, float(*out)[Q]) {
+      alignas(32) float a[W], c[W];
+      L::store(a, w1);
+      L::store(c, w2);
+      for (int k0 = kFirst; k0 < N; k0 += W) {
+        const int count = N - k0 < W ? N - k0 : W;
+        F r[W];
+        for (int l = 0; l < W; ++l) {
+          const VaryingPlanes<N>& p = *v[l];
+          r[l] = (L::loadPart(p.v0 + k0, count) + F(a[l]) * L::loadPart(p.d1 + k0, count)) +
+                 F(c[l]) * L::loadPart(p.d2 + k0, count);
+        }
+        L::transposeRows(r);
+        for (int k = 0; k < count; ++k) L::store(out[k0 + k] + base, r[k]);
+      }
+    };
+    F w1, w2;
+    weights(fx, fy, w1, w2);
+    varyings(std::integral_constant<int, 0>{}, w1, w2, q.varying);
+    if constexpr (kDerivatives) {
+      // The neighbours px ^ 1 and py ^ 1 (window centres x + 1 or x - 1 as px is even or odd).
+      int nx[W], ny[W];
+      for (int l = 0; l < W; ++l) nx[l] = px[l] ^ 1, ny[l] = py[l] ^ 1;
+      const F gx = L::fromInts(nx) + F(0.5F), gy = L::fromInts(ny) + F(0.5F);
+      F wx1, wx2, wy1, wy2;
+      weights(gx, fy, wx1, wx2);
+      weights(fx, gy, wy1, wy2);
+      float vx[N > 0 ? N : 1][Q], vy[N > 0 ? N : 1][Q];
+      varyings(std::integral_constant<int, kFrom>{}, wx1, wx2, vx);
+      varyings(std::integral_constant<int, kFrom>{}, wy1, wy2, vy);
+      // Differences taken right minus left and bottom minus top: the quad's derivatives.
+      const auto left = fx < gx, top = fy < gy;
+      for (int k = kFrom; k < N; ++k) {
+        const F here = L::load(q.varying[k] + base), x = L::load(vx[k] + base), y = L::load(vy[k] + base);
+        L::store(q.dVdx[k] + base, L::select(here - x, x - here, left));
+        L::store(q.dVdy[k] + base, L::select(here - y, y - here, top));
+      }
     }
   }
 }
 
 #if defined(NPRT_BUILD_AVX2)
-/// Pass 2's interpolation of eight lanes at once: what interpolateLane<false, 0, kVaryings> gives
-/// each lane l (primitive t[l] with planes v[l] at pixel (px[l], py[l])), by the same IEEE
-/// operations in the same order, eight lanes wide (depth, weights) or a lane's varyings wide (the
-/// planes, up to eight varyings a vector, then transposed into q's [varying][lane] order). The
-/// records' fields come in by rows, two loads a lane, transposed.
-/// Kept out of line: inlined into the tile function, it ran slower (three-tone's pass 2 by a quarter).
-template <bool kVaryings, int N>
+/// Eight lanes, kept out of line: inlined into the tile function, it ran slower (three-tone's
+/// pass 2 by a quarter).
+template <bool kDerivatives, int kFrom, bool kVaryings, int N>
 [[gnu::noinline]] void interpolate8(const SetupTriangle<N>* const (&t)[8], const VaryingPlanes<N>* const (&v)[8],
                                     const int (&px)[8], const int (&py)[8], FragmentLanes<N, 8>& q) {
-  using S = SetupTriangle<N>; // the rows read: z0, dzdx, dzdy, (x0, y0); b1x, b1y, b2x, b2y, invW[3]
-  static_assert(offsetof(S, dzdx) == offsetof(S, z0) + 8 && offsetof(S, dzdy) == offsetof(S, z0) + 16 &&
-                offsetof(S, x0) == offsetof(S, z0) + 24 && offsetof(S, y0) == offsetof(S, z0) + 28);
-  static_assert(offsetof(S, b1y) == offsetof(S, b1x) + 4 && offsetof(S, b2x) == offsetof(S, b1x) + 8 &&
-                offsetof(S, b2y) == offsetof(S, b1x) + 12 && offsetof(S, invW) == offsetof(S, b1x) + 16 &&
-                offsetof(S, b1x) + 32 <= sizeof(S));
-  const __m256 half = _mm256_set1_ps(0.5F);
-  const __m256 fx = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(px))), half);
-  const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(py))), half);
-  _mm256_store_ps(q.fragCoordX, fx);
-  _mm256_store_ps(q.fragCoordY, fy);
-  __m256d depth[2][4]; // per four lanes: z0, dzdx, dzdy, (x0, y0)
-  for (int h = 0; h < 2; ++h) {
-    for (int l = 0; l < 4; ++l) depth[h][l] = _mm256_loadu_pd(&t[4 * h + l]->z0);
-    transpose4(depth[h]);
-  }
-  __m256 x0, y0; // from the (x0, y0) pairs of lanes 0-3 and 4-7
-  splitPairs(_mm256_castpd_ps(depth[0][3]), _mm256_castpd_ps(depth[1][3]), x0, y0);
-  for (int h = 0; h < 2; ++h) { // (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, rounded to float
-    const __m256d zx = _mm256_add_pd(
-        depth[h][0],
-        _mm256_mul_pd(depth[h][1], _mm256_sub_pd(_mm256_cvtps_pd(half4(fx, h)), _mm256_cvtps_pd(half4(x0, h)))));
-    const __m256d zy =
-        _mm256_mul_pd(depth[h][2], _mm256_sub_pd(_mm256_cvtps_pd(half4(fy, h)), _mm256_cvtps_pd(half4(y0, h))));
-    _mm_store_ps(q.fragDepth + 4 * h, _mm256_cvtpd_ps(_mm256_add_pd(zx, zy)));
-  }
-  for (int l = 0; l < 8; ++l) q.primitiveId[l] = t[l]->primitiveId, q.frontFacing[l] = t[l]->frontFacing;
-  if constexpr (kVaryings) {
-    __m256 b[8]; // b1x, b1y, b2x, b2y, invW[0..2], (the next field)
-    for (int l = 0; l < 8; ++l) b[l] = _mm256_loadu_ps(&t[l]->b1x);
-    transpose8(b);
-    // pixelWeights, eight lanes wide.
-    const __m256 dx = _mm256_sub_ps(fx, x0), dy = _mm256_sub_ps(fy, y0);
-    const __m256 l1 = _mm256_add_ps(_mm256_mul_ps(b[0], dx), _mm256_mul_ps(b[1], dy));
-    const __m256 l2 = _mm256_add_ps(_mm256_mul_ps(b[2], dx), _mm256_mul_ps(b[3], dy));
-    const __m256 l0 = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(1.0F), l1), l2);
-    const __m256 p0 = _mm256_mul_ps(l0, b[4]), p1 = _mm256_mul_ps(l1, b[5]), p2 = _mm256_mul_ps(l2, b[6]);
-    const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0F), _mm256_add_ps(_mm256_add_ps(p0, p1), p2));
-    alignas(32) float w1[8], w2[8];
-    _mm256_store_ps(w1, _mm256_mul_ps(p1, inv));
-    _mm256_store_ps(w2, _mm256_mul_ps(p2, inv));
-    // v0 + w1 d1 + w2 d2 of each lane, a vector over (up to eight of) its varyings, then transposed.
-    constexpr int kChunks = (N + 7) / 8;
-    for (int c = 0; c < kChunks; ++c) {
-      const int count = c + 1 < kChunks ? 8 : N - 8 * c; // varyings in this chunk
-      const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-      __m256 r[8];
-      for (int l = 0; l < 8; ++l) {
-        const VaryingPlanes<N>& p = *v[l];
-        const __m256 a = _mm256_maskload_ps(p.v0 + 8 * c, mask), d1 = _mm256_maskload_ps(p.d1 + 8 * c, mask);
-        const __m256 d2 = _mm256_maskload_ps(p.d2 + 8 * c, mask);
-        r[l] = _mm256_add_ps(_mm256_add_ps(a, _mm256_mul_ps(_mm256_set1_ps(w1[l]), d1)),
-                             _mm256_mul_ps(_mm256_set1_ps(w2[l]), d2));
-      }
-      transpose8(r);
-      for (int k = 0; k < count; ++k) _mm256_store_ps(q.varying[8 * c + k], r[k]);
-    }
-  }
+  interpolate<Lanes<8>, kDerivatives, kFrom, kVaryings>(t, v, px, py, q, 0);
 }
 #endif
+
+/// One lane, lane l of q.
+template <bool kDerivatives, int kFrom, bool kVaryings, int N, int Q> [[gnu::always_inline]] inline void
+interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int px, int py, FragmentLanes<N, Q>& q, int l) {
+  const SetupTriangle<N>* const tl[1] = {&t};
+  const VaryingPlanes<N>* const vl[1] = {&v};
+  interpolate<Lanes<1>, kDerivatives, kFrom, kVaryings>(tl, vl, &px, &py, q, l);
+}
 
 #if defined(NPRT_BUILD_AVX2)
 /// Pass 2 with colour writes off (a depth or primitive-id pass): the written pixels' primitive ids,
@@ -539,10 +534,10 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   std::size_t at[L];
   int lanes = 0;
   // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
-  // varyings but no derivatives to form; lane by lane (interpolateLane) otherwise (without
-  // varyings, the optimiser drops what the shader does not read, which leaves little).
+  // varyings; lane by lane (interpolateLane) otherwise (without varyings, the optimiser drops what
+  // the shader does not read, which leaves little).
 #if defined(NPRT_BUILD_AVX2)
-  constexpr bool kWide = L == 8 && kInterpolate && !shaderDerivatives<Shader>();
+  constexpr bool kWide = L == 8 && kInterpolate;
 #else
   constexpr bool kWide = false;
 #endif
@@ -554,7 +549,8 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     if constexpr (kWide) {
       for (int l = lanes; l < 8; ++l) // unused lanes repeat lane 0
         laneTriangle[l] = laneTriangle[0], lanePlanes[l] = lanePlanes[0], laneX[l] = laneX[0], laneY[l] = laneY[0];
-      detail::interpolate8<kInterpolate>(laneTriangle, lanePlanes, laneX, laneY, q);
+      detail::interpolate8<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(
+          laneTriangle, lanePlanes, laneX, laneY, q);
     }
 #endif
     // Unused lanes repeat lane 0, so the shader sees only real fragments.
@@ -589,7 +585,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     alignas(32) std::uint32_t listOwner[16], listPixel[16];
     int listed = 0;
     auto take = [&](int n) { // the list's first n pixels into lanes 0 .. n - 1
-      for (int l = 0; l < n; ++l) {
+      auto one = [&](int l) {
         const std::uint32_t k = listOwner[l];
         const int px = tile.x0 + static_cast<int>(listPixel[l] % kTileSize);
         const int py = tile.y0 + static_cast<int>(listPixel[l] / kTileSize);
@@ -602,6 +598,13 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
         else
           detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
                                                                                                         py, q, l);
+      };
+      if constexpr (kWide) {
+        for (int l = 0; l < n; ++l) one(l);
+      } else { // unrolled (take(8) is the common call): rolled, the flat pass ran 6% slower
+        if (n > 8) __builtin_unreachable();
+#pragma GCC unroll 8
+        for (int l = 0; l < n; ++l) one(l);
       }
       lanes = n;
     };
