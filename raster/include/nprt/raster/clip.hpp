@@ -9,6 +9,8 @@
 // new vertices (watertight after clipping).
 
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes.hpp"
+
 #include <glm/vec4.hpp>
 
 #include <algorithm>
@@ -36,25 +38,30 @@ struct ClipPlanes {
     return {kGuardPixels / (0.5F * static_cast<float>(width)), kGuardPixels / (0.5F * static_cast<float>(height))};
   }
   static constexpr int kCount = 7;
-  /// Signed distance to plane p (inside >= 0).
-  float distance(int p, const glm::vec4& c) const {
+  /// Signed distance to plane p (inside >= 0), of a position's lanes (F: float, or a lane type's
+  /// Float, lanes.hpp).
+  template <class F> F distance(int p, F x, F y, F z, F w) const {
     switch (p) {
-    case 0: return c.z + c.w; // near
-    case 1: return c.w - c.z; // far
-    case 2: return c.w - kMinW;
-    case 3: return guardX * c.w - c.x;
-    case 4: return guardX * c.w + c.x;
-    case 5: return guardY * c.w - c.y;
-    default: return guardY * c.w + c.y;
+    case 0: return z + w; // near
+    case 1: return w - z; // far
+    case 2: return w - F(kMinW);
+    case 3: return F(guardX) * w - x;
+    case 4: return F(guardX) * w + x;
+    case 5: return F(guardY) * w - y;
+    default: return F(guardY) * w + y;
     }
   }
-  /// Bit p set when c is outside plane p; NaN coordinates count as outside every plane.
-  std::uint32_t outcode(const glm::vec4& c) const {
-    std::uint32_t code = 0;
+  float distance(int p, const glm::vec4& c) const { return distance(p, c.x, c.y, c.z, c.w); }
+  /// Bit p set when a lane's position is outside plane p; NaN coordinates count as outside every
+  /// plane.
+  template <class L>
+  typename L::UInt outcodes(typename L::Float x, typename L::Float y, typename L::Float z, typename L::Float w) const {
+    typename L::UInt code = 0u;
     for (int p = 0; p < kCount; ++p)
-      if (!(distance(p, c) >= 0.0F)) code |= 1u << p;
+      code = code | L::bitWhere(!(distance(p, x, y, z, w) >= typename L::Float(0.0F)), 1u << p);
     return code;
   }
+  std::uint32_t outcode(const glm::vec4& c) const { return outcodes<Lanes<1>>(c.x, c.y, c.z, c.w); }
 };
 
 /// The vertex where the segment from -> to crosses plane p (df >= 0 > dt are their distances), in

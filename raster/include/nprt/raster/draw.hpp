@@ -26,7 +26,7 @@
 #include "nprt/raster/shader.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/stats.hpp"
-#include "nprt/raster/vertex_wide.hpp"
+#include "nprt/raster/vertex.hpp"
 #include "nprt/raster/visibility.hpp"
 
 #include <emmintrin.h>
@@ -175,8 +175,8 @@ template <class Shader> struct DrawCall {
     if constexpr (kSplit && requires(VertexLanes<N> & l) { shader.position8(0u, l); })
       for (VertexLanes<N> lanes; i + 8 <= last; i += 8) {
         shader.position8(i, lanes);
-        detail::storeVertices8<Shader::kSharedVaryings>(lanes, planes, vp, &buf.verts[i], &buf.projected[i],
-                                                        &buf.outcodes[i]);
+        detail::storeVertices<Lanes<8>, Shader::kSharedVaryings>(lanes, planes, vp, &buf.verts[i], &buf.projected[i],
+                                                                 &buf.outcodes[i]);
       }
 #endif
     if constexpr (kSplit)
@@ -231,11 +231,11 @@ template <class Shader> struct DrawCall {
   void shadeVertices(std::uint32_t first, std::uint32_t last, Vertex* v, ProjectedVertex* p, std::uint32_t* o) const {
     std::uint32_t i = first;
 #if defined(NPRT_BUILD_AVX2)
-    // Eight at a time where the shader can (shader.hpp, vertex8; vertex_wide.hpp).
+    // Eight at a time where the shader can (shader.hpp, vertex8; vertex.hpp).
     if constexpr (requires(VertexLanes<N> & l) { shader.vertex8(0u, l); })
       for (VertexLanes<N> lanes; i + 8 <= last; i += 8) {
         shader.vertex8(i, lanes);
-        detail::storeVertices8<N>(lanes, planes, vp, v + (i - first), p + (i - first), o + (i - first));
+        detail::storeVertices<Lanes<8>, N>(lanes, planes, vp, v + (i - first), p + (i - first), o + (i - first));
       }
 #endif
     for (; i != last; ++i) {

@@ -14,8 +14,10 @@
 // record's varyings side by side) into one vector per varying.
 
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/round.hpp"
 
 #include <cstdint>
+#include <cstring>
 
 #if defined(NPRT_BUILD_AVX2)
 #include "nprt/raster/lanes_avx2.hpp"
@@ -34,6 +36,8 @@ template <> struct Lanes<1> {
   using Float = float;
   using Double = double;
   using Bool = bool;
+  using Int = std::int32_t;
+  using UInt = std::uint32_t;
   static Float load(const float* p) { return *p; }
   /// The first `count` (here 1) floats at p.
   static Float loadPart(const float* p, int /*count*/) { return *p; }
@@ -42,6 +46,19 @@ template <> struct Lanes<1> {
   static Double widen(Float v) { return v; }
   static Float narrow(Double v) { return static_cast<float>(v); }
   static Float select(Float x, Float y, Bool b) { return b ? y : x; }
+  /// `bit` where b holds, else 0.
+  static UInt bitWhere(Bool b, std::uint32_t bit) { return b ? bit : 0u; }
+  static void store(std::uint32_t* p, UInt v) { *p = v; }
+  /// a b + c rounded once (round.hpp's fusedMultiplyAdd).
+  static Float fma(Float a, Float b, Float c) { return fusedMultiplyAdd(a, b, c); }
+  /// Round to nearest, ties to even (cvtss2si, round.hpp).
+  static Int roundToInt(Float x) { return raster::roundToInt(x); }
+  /// row(0)[k] = rows[k]: K floats into the lane's record.
+  template <int K, class Row> static void storeRows(const Float (&rows)[K], Row row) {
+    for (int k = 0; k < K; ++k) row(0)[k] = rows[k];
+  }
+  /// row(0)[0] = a, row(0)[1] = b: a pair of ints into the lane's record.
+  template <class Row> static void storePairs(Int a, Int b, Row row) { row(0)[0] = a, row(0)[1] = b; }
   /// out[k] = row(0)[k], for K fields of the lane's record (row(l): where lane l's run of fields
   /// starts).
   template <class T, int K, class Row> static void rows(Row row, T (&out)[K]) {
@@ -66,6 +83,8 @@ struct Bool {
   explicit operator bool() const { return _mm256_movemask_ps(m) != 0; }
 };
 inline Bool operator||(Bool a, Bool b) { return {_mm256_or_ps(a.m, b.m)}; }
+/// Not, lane by lane (so !(a >= b) holds where a or b is NaN, as in scalar code).
+inline Bool operator!(Bool a) { return {_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))}; }
 
 // Constructors from scalars are constexpr (GCC's vector brace initialisation): the styles'
 // constants at namespace scope are then constant-initialised, so no AVX instruction runs at
@@ -87,6 +106,11 @@ struct UInt {
 };
 inline UInt operator+(UInt a, UInt b) { return UInt(_mm256_add_epi32(a.v, b.v)); }
 inline UInt operator&(UInt a, UInt b) { return UInt(_mm256_and_si256(a.v, b.v)); }
+inline UInt operator|(UInt a, UInt b) { return UInt(_mm256_or_si256(a.v, b.v)); }
+/// Signed 32-bit lanes.
+struct Int {
+  __m256i v;
+};
 inline UInt operator>>(UInt a, unsigned n) { return UInt(_mm256_srli_epi32(a.v, static_cast<int>(n))); }
 /// float(uint), correctly rounded as the scalar conversion: the high and low 16 bits are exact
 /// floats, and their sum is rounded once.
@@ -126,6 +150,8 @@ template <> struct Lanes<8> {
   using Float = lanes8::Float;
   using Double = lanes8::Double;
   using Bool = lanes8::Bool;
+  using Int = lanes8::Int;
+  using UInt = lanes8::UInt;
   static Float load(const float* p) { return Float(_mm256_loadu_ps(p)); }
   /// The first `count` (1 .. 8) floats at p; the others 0, and nothing read past p + count.
   static Float loadPart(const float* p, int count) {
@@ -142,6 +168,52 @@ template <> struct Lanes<8> {
   }
   static Float narrow(Double v) { return Float(_mm256_set_m128(_mm256_cvtpd_ps(v.h[1]), _mm256_cvtpd_ps(v.h[0]))); }
   static Float select(Float x, Float y, Bool b) { return lanes8::select(x, y, b); }
+  static float lane(Float v, int l) {
+    alignas(32) float x[8];
+    _mm256_store_ps(x, v.v);
+    return x[l];
+  }
+  static UInt bitWhere(Bool b, std::uint32_t bit) {
+    return UInt(_mm256_and_si256(_mm256_castps_si256(b.m), _mm256_set1_epi32(static_cast<int>(bit))));
+  }
+  static void store(std::uint32_t* p, UInt v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v.v); }
+  static Float fma(Float a, Float b, Float c) { return Float(_mm256_fmadd_ps(a.v, b.v, c.v)); }
+  static Int roundToInt(Float x) { return {_mm256_cvtps_epi32(x.v)}; }
+  /// row(l)[k] = rows[k] lane l: eight rows at a time transposed (the last eight overlapping the
+  /// ones before where there are not eight more), four by two 4x4 transposes, fewer one by one.
+  template <int K, class Row> static void storeRows(const Float (&rows)[K], Row row) {
+    if constexpr (K >= 8) {
+      for (int b = 0; b < K; b += 8) {
+        const int start = b + 8 <= K ? b : K - 8;
+        __m256 r[8];
+        for (int j = 0; j < 8; ++j) r[j] = rows[start + j].v;
+        detail::transpose8(r);
+        for (int l = 0; l < 8; ++l) _mm256_storeu_ps(row(l) + start, r[l]);
+      }
+    } else if constexpr (K == 4) {
+      const __m256 t0 = _mm256_unpacklo_ps(rows[0].v, rows[1].v), t1 = _mm256_unpackhi_ps(rows[0].v, rows[1].v);
+      const __m256 t2 = _mm256_unpacklo_ps(rows[2].v, rows[3].v), t3 = _mm256_unpackhi_ps(rows[2].v, rows[3].v);
+      const __m256 r[4] = {
+          _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2)),
+          _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)), _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+      for (int l = 0; l < 4; ++l) {
+        _mm_storeu_ps(row(l), _mm256_castps256_ps128(r[l]));
+        _mm_storeu_ps(row(l + 4), _mm256_extractf128_ps(r[l], 1));
+      }
+    } else {
+      for (int l = 0; l < 8; ++l)
+        for (int k = 0; k < K; ++k) row(l)[k] = lane(rows[k], l);
+    }
+  }
+  /// row(l)[0] = a, row(l)[1] = b lane l: interleaved, one 8-byte store a lane.
+  template <class Row> static void storePairs(Int a, Int b, Row row) {
+    const __m256i lo = _mm256_unpacklo_epi32(a.v, b.v), hi = _mm256_unpackhi_epi32(a.v, b.v); // lanes 0 1 4 5, 2 3 6 7
+    alignas(32) std::int64_t pairs[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(pairs), lo);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(pairs + 4), hi);
+    static constexpr int kLane[8] = {0, 1, 4, 5, 2, 3, 6, 7}; // pairs[j] holds lane kLane[j]
+    for (int j = 0; j < 8; ++j) std::memcpy(row(kLane[j]), &pairs[j], sizeof pairs[j]);
+  }
   /// out[k] lane l = row(l)[k], k < K <= 8: eight loads of eight floats, transposed (each run
   /// may be read 8 floats long).
   template <int K, class Row> static void rows(Row row, Float (&out)[K]) {

@@ -21,6 +21,7 @@
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes.hpp"
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/state.hpp"
 
@@ -30,6 +31,7 @@
 #include <span>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -137,18 +139,31 @@ struct WindowVertex {
 /// Perspective division and viewport transform (GL 4.6 §13.8.1): x_w = (w/2) x_ndc + (x + w/2),
 /// z_w = z_ndc / 2 + 1/2, with 1/w computed once and the multiply-add fused, as llvmpipe's draw
 /// module does (lp_build_fmuladd; measured: without the fusion a vertex now and then snaps one
-/// 1/256 step away from llvmpipe's).
-inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
+/// 1/256 step away from llvmpipe's); of a position's lanes (L: lanes.hpp) into out[0 .. 3].
+template <class L> void toWindow(typename L::Float x, typename L::Float y, typename L::Float z, typename L::Float w,
+                                 const Viewport& vp, typename L::Float (&out)[4]) {
+  using F = typename L::Float;
   const float sx = 0.5F * static_cast<float>(vp.width), tx = static_cast<float>(vp.x) + sx;
   const float sy = 0.5F * static_cast<float>(vp.height), ty = static_cast<float>(vp.y) + sy;
-  const float invW = 1.0F / p.w;
-  return {fusedMultiplyAdd(p.x * invW, sx, tx), fusedMultiplyAdd(p.y * invW, sy, ty),
-          fusedMultiplyAdd(p.z * invW, 0.5F, 0.5F), invW};
+  const F invW = F(1.0F) / w;
+  out[0] = L::fma(x * invW, F(sx), F(tx));
+  out[1] = L::fma(y * invW, F(sy), F(ty));
+  out[2] = L::fma(z * invW, F(0.5F), F(0.5F));
+  out[3] = invW;
+}
+inline WindowVertex toWindow(const glm::vec4& p, const Viewport& vp) {
+  float w[4];
+  toWindow<Lanes<1>>(p.x, p.y, p.z, p.w, vp, w);
+  return {w[0], w[1], w[2], w[3]};
 }
 
 /// Round to nearest, ties to even, as cvtps2dq under the default MXCSR.
 /// Inside the guard band |windowCoord| < 2^14, so the product fits an int32 with room to spare.
-inline std::int64_t snap(float windowCoord) { return roundToInt((windowCoord - 0.5F) * static_cast<float>(kFixedOne)); }
+template <class L> typename L::Int snap(typename L::Float windowCoord) {
+  using F = typename L::Float;
+  return L::roundToInt((windowCoord - F(0.5F)) * F(static_cast<float>(kFixedOne)));
+}
+inline std::int64_t snap(float windowCoord) { return snap<Lanes<1>>(windowCoord); }
 
 /// A vertex after the perspective division, the viewport transform and snapping: what triangle
 /// setup reads of it, computed once per vertex in the vertex stage rather than once per triangle.
@@ -157,9 +172,21 @@ struct ProjectedVertex {
   std::int32_t X, Y; ///< snapped window position (inside the guard band: below 2^22 in magnitude)
 };
 
+/// toWindow, then snap, of a position's lanes into *out(l) for each lane l.
+template <class L, class Out> void project(typename L::Float x, typename L::Float y, typename L::Float z,
+                                           typename L::Float w, const Viewport& vp, Out out) {
+  static_assert(sizeof(ProjectedVertex) == 24 && offsetof(ProjectedVertex, X) == 16);
+  typename L::Float window[4];
+  toWindow<L>(x, y, z, w, vp, window);
+  // The record as floats (w: 4), then as int32 (X, Y: 4 and 5).
+  L::storeRows(window, [&](int l) { return reinterpret_cast<float*>(out(l)); });
+  L::storePairs(snap<L>(window[0]), snap<L>(window[1]),
+                [&](int l) { return reinterpret_cast<std::int32_t*>(out(l)) + 4; });
+}
 inline ProjectedVertex project(const glm::vec4& clip, const Viewport& vp) {
-  const WindowVertex w = toWindow(clip, vp);
-  return {w, static_cast<std::int32_t>(snap(w.x)), static_cast<std::int32_t>(snap(w.y))};
+  ProjectedVertex p;
+  project<Lanes<1>>(clip.x, clip.y, clip.z, clip.w, vp, [&](int) { return &p; });
+  return p;
 }
 
 inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int64_t yj) {

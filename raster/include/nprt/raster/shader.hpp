@@ -28,7 +28,7 @@
 // with vertex(i) giving the same bits as position(positionIndex[i]) and varyings(i) together.
 //
 // In the AVX2 build a shader may also run its vertex stage eight vertices at a time, with the bits
-// of vertex() (and position()) on each (vertex_wide.hpp has VertexLanes, [component][lane]):
+// of vertex() (and position()) on each (vertex.hpp has VertexLanes, [component][lane]):
 //   void vertex8(std::uint32_t firstVertexId, VertexLanes<kVaryings>& out) const;
 //                                    // vertices first .. first + 7: gl_Position, every varying
 //   void position8(std::uint32_t firstPositionId, VertexLanes<kVaryings>& out) const;

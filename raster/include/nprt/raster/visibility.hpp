@@ -599,9 +599,12 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
           detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
                                                                                                         py, q, l);
       };
+      // Unrolled lane by lane (take(8) is the common call; rolled, the flat pass ran 6% slower),
+      // rolled for kWide (unrolled, three-tone's pass 2 ran a tenth slower).
       if constexpr (kWide) {
+#pragma GCC unroll 1
         for (int l = 0; l < n; ++l) one(l);
-      } else { // unrolled (take(8) is the common call): rolled, the flat pass ran 6% slower
+      } else {
         if (n > 8) __builtin_unreachable();
 #pragma GCC unroll 8
         for (int l = 0; l < n; ++l) one(l);
