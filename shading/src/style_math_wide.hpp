@@ -157,14 +157,13 @@ struct sampler3D {
           Float(_mm256_load_ps(c[3]))};
 }
 
-/// Always inlined, the specialised filter with it: called, its eight-lane arguments and result
-/// went through memory, and GCC inlined one of pencil's three calls or none as pass 2 changed
-/// elsewhere (measured: the pencil style's shading a tenth slower when called).
+/// Always inlined; the specialised filter is called (sample8, out of line: inlined three times it
+/// made the pencil style's fragment stage too large to inline).
 [[gnu::always_inline]] inline Vec4 texture(const sampler3D& s, Vec3 str) {
   if (!s.linear) return textureByLane(s, str);
-  __m256 c[4];
-  s.linear->sample8(str.x.v, str.y.v, str.z.v, c);
-  return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
+  Float c[4];
+  s.linear->sample8(str.x, str.y, str.z, c);
+  return {c[0], c[1], c[2], c[3]};
 }
 
 /// A sampler2DArray uniform, as style_math.hpp's: the specialised filter where it applies, else
@@ -190,9 +189,9 @@ struct sampler2DArray {
 /// Always inlined, as texture().
 [[gnu::always_inline]] inline Vec4 textureLod(const sampler2DArray& s, Vec3 str, Float lod) {
   if (!s.linear) return textureLodByLane(s, str, lod);
-  __m256 c[4];
-  s.linear->sampleLod8(str.x.v, str.y.v, str.z.v, lod.v, c);
-  return {Float(c[0]), Float(c[1]), Float(c[2]), Float(c[3])};
+  Float c[4];
+  s.linear->sampleLod<raster::Lanes<8>>(str.x, str.y, str.z, lod, c);
+  return {c[0], c[1], c[2], c[3]};
 }
 
 using vec2 = Vec2;

@@ -16,6 +16,7 @@
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -48,6 +49,38 @@ template <> struct Lanes<1> {
   static Float select(Float x, Float y, Bool b) { return b ? y : x; }
   /// `bit` where b holds, else 0.
   static UInt bitWhere(Bool b, std::uint32_t bit) { return b ? bit : 0u; }
+  static bool any(Bool b) { return b; }
+  static bool all(Bool b) { return b; }
+  /// std::floor without a library call (baseline x86-64 has no roundss): exact for every float
+  /// (|x| >= 2^23, inf and NaN are their own floor; the sign of a floor is its argument's).
+  static Float floor(Float x) {
+    if (!(std::fabs(x) < 8388608.0F)) return x;
+    const auto t = static_cast<float>(static_cast<int>(x));
+    return std::copysign(t > x ? t - 1.0F : t, x);
+  }
+  static Float abs(Float x) { return std::fabs(x); }
+  /// min(x, y) = y < x ? y : x, max(x, y) = x < y ? y : x (glm's and SSE's minps / maxps order).
+  static Float min(Float x, Float y) { return y < x ? y : x; }
+  static Float max(Float x, Float y) { return x < y ? y : x; }
+  static Int min(Int x, Int y) { return y < x ? y : x; }
+  static Int max(Int x, Int y) { return x < y ? y : x; }
+  static Int select(Int x, Int y, Bool b) { return b ? y : x; }
+  /// All ones where b holds, else 0.
+  static Int mask(Bool b) { return b ? -1 : 0; }
+  static Float toFloat(Int x) { return static_cast<float>(x); }
+  /// Truncated toward zero (cvttss2si; the value in range).
+  static Int truncToInt(Float x) { return static_cast<Int>(x); }
+  /// table[index].
+  static Int gather(const std::int32_t* table, Int index) { return table[index]; }
+  static Float gather(const float* table, Int index) { return table[index]; }
+  /// table[index] and table[index + 1].
+  static void gatherPair(const float* table, Int index, Float& first, Float& second) {
+    first = table[index], second = table[index + 1];
+  }
+  /// x >> n, logical (as unsigned).
+  static Int shiftRight(Int x, int n) { return static_cast<Int>(static_cast<std::uint32_t>(x) >> n); }
+  /// k / 255, correctly rounded (k a whole number 0 .. 255).
+  static Float div255(Float k) { return k / 255.0F; }
   static void store(std::uint32_t* p, UInt v) { *p = v; }
   /// a b + c rounded once (round.hpp's fusedMultiplyAdd).
   static Float fma(Float a, Float b, Float c) { return fusedMultiplyAdd(a, b, c); }
@@ -85,6 +118,7 @@ struct Bool {
 inline Bool operator||(Bool a, Bool b) { return {_mm256_or_ps(a.m, b.m)}; }
 /// Not, lane by lane (so !(a >= b) holds where a or b is NaN, as in scalar code).
 inline Bool operator!(Bool a) { return {_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))}; }
+inline Bool operator&&(Bool a, Bool b) { return {_mm256_and_ps(a.m, b.m)}; }
 
 // Constructors from scalars are constexpr (GCC's vector brace initialisation): the styles'
 // constants at namespace scope are then constant-initialised, so no AVX instruction runs at
@@ -110,7 +144,15 @@ inline UInt operator|(UInt a, UInt b) { return UInt(_mm256_or_si256(a.v, b.v)); 
 /// Signed 32-bit lanes.
 struct Int {
   __m256i v;
+  Int() = default;
+  Int(std::int32_t x) : v(_mm256_set1_epi32(x)) {} // NOLINT: a constant broadcast
+  explicit Int(__m256i x) : v(x) {}
 };
+inline Int operator+(Int a, Int b) { return Int(_mm256_add_epi32(a.v, b.v)); }
+inline Int operator-(Int a, Int b) { return Int(_mm256_sub_epi32(a.v, b.v)); }
+inline Int operator*(Int a, Int b) { return Int(_mm256_mullo_epi32(a.v, b.v)); } // the low 32 bits
+inline Int operator&(Int a, Int b) { return Int(_mm256_and_si256(a.v, b.v)); }
+inline Bool operator==(Int a, Int b) { return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v))}; }
 inline UInt operator>>(UInt a, unsigned n) { return UInt(_mm256_srli_epi32(a.v, static_cast<int>(n))); }
 /// float(uint), correctly rounded as the scalar conversion: the high and low 16 bits are exact
 /// floats, and their sum is rounded once.
@@ -129,6 +171,8 @@ inline Bool operator<(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_L
 inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
 inline Bool operator>=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
+inline Bool operator!=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NEQ_UQ)}; }
+inline Bool operator==(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)}; }
 /// b ? y : x, lane by lane.
 inline Float select(Float x, Float y, Bool b) { return Float(_mm256_blendv_ps(x.v, y.v, b.m)); }
 /// The vector itself (lanes_avx2.hpp's transposes take it).
@@ -173,12 +217,52 @@ template <> struct Lanes<8> {
     _mm256_store_ps(x, v.v);
     return x[l];
   }
+  static bool any(Bool b) { return _mm256_movemask_ps(b.m) != 0; }
+  static bool all(Bool b) { return _mm256_movemask_ps(b.m) == 0xFF; }
+  static Float floor(Float x) { return Float(_mm256_floor_ps(x.v)); }
+  static Float abs(Float x) { return Float(_mm256_andnot_ps(_mm256_set1_ps(-0.0F), x.v)); }
+  // minps (a, b) is a < b ? a : b, maxps (a, b) a > b ? a : b: both as Lanes<1>'s, NaN and signed
+  // zeros included.
+  static Float min(Float x, Float y) { return Float(_mm256_min_ps(y.v, x.v)); }
+  static Float max(Float x, Float y) { return Float(_mm256_max_ps(y.v, x.v)); }
+  static Int min(Int x, Int y) { return Int(_mm256_min_epi32(x.v, y.v)); }
+  static Int max(Int x, Int y) { return Int(_mm256_max_epi32(x.v, y.v)); }
+  static Int select(Int x, Int y, Bool b) {
+    return Int(_mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(x.v), _mm256_castsi256_ps(y.v), b.m)));
+  }
+  static Int mask(Bool b) { return Int(_mm256_castps_si256(b.m)); }
+  static Float toFloat(Int x) { return Float(_mm256_cvtepi32_ps(x.v)); }
+  static Int truncToInt(Float x) { return Int(_mm256_cvttps_epi32(x.v)); }
+  static Int gather(const std::int32_t* table, Int index) { return Int(_mm256_i32gather_epi32(table, index.v, 4)); }
+  static Int shiftRight(Int x, int n) { return Int(_mm256_srli_epi32(x.v, n)); }
+  static Float gather(const float* table, Int index) { return Float(_mm256_i32gather_ps(table, index.v, 4)); }
+  /// Texels i and i + 1 of eight lanes: two gathers of four 8-byte pairs, split into the lanes'
+  /// first and second texels (the same floats as two 4-byte gathers). GCC 12's avx2intrin.h
+  /// passes _mm256_undefined_pd() as the gather's source, which -Wmaybe-uninitialized flags (a
+  /// false positive; the masked form with a zero source measured slower).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  [[gnu::always_inline]] static void gatherPair(const float* table, Int index, Float& first, Float& second) {
+    const auto* pairs = reinterpret_cast<const double*>(table);
+    const __m256 lo = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_castsi256_si128(index.v), 4));
+    const __m256 hi = _mm256_castpd_ps(_mm256_i32gather_pd(pairs, _mm256_extracti128_si256(index.v, 1), 4));
+    detail::splitPairs(lo, hi, first.v, second.v);
+  }
+#pragma GCC diagnostic pop
+  /// k / 255 without a division: q = k (1/255), then one Newton step on the exact remainder,
+  /// q + fma(-q, 255, k) (1/255); for every k in 0 .. 255 this is the correctly rounded k / 255
+  /// (checked exhaustively, tests/test_tam.cpp), a third of a division's cost.
+  static Float div255(Float k) {
+    const __m256 inverse = _mm256_set1_ps(1.0F / 255.0F);
+    const __m256 q = _mm256_mul_ps(k.v, inverse);
+    return Float(_mm256_fmadd_ps(_mm256_fnmadd_ps(q, _mm256_set1_ps(255.0F), k.v), inverse, q));
+  }
   static UInt bitWhere(Bool b, std::uint32_t bit) {
     return UInt(_mm256_and_si256(_mm256_castps_si256(b.m), _mm256_set1_epi32(static_cast<int>(bit))));
   }
   static void store(std::uint32_t* p, UInt v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v.v); }
   static Float fma(Float a, Float b, Float c) { return Float(_mm256_fmadd_ps(a.v, b.v, c.v)); }
-  static Int roundToInt(Float x) { return {_mm256_cvtps_epi32(x.v)}; }
+  static Int roundToInt(Float x) { return Int(_mm256_cvtps_epi32(x.v)); }
   /// row(l)[k] = rows[k] lane l: eight rows at a time transposed (the last eight overlapping the
   /// ones before where there are not eight more), four by two 4x4 transposes, fewer one by one.
   template <int K, class Row> static void storeRows(const Float (&rows)[K], Row row) {

@@ -3,8 +3,8 @@
 // LINEAR_MIPMAP_LINEAR minification, REPEAT on power-of-two sizes in s and t: the tonal art map.
 // The same formulas and float operations, in the same order, as textureLod and sampleLevel
 // (texture.cpp; GL 4.6 §8.14.2-8.14.3), so the same bits, specialised at set-up: REPEAT is a
-// mask, the texels are gathered as 32-bit words (Texture::packedTexels) and the AVX2 build
-// filters 8 lanes at once.
+// mask, the texels are gathered as 32-bit words (Texture::packedTexels), and the filter is written
+// once over the lane type (lanes.hpp): one lane for sampleLod, eight in the AVX2 build.
 //
 // Per sample: lambda <= 0 (or NaN) magnifies: level 0; lambda >= q: level q; else levels
 // d = floor(lambda) and d + 1 blended by f = lambda - d as (1 - f) a + f b, which for f = 0 is
@@ -14,6 +14,7 @@
 // ((1-a)(1-b), a(1-b), (1-a)b, ab) and summed left to right, each channel texel / 255.
 
 #include "nprt/raster/isa.hpp"
+#include "nprt/raster/lanes.hpp"
 #include "nprt/raster/texture.hpp"
 
 #include <glm/vec3.hpp>
@@ -22,10 +23,6 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
-
-#if defined(NPRT_BUILD_AVX2)
-#include <immintrin.h>
-#endif
 
 namespace nprt::raster {
 inline namespace NPRT_ISA {
@@ -52,121 +49,70 @@ public:
   }
 
   glm::vec4 sampleLod(glm::vec3 str, float lambda) const {
-    if (!(lambda > 0.0F)) return level(0, str);
-    if (lambda >= static_cast<float>(q_)) return level(q_, str);
-    const float fl = std::floor(lambda);
-    const int d = static_cast<int>(fl);
-    const float f = lambda - fl;
-    const glm::vec4 a = level(d, str);
-    if (f == 0.0F) return a;
-    return (1 - f) * a + f * level(d + 1, str);
+    float out[4];
+    sampleLod<Lanes<1>>(str.x, str.y, str.z, lambda, out);
+    return {out[0], out[1], out[2], out[3]};
   }
 
-#if defined(NPRT_BUILD_AVX2)
-  /// Eight lanes at once, each channel as sampleLod() computes it.
-  void sampleLod8(__m256 s, __m256 t, __m256 r, __m256 lambda, __m256 (&out)[4]) const {
-    const __m256 zero = _mm256_setzero_ps(), qf = _mm256_set1_ps(static_cast<float>(q_));
-    const __m256 minify = _mm256_cmp_ps(lambda, zero, _CMP_GT_OQ); // false for NaN
-    const __m256 top = _mm256_cmp_ps(lambda, qf, _CMP_GE_OQ);
-    const __m256 fl = _mm256_floor_ps(lambda);
+  /// W lanes at once (L: lanes.hpp), channel c of each lane into out[c] (always inlined, as
+  /// LinearSampler3D::sample).
+  template <class L> [[gnu::always_inline]] void sampleLod(typename L::Float s, typename L::Float t,
+                                                           typename L::Float r, typename L::Float lambda,
+                                                           typename L::Float (&out)[4]) const {
+    using F = typename L::Float;
+    using I = typename L::Int;
+    const F zero(0.0F), qf(static_cast<float>(q_));
+    const auto minify = lambda > zero; // false for NaN
+    const auto top = lambda >= qf;
+    const F fl = L::floor(lambda);
     // d: 0 when magnifying, q at the top, else floor(lambda); f: 0 unless strictly between.
-    __m256 d = _mm256_blendv_ps(zero, fl, minify);
-    d = _mm256_blendv_ps(d, qf, top);
-    const __m256 between = _mm256_andnot_ps(top, minify);
-    const __m256 f = _mm256_and_ps(_mm256_sub_ps(lambda, fl), between);
-    const __m256i di = _mm256_cvttps_epi32(d);
-    level8(di, s, t, r, out);
-    const __m256 blend = _mm256_cmp_ps(f, zero, _CMP_NEQ_UQ);
-    if (_mm256_movemask_ps(blend) == 0) return;
-    __m256 b[4];
-    level8(_mm256_min_epi32(_mm256_add_epi32(di, _mm256_set1_epi32(1)), _mm256_set1_epi32(q_)), s, t, r, b);
-    const __m256 nf = _mm256_sub_ps(_mm256_set1_ps(1.0F), f);
-    for (int c = 0; c < 4; ++c)
-      out[c] = _mm256_blendv_ps(out[c], _mm256_add_ps(_mm256_mul_ps(nf, out[c]), _mm256_mul_ps(f, b[c])), blend);
+    const F d = L::select(L::select(zero, fl, minify), qf, top);
+    const F f = L::select(zero, lambda - fl, minify && !top);
+    const I di = L::truncToInt(d);
+    level<L>(di, s, t, r, out);
+    const auto blend = f != zero;
+    if (!L::any(blend)) return;
+    F b[4];
+    level<L>(L::min(di + I(1), I(q_)), s, t, r, b);
+    const F nf = F(1.0F) - f;
+    for (int c = 0; c < 4; ++c) out[c] = L::select(out[c], nf * out[c] + f * b[c], blend);
   }
-#endif
 
 private:
-  /// std::floor to int as sampleLevel's floorToInt: non-finite -> 0, else clamped to +-2^30.
-  static int floorToInt(float u) {
-    if (!std::isfinite(u)) return 0;
-    return static_cast<int>(std::fmin(std::fmax(std::floor(u), -1073741824.0F), 1073741824.0F));
+  /// std::floor to int as sampleLevel's floorToInt: non-finite -> 0, else clamped to +-2^30;
+  /// `floored` gets the floor itself.
+  template <class L> static typename L::Int floorToInt(typename L::Float u, typename L::Float& floored) {
+    using F = typename L::Float;
+    floored = L::floor(u);
+    const F clamped = L::min(L::max(floored, F(-1073741824.0F)), F(1073741824.0F));
+    return L::truncToInt(clamped) & L::mask(L::abs(u) < F(INFINITY));
   }
 
-  glm::vec4 level(int l, glm::vec3 str) const {
-    const int w = width_[l], h = height_[l];
-    const int layer = std::min(std::max(floorToInt(str.z + 0.5F), 0), layers_ - 1);
-    const float us = str.x * static_cast<float>(w) - 0.5F, vs = str.y * static_cast<float>(h) - 0.5F;
-    const int i0 = floorToInt(us), j0 = floorToInt(vs);
-    const float alpha = us - std::floor(us), beta = vs - std::floor(vs);
-    const std::uint32_t* p = texels_ + offset_[l] + static_cast<std::size_t>(layer) * w * h;
-    const std::uint32_t* r0 = p + static_cast<std::size_t>(j0 & (h - 1)) * w;
-    const std::uint32_t* r1 = p + static_cast<std::size_t>((j0 + 1) & (h - 1)) * w;
-    const std::uint32_t t00 = r0[i0 & (w - 1)], t10 = r0[(i0 + 1) & (w - 1)];
-    const std::uint32_t t01 = r1[i0 & (w - 1)], t11 = r1[(i0 + 1) & (w - 1)];
-    const float w00 = (1 - alpha) * (1 - beta), w10 = alpha * (1 - beta), w01 = (1 - alpha) * beta, w11 = alpha * beta;
-    glm::vec4 out;
+  template <class L> void level(typename L::Int l, typename L::Float s, typename L::Float t, typename L::Float r,
+                                typename L::Float (&out)[4]) const {
+    using F = typename L::Float;
+    using I = typename L::Int;
+    const I w = L::gather(width_, l), h = L::gather(height_, l), base = L::gather(offset_, l);
+    const I one(1), wm = w - one, hm = h - one;
+    F ignored;
+    const I layer = L::min(L::max(floorToInt<L>(r + F(0.5F), ignored), I(0)), I(layers_ - 1));
+    const F us = s * L::toFloat(w) - F(0.5F), vs = t * L::toFloat(h) - F(0.5F);
+    F fu, fv;
+    const I i0 = floorToInt<L>(us, fu), j0 = floorToInt<L>(vs, fv);
+    const F a = us - fu, b = vs - fv;
+    const I plane = base + layer * (w * h);
+    const I row0 = plane + (j0 & hm) * w, row1 = plane + ((j0 + one) & hm) * w;
+    const I c0 = i0 & wm, c1 = (i0 + one) & wm;
+    const auto* texels = reinterpret_cast<const std::int32_t*>(texels_);
+    const I t00 = L::gather(texels, row0 + c0), t10 = L::gather(texels, row0 + c1);
+    const I t01 = L::gather(texels, row1 + c0), t11 = L::gather(texels, row1 + c1);
+    const F na = F(1.0F) - a, nb = F(1.0F) - b;
+    const F w00 = na * nb, w10 = a * nb, w01 = na * b, w11 = a * b;
     for (int c = 0; c < 4; ++c) {
-      auto ch = [c](std::uint32_t x) { return static_cast<int>((x >> (8 * c)) & 255u) / 255.0F; };
-      out[c] = w00 * ch(t00) + w10 * ch(t10) + w01 * ch(t01) + w11 * ch(t11);
-    }
-    return out;
-  }
-
-#if defined(NPRT_BUILD_AVX2)
-  static __m256i floorToInt8(__m256 u, __m256& floored) {
-    floored = _mm256_floor_ps(u);
-    const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
-    const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(u, absMask), _mm256_set1_ps(INFINITY), _CMP_LT_OQ);
-    const __m256 clamped =
-        _mm256_min_ps(_mm256_max_ps(floored, _mm256_set1_ps(-1073741824.0F)), _mm256_set1_ps(1073741824.0F));
-    return _mm256_and_si256(_mm256_cvttps_epi32(clamped), _mm256_castps_si256(finite));
-  }
-
-  void level8(__m256i l, __m256 s, __m256 t, __m256 r, __m256 (&out)[4]) const {
-    const __m256i w = _mm256_i32gather_epi32(width_, l, 4), h = _mm256_i32gather_epi32(height_, l, 4);
-    const __m256i base = _mm256_i32gather_epi32(offset_, l, 4);
-    const __m256i one = _mm256_set1_epi32(1), wm = _mm256_sub_epi32(w, one), hm = _mm256_sub_epi32(h, one);
-    __m256 ignored;
-    const __m256i layer = _mm256_min_epi32(
-        _mm256_max_epi32(floorToInt8(_mm256_add_ps(r, _mm256_set1_ps(0.5F)), ignored), _mm256_setzero_si256()),
-        _mm256_set1_epi32(layers_ - 1));
-    const __m256 us = _mm256_sub_ps(_mm256_mul_ps(s, _mm256_cvtepi32_ps(w)), _mm256_set1_ps(0.5F));
-    const __m256 vs = _mm256_sub_ps(_mm256_mul_ps(t, _mm256_cvtepi32_ps(h)), _mm256_set1_ps(0.5F));
-    __m256 fu, fv;
-    const __m256i i0 = floorToInt8(us, fu), j0 = floorToInt8(vs, fv);
-    const __m256 a = _mm256_sub_ps(us, fu), b = _mm256_sub_ps(vs, fv);
-    const __m256i plane = _mm256_add_epi32(base, _mm256_mullo_epi32(layer, _mm256_mullo_epi32(w, h)));
-    const __m256i row0 = _mm256_add_epi32(plane, _mm256_mullo_epi32(_mm256_and_si256(j0, hm), w));
-    const __m256i row1 =
-        _mm256_add_epi32(plane, _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(j0, one), hm), w));
-    const __m256i c0 = _mm256_and_si256(i0, wm), c1 = _mm256_and_si256(_mm256_add_epi32(i0, one), wm);
-    const int* texels = reinterpret_cast<const int*>(texels_);
-    const __m256i t00 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(row0, c0), 4);
-    const __m256i t10 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(row0, c1), 4);
-    const __m256i t01 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(row1, c0), 4);
-    const __m256i t11 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(row1, c1), 4);
-    const __m256 onef = _mm256_set1_ps(1.0F);
-    const __m256 na = _mm256_sub_ps(onef, a), nb = _mm256_sub_ps(onef, b);
-    const __m256 w00 = _mm256_mul_ps(na, nb), w10 = _mm256_mul_ps(a, nb), w01 = _mm256_mul_ps(na, b),
-                 w11 = _mm256_mul_ps(a, b);
-    const __m256 k255 = _mm256_set1_ps(255.0F), inverse = _mm256_set1_ps(1.0F / 255.0F);
-    const __m256i byte = _mm256_set1_epi32(255);
-    for (int c = 0; c < 4; ++c) {
-      // texel / 255 without a division: q = k (1/255), then one Newton step on the exact
-      // remainder, q + fma(-q, 255, k) (1/255); for every k in 0 .. 255 this is the correctly
-      // rounded k / 255 (checked exhaustively, tests/test_tam.cpp), a third of a division's cost.
-      auto ch = [&](__m256i x) {
-        const __m256 k = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(x, 8 * c), byte));
-        const __m256 q = _mm256_mul_ps(k, inverse);
-        return _mm256_fmadd_ps(_mm256_fnmadd_ps(q, k255, k), inverse, q);
-      };
-      __m256 sum = _mm256_add_ps(_mm256_mul_ps(w00, ch(t00)), _mm256_mul_ps(w10, ch(t10)));
-      sum = _mm256_add_ps(sum, _mm256_mul_ps(w01, ch(t01)));
-      out[c] = _mm256_add_ps(sum, _mm256_mul_ps(w11, ch(t11)));
+      auto ch = [&](I x) { return L::div255(L::toFloat(L::shiftRight(x, 8 * c) & I(255))); };
+      out[c] = ((w00 * ch(t00) + w10 * ch(t10)) + w01 * ch(t01)) + w11 * ch(t11);
     }
   }
-#endif
 
   const std::uint32_t* texels_ = nullptr;
   int q_ = 0, layers_ = 1;

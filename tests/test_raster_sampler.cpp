@@ -1,9 +1,11 @@
-// The specialised samplers' eight-lane paths (compiled here for AVX2, as the CPU backend's second
-// build is) against the reference (texture.cpp, GL 4.6 §8.14): the 3D one (sample_linear3d.hpp),
-// sample() and sample8, against sampleLevel, and the 2D-array one's sampleLod8
-// (sample_linear_array.hpp) against textureLod, for random coordinates: inside, on texel centres
-// and edges, far outside (REPEAT's wrap and CLAMP_TO_EDGE's clamp, where the two texels of a pair
-// are not neighbours in memory), and not finite; on power-of-two and other sizes, at every level.
+// The specialised samplers, each one template over the lane type (lanes.hpp), at both widths
+// (compiled here for AVX2, as the CPU backend's second build is) against the reference
+// (texture.cpp, GL 4.6 §8.14): the 3D one (sample_linear3d.hpp), sample() (width 1) and sample8
+// (width 8), against sampleLevel, and the 2D-array one's sampleLod at width 8
+// (sample_linear_array.hpp; width 1 in test_tam.cpp) against textureLod, for random coordinates:
+// inside, on texel centres and edges, far outside (REPEAT's wrap and CLAMP_TO_EDGE's clamp, where
+// the two texels of a pair are not neighbours in memory), and not finite; on power-of-two and
+// other sizes, at every level.
 
 #include "nprt/core/random.hpp"
 #include "nprt/raster/texture.hpp"
@@ -31,16 +33,18 @@
 namespace {
 // Compiled for AVX2 (a baseline function cannot inline it): lane l of out[c] is channel c of lane l.
 void sampleWide(const nprt::raster::LinearSampler3D& s, const float (&str)[3][8], float (&out)[4][8]) {
-  __m256 c[4];
-  s.sample8(_mm256_loadu_ps(str[0]), _mm256_loadu_ps(str[1]), _mm256_loadu_ps(str[2]), c);
-  for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k]);
+  using L = nprt::raster::Lanes<8>;
+  L::Float c[4];
+  s.sample8(L::load(str[0]), L::load(str[1]), L::load(str[2]), c);
+  for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k].v);
 }
 glm::vec4 sampleOne(const nprt::raster::LinearSampler3D& s, glm::vec3 str) { return s.sample(str); }
 void sampleArrayWide(const nprt::raster::LinearSamplerArray& s, const float (&str)[3][8], const float (&lod)[8],
                      float (&out)[4][8]) {
-  __m256 c[4];
-  s.sampleLod8(_mm256_loadu_ps(str[0]), _mm256_loadu_ps(str[1]), _mm256_loadu_ps(str[2]), _mm256_loadu_ps(lod), c);
-  for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k]);
+  using L = nprt::raster::Lanes<8>;
+  L::Float c[4];
+  s.sampleLod<L>(L::load(str[0]), L::load(str[1]), L::load(str[2]), L::load(lod), c);
+  for (int k = 0; k < 4; ++k) _mm256_storeu_ps(out[k], c[k].v);
 }
 } // namespace
 #pragma GCC pop_options
@@ -71,7 +75,7 @@ float randomCoord(SplitMix64& rng, int n) {
 
 } // namespace
 
-TEST_CASE("Wide 3D sampler: sample and sample8 give sampleLevel's bits") {
+TEST_CASE("3D sampler at both widths: sample and sample8 give sampleLevel's bits") {
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
     WARN("no AVX2 and FMA here: the wide sampler does not run on this CPU, nothing to compare");
     return;
@@ -120,7 +124,7 @@ TEST_CASE("Wide 3D sampler: sample and sample8 give sampleLevel's bits") {
   }
 }
 
-TEST_CASE("Wide 2D-array sampler: sampleLod8 gives textureLod's bits") {
+TEST_CASE("2D-array sampler at width 8: sampleLod gives textureLod's bits") {
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
     WARN("no AVX2 and FMA here: the wide sampler does not run on this CPU, nothing to compare");
     return;
