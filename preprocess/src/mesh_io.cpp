@@ -19,15 +19,29 @@ namespace nprt::preprocess {
 
 namespace fs = std::filesystem;
 
-Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext) {
+namespace {
+/// The reader of an extension (with or without its dot, any case), or null.
+const detail::MeshReader* readerFor(std::string_view ext) {
   std::string e(ext);
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (!e.empty() && e.front() == '.') e.erase(0, 1);
-  if (e == "off") return detail::readOff(bytes, name);
-  if (e == "obj") return detail::readObj(bytes, name);
-  if (e == "ply") return detail::readPly(bytes, name);
-  if (e == "stl") return detail::readStl(bytes, name);
-  throw FileError(name, 0, "expected a mesh file ending in .off, .obj, .ply or .stl");
+  for (const detail::MeshReader& r : detail::kMeshReaders)
+    if (r.extension == e) return &r;
+  return nullptr;
+}
+} // namespace
+
+std::string meshExtensions() {
+  std::string s;
+  const std::size_t n = std::size(detail::kMeshReaders);
+  for (std::size_t i = 0; i < n; ++i)
+    s.append(i == 0 ? "" : i + 1 == n ? " or " : ", ").append(".").append(detail::kMeshReaders[i].extension);
+  return s;
+}
+
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& name, std::string_view ext) {
+  if (const detail::MeshReader* r = readerFor(ext)) return r->read(bytes, name);
+  throw FileError(name, 0, "expected a mesh file ending in " + meshExtensions());
 }
 
 std::string readMeshFile(const fs::path& path) {
@@ -92,8 +106,10 @@ fs::path resolveMesh(const std::string& pathOrName) {
     throw UsageError(pathOrName + ": no such file");
   const std::vector<fs::path> dirs = modelDirs();
   for (const fs::path& d : dirs)
-    for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
-      fs::path p = d / (pathOrName + ext);
+    for (const detail::MeshReader& r : detail::kMeshReaders) {
+      std::string file = pathOrName;
+      file.append(".").append(r.extension);
+      fs::path p = d / file;
       if (fs::is_regular_file(p, ec)) return p;
     }
   // Not found: the names that are there, and the nearest of them.
@@ -101,8 +117,12 @@ fs::path resolveMesh(const std::string& pathOrName) {
   for (const fs::path& d : dirs)
     for (const auto& entry : fs::directory_iterator(d, ec)) {
       const std::string ext = entry.path().extension().string();
-      if (entry.is_regular_file(ec) && (ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl"))
-        names.insert(entry.path().stem().string());
+      const bool mesh = std::any_of(std::begin(detail::kMeshReaders), std::end(detail::kMeshReaders),
+                                    [&](const detail::MeshReader& r) {
+                                      return ext.size() == r.extension.size() + 1 && ext[0] == '.' &&
+                                             std::string_view(ext).substr(1) == r.extension;
+                                    });
+      if (entry.is_regular_file(ec) && mesh) names.insert(entry.path().stem().string());
     }
   // The folders searched, each as it resolves, those that exist (all, when none does).
   std::string tried, known;

@@ -26,8 +26,10 @@
 
 namespace nprt::preprocess {
 
-/// Reads a mesh, choosing the format by extension (.off .obj .ply .stl, any case). Throws FileError.
+/// Reads a mesh, choosing the format by extension (any case; meshExtensions). Throws FileError.
 Mesh readMesh(const std::filesystem::path& path);
+/// The extensions of the formats read, for messages: ".off, .obj, .ply or .stl".
+std::string meshExtensions();
 /// The bytes readMesh parses: a regular file's, read whole (FileError otherwise).
 std::string readMeshFile(const std::filesystem::path& path);
 
