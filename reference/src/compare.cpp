@@ -60,4 +60,27 @@ CompareMetrics compareImages(const raster::Framebuffer& a, const raster::Framebu
   return m;
 }
 
+std::vector<raster::Rgba8> overlayImage(const raster::Framebuffer& a, const raster::Framebuffer& b,
+                                        const std::vector<PixelMismatch>& mismatches) {
+  std::vector<raster::Rgba8> out(a.colours().size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const raster::Rgba8 &p = a.colours()[i], &q = b.colours()[i];
+    int d = 0;
+    for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(p[c]) - int(q[c])));
+    // Over a white page: a transparent background counts as white.
+    auto faded = [&](int c) {
+      const double v = (p[c] * p[3] + 255.0 * (255 - p[3])) / 255.0;
+      return static_cast<std::uint8_t>((v + 2.0 * 255.0) / 3.0 + 0.5);
+    };
+    if (d > 1)
+      out[i] = {241, 0, 30, 255};
+    else if (d == 1)
+      out[i] = {255, 170, 0, 255};
+    else
+      out[i] = {faded(0), faded(1), faded(2), 255};
+  }
+  for (const PixelMismatch& m : mismatches) out[a.index(m.x, m.y)] = {241, 0, 30, 255};
+  return out;
+}
+
 } // namespace nprt::reference

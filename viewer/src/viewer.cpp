@@ -44,7 +44,7 @@ const char* kHelp = R"(nprt view controls (lowercase keys):
   T             next curvature estimator (the hatching directions; the curvature style)
   right drag    move the light           O             hide / show the light's sphere
   P             screenshot (PNG of exactly what the window shows)
-  C             split view: CPU | GL | difference, mismatches in the title bar
+  C             split view: CPU | GL | overlay of their differences, mismatches in the title bar
   H             this help, and the keys in the title bar (toggle)      Esc   quit
 Left drag, W A S D, Z, space, Q, E and R are the report's own keys.
 )";
@@ -439,26 +439,22 @@ int runViewer(const ViewerOptions& o) {
       const raster::Framebuffer glFrame = gl.readBack();
       tRender = secondsSince(t1);
       const reference::CompareMetrics m = reference::compareImages(cpuFrame, glFrame);
-      // CPU | GL | difference: red where the colours differ, over a faded CPU image.
+      // CPU | GL | the compare module's overlay (reference/compare.hpp).
+      const std::vector<raster::Rgba8> overlay = reference::overlayImage(cpuFrame, glFrame);
       std::vector<raster::Rgba8> composite(static_cast<std::size_t>(width) * height, raster::Rgba8{0, 0, 0, 255});
       for (int y = 0; y < height; ++y)
         for (int x = 0; x < panel; ++x) {
           const raster::Rgba8 a = cpuFrame.colour(x, y), b = glFrame.colour(x, y);
-          int diff = 0;
-          for (int c = 0; c < 3; ++c) diff = std::max(diff, std::abs(int(a[c]) - int(b[c])));
-          const auto fade = [](std::uint8_t v) { return static_cast<std::uint8_t>(191 + v / 4); };
-          const raster::Rgba8 d = diff == 0 ? raster::Rgba8{fade(a[0]), fade(a[1]), fade(a[2]), 255}
-                                            : raster::Rgba8{255, static_cast<std::uint8_t>(diff > 1 ? 0 : 160), 0, 255};
           const std::size_t row = static_cast<std::size_t>(y) * width;
           composite[row + x] = {a[0], a[1], a[2], 255};
           if (panel + x < width) composite[row + panel + x] = {b[0], b[1], b[2], 255};
-          if (2 * panel + x < width) composite[row + 2 * panel + x] = d;
+          if (2 * panel + x < width) composite[row + 2 * panel + x] = overlay[cpuFrame.index(x, y)];
         }
       presenter.draw(width, height, composite);
       char title[256];
       std::snprintf(title, sizeof title,
-                    "nprt view - %s - %s - split CPU | GL | diff - %llu mismatches, %.4f%% within 1", meshName.c_str(),
-                    std::string(shading::styleName(style)).c_str(),
+                    "nprt view - %s - %s - split CPU | GL | overlay - %llu mismatches, %.4f%% within 1",
+                    meshName.c_str(), std::string(shading::styleName(style)).c_str(),
                     static_cast<unsigned long long>(m.pixels - m.within1Pixels),
                     100.0 * static_cast<double>(m.within1Pixels) / static_cast<double>(m.pixels));
       glfwSetWindowTitle(window, title);

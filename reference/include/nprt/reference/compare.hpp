@@ -3,6 +3,7 @@
 // A pixel is covered where its primitive id is set; colours are compared on every pixel.
 
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/reference/explain.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -29,5 +30,12 @@ struct CompareMetrics {
 /// coverage mismatches in magenta, bottom row first.
 CompareMetrics compareImages(const raster::Framebuffer& a, const raster::Framebuffer& b,
                              std::vector<raster::Rgba8>* diff = nullptr);
+
+/// The mismatches over a faded image, as ImageMagick's compare draws them (`nprt compare`'s
+/// overlay.png, the viewer's split view): a faded towards white (a third of its colour left, its
+/// lowlight), pixels that differ by more than 1 in a channel, or in primitive (`mismatches`), red
+/// (#F1001E, its highlight), by exactly 1 orange. Bottom row first, as the framebuffers.
+std::vector<raster::Rgba8> overlayImage(const raster::Framebuffer& a, const raster::Framebuffer& b,
+                                        const std::vector<PixelMismatch>& mismatches = {});
 
 } // namespace nprt::reference

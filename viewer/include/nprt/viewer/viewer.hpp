@@ -5,8 +5,8 @@
 // filtering), the GL backend's FBO is blitted: what the window shows is exactly the backend's image.
 // Keys (lowercase): W A S D Z space move, left drag looks, Q spins the model, E prints the frame
 // rate once a second, R the next style; beyond the report: B backend, L lines, T estimator, right
-// drag moves the light, O hides the light's sphere, P screenshot, C split view CPU | GL | difference,
-// H help, Esc quits. controls.hpp has the motion model, replay.hpp the replay format.
+// drag moves the light, O hides the light's sphere, P screenshot, C split view CPU | GL | their overlay
+// (reference/compare.hpp), H help, Esc quits. controls.hpp has the motion model, replay.hpp the replay format.
 
 #include "nprt/shading/scene.hpp"
 
