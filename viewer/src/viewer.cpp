@@ -165,76 +165,31 @@ std::string fmtLight(float az, float el) {
   return b;
 }
 
-} // namespace
+/// Live input: GLFW's callbacks queue events, stamped with the time since the start.
+struct Live {
+  std::vector<InputEvent> queue;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+};
 
-int runViewer(const ViewerOptions& o) {
-  const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
-  // Everything that can be wrong with the input is found before a window opens.
-  std::vector<InputEvent> script;
-  if (!o.replay.empty()) script = readReplay(o.replay);
-  if (o.frames > 0 && o.replay.empty()) throw Error("view: --frames needs --replay");
-  if (!o.outDir.empty() && o.frames == 0) throw Error("view: --out-dir needs --replay and --frames");
-  std::ofstream record;
-  if (!o.record.empty()) {
-    record.open(o.record);
-    if (!record) throw FileError(o.record, 0, "cannot write the record file");
-    record << "# nprt view --record: time in seconds, then the event (nprt view --replay reads it)\n";
-  }
-  Stage stage("view: mesh");
-  const preprocess::Mesh mesh = preprocess::readMesh(o.mesh);
-  shading::checkSceneOptions(o.scene);
-
-  // The scenes' options: one per (style, estimator, lines), the estimator only for the styles
-  // that estimate curvature.
-  const auto estimators = preprocess::estimatorNames();
-  using SceneKey = std::tuple<shading::Style, std::size_t, bool>;
-  auto optionsFor = [&](const SceneKey& key) {
-    shading::SceneOptions so = o.scene;
-    so.style = std::get<0>(key);
-    so.estimator = std::string(estimators[std::get<1>(key)]);
-    if (so.estimator != o.scene.estimator)
-      so.estimatorOptions.normals = preprocess::defaultNormalWeighting(so.estimator);
-    so.lines = std::get<2>(key) ? o.scene.lines : preprocess::LineTypeSet{};
-    return so;
-  };
-  std::size_t estimator = 0;
-  for (std::size_t i = 0; i < estimators.size(); ++i)
-    if (estimators[i] == o.scene.estimator) estimator = i;
-  auto keyOf = [&](shading::Style st, bool withLines) {
-    return SceneKey{st, shading::styleInfo(st).estimatesCurvature() ? estimator : 0, withLines};
-  };
-  // The first scene is made on another thread while the window and its GL context open (some
-  // 150 ms on llvmpipe under Xvfb, as long as a cold pencil scene's solves).
-  const SceneKey firstKey = keyOf(o.scene.style, o.scene.lines.any());
-  auto firstScene = std::async(std::launch::async, [&, so = optionsFor(firstKey)] {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto scene = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
-    return std::pair{std::move(scene), secondsSince(t0)};
-  });
-  const std::string meshName = o.mesh.stem().string();
-
-  stage.next("view: window and GL context");
-  GlfwSession glfw;
+/// The window and its OpenGL 4.5 core context, current, with no swap interval (the renderer is
+/// measured, not the display's refresh).
+GLFWwindow* openWindow(int width, int height) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_SAMPLES, 0);
   glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_FALSE);
-  GLFWwindow* window = glfwCreateWindow(o.scene.width, o.scene.height, "nprt view - H: keys", nullptr, nullptr);
+  GLFWwindow* window = glfwCreateWindow(width, height, "nprt view - H: keys", nullptr, nullptr);
   if (!window) throw Error("view: the display offers no OpenGL 4.5 core context: " + glfwMessage);
-  struct WindowGuard {
-    GLFWwindow* w;
-    ~WindowGuard() { glfwDestroyWindow(w); }
-  } windowGuard{window};
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(0); // measure the renderer, not the display's refresh
+  glfwSwapInterval(0);
   std::cout << "nprt view: " << glGetString(GL_RENDERER) << ", OpenGL " << glGetString(GL_VERSION) << "\n";
+  return window;
+}
 
-  // Live input: GLFW's callbacks queue events, stamped with the time since the start.
-  struct Live {
-    std::vector<InputEvent> queue;
-    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  } live;
+/// The input: keys (lowercase letters, digits, space, Esc), the cursor and the two buttons, into
+/// `live`'s queue.
+void installInput(GLFWwindow* window, Live& live) {
   glfwSetWindowUserPointer(window, &live);
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
     auto& l = *static_cast<Live*>(glfwGetWindowUserPointer(w));
@@ -269,131 +224,361 @@ int runViewer(const ViewerOptions& o) {
     e.button = button == GLFW_MOUSE_BUTTON_LEFT ? 0 : 1;
     l.queue.push_back(e);
   });
+}
 
-  // State: the start pose is `nprt render`'s camera for the same options.
-  const float aspect0 = static_cast<float>(o.scene.width) / static_cast<float>(o.scene.height);
-  Controls controls(o.scene.pose ? *o.scene.pose : shading::orbitPose(o.scene.camera, aspect0), o.scene.camera.up,
-                    o.scene.lightAzimuthDeg, o.scene.lightElevationDeg);
-  const std::vector<shading::Style> styleCycle = cycleStyles();
-  shading::Style style = o.scene.style;
-  const bool linesAvailable = o.scene.lines.any();
-  bool lines = linesAvailable, printFps = false, split = false, marker = true, titleKeys = false;
-  // The light's sphere: a subdivided icosahedron, placed each frame 1.2 model radii out from the
-  // centre in the light's direction (the light itself is 100 units away, off screen).
-  preprocess::Mesh sphere;
-  const preprocess::Icosphere ico = preprocess::icosphere(2);
-  for (const glm::dvec3& q : ico.positions)
-    sphere.positions.emplace_back(glm::normalize(glm::dvec3(glm::vec3(q))) *
-                                  0.04); // as the test sphere of radius 0.04 has them
-  sphere.triangles = ico.triangles;
-  shading::Backend backend = o.backend;
+/// What the keys toggle and cycle.
+struct ViewState {
+  shading::Style style;
+  shading::Backend backend;
+  std::size_t estimator; ///< into preprocess::estimatorNames()
+  bool linesAvailable, lines;
+  bool printFps = false, split = false, marker = true, titleKeys = false, screenshot = false, quit = false;
+};
 
-  // Scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature, hatch
-  // coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
-  std::map<SceneKey, std::unique_ptr<shading::Scene>> scenes;
-  auto sceneNow = [&]() -> shading::Scene& {
-    const SceneKey key = keyOf(style, lines);
-    auto& s = scenes[key];
+/// A key pressed this frame (its letter; 27 Esc) applied to the state, each change printed.
+void applyKey(char k, ViewState& v, GLFWwindow* window) {
+  static const std::vector<shading::Style> styleCycle = cycleStyles();
+  const auto estimators = preprocess::estimatorNames();
+  switch (k) {
+  case 27: v.quit = true; break;
+  case 'e': v.printFps = !v.printFps; break;
+  case 'h':
+    std::cout << kHelp;
+    v.titleKeys = !v.titleKeys;
+    if (v.titleKeys) glfwSetWindowTitle(window, (std::string("nprt view - ") + kTitleKeys).c_str());
+    break;
+  case 'o':
+    v.marker = !v.marker;
+    std::cout << "light sphere: " << (v.marker ? "shown" : "hidden") << "\n";
+    break;
+  case 'p': v.screenshot = true; break;
+  case 'c':
+    v.split = !v.split;
+    std::cout << "split: " << (v.split ? "on" : "off") << "\n";
+    break;
+  case 'b':
+    v.backend = v.backend == shading::Backend::Cpu ? shading::Backend::Gl : shading::Backend::Cpu;
+    std::cout << "backend: " << nameOf(v.backend) << "\n";
+    break;
+  case 'l':
+    if (v.linesAvailable) v.lines = !v.lines;
+    std::cout << "lines: " << (v.lines ? "on" : "off") << "\n";
+    break;
+  case 'r': {
+    std::size_t i = 0;
+    while (i < styleCycle.size() && styleCycle[i] != v.style) ++i;
+    v.style = styleCycle[(i + 1) % styleCycle.size()];
+    std::cout << "style: " << shading::styleName(v.style) << "\n";
+    break;
+  }
+  case 't':
+    v.estimator = (v.estimator + 1) % estimators.size();
+    std::cout << "estimator: " << estimators[v.estimator] << "\n";
+    break;
+  default: break;
+  }
+}
+
+/// The scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature,
+/// hatch coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
+/// The estimator counts only for the styles that estimate curvature. The first scene is made on
+/// another thread while the window and its GL context open (some 150 ms on llvmpipe under Xvfb,
+/// as long as a cold pencil scene's solves).
+class SceneCache {
+public:
+  SceneCache(const preprocess::Mesh& mesh, const shading::SceneOptions& options, const ViewState& first)
+      : mesh_(mesh), options_(options), firstKey_(keyOf(first)) {
+    first_ = std::async(std::launch::async, [this, so = optionsFor(firstKey_)] {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto scene = std::make_unique<shading::Scene>(shading::makeScene(mesh_, so));
+      return std::pair{std::move(scene), secondsSince(t0)};
+    });
+  }
+  ~SceneCache() {
+    if (first_.valid()) first_.wait();
+  }
+  SceneCache(const SceneCache&) = delete;
+  SceneCache& operator=(const SceneCache&) = delete;
+
+  shading::Scene& get(const ViewState& v) {
+    const Key key = keyOf(v);
+    auto& s = scenes_[key];
     if (!s) {
       const shading::SceneOptions so = optionsFor(key);
       double seconds = 0;
-      if (firstScene.valid() && key == firstKey) {
-        std::tie(s, seconds) = firstScene.get();
+      if (first_.valid() && key == firstKey_) {
+        std::tie(s, seconds) = first_.get();
       } else {
         const auto t0 = std::chrono::steady_clock::now();
-        s = std::make_unique<shading::Scene>(shading::makeScene(mesh, so));
+        s = std::make_unique<shading::Scene>(shading::makeScene(mesh_, so));
         seconds = secondsSince(t0);
       }
-      std::cout << "scene: " << shading::styleName(style) << (lines ? " with lines" : "") << ", estimator "
+      std::cout << "scene: " << shading::styleName(v.style) << (v.lines ? " with lines" : "") << ", estimator "
                 << so.estimator << ", made in " << seconds * 1e3 << " ms\n";
     }
     return *s;
-  };
+  }
+
+private:
+  using Key = std::tuple<shading::Style, std::size_t, bool>;
+  static Key keyOf(const ViewState& v) {
+    return Key{v.style, shading::styleInfo(v.style).estimatesCurvature() ? v.estimator : 0, v.lines};
+  }
+  shading::SceneOptions optionsFor(const Key& key) const {
+    shading::SceneOptions so = options_;
+    so.style = std::get<0>(key);
+    so.estimator = std::string(preprocess::estimatorNames()[std::get<1>(key)]);
+    if (so.estimator != options_.estimator)
+      so.estimatorOptions.normals = preprocess::defaultNormalWeighting(so.estimator);
+    so.lines = std::get<2>(key) ? options_.lines : preprocess::LineTypeSet{};
+    return so;
+  }
+  const preprocess::Mesh& mesh_;
+  const shading::SceneOptions& options_;
+  Key firstKey_;
+  std::future<std::pair<std::unique_ptr<shading::Scene>, double>> first_;
+  std::map<Key, std::unique_ptr<shading::Scene>> scenes_;
+};
+
+/// The light's sphere: a subdivided icosahedron of radius 0.04 (as the test sphere has it), placed
+/// each frame 1.2 model radii out from the centre in the light's direction (the light itself is
+/// 100 units away, off screen).
+struct LightSphere {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;
+  LightSphere() {
+    const preprocess::Icosphere ico = preprocess::icosphere(2);
+    for (const glm::dvec3& q : ico.positions) positions.emplace_back(glm::normalize(glm::dvec3(glm::vec3(q))) * 0.04);
+    for (const auto& t : ico.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  }
+  shading::Marker at(const glm::vec3& direction) const {
+    shading::Marker m;
+    for (const glm::vec3& p : positions) m.positions.push_back(p + 1.2F * direction);
+    m.indices = indices;
+    return m;
+  }
+};
+
+/// The scene set for this frame's view: size (`panel` x `height`), light, camera, the lines seen
+/// from it, the light's sphere. Returns its seconds (the lines' share of a frame).
+double setUpView(shading::Scene& scene, const Controls& controls, const ViewState& v, const ViewerOptions& o,
+                 const LightSphere& sphere, int panel, int height) {
+  scene.width = panel, scene.height = height;
+  scene.lightEye = shading::lightEyeFrom(controls.lightAzimuthDeg(), controls.lightElevationDeg());
+  const auto t0 = std::chrono::steady_clock::now();
+  shading::setCamera(scene, shading::poseCamera(controls.pose(), o.scene.camera,
+                                                static_cast<float>(panel) / static_cast<float>(height)));
+  if (o.embreeLines && !scene.linePoints.empty()) (void)reference::applyEmbreeLineVisibility(scene);
+  scene.marker.reset();
+  if (v.marker) scene.marker = sphere.at(glm::normalize(glm::inverse(glm::mat3(scene.camera.view)) * scene.lightEye));
+  return secondsSince(t0);
+}
+
+/// A replay's frame (--out-dir): the window's image as frame-NNNN.png, and its line in poses.txt.
+void writeReplayFrame(const std::filesystem::path& dir, std::size_t frame, const std::vector<raster::Rgba8>& shown,
+                      int width, int height, const Controls& controls, const ViewState& v, std::ofstream& poses) {
+  char name[64];
+  std::snprintf(name, sizeof name, "frame-%04zu.png", frame);
+  nprt::imageio::writeImage(dir / name, width, height, shown);
+  poses << name << " " << poseText(controls.pose()) << " " << shading::styleName(v.style) << " " << nameOf(v.backend)
+        << " " << width << "x" << height << " " << (v.lines ? "lines" : "nolines") << " "
+        << fmtLight(controls.lightAzimuthDeg(), controls.lightElevationDeg()) << " "
+        << preprocess::estimatorNames()[v.estimator] << (v.marker ? " light-sphere" : "") << "\n";
+}
+
+/// Renders and presents frames: the CPU backend's image drawn texel for texel, the GL backend's
+/// FBO blitted, or the split view (CPU | GL | the compare module's overlay).
+class FrameDrawer {
+public:
+  FrameDrawer(GLFWwindow* window, std::string meshName) : window_(window), meshName_(std::move(meshName)) {}
+
+  /// Seconds spent rendering `scene` (already set for the view) and drawing it, `width` x
+  /// `height` in all (each panel scene.width wide).
+  double draw(shading::Scene& scene, const ViewState& v, int width, int height) {
+    const auto t1 = std::chrono::steady_clock::now();
+    if (v.split) {
+      renderCpu(scene);
+      renderGl(scene);
+      const raster::Framebuffer glFrame = gl_.readBack();
+      const double seconds = secondsSince(t1);
+      presentSplit(glFrame, v, width, height);
+      return seconds;
+    }
+    if (v.backend == shading::Backend::Cpu) {
+      renderCpu(scene);
+      const double seconds = secondsSince(t1);
+      presenter_.draw(width, height, std::as_const(cpuFrame_).colours());
+      return seconds;
+    }
+    renderGl(scene);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_.framebuffer());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glFinish();
+    return secondsSince(t1);
+  }
+
+private:
+  void renderCpu(const shading::Scene& scene) {
+    if (cpuFrame_.width() != scene.width || cpuFrame_.height() != scene.height)
+      cpuFrame_ = raster::Framebuffer(scene.width, scene.height, raster::DepthFormat::D24, true);
+    shading::renderCpu(scene, cpuFrame_);
+  }
+  void renderGl(const shading::Scene& scene) {
+    if (uploaded_ != &scene) gl_.upload(scene), uploaded_ = &scene;
+    gl_.draw(scene);
+  }
+  /// CPU | GL | the compare module's overlay (reference/compare.hpp), the mismatches in the title.
+  void presentSplit(const raster::Framebuffer& glFrame, const ViewState& v, int width, int height) {
+    const reference::CompareMetrics m = reference::compareImages(cpuFrame_, glFrame);
+    const std::vector<raster::Rgba8> overlay = reference::overlayImage(cpuFrame_, glFrame);
+    const int panel = cpuFrame_.width();
+    std::vector<raster::Rgba8> composite(static_cast<std::size_t>(width) * height, raster::Rgba8{0, 0, 0, 255});
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < panel; ++x) {
+        const raster::Rgba8 a = cpuFrame_.colour(x, y), b = glFrame.colour(x, y);
+        const std::size_t row = static_cast<std::size_t>(y) * width;
+        composite[row + x] = {a[0], a[1], a[2], 255};
+        if (panel + x < width) composite[row + panel + x] = {b[0], b[1], b[2], 255};
+        if (2 * panel + x < width) composite[row + 2 * panel + x] = overlay[cpuFrame_.index(x, y)];
+      }
+    presenter_.draw(width, height, composite);
+    char title[256];
+    std::snprintf(title, sizeof title,
+                  "nprt view - %s - %s - split CPU | GL | overlay - %llu mismatches, %.4f%% within 1",
+                  meshName_.c_str(), std::string(shading::styleName(v.style)).c_str(),
+                  static_cast<unsigned long long>(m.pixels - m.within1Pixels),
+                  100.0 * static_cast<double>(m.within1Pixels) / static_cast<double>(m.pixels));
+    glfwSetWindowTitle(window_, title);
+  }
+
+  GLFWwindow* window_;
+  std::string meshName_;
+  reference::GlRenderer gl_;
+  const shading::Scene* uploaded_ = nullptr;
+  Presenter presenter_;
+  raster::Framebuffer cpuFrame_{1, 1, raster::DepthFormat::D24, true};
+};
+
+/// Frame rate and stage times over each second: printed (E), and in the title bar.
+struct FpsMeter {
+  double since = 0, frames = 0, linesMs = 0, renderMs = 0, presentMs = 0;
+  void add(double wall, double lines, double render, double present, const ViewState& v, GLFWwindow* window,
+           const std::string& meshName, int width, int height) {
+    frames += 1, linesMs += lines * 1e3, renderMs += render * 1e3, presentMs += present * 1e3;
+    if (wall - since < 1.0) return;
+    const double fps = frames / (wall - since);
+    if (v.printFps)
+      std::printf("fps: %.1f, %.2f ms/frame (lines for the view %.2f ms, render %.2f ms, present %.2f ms), backend "
+                  "%s, %dx%d\n",
+                  fps, 1e3 / fps, linesMs / frames, renderMs / frames, presentMs / frames,
+                  std::string(nameOf(v.backend)).c_str(), width, height);
+    std::fflush(stdout);
+    since = wall, frames = linesMs = renderMs = presentMs = 0;
+    if (!v.split && !v.titleKeys) {
+      char title[256];
+      std::snprintf(title, sizeof title, "nprt view - %s - %s - %s - %.0f FPS - H: keys", meshName.c_str(),
+                    std::string(shading::styleName(v.style)).c_str(), std::string(nameOf(v.backend)).c_str(), fps);
+      glfwSetWindowTitle(window, title);
+    }
+  }
+};
+
+/// This frame's events, recorded (--record) and applied: the live queue's, or the replay
+/// script's up to `now` (a replay without --frames ends at the end of its script).
+void applyEvents(const ViewerOptions& o, Live& live, const std::vector<InputEvent>& script, std::size_t& scriptAt,
+                 double now, std::ofstream& record, GLFWwindow* window, Controls& controls, ViewState& v) {
+  std::vector<InputEvent> events;
+  if (o.replay.empty()) {
+    events.swap(live.queue);
+  } else {
+    live.queue.clear(); // a replay ignores the live input
+    while (scriptAt < script.size() && script[scriptAt].time <= now) events.push_back(script[scriptAt++]);
+    if (o.frames == 0 && scriptAt == script.size()) v.quit = true;
+  }
+  for (const InputEvent& e : events) {
+    if (record.is_open()) record << formatEvent(e) << "\n";
+    if (e.type == InputEvent::Type::Quit) v.quit = true;
+    if (e.type == InputEvent::Type::Resize) glfwSetWindowSize(window, static_cast<int>(e.x), static_cast<int>(e.y));
+    controls.apply(e);
+  }
+}
+
+/// The options' checks that need no window, and the record file opened.
+std::vector<InputEvent> checkedScript(const ViewerOptions& o, std::ofstream& record) {
+  std::vector<InputEvent> script;
+  if (!o.replay.empty()) script = readReplay(o.replay);
+  if (o.frames > 0 && o.replay.empty()) throw Error("view: --frames needs --replay");
+  if (!o.outDir.empty() && o.frames == 0) throw Error("view: --out-dir needs --replay and --frames");
+  if (!o.record.empty()) {
+    record.open(o.record);
+    if (!record) throw FileError(o.record, 0, "cannot write the record file");
+    record << "# nprt view --record: time in seconds, then the event (nprt view --replay reads it)\n";
+  }
+  return script;
+}
+
+} // namespace
+
+int runViewer(const ViewerOptions& o) {
+  const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
+  // Everything that can be wrong with the input is found before a window opens.
+  std::ofstream record;
+  const std::vector<InputEvent> script = checkedScript(o, record);
+  Stage stage("view: mesh");
+  const preprocess::Mesh mesh = preprocess::readMesh(o.mesh);
+  shading::checkSceneOptions(o.scene);
+  const auto estimators = preprocess::estimatorNames();
+  ViewState v{o.scene.style, o.backend, 0, o.scene.lines.any(), o.scene.lines.any()};
+  for (std::size_t i = 0; i < estimators.size(); ++i)
+    if (estimators[i] == o.scene.estimator) v.estimator = i;
+  SceneCache scenes(mesh, o.scene, v);
+  const std::string meshName = o.mesh.stem().string();
+
+  stage.next("view: window and GL context");
+  GlfwSession glfw;
+  GLFWwindow* window = openWindow(o.scene.width, o.scene.height);
+  struct WindowGuard {
+    GLFWwindow* w;
+    ~WindowGuard() { glfwDestroyWindow(w); }
+  } windowGuard{window};
+  Live live;
+  installInput(window, live);
+
+  // The start pose is `nprt render`'s camera for the same options.
+  const float aspect0 = static_cast<float>(o.scene.width) / static_cast<float>(o.scene.height);
+  Controls controls(o.scene.pose ? *o.scene.pose : shading::orbitPose(o.scene.camera, aspect0), o.scene.camera.up,
+                    o.scene.lightAzimuthDeg, o.scene.lightElevationDeg);
+  const LightSphere lightSphere;
 
   stage.next("view: GL programs");
-  reference::GlRenderer gl;
+  FrameDrawer drawer(window, meshName);
   stage.stop();
-  const shading::Scene* uploaded = nullptr;
-  Presenter presenter;
-  raster::Framebuffer cpuFrame(1, 1, raster::DepthFormat::D24, true);
   std::size_t frame = 0, screenshots = 0, scriptAt = 0;
-  double fpsSince = 0, fpsFrames = 0, linesMs = 0, renderMs = 0, presentMs = 0;
-  bool quit = false;
+  FpsMeter fps;
   std::ofstream poses;
   if (!o.outDir.empty()) {
     std::filesystem::create_directories(o.outDir);
     poses.open(o.outDir / "poses.txt");
   }
   std::string lastPose = poseText(controls.pose());
-  std::cout << "pose: " << lastPose << "\nstyle: " << shading::styleName(style) << "\nbackend: " << nameOf(backend)
+  std::cout << "pose: " << lastPose << "\nstyle: " << shading::styleName(v.style) << "\nbackend: " << nameOf(v.backend)
             << "\n"
             << std::flush;
   double lastTime = 0;
 
-  while (!quit && !glfwWindowShouldClose(window)) {
+  while (!v.quit && !glfwWindowShouldClose(window)) {
     // Time: the replay's fixed clock, or the wall clock.
     const double now = o.replay.empty() ? secondsSince(live.t0) : static_cast<double>(frame) * kReplayFrameSeconds;
     const double dt = frame == 0 ? 0.0 : now - lastTime;
     lastTime = now;
-    std::vector<InputEvent> events;
-    if (o.replay.empty()) {
-      events.swap(live.queue);
-    } else {
-      live.queue.clear(); // a replay ignores the live input
-      while (scriptAt < script.size() && script[scriptAt].time <= now) events.push_back(script[scriptAt++]);
-      // A replay ends: at its frame count, at a quit, or at the end of its script.
-      if (o.frames == 0 && scriptAt == script.size()) quit = true;
-    }
     // The keys held since the last frame move the eye over [last, now]; then this frame's events.
     controls.advance(dt);
-    for (const InputEvent& e : events) {
-      if (record.is_open()) record << formatEvent(e) << "\n";
-      if (e.type == InputEvent::Type::Quit) quit = true;
-      if (e.type == InputEvent::Type::Resize) glfwSetWindowSize(window, static_cast<int>(e.x), static_cast<int>(e.y));
-      controls.apply(e);
-    }
-    bool screenshot = false;
-    for (char k : controls.pressed()) {
-      switch (k) {
-      case 27: quit = true; break;
-      case 'e': printFps = !printFps; break;
-      case 'h':
-        std::cout << kHelp;
-        titleKeys = !titleKeys;
-        if (titleKeys) glfwSetWindowTitle(window, (std::string("nprt view - ") + kTitleKeys).c_str());
-        break;
-      case 'o':
-        marker = !marker;
-        std::cout << "light sphere: " << (marker ? "shown" : "hidden") << "\n";
-        break;
-      case 'p': screenshot = true; break;
-      case 'c':
-        split = !split;
-        std::cout << "split: " << (split ? "on" : "off") << "\n";
-        break;
-      case 'b':
-        backend = backend == shading::Backend::Cpu ? shading::Backend::Gl : shading::Backend::Cpu;
-        std::cout << "backend: " << nameOf(backend) << "\n";
-        break;
-      case 'l':
-        if (linesAvailable) lines = !lines;
-        std::cout << "lines: " << (lines ? "on" : "off") << "\n";
-        break;
-      case 'r': {
-        std::size_t i = 0;
-        while (i < styleCycle.size() && styleCycle[i] != style) ++i;
-        style = styleCycle[(i + 1) % styleCycle.size()];
-        std::cout << "style: " << shading::styleName(style) << "\n";
-        break;
-      }
-      case 't':
-        estimator = (estimator + 1) % estimators.size();
-        std::cout << "estimator: " << estimators[estimator] << "\n";
-        break;
-      default: break;
-      }
-    }
-    if (quit) break;
+    applyEvents(o, live, script, scriptAt, now, record, window, controls, v);
+    v.screenshot = false;
+    for (char k : controls.pressed()) applyKey(k, v, window);
+    if (v.quit) break;
     // The pose, whenever it has changed and come to rest (no key or button held, no spin).
     if (!controls.moving() && !controls.spinning() && poseText(controls.pose()) != lastPose) {
       lastPose = poseText(controls.pose());
@@ -404,91 +589,22 @@ int runViewer(const ViewerOptions& o) {
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
     width = std::max(width, 1), height = std::max(height, 1);
-    shading::Scene& scene = sceneNow();
-    const int panel = split ? std::max(1, width / 3) : width;
-    scene.width = panel, scene.height = height;
-    scene.lightEye = shading::lightEyeFrom(controls.lightAzimuthDeg(), controls.lightElevationDeg());
-    const auto t0 = std::chrono::steady_clock::now();
-    shading::setCamera(scene, shading::poseCamera(controls.pose(), o.scene.camera,
-                                                  static_cast<float>(panel) / static_cast<float>(height)));
-    if (o.embreeLines && !scene.linePoints.empty()) (void)reference::applyEmbreeLineVisibility(scene);
-    scene.marker.reset();
-    if (marker) {
-      const glm::vec3 dir = glm::normalize(glm::inverse(glm::mat3(scene.camera.view)) * scene.lightEye);
-      shading::Marker m;
-      for (const glm::vec3& p : sphere.positions) m.positions.push_back(p + 1.2F * dir);
-      for (const auto& t : sphere.triangles) m.indices.insert(m.indices.end(), t.begin(), t.end());
-      scene.marker = std::move(m);
-    }
-    const double tLines = secondsSince(t0);
+    shading::Scene& scene = scenes.get(v);
+    const double tLines =
+        setUpView(scene, controls, v, o, lightSphere, v.split ? std::max(1, width / 3) : width, height);
+    const double tRender = drawer.draw(scene, v, width, height);
 
-    const auto t1 = std::chrono::steady_clock::now();
-    auto renderCpu = [&] {
-      if (cpuFrame.width() != scene.width || cpuFrame.height() != scene.height)
-        cpuFrame = raster::Framebuffer(scene.width, scene.height, raster::DepthFormat::D24, true);
-      shading::renderCpu(scene, cpuFrame);
-    };
-    auto renderGl = [&] {
-      if (uploaded != &scene) gl.upload(scene), uploaded = &scene;
-      gl.draw(scene);
-    };
-    double tRender = 0;
-    if (split) {
-      renderCpu();
-      renderGl();
-      const raster::Framebuffer glFrame = gl.readBack();
-      tRender = secondsSince(t1);
-      const reference::CompareMetrics m = reference::compareImages(cpuFrame, glFrame);
-      // CPU | GL | the compare module's overlay (reference/compare.hpp).
-      const std::vector<raster::Rgba8> overlay = reference::overlayImage(cpuFrame, glFrame);
-      std::vector<raster::Rgba8> composite(static_cast<std::size_t>(width) * height, raster::Rgba8{0, 0, 0, 255});
-      for (int y = 0; y < height; ++y)
-        for (int x = 0; x < panel; ++x) {
-          const raster::Rgba8 a = cpuFrame.colour(x, y), b = glFrame.colour(x, y);
-          const std::size_t row = static_cast<std::size_t>(y) * width;
-          composite[row + x] = {a[0], a[1], a[2], 255};
-          if (panel + x < width) composite[row + panel + x] = {b[0], b[1], b[2], 255};
-          if (2 * panel + x < width) composite[row + 2 * panel + x] = overlay[cpuFrame.index(x, y)];
-        }
-      presenter.draw(width, height, composite);
-      char title[256];
-      std::snprintf(title, sizeof title,
-                    "nprt view - %s - %s - split CPU | GL | overlay - %llu mismatches, %.4f%% within 1",
-                    meshName.c_str(), std::string(shading::styleName(style)).c_str(),
-                    static_cast<unsigned long long>(m.pixels - m.within1Pixels),
-                    100.0 * static_cast<double>(m.within1Pixels) / static_cast<double>(m.pixels));
-      glfwSetWindowTitle(window, title);
-    } else if (backend == shading::Backend::Cpu) {
-      renderCpu();
-      tRender = secondsSince(t1);
-      presenter.draw(width, height, std::as_const(cpuFrame).colours());
-    } else {
-      renderGl();
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.framebuffer());
-      glReadBuffer(GL_COLOR_ATTACHMENT0);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-      glFinish();
-      tRender = secondsSince(t1);
-    }
     const auto t2 = std::chrono::steady_clock::now();
-    if (screenshot || poses.is_open()) {
+    if (v.screenshot || poses.is_open()) {
       const std::vector<raster::Rgba8> shown = readWindow(width, height);
-      if (screenshot) {
+      if (v.screenshot) {
         const std::filesystem::path path = (o.outDir.empty() ? std::filesystem::path(".") : o.outDir) /
                                            ("nprt-view-" + std::to_string(++screenshots) + ".png");
         nprt::imageio::writeImage(path, width, height, shown);
         std::cout << "screenshot: " << path.string() << "\n";
       }
-      if (poses.is_open() && frame < static_cast<std::size_t>(o.frames)) {
-        char name[64];
-        std::snprintf(name, sizeof name, "frame-%04zu.png", frame);
-        nprt::imageio::writeImage(o.outDir / name, width, height, shown);
-        poses << name << " " << poseText(controls.pose()) << " " << shading::styleName(style) << " " << nameOf(backend)
-              << " " << width << "x" << height << " " << (lines ? "lines" : "nolines") << " "
-              << fmtLight(controls.lightAzimuthDeg(), controls.lightElevationDeg()) << " " << estimators[estimator]
-              << (marker ? " light-sphere" : "") << "\n";
-      }
+      if (poses.is_open() && frame < static_cast<std::size_t>(o.frames))
+        writeReplayFrame(o.outDir, frame, shown, width, height, controls, v, poses);
     }
     glfwSwapBuffers(window);
     glfwPollEvents();
@@ -498,26 +614,8 @@ int runViewer(const ViewerOptions& o) {
                 << tRender * 1e3 << " ms, present " << tPresent * 1e3 << " ms)\n";
 
     ++frame;
-    if (o.frames > 0 && frame >= static_cast<std::size_t>(o.frames)) quit = true;
-    fpsFrames += 1, linesMs += tLines * 1e3, renderMs += tRender * 1e3, presentMs += tPresent * 1e3;
-    const double wall = secondsSince(live.t0);
-    if (wall - fpsSince >= 1.0) {
-      const double fps = fpsFrames / (wall - fpsSince);
-      if (printFps)
-        std::printf(
-            "fps: %.1f, %.2f ms/frame (lines for the view %.2f ms, render %.2f ms, present %.2f ms), backend %s, "
-            "%dx%d\n",
-            fps, 1e3 / fps, linesMs / fpsFrames, renderMs / fpsFrames, presentMs / fpsFrames,
-            std::string(nameOf(backend)).c_str(), width, height);
-      std::fflush(stdout);
-      fpsSince = wall, fpsFrames = linesMs = renderMs = presentMs = 0;
-      if (!split && !titleKeys) {
-        char title[256];
-        std::snprintf(title, sizeof title, "nprt view - %s - %s - %s - %.0f FPS - H: keys", meshName.c_str(),
-                      std::string(shading::styleName(style)).c_str(), std::string(nameOf(backend)).c_str(), fps);
-        glfwSetWindowTitle(window, title);
-      }
-    }
+    if (o.frames > 0 && frame >= static_cast<std::size_t>(o.frames)) v.quit = true;
+    fps.add(secondsSince(live.t0), tLines, tRender, tPresent, v, window, meshName, width, height);
     std::cout << std::flush;
   }
   std::cout << "pose: " << poseText(controls.pose()) << "\n" << std::flush;
