@@ -18,6 +18,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
 set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (or thread)")
 option(NPRT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; see scripts/fuzz)" OFF)
+# NPRT_ASSERT's checks of the hot loops' invariants (core/assert.hpp): on in sanitizer and fuzz
+# builds, compiled out of the others.
+if(NPRT_SANITIZE OR NPRT_FUZZ)
+  set(nprt_assertions_default ON)
+else()
+  set(nprt_assertions_default OFF)
+endif()
+option(NPRT_ASSERTIONS "Check the hot loops' invariants (NPRT_ASSERT)" ${nprt_assertions_default})
 # The Python module (python/): not in sanitizer builds, whose libraries python3 cannot load
 # without preloading the runtime.
 if(NPRT_SANITIZE OR NPRT_FUZZ)

@@ -13,6 +13,7 @@
 // floats, and transposeRows() turns W vectors computed one per lane (a
 // record's varyings side by side) into one vector per varying.
 
+#include "nprt/core/assert.hpp"
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 
@@ -199,6 +200,7 @@ template <> struct Lanes<8> {
   static Float load(const float* p) { return Float(_mm256_loadu_ps(p)); }
   /// The first `count` (1 .. 8) floats at p; the others 0, and nothing read past p + count.
   static Float loadPart(const float* p, int count) {
+    NPRT_ASSERT(count >= 1 && count <= 8);
     const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     return Float(_mm256_maskload_ps(p, mask));
   }

@@ -18,6 +18,7 @@
 //  - Interpolation uses float planes built from the unsnapped float window positions, as llvmpipe
 //    does; only coverage uses the snapped ones.
 
+#include "nprt/core/assert.hpp"
 #include "nprt/raster/clip.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
@@ -202,6 +203,10 @@ inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int
 /// `small` (kSmallExtent).
 template <std::size_t K, class Setup> [[gnu::always_inline]] inline bool
 pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewport& vp, Setup& out) {
+  // The guard band's promise (clip.hpp), on which the fixed-point budget above rests.
+  for (std::size_t i = 0; i < K; ++i)
+    NPRT_ASSERT(std::abs(X[i]) < (std::int64_t{1} << (kWindowBits + kSubpixelBits)) &&
+                std::abs(Y[i]) < (std::int64_t{1} << (kWindowBits + kSubpixelBits)));
   std::int64_t minX = X[0], maxX = X[0], minY = Y[0], maxY = Y[0];
   for (std::size_t i = 1; i < K; ++i) {
     minX = std::min(minX, X[i]), maxX = std::max(maxX, X[i]);

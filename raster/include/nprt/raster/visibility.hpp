@@ -20,6 +20,7 @@
 // colour writes off it only writes
 // primitive ids, eight pixels at a time in the AVX2 build (writePrimitiveIds).
 
+#include "nprt/core/assert.hpp"
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/lanes.hpp"
@@ -224,6 +225,7 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
     if (state.depthTest && !depthPasses(state.depthFunc, d32f, zv, depth[i])) return;
     ++counts.depthPassed;
     if (state.depthTest && state.depthWrite) depth[i] = zv;
+    NPRT_ASSERT(px >= tile.x0 && px < tile.x1 && py >= tile.y0 && py < tile.y1 && index < TileVisibility::kNone);
     vis.owner[(py - tile.y0) * kTileSize + (px - tile.x0)] = index;
     wrote = true;
   };
@@ -589,6 +591,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
         const std::uint32_t k = listOwner[l];
         const int px = tile.x0 + static_cast<int>(listPixel[l] % kTileSize);
         const int py = tile.y0 + static_cast<int>(listPixel[l] / kTileSize);
+        NPRT_ASSERT(k < prims.size() && px >= tile.x0 && px < tile.x1 && py >= tile.y0 && py < tile.y1);
         const SetupTriangle<N>& t = *prims[k];
         at[l] = static_cast<std::size_t>(py) * width + px;
         if (prim) prim[at[l]] = t.primitiveId;
@@ -605,6 +608,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
 #pragma GCC unroll 1
         for (int l = 0; l < n; ++l) one(l);
       } else {
+        NPRT_ASSERT(n <= 8);
         if (n > 8) __builtin_unreachable();
 #pragma GCC unroll 8
         for (int l = 0; l < n; ++l) one(l);
