@@ -18,21 +18,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(NPRT_WERROR "Treat warnings as errors (CI)" OFF)
 set(NPRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (or thread)")
 option(NPRT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; see scripts/fuzz)" OFF)
-# NPRT_ASSERT's checks of the hot loops' invariants (core/assert.hpp): on in sanitizer and fuzz
-# builds, compiled out of the others.
+# Sanitizer and fuzz builds check NPRT_ASSERT's hot-loop invariants (core/assert.hpp; compiled out
+# of the others) and build no Python module (python3 cannot load their libraries without
+# preloading the runtime).
 if(NPRT_SANITIZE OR NPRT_FUZZ)
   set(nprt_assertions_default ON)
-else()
-  set(nprt_assertions_default OFF)
-endif()
-option(NPRT_ASSERTIONS "Check the hot loops' invariants (NPRT_ASSERT)" ${nprt_assertions_default})
-# The Python module (python/): not in sanitizer builds, whose libraries python3 cannot load
-# without preloading the runtime.
-if(NPRT_SANITIZE OR NPRT_FUZZ)
   set(nprt_python_default OFF)
 else()
+  set(nprt_assertions_default OFF)
   set(nprt_python_default ON)
 endif()
+option(NPRT_ASSERTIONS "Check the hot loops' invariants (NPRT_ASSERT)" ${nprt_assertions_default})
 option(NPRT_PYTHON "Build the Python module (pybind11-dev, for /usr/bin/python3)" ${nprt_python_default})
 # The static libraries are linked into modules too (the Python module, the OpenGL plugin).
 # -fno-semantic-interposition keeps calls between them direct, as in the executables (PIC alone

@@ -65,7 +65,6 @@ template <> struct Lanes<1> {
   static Float max(Float x, Float y) { return x < y ? y : x; }
   static Int min(Int x, Int y) { return y < x ? y : x; }
   static Int max(Int x, Int y) { return x < y ? y : x; }
-  static Int select(Int x, Int y, Bool b) { return b ? y : x; }
   /// All ones where b holds, else 0.
   static Int mask(Bool b) { return b ? -1 : 0; }
   static Float toFloat(Int x) { return static_cast<float>(x); }
@@ -173,7 +172,6 @@ inline Bool operator>(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_G
 inline Bool operator<=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)}; }
 inline Bool operator>=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
 inline Bool operator!=(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_NEQ_UQ)}; }
-inline Bool operator==(Float a, Float b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)}; }
 /// b ? y : x, lane by lane.
 inline Float select(Float x, Float y, Bool b) { return Float(_mm256_blendv_ps(x.v, y.v, b.m)); }
 /// The vector itself (lanes_avx2.hpp's transposes take it).
@@ -229,9 +227,6 @@ template <> struct Lanes<8> {
   static Float max(Float x, Float y) { return Float(_mm256_max_ps(y.v, x.v)); }
   static Int min(Int x, Int y) { return Int(_mm256_min_epi32(x.v, y.v)); }
   static Int max(Int x, Int y) { return Int(_mm256_max_epi32(x.v, y.v)); }
-  static Int select(Int x, Int y, Bool b) {
-    return Int(_mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(x.v), _mm256_castsi256_ps(y.v), b.m)));
-  }
   static Int mask(Bool b) { return Int(_mm256_castps_si256(b.m)); }
   static Float toFloat(Int x) { return Float(_mm256_cvtepi32_ps(x.v)); }
   static Int truncToInt(Float x) { return Int(_mm256_cvttps_epi32(x.v)); }
