@@ -22,7 +22,6 @@
 #include "nprt/raster/rasterize.hpp"
 #include "nprt/raster/setup.hpp"
 #include "nprt/raster/setup_line.hpp"
-#include "nprt/raster/setup_wide.hpp"
 #include "nprt/raster/shader.hpp"
 #include "nprt/raster/state.hpp"
 #include "nprt/raster/stats.hpp"
@@ -135,7 +134,7 @@ template <class Shader> struct DrawCall {
   static constexpr int N = Shader::kVaryings;
   static constexpr bool kSplit = splitsVertexStage<Shader>();
 #if defined(NPRT_BUILD_AVX2)
-  static constexpr bool kWideSetup = true; ///< deferred triangles set up four at a time (setup_wide.hpp)
+  static constexpr bool kWideSetup = true; ///< deferred triangles set up four at a time (setup.hpp)
 #else
   static constexpr bool kWideSetup = false;
 #endif
@@ -291,7 +290,7 @@ template <class Shader> struct DrawCall {
       withPlanes.push_back(static_cast<std::uint32_t>(out.size() - 1));
       bin(out.size() - 1);
     };
-    // The deferred path's triangles four at a time (setup_wide.hpp): queued, and set up when four
+    // The deferred path's triangles four at a time (setupTriangles, Lanes<4>): queued, and set up when four
     // are, or before any other primitive is (the records stay in submission order).
     struct Queued {
       std::uint32_t idx[3], primId;
@@ -320,7 +319,7 @@ template <class Shader> struct DrawCall {
             prefetchLineForWrite(reinterpret_cast<const char*>(out.data() + first + kAhead + r) + 64 * line);
       out.resize(first + static_cast<std::size_t>(queuedCount));
       const unsigned accepted =
-          setupTrianglesCoverage4<readsVaryings<Shader>()>(v, queuedCount, vp, state, d32f, ids, out.data() + first);
+          setupTriangles<Lanes<4>, readsVaryings<Shader>()>(v, queuedCount, vp, state, d32f, ids, out.data() + first);
       out.resize(first + static_cast<std::size_t>(std::popcount(accepted)));
       std::size_t r = first;
       for (unsigned m = accepted; m; m &= m - 1, ++r) {

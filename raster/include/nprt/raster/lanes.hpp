@@ -17,6 +17,8 @@
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -104,6 +106,37 @@ template <> struct Lanes<1> {
     first = pair[0], second = pair[1];
   }
   static void transposeRows(Float (&)[1]) {}
+
+  // Triangle setup's lanes (setup.hpp): 64-bit integers for the edge functions, 32-bit masks for
+  // the compares of Int and Float, 64-bit ones for those of Int64 and Double.
+  using Int64 = std::int64_t;
+  using Bool64 = bool;
+  /// Four 64-bit or four 32-bit fields of a record, one lane's (transpose, storeRow).
+  using Row64 = std::array<std::int64_t, 4>;
+  using Row32 = std::array<std::uint32_t, 4>;
+  static Int64 widen(Int x) { return x; }
+  /// a b of lanes that hold int32 values, exact.
+  static Int64 mul32(Int64 a, Int64 b) { return a * b; }
+  template <class T> static T select(T x, T y, bool b) { return b ? y : x; }
+  static Double abs(Double x) { return std::fabs(x); }
+  /// Bit l set where lane l holds.
+  static unsigned bits(bool b) { return b ? 1u : 0u; }
+  template <class T> static T lane(T v, int /*l*/) { return v; }
+  static Double loadDouble(const double* p) { return *p; }
+  static Int64 asInt64(Double x) { return std::bit_cast<Int64>(x); }
+  /// The 64-bit lane whose low half is x and high half y (a record's pair of floats).
+  static Int64 pair(Float x, Float y) {
+    const float xy[2] = {x, y};
+    return std::bit_cast<Int64>(xy);
+  }
+  /// The pair of ints at row(0).
+  template <class Row> static void pairs(Row row, Int& a, Int& b) { a = row(0)[0], b = row(0)[1]; }
+  static void transpose(Int64 a, Int64 b, Int64 c, Int64 d, Row64 (&out)[1]) { out[0] = {a, b, c, d}; }
+  template <class T> static void transpose(T a, T b, T c, T d, Row32 (&out)[1]) {
+    out[0] = {std::bit_cast<std::uint32_t>(a), std::bit_cast<std::uint32_t>(b), std::bit_cast<std::uint32_t>(c),
+              std::bit_cast<std::uint32_t>(d)};
+  }
+  template <class Row> static void storeRow(void* p, const Row& r) { std::memcpy(p, r.data(), sizeof r); }
 };
 
 #if defined(NPRT_BUILD_AVX2)
@@ -318,6 +351,139 @@ template <> struct Lanes<8> {
     detail::splitPairs(_mm256_castpd_ps(pair[0]), _mm256_castpd_ps(pair[1]), first.v, second.v);
   }
   static void transposeRows(Float (&r)[8]) { detail::transpose8(r); }
+};
+
+namespace lanes4 {
+// Four lanes of triangle setup (setup.hpp): 32-bit floats and ints in SSE registers, their
+// 64-bit products and doubles in AVX2 ones.
+struct Bool {
+  __m128i m;
+};
+struct Bool64 {
+  __m256i m;
+};
+inline Bool operator||(Bool a, Bool b) { return {_mm_or_si128(a.m, b.m)}; }
+inline Bool operator&&(Bool a, Bool b) { return {_mm_and_si128(a.m, b.m)}; }
+inline Bool64 operator||(Bool64 a, Bool64 b) { return {_mm256_or_si256(a.m, b.m)}; }
+inline Bool64 operator&&(Bool64 a, Bool64 b) { return {_mm256_and_si256(a.m, b.m)}; }
+struct Float {
+  __m128 v;
+};
+struct Int {
+  __m128i v;
+  Int() = default;
+  Int(std::int32_t x) : v(_mm_set1_epi32(x)) {} // NOLINT: a constant broadcast
+  explicit Int(__m128i x) : v(x) {}
+};
+inline Int operator+(Int a, Int b) { return Int(_mm_add_epi32(a.v, b.v)); }
+inline Int operator-(Int a, Int b) { return Int(_mm_sub_epi32(a.v, b.v)); }
+inline Int operator-(Int a) { return Int(_mm_sub_epi32(_mm_setzero_si128(), a.v)); }
+inline Int operator*(Int a, Int b) { return Int(_mm_mullo_epi32(a.v, b.v)); } // the low 32 bits
+inline Int operator>>(Int a, int n) { return Int(_mm_srai_epi32(a.v, n)); }   // arithmetic
+inline Bool operator>(Int a, Int b) { return {_mm_cmpgt_epi32(a.v, b.v)}; }
+inline Bool operator<(Int a, Int b) { return {_mm_cmpgt_epi32(b.v, a.v)}; }
+inline Bool operator==(Int a, Int b) { return {_mm_cmpeq_epi32(a.v, b.v)}; }
+struct Int64 {
+  __m256i v;
+  Int64() = default;
+  Int64(std::int64_t x) : v(_mm256_set1_epi64x(x)) {} // NOLINT: a constant broadcast
+  explicit Int64(__m256i x) : v(x) {}
+};
+inline Int64 operator+(Int64 a, Int64 b) { return Int64(_mm256_add_epi64(a.v, b.v)); }
+inline Int64 operator-(Int64 a, Int64 b) { return Int64(_mm256_sub_epi64(a.v, b.v)); }
+inline Int64 operator|(Int64 a, Int64 b) { return Int64(_mm256_or_si256(a.v, b.v)); }
+inline Int64 operator<<(Int64 a, int n) { return Int64(_mm256_slli_epi64(a.v, n)); }
+inline Bool64 operator>(Int64 a, Int64 b) { return {_mm256_cmpgt_epi64(a.v, b.v)}; }
+inline Bool64 operator<(Int64 a, Int64 b) { return {_mm256_cmpgt_epi64(b.v, a.v)}; }
+inline Bool64 operator==(Int64 a, Int64 b) { return {_mm256_cmpeq_epi64(a.v, b.v)}; }
+struct Double {
+  __m256d v;
+  Double() = default;
+  Double(double x) : v(_mm256_set1_pd(x)) {} // NOLINT: a constant broadcast
+  explicit Double(__m256d x) : v(x) {}
+};
+inline Double operator+(Double a, Double b) { return Double(_mm256_add_pd(a.v, b.v)); }
+inline Double operator-(Double a, Double b) { return Double(_mm256_sub_pd(a.v, b.v)); }
+inline Double operator-(Double a) { return Double(_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))); }
+inline Double operator*(Double a, Double b) { return Double(_mm256_mul_pd(a.v, b.v)); }
+inline Double operator/(Double a, Double b) { return Double(_mm256_div_pd(a.v, b.v)); }
+inline Bool64 operator>(Double a, Double b) { return {_mm256_castpd_si256(_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ))}; }
+inline Bool64 operator<(Double a, Double b) { return {_mm256_castpd_si256(_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ))}; }
+
+} // namespace lanes4
+
+/// Four lanes of AVX2, for triangle setup (setup.hpp): what Lanes<1> gives setup, four triangles
+/// at a time.
+template <> struct Lanes<4> {
+  static constexpr int kWidth = 4;
+  using Float = lanes4::Float;
+  using Int = lanes4::Int;
+  using Bool = lanes4::Bool;
+  using Int64 = lanes4::Int64;
+  using Bool64 = lanes4::Bool64;
+  using Double = lanes4::Double;
+  using Row64 = __m256i;
+  using Row32 = __m128;
+  static Int64 widen(Int x) { return Int64(_mm256_cvtepi32_epi64(x.v)); }
+  static Double widen(Float x) { return Double(_mm256_cvtps_pd(x.v)); }
+  static Float narrow(Double x) { return {_mm256_cvtpd_ps(x.v)}; }
+  static Int64 mul32(Int64 a, Int64 b) { return Int64(_mm256_mul_epi32(a.v, b.v)); }
+  static Int min(Int x, Int y) { return Int(_mm_min_epi32(x.v, y.v)); }
+  static Int max(Int x, Int y) { return Int(_mm_max_epi32(x.v, y.v)); }
+  static Int select(Int x, Int y, Bool b) { return Int(_mm_blendv_epi8(x.v, y.v, b.m)); }
+  static Int64 select(Int64 x, Int64 y, Bool64 b) { return Int64(_mm256_blendv_epi8(x.v, y.v, b.m)); }
+  static Double abs(Double x) { return Double(_mm256_andnot_pd(_mm256_set1_pd(-0.0), x.v)); }
+  static unsigned bits(Bool b) { return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(b.m))); }
+  static unsigned bits(Bool64 b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(b.m))); }
+  static double lane(Double v, int l) {
+    alignas(32) double x[4];
+    _mm256_store_pd(x, v.v);
+    return x[l];
+  }
+  static std::int64_t lane(Int64 v, int l) {
+    alignas(32) std::int64_t x[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(x), v.v);
+    return x[l];
+  }
+  static float lane(Float v, int l) {
+    alignas(16) float x[4];
+    _mm_store_ps(x, v.v);
+    return x[l];
+  }
+  static Double loadDouble(const double* p) { return Double(_mm256_loadu_pd(p)); }
+  static Int64 asInt64(Double x) { return Int64(_mm256_castpd_si256(x.v)); }
+  static Int64 pair(Float x, Float y) {
+    return Int64(_mm256_castps_si256(_mm256_set_m128(_mm_unpackhi_ps(x.v, y.v), _mm_unpacklo_ps(x.v, y.v))));
+  }
+  /// out[k] lane l = row(l)[k], four floats of four records.
+  template <class Row> static void rows(Row row, Float (&out)[4]) {
+    __m128 r0 = _mm_loadu_ps(row(0)), r1 = _mm_loadu_ps(row(1)), r2 = _mm_loadu_ps(row(2)), r3 = _mm_loadu_ps(row(3));
+    _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+    out[0] = {r0}, out[1] = {r1}, out[2] = {r2}, out[3] = {r3};
+  }
+  /// a lane l = row(l)[0], b lane l = row(l)[1].
+  template <class Row> static void pairs(Row row, Int& a, Int& b) {
+    auto at = [&](int l) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row(l))); };
+    const __m128i q01 = _mm_unpacklo_epi32(at(0), at(1)), q23 = _mm_unpacklo_epi32(at(2), at(3));
+    a = Int(_mm_unpacklo_epi64(q01, q23)), b = Int(_mm_unpackhi_epi64(q01, q23));
+  }
+  /// out[l] = (a, b, c, d) lane l.
+  static void transpose(Int64 a, Int64 b, Int64 c, Int64 d, Row64 (&out)[4]) {
+    const __m256i ab0 = _mm256_unpacklo_epi64(a.v, b.v), ab1 = _mm256_unpackhi_epi64(a.v, b.v); // lanes 0, 2 and 1, 3
+    const __m256i cd0 = _mm256_unpacklo_epi64(c.v, d.v), cd1 = _mm256_unpackhi_epi64(c.v, d.v);
+    out[0] = _mm256_permute2x128_si256(ab0, cd0, 0x20), out[1] = _mm256_permute2x128_si256(ab1, cd1, 0x20);
+    out[2] = _mm256_permute2x128_si256(ab0, cd0, 0x31), out[3] = _mm256_permute2x128_si256(ab1, cd1, 0x31);
+  }
+  static void transpose(Float a, Float b, Float c, Float d, Row32 (&out)[4]) {
+    _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v);
+    out[0] = a.v, out[1] = b.v, out[2] = c.v, out[3] = d.v;
+  }
+  static void transpose(Int a, Int b, Int c, Int d, Row32 (&out)[4]) {
+    auto f = [](Int x) { return Float{_mm_castsi128_ps(x.v)}; };
+    transpose(f(a), f(b), f(c), f(d), out);
+  }
+  static void storeRow(void* p, Row64 r) { _mm256_storeu_si256(static_cast<__m256i*>(p), r); }
+  static void storeRow(void* p, Row32 r) { _mm_storeu_ps(static_cast<float*>(p), r); }
 };
 #endif
 
