@@ -32,11 +32,11 @@ add_dependencies(test_cli nprt)
 
 nprt_test(test_raster raster test_raster_coverage.cpp test_raster_interpolation.cpp test_raster_texture.cpp
           test_raster_lines.cpp test_raster_setup.cpp test_raster_interpolate.cpp
-          test_raster_sampler.cpp test_raster_visibility_wide.cpp test_raster_vertex.cpp)
+          test_raster_sampler.cpp test_raster_pass1.cpp test_raster_vertex.cpp)
 target_link_libraries(test_raster PRIVATE nprt::raster nprt::preprocess) # preprocess: SplitMix64
 # Compiled for AVX2 inside (as shading's second build): the same float operations as the baseline.
 set_source_files_properties(test_raster_setup.cpp test_raster_interpolate.cpp test_raster_sampler.cpp
-                            test_raster_visibility_wide.cpp test_raster_vertex.cpp
+                            test_raster_pass1.cpp test_raster_vertex.cpp
                             PROPERTIES COMPILE_OPTIONS
                                                                                                -ffp-contract=off)
 

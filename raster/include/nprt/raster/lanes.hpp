@@ -137,6 +137,25 @@ template <> struct Lanes<1> {
               std::bit_cast<std::uint32_t>(d)};
   }
   template <class Row> static void storeRow(void* p, const Row& r) { std::memcpy(p, r.data(), sizeof r); }
+
+  // Pass 1's (visibility.hpp): the lanes as rows of kCols pixels, row r at p[r].
+  static Int loadInt(const std::int32_t* p) { return *p; }
+  /// !a && b.
+  static Bool andNot(Bool a, Bool b) { return !a && b; }
+  /// max(x, 0) then min(., 1), in maxpd / minpd's order: NaN and -0 give +0.
+  static Double clampUnit(Double x) {
+    const double m = x > 0.0 ? x : 0.0;
+    return m < 1.0 ? m : 1.0;
+  }
+  /// Round to nearest, ties to even (cvtsd2si; the value in range).
+  static Int roundToInt(Double x) { return static_cast<Int>(roundToInt64(x)); }
+  /// The lanes of p's rows where `mask` holds, 0 elsewhere; nothing read elsewhere.
+  template <int kCols> static Int maskLoadRows(std::uint32_t* const (&p)[1], Bool mask) {
+    return mask ? static_cast<Int>(*p[0]) : 0;
+  }
+  template <int kCols> static void maskStoreRows(std::uint32_t* const (&p)[1], Bool mask, Int v) {
+    if (mask) *p[0] = static_cast<std::uint32_t>(v);
+  }
 };
 
 #if defined(NPRT_BUILD_AVX2)
@@ -185,7 +204,10 @@ inline Int operator+(Int a, Int b) { return Int(_mm256_add_epi32(a.v, b.v)); }
 inline Int operator-(Int a, Int b) { return Int(_mm256_sub_epi32(a.v, b.v)); }
 inline Int operator*(Int a, Int b) { return Int(_mm256_mullo_epi32(a.v, b.v)); } // the low 32 bits
 inline Int operator&(Int a, Int b) { return Int(_mm256_and_si256(a.v, b.v)); }
+inline Int operator|(Int a, Int b) { return Int(_mm256_or_si256(a.v, b.v)); }
 inline Bool operator==(Int a, Int b) { return {_mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v))}; }
+inline Bool operator>(Int a, Int b) { return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(a.v, b.v))}; }
+inline Bool operator<(Int a, Int b) { return {_mm256_castsi256_ps(_mm256_cmpgt_epi32(b.v, a.v))}; }
 inline UInt operator>>(UInt a, unsigned n) { return UInt(_mm256_srli_epi32(a.v, static_cast<int>(n))); }
 /// float(uint), correctly rounded as the scalar conversion: the high and low 16 bits are exact
 /// floats, and their sum is rounded once.
@@ -213,10 +235,13 @@ inline Float select(Float x, Float y, Bool b) { return Float(_mm256_blendv_ps(x.
 /// Eight doubles, as two halves of four (lanes 0-3, 4-7).
 struct Double {
   __m256d h[2];
+  Double() = default;
+  Double(double x) : h{_mm256_set1_pd(x), _mm256_set1_pd(x)} {} // NOLINT: a constant broadcast
+  Double(__m256d lo, __m256d hi) : h{lo, hi} {}
 };
-inline Double operator+(Double a, Double b) { return {{_mm256_add_pd(a.h[0], b.h[0]), _mm256_add_pd(a.h[1], b.h[1])}}; }
-inline Double operator-(Double a, Double b) { return {{_mm256_sub_pd(a.h[0], b.h[0]), _mm256_sub_pd(a.h[1], b.h[1])}}; }
-inline Double operator*(Double a, Double b) { return {{_mm256_mul_pd(a.h[0], b.h[0]), _mm256_mul_pd(a.h[1], b.h[1])}}; }
+inline Double operator+(Double a, Double b) { return {_mm256_add_pd(a.h[0], b.h[0]), _mm256_add_pd(a.h[1], b.h[1])}; }
+inline Double operator-(Double a, Double b) { return {_mm256_sub_pd(a.h[0], b.h[0]), _mm256_sub_pd(a.h[1], b.h[1])}; }
+inline Double operator*(Double a, Double b) { return {_mm256_mul_pd(a.h[0], b.h[0]), _mm256_mul_pd(a.h[1], b.h[1])}; }
 
 } // namespace lanes8
 
@@ -241,7 +266,7 @@ template <> struct Lanes<8> {
     return Float(_mm256_cvtepi32_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
   }
   static Double widen(Float v) {
-    return {{_mm256_cvtps_pd(detail::half4(v.v, 0)), _mm256_cvtps_pd(detail::half4(v.v, 1))}};
+    return {_mm256_cvtps_pd(detail::half4(v.v, 0)), _mm256_cvtps_pd(detail::half4(v.v, 1))};
   }
   static Float narrow(Double v) { return Float(_mm256_set_m128(_mm256_cvtpd_ps(v.h[1]), _mm256_cvtpd_ps(v.h[0]))); }
   static Float select(Float x, Float y, Bool b) { return lanes8::select(x, y, b); }
@@ -351,6 +376,34 @@ template <> struct Lanes<8> {
     detail::splitPairs(_mm256_castpd_ps(pair[0]), _mm256_castpd_ps(pair[1]), first.v, second.v);
   }
   static void transposeRows(Float (&r)[8]) { detail::transpose8(r); }
+
+  // Pass 1's (visibility.hpp): the lanes as rows of kCols pixels (8, or two rows of 4), row r at p[r].
+  static Int loadInt(const std::int32_t* p) { return Int(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))); }
+  static Bool andNot(Bool a, Bool b) { return {_mm256_andnot_ps(a.m, b.m)}; }
+  /// maxpd returns its second operand when unordered: NaN -> 0.
+  static Double clampUnit(Double x) {
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    return {_mm256_min_pd(_mm256_max_pd(x.h[0], zero), one), _mm256_min_pd(_mm256_max_pd(x.h[1], zero), one)};
+  }
+  static Int roundToInt(Double x) {
+    return Int(_mm256_set_m128i(_mm256_cvtpd_epi32(x.h[1]), _mm256_cvtpd_epi32(x.h[0])));
+  }
+  static unsigned bits(Bool b) { return static_cast<unsigned>(_mm256_movemask_ps(b.m)); }
+  template <int kCols> static Int maskLoadRows(std::uint32_t* const (&p)[8 / kCols], Bool mask) {
+    const __m256i m = _mm256_castps_si256(mask.m);
+    if constexpr (kCols == 8) return Int(_mm256_maskload_epi32(reinterpret_cast<const int*>(p[0]), m));
+    return Int(_mm256_set_m128i(_mm_maskload_epi32(reinterpret_cast<const int*>(p[1]), detail::half4i(m, 1)),
+                                _mm_maskload_epi32(reinterpret_cast<const int*>(p[0]), detail::half4i(m, 0))));
+  }
+  template <int kCols> static void maskStoreRows(std::uint32_t* const (&p)[8 / kCols], Bool mask, Int v) {
+    const __m256i m = _mm256_castps_si256(mask.m);
+    if constexpr (kCols == 8) {
+      _mm256_maskstore_epi32(reinterpret_cast<int*>(p[0]), m, v.v);
+    } else {
+      _mm_maskstore_epi32(reinterpret_cast<int*>(p[0]), detail::half4i(m, 0), detail::half4i(v.v, 0));
+      _mm_maskstore_epi32(reinterpret_cast<int*>(p[1]), detail::half4i(m, 1), detail::half4i(v.v, 1));
+    }
+  }
 };
 
 namespace lanes4 {
@@ -485,6 +538,13 @@ template <> struct Lanes<4> {
   static void storeRow(void* p, Row64 r) { _mm256_storeu_si256(static_cast<__m256i*>(p), r); }
   static void storeRow(void* p, Row32 r) { _mm_storeu_ps(static_cast<float*>(p), r); }
 };
+#endif
+
+/// The widest lanes of this build: 8 with AVX2, else 1.
+#if defined(NPRT_BUILD_AVX2)
+using WidestLanes = Lanes<8>;
+#else
+using WidestLanes = Lanes<1>;
 #endif
 
 } // namespace NPRT_ISA

@@ -89,8 +89,8 @@ template <int N> struct alignas(64) SetupTriangle {
   bool frontFacing;
   bool line; ///< a line's parallelogram: four edges
   /// The snapped vertices span less than kSmallExtent in x and in y, so every edge function over
-  /// the primitive's bounds (and the 3 pixels a row of 4 lanes can overhang) fits an int32:
-  /// |E| <= 2 * 2^14 * (2^14 + 4 * 256) < 2^30.
+  /// the primitive's bounds (and the 7 pixels a group of 8 lanes can overhang) fits an int32:
+  /// |E| <= 2 * 2^14 * (2^14 + 8 * 256) < 2^30.
   bool small;
   /// No planes: they are made where the primitive is found visible, from the varyings of
   /// `vertex` (a deferred draw, draw.hpp).
@@ -131,7 +131,7 @@ static_assert(sizeof(SetupTriangle<32>) == 3 * 64);
 
 /// Snapped extent (1/256 pixel) below which a primitive's edge functions fit 32 bits: 64 pixels.
 inline constexpr std::int64_t kSmallExtent = std::int64_t{1} << 14;
-static_assert(2 * kSmallExtent * (kSmallExtent + 4 * kFixedOne) < (std::int64_t{1} << 30),
+static_assert(2 * kSmallExtent * (kSmallExtent + 8 * kFixedOne) < (std::int64_t{1} << 30),
               "a small primitive's edge functions over its bounds fit an int32");
 
 struct WindowVertex {

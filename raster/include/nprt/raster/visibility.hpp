@@ -35,6 +35,7 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cstddef>
@@ -87,124 +88,93 @@ inline std::uint64_t nowNs() {
 
 namespace detail {
 
-#if defined(NPRT_BUILD_AVX2)
-/// Pass 1 of a small primitive into a D24 buffer, eight pixels at a time: the same coverage,
-/// depth values and tests as the scalar path below, without a branch per pixel. The eight lanes
-/// are kCols columns of 8 / kCols rows (8: a row, in column groups; 4: two rows, for bounds at
-/// most 4 pixels wide, most of a dense mesh's triangles: half the passes over its rows).
-/// Depth per lane: (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double, clamped to [0, 1] as
-/// std::clamp does, times 2^24 - 1, rounded to nearest even (cvtpd2dq, as cvtsd2si); NaN -> 0.
-template <int kEdges, int kCols, int N>
+/// Pass 1 of a small primitive into a D24 buffer, written once over the lane type L: W lanes at a
+/// time, kRows = W / kCols rows of kCols columns (eight lanes: a row, in column groups, or for
+/// bounds at most 4 pixels wide, most of a dense mesh's triangles, two rows of four: half the
+/// passes over its rows; one lane: a pixel). The coverage, depth values and tests of
+/// resolveByPixel, with the edge functions in int32 (setup.hpp's `small`), and without a branch
+/// per pixel where W > 1. Depth per lane: (z0 + dzdx (fx - x0)) + dzdy (fy - y0) in double,
+/// clamped to [0, 1] (clampUnit: a NaN and a -0, which std::clamp keeps, give 0, as they round
+/// to 0), times 2^24 - 1, rounded to nearest even.
+template <class L, int kEdges, int kCols, int N>
 void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile, const DrawState& state,
                      Framebuffer& fb, TileVisibility& vis, TileCounts& counts, int x0, int x1, int y0, int y1) {
-  static_assert(kCols == 8 || kCols == 4);
-  constexpr int kRows = 8 / kCols;
+  using I = typename L::Int;
+  using F = typename L::Float;
+  using D = typename L::Double;
+  constexpr int kRows = L::kWidth / kCols;
+  static_assert(kRows * kCols == L::kWidth && kRows <= 2);
+  NPRT_ASSERT(x0 >= tile.x0 && x1 <= tile.x1 && y0 >= tile.y0 && y1 <= tile.y1 && index < TileVisibility::kNone);
   std::uint32_t* depth = fb.pixels().depth;
   const int width = fb.width();
-  constexpr int edges = kEdges; // a template parameter, so that the edge registers stay registers
   // Lane l is pixel (dx, dy) = (l mod kCols, l div kCols) of the group.
-  const __m256i dx = kCols == 8 ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7) : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
-  const __m256i dy = kCols == 8 ? _mm256_setzero_si256() : _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
-  __m256i row[4], stepX[4], stepY[4];
-  for (int e = 0; e < edges; ++e) {
+  static constexpr auto kOffset = [] {
+    std::array<std::array<std::int32_t, L::kWidth>, 2> o{};
+    for (int l = 0; l < L::kWidth; ++l) o[0][l] = l % kCols, o[1][l] = l / kCols;
+    return o;
+  }();
+  const I dx = L::loadInt(kOffset[0].data()), dy = L::loadInt(kOffset[1].data());
+  I row[kEdges], stepX[kEdges], stepY[kEdges];
+  for (int e = 0; e < kEdges; ++e) {
     const Edge& g = t.edgeAt(e);
     const auto sx = static_cast<std::int32_t>(g.stepX), sy = static_cast<std::int32_t>(g.stepY);
-    row[e] = _mm256_add_epi32(
-        _mm256_set1_epi32(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)),
-        _mm256_add_epi32(_mm256_mullo_epi32(dx, _mm256_set1_epi32(sx)), _mm256_mullo_epi32(dy, _mm256_set1_epi32(sy))));
-    stepX[e] = _mm256_set1_epi32(kCols * sx);
-    stepY[e] = _mm256_set1_epi32(kRows * sy);
+    row[e] = I(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)) + (dx * I(sx) + dy * I(sy));
+    stepX[e] = I(kCols * sx);
+    stepY[e] = I(kRows * sy);
   }
-  const bool test = state.depthTest, write = state.depthTest && state.depthWrite;
-  const bool lequal = state.depthFunc == DepthFunc::LEqual, always = state.depthFunc == DepthFunc::Always;
-  const __m256d z0 = _mm256_set1_pd(t.z0), dzdx = _mm256_set1_pd(t.dzdx), dzdy = _mm256_set1_pd(t.dzdy);
-  const __m256d tx0 = _mm256_set1_pd(t.x0), ty0 = _mm256_set1_pd(t.y0);
-  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), scale = _mm256_set1_pd(kD24Max);
-  const __m256 half = _mm256_set1_ps(0.5F);
-  const std::uint32_t indexBits = index;
-  int anyPassed = 0;
+  const bool test = state.depthTest && state.depthFunc != DepthFunc::Always;
+  const bool write = state.depthTest && state.depthWrite, lequal = state.depthFunc == DepthFunc::LEqual;
+  const D z0(t.z0), dzdx(t.dzdx), dzdy(t.dzdy), tx0(t.x0), ty0(t.y0);
+  const I owner(static_cast<std::int32_t>(index));
+  unsigned anyPassed = 0;
   std::uint64_t fragments = 0, passed = 0;
   for (int px = x0; px < x1; px += kCols) {
     // The x term of depth per lane: fx = px + dx + 0.5 exactly in float.
-    const __m256 fx = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px), dx)), half);
-    const __m256d zxLo =
-        _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fx)), tx0)));
-    const __m256d zxHi =
-        _mm256_add_pd(z0, _mm256_mul_pd(dzdx, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(fx, 1)), tx0)));
-    const __m256i inCols = _mm256_cmpgt_epi32(_mm256_set1_epi32(std::min(kCols, x1 - px)), dx);
-    __m256i E[4];
-    for (int e = 0; e < edges; ++e) E[e] = row[e];
+    const D zx = z0 + dzdx * (L::widen(L::toFloat(I(px) + dx) + F(0.5F)) - tx0);
+    const auto inCols = I(std::min(kCols, x1 - px)) > dx;
+    I E[kEdges];
+    for (int e = 0; e < kEdges; ++e) E[e] = row[e];
     for (int py = y0; py < y1; py += kRows) {
-      __m256i any = _mm256_or_si256(_mm256_or_si256(E[0], E[1]), E[2]);
-      if constexpr (edges == 4) any = _mm256_or_si256(any, E[3]);
-      __m256i inside = inCols; // and, with two rows, the second row inside the bounds
-      if constexpr (kRows == 2) inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(y1 - py), dy));
-      const __m256i cover = _mm256_andnot_si256(_mm256_srai_epi32(any, 31), inside); // all >= 0, inside
-      for (int e = 0; e < edges; ++e) E[e] = _mm256_add_epi32(E[e], stepY[e]);
-      const int coverBits = _mm256_movemask_ps(_mm256_castsi256_ps(cover));
+      I any = E[0] | E[1] | E[2];
+      if constexpr (kEdges == 4) any = any | E[3];
+      auto inside = inCols; // and, with two rows, the second row inside the bounds
+      if constexpr (kRows == 2) inside = inside && I(y1 - py) > dy;
+      const auto cover = L::andNot(any < I(0), inside); // every edge function >= 0, inside
+      for (int e = 0; e < kEdges; ++e) E[e] = E[e] + stepY[e];
       // No branch on a group of lanes none of which is covered, or passes the depth test: with
       // every lane masked, the loads and stores below touch nothing, and on a dense mesh which
       // groups are empty follows no pattern (half the triangles face away, behind the other
       // half; small ones cover few of their bounds' pixels), so the branches were mispredicted
-      // (measured: coverage some 6% slower with them).
-      // The y term per lane: fy = py + dy + 0.5 exactly in float.
-      const __m256 fy = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(py), dy)), half);
-      const __m256d zyLo = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(fy)), ty0));
-      const __m256d zyHi = _mm256_mul_pd(dzdy, _mm256_sub_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(fy, 1)), ty0));
-      // max(z, 0) is 0 for a NaN (maxpd returns its second operand when unordered), then min(., 1):
-      // the integers of the scalar path (std::clamp keeps a NaN and a -0, which round to 0 too).
-      auto d24 = [&](__m256d zx, __m256d zy) {
-        const __m256d z = _mm256_min_pd(_mm256_max_pd(_mm256_add_pd(zx, zy), zero), one);
-        return _mm256_cvtpd_epi32(_mm256_mul_pd(z, scale));
-      };
-      const __m256i zv = kCols == 8 ? _mm256_set_m128i(d24(zxHi, zyHi), d24(zxLo, zyLo))
-                                    : _mm256_set_m128i(d24(zxLo, zyHi), d24(zxLo, zyLo));
-      std::uint32_t* d = depth + static_cast<std::size_t>(py) * width + px;
-      std::uint32_t* o = vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0);
-      // The second row's addresses (two rows): its own inside the bounds, else the first row's,
-      // its lanes masked off (no address past the last row of the buffers is formed).
-      const bool second = kRows == 2 && py + 1 < y1;
-      std::uint32_t* d2 = second ? d + width : d;
-      std::uint32_t* o2 = second ? o + kTileSize : o;
-      __m256i pass = cover;
-      if (test && !always) {
-        __m256i stored;
-        if constexpr (kCols == 8) {
-          stored = _mm256_maskload_epi32(reinterpret_cast<const int*>(d), cover);
-        } else {
-          stored = _mm256_set_m128i(_mm_maskload_epi32(reinterpret_cast<const int*>(d2), half4i(cover, 1)),
-                                    _mm_maskload_epi32(reinterpret_cast<const int*>(d), half4i(cover, 0)));
-        }
-        // D24 values are below 2^24: signed compares are exact.
-        const __m256i ok = lequal ? _mm256_andnot_si256(_mm256_cmpgt_epi32(zv, stored), _mm256_set1_epi32(-1))
-                                  : _mm256_cmpgt_epi32(stored, zv);
-        pass = _mm256_and_si256(pass, ok);
+      // (measured: coverage some 6% slower with them). The y term: fy = py + dy + 0.5.
+      const D zy = dzdy * (L::widen(L::toFloat(I(py) + dy) + F(0.5F)) - ty0);
+      const I zv = L::roundToInt(L::clampUnit(zx + zy) * D(kD24Max));
+      // Row r's addresses: its own inside the bounds, else the first row's, its lanes masked off
+      // (no address past the last row of the buffers is formed).
+      std::uint32_t* d[kRows] = {depth + static_cast<std::size_t>(py) * width + px};
+      std::uint32_t* o[kRows] = {vis.owner + (py - tile.y0) * kTileSize + (px - tile.x0)};
+      for (int r = 1; r < kRows; ++r) {
+        const bool in = py + r < y1;
+        d[r] = in ? d[0] + r * width : d[0], o[r] = in ? o[0] + r * kTileSize : o[0];
       }
-      const int passBits = _mm256_movemask_ps(_mm256_castsi256_ps(pass));
-      fragments += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(coverBits)));
-      passed += static_cast<std::uint64_t>(__builtin_popcount(static_cast<unsigned>(passBits)));
+      auto pass = cover;
+      if (test) { // D24 values are below 2^24: signed compares are exact
+        const I stored = L::template maskLoadRows<kCols>(d, cover);
+        pass = lequal ? L::andNot(zv > stored, pass) : stored > zv && pass;
+      }
+      const unsigned coverBits = L::bits(cover), passBits = L::bits(pass);
+      fragments += static_cast<std::uint64_t>(std::popcount(coverBits));
+      passed += static_cast<std::uint64_t>(std::popcount(passBits));
       anyPassed |= passBits;
-      const __m256i ownerBits = _mm256_set1_epi32(static_cast<int>(indexBits));
-      if constexpr (kCols == 8) {
-        if (write) _mm256_maskstore_epi32(reinterpret_cast<int*>(d), pass, zv);
-        _mm256_maskstore_epi32(reinterpret_cast<int*>(o), pass, ownerBits);
-      } else {
-        if (write) {
-          _mm_maskstore_epi32(reinterpret_cast<int*>(d), half4i(pass, 0), half4i(zv, 0));
-          _mm_maskstore_epi32(reinterpret_cast<int*>(d2), half4i(pass, 1), half4i(zv, 1));
-        }
-        _mm_maskstore_epi32(reinterpret_cast<int*>(o), half4i(pass, 0), half4i(ownerBits, 0));
-        _mm_maskstore_epi32(reinterpret_cast<int*>(o2), half4i(pass, 1), half4i(ownerBits, 1));
-      }
+      if (write) L::template maskStoreRows<kCols>(d, pass, zv);
+      L::template maskStoreRows<kCols>(o, pass, owner);
     }
-    for (int e = 0; e < edges; ++e) row[e] = _mm256_add_epi32(row[e], stepX[e]);
+    for (int e = 0; e < kEdges; ++e) row[e] = row[e] + stepX[e];
   }
   counts.fragments += fragments, counts.depthPassed += passed;
   if (anyPassed) vis.touchBounds(tile, x0, x1, y0, y1);
 }
-#endif
 
-/// Pass 1 pixel by pixel (resolveVisibility, below): for a primitive with no eight-lane path.
+/// Pass 1 pixel by pixel in 64 bits (resolveVisibility, below): for a primitive not small, or a D32F buffer.
 template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t, std::uint32_t index, const Tile& tile,
                                                        const DrawState& state, Framebuffer& fb, TileVisibility& vis,
                                                        TileCounts& counts, int x0, int x1, int y0, int y1) {
@@ -230,36 +200,6 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
     wrote = true;
   };
 
-  const int edges = t.line ? 4 : 3;
-  if (t.small) {
-    // Four lanes of a row: E(x0 + lane) = E(x0) + lane * stepX, exact in 32 bits (setup.hpp).
-    __m128i row[4], step4[4];
-    for (int e = 0; e < 4; ++e) {
-      const Edge& g = t.edgeAt(e < edges ? e : 0);
-      const auto sx = static_cast<std::int32_t>(g.stepX);
-      const auto start = static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0);
-      row[e] = _mm_add_epi32(_mm_set1_epi32(start), _mm_setr_epi32(0, sx, 2 * sx, 3 * sx));
-      step4[e] = _mm_set1_epi32(4 * sx);
-    }
-    __m128i stepY[4];
-    for (int e = 0; e < 4; ++e) stepY[e] = _mm_set1_epi32(static_cast<std::int32_t>(t.edgeAt(e < edges ? e : 0).stepY));
-    for (int py = y0; py < y1; ++py) {
-      const double zy = t.dzdy * (double(static_cast<float>(py) + 0.5F) - t.y0);
-      __m128i E[4] = {row[0], row[1], row[2], row[3]};
-      for (int px = x0; px < x1; px += 4) {
-        // Inside where every edge function is >= 0: no sign bit in their OR.
-        __m128i any = _mm_or_si128(_mm_or_si128(E[0], E[1]), E[2]);
-        if (edges == 4) any = _mm_or_si128(any, E[3]);
-        unsigned mask = ~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(any))) & 0xFu;
-        if (x1 - px < 4) mask &= (1u << (x1 - px)) - 1u;
-        for (; mask; mask &= mask - 1) fragment(px + __builtin_ctz(mask), py, zy);
-        for (int e = 0; e < 4; ++e) E[e] = _mm_add_epi32(E[e], step4[e]);
-      }
-      for (int e = 0; e < 4; ++e) row[e] = _mm_add_epi32(row[e], stepY[e]);
-    }
-    if (wrote) vis.touchBounds(tile, x0, x1, y0, y1);
-    return;
-  }
   std::int64_t row[4];
   for (int e = 0; e < 4; ++e) row[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * x0 + t.edgeAt(e).stepY * y0;
   for (int py = y0; py < y1; ++py) {
@@ -285,13 +225,14 @@ template <int N> [[gnu::always_inline]] inline void resolveVisibility(const Setu
   const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
   const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
   if (x0 >= x1 || y0 >= y1) return;
-#if defined(NPRT_BUILD_AVX2)
   if (t.small && fb.depthFormat() != DepthFormat::D32F) {
-    if (t.line) return resolveSmallD24<4, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-    if (x1 - x0 <= 4) return resolveSmallD24<3, 4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
-    return resolveSmallD24<3, 8>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    using L = WidestLanes;
+    constexpr int W = L::kWidth;
+    if (t.line) return resolveSmallD24<L, 4, W>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    if constexpr (W == 8)
+      if (x1 - x0 <= 4) return resolveSmallD24<L, 3, 4>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
+    return resolveSmallD24<L, 3, W>(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
   }
-#endif
   resolveByPixel(t, index, tile, state, fb, vis, counts, x0, x1, y0, y1);
 }
 

@@ -1,9 +1,10 @@
-// Pass 1 of the visibility buffer for small triangles (visibility.hpp, resolveSmallD24: eight
-// lanes of a row, or two rows of four for bounds at most 4 pixels wide) against the exact 64-bit
-// path of the same function (the record with `small` cleared), both compiled here for AVX2 as the
-// CPU backend's second build is (isa.hpp): random small triangles, three at a time into a random
-// tile that clips them, over random stored depths, under every depth function and with depth
-// writes on and off; the depth buffer, the owners, the counts and the written bounds are the same.
+// Pass 1 of the visibility buffer for small triangles (visibility.hpp, resolveSmallD24: one
+// template over the lane type) at both widths, 8 (a row of eight lanes, or two rows of four for
+// bounds at most 4 pixels wide) and 1, compiled here for AVX2 as the CPU backend's second build is
+// (isa.hpp), against the exact 64-bit path pixel by pixel (resolveByPixel: the record with `small`
+// cleared): random small triangles, three at a time into a random tile that clips them, over
+// random stored depths, under every depth function and with depth writes on and off; the depth
+// buffer, the owners, the counts and the written bounds are the same.
 
 #include "nprt/core/random.hpp"
 #include "nprt/raster/framebuffer.hpp"
@@ -25,9 +26,19 @@
 namespace {
 using nprt::raster::SetupTriangle, nprt::raster::Tile, nprt::raster::TileVisibility, nprt::raster::TileCounts;
 // Pass 1 of one primitive and setup, compiled for AVX2 (a baseline function cannot inline them).
+// The AVX2 build's choice (eight lanes for a small primitive, 64 bits pixel by pixel otherwise).
 void resolve(const SetupTriangle<1>& t, std::uint32_t index, const Tile& tile, const nprt::raster::DrawState& state,
              nprt::raster::Framebuffer& fb, TileVisibility& vis, TileCounts& counts) {
   nprt::raster::detail::resolveVisibility(t, index, tile, state, fb, vis, counts);
+}
+// One lane, as the baseline build runs a small primitive.
+void resolveOne(const SetupTriangle<1>& t, std::uint32_t index, const Tile& tile, const nprt::raster::DrawState& state,
+                nprt::raster::Framebuffer& fb, TileVisibility& vis, TileCounts& counts) {
+  const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
+  const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
+  if (x0 < x1 && y0 < y1)
+    nprt::raster::detail::resolveSmallD24<nprt::raster::Lanes<1>, 3, 1>(t, index, tile, state, fb, vis, counts, x0, x1,
+                                                                        y0, y1);
 }
 bool setup(const nprt::raster::ProjectedVertex (&v)[3], const nprt::raster::Viewport& vp,
            const nprt::raster::DrawState& state, std::uint32_t id, SetupTriangle<1>& out) {
@@ -35,10 +46,10 @@ bool setup(const nprt::raster::ProjectedVertex (&v)[3], const nprt::raster::View
 }
 } // namespace
 #pragma GCC pop_options
-#define NPRT_TEST_WIDE_VISIBILITY 1
+#define NPRT_TEST_PASS1 1
 #endif
 
-#if defined(NPRT_TEST_WIDE_VISIBILITY)
+#if defined(NPRT_TEST_PASS1)
 using namespace nprt;
 using namespace nprt::raster;
 
@@ -60,16 +71,17 @@ void randomTriangle(SplitMix64& rng, double cx, double cy, double size, bool onC
 
 } // namespace
 
-TEST_CASE("Wide pass 1: small triangles give the exact path's depths, owners and counts") {
+TEST_CASE("Pass 1 at widths 8 and 1: small triangles give the exact path's depths, owners and counts") {
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
-    WARN("no AVX2 and FMA here: the wide pass 1 does not run on this CPU, nothing to compare");
+    WARN("no AVX2 and FMA here: pass 1's AVX2 build does not run on this CPU, nothing to compare");
     return;
   }
   const int w = 200, h = 150;
   const Viewport vp{0, 0, w, h};
   SplitMix64 rng{20261222};
-  Framebuffer wide(w, h), exact(w, h);
-  auto visWide = std::make_unique<TileVisibility>(), visExact = std::make_unique<TileVisibility>();
+  Framebuffer wide(w, h), one(w, h), exact(w, h);
+  auto visWide = std::make_unique<TileVisibility>(), visOne = std::make_unique<TileVisibility>(),
+       visExact = std::make_unique<TileVisibility>();
   std::size_t narrow = 0, broad = 0, fragments = 0, passed = 0;
   for (int trial = 0; trial < 6000; ++trial) {
     DrawState state;
@@ -80,9 +92,9 @@ TEST_CASE("Wide pass 1: small triangles give the exact path's depths, owners and
     const int tx = static_cast<int>(rng.next() % 4), ty = static_cast<int>(rng.next() % 3);
     const Tile tile{64 * tx, 64 * ty, std::min(64 * tx + 64, w), std::min(64 * ty + 64, h)};
     for (std::uint32_t& d : wide.depthStorage()) d = static_cast<std::uint32_t>(rng.next() % 16777216u);
-    exact.depthStorage() = wide.depthStorage();
-    TileCounts countsWide, countsExact;
-    visWide->reset(), visExact->reset();
+    exact.depthStorage() = one.depthStorage() = wide.depthStorage();
+    TileCounts countsWide, countsOne, countsExact;
+    visWide->reset(), visOne->reset(), visExact->reset();
     // Three triangles near the tile's edges or inside it, a few pixels to 20 across.
     for (std::uint32_t i = 0; i < 3; ++i) {
       ProjectedVertex v[3];
@@ -93,20 +105,26 @@ TEST_CASE("Wide pass 1: small triangles give the exact path's depths, owners and
       const int cols = std::min(t.maxX + 1, tile.x1) - std::max(t.minX, tile.x0);
       (cols <= 4 ? narrow : broad) += cols > 0 ? 1 : 0;
       resolve(t, i, tile, state, wide, *visWide, countsWide);
+      resolveOne(t, i, tile, state, one, *visOne, countsOne);
       t.small = false; // the 64-bit path, pixel by pixel
       resolve(t, i, tile, state, exact, *visExact, countsExact);
     }
     INFO("trial " << trial);
-    REQUIRE(wide.depthStorage() == exact.depthStorage());
-    REQUIRE(std::memcmp(visWide->owner, visExact->owner, sizeof visWide->owner) == 0);
-    REQUIRE(countsWide.fragments == countsExact.fragments);
-    REQUIRE(countsWide.depthPassed == countsExact.depthPassed);
-    REQUIRE(visWide->minX == visExact->minX);
-    REQUIRE(visWide->minY == visExact->minY);
-    REQUIRE(visWide->maxX == visExact->maxX);
-    REQUIRE(visWide->maxY == visExact->maxY);
+    for (const auto* c : {&wide, &one}) REQUIRE(c->depthStorage() == exact.depthStorage());
+    for (const TileVisibility* v : {visWide.get(), visOne.get()}) {
+      REQUIRE(std::memcmp(v->owner, visExact->owner, sizeof v->owner) == 0);
+      REQUIRE(v->minX == visExact->minX);
+      REQUIRE(v->minY == visExact->minY);
+      REQUIRE(v->maxX == visExact->maxX);
+      REQUIRE(v->maxY == visExact->maxY);
+    }
+    for (const TileCounts* c : {&countsWide, &countsOne}) {
+      REQUIRE(c->fragments == countsExact.fragments);
+      REQUIRE(c->depthPassed == countsExact.depthPassed);
+    }
     fragments += countsExact.fragments, passed += countsExact.depthPassed;
     std::fill(std::begin(visWide->owner), std::end(visWide->owner), TileVisibility::kNone);
+    std::fill(std::begin(visOne->owner), std::end(visOne->owner), TileVisibility::kNone);
     std::fill(std::begin(visExact->owner), std::end(visExact->owner), TileVisibility::kNone);
   }
   // Both layouts ran, on fragments that passed and failed the depth test.
