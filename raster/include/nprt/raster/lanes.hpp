@@ -138,8 +138,15 @@ template <> struct Lanes<1> {
   }
   template <class Row> static void storeRow(void* p, const Row& r) { std::memcpy(p, r.data(), sizeof r); }
 
-  // Pass 1's (visibility.hpp): the lanes as rows of kCols pixels, row r at p[r].
+  // Passes 1 and 2's (visibility.hpp): in pass 1 the lanes as rows of kCols pixels, row r at p[r].
   static Int loadInt(const std::int32_t* p) { return *p; }
+  static void storeInt(std::int32_t* p, Int v) { *p = v; }
+  /// 0 .. W - 1.
+  static Int laneIndex() { return 0; }
+  /// The lanes whose bit is set in `mask` moved to the front, in lane order.
+  static Int compress(Int v, unsigned /*mask*/) { return v; }
+  /// table[index] where `mask` holds, else 0 (nothing read).
+  static Int maskGather(const std::int32_t* table, Int index, Bool mask) { return mask ? table[index] : 0; }
   /// !a && b.
   static Bool andNot(Bool a, Bool b) { return !a && b; }
   /// max(x, 0) then min(., 1), in maxpd / minpd's order: NaN and -0 give +0.
@@ -377,8 +384,15 @@ template <> struct Lanes<8> {
   }
   static void transposeRows(Float (&r)[8]) { detail::transpose8(r); }
 
-  // Pass 1's (visibility.hpp): the lanes as rows of kCols pixels (8, or two rows of 4), row r at p[r].
+  // Passes 1 and 2's (visibility.hpp): in pass 1 the lanes as rows of kCols pixels (8, or two rows
+  // of 4), row r at p[r].
   static Int loadInt(const std::int32_t* p) { return Int(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))); }
+  static void storeInt(std::int32_t* p, Int v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v.v); }
+  static Int laneIndex() { return Int(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)); }
+  static Int compress(Int v, unsigned mask) { return Int(detail::compressLanes(v.v, mask)); }
+  static Int maskGather(const std::int32_t* table, Int index, Bool mask) {
+    return Int(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), table, index.v, _mm256_castps_si256(mask.m), 4));
+  }
   static Bool andNot(Bool a, Bool b) { return {_mm256_andnot_ps(a.m, b.m)}; }
   /// maxpd returns its second operand when unordered: NaN -> 0.
   static Double clampUnit(Double x) {

@@ -108,12 +108,7 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
   std::uint32_t* depth = fb.pixels().depth;
   const int width = fb.width();
   // Lane l is pixel (dx, dy) = (l mod kCols, l div kCols) of the group.
-  static constexpr auto kOffset = [] {
-    std::array<std::array<std::int32_t, L::kWidth>, 2> o{};
-    for (int l = 0; l < L::kWidth; ++l) o[0][l] = l % kCols, o[1][l] = l / kCols;
-    return o;
-  }();
-  const I dx = L::loadInt(kOffset[0].data()), dy = L::loadInt(kOffset[1].data());
+  const I lane = L::laneIndex(), dx = lane & I(kCols - 1), dy = L::shiftRight(lane, std::countr_zero(unsigned{kCols}));
   I row[kEdges], stepX[kEdges], stepY[kEdges];
   for (int e = 0; e < kEdges; ++e) {
     const Edge& g = t.edgeAt(e);
@@ -339,38 +334,6 @@ interpolateLane(const SetupTriangle<N>& t, const VaryingPlanes<N>& v, int px, in
   interpolate<Lanes<1>, kDerivatives, kFrom, kVaryings>(tl, vl, &px, &py, q, l);
 }
 
-#if defined(NPRT_BUILD_AVX2)
-/// Pass 2 with colour writes off (a depth or primitive-id pass): the written pixels' primitive ids,
-/// eight owners at a time, gathered from the tile's primitives' ids listed first, with no branch per
-/// pixel (the per-pixel loop below spent 0.34 ms of the horse's depth-only frame on this); the
-/// owners reset as that loop resets them.
-template <int N> void writePrimitiveIds(std::span<const SetupTriangle<N>* const> prims, const Tile& tile,
-                                        Framebuffer& fb, TileVisibility& vis) {
-  std::uint32_t* prim = fb.pixels().primitiveId;
-  thread_local std::vector<std::uint32_t> ids;
-  if (prim) {
-    if (ids.size() < prims.size()) ids.resize(prims.size());
-    for (std::size_t k = 0; k < prims.size(); ++k) ids[k] = prims[k]->primitiveId;
-  }
-  const int width = fb.width();
-  const __m256i none = _mm256_set1_epi32(-1);
-  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
-    std::uint32_t* owners = vis.owner + ly * kTileSize;
-    for (int lx = vis.minX & ~7; lx <= vis.maxX; lx += 8) { // groups of 8 inside the tile's 64 columns
-      const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owners + lx));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(owners + lx), none);
-      if (!prim) continue;
-      // Written lanes: those with an owner (never one past the tile's edge, where pass 1 writes nothing).
-      const __m256i written = _mm256_xor_si256(_mm256_cmpeq_epi32(k, none), none);
-      const __m256i id =
-          _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(ids.data()), k, written, 4);
-      _mm256_maskstore_epi32(
-          reinterpret_cast<int*>(prim + static_cast<std::size_t>(tile.y0 + ly) * width + tile.x0 + lx), written, id);
-    }
-  }
-}
-#endif
-
 } // namespace detail
 
 /// Per-thread planes of a tile's deferred primitives (setup.hpp): entry k, for the tile's
@@ -392,71 +355,40 @@ template <int N> struct DeferredPlanes {
   }
 };
 
-/// Rasterizes the primitives of one tile, in order, through the visibility buffer (see above).
-/// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of a deferred
-/// primitive's vertices for its planes (get(primitive, k, float* scratch) -> const float*, and prefetch(primitive)
-/// ahead of it): only those that own a pixel are ever made (most of a dense mesh's triangles are hidden or
-/// cover no pixel centre).
-template <class Shader, class VertexSource>
-void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims, const Tile& tile,
-                          const DrawState& state, const Shader& shader, Framebuffer& fb, TileCounts& counts,
-                          const VertexSource& source) {
-  constexpr int N = Shader::kVaryings;
-  static_assert(shadesVisibleOnly<Shader>());
-  TileVisibility& vis = TileVisibility::forThisThread();
-  const std::uint64_t t0 = counts.timed ? nowNs() : 0;
+namespace detail {
+
+/// Pass 1 of the tile: its primitives in order (resolveVisibility).
+template <int N> void resolveTile(std::span<const SetupTriangle<N>* const> prims, const Tile& tile,
+                                  const DrawState& state, Framebuffer& fb, TileVisibility& vis, TileCounts& counts) {
   vis.reset();
   for (std::size_t k = 0; k < prims.size(); ++k) {
     if (k + 6 < prims.size()) {
       prefetchLine(prims[k + 6]);
       prefetchLine(reinterpret_cast<const char*>(prims[k + 6]) + 64);
     }
-    detail::resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
+    resolveVisibility(*prims[k], static_cast<std::uint32_t>(k), tile, state, fb, vis, counts);
   }
-  const std::uint64_t t1 = counts.timed ? nowNs() : 0;
-  counts.coverageNs += t1 - t0;
-  if (vis.maxX < 0) return;
-#if defined(NPRT_BUILD_AVX2)
-  if (!state.colourWrite) {
-    detail::writePrimitiveIds(prims, tile, fb, vis);
-    if (counts.timed) counts.shadingNs += nowNs() - t1;
-    return;
-  }
-#endif
+}
 
-  // Pass 2: the written pixels (scanned row by row within their bounds), kLanes at a time.
-  Rgba8* colour = fb.pixels().colour;
-  std::uint32_t* prim = fb.pixels().primitiveId;
-  const int width = fb.width();
-  constexpr int L = shaderLanes<Shader>();
-  FragmentLanes<N, L> q;
-  if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
-    for (int k = 0; k < derivativesFrom<Shader>(); ++k)
-      for (int l = 0; l < L; ++l) q.dVdx[k][l] = q.dVdy[k][l] = 0.0F;
-  // The planes of the deferred primitives that own a pixel, first: listed in one scan of the
-  // owners, then made in a row with the vertices a few primitives ahead prefetched (in tile order
-  // they are scattered over the mesh; made on demand in pass 2, each waited for its cache misses).
-  constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
-  if constexpr (!kInterpolate)
-    for (int k = 0; k < N; ++k)
-      for (int l = 0; l < L; ++l) q.varying[k][l] = 0.0F; // never read
-  DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
-  deferred.startTile(prims.size());
+/// The planes of the deferred primitives that own a pixel, before pass 2: listed in one scan of the
+/// owners, then made in a row with the vertices a few primitives ahead prefetched (in tile order
+/// they are scattered over the mesh; made on demand in pass 2, each waited for its cache misses).
+template <int N, class VertexSource> void makeDeferredPlanes(std::span<const SetupTriangle<N>* const> prims,
+                                                             const TileVisibility& vis, const VertexSource& source,
+                                                             DeferredPlanes<N>& deferred) {
+  // Owners marked without a branch (a pixel no one wrote marks the spare entry at the end), then
+  // listed in submission order, in which neighbouring triangles share vertices, again without a
+  // branch (whether a primitive owns a pixel follows no pattern: a mispredicted branch each).
   std::uint32_t* const needed = deferred.needed.data();
   std::size_t neededCount = 0;
-  if (state.colourWrite && kInterpolate) {
-    // Owners marked without a branch (a pixel no one wrote marks the spare entry at the end), then
-    // listed in submission order, in which neighbouring triangles share vertices, again without a
-    // branch (whether a primitive owns a pixel follows no pattern: a mispredicted branch each).
-    const auto spare = static_cast<std::uint32_t>(prims.size());
-    std::uint32_t* const stamp = deferred.stamp.data();
-    const std::uint32_t current = deferred.current;
-    for (int ly = vis.minY; ly <= vis.maxY; ++ly)
-      for (int lx = vis.minX; lx <= vis.maxX; ++lx) stamp[std::min(vis.owner[ly * kTileSize + lx], spare)] = current;
-    for (std::uint32_t k = 0; k < spare; ++k) {
-      needed[neededCount] = k;
-      neededCount += stamp[k] == current;
-    }
+  const auto spare = static_cast<std::uint32_t>(prims.size());
+  std::uint32_t* const stamp = deferred.stamp.data();
+  const std::uint32_t current = deferred.current;
+  for (int ly = vis.minY; ly <= vis.maxY; ++ly)
+    for (int lx = vis.minX; lx <= vis.maxX; ++lx) stamp[std::min(vis.owner[ly * kTileSize + lx], spare)] = current;
+  for (std::uint32_t k = 0; k < spare; ++k) {
+    needed[neededCount] = k;
+    neededCount += stamp[k] == current;
   }
   // Two stages ahead: the record's vertex ids (a line pass 1 never read), then the vertices.
   // Those that setup made the planes of (not deferred: clipped, rare) are passed over.
@@ -472,32 +404,113 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     for (int i = 0; i < 3; ++i) v[i] = source.get(*prims[k], i, scratch[i]);
     deferred.planes[k].set(v[0], v[1], v[2]);
   }
-  const std::uint64_t t2 = counts.timed ? nowNs() : 0;
-  counts.planesNs += t2 - t1;
-  std::size_t at[L];
-  int lanes = 0;
-  // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
-  // varyings; lane by lane (interpolateLane) otherwise (without varyings, the optimiser drops what
-  // the shader does not read, which leaves little).
+}
+
+/// The tile's written pixels, row by row within vis's bounds, their owners reset to kNone as they
+/// are read, given to take(owner, pixel, n) Q at a time (the last ones fewer): owner[l] the index
+/// of the primitive that owns pixel l, pixel[l] its place ly * 64 + lx in the tile. The owners are
+/// read W = L::kWidth at a time, the written ones compressed onto the end of the list, with no
+/// branch per pixel. Bounds rounded out to groups of W read only unwritten owners (pass 1 writes
+/// only inside the bounds, and earlier tiles reset what they scanned).
+template <class L, int Q, class Take> [[gnu::always_inline]] inline void listWritten(TileVisibility& vis, Take take) {
+  using I = typename L::Int;
+  constexpr int W = L::kWidth;
+  constexpr auto kAll = static_cast<unsigned>((1u << W) - 1u);
+  static_assert(static_cast<std::int32_t>(TileVisibility::kNone) == -1);
+  alignas(32) std::int32_t owner[Q + 2 * W], pixel[Q + 2 * W];
+  int listed = 0;
+  const I none(-1), column = L::laneIndex();
+  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+    auto* const owners = reinterpret_cast<std::int32_t*>(vis.owner + ly * kTileSize);
+    for (int lx = vis.minX & ~(W - 1); lx <= vis.maxX; lx += W) {
+      const I k = L::loadInt(owners + lx);
+      const unsigned written = ~L::bits(k == none) & kAll;
+      if (!written) continue;
+      L::storeInt(owners + lx, none);
+      L::storeInt(owner + listed, L::compress(k, written));
+      L::storeInt(pixel + listed, L::compress(I(ly * kTileSize + lx) + column, written));
+      listed += std::popcount(written);
+      while (listed >= Q) {
+        take(owner, pixel, Q);
+        listed -= Q;
+        L::storeInt(owner, L::loadInt(owner + Q)), L::storeInt(pixel, L::loadInt(pixel + Q));
+      }
+    }
+  }
+  if (listed > 0) take(owner, pixel, listed);
+}
+
+/// Pass 2 with colour writes off (a depth or primitive-id pass): the written pixels' primitive
+/// ids, W owners at a time, gathered from the tile's primitives' ids listed first, with no branch
+/// per pixel; the owners reset as listWritten resets them.
+template <class L, int N> void writePrimitiveIds(std::span<const SetupTriangle<N>* const> prims, const Tile& tile,
+                                                 Framebuffer& fb, TileVisibility& vis) {
+  using I = typename L::Int;
+  constexpr int W = L::kWidth;
+  std::uint32_t* prim = fb.pixels().primitiveId;
+  thread_local std::vector<std::int32_t> ids;
+  if (prim) {
+    if (ids.size() < prims.size()) ids.resize(prims.size());
+    for (std::size_t k = 0; k < prims.size(); ++k) ids[k] = static_cast<std::int32_t>(prims[k]->primitiveId);
+  }
+  const int width = fb.width();
+  const I none(-1);
+  for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
+    auto* const owners = reinterpret_cast<std::int32_t*>(vis.owner + ly * kTileSize);
+    for (int lx = vis.minX & ~(W - 1); lx <= vis.maxX; lx += W) { // groups of W inside the tile's 64 columns
+      const I k = L::loadInt(owners + lx);
+      L::storeInt(owners + lx, none);
+      if (!prim) continue;
+      // Written lanes: those with an owner (never one past the tile's edge, where pass 1 writes nothing).
+      const auto written = !(k == none);
+      std::uint32_t* const row[1] = {prim + static_cast<std::size_t>(tile.y0 + ly) * width + tile.x0 + lx};
+      L::template maskStoreRows<W>(row, written, L::maskGather(ids.data(), k, written));
+    }
+  }
+}
+
+/// Pass 2 with colour writes on: the written pixels (listWritten) shaded Q = shaderLanes<Shader>()
+/// at a time, each interpolated in its owner's planes (a deferred primitive's made by
+/// makeDeferredPlanes), their colours and primitive ids written.
+template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::kVaryings>* const> prims,
+                                          const Tile& tile, const Shader& shader, Framebuffer& fb, TileVisibility& vis,
+                                          const DeferredPlanes<Shader::kVaryings>& deferred, TileCounts& counts) {
+  constexpr int N = Shader::kVaryings;
+  constexpr int Q = shaderLanes<Shader>();
+  constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
+  Rgba8* colour = fb.pixels().colour;
+  std::uint32_t* prim = fb.pixels().primitiveId;
+  const int width = fb.width();
+  FragmentLanes<N, Q> q;
+  if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
+    for (int k = 0; k < derivativesFrom<Shader>(); ++k)
+      for (int l = 0; l < Q; ++l) q.dVdx[k][l] = q.dVdy[k][l] = 0.0F;
+  if constexpr (!kInterpolate)
+    for (int k = 0; k < N; ++k)
+      for (int l = 0; l < Q; ++l) q.varying[k][l] = 0.0F; // never read
+        // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
+        // varyings; lane by lane (interpolateLane) otherwise (without varyings, the optimiser drops what
+        // the shader does not read, which leaves little).
 #if defined(NPRT_BUILD_AVX2)
-  constexpr bool kWide = L == 8 && kInterpolate;
+  constexpr bool kWide = Q == 8 && kInterpolate;
 #else
   constexpr bool kWide = false;
 #endif
+  std::size_t at[Q];
   const SetupTriangle<N>* laneTriangle[8];
   const VaryingPlanes<N>* lanePlanes[8];
   int laneX[8], laneY[8];
-  auto flush = [&] {
+  auto flush = [&](int lanes) {
 #if defined(NPRT_BUILD_AVX2)
     if constexpr (kWide) {
       for (int l = lanes; l < 8; ++l) // unused lanes repeat lane 0
         laneTriangle[l] = laneTriangle[0], lanePlanes[l] = lanePlanes[0], laneX[l] = laneX[0], laneY[l] = laneY[0];
-      detail::interpolate8<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(
-          laneTriangle, lanePlanes, laneX, laneY, q);
+      interpolate8<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(laneTriangle, lanePlanes,
+                                                                                         laneX, laneY, q);
     }
 #endif
     // Unused lanes repeat lane 0, so the shader sees only real fragments.
-    for (int l = kWide ? L : lanes; l < L; ++l) {
+    for (int l = kWide ? Q : lanes; l < Q; ++l) {
       for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
       if constexpr (shaderDerivatives<Shader>())
         for (int k = derivativesFrom<Shader>(); k < N; ++k) q.dVdx[k][l] = q.dVdx[k][0], q.dVdy[k][l] = q.dVdy[k][0];
@@ -505,7 +518,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
       q.primitiveId[l] = q.primitiveId[0], q.frontFacing[l] = q.frontFacing[0];
     }
     q.coverage = static_cast<std::uint8_t>((1u << lanes) - 1u);
-    if constexpr (L == 8) {
+    if constexpr (Q == 8) {
       Rgba8 out[8];
       shader.fragment8(q, out);
       for (int l = 0; l < lanes; ++l) colour[at[l]] = out[l];
@@ -516,103 +529,69 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
         colour[at[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
     }
     counts.shaded += static_cast<std::uint64_t>(lanes);
-    lanes = 0;
   };
-#if defined(NPRT_BUILD_AVX2)
-  if constexpr (L == 8 && (kWide || !kInterpolate)) {
-    // The written pixels listed eight owners at a time, in the same row-major order as the loop
-    // below (so the same pixels share a call of the shader), with no branch per pixel: a group's
-    // written lanes compressed onto the end of the list (owners, and pixels as ly * 64 + lx), then
-    // taken eight at a time. Bounds rounded out to groups of 8 read only unwritten owners (pass 1
-    // writes only inside the bounds, and earlier tiles reset what they scanned).
-    alignas(32) std::uint32_t listOwner[16], listPixel[16];
-    int listed = 0;
-    auto take = [&](int n) { // the list's first n pixels into lanes 0 .. n - 1
-      auto one = [&](int l) {
-        const std::uint32_t k = listOwner[l];
-        const int px = tile.x0 + static_cast<int>(listPixel[l] % kTileSize);
-        const int py = tile.y0 + static_cast<int>(listPixel[l] / kTileSize);
-        NPRT_ASSERT(k < prims.size() && px >= tile.x0 && px < tile.x1 && py >= tile.y0 && py < tile.y1);
-        const SetupTriangle<N>& t = *prims[k];
-        at[l] = static_cast<std::size_t>(py) * width + px;
-        if (prim) prim[at[l]] = t.primitiveId;
-        const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
-        if constexpr (kWide)
-          laneTriangle[l] = &t, lanePlanes[l] = &planes, laneX[l] = px, laneY[l] = py;
-        else
-          detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
-                                                                                                        py, q, l);
-      };
-      // Unrolled lane by lane (take(8) is the common call; rolled, the flat pass ran 6% slower),
-      // rolled for kWide (unrolled, three-tone's pass 2 ran a tenth slower).
-      if constexpr (kWide) {
-#pragma GCC unroll 1
-        for (int l = 0; l < n; ++l) one(l);
-      } else {
-        NPRT_ASSERT(n <= 8);
-        if (n > 8) __builtin_unreachable();
-#pragma GCC unroll 8
-        for (int l = 0; l < n; ++l) one(l);
-      }
-      lanes = n;
+  // The list's first n pixels into lanes 0 .. n - 1, then shaded.
+  auto take = [&](const std::int32_t* owner, const std::int32_t* pixel, int n) {
+    auto one = [&](int l) {
+      const auto k = static_cast<std::uint32_t>(owner[l]);
+      const auto at64 = static_cast<std::uint32_t>(pixel[l]); // unsigned: % and / are a mask and a shift
+      const int px = tile.x0 + static_cast<int>(at64 % kTileSize), py = tile.y0 + static_cast<int>(at64 / kTileSize);
+      NPRT_ASSERT(k < prims.size() && px >= tile.x0 && px < tile.x1 && py >= tile.y0 && py < tile.y1);
+      const SetupTriangle<N>& t = *prims[k];
+      at[l] = static_cast<std::size_t>(py) * width + px;
+      if (prim) prim[at[l]] = t.primitiveId;
+      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
+      if constexpr (kWide)
+        laneTriangle[l] = &t, lanePlanes[l] = &planes, laneX[l] = px, laneY[l] = py;
+      else
+        interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px, py, q, l);
     };
-    const __m256i none = _mm256_set1_epi32(-1), column = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
-      std::uint32_t* owners = vis.owner + ly * kTileSize;
-      for (int lx = vis.minX & ~7; lx <= vis.maxX; lx += 8) {
-        const __m256i k = _mm256_load_si256(reinterpret_cast<const __m256i*>(owners + lx));
-        const auto written =
-            ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(k, none)))) & 0xFFu;
-        if (!written) continue;
-        _mm256_store_si256(reinterpret_cast<__m256i*>(owners + lx), none);
-        const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(ly * kTileSize + lx), column);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(listOwner + listed), detail::compressLanes(k, written));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(listPixel + listed), detail::compressLanes(pixel, written));
-        listed += std::popcount(written);
-        if (listed < 8) continue;
-        take(8);
-        flush();
-        listed -= 8;
-        for (std::uint32_t* list : {listOwner, listPixel})
-          _mm256_store_si256(reinterpret_cast<__m256i*>(list),
-                             _mm256_load_si256(reinterpret_cast<const __m256i*>(list + 8)));
-      }
+    // Unrolled lane by lane (n = 8 is the common call; rolled, the flat pass ran 6% slower),
+    // rolled for kWide (unrolled, three-tone's pass 2 ran a tenth slower).
+    if constexpr (kWide) {
+#pragma GCC unroll 1
+      for (int l = 0; l < n; ++l) one(l);
+    } else {
+      NPRT_ASSERT(n <= Q);
+      if (n > Q) __builtin_unreachable();
+#pragma GCC unroll 8
+      for (int l = 0; l < n; ++l) one(l);
     }
-    take(listed);
-  } else
-#endif
-  {
-    // Groups of 4 owners (aligned) with no pixel written are skipped whole.
-    const __m128i none = _mm_set1_epi32(-1);
-    for (int ly = vis.minY; ly <= vis.maxY; ++ly) {
-      std::uint32_t* owners = vis.owner + ly * kTileSize;
-      const int py = tile.y0 + ly;
-      for (int lx = vis.minX; lx <= vis.maxX; ++lx) {
-        if ((lx & 3) == 0 && _mm_movemask_epi8(_mm_cmpeq_epi32(
-                                 _mm_load_si128(reinterpret_cast<const __m128i*>(owners + lx)), none)) == 0xFFFF) {
-          lx += 3;
-          continue;
-        }
-        const std::uint32_t k = owners[lx];
-        if (k == TileVisibility::kNone) continue;
-        owners[lx] = TileVisibility::kNone;
-        const int px = tile.x0 + lx;
-        const std::size_t i = static_cast<std::size_t>(py) * width + px;
-        const SetupTriangle<N>& t = *prims[k];
-        if (prim) prim[i] = t.primitiveId;
-        if (!state.colourWrite) continue; // primitive ids only: nothing to interpolate
-        const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
-        if constexpr (kWide)
-          laneTriangle[lanes] = &t, lanePlanes[lanes] = &planes, laneX[lanes] = px, laneY[lanes] = py;
-        else
-          detail::interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px,
-                                                                                                        py, q, lanes);
-        at[lanes++] = i;
-        if (lanes == L) flush();
-      }
-    }
+    flush(n);
+  };
+  listWritten<WidestLanes, Q>(vis, take);
+}
+
+} // namespace detail
+
+/// Rasterizes the primitives of one tile, in order, through the visibility buffer (see above).
+/// Requires shadesVisibleOnly<Shader>() and no blending. `source` gives the varyings of a deferred
+/// primitive's vertices for its planes (get(primitive, k, float* scratch) -> const float*, and
+/// prefetch(primitive) ahead of it): only those that own a pixel are ever made (most of a dense
+/// mesh's triangles are hidden or cover no pixel centre).
+template <class Shader, class VertexSource>
+void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims, const Tile& tile,
+                          const DrawState& state, const Shader& shader, Framebuffer& fb, TileCounts& counts,
+                          const VertexSource& source) {
+  constexpr int N = Shader::kVaryings;
+  static_assert(shadesVisibleOnly<Shader>());
+  TileVisibility& vis = TileVisibility::forThisThread();
+  const std::uint64_t t0 = counts.timed ? nowNs() : 0;
+  detail::resolveTile(prims, tile, state, fb, vis, counts);
+  const std::uint64_t t1 = counts.timed ? nowNs() : 0;
+  counts.coverageNs += t1 - t0;
+  if (vis.maxX < 0) return;
+  if (!state.colourWrite) {
+    detail::writePrimitiveIds<WidestLanes>(prims, tile, fb, vis);
+    if (counts.timed) counts.shadingNs += nowNs() - t1;
+    return;
   }
-  if (lanes > 0) flush();
+  DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
+  deferred.startTile(prims.size());
+  if constexpr (readsVaryings<Shader>()) detail::makeDeferredPlanes(prims, vis, source, deferred);
+  const std::uint64_t t2 = counts.timed ? nowNs() : 0;
+  counts.planesNs += t2 - t1;
+  detail::shadeWritten(prims, tile, shader, fb, vis, deferred, counts);
   if (counts.timed) counts.shadingNs += nowNs() - t2;
 }
 
