@@ -239,98 +239,96 @@ inline double polygonOffset(const DrawState& state, bool d32f, const float (&zw)
          static_cast<double>(minimumResolvableDifference(d32f, maxZ)) * state.offsetUnits;
 }
 
-/// Triangle setup of W = L::kWidth triangles at a time, written once over the lane type L
-/// (lanes.hpp: width 1 for one triangle, 4 in the AVX2 build for the deferred path's queue,
-/// draw.hpp): triangle v[l] (lanes l < count; the others never accepted), from vertices already
-/// inside the clip volume, projected. Returns the mask of the lanes it accepts, those not culled,
-/// of non-zero area after snapping and covering a pixel centre of the viewport; their records, all
-/// but `deferred` and `vertex`, go to out[0], out[1], ... in lane order. Without kBarycentric,
-/// interpolation's fields (b1x .. b2y, invW) are not made: for a shader that reads no varyings
-/// (shader.hpp, readsVaryings), which never reads them.
-///
-/// Four lanes give each triangle the bits one gives it: the snapped coordinates are below 2^22
-/// and their differences below 2^23 (above), so det, the edge constants and the edge functions at
-/// the pixels of a small bound are exact int64 products of int32 values; the planes are the same
-/// double operations in the same order (no contraction: -std=c++20, and intrinsics), rounded to
-/// float to nearest even; the polygon offset, rare and with a frexp for D32F, is polygonOffset()
-/// per lane. Lanes spare the branches that a triangle's orientation, bounds and culling cost one
-/// at a time (the horse's triangles face either way at random: a mispredicted branch each).
-template <class L, bool kBarycentric = true, int N> [[gnu::always_inline]] inline unsigned
-setupTriangles(const ProjectedVertex* const (&v)[L::kWidth][3], int count, const Viewport& vp, const DrawState& state,
-               bool d32f, const std::uint32_t (&primitiveId)[L::kWidth], SetupTriangle<N>* out) {
+namespace detail {
+
+/// The steps of triangle setup (setupTriangles, below) over the lanes of L, one member each, and
+/// what they make: vertex k of the lanes' triangles as lanes, the mask of the lanes still
+/// accepted, then each step's results.
+template <class L> struct SetupLanes {
   using F = typename L::Float;
   using I = typename L::Int;
   using I64 = typename L::Int64;
   using D = typename L::Double;
-  constexpr int W = L::kWidth;
-  // Vertex k of the lanes: window x, y, z, 1/w as float lanes, snapped X, Y as int32 lanes.
-  F xw[3], yw[3], zw[3], iw[3];
-  I X[3], Y[3];
-  for (int k = 0; k < 3; ++k) {
-    F w[4];
-    L::rows([&](int l) { return &v[l][k]->w.x; }, w);
-    xw[k] = w[0], yw[k] = w[1], zw[k] = w[2], iw[k] = w[3];
-    L::pairs([&](int l) { return &v[l][k]->X; }, X[k], Y[k]);
-  }
-  unsigned accept = (1u << count) - 1u;
-  // The guard band's promise (clip.hpp), on which the fixed-point budget above rests.
-  constexpr std::int32_t kLimit = 1 << (kWindowBits + kSubpixelBits);
-  for (int k = 0; k < 3; ++k)
-    NPRT_ASSERT((~L::bits(X[k] < I(kLimit) && -X[k] < I(kLimit) && Y[k] < I(kLimit) && -Y[k] < I(kLimit)) & accept) ==
-                0);
+  static constexpr int W = L::kWidth;
+  F xw[3], yw[3], zw[3], iw[3]; ///< window x, y, z and 1/w
+  I X[3], Y[3];                 ///< snapped x, y
+  unsigned accept;
+  typename L::Bool64 front;
+  unsigned frontBits, smallBits;
+  I minPX, minPY, maxPX, maxPY;
+  I64 ec[3], esx[3], esy[3]; ///< the edge functions' constants and steps
+  F b1x, b1y, b2x, b2y;
+  D z0, dzdx, dzdy;
 
-  // Orientation and culling: det of the snapped vertices, exact in int64.
-  const I64 det =
-      L::mul32(L::widen(X[1] - X[0]), L::widen(Y[2] - Y[0])) - L::mul32(L::widen(X[2] - X[0]), L::widen(Y[1] - Y[0]));
-  const auto front = det > I64(0);
-  const unsigned frontBits = L::bits(front);
-  accept &= ~L::bits(det == I64(0));
-  if (state.cull == CullMode::Back) accept &= frontBits;
-  if (state.cull == CullMode::Front) accept &= ~frontBits;
-  if constexpr (W == 1) // one triangle: a branch is cheaper than the work
-    if (!accept) return 0;
-
-  // The pixels whose centres (256 px, 256 py) can lie in the hull of the snapped vertices: px
-  // from ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport (>> of a
-  // negative number is the arithmetic shift: floor division by 256). `small`: kSmallExtent.
-  const I minX = L::min(X[0], L::min(X[1], X[2])), maxX = L::max(X[0], L::max(X[1], X[2]));
-  const I minY = L::min(Y[0], L::min(Y[1], Y[2])), maxY = L::max(Y[0], L::max(Y[1], Y[2]));
-  const I minPX = L::max(-((-minX) >> kSubpixelBits), I(vp.x));
-  const I maxPX = L::min(maxX >> kSubpixelBits, I(vp.x + vp.width - 1));
-  const I minPY = L::max(-((-minY) >> kSubpixelBits), I(vp.y));
-  const I maxPY = L::min(maxY >> kSubpixelBits, I(vp.y + vp.height - 1));
-  accept &= ~L::bits(minPX > maxPX || minPY > maxPY);
-  if constexpr (W == 1)
-    if (!accept) return 0;
-  const I extent(static_cast<std::int32_t>(kSmallExtent));
-  const unsigned smallBits = L::bits(maxX - minX < extent && maxY - minY < extent);
-
-  // Edges of the counter-clockwise order (0, 1, 2) or (0, 2, 1) (the edge rules above then apply
-  // as they are): E(P) = dx (Py - yi) - dy (Px - xi), P = 256 (px, py), minus 1 on an edge that
-  // does not own its pixels.
-  const I64 ex[3] = {L::widen(X[0]), L::select(L::widen(X[2]), L::widen(X[1]), front),
-                     L::select(L::widen(X[1]), L::widen(X[2]), front)};
-  const I64 ey[3] = {L::widen(Y[0]), L::select(L::widen(Y[2]), L::widen(Y[1]), front),
-                     L::select(L::widen(Y[1]), L::widen(Y[2]), front)};
-  I64 ec[3], esx[3], esy[3];
-  for (int e = 0; e < 3; ++e) { // from vertex e to vertex e + 1
-    const I64 xi = ex[e], yi = ey[e], dx = ex[(e + 1) % 3] - xi, dy = ey[(e + 1) % 3] - yi;
-    const auto owns = dy < I64(0) || (dy == I64(0) && dx > I64(0)); // left or bottom edge
-    const I64 c = L::mul32(dy, xi) - L::mul32(dx, yi);
-    ec[e] = L::select(c - I64(1), c, owns);
-    esx[e] = (I64(0) - dy) << kSubpixelBits;
-    esy[e] = dx << kSubpixelBits;
+  [[gnu::always_inline]] void load(const ProjectedVertex* const (&v)[W][3], int count) {
+    for (int k = 0; k < 3; ++k) {
+      F w[4];
+      L::rows([&](int l) { return &v[l][k]->w.x; }, w);
+      xw[k] = w[0], yw[k] = w[1], zw[k] = w[2], iw[k] = w[3];
+      L::pairs([&](int l) { return &v[l][k]->X; }, X[k], Y[k]);
+    }
+    accept = (1u << count) - 1u;
+    // The guard band's promise (clip.hpp), on which the fixed-point budget above rests.
+    constexpr std::int32_t kLimit = 1 << (kWindowBits + kSubpixelBits);
+    for (int k = 0; k < 3; ++k)
+      NPRT_ASSERT((~L::bits(X[k] < I(kLimit) && -X[k] < I(kLimit) && Y[k] < I(kLimit) && -Y[k] < I(kLimit)) & accept) ==
+                  0);
   }
 
-  // A triangle whose bounds hold at most 4 pixel centres and covers none of them produces no
-  // fragment: rejected here, before its planes are made and it is binned (most triangles of a
-  // dense mesh are like this; nothing drawn changes). Centre j of a bound w pixels wide is
-  // (j mod w, j div w) from its corner, for j below w h. Tested for every lane, with or without
-  // such a bound: which groups of four have one follows no pattern, and the branch, mispredicted,
-  // cost more than the test (measured on the horse); one triangle at a time, the branch is cheaper.
-  const I w = maxPX - minPX + I(1), cells = w * (maxPY - minPY + I(1));
-  const unsigned tinyBits = L::bits(I(5) > cells) & accept;
-  if (W > 1 || tinyBits) {
+  /// Orientation and culling: det of the snapped vertices, exact in int64.
+  [[gnu::always_inline]] void cull(const DrawState& state) {
+    const I64 det =
+        L::mul32(L::widen(X[1] - X[0]), L::widen(Y[2] - Y[0])) - L::mul32(L::widen(X[2] - X[0]), L::widen(Y[1] - Y[0]));
+    front = det > I64(0);
+    frontBits = L::bits(front);
+    accept &= ~L::bits(det == I64(0));
+    if (state.cull == CullMode::Back) accept &= frontBits;
+    if (state.cull == CullMode::Front) accept &= ~frontBits;
+  }
+
+  /// The pixels whose centres (256 px, 256 py) can lie in the hull of the snapped vertices: px
+  /// from ceil(min X / 256) to floor(max X / 256), likewise py, clamped to the viewport (>> of a
+  /// negative number is the arithmetic shift: floor division by 256); `small`: kSmallExtent.
+  [[gnu::always_inline]] void bound(const Viewport& vp) {
+    const I minX = L::min(X[0], L::min(X[1], X[2])), maxX = L::max(X[0], L::max(X[1], X[2]));
+    const I minY = L::min(Y[0], L::min(Y[1], Y[2])), maxY = L::max(Y[0], L::max(Y[1], Y[2]));
+    minPX = L::max(-((-minX) >> kSubpixelBits), I(vp.x));
+    maxPX = L::min(maxX >> kSubpixelBits, I(vp.x + vp.width - 1));
+    minPY = L::max(-((-minY) >> kSubpixelBits), I(vp.y));
+    maxPY = L::min(maxY >> kSubpixelBits, I(vp.y + vp.height - 1));
+    accept &= ~L::bits(minPX > maxPX || minPY > maxPY);
+    const I extent(static_cast<std::int32_t>(kSmallExtent));
+    smallBits = L::bits(maxX - minX < extent && maxY - minY < extent);
+  }
+
+  /// Edges of the counter-clockwise order (0, 1, 2) or (0, 2, 1) (the edge rules above then apply
+  /// as they are): E(P) = dx (Py - yi) - dy (Px - xi), P = 256 (px, py), minus 1 on an edge that
+  /// does not own its pixels.
+  [[gnu::always_inline]] void edges() {
+    const I64 ex[3] = {L::widen(X[0]), L::select(L::widen(X[2]), L::widen(X[1]), front),
+                       L::select(L::widen(X[1]), L::widen(X[2]), front)};
+    const I64 ey[3] = {L::widen(Y[0]), L::select(L::widen(Y[2]), L::widen(Y[1]), front),
+                       L::select(L::widen(Y[1]), L::widen(Y[2]), front)};
+    for (int e = 0; e < 3; ++e) { // from vertex e to vertex e + 1
+      const I64 xi = ex[e], yi = ey[e], dx = ex[(e + 1) % 3] - xi, dy = ey[(e + 1) % 3] - yi;
+      const auto owns = dy < I64(0) || (dy == I64(0) && dx > I64(0)); // left or bottom edge
+      const I64 c = L::mul32(dy, xi) - L::mul32(dx, yi);
+      ec[e] = L::select(c - I64(1), c, owns);
+      esx[e] = (I64(0) - dy) << kSubpixelBits;
+      esy[e] = dx << kSubpixelBits;
+    }
+  }
+
+  /// A triangle whose bounds hold at most 4 pixel centres and covers none of them produces no
+  /// fragment: rejected here, before its planes are made and it is binned (most triangles of a
+  /// dense mesh are like this; nothing drawn changes). Centre j of a bound w pixels wide is
+  /// (j mod w, j div w) from its corner, for j below w h. Tested for every lane, with or without
+  /// such a bound: which groups of four have one follows no pattern, and the branch, mispredicted,
+  /// cost more than the test (measured on the horse); one triangle at a time, the branch is cheaper.
+  [[gnu::always_inline]] void rejectUncoveredTiny() {
+    const I w = maxPX - minPX + I(1), cells = w * (maxPY - minPY + I(1));
+    const unsigned tinyBits = L::bits(I(5) > cells) & accept;
+    if (W == 1 && !tinyBits) return;
     const auto w1 = w == I(1), w2 = w == I(2);
     const I ox[4] = {I(0), L::select(I(1), I(0), w1), L::select(L::select(I(2), I(0), w2), I(0), w1),
                      L::select(L::select(I(3), I(1), w2), I(0), w1)};
@@ -346,75 +344,116 @@ setupTriangles(const ProjectedVertex* const (&v)[L::kWidth][3], int count, const
     accept &= ~(tinyBits & ~covered);
   }
 
-  // Barycentric planes from the float positions, in the original vertex order (attributes follow
-  // their vertices; only the edge functions care about orientation), in double: l1 = b1x (x - x0)
-  // + b1y (y - y0), likewise l2; and the depth plane's slopes.
-  const D x0 = L::widen(xw[0]), y0 = L::widen(yw[0]), z0 = L::widen(zw[0]);
-  const D ex1 = L::widen(xw[1]) - x0, ey1 = L::widen(yw[1]) - y0;
-  const D ex2 = L::widen(xw[2]) - x0, ey2 = L::widen(yw[2]) - y0;
-  const D area = ex1 * ey2 - ex2 * ey1;
-  accept &= L::bits(L::abs(area) > D(0.0) && L::abs(area) < D(HUGE_VAL));
-  if (!accept) return 0;
-  F b1x, b1y, b2x, b2y;
-  if constexpr (kBarycentric) {
-    b1x = L::narrow(ey2 / area), b1y = L::narrow(-ex2 / area);
-    b2x = L::narrow(-ey1 / area), b2y = L::narrow(ex1 / area);
-  }
-  const D dz1 = L::widen(zw[1]) - z0, dz2 = L::widen(zw[2]) - z0;
-  const D dzdx = (dz1 * ey2 - dz2 * ey1) / area, dzdy = (dz2 * ex1 - dz1 * ex2) / area;
-  D z0Offset = z0 + D(0.0);
-  if (state.offsetFactor != 0.0F || state.offsetUnits != 0.0F) {
+  /// Barycentric planes from the float positions, in the original vertex order (attributes follow
+  /// their vertices; only the edge functions care about orientation), in double: l1 = b1x (x - x0)
+  /// + b1y (y - y0), likewise l2; and the depth plane (+ polygon offset). Rejects zero and
+  /// non-finite areas.
+  template <bool kBarycentric> [[gnu::always_inline]] void planes(const DrawState& state, bool d32f) {
+    const D x0 = L::widen(xw[0]), y0 = L::widen(yw[0]);
+    z0 = L::widen(zw[0]);
+    const D ex1 = L::widen(xw[1]) - x0, ey1 = L::widen(yw[1]) - y0;
+    const D ex2 = L::widen(xw[2]) - x0, ey2 = L::widen(yw[2]) - y0;
+    const D area = ex1 * ey2 - ex2 * ey1;
+    accept &= L::bits(L::abs(area) > D(0.0) && L::abs(area) < D(HUGE_VAL));
+    if (!accept) return;
+    if constexpr (kBarycentric) {
+      b1x = L::narrow(ey2 / area), b1y = L::narrow(-ex2 / area);
+      b2x = L::narrow(-ey1 / area), b2y = L::narrow(ex1 / area);
+    }
+    const D dz1 = L::widen(zw[1]) - z0, dz2 = L::widen(zw[2]) - z0;
+    dzdx = (dz1 * ey2 - dz2 * ey1) / area, dzdy = (dz2 * ex1 - dz1 * ex2) / area;
+    if (state.offsetFactor == 0.0F && state.offsetUnits == 0.0F) {
+      z0 = z0 + D(0.0); // as polygonOffset's 0 is added
+      return;
+    }
     alignas(32) double z[W];
     for (int l = 0; l < W; ++l) {
       const float zl[3] = {L::lane(zw[0], l), L::lane(zw[1], l), L::lane(zw[2], l)};
       z[l] = zl[0] + polygonOffset(state, d32f, zl, L::lane(dzdx, l), L::lane(dzdy, l));
     }
-    z0Offset = L::loadDouble(z);
+    z0 = L::loadDouble(z);
   }
 
-  // The accepted lanes' records, by runs of four fields: each run's lanes transposed into one
-  // row per record (the layout asserted here), rather than some thirty scalar fields a record,
-  // each a load and a store (a tenth of setup's time on the horse, measured).
-  static_assert(offsetof(SetupTriangle<N>, edge) == 0 && sizeof(Edge) == 24 && offsetof(SetupTriangle<N>, minX) == 72 &&
-                offsetof(SetupTriangle<N>, minY) == 76 && offsetof(SetupTriangle<N>, maxX) == 80 &&
-                offsetof(SetupTriangle<N>, maxY) == 84 && offsetof(SetupTriangle<N>, z0) == 88 &&
-                offsetof(SetupTriangle<N>, dzdx) == 96 && offsetof(SetupTriangle<N>, dzdy) == 104 &&
-                offsetof(SetupTriangle<N>, x0) == 112 && offsetof(SetupTriangle<N>, y0) == 116 &&
-                offsetof(SetupTriangle<N>, lineEdge) == 128 && offsetof(SetupTriangle<N>, b1x) == 152 &&
-                offsetof(SetupTriangle<N>, b1y) == 156 && offsetof(SetupTriangle<N>, b2x) == 160 &&
-                offsetof(SetupTriangle<N>, b2y) == 164 && offsetof(SetupTriangle<N>, invW) == 168 &&
-                offsetof(SetupTriangle<N>, vertex) == 180);
-  typename L::Row64 edgesA[W], edgesB[W], depthPlane[W]; // bytes 0-32, 32-64, 88-120
-  typename L::Row32 bounds[W], bary[W], invW[W];         // bytes 72-88, 152-168, 168-184
-  L::transpose(ec[0], esx[0], esy[0], ec[1], edgesA);    // edge 0, edge 1's constant
-  L::transpose(esx[1], esy[1], ec[2], esx[2], edgesB);   // edge 1's steps, edge 2's constant and x step
-  L::transpose(minPX, minPY, maxPX, maxPY, bounds);
-  L::transpose(L::asInt64(z0Offset), L::asInt64(dzdx), L::asInt64(dzdy), L::pair(xw[0], yw[0]), depthPlane);
-  if constexpr (kBarycentric) {
-    L::transpose(b1x, b1y, b2x, b2y, bary);
-    L::transpose(iw[0], iw[1], iw[2], iw[2], invW); // the fourth lane: `vertex`, which the caller writes
-  }
-  unsigned written = 0;
-  for (unsigned m = accept; m; m &= m - 1) {
-    const int l = std::countr_zero(m);
-    SetupTriangle<N>& o = out[written++];
-    char* const bytes = reinterpret_cast<char*>(&o);
-    L::storeRow(bytes, edgesA[l]);
-    L::storeRow(bytes + 32, edgesB[l]);
-    o.edge[2].stepY = L::lane(esy[2], l);
-    L::storeRow(bytes + 72, bounds[l]);
-    L::storeRow(bytes + 88, depthPlane[l]);
-    o.primitiveId = primitiveId[l];
-    o.frontFacing = (frontBits >> l) & 1u;
-    o.line = false;
-    o.small = (smallBits >> l) & 1u;
-    o.lineEdge = {0, 0, 0};
+  /// The accepted lanes' records, by runs of four fields: each run's lanes transposed into one
+  /// row per record (the layout asserted here), rather than some thirty scalar fields a record,
+  /// each a load and a store (a tenth of setup's time on the horse, measured).
+  template <bool kBarycentric, int N>
+  [[gnu::always_inline]] void store(const std::uint32_t (&primitiveId)[W], SetupTriangle<N>* out) const {
+    using S = SetupTriangle<N>;
+    static_assert(offsetof(S, edge) == 0 && sizeof(Edge) == 24 && offsetof(S, minX) == 72 && offsetof(S, minY) == 76 &&
+                  offsetof(S, maxX) == 80 && offsetof(S, maxY) == 84 && offsetof(S, z0) == 88 &&
+                  offsetof(S, dzdx) == 96 && offsetof(S, dzdy) == 104 && offsetof(S, x0) == 112 &&
+                  offsetof(S, y0) == 116 && offsetof(S, lineEdge) == 128 && offsetof(S, b1x) == 152 &&
+                  offsetof(S, b1y) == 156 && offsetof(S, b2x) == 160 && offsetof(S, b2y) == 164 &&
+                  offsetof(S, invW) == 168 && offsetof(S, vertex) == 180);
+    typename L::Row64 edgesA[W], edgesB[W], depthPlane[W]; // bytes 0-32, 32-64, 88-120
+    typename L::Row32 bounds[W], bary[W], invW[W];         // bytes 72-88, 152-168, 168-184
+    L::transpose(ec[0], esx[0], esy[0], ec[1], edgesA);    // edge 0, edge 1's constant
+    L::transpose(esx[1], esy[1], ec[2], esx[2], edgesB);   // edge 1's steps, edge 2's constant and x step
+    L::transpose(minPX, minPY, maxPX, maxPY, bounds);
+    L::transpose(L::asInt64(z0), L::asInt64(dzdx), L::asInt64(dzdy), L::pair(xw[0], yw[0]), depthPlane);
     if constexpr (kBarycentric) {
-      L::storeRow(bytes + 152, bary[l]);
-      L::storeRow(bytes + 168, invW[l]);
+      L::transpose(b1x, b1y, b2x, b2y, bary);
+      L::transpose(iw[0], iw[1], iw[2], iw[2], invW); // the fourth lane: `vertex`, which the caller writes
+    }
+    unsigned written = 0;
+    for (unsigned m = accept; m; m &= m - 1) {
+      const int l = std::countr_zero(m);
+      SetupTriangle<N>& o = out[written++];
+      char* const bytes = reinterpret_cast<char*>(&o);
+      L::storeRow(bytes, edgesA[l]);
+      L::storeRow(bytes + 32, edgesB[l]);
+      o.edge[2].stepY = L::lane(esy[2], l);
+      L::storeRow(bytes + 72, bounds[l]);
+      L::storeRow(bytes + 88, depthPlane[l]);
+      o.primitiveId = primitiveId[l];
+      o.frontFacing = (frontBits >> l) & 1u;
+      o.line = false;
+      o.small = (smallBits >> l) & 1u;
+      o.lineEdge = {0, 0, 0};
+      if constexpr (kBarycentric) {
+        L::storeRow(bytes + 152, bary[l]);
+        L::storeRow(bytes + 168, invW[l]);
+      }
     }
   }
-  return accept;
+};
+
+} // namespace detail
+
+/// Triangle setup of W = L::kWidth triangles at a time, written once over the lane type L
+/// (lanes.hpp: width 1 for one triangle, 4 in the AVX2 build for the deferred path's queue,
+/// draw.hpp): triangle v[l] (lanes l < count; the others never accepted), from vertices already
+/// inside the clip volume, projected. Returns the mask of the lanes it accepts, those not culled,
+/// of non-zero area after snapping and covering a pixel centre of the viewport; their records, all
+/// but `deferred` and `vertex`, go to out[0], out[1], ... in lane order. Without kBarycentric,
+/// interpolation's fields (b1x .. b2y, invW) are not made: for a shader that reads no varyings
+/// (shader.hpp, readsVaryings), which never reads them.
+///
+/// Four lanes give each triangle the bits one gives it: the snapped coordinates are below 2^22
+/// and their differences below 2^23 (above), so det, the edge constants and the edge functions at
+/// the pixels of a small bound are exact int64 products of int32 values; the planes are the same
+/// double operations in the same order (no contraction: -std=c++20, and intrinsics), rounded to
+/// float to nearest even; the polygon offset, rare and with a frexp for D32F, is polygonOffset()
+/// per lane. Lanes spare the branches that a triangle's orientation, bounds and culling cost one
+/// at a time (the horse's triangles face either way at random: a mispredicted branch each); one
+/// triangle at a time, the early exits are branches.
+template <class L, bool kBarycentric = true, int N> [[gnu::always_inline]] inline unsigned
+setupTriangles(const ProjectedVertex* const (&v)[L::kWidth][3], int count, const Viewport& vp, const DrawState& state,
+               bool d32f, const std::uint32_t (&primitiveId)[L::kWidth], SetupTriangle<N>* out) {
+  constexpr bool kOne = L::kWidth == 1;
+  detail::SetupLanes<L> s;
+  s.load(v, count);
+  s.cull(state);
+  if (kOne && !s.accept) return 0;
+  s.bound(vp);
+  if (kOne && !s.accept) return 0;
+  s.edges();
+  s.rejectUncoveredTiny();
+  s.template planes<kBarycentric>(state, d32f);
+  if (!s.accept) return 0;
+  s.template store<kBarycentric>(primitiveId, out);
+  return s.accept;
 }
 
 /// setupTriangles of one triangle, (pa, pb, pc): false when it is not accepted.
