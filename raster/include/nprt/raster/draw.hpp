@@ -245,67 +245,74 @@ template <class Shader> struct DrawCall {
     }
   }
 
-  /// Stage 2 for chunk ch into buf.chunks[slot]: primitive assembly, culling by outcodes, clipping
-  /// (clip.hpp), setup (setup.hpp, setup_line.hpp), and, with `binning`, the tiles each touches.
-  void setUpChunk(DrawBuffers<N>& buf, std::size_t ch, std::size_t slot, bool binning) const {
-    auto& out = buf.chunks[slot].setups;
-    auto& bins = buf.chunks[slot].bins;
-    auto& outPlanes = buf.chunks[slot].planes;
-    auto& withPlanes = buf.chunks[slot].withPlanes;
-    out.clear(), outPlanes.clear(), withPlanes.clear();
-    if (bins.size() < tileCount) bins.resize(tileCount);
-    for (std::size_t b = 0; b < tileCount; ++b) bins[b].clear();
-    const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
-    // This chunk's vertices: the draw's (indexed), or its own, shaded here (arrays); vertex i is
-    // at [i - base].
-    const Vertex* cv = buf.verts.data();
-    const ProjectedVertex* cp = buf.projected.data();
-    const std::uint32_t* co = buf.outcodes.data();
-    std::uint32_t base = 0;
-    if (arrays && !shared) {
-      ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
-      base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
-      const auto last = static_cast<std::uint32_t>(end * perPrim);
-      local.verts.resize(last - base), local.projected.resize(last - base), local.outcodes.resize(last - base);
-      shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
-      cv = local.verts.data(), cp = local.projected.data(), co = local.outcodes.data();
-    }
-    // Set up in place at the end of `out` (and its planes at the end of `outPlanes`); kept (and
-    // binned) when setup accepts it.
-    auto next = [&]() -> SetupTriangle<N>& { return out.emplace_back(); };
-    auto nextPlanes = [&]() -> VaryingPlanes<N>& { return outPlanes.emplace_back(); };
-    auto bin = [&](std::size_t r) {
-      const SetupTriangle<N>& s = out[r];
-      if (binning)
-        for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
-          for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
-            bins[static_cast<std::size_t>(ty) * tilesX + tx].push_back(static_cast<std::uint32_t>(r));
-    };
-    auto emit = [&](bool accepted) {
-      if (!accepted) return out.pop_back();
-      bin(out.size() - 1);
-    };
-    auto emitWithPlanes = [&](bool accepted) {
-      if (!accepted) return out.pop_back(), outPlanes.pop_back();
-      withPlanes.push_back(static_cast<std::uint32_t>(out.size() - 1));
-      bin(out.size() - 1);
-    };
-    // The deferred path's triangles four at a time (setupTriangles, Lanes<4>): queued, and set up when four
-    // are, or before any other primitive is (the records stay in submission order).
+  /// A chunk's vertices for stage 2: the draw's (indexed), or its own, shaded here (arrays);
+  /// vertex i is at [i - base].
+  struct ChunkSource {
+    const Vertex* verts;
+    const ProjectedVertex* projected;
+    const std::uint32_t* outcodes;
+    std::uint32_t base;
+  };
+  ChunkSource chunkVertices(const DrawBuffers<N>& buf, std::size_t ch, std::size_t end) const {
+    if (!arrays || shared) return {buf.verts.data(), buf.projected.data(), buf.outcodes.data(), 0};
+    ChunkVertices<N>& local = ChunkVertices<N>::forThisThread();
+    const auto base = static_cast<std::uint32_t>(ch * kChunkPrimitives * perPrim);
+    const auto last = static_cast<std::uint32_t>(end * perPrim);
+    local.verts.resize(last - base), local.projected.resize(last - base), local.outcodes.resize(last - base);
+    shadeVertices(base, last, local.verts.data(), local.projected.data(), local.outcodes.data());
+    return {local.verts.data(), local.projected.data(), local.outcodes.data(), base};
+  }
+
+  /// Stage 2's records of one chunk as they are made (setUpChunk): each set up in place at the end
+  /// of the chunk's records (its planes at the end of the chunk's planes), kept and binned when
+  /// setup accepts it; the deferred path's triangles queued and set up four at a time
+  /// (setupTriangles, Lanes<4>) when four are, or before any other primitive is (the records stay
+  /// in submission order).
+  struct ChunkSetup {
+    const DrawCall& call;
+    typename DrawBuffers<N>::Chunk& chunk;
+    const ProjectedVertex* projected;
+    bool binning;
     struct Queued {
       std::uint32_t idx[3], primId;
     } queued[4];
     int queuedCount = 0;
-    auto flush = [&] {
+
+    ChunkSetup(const DrawCall& c, typename DrawBuffers<N>::Chunk& ch, const ProjectedVertex* p, bool b)
+        : call(c), chunk(ch), projected(p), binning(b) {}
+    SetupTriangle<N>& next() { return chunk.setups.emplace_back(); }
+    VaryingPlanes<N>& nextPlanes() { return chunk.planes.emplace_back(); }
+    void bin(std::size_t r) {
+      const SetupTriangle<N>& s = chunk.setups[r];
+      if (binning)
+        for (int ty = s.minY / kTileSize; ty <= s.maxY / kTileSize; ++ty)
+          for (int tx = s.minX / kTileSize; tx <= s.maxX / kTileSize; ++tx)
+            chunk.bins[static_cast<std::size_t>(ty) * call.tilesX + tx].push_back(static_cast<std::uint32_t>(r));
+    }
+    void emit(bool accepted) {
+      if (!accepted) return chunk.setups.pop_back();
+      bin(chunk.setups.size() - 1);
+    }
+    void emitWithPlanes(bool accepted) {
+      if (!accepted) return chunk.setups.pop_back(), chunk.planes.pop_back();
+      chunk.withPlanes.push_back(static_cast<std::uint32_t>(chunk.setups.size() - 1));
+      bin(chunk.setups.size() - 1);
+    }
+    void queue(const std::uint32_t* idx, std::uint32_t primId) {
+      queued[queuedCount] = {{idx[0], idx[1], idx[2]}, primId};
+      if (++queuedCount == 4) flush();
+    }
+    void flush() {
 #if defined(NPRT_BUILD_AVX2)
       if (!queuedCount) return;
       const ProjectedVertex* v[4][3];
       std::uint32_t ids[4];
       for (int l = 0; l < 4; ++l) {
         const Queued& q = queued[l < queuedCount ? l : 0];
-        for (int k = 0; k < 3; ++k) v[l][k] = &cp[q.idx[k]];
+        for (int k = 0; k < 3; ++k) v[l][k] = &projected[q.idx[k]];
         ids[l] = q.primId;
       }
+      auto& out = chunk.setups;
       const std::size_t first = out.size();
       // The lines that setup writes of the records eight ahead (their first three: what pass 1
       // reads, then the vertex ids and interpolation's fields), fetched for writing: the
@@ -318,8 +325,8 @@ template <class Shader> struct DrawCall {
           for (int line = 0; line < 3; ++line)
             prefetchLineForWrite(reinterpret_cast<const char*>(out.data() + first + kAhead + r) + 64 * line);
       out.resize(first + static_cast<std::size_t>(queuedCount));
-      const unsigned accepted =
-          setupTriangles<Lanes<4>, readsVaryings<Shader>()>(v, queuedCount, vp, state, d32f, ids, out.data() + first);
+      const unsigned accepted = setupTriangles<Lanes<4>, readsVaryings<Shader>()>(v, queuedCount, call.vp, call.state,
+                                                                                  call.d32f, ids, out.data() + first);
       out.resize(first + static_cast<std::size_t>(std::popcount(accepted)));
       std::size_t r = first;
       for (unsigned m = accepted; m; m &= m - 1, ++r) {
@@ -330,7 +337,62 @@ template <class Shader> struct DrawCall {
       }
       queuedCount = 0;
 #endif
-    };
+    }
+  };
+
+  /// Sets up primitive t, with vertices idx (into the chunk's vertices, or for shared positions the
+  /// positions) of which `any` has the outcode bits, one at a time: a line, a deferred triangle
+  /// (its varyings' planes left for later), or a triangle with its planes, clipped first if it
+  /// must be.
+  void setUpPrimitive(const DrawBuffers<N>& buf, ChunkSetup& out, const ChunkSource& src, const std::uint32_t* idx,
+                      std::size_t t, std::uint32_t any, std::uint32_t primId) const {
+    const Vertex* cv = src.verts;
+    const ProjectedVertex* cp = src.projected;
+    if (topology == Topology::Lines) {
+      Vertex a = cv[idx[0]], b = cv[idx[1]];
+      if (any && !clipLine(a, b, any, planes)) return;
+      out.emitWithPlanes(setupLine(a, b, vp, state, d32f, primId, out.next(), out.nextPlanes()));
+    } else if (!any && deferred) {
+      SetupTriangle<N>& s = out.next();
+      const bool accepted = setupTriangleCoverage(cp[idx[0]], cp[idx[1]], cp[idx[2]], vp, state, d32f, primId, s);
+      if (accepted) {
+        s.deferred = true;
+        for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = idx[k]; // with shared positions, the positions'
+      }
+      out.emit(accepted);
+    } else {
+      // The vertices whole: the vertex stage's, or with shared positions made here from the
+      // position's part and the vertex's own.
+      Vertex own[3];
+      const Vertex* v[3] = {&cv[idx[0]], &cv[idx[1]], &cv[idx[2]]};
+      if (shared)
+        for (std::size_t k = 0; k < 3; ++k) {
+          own[k].position = cv[idx[k]].position;
+          sharedVertex(buf, static_cast<std::uint32_t>(3 * t + k), own[k].varying.data());
+          v[k] = &own[k];
+        }
+      if (!any) {
+        out.emitWithPlanes(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], *v[0], *v[1], *v[2], vp, state, d32f,
+                                         primId, out.next(), out.nextPlanes()));
+      } else {
+        const ClipPolygon<N> poly = clipTriangle(*v[0], *v[1], *v[2], any, planes);
+        for (int k = 1; k + 1 < poly.count; ++k)
+          out.emitWithPlanes(setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, out.next(),
+                                           out.nextPlanes()));
+      }
+    }
+  }
+
+  /// Stage 2 for chunk ch into buf.chunks[slot]: primitive assembly, culling by outcodes, clipping
+  /// (clip.hpp), setup (setup.hpp, setup_line.hpp), and, with `binning`, the tiles each touches.
+  void setUpChunk(DrawBuffers<N>& buf, std::size_t ch, std::size_t slot, bool binning) const {
+    auto& chunk = buf.chunks[slot];
+    chunk.setups.clear(), chunk.planes.clear(), chunk.withPlanes.clear();
+    if (chunk.bins.size() < tileCount) chunk.bins.resize(tileCount);
+    for (std::size_t b = 0; b < tileCount; ++b) chunk.bins[b].clear();
+    const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
+    const ChunkSource src = chunkVertices(buf, ch, end);
+    ChunkSetup out{*this, chunk, src.projected, binning};
     const bool gathered = !arrays || shared; // positions fetched through indices
     const std::span<const std::uint32_t> gather = shared ? positionIndex : indices;
     const std::uint32_t gatherCount = shared ? positionCount : vertexCount;
@@ -338,7 +400,8 @@ template <class Shader> struct DrawCall {
       std::uint32_t sequential[3];
       const std::uint32_t* idx = sequential;
       if (!gathered) {
-        for (std::size_t k = 0; k < perPrim; ++k) sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - base);
+        for (std::size_t k = 0; k < perPrim; ++k)
+          sequential[k] = static_cast<std::uint32_t>(perPrim * t + k - src.base);
       } else {
         idx = &gather[perPrim * t];
         // Vertices are fetched in index order, which need not follow memory order: what setup
@@ -347,9 +410,9 @@ template <class Shader> struct DrawCall {
         if (t + 8 < end)
           for (std::size_t k = 0; k < perPrim; ++k)
             if (const std::uint32_t i = idx[8 * perPrim + k]; i < gatherCount) {
-              if (!deferred) prefetchLine(&cv[i]);
-              prefetchLine(&cp[i]);
-              prefetchLine(&co[i]);
+              if (!deferred) prefetchLine(&src.verts[i]);
+              prefetchLine(&src.projected[i]);
+              prefetchLine(&src.outcodes[i]);
             }
       }
       // From here on idx[k] indexes the chunk's vertices (base is 0 for indexed draws), or for
@@ -359,54 +422,22 @@ template <class Shader> struct DrawCall {
       for (std::size_t k = 0; k < perPrim; ++k) {
         valid = valid && (!gathered || idx[k] < gatherCount);
         if (!valid) break;
-        all &= co[idx[k]];
-        any |= co[idx[k]];
+        all &= src.outcodes[idx[k]];
+        any |= src.outcodes[idx[k]];
       }
       if (!valid || all) continue; // out of range, or all vertices outside one plane
       const auto primId = static_cast<std::uint32_t>(t) + state.primitiveIdBase;
       if (!any && deferred && kWideSetup) {
-        queued[queuedCount] = {{idx[0], idx[1], idx[2]}, primId};
-        if (++queuedCount == 4) flush();
+        out.queue(idx, primId);
         continue;
       }
-      flush();
-      if (topology == Topology::Lines) {
-        Vertex a = cv[idx[0]], b = cv[idx[1]];
-        if (any && !clipLine(a, b, any, planes)) continue;
-        emitWithPlanes(setupLine(a, b, vp, state, d32f, primId, next(), nextPlanes()));
-      } else if (!any && deferred) {
-        SetupTriangle<N>& s = next();
-        const bool accepted = setupTriangleCoverage(cp[idx[0]], cp[idx[1]], cp[idx[2]], vp, state, d32f, primId, s);
-        if (accepted) {
-          s.deferred = true;
-          for (std::size_t k = 0; k < 3; ++k) s.vertex[k] = idx[k]; // with shared positions, the positions'
-        }
-        emit(accepted);
-      } else {
-        // The vertices whole: the vertex stage's, or with shared positions made here from the
-        // position's part and the vertex's own.
-        Vertex own[3];
-        const Vertex* v[3] = {&cv[idx[0]], &cv[idx[1]], &cv[idx[2]]};
-        if (shared)
-          for (std::size_t k = 0; k < 3; ++k) {
-            own[k].position = cv[idx[k]].position;
-            sharedVertex(buf, static_cast<std::uint32_t>(3 * t + k), own[k].varying.data());
-            v[k] = &own[k];
-          }
-        if (!any) {
-          emitWithPlanes(setupTriangle(cp[idx[0]], cp[idx[1]], cp[idx[2]], *v[0], *v[1], *v[2], vp, state, d32f, primId,
-                                       next(), nextPlanes()));
-        } else {
-          const ClipPolygon<N> poly = clipTriangle(*v[0], *v[1], *v[2], any, planes);
-          for (int k = 1; k + 1 < poly.count; ++k)
-            emitWithPlanes(
-                setupTriangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, state, d32f, primId, next(), nextPlanes()));
-        }
-      }
+      out.flush();
+      setUpPrimitive(buf, out, src, idx, t, any, primId);
     }
-    flush();
-    // The planes have moved as `outPlanes` grew.
-    for (std::size_t j = 0; j < withPlanes.size(); ++j) out[withPlanes[j]].setPlanes(outPlanes[j]);
+    out.flush();
+    // The planes have moved as the chunk's planes grew.
+    for (std::size_t j = 0; j < chunk.withPlanes.size(); ++j)
+      chunk.setups[chunk.withPlanes[j]].setPlanes(chunk.planes[j]);
   }
 
   /// Stage 3 for tile b: its primitives of the batch's chunks in submission order, cleared first
