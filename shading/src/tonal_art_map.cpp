@@ -198,7 +198,9 @@ float TonalArtMap::mean(int tone, int level) const {
   return static_cast<float>(std::accumulate(im.begin(), im.end(), 0.0) / static_cast<double>(im.size()));
 }
 
-TonalArtMap makeTonalArtMap(const TamParams& p) {
+namespace {
+
+void checkParams(const TamParams& p) {
   if (p.size < 16 || p.size > 2048 || (p.size & (p.size - 1)) != 0)
     throw UsageError("expected a tonal art map size that is a power of two in 16 .. 2048, found " +
                      std::to_string(p.size));
@@ -208,141 +210,182 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
   if (p.grade < 0 || p.grade >= kPencilGrades || !(p.tooth >= 1.0F && p.tooth <= 32.0F) ||
       !(p.toothDepth >= 0.0F && p.toothDepth <= 1.0F))
     throw UsageError("expected a pencil grade 6H .. 8B, a paper tooth of 1 .. 32 texels and a depth in [0, 1]");
-  const Graphite graphite = Graphite::ofGrade(p.grade);
-  TonalArtMap m;
-  m.params = p;
-  while (m.params.drawnLevels > 1 && (p.size >> (m.params.drawnLevels - 1)) < 8) --m.params.drawnLevels;
-  const int levels = m.params.drawnLevels;
-  std::vector<std::vector<float>> height{paperHeight(p.size, p.tooth, p.toothDepth, p.seed)};
-  for (int l = 1; l < levels; ++l) height.push_back(halve(height.back(), m.levelSize(l - 1)));
-  std::vector<std::vector<float>> current;
-  for (int l = 0; l < levels; ++l) current.emplace_back(height[static_cast<std::size_t>(l)].size(), 1.0F);
-  m.images.push_back(current); // tone 0: the paper
-  std::vector<double> sum;
-  for (int l = 0; l < levels; ++l) sum.push_back(static_cast<double>(current[static_cast<std::size_t>(l)].size()));
+}
 
-  SplitMix64 random{p.seed};
-  auto candidate = [&](int tone, int level) {
+/// The map being drawn (Praun et al. 2001): per level the paper's height, the image so far and
+/// its sum; tone by tone, level by level from the coarsest, the best of p.candidates random
+/// strokes drawn until the level reaches the tone's target.
+class TamDrawing {
+public:
+  TamDrawing(const TamParams& p, TonalArtMap& m)
+      : p_(p), m_(m), graphite_(Graphite::ofGrade(p.grade)), random_{p.seed} {
+    const int levels = m.params.drawnLevels;
+    height_.push_back(paperHeight(p.size, p.tooth, p.toothDepth, p.seed));
+    for (int l = 1; l < levels; ++l) height_.push_back(halve(height_.back(), m.levelSize(l - 1)));
+    for (int l = 0; l < levels; ++l) current_.emplace_back(height_[static_cast<std::size_t>(l)].size(), 1.0F);
+    for (int l = 0; l < levels; ++l) sum_.push_back(static_cast<double>(current_[static_cast<std::size_t>(l)].size()));
+    m.images.push_back(current_); // tone 0: the paper
+    candidates_.resize(static_cast<std::size_t>(p.candidates));
+    goodness_.resize(candidates_.size()), owns_.resize(candidates_.size());
+  }
+
+  /// Tone `tone`'s strokes on every level, then its images.
+  void drawTone(int tone) {
+    const double target = m_.target(tone);
+    const bool alongT = tone > kTamTones / 2;
+    // The spacing this tone's strokes would have if even: a stroke's width over the darkness it
+    // adds (its own direction's share: cross-hatching tones add to the single hatching's).
+    const double darkness = alongT ? m_.target(kTamTones / 2) - target : 1.0 - target;
+    const double sigma = std::max(1.0, p_.strokeWidth / std::max(darkness, 0.05) / 3);
+    for (int level = m_.params.drawnLevels - 1; level >= 0; --level) drawLevel(tone, level, target, alongT, sigma);
+    m_.images.push_back(current_);
+  }
+
+private:
+  const TamParams& p_;
+  TonalArtMap& m_;
+  const Graphite graphite_;
+  SplitMix64 random_;
+  std::vector<std::vector<float>> height_, current_;
+  std::vector<double> sum_;
+  std::vector<TamStroke> candidates_;
+  std::vector<double> goodness_, owns_;
+
+  TamStroke candidate(int tone, int level) {
     TamStroke s;
-    s.cx = static_cast<float>(random.uniform()), s.cy = static_cast<float>(random.uniform());
+    s.cx = static_cast<float>(random_.uniform()), s.cy = static_cast<float>(random_.uniform());
     // A third to two thirds of a tile long, within 0.06 rad of the axis: longer and straighter
     // strokes, continued across faces by the one-chart parametrisation, joined into stripes that
     // ran around the body at the default distance (zebra stripes, looked at on the horse).
-    s.length = static_cast<float>(random.uniform(0.35, 0.65));
-    s.angle = static_cast<float>(random.uniform(-0.06, 0.06));
-    s.bend = static_cast<float>(random.uniform(-0.008, 0.008));
-    s.pressure = static_cast<float>(random.uniform(0.85, 1.0));
+    s.length = static_cast<float>(random_.uniform(0.35, 0.65));
+    s.angle = static_cast<float>(random_.uniform(-0.06, 0.06));
+    s.bend = static_cast<float>(random_.uniform(-0.008, 0.008));
+    s.pressure = static_cast<float>(random_.uniform(0.85, 1.0));
     s.alongT = tone > kTamTones / 2;
     s.tone = tone, s.level = level;
     return s;
-  };
-  // A stroke's darkening and its ink (what it would darken on bare paper) on levels `level` .. 0
-  // (it enters every finer level).
-  auto effect = [&](const TamStroke& s, int level, double& darkening, double& ink, double& ownDarkening) {
+  }
+
+  /// A stroke's darkening and its ink (what it would darken on bare paper) on levels `level` .. 0
+  /// (it enters every finer level), and its darkening on `level` itself.
+  void effect(const TamStroke& s, int level, double& darkening, double& ink, double& ownDarkening) const {
     darkening = ink = ownDarkening = 0;
     for (int l = level; l >= 0; --l) {
-      const auto& im = current[static_cast<std::size_t>(l)];
-      const auto& gr = height[static_cast<std::size_t>(l)];
+      const auto& im = current_[static_cast<std::size_t>(l)];
+      const auto& gr = height_[static_cast<std::size_t>(l)];
       double d = 0, k = 0;
-      forEachTexel(s, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c, float pr) {
-        d += im[i] - graphite.apply(im[i], c, pr, gr[i]), k += 1.0F - graphite.apply(1.0F, c, pr, gr[i]);
+      forEachTexel(s, m_.levelSize(l), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
+        d += im[i] - graphite_.apply(im[i], c, pr, gr[i]), k += 1.0F - graphite_.apply(1.0F, c, pr, gr[i]);
       });
       const double area = static_cast<double>(im.size());
       darkening += d / area, ink += k / area;
       if (l == level) ownDarkening = d;
     }
-  };
-  std::vector<TamStroke> candidates(static_cast<std::size_t>(p.candidates));
-  std::vector<double> goodness(candidates.size()), owns(candidates.size());
-  for (int tone = 1; tone <= kTamTones; ++tone) {
-    const double target = m.target(tone);
-    const bool alongT = tone > kTamTones / 2;
-    // The spacing this tone's strokes would have if even: a stroke's width over the darkness it
-    // adds (its own direction's share: cross-hatching tones add to the single hatching's).
-    const double darkness = alongT ? m.target(kTamTones / 2) - target : 1.0 - target;
-    const double sigma = std::max(1.0, p.strokeWidth / std::max(darkness, 0.05) / 3);
-    for (int level = levels - 1; level >= 0; --level) {
-      const double area = static_cast<double>(current[static_cast<std::size_t>(level)].size());
-      const int n = m.levelSize(level);
-      // The darkness blurred across the strokes, kept up to date stroke by stroke (each adds its
-      // change in darkness, times the kernel, to the texels across it).
-      std::vector<float> crowding = blurredAcross(current[static_cast<std::size_t>(level)], n, alongT, sigma);
-      const std::vector<float> kernel = gaussianKernel(sigma, n);
-      const int radius = static_cast<int>(kernel.size() / 2);
-      for (int guard = 0; guard < 1000000 && sum[static_cast<std::size_t>(level)] / area > target; ++guard) {
-        // Each candidate scored by its darkening per unit of ink (1 on bare paper, less where it
-        // overlaps) less three times the darkness blurred across the strokes under its footprint,
-        // relative to the darkest texel: of strokes that land on paper, the one in the widest gap
-        // wins, so the gaps stay even (single hatching's gap variation at 256 texels 0.71 -> 0.49
-        // in tone 1; three times rather than once: tones 2-3 0.64 -> 0.57).
-        const double densest = *std::max_element(crowding.begin(), crowding.end());
-        // The candidates drawn in order, scored in parallel (each score reads the images alone),
-        // the first best kept: the map of one thread (the drawing was 220 ms of a pencil render).
-        for (int c = 0; c < p.candidates; ++c) candidates[static_cast<std::size_t>(c)] = candidate(tone, level);
-        parallel::forRange<std::size_t>(0, candidates.size(), 8, [&](parallel::Range<std::size_t> r) {
-          for (std::size_t c = r.begin(); c < r.end(); ++c) {
-            TamStroke& s = candidates[c];
-            // Moved across its direction, within half the even spacing, to where the blurred
-            // darkness along it is least: into the middle of the gap it landed in (void and
-            // cluster, Ulichney 1993), rather than wherever the draw put it in that gap.
-            const int reach = static_cast<int>(std::lround(1.5 * sigma));
-            float& across = alongT ? s.cx : s.cy;
-            const float along = alongT ? s.cy : s.cx;
-            double least = std::numeric_limits<double>::infinity();
-            int best = 0;
-            for (int k = -reach; k <= reach; ++k) {
-              double sum = 0;
-              for (int j = 0; j < 9; ++j) {
-                const float a = along + s.length * (static_cast<float>(j) / 8.0F - 0.5F);
-                const int ia = static_cast<int>(std::floor(a * static_cast<float>(n))) & (n - 1);
-                const int ib = (static_cast<int>(std::floor(across * static_cast<float>(n))) + k) & (n - 1);
-                sum += crowding[alongT ? static_cast<std::size_t>(ia) * n + ib : static_cast<std::size_t>(ib) * n + ia];
-              }
-              if (sum < least) least = sum, best = k;
-            }
-            across = across + static_cast<float>(best) / static_cast<float>(n);
-            across -= std::floor(across);
-            double darkening, ink, own;
-            effect(s, level, darkening, ink, own);
-            double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
-            forEachTexel(s, n, p.strokeWidth,
-                         [&](std::size_t i, float c, float pr) { crowd += c * pr * crowding[i], weight += c * pr; });
-            crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
-            goodness[c] = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
-            owns[c] = own;
-          }
-        });
-        std::size_t pick = 0;
-        for (std::size_t c = 1; c < candidates.size(); ++c)
-          if (goodness[c] > goodness[pick]) pick = c;
-        const TamStroke best = candidates[pick];
-        const double bestOwn = owns[pick];
-        const double before = sum[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
-        // Stopping here is nearer the target (or the tooth is full: nothing darkens any more).
-        if (bestOwn <= 0 || target - after > before - target) break;
-        for (int l = level; l >= 0; --l) {
-          auto& im = current[static_cast<std::size_t>(l)];
-          const auto& gr = height[static_cast<std::size_t>(l)];
-          double& s = sum[static_cast<std::size_t>(l)];
-          forEachTexel(best, m.levelSize(l), p.strokeWidth, [&](std::size_t i, float c, float pr) {
-            const float next = graphite.apply(im[i], c, pr, gr[i]);
-            s += static_cast<double>(next) - im[i];
-            if (l == level) { // darkness rises by im - next: spread it across the strokes
-              const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
-              for (int k = -radius; k <= radius; ++k) {
-                const int xx = alongT ? (x + k + n) % n : x, yy = alongT ? y : (y + k + n) % n;
-                crowding[static_cast<std::size_t>(yy) * n + xx] +=
-                    kernel[static_cast<std::size_t>(k + radius)] * (im[i] - next);
-              }
-            }
-            im[i] = next;
-          });
-        }
-        m.strokes.push_back(best);
-      }
-    }
-    m.images.push_back(current);
   }
+
+  /// Moved across its direction, within half the even spacing, to where the blurred darkness
+  /// along it is least: into the middle of the gap it landed in (void and cluster, Ulichney
+  /// 1993), rather than wherever the draw put it in that gap.
+  static void centreInGap(TamStroke& s, const std::vector<float>& crowding, int n, bool alongT, double sigma) {
+    const int reach = static_cast<int>(std::lround(1.5 * sigma));
+    float& across = alongT ? s.cx : s.cy;
+    const float along = alongT ? s.cy : s.cx;
+    double least = std::numeric_limits<double>::infinity();
+    int best = 0;
+    for (int k = -reach; k <= reach; ++k) {
+      double sum = 0;
+      for (int j = 0; j < 9; ++j) {
+        const float a = along + s.length * (static_cast<float>(j) / 8.0F - 0.5F);
+        const int ia = static_cast<int>(std::floor(a * static_cast<float>(n))) & (n - 1);
+        const int ib = (static_cast<int>(std::floor(across * static_cast<float>(n))) + k) & (n - 1);
+        sum += crowding[alongT ? static_cast<std::size_t>(ia) * n + ib : static_cast<std::size_t>(ib) * n + ia];
+      }
+      if (sum < least) least = sum, best = k;
+    }
+    across = across + static_cast<float>(best) / static_cast<float>(n);
+    across -= std::floor(across);
+  }
+
+  /// Draws `s` on levels `level` .. 0, its darkening on `level` spread across the strokes into
+  /// `crowding` by `kernel`.
+  void draw(const TamStroke& s, int level, bool alongT, std::vector<float>& crowding,
+            const std::vector<float>& kernel) {
+    const int n = m_.levelSize(level), radius = static_cast<int>(kernel.size() / 2);
+    for (int l = level; l >= 0; --l) {
+      auto& im = current_[static_cast<std::size_t>(l)];
+      const auto& gr = height_[static_cast<std::size_t>(l)];
+      double& sum = sum_[static_cast<std::size_t>(l)];
+      forEachTexel(s, m_.levelSize(l), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
+        const float next = graphite_.apply(im[i], c, pr, gr[i]);
+        sum += static_cast<double>(next) - im[i];
+        if (l == level) { // darkness rises by im - next: spread it across the strokes
+          const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
+          for (int k = -radius; k <= radius; ++k) {
+            const int xx = alongT ? (x + k + n) % n : x, yy = alongT ? y : (y + k + n) % n;
+            crowding[static_cast<std::size_t>(yy) * n + xx] +=
+                kernel[static_cast<std::size_t>(k + radius)] * (im[i] - next);
+          }
+        }
+        im[i] = next;
+      });
+    }
+  }
+
+  void drawLevel(int tone, int level, double target, bool alongT, double sigma) {
+    const double area = static_cast<double>(current_[static_cast<std::size_t>(level)].size());
+    const int n = m_.levelSize(level);
+    // The darkness blurred across the strokes, kept up to date stroke by stroke (each adds its
+    // change in darkness, times the kernel, to the texels across it).
+    std::vector<float> crowding = blurredAcross(current_[static_cast<std::size_t>(level)], n, alongT, sigma);
+    const std::vector<float> kernel = gaussianKernel(sigma, n);
+    for (int guard = 0; guard < 1000000 && sum_[static_cast<std::size_t>(level)] / area > target; ++guard) {
+      // Each candidate scored by its darkening per unit of ink (1 on bare paper, less where it
+      // overlaps) less three times the darkness blurred across the strokes under its footprint,
+      // relative to the darkest texel: of strokes that land on paper, the one in the widest gap
+      // wins, so the gaps stay even (single hatching's gap variation at 256 texels 0.71 -> 0.49
+      // in tone 1; three times rather than once: tones 2-3 0.64 -> 0.57).
+      const double densest = *std::max_element(crowding.begin(), crowding.end());
+      // The candidates drawn in order, scored in parallel (each score reads the images alone),
+      // the first best kept: the map of one thread (the drawing was 220 ms of a pencil render).
+      for (TamStroke& c : candidates_) c = candidate(tone, level);
+      parallel::forRange<std::size_t>(0, candidates_.size(), 8, [&](parallel::Range<std::size_t> r) {
+        for (std::size_t c = r.begin(); c < r.end(); ++c) {
+          TamStroke& s = candidates_[c];
+          centreInGap(s, crowding, n, alongT, sigma);
+          double darkening, ink, own;
+          effect(s, level, darkening, ink, own);
+          double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
+          forEachTexel(s, n, p_.strokeWidth, [&](std::size_t i, float cover, float pr) {
+            crowd += cover * pr * crowding[i], weight += cover * pr;
+          });
+          crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
+          goodness_[c] = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
+          owns_[c] = own;
+        }
+      });
+      std::size_t pick = 0;
+      for (std::size_t c = 1; c < candidates_.size(); ++c)
+        if (goodness_[c] > goodness_[pick]) pick = c;
+      const double bestOwn = owns_[pick];
+      const double before = sum_[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
+      // Stopping here is nearer the target (or the tooth is full: nothing darkens any more).
+      if (bestOwn <= 0 || target - after > before - target) break;
+      const TamStroke best = candidates_[pick];
+      draw(best, level, alongT, crowding, kernel);
+      m_.strokes.push_back(best);
+    }
+  }
+};
+
+} // namespace
+
+TonalArtMap makeTonalArtMap(const TamParams& p) {
+  checkParams(p);
+  TonalArtMap m;
+  m.params = p;
+  while (m.params.drawnLevels > 1 && (p.size >> (m.params.drawnLevels - 1)) < 8) --m.params.drawnLevels;
+  TamDrawing drawing(p, m);
+  for (int tone = 1; tone <= kTamTones; ++tone) drawing.drawTone(tone);
   return m;
 }
 
