@@ -266,6 +266,97 @@ glm::mat3 modelRotation(const glm::vec3& degrees) {
   return glm::mat3(z * y * x);
 }
 
+namespace {
+
+/// The hatch coordinates of every face (preprocess/hatch.hpp), from the cache on disk
+/// (core/cache.hpp) where they were made before: the curvature estimate, the direction field's
+/// solve and the offsets' are most of a pencil scene's making, and the coordinates depend only on
+/// the normalised mesh and these options.
+std::vector<preprocess::FaceHatch> faceHatch(const Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o,
+                                             bool tam) {
+  std::vector<preprocess::FaceHatch> fh;
+  const float hatchScale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
+  cache::KeyBuilder key("hatch");
+  key.bytes(s.positions.data(), s.positions.size() * sizeof(glm::vec3))
+      .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
+      .text(o.estimator)
+      .value(o.estimatorOptions.normals)
+      .value(o.estimatorOptions.rings)
+      .value(o.estimatorOptions.degree)
+      .value(o.directions)
+      .value(hatchScale)
+      .value(o.seed)
+      .value(tam);
+  const cache::Key hatchKey = key.key();
+  if (const auto bytes = cache::load("hatch", hatchKey);
+      bytes && bytes->size() == mesh.triangles.size() * sizeof(preprocess::FaceHatch)) {
+    fh.resize(mesh.triangles.size());
+    std::memcpy(fh.data(), bytes->data(), bytes->size());
+    return fh;
+  }
+  const Stage computed("scene: hatching, computed (not cached)");
+  Stage step("scene: hatching: curvature");
+  preprocess::Curvature c = preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
+  // auto: the report's own (raw) directions for its method, the global smoothest aligned field
+  // for the map.
+  const bool global = o.directions == Directions::Global || (o.directions == Directions::Auto && tam);
+  step.next("scene: hatching: direction field");
+  if (o.directions == Directions::Smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
+  if (global) preprocess::globalPrincipalDirections(s.positions, mesh.triangles, c);
+  step.next("scene: hatching: parametrisation");
+  fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, hatchScale, o.seed)
+           : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, hatchScale);
+  step.stop();
+  cache::store("hatch", hatchKey,
+               {reinterpret_cast<const char*>(fh.data()), fh.size() * sizeof(preprocess::FaceHatch)});
+  return fh;
+}
+
+/// The scene drawn per face corner, for coordinates that differ between a vertex's faces: corner
+/// 3 f + k of face f has its position and normal, and fh[f]'s coordinates for corner k as the
+/// corner's attributes (fh[f][3k + set]: corner k's six floats, in the order of Scene::hatch).
+void toCorners(Scene& s, const preprocess::Mesh& mesh, std::vector<preprocess::FaceHatch> fh) {
+  static_assert(sizeof(preprocess::FaceHatch) == 3 * sizeof(std::array<float, 6>));
+  s.hatch.resize(3 * mesh.triangles.size());
+  if (!fh.empty()) std::memcpy(s.hatch.data(), fh.data(), fh.size() * sizeof(preprocess::FaceHatch));
+  fh = {};
+  std::vector<glm::vec3> pos(3 * mesh.triangles.size()), nrm(3 * mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (std::size_t k = 0; k < 3; ++k) {
+      pos[3 * f + k] = s.positions[mesh.triangles[f][k]];
+      nrm[3 * f + k] = s.normals[mesh.triangles[f][k]];
+    }
+  s.meshPositions = std::move(s.positions);
+  s.positions = std::move(pos);
+  s.meshNormals = std::move(s.normals);
+  s.normals = std::move(nrm);
+  s.cornerVertex = std::move(s.indices);
+  s.indices.resize(s.cornerVertex.size());
+  for (std::size_t i = 0; i < s.indices.size(); ++i) s.indices[i] = static_cast<std::uint32_t>(i);
+}
+
+/// The pencil's texture and its sampler: the tonal art map (mipmapped, trilinear) or the report's
+/// 3D texture of lines (linear).
+void setHatchTexture(Scene& s, const SceneOptions& o, bool tam) {
+  if (tam) {
+    TamParams tp;
+    tp.size = o.tamSize, tp.seed = o.seed;
+    tp.grade = o.pencilGrade, tp.tooth = o.paperTooth, tp.toothDepth = o.paperDepth;
+    s.tamTexture = tonalArtMapTexture(tp);
+    s.tamSampler.minFilter = raster::Filter::LinearMipmapLinear;
+    s.tamSampler.magFilter = raster::Filter::Linear;
+    s.tamSampler.wrapS = s.tamSampler.wrapT = raster::Wrap::Repeat;
+    s.tamSampler.wrapR = raster::Wrap::ClampToEdge; // the layer index: clamped by GL, not wrapped
+  } else {
+    s.hatchTexture = std::make_shared<raster::Texture>(makeHatchTexture({o.hatchSize, o.hatchLayers, o.seed}));
+    s.hatchSampler.minFilter = s.hatchSampler.magFilter = raster::Filter::Linear;
+    s.hatchSampler.wrapS = s.hatchSampler.wrapT = raster::Wrap::Repeat;
+    s.hatchSampler.wrapR = raster::Wrap::ClampToEdge;
+  }
+}
+
+} // namespace
+
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   checkSceneOptions(o);
   Scene s;
@@ -315,80 +406,8 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
   if (styleInfo(o.style).hatching()) {
     // Each array is sized once and each temporary freed as soon as it is used: at 6 M triangles
     // these are hundreds of megabytes each (docs/guides/reliability.md).
-    std::vector<preprocess::FaceHatch> fh;
-    // On disk (core/cache.hpp): the curvature estimate, the direction field's solve and the
-    // offsets' are most of a pencil scene's making, and the coordinates depend only on the
-    // normalised mesh and these options.
-    const float hatchScale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
-    cache::KeyBuilder key("hatch");
-    key.bytes(s.positions.data(), s.positions.size() * sizeof(glm::vec3))
-        .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
-        .text(o.estimator)
-        .value(o.estimatorOptions.normals)
-        .value(o.estimatorOptions.rings)
-        .value(o.estimatorOptions.degree)
-        .value(o.directions)
-        .value(hatchScale)
-        .value(o.seed)
-        .value(tam);
-    const cache::Key hatchKey = key.key();
-    if (const auto bytes = cache::load("hatch", hatchKey);
-        bytes && bytes->size() == mesh.triangles.size() * sizeof(preprocess::FaceHatch)) {
-      fh.resize(mesh.triangles.size());
-      std::memcpy(fh.data(), bytes->data(), bytes->size());
-    } else {
-      const Stage computed("scene: hatching, computed (not cached)");
-      Stage step("scene: hatching: curvature");
-      preprocess::Curvature c =
-          preprocess::estimateCurvature(o.estimator, s.positions, mesh.triangles, o.estimatorOptions);
-      const float scale = hatchScale;
-      // auto: the report's own (raw) directions for its method, the global smoothest aligned field
-      // for the map.
-      const bool global = o.directions == Directions::Global || (o.directions == Directions::Auto && tam);
-      step.next("scene: hatching: direction field");
-      if (o.directions == Directions::Smooth) preprocess::smoothPrincipalDirections(s.positions, mesh.triangles, c);
-      if (global) preprocess::globalPrincipalDirections(s.positions, mesh.triangles, c);
-      step.next("scene: hatching: parametrisation");
-      fh = tam ? preprocess::seamlessHatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale, o.seed)
-               : preprocess::hatchCoordinates(s.positions, mesh.triangles, c.normal, c.t1, c.t2, scale);
-      step.stop();
-      cache::store("hatch", hatchKey,
-                   {reinterpret_cast<const char*>(fh.data()), fh.size() * sizeof(preprocess::FaceHatch)});
-    }
-    // fh[f][3k + set] is corner k's coordinate set `set`: corner k's six floats, in the order of
-    // Scene::hatch, so the faces' coordinates are the corners' vertex attributes as they stand.
-    static_assert(sizeof(preprocess::FaceHatch) == 3 * sizeof(std::array<float, 6>));
-    s.hatch.resize(3 * mesh.triangles.size());
-    if (!fh.empty()) std::memcpy(s.hatch.data(), fh.data(), fh.size() * sizeof(preprocess::FaceHatch));
-    fh = {};
-    std::vector<glm::vec3> pos(3 * mesh.triangles.size()), nrm(3 * mesh.triangles.size());
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-      for (std::size_t k = 0; k < 3; ++k) {
-        pos[3 * f + k] = s.positions[mesh.triangles[f][k]];
-        nrm[3 * f + k] = s.normals[mesh.triangles[f][k]];
-      }
-    s.meshPositions = std::move(s.positions);
-    s.positions = std::move(pos);
-    s.meshNormals = std::move(s.normals);
-    s.normals = std::move(nrm);
-    s.cornerVertex = std::move(s.indices);
-    s.indices.resize(s.cornerVertex.size());
-    for (std::size_t i = 0; i < s.indices.size(); ++i) s.indices[i] = static_cast<std::uint32_t>(i);
-    if (tam) {
-      TamParams tp;
-      tp.size = o.tamSize, tp.seed = o.seed;
-      tp.grade = o.pencilGrade, tp.tooth = o.paperTooth, tp.toothDepth = o.paperDepth;
-      s.tamTexture = tonalArtMapTexture(tp);
-      s.tamSampler.minFilter = raster::Filter::LinearMipmapLinear;
-      s.tamSampler.magFilter = raster::Filter::Linear;
-      s.tamSampler.wrapS = s.tamSampler.wrapT = raster::Wrap::Repeat;
-      s.tamSampler.wrapR = raster::Wrap::ClampToEdge; // the layer index: clamped by GL, not wrapped
-    } else {
-      s.hatchTexture = std::make_shared<raster::Texture>(makeHatchTexture({o.hatchSize, o.hatchLayers, o.seed}));
-      s.hatchSampler.minFilter = s.hatchSampler.magFilter = raster::Filter::Linear;
-      s.hatchSampler.wrapS = s.hatchSampler.wrapT = raster::Wrap::Repeat;
-      s.hatchSampler.wrapR = raster::Wrap::ClampToEdge;
-    }
+    toCorners(s, mesh, faceHatch(s, mesh, o, tam));
+    setHatchTexture(s, o, tam);
   }
   return s;
 }
