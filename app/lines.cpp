@@ -186,26 +186,13 @@ int runLines(const LinesOptions& o, int threads) {
   return 0;
 }
 
-nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, int threads,
-                                  reference::LineDrawing& drawingOut) {
-  const SceneArgs args = linesSceneArgs(o);
-  shading::Scene& scene = loaded.scene;
-  reference::LineDrawingOptions lo;
-  lo.hidden = o.hidden != HiddenLines::None;
-  lo.smoothing = o.smoothing;
-  drawingOut = app::drawLines(scene, lo); // qualified: not ADL's reference::drawLines
-  const reference::LineDrawing& drawing = drawingOut;
+namespace {
 
-  std::optional<raster::Framebuffer> fill;
-  if (o.fill != "none") {
-    shading::Scene under = scene;
-    under.linePoints.clear();
-    under.lineSegments.clear();
-    fill = shading::renderCpu(under);
-  }
-
-  // Widths: uniform, by depth (nearer paths wider: the median path's depth over this one's), or by
-  // curvature (more curved wider: this path's over the median's), clamped to 0.5..2 x.
+/// The stroke-width model: each path's width uniform, by depth (nearer paths wider: the median
+/// path's depth over this one's) or by curvature (more curved wider: this path's over the
+/// median's), clamped to 0.5 .. 2 x the line width w; hidden paths half as wide, dashed or grey as
+/// asked; visible ones tapered when asked.
+std::vector<StrokeStyle> strokeStyles(const reference::LineDrawing& drawing, const LinesOptions& o, float w) {
   std::vector<float> measure;
   for (const auto& p : drawing.paths) {
     double sum = 0;
@@ -220,7 +207,6 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
     median = sorted[sorted.size() / 2];
   }
-  const float w = args.lineWidth;
   std::vector<StrokeStyle> styles;
   for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
     const bool hidden = drawing.paths[i].qi > 0;
@@ -231,65 +217,68 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
     styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == HiddenLines::Dashed,
                       hidden && o.hidden == HiddenLines::Grey, !hidden && o.taper > 0});
   }
+  return styles;
+}
 
-  const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
-  if (o.out.empty()) {
-    // No file (the Python module's lines() without out): the figures and paths only.
-  } else if (pdf) {
-    imageio::writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
-  } else {
-    std::string svg;
-    svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" +
-           std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) + "\" viewBox=\"0 0 " +
-           std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
-    svg += "<!-- " +
-           xmlEscaped("made by: " + commandLine() + " on " + cpuModel() + ", " + std::to_string(threads) +
-                      " threads; visibility: Embree ray casts (QI)") +
-           " -->\n";
-    if (!fill)
-      svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    else
-      svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) +
-             "\" height=\"" + std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," +
-             base64(imageio::encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
-    // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
-    for (const bool hiddenPass : {true, false}) {
-      for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
-        const auto type = static_cast<preprocess::LineType>(t);
-        std::string group;
-        for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
-          const auto& p = drawing.paths[i];
-          const StrokeStyle& st = styles[i];
-          if (p.type != type || st.hidden != hiddenPass) continue;
-          if (st.tapered) {
-            group += "<path d=\"" + ringsData(taperedOutline(p, st.width, o.taper)) +
-                     "\" fill=\"black\" stroke=\"none\"/>\n";
-            continue;
-          }
-          group += "<path d=\"" + pathData(p) + "\"";
-          if (o.lineStyle != LineWidths::Uniform) group += " stroke-width=\"" + number(st.width) + "\"";
-          group += "/>\n";
+/// The drawing as an SVG document: paper or the fill image under the paths, hidden paths first
+/// (underneath), then the visible ones, a group per type in the types' order.
+std::string svgDocument(const reference::LineDrawing& drawing, const std::vector<StrokeStyle>& styles,
+                        const LinesOptions& o, const shading::Scene& scene, const raster::Framebuffer* fill, float w,
+                        int threads) {
+  std::string svg;
+  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" +
+         std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) + "\" viewBox=\"0 0 " +
+         std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
+  svg += "<!-- " +
+         xmlEscaped("made by: " + commandLine() + " on " + cpuModel() + ", " + std::to_string(threads) +
+                    " threads; visibility: Embree ray casts (QI)") +
+         " -->\n";
+  if (!fill)
+    svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  else
+    svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) + "\" height=\"" +
+           std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," +
+           base64(imageio::encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
+  // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
+  for (const bool hiddenPass : {true, false}) {
+    for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
+      const auto type = static_cast<preprocess::LineType>(t);
+      std::string group;
+      for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
+        const auto& p = drawing.paths[i];
+        const StrokeStyle& st = styles[i];
+        if (p.type != type || st.hidden != hiddenPass) continue;
+        if (st.tapered) {
+          group +=
+              "<path d=\"" + ringsData(taperedOutline(p, st.width, o.taper)) + "\" fill=\"black\" stroke=\"none\"/>\n";
+          continue;
         }
-        if (group.empty()) continue;
-        const std::string name(preprocess::lineTypeName(type));
-        if (hiddenPass)
-          svg +=
-              "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" +
-              (o.hidden == HiddenLines::Grey ? "a0a0a0" : "606060") + "\" stroke-width=\"" + number(0.5 * w) + "\"" +
-              (o.hidden == HiddenLines::Dashed ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\""
-                                               : "") +
-              " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
-        else
-          svg += "<g id=\"" + name + "\" fill=\"none\" stroke=\"black\" stroke-width=\"" + number(w) +
-                 "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
+        group += "<path d=\"" + pathData(p) + "\"";
+        if (o.lineStyle != LineWidths::Uniform) group += " stroke-width=\"" + number(st.width) + "\"";
+        group += "/>\n";
       }
+      if (group.empty()) continue;
+      const std::string name(preprocess::lineTypeName(type));
+      if (hiddenPass)
+        svg += "<g id=\"hidden-" + name + "\" fill=\"none\" stroke=\"#" +
+               (o.hidden == HiddenLines::Grey ? "a0a0a0" : "606060") + "\" stroke-width=\"" + number(0.5 * w) + "\"" +
+               (o.hidden == HiddenLines::Dashed ? " stroke-dasharray=\"" + number(2 * w) + " " + number(1.5 * w) + "\""
+                                                : "") +
+               " stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
+      else
+        svg += "<g id=\"" + name + "\" fill=\"none\" stroke=\"black\" stroke-width=\"" + number(w) +
+               "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n" + group + "</g>\n";
     }
-    svg += "</svg>\n";
-    imageio::writeText(o.out, svg);
   }
+  svg += "</svg>\n";
+  return svg;
+}
 
-  // The figures: paths (visible, hidden), closed ones, mean length, per type.
+/// The figures of a drawing: paths (visible, hidden), closed ones, mean length, per type.
+nlohmann::ordered_json linesFigures(const reference::LineDrawing& drawing, const LinesOptions& o,
+                                    const LoadedScene& loaded) {
+  const shading::Scene& scene = loaded.scene;
   nlohmann::ordered_json j;
   std::size_t visiblePaths = 0, closed = 0;
   double length = 0;
@@ -315,6 +304,37 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
         {"paths", v[0]}, {"closed_paths", v[1]}, {"length_px", v[2]}};
   j["types"] = types;
   return j;
+}
+
+} // namespace
+
+nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, int threads,
+                                  reference::LineDrawing& drawingOut) {
+  const SceneArgs args = linesSceneArgs(o);
+  shading::Scene& scene = loaded.scene;
+  reference::LineDrawingOptions lo;
+  lo.hidden = o.hidden != HiddenLines::None;
+  lo.smoothing = o.smoothing;
+  drawingOut = app::drawLines(scene, lo); // qualified: not ADL's reference::drawLines
+  const reference::LineDrawing& drawing = drawingOut;
+
+  std::optional<raster::Framebuffer> fill;
+  if (o.fill != "none") {
+    shading::Scene under = scene;
+    under.linePoints.clear();
+    under.lineSegments.clear();
+    fill = shading::renderCpu(under);
+  }
+  const std::vector<StrokeStyle> styles = strokeStyles(drawing, o, args.lineWidth);
+  const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
+  if (o.out.empty()) {
+    // No file (the Python module's lines() without out): the figures and paths only.
+  } else if (pdf) {
+    imageio::writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
+  } else {
+    imageio::writeText(o.out, svgDocument(drawing, styles, o, scene, fill ? &*fill : nullptr, args.lineWidth, threads));
+  }
+  return linesFigures(drawing, o, loaded);
 }
 
 } // namespace nprt::app

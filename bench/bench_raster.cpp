@@ -231,118 +231,25 @@ void cpuFrame(shading::Scene& scene, raster::Framebuffer& fb, const Pass& p, ras
   shading::renderCpu(scene, fb, nullptr, stats);
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"nprt_bench_raster: the CPU rasterizer's frame time beside llvmpipe's, in the same run"};
+/// The bench's settings (its command line) and what follows from them.
+struct Bench {
   std::string meshName = "horse", jsonPath, size = "1920x1080", passList;
   int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency()), subdivisions = 0;
   int breakdownThreads = 1;
   bool curves = false, noGl = false;
-  app.add_option("--mesh", meshName, "mesh file, or a name looked up in NPRT_MODEL_PATH (up axis z)")
-      ->capture_default_str();
-  app.add_option("--size", size, "WxH of the frames")->capture_default_str();
-  app.add_option("--frames", frames, "frames per median (after one warm-up)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  app.add_option("--threads", maxThreads, "the most threads (runs 1 and this)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-  app.add_option("--passes", passList, "comma list of passes (default: all seven)");
-  app.add_option("--subdivide", subdivisions, "split every triangle in 4 this many times first (2: the horse's 1.55 M)")
-      ->check(CLI::Range(0, 4))
-      ->capture_default_str();
-  app.add_option("--breakdown-threads", breakdownThreads,
-                 "threads of the stage breakdown (its vertex and setup columns are wall times, the "
-                 "rasterization's parts are summed over the threads)")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-  app.add_flag("--curves", curves, "also ms vs triangles (subdivided mesh) and vs resolution");
-  app.add_flag("--no-gl", noGl, "skip llvmpipe");
-  app.add_option("--json", jsonPath, "write every number as JSON");
-  app.footer(
-      "Examples:\n  nprt_bench_raster --frames 21 --json docs/bench.json\n  nprt_bench_raster --passes pencil --no-gl "
-      "--threads 2\n  scripts/bench   # docs/bench.md and docs/guides/speed.md's table");
-  CLI11_PARSE(app, argc, argv);
   int w = 0, h = 0;
-  if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {
-    std::cerr << "nprt_bench_raster: error: --size: expected WxH, found '" << size << "'\n";
-    return 2;
-  }
   std::vector<Pass> passes;
-  for (const Pass& p : allPasses())
-    if (passList.empty() || ("," + passList + ",").find("," + p.name + ",") != std::string::npos) passes.push_back(p);
-  if (passes.empty()) {
-    std::cerr
-        << "nprt_bench_raster: error: --passes: none of depth-only, flat, normals, three-tone, pencil, pencil-tam, "
-           "pencil+lines\n";
-    return 2;
-  }
-  preprocess::Mesh mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
-  for (int k = 0; k < subdivisions; ++k) mesh = subdivide(mesh);
-  const std::vector<int> threadCounts = maxThreads > 1 ? std::vector<int>{1, maxThreads} : std::vector<int>{1};
-  const std::vector<Setting> settings = {{w, h, raster::CullMode::None}, {w, h, raster::CullMode::Back}};
-
-  // Curves: triangle counts (the mesh subdivided) and resolutions, pencil and flat, all threads.
-  std::vector<preprocess::Mesh> levels{mesh};
-  const std::vector<std::pair<int, int>> resolutions = {{512, 512},   {1024, 768},  {1280, 720},
-                                                        {1920, 1080}, {2560, 1440}, {3840, 2160}};
-  if (curves)
-    while (levels.back().triangles.size() < 1'000'000) levels.push_back(subdivide(levels.back()));
-
-  // llvmpipe first, in children (no thread of ours exists yet).
-  std::map<std::string, std::map<std::string, double>> gl; // "<threads>/<gallivm>" -> key -> ms
+  preprocess::Mesh mesh;
+  std::vector<int> threadCounts;
+  std::vector<Setting> settings;
+  std::vector<preprocess::Mesh> levels; ///< the curves' triangle counts: the mesh subdivided
+  std::vector<std::pair<int, int>> resolutions = {{512, 512},   {1024, 768},  {1280, 720},
+                                                  {1920, 1080}, {2560, 1440}, {3840, 2160}};
+  std::map<std::string, std::map<std::string, double>> gl; ///< "<threads>/<gallivm>" -> key -> ms
   std::string glRenderer = "none";
-  if (!noGl) {
-    for (int t : threadCounts)
-      for (const char* g : {"", "no_aos_sampling"})
-        gl[std::to_string(t) + "/" + g] = llvmpipeRun(mesh, passes, settings, t, g, frames, glRenderer);
-    if (curves) {
-      const std::vector<Pass> pencil = {allPasses()[4]};
-      for (std::size_t l = 1; l < levels.size(); ++l)
-        for (auto& [k, v] :
-             llvmpipeRun(levels[l], pencil, {settings[0]}, maxThreads, "", std::max(3, frames / 3), glRenderer))
-          gl["curve/" + std::to_string(l)][k] = v;
-      std::vector<Setting> res;
-      for (auto [rw, rh] : resolutions) res.push_back({rw, rh, raster::CullMode::None});
-      for (auto& [k, v] : llvmpipeRun(mesh, pencil, res, maxThreads, "", std::max(3, frames / 3), glRenderer))
-        gl["curve/res"][k] = v;
-    }
-  }
-  auto glMs = [&](int threads, const char* g, const std::string& k) {
-    const auto& m = gl[std::to_string(threads) + "/" + g];
-    const auto it = m.find(k);
-    return it == m.end() ? 0.0 : it->second;
-  };
-
   Json report;
-  report["machine"] = {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}};
-  report["mesh"] = meshName;
-  report["subdivisions"] = subdivisions;
-  report["triangles"] = mesh.triangles.size();
-  report["size"] = size;
-  report["frames"] = frames;
-  report["breakdown_threads"] = breakdownThreads;
-  report["peer"] = glRenderer;
-  report["simd"] = std::string(raster::simdName());
-  const auto [bwWrite1, bwRead1] = memoryBandwidth(1);
-  const auto [bwWriteN, bwReadN] = memoryBandwidth(maxThreads);
-  report["memory_gb_s"] = {{"write_1", bwWrite1}, {"read_1", bwRead1}, {"write_all", bwWriteN}, {"read_all", bwReadN}};
+  double bwWriteN = 0;
 
-  std::cout << "nprt raster benchmark: " << meshName
-            << (subdivisions ? " subdivided " + std::to_string(subdivisions) + " times" : std::string()) << " ("
-            << mesh.triangles.size() << " triangles), " << size << ", side view, median of " << frames << " frames\n\n"
-            << "machine: " << cpuModel() << ", " << std::thread::hardware_concurrency() << " cores; memory "
-            << fmt("%.1f", bwWrite1) << " GB/s write, " << fmt("%.1f", bwRead1) << " GB/s read on 1 thread, "
-            << fmt("%.1f", bwWriteN) << " / " << fmt("%.1f", bwReadN) << " on " << maxThreads << "\n"
-            << "nprt: CPU backend, " << raster::simdName() << " path\n"
-            << "peer: " << glRenderer
-            << " (LP_NUM_THREADS=0 for 1 thread; LP_PERF=no_rast_linear; default texture path, and "
-               "GALLIVM_PERF=no_aos_sampling)\n\n";
-
-  // The main table.
-  std::cout << "| pass | cull | threads | nprt ms | llvmpipe ms | llvmpipe no_aos ms | llvmpipe / nprt |\n"
-               "|---|---|---|---|---|---|---|\n";
   struct StageRow {
     std::string pass;
     raster::DrawStats stats;
@@ -350,193 +257,337 @@ int main(int argc, char** argv) {
     std::size_t pixels = 0, setupBytes = 0, vertexBytes = 0;
   };
   std::deque<StageRow> stages; // DrawStats holds atomics: built in place
-  for (const Setting& s : settings)
-    for (const Pass& p : passes) {
-      shading::Scene scene = sceneFor(mesh, p, s);
-      raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
-      for (int t : threadCounts) {
-        tbb::task_arena arena(t);
-        const double ms = medianMs(frames, [&] { arena.execute([&] { cpuFrame(scene, fb, p, nullptr); }); });
-        const double def = glMs(t, "", key(p, s)), noAos = glMs(t, "no_aos_sampling", key(p, s));
-        std::cout << "| " << p.name << " | " << (s.cull == raster::CullMode::Back ? "back" : "none") << " | " << t
-                  << " | " << fmt("%.2f", ms) << " | " << (def > 0 ? fmt("%.2f", def) : "-") << " | "
-                  << (noAos > 0 ? fmt("%.2f", noAos) : "-") << " | " << (def > 0 ? fmt("%.2f", def / ms) : "-")
-                  << " |\n";
-        Json row = {
-            {"pass", p.name}, {"threads", t}, {"cpu_ms", ms}, {"llvmpipe_ms", def}, {"llvmpipe_no_aos_ms", noAos}};
-        if (s.cull == raster::CullMode::Back) row["cull"] = "back";
-        report["results"].push_back(row);
-      }
-      if (s.cull != raster::CullMode::None) continue;
-      // The stage breakdown, at one thread unless --breakdown-threads says otherwise.
-      tbb::task_arena one(breakdownThreads);
-      StageRow& r = stages.emplace_back();
-      r.pass = p.name;
-      r.pixels = static_cast<std::size_t>(scene.width) * scene.height;
-      for (int f = 0; f < frames; ++f)
-        one.execute([&] {
-          const auto t0 = Clock::now();
-          if (p.lines) shading::updateLines(scene);
-          r.linesMs += msSince(t0);
-          shading::renderCpu(scene, fb, nullptr, &r.stats);
-          r.ms += msSince(t0);
-        });
-      r.linesMs /= frames, r.ms /= frames;
-      const bool tam = p.style == shading::Style::PencilTam, pencil = p.style == shading::Style::Pencil;
-      // Per record, written and read back: its coverage half and its interpolation line (setup.hpp);
-      // a deferred record (all but the clipped triangles') has no planes.
-      constexpr std::size_t kRecordBytes = 3 * 64;
-      static_assert(sizeof(raster::SetupTriangle<12>) == kRecordBytes);
-      r.setupBytes = kRecordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
-      // The vertex stage's output: per vertex, or for a hatching style per mesh vertex (the corners
-      // share them; draw.hpp).
-      const std::size_t varyings = tam ? 15 : pencil ? 12 : 6;
-      const std::size_t vertices = scene.meshPositions.empty() ? scene.positions.size() : scene.meshPositions.size();
-      r.vertexBytes = (16 + 4 * varyings + sizeof(raster::ProjectedVertex) + 4) * vertices;
+
+  void addOptions(CLI::App& app) {
+    app.add_option("--mesh", meshName, "mesh file, or a name looked up in NPRT_MODEL_PATH (up axis z)")
+        ->capture_default_str();
+    app.add_option("--size", size, "WxH of the frames")->capture_default_str();
+    app.add_option("--frames", frames, "frames per median (after one warm-up)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    app.add_option("--threads", maxThreads, "the most threads (runs 1 and this)")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    app.add_option("--passes", passList, "comma list of passes (default: all seven)");
+    app.add_option("--subdivide", subdivisions,
+                   "split every triangle in 4 this many times first (2: the horse's 1.55 M)")
+        ->check(CLI::Range(0, 4))
+        ->capture_default_str();
+    app.add_option("--breakdown-threads", breakdownThreads,
+                   "threads of the stage breakdown (its vertex and setup columns are wall times, the "
+                   "rasterization's parts are summed over the threads)")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    app.add_flag("--curves", curves, "also ms vs triangles (subdivided mesh) and vs resolution");
+    app.add_flag("--no-gl", noGl, "skip llvmpipe");
+    app.add_option("--json", jsonPath, "write every number as JSON");
+    app.footer("Examples:\n  nprt_bench_raster --frames 21 --json docs/bench.json\n  nprt_bench_raster --passes pencil "
+               "--no-gl --threads 2\n  scripts/bench   # docs/bench.md and docs/guides/speed.md's table");
+  }
+
+  /// The settings checked and what follows from them; false (with the error printed) when bad.
+  bool prepare() {
+    if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {
+      std::cerr << "nprt_bench_raster: error: --size: expected WxH, found '" << size << "'\n";
+      return false;
     }
-
-  // Stage breakdown and throughput.
-  std::cout << "\nStage breakdown at " << breakdownThreads << (breakdownThreads == 1 ? " thread" : " threads")
-            << ", mean ms per frame (clear, coverage+depth, planes and shading are the rasterization stage's parts, "
-               "timed per tile"
-            << (breakdownThreads == 1 ? "" : " and summed over the threads; vertex, setup and frame are wall times")
-            << "):\n\n"
-               "| pass | view lines | vertex | clip+setup+bin | clear | coverage+depth | planes | shading | frame | "
-               "Mtriangles/s | Mfragments/s | shaded / pixel | shaded / depth-passed |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (StageRow& r : stages) {
-    const double n = frames, st = static_cast<double>(r.stats.setUp) / n, frags = double(r.stats.fragments) / n;
-    const double shaded = double(r.stats.shaded) / n;
-    const double clear = double(r.stats.clearNs) / n / 1e6, cov = double(r.stats.coverageNs) / n / 1e6,
-                 planes = double(r.stats.planesNs) / n / 1e6, shade = double(r.stats.shadingNs) / n / 1e6;
-    std::cout << "| " << r.pass << " | " << fmt("%.2f", r.linesMs) << " | " << fmt("%.2f", r.stats.vertexMs / n)
-              << " | " << fmt("%.2f", r.stats.setupMs / n) << " | " << fmt("%.2f", clear) << " | " << fmt("%.2f", cov)
-              << " | " << fmt("%.2f", planes) << " | " << fmt("%.2f", shade) << " | " << fmt("%.2f", r.ms) << " | "
-              << fmt("%.1f", double(r.stats.primitives) / n / (r.ms * 1e3)) << " | "
-              << fmt("%.1f", frags / (r.ms * 1e3)) << " | " << fmt("%.3f", shaded / double(r.pixels)) << " | "
-              << fmt("%.2f", shaded / std::max(1.0, double(r.stats.depthPassed) / n)) << " |\n";
-    report["stages"].push_back({{"pass", r.pass},
-                                {"lines_ms", r.linesMs},
-                                {"vertex_ms", r.stats.vertexMs / n},
-                                {"setup_ms", r.stats.setupMs / n},
-                                {"clear_ms", clear},
-                                {"coverage_ms", cov},
-                                {"planes_ms", planes},
-                                {"shading_ms", shade},
-                                {"frame_ms", r.ms},
-                                {"primitives", double(r.stats.primitives) / n},
-                                {"set_up", st},
-                                {"fragments", frags},
-                                {"depth_passed", double(r.stats.depthPassed) / n},
-                                {"shaded", shaded},
-                                {"setup_bytes", r.setupBytes},
-                                {"vertex_bytes", r.vertexBytes}});
+    for (const Pass& p : allPasses())
+      if (passList.empty() || ("," + passList + ",").find("," + p.name + ",") != std::string::npos) passes.push_back(p);
+    if (passes.empty()) {
+      std::cerr
+          << "nprt_bench_raster: error: --passes: none of depth-only, flat, normals, three-tone, pencil, pencil-tam, "
+             "pencil+lines\n";
+      return false;
+    }
+    mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
+    for (int k = 0; k < subdivisions; ++k) mesh = subdivide(mesh);
+    threadCounts = maxThreads > 1 ? std::vector<int>{1, maxThreads} : std::vector<int>{1};
+    settings = {{w, h, raster::CullMode::None}, {w, h, raster::CullMode::Back}};
+    // Curves: triangle counts (the mesh subdivided) and resolutions, pencil and flat, all threads.
+    levels = {mesh};
+    if (curves)
+      while (levels.back().triangles.size() < 1'000'000) levels.push_back(subdivide(levels.back()));
+    return true;
   }
 
-  // The limit on paper.
-  std::cout << "\nOn paper (per frame; the bandwidth figures above are this machine's):\n\n"
-               "| pass | framebuffer bytes | setup records bytes | vertex bytes | at write bandwidth, all threads | "
-               "texel fetches / shaded | flops / shaded (counted in the source) |\n|---|---|---|---|---|---|---|\n";
-  for (const StageRow& r : stages) {
-    const double fbBytes = 12.0 * static_cast<double>(r.pixels); // RGBA8 + D24 + primitive id, each once
-    const double total = fbBytes + 2.0 * double(r.setupBytes) + 2.0 * double(r.vertexBytes); // written and read back
-    const bool pencil = r.pass.rfind("pencil", 0) == 0;
-    // Interpolation: 24 + 4 per varying (visibility.hpp, interpolate); colour conversion 16.
-    // Styles: flat 0, normals 15, three-tone 30, pencil 30 + 3 x 62 per trilinear sample.
-    const int varyings = pencil ? 12 : 6;
-    const int style = r.pass == "flat" ? 0 : r.pass == "normals" ? 15 : r.pass == "three-tone" ? 30 : pencil ? 216 : 0;
-    const int flops = r.pass == "depth-only" ? 0 : 24 + 4 * varyings + 16 + style;
-    // Trilinear samples of 8 texels, three per fragment; the tonal art map's one where the face
-    // has one chart (styles.glsl's tamFragment), three elsewhere.
-    const std::string fetches = r.pass.rfind("pencil-tam", 0) == 0 ? "8-24" : pencil ? "24" : "0";
-    std::cout << "| " << r.pass << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
-              << fmt("%.1f MB", double(r.setupBytes) / 1e6) << " | " << fmt("%.1f MB", double(r.vertexBytes) / 1e6)
-              << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops << " |\n";
+  /// llvmpipe's frames, in children (first: no thread of ours exists yet).
+  void runLlvmpipe() {
+    if (!noGl) {
+      for (int t : threadCounts)
+        for (const char* g : {"", "no_aos_sampling"})
+          gl[std::to_string(t) + "/" + g] = llvmpipeRun(mesh, passes, settings, t, g, frames, glRenderer);
+      if (curves) {
+        const std::vector<Pass> pencil = {allPasses()[4]};
+        for (std::size_t l = 1; l < levels.size(); ++l)
+          for (auto& [k, v] :
+               llvmpipeRun(levels[l], pencil, {settings[0]}, maxThreads, "", std::max(3, frames / 3), glRenderer))
+            gl["curve/" + std::to_string(l)][k] = v;
+        std::vector<Setting> res;
+        for (auto [rw, rh] : resolutions) res.push_back({rw, rh, raster::CullMode::None});
+        for (auto& [k, v] : llvmpipeRun(mesh, pencil, res, maxThreads, "", std::max(3, frames / 3), glRenderer))
+          gl["curve/res"][k] = v;
+      }
+    }
   }
 
-  // Preprocessing per stage (once per mesh, or per estimator; the viewer pays it on a mesh change).
-  {
-    const auto t0 = Clock::now();
-    preprocess::Mesh m = preprocess::readMesh(preprocess::resolveMesh(meshName));
-    const double load = msSince(t0);
-    for (int k = 0; k < subdivisions; ++k) m = subdivide(m); // not timed: the bench's own mesh
-    auto t = Clock::now();
-    const auto pos = preprocess::applyNormalisation(m.positions, preprocess::unitSphereNormalisation(m.positions));
-    const preprocess::Connectivity conn(pos.size(), m.triangles);
-    const double connectivity = msSince(t);
-    t = Clock::now();
-    const auto normals = preprocess::vertexNormals(pos, m.triangles, preprocess::NormalWeighting::Area);
-    const double normalsMs = msSince(t);
-    t = Clock::now();
-    const preprocess::Curvature c = preprocess::estimateCurvature("taubin1995", pos, m.triangles, {});
-    const double curvature = msSince(t);
-    t = Clock::now();
-    const auto hatch = preprocess::hatchCoordinates(pos, m.triangles, c.normal, c.t1, c.t2, 1.0F);
-    const double hatchMs = msSince(t);
-    t = Clock::now();
-    const auto fe = preprocess::featureEdges(pos, m.triangles);
-    const double edges = msSince(t);
-    shading::Scene lines = sceneFor(m, allPasses()[5], settings[0]);
-    t = Clock::now();
-    const reference::EmbreeScene bvh(lines.lineSource->positions, lines.indices);
-    const double bvhMs = msSince(t);
-    t = Clock::now();
-    (void)reference::applyEmbreeLineVisibility(lines);
-    const double lineVis = msSince(t);
-    std::cout << "\nPreprocessing (" << maxThreads << " threads, ms): load " << fmt("%.1f", load) << ", connectivity "
-              << fmt("%.1f", connectivity) << ", normals " << fmt("%.1f", normalsMs) << ", curvature (taubin1995) "
-              << fmt("%.1f", curvature) << ", hatch coordinates " << fmt("%.1f", hatchMs) << ", feature edges "
-              << fmt("%.1f", edges) << ", Embree BVH " << fmt("%.1f", bvhMs) << ", line visibility (Embree, BVH "
-              << "included) " << fmt("%.1f", lineVis) << "\n";
-    report["preprocess_ms"] = {
-        {"load", load},     {"connectivity", connectivity}, {"normals", normalsMs}, {"curvature", curvature},
-        {"hatch", hatchMs}, {"feature_edges", edges},       {"bvh", bvhMs},         {"line_visibility", lineVis}};
-    (void)hatch, (void)fe, (void)normals;
+  double glMs(int threads, const char* g, const std::string& k) {
+    const auto& m = gl[std::to_string(threads) + "/" + g];
+    const auto it = m.find(k);
+    return it == m.end() ? 0.0 : it->second;
   }
 
-  if (curves) {
-    std::cout
-        << "\nms per frame, " << maxThreads << " threads, against triangle count (" << size
-        << ") and resolution (the horse):\n\n| triangles | flat | pencil | llvmpipe pencil |\n|---|---|---|---|\n";
-    tbb::task_arena arena(maxThreads);
-    for (std::size_t l = 0; l < levels.size(); ++l) {
-      Json row = {{"triangles", levels[l].triangles.size()}};
-      for (const Pass* p : {&allPasses()[1], &allPasses()[4]}) {
-        shading::Scene scene = sceneFor(levels[l], *p, settings[0]);
+  /// The report's header: the machine, the mesh, the settings, the peer.
+  void printHeader() {
+    report["machine"] = {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}};
+    report["mesh"] = meshName;
+    report["subdivisions"] = subdivisions;
+    report["triangles"] = mesh.triangles.size();
+    report["size"] = size;
+    report["frames"] = frames;
+    report["breakdown_threads"] = breakdownThreads;
+    report["peer"] = glRenderer;
+    report["simd"] = std::string(raster::simdName());
+    const auto [bwWrite1, bwRead1] = memoryBandwidth(1);
+    const auto [bwWriteAll, bwReadN] = memoryBandwidth(maxThreads);
+    bwWriteN = bwWriteAll;
+    report["memory_gb_s"] = {
+        {"write_1", bwWrite1}, {"read_1", bwRead1}, {"write_all", bwWriteN}, {"read_all", bwReadN}};
+
+    std::cout << "nprt raster benchmark: " << meshName
+              << (subdivisions ? " subdivided " + std::to_string(subdivisions) + " times" : std::string()) << " ("
+              << mesh.triangles.size() << " triangles), " << size << ", side view, median of " << frames
+              << " frames\n\n"
+              << "machine: " << cpuModel() << ", " << std::thread::hardware_concurrency() << " cores; memory "
+              << fmt("%.1f", bwWrite1) << " GB/s write, " << fmt("%.1f", bwRead1) << " GB/s read on 1 thread, "
+              << fmt("%.1f", bwWriteN) << " / " << fmt("%.1f", bwReadN) << " on " << maxThreads << "\n"
+              << "nprt: CPU backend, " << raster::simdName() << " path\n"
+              << "peer: " << glRenderer
+              << " (LP_NUM_THREADS=0 for 1 thread; LP_PERF=no_rast_linear; default texture path, and "
+                 "GALLIVM_PERF=no_aos_sampling)\n\n";
+  }
+
+  /// The main table: nprt and llvmpipe per pass, cull mode and thread count; and the stage
+  /// breakdown's frames.
+  void mainTable() {
+    std::cout << "| pass | cull | threads | nprt ms | llvmpipe ms | llvmpipe no_aos ms | llvmpipe / nprt |\n"
+                 "|---|---|---|---|---|---|---|\n";
+    for (const Setting& s : settings)
+      for (const Pass& p : passes) {
+        shading::Scene scene = sceneFor(mesh, p, s);
         raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
-        row[p->name] =
-            medianMs(std::max(3, frames / 3), [&] { arena.execute([&] { cpuFrame(scene, fb, *p, nullptr); }); });
+        for (int t : threadCounts) {
+          tbb::task_arena arena(t);
+          const double ms = medianMs(frames, [&] { arena.execute([&] { cpuFrame(scene, fb, p, nullptr); }); });
+          const double def = glMs(t, "", key(p, s)), noAos = glMs(t, "no_aos_sampling", key(p, s));
+          std::cout << "| " << p.name << " | " << (s.cull == raster::CullMode::Back ? "back" : "none") << " | " << t
+                    << " | " << fmt("%.2f", ms) << " | " << (def > 0 ? fmt("%.2f", def) : "-") << " | "
+                    << (noAos > 0 ? fmt("%.2f", noAos) : "-") << " | " << (def > 0 ? fmt("%.2f", def / ms) : "-")
+                    << " |\n";
+          Json row = {
+              {"pass", p.name}, {"threads", t}, {"cpu_ms", ms}, {"llvmpipe_ms", def}, {"llvmpipe_no_aos_ms", noAos}};
+          if (s.cull == raster::CullMode::Back) row["cull"] = "back";
+          report["results"].push_back(row);
+        }
+        if (s.cull != raster::CullMode::None) continue;
+        // The stage breakdown, at one thread unless --breakdown-threads says otherwise.
+        tbb::task_arena one(breakdownThreads);
+        StageRow& r = stages.emplace_back();
+        r.pass = p.name;
+        r.pixels = static_cast<std::size_t>(scene.width) * scene.height;
+        for (int f = 0; f < frames; ++f)
+          one.execute([&] {
+            const auto t0 = Clock::now();
+            if (p.lines) shading::updateLines(scene);
+            r.linesMs += msSince(t0);
+            shading::renderCpu(scene, fb, nullptr, &r.stats);
+            r.ms += msSince(t0);
+          });
+        r.linesMs /= frames, r.ms /= frames;
+        const bool tam = p.style == shading::Style::PencilTam, pencil = p.style == shading::Style::Pencil;
+        // Per record, written and read back: its coverage half and its interpolation line (setup.hpp);
+        // a deferred record (all but the clipped triangles') has no planes.
+        constexpr std::size_t kRecordBytes = 3 * 64;
+        static_assert(sizeof(raster::SetupTriangle<12>) == kRecordBytes);
+        r.setupBytes = kRecordBytes * r.stats.setUp / static_cast<std::size_t>(frames);
+        // The vertex stage's output: per vertex, or for a hatching style per mesh vertex (the corners
+        // share them; draw.hpp).
+        const std::size_t varyings = tam ? 15 : pencil ? 12 : 6;
+        const std::size_t vertices = scene.meshPositions.empty() ? scene.positions.size() : scene.meshPositions.size();
+        r.vertexBytes = (16 + 4 * varyings + sizeof(raster::ProjectedVertex) + 4) * vertices;
       }
-      const double glp = l == 0 ? glMs(maxThreads, "", key(allPasses()[4], settings[0]))
-                                : gl["curve/" + std::to_string(l)][key(allPasses()[4], settings[0])];
-      row["llvmpipe_pencil"] = glp;
-      std::cout << "| " << levels[l].triangles.size() << " | " << fmt("%.2f", row["flat"].get<double>()) << " | "
-                << fmt("%.2f", row["pencil"].get<double>()) << " | " << (glp > 0 ? fmt("%.2f", glp) : "-") << " |\n";
-      report["curve_triangles"].push_back(row);
-    }
-    std::cout << "\n| resolution | flat | pencil | llvmpipe pencil |\n|---|---|---|---|\n";
-    for (auto [rw, rh] : resolutions) {
-      const Setting s{rw, rh, raster::CullMode::None};
-      Json row = {{"width", rw}, {"height", rh}};
-      for (const Pass* p : {&allPasses()[1], &allPasses()[4]}) {
-        shading::Scene scene = sceneFor(mesh, *p, s);
-        raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
-        row[p->name] =
-            medianMs(std::max(3, frames / 3), [&] { arena.execute([&] { cpuFrame(scene, fb, *p, nullptr); }); });
-      }
-      const double glp = gl["curve/res"][key(allPasses()[4], s)];
-      row["llvmpipe_pencil"] = glp;
-      std::cout << "| " << rw << "x" << rh << " | " << fmt("%.2f", row["flat"].get<double>()) << " | "
-                << fmt("%.2f", row["pencil"].get<double>()) << " | " << (glp > 0 ? fmt("%.2f", glp) : "-") << " |\n";
-      report["curve_resolution"].push_back(row);
+  }
+
+  /// Stage breakdown and throughput.
+  void printStages() {
+    std::cout << "\nStage breakdown at " << breakdownThreads << (breakdownThreads == 1 ? " thread" : " threads")
+              << ", mean ms per frame (clear, coverage+depth, planes and shading are the rasterization stage's parts, "
+                 "timed per tile"
+              << (breakdownThreads == 1 ? "" : " and summed over the threads; vertex, setup and frame are wall times")
+              << "):\n\n"
+                 "| pass | view lines | vertex | clip+setup+bin | clear | coverage+depth | planes | shading | frame | "
+                 "Mtriangles/s | Mfragments/s | shaded / pixel | shaded / depth-passed |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (StageRow& r : stages) {
+      const double n = frames, st = static_cast<double>(r.stats.setUp) / n, frags = double(r.stats.fragments) / n;
+      const double shaded = double(r.stats.shaded) / n;
+      const double clear = double(r.stats.clearNs) / n / 1e6, cov = double(r.stats.coverageNs) / n / 1e6,
+                   planes = double(r.stats.planesNs) / n / 1e6, shade = double(r.stats.shadingNs) / n / 1e6;
+      std::cout << "| " << r.pass << " | " << fmt("%.2f", r.linesMs) << " | " << fmt("%.2f", r.stats.vertexMs / n)
+                << " | " << fmt("%.2f", r.stats.setupMs / n) << " | " << fmt("%.2f", clear) << " | " << fmt("%.2f", cov)
+                << " | " << fmt("%.2f", planes) << " | " << fmt("%.2f", shade) << " | " << fmt("%.2f", r.ms) << " | "
+                << fmt("%.1f", double(r.stats.primitives) / n / (r.ms * 1e3)) << " | "
+                << fmt("%.1f", frags / (r.ms * 1e3)) << " | " << fmt("%.3f", shaded / double(r.pixels)) << " | "
+                << fmt("%.2f", shaded / std::max(1.0, double(r.stats.depthPassed) / n)) << " |\n";
+      report["stages"].push_back({{"pass", r.pass},
+                                  {"lines_ms", r.linesMs},
+                                  {"vertex_ms", r.stats.vertexMs / n},
+                                  {"setup_ms", r.stats.setupMs / n},
+                                  {"clear_ms", clear},
+                                  {"coverage_ms", cov},
+                                  {"planes_ms", planes},
+                                  {"shading_ms", shade},
+                                  {"frame_ms", r.ms},
+                                  {"primitives", double(r.stats.primitives) / n},
+                                  {"set_up", st},
+                                  {"fragments", frags},
+                                  {"depth_passed", double(r.stats.depthPassed) / n},
+                                  {"shaded", shaded},
+                                  {"setup_bytes", r.setupBytes},
+                                  {"vertex_bytes", r.vertexBytes}});
     }
   }
 
-  if (!jsonPath.empty()) {
-    std::ofstream f(jsonPath);
-    f << report.dump(2) << '\n';
+  /// The limit on paper.
+  void printOnPaper() {
+    std::cout << "\nOn paper (per frame; the bandwidth figures above are this machine's):\n\n"
+                 "| pass | framebuffer bytes | setup records bytes | vertex bytes | at write bandwidth, all threads | "
+                 "texel fetches / shaded | flops / shaded (counted in the source) |\n|---|---|---|---|---|---|---|\n";
+    for (const StageRow& r : stages) {
+      const double fbBytes = 12.0 * static_cast<double>(r.pixels); // RGBA8 + D24 + primitive id, each once
+      const double total = fbBytes + 2.0 * double(r.setupBytes) + 2.0 * double(r.vertexBytes); // written and read back
+      const bool pencil = r.pass.rfind("pencil", 0) == 0;
+      // Interpolation: 24 + 4 per varying (visibility.hpp, interpolate); colour conversion 16.
+      // Styles: flat 0, normals 15, three-tone 30, pencil 30 + 3 x 62 per trilinear sample.
+      const int varyings = pencil ? 12 : 6;
+      const int style = r.pass == "flat"         ? 0
+                        : r.pass == "normals"    ? 15
+                        : r.pass == "three-tone" ? 30
+                        : pencil                 ? 216
+                                                 : 0;
+      const int flops = r.pass == "depth-only" ? 0 : 24 + 4 * varyings + 16 + style;
+      // Trilinear samples of 8 texels, three per fragment; the tonal art map's one where the face
+      // has one chart (styles.glsl's tamFragment), three elsewhere.
+      const std::string fetches = r.pass.rfind("pencil-tam", 0) == 0 ? "8-24" : pencil ? "24" : "0";
+      std::cout << "| " << r.pass << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
+                << fmt("%.1f MB", double(r.setupBytes) / 1e6) << " | " << fmt("%.1f MB", double(r.vertexBytes) / 1e6)
+                << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops << " |\n";
+    }
+  }
+
+  /// Preprocessing per stage (once per mesh, or per estimator; the viewer pays it on a mesh change).
+  void preprocessing() {
+    {
+      const auto t0 = Clock::now();
+      preprocess::Mesh m = preprocess::readMesh(preprocess::resolveMesh(meshName));
+      const double load = msSince(t0);
+      for (int k = 0; k < subdivisions; ++k) m = subdivide(m); // not timed: the bench's own mesh
+      auto t = Clock::now();
+      const auto pos = preprocess::applyNormalisation(m.positions, preprocess::unitSphereNormalisation(m.positions));
+      const preprocess::Connectivity conn(pos.size(), m.triangles);
+      const double connectivity = msSince(t);
+      t = Clock::now();
+      const auto normals = preprocess::vertexNormals(pos, m.triangles, preprocess::NormalWeighting::Area);
+      const double normalsMs = msSince(t);
+      t = Clock::now();
+      const preprocess::Curvature c = preprocess::estimateCurvature("taubin1995", pos, m.triangles, {});
+      const double curvature = msSince(t);
+      t = Clock::now();
+      const auto hatch = preprocess::hatchCoordinates(pos, m.triangles, c.normal, c.t1, c.t2, 1.0F);
+      const double hatchMs = msSince(t);
+      t = Clock::now();
+      const auto fe = preprocess::featureEdges(pos, m.triangles);
+      const double edges = msSince(t);
+      shading::Scene lines = sceneFor(m, allPasses()[5], settings[0]);
+      t = Clock::now();
+      const reference::EmbreeScene bvh(lines.lineSource->positions, lines.indices);
+      const double bvhMs = msSince(t);
+      t = Clock::now();
+      (void)reference::applyEmbreeLineVisibility(lines);
+      const double lineVis = msSince(t);
+      std::cout << "\nPreprocessing (" << maxThreads << " threads, ms): load " << fmt("%.1f", load) << ", connectivity "
+                << fmt("%.1f", connectivity) << ", normals " << fmt("%.1f", normalsMs) << ", curvature (taubin1995) "
+                << fmt("%.1f", curvature) << ", hatch coordinates " << fmt("%.1f", hatchMs) << ", feature edges "
+                << fmt("%.1f", edges) << ", Embree BVH " << fmt("%.1f", bvhMs) << ", line visibility (Embree, BVH "
+                << "included) " << fmt("%.1f", lineVis) << "\n";
+      report["preprocess_ms"] = {
+          {"load", load},     {"connectivity", connectivity}, {"normals", normalsMs}, {"curvature", curvature},
+          {"hatch", hatchMs}, {"feature_edges", edges},       {"bvh", bvhMs},         {"line_visibility", lineVis}};
+      (void)hatch, (void)fe, (void)normals;
+    }
+  }
+
+  /// ms per frame against triangle count and resolution.
+  void printCurves() {
+    {
+      std::cout
+          << "\nms per frame, " << maxThreads << " threads, against triangle count (" << size
+          << ") and resolution (the horse):\n\n| triangles | flat | pencil | llvmpipe pencil |\n|---|---|---|---|\n";
+      tbb::task_arena arena(maxThreads);
+      for (std::size_t l = 0; l < levels.size(); ++l) {
+        Json row = {{"triangles", levels[l].triangles.size()}};
+        for (const Pass* p : {&allPasses()[1], &allPasses()[4]}) {
+          shading::Scene scene = sceneFor(levels[l], *p, settings[0]);
+          raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
+          row[p->name] =
+              medianMs(std::max(3, frames / 3), [&] { arena.execute([&] { cpuFrame(scene, fb, *p, nullptr); }); });
+        }
+        const double glp = l == 0 ? glMs(maxThreads, "", key(allPasses()[4], settings[0]))
+                                  : gl["curve/" + std::to_string(l)][key(allPasses()[4], settings[0])];
+        row["llvmpipe_pencil"] = glp;
+        std::cout << "| " << levels[l].triangles.size() << " | " << fmt("%.2f", row["flat"].get<double>()) << " | "
+                  << fmt("%.2f", row["pencil"].get<double>()) << " | " << (glp > 0 ? fmt("%.2f", glp) : "-") << " |\n";
+        report["curve_triangles"].push_back(row);
+      }
+      std::cout << "\n| resolution | flat | pencil | llvmpipe pencil |\n|---|---|---|---|\n";
+      for (auto [rw, rh] : resolutions) {
+        const Setting s{rw, rh, raster::CullMode::None};
+        Json row = {{"width", rw}, {"height", rh}};
+        for (const Pass* p : {&allPasses()[1], &allPasses()[4]}) {
+          shading::Scene scene = sceneFor(mesh, *p, s);
+          raster::Framebuffer fb(scene.width, scene.height, raster::DepthFormat::D24, true);
+          row[p->name] =
+              medianMs(std::max(3, frames / 3), [&] { arena.execute([&] { cpuFrame(scene, fb, *p, nullptr); }); });
+        }
+        const double glp = gl["curve/res"][key(allPasses()[4], s)];
+        row["llvmpipe_pencil"] = glp;
+        std::cout << "| " << rw << "x" << rh << " | " << fmt("%.2f", row["flat"].get<double>()) << " | "
+                  << fmt("%.2f", row["pencil"].get<double>()) << " | " << (glp > 0 ? fmt("%.2f", glp) : "-") << " |\n";
+        report["curve_resolution"].push_back(row);
+      }
+    }
+  }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nprt_bench_raster: the CPU rasterizer's frame time beside llvmpipe's, in the same run"};
+  Bench b;
+  b.addOptions(app);
+  CLI11_PARSE(app, argc, argv);
+  if (!b.prepare()) return 2;
+  b.runLlvmpipe();
+  b.printHeader();
+  b.mainTable();
+  b.printStages();
+  b.printOnPaper();
+  b.preprocessing();
+  if (b.curves) b.printCurves();
+  if (!b.jsonPath.empty()) {
+    std::ofstream f(b.jsonPath);
+    f << b.report.dump(2) << '\n';
     if (!f.flush()) {
-      std::cerr << "nprt_bench_raster: error: " << jsonPath << ": cannot write\n";
+      std::cerr << "nprt_bench_raster: error: " << b.jsonPath << ": cannot write\n";
       return 1;
     }
   }

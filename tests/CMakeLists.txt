@@ -50,10 +50,10 @@ set_tests_properties("compare report in headless Chromium: labelled panels, a cl
 target_link_libraries(test_gl PRIVATE nprt::gl nlohmann_json::nlohmann_json)
 nprt_test(test_embree embree test_embree.cpp)
 target_link_libraries(test_embree PRIVATE nprt::embree)
-nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex_wide.cpp)
+nprt_test(test_shading shading test_shading.cpp test_tam.cpp test_shading_vertex.cpp)
 target_link_libraries(test_shading PRIVATE nprt_tam_builtin) # the built-in default map, checked against a drawn one
 # Compiled for AVX2 inside, with the shading module's float rules (shading/CMakeLists.txt).
-set_source_files_properties(test_shading_vertex_wide.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(test_shading_vertex.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(test_shading PRIVATE nprt::shading)
 
 # Bad input, full disks, races and resources (the reliability issue); cases found by fuzzing.

@@ -196,7 +196,7 @@ template <class Base, class W, W (*WideVertex)(glsl8::Attributes, glsl8::Uniform
 
   // The vertex stage eight vertices at a time (raster/shader.hpp, vertex8 and position8): vertex()
   // and position() lane by lane, the same attributes through the same operations (the wide vertex
-  // function), so the same bits (test_shading_vertex_wide compares the functions, test_shading the
+  // function), so the same bits (test_shading_vertex compares the functions, test_shading the
   // images of the two paths). One at a time, a vertex took some 28 cycles, a branch per clip plane
   // among them.
   [[gnu::flatten]] void vertex8(std::uint32_t first, raster::VertexLanes<Base::kVaryings>& out) const {
