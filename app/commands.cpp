@@ -157,15 +157,11 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
       ->check(nonEmptyPath())
       ->required();
   addNamedOption(cmd, "--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey");
-  cmd->add_option("--fill", o.fill, "the raster style underneath, as a PNG: none | three-tone | pencil")
-      ->check(oneOf({"none", "three-tone", "pencil"}))
-      ->capture_default_str();
+  addNamedOption(cmd, "--fill", o.fill, "the raster style underneath, as a PNG: none | three-tone | pencil");
   addNamedOption(cmd, "--line-style", o.lineStyle,
                  "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
                  "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width");
-  cmd->add_option("--format", o.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)")
-      ->check(oneOf({"auto", "svg", "pdf"}))
-      ->capture_default_str();
+  addNamedOption(cmd, "--format", o.format, "auto (.pdf: pdf, else svg) | svg | pdf (through cairo)");
   cmd->add_option("--taper", o.taper,
                   "pixels over which each open visible path narrows to nothing at its ends (0: no taper); the "
                   "strokes are then filled outlines")

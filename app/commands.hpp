@@ -65,16 +65,22 @@ constexpr std::array<std::string_view, 3> namesOf(HiddenLines) { return {"none",
 /// nprt lines --line-style: every stroke as wide, nearer ones wider, or over more curved surface wider.
 enum class LineWidths { Uniform, Depth, Curvature };
 constexpr std::array<std::string_view, 3> namesOf(LineWidths) { return {"uniform", "depth", "curvature"}; }
+/// nprt lines --fill: the raster style underneath (its style's name), or none.
+enum class LinesFill { None, ThreeTone, Pencil };
+constexpr std::array<std::string_view, 3> namesOf(LinesFill) { return {"none", "three-tone", "pencil"}; }
+/// nprt lines --format: by --out's extension (.pdf: pdf, else svg), or as named.
+enum class LinesFormat { Auto, Svg, Pdf };
+constexpr std::array<std::string_view, 3> namesOf(LinesFormat) { return {"auto", "svg", "pdf"}; }
 
 struct LinesOptions {
   SceneArgs scene;
   std::string out;
   HiddenLines hidden = HiddenLines::None;
-  std::string fill = "none"; ///< none | three-tone | pencil: the raster style underneath
+  LinesFill fill = LinesFill::None;
   LineWidths lineStyle = LineWidths::Uniform;
   int smoothing = 1;
-  std::string format = "auto"; ///< auto (by --out's extension) | svg | pdf
-  float taper = 0;             ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
+  LinesFormat format = LinesFormat::Auto;
+  float taper = 0; ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
 };
 
 struct TamOptions {

@@ -10,6 +10,7 @@
 #include "system_info.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/names.hpp"
 #include "nprt/reference/line_drawing.hpp"
 
 #include <glm/glm.hpp>
@@ -169,7 +170,7 @@ std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeSt
 SceneArgs linesSceneArgs(const LinesOptions& o) {
   SceneArgs args = o.scene;
   if (args.lines == "auto") args.lines = "contour,suggestive,boundary,crease";
-  args.style = o.fill == "none" ? "flat" : o.fill;
+  args.style = o.fill == LinesFill::None ? "flat" : std::string(nameOf(o.fill));
   return args;
 }
 
@@ -237,8 +238,9 @@ std::string svgDocument(const reference::LineDrawing& drawing, const std::vector
   if (!fill)
     svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   else
-    svg += "<image id=\"fill-" + o.fill + "\" x=\"0\" y=\"0\" width=\"" + std::to_string(scene.width) + "\" height=\"" +
-           std::to_string(scene.height) + "\" xlink:href=\"data:image/png;base64," +
+    svg += "<image id=\"fill-" + std::string(nameOf(o.fill)) + "\" x=\"0\" y=\"0\" width=\"" +
+           std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) +
+           "\" xlink:href=\"data:image/png;base64," +
            base64(imageio::encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
   // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
   for (const bool hiddenPass : {true, false}) {
@@ -319,14 +321,15 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   const reference::LineDrawing& drawing = drawingOut;
 
   std::optional<raster::Framebuffer> fill;
-  if (o.fill != "none") {
+  if (o.fill != LinesFill::None) {
     shading::Scene under = scene;
     under.linePoints.clear();
     under.lineSegments.clear();
     fill = shading::renderCpu(under);
   }
   const std::vector<StrokeStyle> styles = strokeStyles(drawing, o, args.lineWidth);
-  const bool pdf = o.format == "pdf" || (o.format == "auto" && std::filesystem::path(o.out).extension() == ".pdf");
+  const bool pdf = o.format == LinesFormat::Pdf ||
+                   (o.format == LinesFormat::Auto && std::filesystem::path(o.out).extension() == ".pdf");
   if (o.out.empty()) {
     // No file (the Python module's lines() without out): the figures and paths only.
   } else if (pdf) {
