@@ -390,6 +390,18 @@ TEST_CASE("nprt render --style curvature draws its colour bar in the right margi
   CHECK(close(bottom, 59, 76, 192));
 }
 
+TEST_CASE("nprt render --style curvature: a legend whose text runs off a small image is clipped, not a crash",
+          "[cli]") {
+  // At 96 x 72 the title sits above the bar and runs off the top (OpenImageIO's render_text
+  // aborted on it); every size from the smallest with a legend up draws one and exits 0.
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/";
+  for (const char* size : {"--width 96 --height 72", "--width 64 --height 40", "--width 120 --height 30"}) {
+    INFO(size);
+    CHECK(runNprt(std::string("render --mesh fandisk --style curvature ") + size + " --out " + dir + "small-legend.png")
+              .status == 0);
+  }
+}
+
 TEST_CASE("nprt batch names bad lines by number and runs the good jobs once and a rerun skips them", "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "batch";
@@ -742,7 +754,7 @@ TEST_CASE("Background: none leaves the PNG transparent where nothing is drawn, #
               .status == 2);
 }
 
-TEST_CASE("Supersample: a W x H image on both backends; 1 is no supersampling; bad values exit 2", "[cli]") {
+TEST_CASE("Supersample: a W x H image on both backends, 1 is no supersampling, bad values exit 2", "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "supersample";
   fs::create_directories(dir);
@@ -750,7 +762,7 @@ TEST_CASE("Supersample: a W x H image on both backends; 1 is no supersampling; b
   for (const char* backend : {"cpu", "gl"}) {
     INFO(backend);
     const fs::path out = dir / (std::string(backend) + ".png");
-    const Run r = runNprt(scene + "--supersample 3 --backend " + backend + " --out " + out.string() + " 2>&1");
+    const Run r = runNprt(scene + "--supersample 3 --backend " + backend + " --out " + out.string(), true);
     REQUIRE(r.status == 0);
     CHECK(r.out.find("120x90 (3x3 samples a pixel)") != std::string::npos);
     OIIO::ImageBuf img(out.string());

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstring>
 #include <vector>
 
 namespace {
@@ -76,15 +77,20 @@ bool encodeFloat(const char* path, int width, int height, int channels, const fl
 void text(unsigned char* first, std::ptrdiff_t stride, int width, int height, int channels, int x, int y, const char* s,
           int size, const float* rgb, AlignX ax, AlignY ay) {
   singleThreaded();
-  // Drawn on a copy of the image (render_text blends into what is there) and copied back.
-  OIIO::ImageBuf img(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8));
-  const OIIO::ROI all(0, width, 0, height, 0, 1, 0, channels);
-  img.set_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
+  // Drawn on a copy of the image (render_text blends into what is there) and copied back. The copy
+  // has a margin wider than the text on every side: OpenImageIO 2.4's render_text aborts (an
+  // assertion in its pixel iterator) on text that runs off the image, as a curvature legend's
+  // title does on a 96 x 72 render; the text's pixels off the image are then dropped.
+  const int margin = size * (static_cast<int>(std::strlen(s)) + 2);
+  OIIO::ImageBuf img(OIIO::ImageSpec(width + 2 * margin, height + 2 * margin, channels, OIIO::TypeDesc::UINT8));
+  OIIO::ImageBufAlgo::zero(img);
+  const OIIO::ROI inside(margin, margin + width, margin, margin + height, 0, 1, 0, channels);
+  img.set_pixels(inside, OIIO::TypeDesc::UINT8, first, channels, stride);
   const float colour[4] = {rgb[0], rgb[1], rgb[2], 1.0F};
-  OIIO::ImageBufAlgo::render_text(img, x, y, s, size, kFont, OIIO::cspan<float>(colour, channels),
+  OIIO::ImageBufAlgo::render_text(img, x + margin, y + margin, s, size, kFont, OIIO::cspan<float>(colour, channels),
                                   static_cast<OIIO::ImageBufAlgo::TextAlignX>(ax),
                                   static_cast<OIIO::ImageBufAlgo::TextAlignY>(ay));
-  img.get_pixels(all, OIIO::TypeDesc::UINT8, first, channels, stride);
+  img.get_pixels(inside, OIIO::TypeDesc::UINT8, first, channels, stride);
 }
 
 const nprt::imageio::OiioPlugin kPlugin{nprt::imageio::kOiioPluginAbi, encode, encode16, encodeFloat, text};
