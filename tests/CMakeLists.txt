@@ -8,7 +8,9 @@ function(nprt_test name label)
   target_link_libraries(${name} PRIVATE nprt_options nprt_catch_main)
   target_compile_definitions(${name} PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              NPRT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} PROPERTIES LABELS ${label})
+  # --warn NoTests: a test whose name CTest cut short (at a ';') matches nothing and fails, rather
+  # than passing with no test run.
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label})
 endfunction()
 
 nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test_geometry.cpp test_normals.cpp test_curvature.cpp

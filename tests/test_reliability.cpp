@@ -550,7 +550,7 @@ TEST_CASE("batch: --job-timeout kills a job and its group, and killing the batch
   CHECK_THAT(killed.out, Contains("gone"));
 }
 
-TEST_CASE("batch: jobs run in one worker give the files and lines of jobs run alone; a crash costs one job",
+TEST_CASE("batch: jobs run in one worker give the files and lines of jobs run alone, a crash costs one job",
           "[reliability][batch]") {
   const auto dir = scratch("batch-worker");
   // Six jobs of three styles, two meshes, a --simd off job between two others, stdout JSON, an
