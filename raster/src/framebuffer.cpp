@@ -11,21 +11,27 @@ std::uint32_t depthToD24(float z) {
   return static_cast<std::uint32_t>(std::nearbyint(static_cast<double>(std::clamp(z, 0.0F, 1.0F)) * kD24Max));
 }
 
-Framebuffer::Framebuffer(int width, int height, DepthFormat depth, bool primitiveIds)
-    : width_(width), height_(height), depthFormat_(depth), colour_(static_cast<std::size_t>(width) * height),
-      depth_(colour_.size()), primId_(primitiveIds ? colour_.size() : 0) {
-  clear({0, 0, 0, 0});
+namespace {
+/// Depth d as a buffer of format f stores it.
+std::uint32_t storedDepth(DepthFormat f, float d) {
+  if (f == DepthFormat::D24) return depthToD24(d);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &d, 4);
+  return bits;
 }
+} // namespace
+
+// Made cleared to 0 and depth 1, each buffer written once: a new framebuffer's pages are first
+// touched here, and the kernel's zeroing of them is most of a one-shot render's start (perf).
+Framebuffer::Framebuffer(int width, int height, DepthFormat depth, bool primitiveIds)
+    : width_(width), height_(height), depthFormat_(depth),
+      colour_(static_cast<std::size_t>(width) * height, Rgba8{0, 0, 0, 0}),
+      depth_(colour_.size(), storedDepth(depth, 1.0F)), primId_(primitiveIds ? colour_.size() : 0, kNoPrimitive) {}
 
 void Framebuffer::clear(Rgba8 c, float d) {
   forgetCleanTiles();
   std::fill(colour_.begin(), colour_.end(), c);
-  std::uint32_t bits = 0;
-  if (depthFormat_ == DepthFormat::D24)
-    bits = depthToD24(d);
-  else
-    std::memcpy(&bits, &d, 4);
-  std::fill(depth_.begin(), depth_.end(), bits);
+  std::fill(depth_.begin(), depth_.end(), storedDepth(depthFormat_, d));
   std::fill(primId_.begin(), primId_.end(), kNoPrimitive);
 }
 
