@@ -342,8 +342,8 @@ private:
       // Each candidate scored by its darkening per unit of ink (1 on bare paper, less where it
       // overlaps) less three times the darkness blurred across the strokes under its footprint,
       // relative to the darkest texel: of strokes that land on paper, the one in the widest gap
-      // wins, so the gaps stay even (single hatching's gap variation at 256 texels 0.71 -> 0.49
-      // in tone 1; three times rather than once: tones 2-3 0.64 -> 0.57).
+      // wins, so the gaps stay even (measured on single hatching's gap variation at 256 texels:
+      // the crowding term lowers it, and three times it more than once does).
       const double densest = *std::max_element(crowding.begin(), crowding.end());
       // The candidates drawn in order, scored in parallel (each score reads the images alone),
       // the first best kept: the map of one thread (the drawing was 220 ms of a pencil render).
