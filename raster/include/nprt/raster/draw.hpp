@@ -388,10 +388,6 @@ template <class Shader> struct DrawCall {
   void setUpChunk(DrawBuffers<N>& buf, std::size_t ch, std::size_t slot, bool binning) const {
     auto& chunk = buf.chunks[slot];
     chunk.setups.clear(), chunk.planes.clear(), chunk.withPlanes.clear();
-    // Room for a record per primitive at once (more only where clipping splits them): grown by
-    // doubling, the records' first frame wrote every page twice and had the kernel zero twice as
-    // many (each a fresh mapping), most of a one-shot render's rasterization time.
-    chunk.setups.reserve(kChunkPrimitives);
     if (chunk.bins.size() < tileCount) chunk.bins.resize(tileCount);
     for (std::size_t b = 0; b < tileCount; ++b) chunk.bins[b].clear();
     const std::size_t end = std::min(primCount, (ch + 1) * kChunkPrimitives);
