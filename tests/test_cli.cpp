@@ -754,15 +754,15 @@ TEST_CASE("Background: none leaves the PNG transparent where nothing is drawn, #
               .status == 2);
 }
 
-TEST_CASE("Supersample: a W x H image on both backends, 1 is no supersampling, bad values exit 2", "[cli]") {
+// The GL backend's half of this is test_gl's (label gl: llvmpipe leaks under LeakSanitizer).
+TEST_CASE("Supersample: a W x H image, 1 is no supersampling, bad values exit 2", "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "supersample";
   fs::create_directories(dir);
   const std::string scene = "render --mesh camel --style three-tone --width 120 --height 90 ";
-  for (const char* backend : {"cpu", "gl"}) {
-    INFO(backend);
-    const fs::path out = dir / (std::string(backend) + ".png");
-    const Run r = runNprt(scene + "--supersample 3 --backend " + backend + " --out " + out.string(), true);
+  {
+    const fs::path out = dir / "cpu.png";
+    const Run r = runNprt(scene + "--supersample 3 --backend cpu --out " + out.string(), true);
     REQUIRE(r.status == 0);
     CHECK(r.out.find("120x90 (3x3 samples a pixel)") != std::string::npos);
     OIIO::ImageBuf img(out.string());

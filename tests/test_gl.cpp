@@ -316,6 +316,26 @@ TEST_CASE("GL: the orthographic camera agrees with the CPU backend, lines includ
     }
 }
 
+TEST_CASE("GL: nprt render --backend gl --supersample 3 writes a W x H image", "[gl]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "supersample-gl";
+  fs::create_directories(dir);
+  const fs::path out = dir / "gl.png";
+  const Run r = runNprt("render --mesh camel --style three-tone --width 120 --height 90 --supersample 3 --backend gl "
+                        "--out " +
+                            out.string(),
+                        true);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("120x90 (3x3 samples a pixel)") != std::string::npos);
+  // The PNG's IHDR (PNG spec 11.2.2): width and height, big-endian, at bytes 16 and 20.
+  std::ifstream f(out, std::ios::binary);
+  std::array<unsigned char, 24> head{};
+  REQUIRE(f.read(reinterpret_cast<char*>(head.data()), head.size()));
+  auto be32 = [&](int at) { return head[at] << 24 | head[at + 1] << 16 | head[at + 2] << 8 | head[at + 3]; };
+  CHECK(be32(16) == 120);
+  CHECK(be32(20) == 90);
+}
+
 TEST_CASE("GL: supersampled scenes agree with the CPU backend, sample for sample and resolved", "[gl]") {
   for (const shading::Style style : {shading::Style::ThreeTone, shading::Style::Pencil, shading::Style::Normals})
     for (const raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back}) {
