@@ -5,6 +5,7 @@
 #include "scene_args.hpp"
 
 #include "nprt/reference/line_drawing.hpp"
+#include "nprt/reference/stroke_widths.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <CLI/CLI.hpp>
@@ -62,9 +63,8 @@ struct CompareOptions {
 /// nprt lines --hidden: lines with QI > 0 left out, dashed or grey.
 enum class HiddenLines { None, Dashed, Grey };
 constexpr std::array<std::string_view, 3> namesOf(HiddenLines) { return {"none", "dashed", "grey"}; }
-/// nprt lines --line-style: every stroke as wide, nearer ones wider, or over more curved surface wider.
-enum class LineWidths { Uniform, Depth, Curvature };
-constexpr std::array<std::string_view, 3> namesOf(LineWidths) { return {"uniform", "depth", "curvature"}; }
+/// nprt lines --line-style: the line drawing's stroke-width model (reference/stroke_widths.hpp).
+using reference::LineWidths;
 /// nprt lines --fill: the raster style underneath (its style's name), or none.
 enum class LinesFill { None, ThreeTone, Pencil };
 constexpr std::array<std::string_view, 3> namesOf(LinesFill) { return {"none", "three-tone", "pencil"}; }

@@ -189,33 +189,14 @@ int runLines(const LinesOptions& o, int threads) {
 
 namespace {
 
-/// The stroke-width model: each path's width uniform, by depth (nearer paths wider: the median
-/// path's depth over this one's) or by curvature (more curved wider: this path's over the
-/// median's), clamped to 0.5 .. 2 x the line width w; hidden paths half as wide, dashed or grey as
-/// asked; visible ones tapered when asked.
+/// Each path's stroke: its width (reference::strokeWidths), hidden paths half as wide, dashed or
+/// grey as asked; visible ones tapered when asked.
 std::vector<StrokeStyle> strokeStyles(const reference::LineDrawing& drawing, const LinesOptions& o, float w) {
-  std::vector<float> measure;
-  for (const auto& p : drawing.paths) {
-    double sum = 0;
-    for (float z : p.depths) sum += z;
-    measure.push_back(o.lineStyle == LineWidths::Curvature ? p.curvature
-                      : p.depths.empty()                   ? 1.0F
-                                                           : static_cast<float>(sum / p.depths.size()));
-  }
-  float median = 1.0F;
-  if (!measure.empty()) {
-    std::vector<float> sorted = measure;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    median = sorted[sorted.size() / 2];
-  }
+  const std::vector<float> widths = reference::strokeWidths(drawing, o.lineStyle, w);
   std::vector<StrokeStyle> styles;
   for (std::size_t i = 0; i < drawing.paths.size(); ++i) {
     const bool hidden = drawing.paths[i].qi > 0;
-    float scale = 1.0F;
-    if (o.lineStyle == LineWidths::Depth && measure[i] > 0) scale = median / measure[i];
-    if (o.lineStyle == LineWidths::Curvature && median > 0) scale = measure[i] / median;
-    const float width = w * std::clamp(scale, 0.5F, 2.0F);
-    styles.push_back({hidden ? 0.5F * width : width, hidden, hidden && o.hidden == HiddenLines::Dashed,
+    styles.push_back({hidden ? 0.5F * widths[i] : widths[i], hidden, hidden && o.hidden == HiddenLines::Dashed,
                       hidden && o.hidden == HiddenLines::Grey, !hidden && o.taper > 0});
   }
   return styles;

@@ -3,7 +3,7 @@
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(embree 3 REQUIRED)
-add_library(nprt_reference src/compare.cpp src/explain.cpp src/without_rays.cpp)
+add_library(nprt_reference src/compare.cpp src/explain.cpp src/stroke_widths.cpp src/without_rays.cpp)
 add_library(nprt::reference ALIAS nprt_reference)
 target_include_directories(nprt_reference PUBLIC include)
 target_link_libraries(nprt_reference PUBLIC nprt::shading PRIVATE nprt_options TBB::tbb)

@@ -3,6 +3,7 @@
 
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/line_drawing.hpp"
+#include "nprt/reference/stroke_widths.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -107,4 +108,25 @@ TEST_CASE("the drawing splits a loop where QI changes and gives each piece its Q
   REQUIRE(whole.paths.size() == 1);
   CHECK(whole.paths[0].closed);
   CHECK(whole.paths[0].points.size() >= 4);
+}
+
+TEST_CASE("Stroke widths: uniform, by depth and by curvature, relative to the median path, clamped to 0.5 .. 2 x",
+          "[lines]") {
+  // Five paths whose mean eye distances are 1, 2, 4, 8 and 16 (median 4) and whose curvatures
+  // are 10, 5, 20, 80, 1 (median 10).
+  reference::LineDrawing d;
+  const float depths[5] = {1, 2, 4, 8, 16}, curvatures[5] = {10, 5, 20, 80, 1};
+  for (int i = 0; i < 5; ++i) {
+    reference::DrawnPath p;
+    p.depths = {depths[i] - 0.5F, depths[i] + 0.5F}; // their mean
+    p.curvature = curvatures[i];
+    d.paths.push_back(p);
+  }
+  using reference::LineWidths;
+  CHECK(reference::strokeWidths(d, LineWidths::Uniform, 1.5F) == std::vector<float>(5, 1.5F));
+  // Nearer wider: median / depth, so 4, 2, 1, 0.5, 0.25 -> clamped to 2, 2, 1, 0.5, 0.5.
+  CHECK(reference::strokeWidths(d, LineWidths::Depth, 1.5F) == std::vector<float>{3.0F, 3.0F, 1.5F, 0.75F, 0.75F});
+  // More curved wider: curvature / median, so 1, 0.5, 2, 8, 0.1 -> 1, 0.5, 2, 2, 0.5.
+  CHECK(reference::strokeWidths(d, LineWidths::Curvature, 2.0F) == std::vector<float>{2.0F, 1.0F, 4.0F, 4.0F, 1.0F});
+  CHECK(reference::strokeWidths(reference::LineDrawing{}, LineWidths::Depth, 1.0F).empty());
 }
