@@ -5,6 +5,7 @@
 // the fragment shader on the quad, then colour (round to nearest), depth and primitive id.
 
 #include "nprt/raster/framebuffer.hpp"
+#include "nprt/raster/interpolate.hpp"
 #include "nprt/raster/isa.hpp"
 #include "nprt/raster/round.hpp"
 #include "nprt/raster/setup.hpp"
@@ -114,14 +115,12 @@ template <int N> NPRT_STEP glm::vec3 perspectiveWeights(const SetupTriangle<N>& 
   return {p0 * inv, p1 * inv, p2 * inv};
 }
 
-/// Perspective-correct varyings: f = sum(l_i f_i / w_i) / sum(l_i / w_i) (GL 4.6 eq. 14.9),
-/// written as f0 + w1 (f1 - f0) + w2 (f2 - f0) so that a constant varying stays exact.
+/// Perspective-correct varyings of the quad's lanes: interpolate.hpp's, one lane at a time (which
+/// also makes their built-ins again, the same bits as quadInterpolate's).
 template <int N> NPRT_STEP void quadVaryings(const SetupTriangle<N>& t, const QuadSteps<N>& s, FragmentQuad<N>& q) {
-  for (int lane = 0; lane < 4; ++lane) {
-    const glm::vec3 w = perspectiveWeights(t, s, lane);
-    const VaryingPlanes<N>& v = t.planes(); // never deferred here (draw.hpp)
-    for (int k = 0; k < N; ++k) q.varying[k][lane] = v.v0[k] + w[1] * v.d1[k] + w[2] * v.d2[k];
-  }
+  const VaryingPlanes<N>& v = t.planes(); // never deferred here (draw.hpp)
+  for (int lane = 0; lane < 4; ++lane)
+    detail::interpolateLane<false, 0, true>(t, v, s.qx + (lane & 1), s.qy + (lane >> 1), q, lane);
 }
 
 /// Per-fragment operations on the kept lanes: depth write, blending, colour (round to nearest),
