@@ -203,7 +203,8 @@ void addCommands(CLI::App& app, Commands& c) {
   c.renderCmd->add_option("--debug-pixel", c.render.debugPixel,
                           "X,Y (image coordinates, origin top left): print that pixel's history through the CPU "
                           "pipeline, every primitive there with each stage's values");
-  c.renderCmd->add_flag("!--no-legend", c.render.legend, "curvature style: no colour bar in the image");
+  c.renderCmd->add_flag("!--no-legend", c.render.legend,
+                        "curvature style: no colour bar in the image (an image too small for it has none)");
   c.renderCmd
       ->add_option("--depth-out", c.render.depthOut,
                    "the window depth as a float image too (.exr, .tif; channel Z: 0 near, 1 far and where "

@@ -36,7 +36,10 @@ std::vector<raster::Rgba8> withCurvatureLegend(const raster::Framebuffer& fb, co
   const int barH = std::min(256, h * 3 / 5), barW = std::max(6, std::min(16, w / 40));
   const int text = std::clamp(h / 40, 9, 14);
   const int x0 = w - barW - 5 * text, y0 = (h - barH) / 2; // image coordinates, top left origin
-  if (x0 < 0 || barH < 16) return out;                     // no room: an image too small for a legend
+  // No room: the bar and its labels take more than the right quarter (where the render, framed
+  // in the middle, leaves paper), or the title does not fit above the bar. Left out rather than
+  // drawn over the model (at 96 x 72 the labels' 9-pixel text took half the width).
+  if (x0 < w * 3 / 4 || y0 < 2 * text || barH < 16) return out;
   // Image coordinates, top row first, over the bottom-first colours: the last row, stepping back.
   auto* first = reinterpret_cast<unsigned char*>(out.data() + fb.index(0, h - 1));
   const std::ptrdiff_t stride = -static_cast<std::ptrdiff_t>(w) * 4;

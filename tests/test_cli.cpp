@@ -390,15 +390,28 @@ TEST_CASE("nprt render --style curvature draws its colour bar in the right margi
   CHECK(close(bottom, 59, 76, 192));
 }
 
-TEST_CASE("nprt render --style curvature: a legend whose text runs off a small image is clipped, not a crash",
-          "[cli]") {
-  // At 96 x 72 the title sits above the bar and runs off the top (OpenImageIO's render_text
-  // aborted on it); every size from the smallest with a legend up draws one and exits 0.
+TEST_CASE("nprt render --style curvature: an image too small for the legend has none, and never aborts", "[cli]") {
+  // At 96 x 72 the legend's 9-pixel labels took half the width and its title ran off the top
+  // (OpenImageIO's render_text aborted on it): such an image is the render alone, the same pixels
+  // as with --no-legend.
   const std::string dir = std::string(NPRT_BINARY_DIR) + "/";
-  for (const char* size : {"--width 96 --height 72", "--width 64 --height 40", "--width 120 --height 30"}) {
+  int k = 0;
+  for (const char* size :
+       {"--width 96 --height 72", "--width 64 --height 40", "--width 120 --height 30", "--width 400 --height 60"}) {
     INFO(size);
-    CHECK(runNprt(std::string("render --mesh fandisk --style curvature ") + size + " --out " + dir + "small-legend.png")
-              .status == 0);
+    // A name per size: OpenImageIO's image cache would hand back the last size's pixels.
+    const std::string name = "small-legend-" + std::to_string(++k);
+    const std::string base = std::string("render --mesh fandisk --style curvature ") + size + " --out " + dir + name;
+    REQUIRE(runNprt(base + ".png").status == 0);
+    REQUIRE(runNprt(base + "-none.png --no-legend").status == 0);
+    OIIO::ImageBuf with(dir + name + ".png"), without(dir + name + "-none.png");
+    REQUIRE(with.read(0, 0, true, OIIO::TypeDesc::UINT8));
+    REQUIRE(without.read(0, 0, true, OIIO::TypeDesc::UINT8));
+    const OIIO::ROI all = with.roi();
+    std::vector<unsigned char> a(all.npixels() * 4), b(all.npixels() * 4);
+    with.get_pixels(all, OIIO::TypeDesc::UINT8, a.data());
+    without.get_pixels(all, OIIO::TypeDesc::UINT8, b.data());
+    CHECK(a == b);
   }
 }
 
