@@ -535,11 +535,12 @@ template <> struct Lanes<4> {
     a = Int(_mm_unpacklo_epi64(q01, q23)), b = Int(_mm_unpackhi_epi64(q01, q23));
   }
   /// out[l] = (a, b, c, d) lane l.
+  /// (lanes_avx2.hpp's transpose4 of doubles: the same moves of 64-bit lanes.)
   static void transpose(Int64 a, Int64 b, Int64 c, Int64 d, Row64 (&out)[4]) {
-    const __m256i ab0 = _mm256_unpacklo_epi64(a.v, b.v), ab1 = _mm256_unpackhi_epi64(a.v, b.v); // lanes 0, 2 and 1, 3
-    const __m256i cd0 = _mm256_unpacklo_epi64(c.v, d.v), cd1 = _mm256_unpackhi_epi64(c.v, d.v);
-    out[0] = _mm256_permute2x128_si256(ab0, cd0, 0x20), out[1] = _mm256_permute2x128_si256(ab1, cd1, 0x20);
-    out[2] = _mm256_permute2x128_si256(ab0, cd0, 0x31), out[3] = _mm256_permute2x128_si256(ab1, cd1, 0x31);
+    __m256d r[4] = {_mm256_castsi256_pd(a.v), _mm256_castsi256_pd(b.v), _mm256_castsi256_pd(c.v),
+                    _mm256_castsi256_pd(d.v)};
+    detail::transpose4(r);
+    for (int l = 0; l < 4; ++l) out[l] = _mm256_castpd_si256(r[l]);
   }
   static void transpose(Float a, Float b, Float c, Float d, Row32 (&out)[4]) {
     _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v);
