@@ -25,6 +25,24 @@
 using nprt::test::Run;
 using nprt::test::runNprt;
 
+namespace {
+/// An image file's 8-bit pixels as RGBA, OpenImageIO's decoding, and its channels: an RGB file
+/// (nprt writes an image opaque everywhere so) has alpha 255.
+std::vector<std::array<std::uint8_t, 4>> rgbaOf(const std::string& file, int* channels = nullptr) {
+  OIIO::ImageBuf img(file);
+  REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  const int w = img.spec().width, h = img.spec().height, n = img.spec().nchannels;
+  REQUIRE((n == 3 || n == 4));
+  if (channels) *channels = n;
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(w) * h * n);
+  img.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, n), OIIO::TypeDesc::UINT8, bytes.data());
+  std::vector<std::array<std::uint8_t, 4>> px(static_cast<std::size_t>(w) * h, {0, 0, 0, 255});
+  for (std::size_t i = 0; i < px.size(); ++i)
+    std::copy_n(bytes.begin() + static_cast<std::ptrdiff_t>(i) * n, n, px[i].begin());
+  return px;
+}
+} // namespace
+
 TEST_CASE("nprt info --json prints one object with every key, on every shared mesh", "[cli]") {
   for (const std::string& name : nprt::test::sharedMeshNames()) {
     INFO(name);
@@ -352,14 +370,12 @@ TEST_CASE("nprt render --style curvature draws its colour bar in the right margi
   const std::string base = "render --mesh bunny --style curvature --width 320 --height 240 --out " + dir;
   REQUIRE(runNprt(base + "legend.png").status == 0);
   REQUIRE(runNprt(base + "nolegend.png --no-legend").status == 0);
-  OIIO::ImageBuf with(dir + "legend.png"), without(dir + "nolegend.png");
-  REQUIRE(with.read(0, 0, true, OIIO::TypeDesc::UINT8));
-  REQUIRE(without.read(0, 0, true, OIIO::TypeDesc::UINT8));
+  const auto a = rgbaOf(dir + "legend.png"), b = rgbaOf(dir + "nolegend.png");
   const int w = 320, h = 240;
-  std::vector<unsigned char> a(w * h * 4), b(w * h * 4);
-  with.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, a.data());
-  without.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, b.data());
-  auto px = [&](const std::vector<unsigned char>& img, int x, int y) { return &img[4 * (y * w + x)]; };
+  REQUIRE(a.size() == static_cast<std::size_t>(w) * h);
+  auto px = [&](const std::vector<std::array<std::uint8_t, 4>>& img, int x, int y) {
+    return img[static_cast<std::size_t>(y) * w + x].data();
+  };
   // The left three quarters are the render itself.
   for (int y = 0; y < h; ++y) CHECK(std::memcmp(px(a, 0, y), px(b, 0, y), 4 * w * 3 / 4) == 0);
   // The columns the legend changes most are the bar's and its frame's sides: the middle one is
@@ -404,14 +420,7 @@ TEST_CASE("nprt render --style curvature: an image too small for the legend has 
     const std::string base = std::string("render --mesh fandisk --style curvature ") + size + " --out " + dir + name;
     REQUIRE(runNprt(base + ".png").status == 0);
     REQUIRE(runNprt(base + "-none.png --no-legend").status == 0);
-    OIIO::ImageBuf with(dir + name + ".png"), without(dir + name + "-none.png");
-    REQUIRE(with.read(0, 0, true, OIIO::TypeDesc::UINT8));
-    REQUIRE(without.read(0, 0, true, OIIO::TypeDesc::UINT8));
-    const OIIO::ROI all = with.roi();
-    std::vector<unsigned char> a(all.npixels() * 4), b(all.npixels() * 4);
-    with.get_pixels(all, OIIO::TypeDesc::UINT8, a.data());
-    without.get_pixels(all, OIIO::TypeDesc::UINT8, b.data());
-    CHECK(a == b);
+    CHECK(rgbaOf(dir + name + ".png") == rgbaOf(dir + name + "-none.png"));
   }
 }
 
@@ -738,11 +747,10 @@ TEST_CASE("Background: none leaves the PNG transparent where nothing is drawn, #
     REQUIRE(
         runNprt("render --mesh camel --style three-tone --width 120 --height 90 " + extra + " --out " + out.string())
             .status == 0);
-    OIIO::ImageBuf img(out.string());
-    REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
-    REQUIRE(img.spec().nchannels == 4);
-    std::vector<std::array<std::uint8_t, 4>> px(120 * 90);
-    img.get_pixels(OIIO::ROI(0, 120, 0, 90, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, px.data());
+    // An image opaque everywhere is written as RGB (imageio's writeImage), one with alpha as RGBA.
+    int channels = 0;
+    const auto px = rgbaOf(out.string(), &channels);
+    CHECK(channels == (extra == "--background none" ? 4 : 3));
     return px;
   };
   const auto paper = rgba("", "paper.png"), none = rgba("--background none", "none.png"),
@@ -782,8 +790,7 @@ TEST_CASE("Supersample: a W x H image, 1 is no supersampling, bad values exit 2"
     REQUIRE(img.read(0, 0, true, OIIO::TypeDesc::UINT8));
     CHECK(std::pair{img.spec().width, img.spec().height} == std::pair{120, 90});
     // Edges are blended: more distinct colours than three tones, lines and paper.
-    std::vector<std::array<std::uint8_t, 4>> px(120 * 90);
-    img.get_pixels(OIIO::ROI(0, 120, 0, 90, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, px.data());
+    const auto px = rgbaOf(out.string());
     CHECK(std::set<std::array<std::uint8_t, 4>>(px.begin(), px.end()).size() > 20);
   }
   REQUIRE(runNprt(scene + "--out " + (dir / "one.png").string()).status == 0);

@@ -71,16 +71,19 @@ std::vector<unsigned char> decode(const std::string& file, int& w, int& h, int& 
   return px;
 }
 
-/// A file's RGBA pixels as stored (alpha unassociated, as PNG defines it), read by OpenImageIO as
-/// T (8 or 16 bits), with the file's own bits a sample.
-template <class T> std::vector<T> decodeStored(const std::string& file, int& w, int& h, int& bits) {
+/// A file's pixels as stored (alpha unassociated, as PNG defines it), read by OpenImageIO as T (8 or
+/// 16 bits), with the file's own bits a sample and its channels (3 or 4).
+template <class T>
+std::vector<T> decodeStored(const std::string& file, int& w, int& h, int& bits, int* channels = nullptr) {
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(file, &config);
   REQUIRE(in);
   w = in->spec().width, h = in->spec().height, bits = static_cast<int>(in->spec().format.size()) * 8;
-  REQUIRE(in->spec().nchannels == 4);
-  std::vector<T> px(static_cast<std::size_t>(w) * h * 4);
+  const int n = in->spec().nchannels;
+  REQUIRE((n == 3 || n == 4));
+  if (channels) *channels = n;
+  std::vector<T> px(static_cast<std::size_t>(w) * h * static_cast<std::size_t>(n));
   REQUIRE(in->read_image(0, 0, 0, -1, sizeof(T) == 2 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8, px.data()));
   return px;
 }
@@ -146,6 +149,39 @@ TEST_CASE("PNG: OpenImageIO decodes the same pixels, every row filtered Up, RGBA
       }
 }
 
+TEST_CASE("PNG of opaque RGBA pixels: stored as RGB, the same colours, alpha full on reading", "[image]") {
+  std::mt19937 rng(9);
+  for (const auto& [w, h] : {std::pair{1, 1}, {5, 4}, {1500, 200}}) {
+    INFO(w << "x" << h);
+    std::vector<unsigned char> rgba(static_cast<std::size_t>(w) * h * 4), rgb;
+    for (std::size_t i = 0; i < rgba.size(); ++i) rgba[i] = i % 4 == 3 ? 255 : static_cast<unsigned char>(rng() & 0xFF);
+    for (std::size_t i = 0; i < rgba.size(); i += 4)
+      rgb.insert(rgb.end(), rgba.begin() + static_cast<std::ptrdiff_t>(i),
+                 rgba.begin() + static_cast<std::ptrdiff_t>(i + 3));
+    const auto stride = static_cast<std::ptrdiff_t>(w) * 4;
+    const std::string dropped = nprt::imageio::encodePng(w, h, 4, rgba.data(), stride, false);
+    // The same file as the RGB pixels given as RGB: the alpha is left out before filtering.
+    CHECK(dropped == nprt::imageio::encodePng(w, h, 3, rgb.data(), static_cast<std::ptrdiff_t>(w) * 3));
+    int rw = 0, rh = 0, rc = 0;
+    CHECK(oiioDecode(dropped, rw, rh, rc) == rgb);
+    CHECK(rc == 3);
+    CHECK(rowFilters(dropped, w, h, 3) == std::vector<int>(static_cast<std::size_t>(h), h == 1 ? 0 : 2));
+    // Bottom row first with a negative stride: the same file.
+    std::vector<unsigned char> flipped(rgba.size());
+    for (int y = 0; y < h; ++y) std::copy_n(rgba.begin() + y * stride, stride, flipped.begin() + (h - 1 - y) * stride);
+    CHECK(nprt::imageio::encodePng(w, h, 4, flipped.data() + (h - 1) * stride, -stride, false) == dropped);
+    // 16 bits a sample: the RGB samples of the RGBA ones.
+    std::vector<std::uint16_t> wide(rgba.size()), wideRgb;
+    for (std::size_t i = 0; i < wide.size(); ++i)
+      wide[i] = static_cast<std::uint16_t>(rgba[i] * 257 ^ (i % 4 == 3 ? 0 : i % 7));
+    for (std::size_t i = 0; i < wide.size(); i += 4)
+      wideRgb.insert(wideRgb.end(), wide.begin() + static_cast<std::ptrdiff_t>(i),
+                     wide.begin() + static_cast<std::ptrdiff_t>(i + 3));
+    CHECK(nprt::imageio::encodePng16(w, h, 4, wide.data(), stride, false) ==
+          nprt::imageio::encodePng16(w, h, 3, wideRgb.data(), static_cast<std::ptrdiff_t>(w) * 3));
+  }
+}
+
 TEST_CASE("16-bit PNG: OpenImageIO decodes the same samples, several strips, any threads", "[image]") {
   std::mt19937 rng(7);
   for (const auto& [w, h] : {std::pair{1, 1}, {5, 3}, {900, 120}}) { // 900 x 120 RGBA16: 17 strips of 7 rows
@@ -179,21 +215,28 @@ TEST_CASE("render --bit-depth 16: the 8-bit image widened exactly at one sample 
     const std::string scene = "render --mesh bunny --style pencil --width 120 --height 90 --supersample " +
                               std::to_string(n) + " --out " + dir;
     REQUIRE(loads(scene + "a.png", "x").first == 0);
-    int w = 0, h = 0, b8 = 0;
-    const std::vector<unsigned char> narrow = decodeStored<unsigned char>(dir + "a.png", w, h, b8);
+    int w = 0, h = 0, b8 = 0, c8 = 0;
+    const std::vector<unsigned char> narrow = decodeStored<unsigned char>(dir + "a.png", w, h, b8, &c8);
     REQUIRE(b8 == 8);
+    CHECK(c8 == 3); // opaque (white paper): PNG as RGB
     for (const char* ext : {".png", ".tif"}) {
       INFO("supersample " << n << ", " << ext);
       REQUIRE(loads(scene + "b" + ext + " --bit-depth 16", "x").first == 0);
-      int w16 = 0, h16 = 0, bits = 0;
-      const std::vector<std::uint16_t> wide = decodeStored<std::uint16_t>(dir + "b" + ext, w16, h16, bits);
+      int w16 = 0, h16 = 0, bits = 0, c16 = 0;
+      const std::vector<std::uint16_t> wide = decodeStored<std::uint16_t>(dir + "b" + ext, w16, h16, bits, &c16);
       REQUIRE(std::tuple{w16, h16, bits} == std::tuple{w, h, 16});
-      std::size_t finer = 0; // samples that no 8-bit value widens to
+      CHECK(c16 == (std::string(ext) == ".png" ? 3 : 4)); // TIFF keeps its alpha, full
+      std::size_t finer = 0;                              // samples that no 8-bit value widens to
       double worst = 0;
-      for (std::size_t i = 0; i < wide.size(); ++i) {
-        if (n == 1) CHECK(wide[i] == narrow[i] * 257);
-        worst = std::max(worst, std::abs(wide[i] / 257.0 - narrow[i]));
-        finer += wide[i] % 257 != 0;
+      for (std::size_t p = 0; p < static_cast<std::size_t>(w) * h; ++p) {
+        if (c16 == 4) CHECK(wide[4 * p + 3] == 65535);
+        for (std::size_t k = 0; k < 3; ++k) {
+          const std::uint16_t v16 = wide[p * static_cast<std::size_t>(c16) + k];
+          const unsigned char v8 = narrow[p * 3 + k];
+          if (n == 1) CHECK(v16 == v8 * 257);
+          worst = std::max(worst, std::abs(v16 / 257.0 - v8));
+          finer += v16 % 257 != 0;
+        }
       }
       // Both round the same average v: |v16 / 257 - 255 v| <= 0.5 / 257 and |v8 - 255 v| <= 0.5.
       CHECK(worst <= 0.5 + 0.5 / 257 + 1e-9);
@@ -219,10 +262,23 @@ TEST_CASE("nprt loads OpenImageIO only for a format beyond PNG (the EXR holds th
   CHECK(loadsOiio(scene + "a.exr") == std::pair{0, true});
   CHECK(loadsOiio(scene + "a.tif") == std::pair{0, true});
   int w = 0, h = 0, c = 0, we = 0, he = 0, ce = 0, wt = 0, ht = 0, ct = 0;
+  // The PNG of this opaque image is RGB, the EXR and TIFF RGBA with alpha full: the same colours
+  // (8-bit values survive EXR's half floats exactly).
   const auto png = decode(dir + "a.png", w, h, c);
-  CHECK(decode(dir + "a.exr", we, he, ce) == png); // 8-bit values survive EXR's half floats exactly
-  CHECK(decode(dir + "a.tif", wt, ht, ct) == png);
+  CHECK(c == 3);
+  const auto opaqueRgb = [](const std::vector<unsigned char>& rgba) {
+    std::vector<unsigned char> rgb;
+    for (std::size_t i = 0; i < rgba.size(); i += 4) {
+      rgb.insert(rgb.end(), rgba.begin() + static_cast<std::ptrdiff_t>(i),
+                 rgba.begin() + static_cast<std::ptrdiff_t>(i + 3));
+      CHECK(rgba[i + 3] == 255);
+    }
+    return rgb;
+  };
+  CHECK(opaqueRgb(decode(dir + "a.exr", we, he, ce)) == png);
+  CHECK(opaqueRgb(decode(dir + "a.tif", wt, ht, ct)) == png);
   CHECK(std::tuple{we, he, ce} == std::tuple{64, 48, 4});
+  CHECK(ct == 4);
   // --depth-out: the window depth as float (channel Z), exactly 1 where nothing was drawn (the
   // primid image's black), inside (0, 1) elsewhere, every value a D24 step: the float nearest
   // k / (2^24 - 1) for a whole k.

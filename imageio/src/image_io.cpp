@@ -6,11 +6,13 @@
 #include "nprt/imageio/oiio_plugin.hpp"
 #include "nprt/imageio/png.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <limits>
 #include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -109,12 +111,21 @@ bool isPng(const fs::path& path) {
 
 bool needsImagePlugin(const fs::path& path) { return !isPng(path); }
 
+namespace {
+/// Whether every pixel's alpha is full: such an image is written to PNG as RGB (a quarter less to
+/// deflate, and a smaller file), which every reader gives back with alpha full.
+template <class Pixel> bool opaque(const std::vector<Pixel>& pixels) {
+  constexpr auto full = std::numeric_limits<typename Pixel::value_type>::max();
+  return std::all_of(pixels.begin(), pixels.end(), [](const Pixel& p) { return p[3] == full; });
+}
+} // namespace
+
 std::string encodeImage(const fs::path& path, int width, int height, const std::vector<raster::Rgba8>& pixels) {
   // Bottom row first in memory: start at the last row and step backwards.
   const auto stride = static_cast<std::ptrdiff_t>(width) * 4;
   const auto* last =
       reinterpret_cast<const unsigned char*>(pixels.data()) + (static_cast<std::size_t>(height) - 1) * stride;
-  if (isPng(path)) return encodePng(width, height, 4, last, -stride);
+  if (isPng(path)) return encodePng(width, height, 4, last, -stride, !opaque(pixels));
   std::string out, error;
   if (!oiioPlugin(("writing " + path.filename().string()).c_str())
            .encode(path.c_str(), width, height, 4, last, -stride, out, error))
@@ -128,7 +139,7 @@ void writeImage16(const fs::path& path, int width, int height, const std::vector
   const std::uint16_t* last = pixels.data()->data() + (static_cast<std::size_t>(height) - 1) * stride;
   std::string out;
   if (isPng(path)) {
-    out = encodePng16(width, height, 4, last, -stride);
+    out = encodePng16(width, height, 4, last, -stride, !opaque(pixels));
   } else if (std::string error; !oiioPlugin(("writing " + path.filename().string()).c_str())
                                      .encode16(path.c_str(), width, height, 4, last, -stride * 2, out, error)) {
     fail(path, error);

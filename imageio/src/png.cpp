@@ -43,26 +43,35 @@ constexpr std::size_t kWindow = 32768;
 
 /// The rows [y0, y1) of the image filtered (PNG spec 7.3), appended to `out`: each its filter type
 /// byte and its bytes, all rows Up (the first against a row of zeros, as libpng writes it, or None
-/// when it is the only row).
+/// when it is the only row). With `dropAlpha` the rows are 8-bit RGBA and the file's RGB: every
+/// fourth byte is left out as the rows are filtered, not in a copy before.
 struct Rows {
   const unsigned char* first;
   std::ptrdiff_t stride;
   int height;
-  std::size_t pixelBytes;
+  std::size_t pixelBytes; ///< the file's bytes a row
+  bool dropAlpha = false;
 
   std::size_t rowBytes() const { return pixelBytes + 1; }
   void filter(int y0, int y1, std::vector<unsigned char>& out) const {
+    static constexpr unsigned char kZeros[4] = {};
     for (int y = y0; y < y1; ++y) {
       const unsigned char* row = first + static_cast<std::ptrdiff_t>(y) * stride;
       out.push_back(height == 1 ? 0 : 2);
-      if (y == 0) {
-        out.insert(out.end(), row, row + pixelBytes);
-        continue;
-      }
-      const unsigned char* above = row - stride;
       const std::size_t at = out.size();
       out.resize(at + pixelBytes);
-      for (std::size_t i = 0; i < pixelBytes; ++i) out[at + i] = static_cast<unsigned char>(row[i] - above[i]);
+      unsigned char* to = out.data() + at;
+      if (dropAlpha) {
+        for (std::size_t i = 0, j = 0; i < pixelBytes; i += 3, j += 4) {
+          const unsigned char* up = y == 0 ? kZeros : row - stride + j;
+          for (std::size_t c = 0; c < 3; ++c) to[i + c] = static_cast<unsigned char>(row[j + c] - up[c]);
+        }
+      } else if (y == 0) {
+        std::copy_n(row, pixelBytes, to);
+      } else {
+        const unsigned char* above = row - stride;
+        for (std::size_t i = 0; i < pixelBytes; ++i) to[i] = static_cast<unsigned char>(row[i] - above[i]);
+      }
     }
   }
 };
@@ -125,10 +134,13 @@ std::string zlibStream(const Rows& rows) {
   return z;
 }
 /// The PNG of rows already in the file's sample layout (`depth` bits a sample, bytes big-endian).
+/// With `dropAlpha`, the rows are 8-bit RGBA and `channels` is the file's, 3.
 std::string encodeRows(int width, int height, int channels, int depth, const unsigned char* first,
-                       std::ptrdiff_t stride) {
+                       std::ptrdiff_t stride, bool dropAlpha = false) {
   const std::string idat = zlibStream(
-      Rows{first, stride, height, static_cast<std::size_t>(width) * static_cast<std::size_t>(channels) * (depth / 8)});
+      Rows{first, stride, height,
+           static_cast<std::size_t>(width) * static_cast<std::size_t>(channels) * static_cast<std::size_t>(depth / 8),
+           dropAlpha});
 
   Sink sink;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, onError, onWarning);
@@ -158,20 +170,27 @@ std::string encodeRows(int width, int height, int channels, int depth, const uns
 }
 } // namespace
 
-std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride) {
-  return encodeRows(width, height, channels, 8, first, stride);
+std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride,
+                      bool keepAlpha) {
+  const bool drop = channels == 4 && !keepAlpha;
+  return encodeRows(width, height, drop ? 3 : channels, 8, first, stride, drop);
 }
 
-std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride) {
-  const std::size_t row = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
+std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride,
+                        bool keepAlpha) {
+  const int kept = channels == 4 && !keepAlpha ? 3 : channels;
+  const std::size_t row = static_cast<std::size_t>(width) * static_cast<std::size_t>(kept);
   std::vector<unsigned char> bytes(2 * row * static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
     const std::uint16_t* in = first + static_cast<std::ptrdiff_t>(y) * stride;
     unsigned char* out = bytes.data() + 2 * row * static_cast<std::size_t>(y);
-    for (std::size_t i = 0; i < row; ++i)
-      out[2 * i] = static_cast<unsigned char>(in[i] >> 8), out[2 * i + 1] = static_cast<unsigned char>(in[i] & 0xFF);
+    for (std::size_t i = 0; i < row; ++i) {
+      const std::uint16_t v = in[i / static_cast<std::size_t>(kept) * static_cast<std::size_t>(channels) +
+                                 i % static_cast<std::size_t>(kept)];
+      out[2 * i] = static_cast<unsigned char>(v >> 8), out[2 * i + 1] = static_cast<unsigned char>(v & 0xFF);
+    }
   }
-  return encodeRows(width, height, channels, 16, bytes.data(), static_cast<std::ptrdiff_t>(2 * row));
+  return encodeRows(width, height, kept, 16, bytes.data(), static_cast<std::ptrdiff_t>(2 * row));
 }
 
 } // namespace nprt::imageio

@@ -17,10 +17,13 @@ namespace nprt::imageio {
 /// rows are deflated at zlib level 4 in strips of about 256 KiB, each strip primed with the 32 KiB
 /// before it (pigz's scheme, so that a strip loses almost nothing against one stream), and there
 /// is an oFFs chunk of (0, 0) pixels. The strips depend on the image's size only: the same bytes
-/// for every thread count. Pixels are stored as given: alpha unassociated, as PNG defines it.
-std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride);
+/// for every thread count. Pixels are stored as given: alpha unassociated, as PNG defines it; or,
+/// for RGBA pixels with `keepAlpha` false, as RGB (colour type 2) without their alpha.
+std::string encodePng(int width, int height, int channels, const unsigned char* first, std::ptrdiff_t stride,
+                      bool keepAlpha = true);
 /// The same at 16 bits a sample (`first` and `stride` in samples, host order; the file stores them
 /// big-endian, PNG spec 7.1).
-std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride);
+std::string encodePng16(int width, int height, int channels, const std::uint16_t* first, std::ptrdiff_t stride,
+                        bool keepAlpha = true);
 
 } // namespace nprt::imageio
