@@ -137,6 +137,8 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   l.triangles = mesh.triangles.size();
   {
     const Stage stage("scene");
+    l.viewChosen = so.camera.autoView && !so.pose;
+    shading::chooseView(mesh, so); // --view auto: l.options holds the view chosen
     l.scene = shading::makeScene(mesh, so);
   }
   l.options = so;

@@ -149,7 +149,7 @@ Sweep sweepOf(const RenderOptions& o, float azimuth);
 /// Frame k of n beside `out`: NAME_0000.EXT, at least four digits.
 std::filesystem::path framePath(const std::filesystem::path& out, std::size_t k, std::size_t n);
 /// Renders every view of the sweep from one scene, each to its numbered frame.
-int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads);
+int runRenderSweep(const RenderOptions& o, int threads);
 int runCompare(const CompareOptions& o, int threads);
 int runView(const ViewOptions& o, int threads);
 int runCurvature(const CurvatureOptions& o);
@@ -171,7 +171,8 @@ struct LoadedScene {
   std::filesystem::path path;
   std::size_t triangles = 0;
   shading::Scene scene;
-  shading::SceneOptions options; ///< what made it, the mesh's up axis resolved
+  shading::SceneOptions options; ///< what made it, the mesh's up axis and view resolved
+  bool viewChosen = false;       ///< the view is the one --view auto chose
 };
 /// Refuses (nprt::Error, with the estimate) a mesh or render that would need more memory than
 /// memoryBudget(); `framebuffers`: the images held at once (compare: 2); `imagePlugin`: the

@@ -24,7 +24,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 namespace nprt::app {
 
@@ -38,15 +37,18 @@ nlohmann::ordered_json idJson(std::uint32_t id) {
   return id == raster::kNoPrimitive ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(id);
 }
 
-// Every scene option as given, and the up axis as used (--up, else the mesh's sidecar, else y).
-nlohmann::ordered_json sceneJson(const SceneArgs& a, const shading::Scene& scene, const std::filesystem::path& mesh) {
+// Every scene option as given, and the up axis and view as used (--up, else the mesh's sidecar,
+// else y; --view, else the sidecar's, else the one auto chose).
+nlohmann::ordered_json sceneJson(const SceneArgs& a, const LoadedScene& loaded) {
+  const shading::Scene& scene = loaded.scene;
+  const std::filesystem::path& mesh = loaded.path;
   nlohmann::ordered_json s;
   s["mesh"] = mesh.string();
   s["style"] = a.style;
   s["width"] = a.width;
   s["height"] = a.height;
   s["supersample"] = a.supersample;
-  s["view"] = a.view;
+  s["view"] = a.view.empty() || a.view == "auto" ? viewText(loaded.options.camera) : a.view;
   s["pose"] = a.pose;
   s["distance"] = a.distance;
   s["fov"] = a.fov;
@@ -138,7 +140,7 @@ nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& lo
   nlohmann::ordered_json j;
   j["command"] = commandLine();
   j["backends"] = {"cpu", nameB};
-  j["scene"] = sceneJson(o.scene, loaded.scene, loaded.path);
+  j["scene"] = sceneJson(o.scene, loaded);
   j["width"] = m.width;
   j["height"] = m.height;
   j["pixels"] = m.pixels;

@@ -24,8 +24,8 @@ namespace nprt::app {
 int runRender(const RenderOptions& o, int threads) {
   if (o.bitDepth == 16 && o.legend && o.scene.style == "curvature")
     throw UsageError("--bit-depth 16: the curvature legend is drawn at 8 bits (add --no-legend)");
-  const Sweep sweep = sweepOf(o, sceneOptions(o.scene).camera.azimuthDeg);
-  if (!sweep.azimuths.empty()) return runRenderSweep(o, sweep, threads);
+  // Checked here, before anything is read; the sweep's azimuths follow the view the scene is given.
+  if (!sweepOf(o, 0.0F).azimuths.empty()) return runRenderSweep(o, threads);
   const bool legend = o.legend && o.scene.style == "curvature";
   const LoadedScene loaded = loadScene(o.scene, 1, legend || imageio::needsImagePlugin(o.out) || !o.depthOut.empty());
   const shading::Scene& scene = loaded.scene;
@@ -63,7 +63,9 @@ int runRender(const RenderOptions& o, int threads) {
             << ", backend " << nameOf(o.backend)
             << (o.backend == shading::Backend::Cpu ? std::string(" (") + std::string(raster::simdName()) + ")"
                                                    : std::string())
-            << ", " << threads << " threads, " << ms << " ms -> " << o.out << '\n';
+            << ", " << threads << " threads, " << ms << " ms"
+            << (loaded.viewChosen ? ", view " + viewText(loaded.options.camera) + " (auto)" : std::string()) << " -> "
+            << o.out << '\n';
   if (o.debugPixel.empty()) return 0;
   // The trace is the CPU pipeline's; with --backend gl, GL's pixel is printed beside it.
   const int status = debugPixel(scene, gl ? shading::renderCpu(scene) : fb, pixel.first, pixel.second);

@@ -165,7 +165,7 @@ std::filesystem::path framePath(const std::filesystem::path& out, std::size_t k,
   return p;
 }
 
-int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
+int runRenderSweep(const RenderOptions& o, int threads) {
   if (!o.debugPixel.empty()) throw UsageError("--debug-pixel: one view only, not with --turntable or --views");
   if (!o.scene.pose.empty()) throw UsageError("--pose: a free camera is one view, not with --turntable or --views");
   const bool legend = o.legend && o.scene.style == "curvature";
@@ -174,6 +174,8 @@ int runRenderSweep(const RenderOptions& o, const Sweep& sweep, int threads) {
   LoadedScene loaded = loadScene(o.scene, 1 + static_cast<int>(inFlight),
                                  legend || imageio::needsImagePlugin(o.out) || !o.depthOut.empty());
   shading::Scene& scene = loaded.scene;
+  // A turntable starts from the view the mesh was given (--view auto: the one chosen for it).
+  const Sweep sweep = sweepOf(o, loaded.options.camera.azimuthDeg);
   std::unique_ptr<GlBackend> gl;
   if (o.backend == shading::Backend::Gl) gl = std::make_unique<GlBackend>();
   std::unique_ptr<EmbreeBackend> embree;

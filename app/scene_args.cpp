@@ -14,6 +14,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <tuple>
 
 namespace nprt::app {
@@ -66,7 +68,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "keep their width in pixels)")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
-  cmd->add_option("--view", s.view, "AZ,EL: the eye's azimuth and elevation in degrees")->capture_default_str();
+  cmd->add_option("--view", s.view,
+                  "AZ,EL: the eye's azimuth and elevation in degrees, or auto: elevation 10 and the azimuth (a "
+                  "multiple of 15) whose view covers the most pixels (default: the mesh's sidecar NAME.nprt "
+                  "says, else auto)");
   cmd->add_option("--pose", s.pose,
                   "EX,EY,EZ,YAW,PITCH,SPIN: a free camera (eye, yaw and pitch of the view direction, the model's "
                   "spin, degrees), as `nprt view` prints it; overrides --view and --distance");
@@ -230,12 +235,22 @@ glm::vec4 parseBackground(const std::string& text) {
   return {channel(0), channel(1), channel(2), 1.0F};
 }
 
+std::string viewText(const shading::CameraParams& c) {
+  std::ostringstream s;
+  s << c.azimuthDeg << ',' << c.elevationDeg;
+  return s.str();
+}
+
 void applySidecar(const SceneArgs& a, const std::filesystem::path& mesh, shading::SceneOptions& o) {
-  if (!a.up.empty() && !a.rotate.empty()) return; // both given: the sidecar says nothing more
+  if (!a.up.empty() && !a.rotate.empty() && !a.view.empty()) return; // all given: the sidecar says nothing more
   const preprocess::MeshSidecar side = preprocess::readSidecar(mesh);
   const std::string up = a.up.empty() ? side.up : a.up;
   o.camera.up = shading::parseUpAxis(up).value_or(shading::UpAxis::Y);
   if (a.rotate.empty() && side.rotate) o.rotateDeg = {(*side.rotate)[0], (*side.rotate)[1], (*side.rotate)[2]};
+  if (a.view.empty() && side.view) {
+    std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = std::pair{(*side.view)[0], (*side.view)[1]};
+    o.camera.autoView = false;
+  }
 }
 
 shading::SceneOptions sceneOptions(const SceneArgs& a) {
@@ -243,7 +258,8 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.width = a.width;
   o.height = a.height;
   o.style = shading::parseStyle(a.style);
-  std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = parsePair(a.view, "--view");
+  o.camera.autoView = a.view.empty() || a.view == "auto";
+  if (!o.camera.autoView) std::tie(o.camera.azimuthDeg, o.camera.elevationDeg) = parsePair(a.view, "--view");
   std::tie(o.lightAzimuthDeg, o.lightElevationDeg) = parsePair(a.light, "--light");
   if (!a.pose.empty()) o.pose = parsePose(a.pose);
   o.camera.distance = a.distance;

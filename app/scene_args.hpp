@@ -35,7 +35,7 @@ struct SceneArgs {
   std::string style = "normals";
   int width = 800, height = 600;
   int supersample = 1;
-  std::string view = "0,0";
+  std::string view; ///< "AZ,EL" or "auto"; empty: the mesh's sidecar, else auto
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;
   std::string projection = "perspective"; ///< perspective | ortho
@@ -77,6 +77,8 @@ std::pair<float, float> parsePaper(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);
+/// "AZ,EL" of a camera, as --view takes it.
+std::string viewText(const shading::CameraParams& c);
 /// What the mesh's sidecar (preprocess::readSidecar) says where the command line does not: the up
 /// axis (else y) and the rotation (else none).
 void applySidecar(const SceneArgs& a, const std::filesystem::path& mesh, shading::SceneOptions& o);

@@ -133,8 +133,13 @@ void addSceneKeywords(CLI::App& cmd, app::SceneArgs& a) {
 }
 
 /// A Scene from arrays and scene keywords, as app::loadScene makes one from a file.
+/// `view="auto"` is chosen here, once, and `a` then names the view chosen.
 app::LoadedScene sceneArg(preprocess::Mesh mesh, app::SceneArgs& a) {
-  const shading::SceneOptions so = app::sceneOptions(a);
+  shading::SceneOptions so = app::sceneOptions(a);
+  if (so.camera.autoView && !so.pose) {
+    shading::chooseView(mesh, so);
+    a.view = std::to_string(so.camera.azimuthDeg) + "," + std::to_string(so.camera.elevationDeg);
+  }
   app::LoadedScene l;
   l.path = "<arrays>";
   l.triangles = mesh.triangles.size();

@@ -26,6 +26,11 @@ using nprt::test::Run;
 using nprt::test::runNprt;
 
 namespace {
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 /// An image file's 8-bit pixels as RGBA, OpenImageIO's decoding, and its channels: an RGB file
 /// (nprt writes an image opaque everywhere so) has alpha 255.
 std::vector<std::array<std::uint8_t, 4>> rgbaOf(const std::string& file, int* channels = nullptr) {
@@ -294,13 +299,14 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
   CHECK(bare.out.find("Subcommands:") != std::string::npos);
 }
 
-TEST_CASE("A mesh's sidecar gives its up axis, --up overrides it, a bad sidecar names its line", "[cli]") {
+TEST_CASE("A mesh's sidecar gives its up axis and view, the options override them, a bad sidecar names its line",
+          "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "sidecar";
   fs::create_directories(dir);
   fs::copy_file(nprt::test::sharedMeshes() / "eight.off", dir / "eight.off", fs::copy_options::overwrite_existing);
-  const std::string scene =
-      "render --mesh " + (dir / "eight.off").string() + " --style normals --width 48 --height 36 ";
+  const std::string mesh = "render --mesh " + (dir / "eight.off").string() + " --style normals --width 48 --height 36 ";
+  const std::string scene = mesh + "--view 0,0 ";
   auto png = [&](const std::string& extra, const std::string& name) {
     const fs::path out = dir / name;
     REQUIRE(runNprt(scene + extra + " --out " + out.string()).status == 0);
@@ -318,8 +324,62 @@ TEST_CASE("A mesh's sidecar gives its up axis, --up overrides it, a bad sidecar 
   const Run bad = runNprt(scene + "--out " + (dir / "bad.png").string(), true);
   CHECK(bad.status == 1);
   CHECK(bad.out == "nprt: error: " + (dir / "eight.nprt").string() +
-                       ":2: expected 'up = AXIS' or 'rotate = RX,RY,RZ', found 'upp = y'\n");
+                       ":2: expected 'up = AXIS', 'rotate = RX,RY,RZ' or 'view = AZ,EL', found 'upp = y'\n");
+  // The view: the sidecar's when --view is not given, --view over it; without either, auto.
+  auto viewPng = [&](const std::string& extra, const std::string& name) {
+    const fs::path out = dir / name;
+    REQUIRE(runNprt(mesh + extra + " --out " + out.string()).status == 0);
+    std::ifstream f(out, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
   fs::remove(dir / "eight.nprt");
+  const std::string side = viewPng("--view 30,20", "v30.png");
+  std::ofstream(dir / "eight.nprt") << "view = 30, 20\n";
+  CHECK(viewPng("", "side-view.png") == side);
+  CHECK(viewPng("--view 0,0", "view-over.png") == y);
+  std::ofstream(dir / "eight.nprt") << "up = y\n";
+  CHECK(viewPng("", "auto.png") == viewPng("--view auto", "auto-given.png"));
+  std::ofstream(dir / "eight.nprt") << "view = 30\n";
+  const Run badView = runNprt(mesh + "--out " + (dir / "bad.png").string(), true);
+  CHECK(badView.status == 1);
+  CHECK(badView.out == "nprt: error: " + (dir / "eight.nprt").string() +
+                           ":1: expected two angles AZ,EL in degrees (within +-1e6), found '30'\n");
+  fs::remove(dir / "eight.nprt");
+}
+
+TEST_CASE("View auto: elevation 10 and the azimuth, of every 15 degrees, whose view covers the most pixels", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "auto-view";
+  fs::create_directories(dir);
+  // A box five times longer along z (the front direction of --up y, azimuth 0) than across: seen
+  // end on from azimuths 0 and 180, side on from 90 and 270, where it covers the most.
+  {
+    std::ofstream off(dir / "bar.off");
+    off << "OFF\n8 12 0\n";
+    for (int k = 0; k < 8; ++k)
+      off << (k & 1 ? 0.2 : -0.2) << ' ' << (k & 2 ? 0.2 : -0.2) << ' ' << (k & 4 ? 1 : -1) << '\n';
+    for (const char* f : {"0 2 3 1", "4 5 7 6", "0 1 5 4", "2 6 7 3", "0 4 6 2", "1 3 7 5"}) {
+      std::istringstream q(f);
+      int a, b, c, d;
+      q >> a >> b >> c >> d;
+      off << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
+    }
+  }
+  const std::string scene = "render --mesh " + (dir / "bar.off").string() + " --style primid --width 96 --height 72 ";
+  auto png = [&](const std::string& view, const std::string& name) {
+    const fs::path out = dir / name;
+    const Run r = runNprt(scene + "--view " + view + " --out " + out.string(), true);
+    REQUIRE(r.status == 0);
+    return std::pair{fileBytes(out.string()), r.out};
+  };
+  const auto [chosen, said] = png("auto", "auto.png");
+  const bool left = chosen == png("90,10", "90.png").first, right = chosen == png("270,10", "270.png").first;
+  CHECK((left || right));
+  CHECK(chosen != png("0,10", "0.png").first);
+  CHECK_THAT(said, Catch::Matchers::Contains(left ? ", view 90,10 (auto) -> " : ", view 270,10 (auto) -> "));
+  // A turntable starts from the view chosen: its first frame is that render.
+  REQUIRE(runNprt(scene + "--turntable 2 --out " + (dir / "t.png").string()).status == 0);
+  CHECK(fileBytes((dir / "t_0000.png").string()) == chosen);
 }
 
 TEST_CASE("An option the style or estimator never reads gives a warning, and the command runs", "[cli]") {
@@ -566,10 +626,6 @@ TEST_CASE("nprt tam writes every tone at every level, a montage and the tones' m
 }
 
 namespace {
-std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 /// A PNG's (or GIF's) pixels as RGB, OpenImageIO's decoding.
 std::vector<std::uint8_t> rgbOf(const std::string& file) {
   OIIO::ImageBuf img(file);
@@ -686,7 +742,7 @@ TEST_CASE("Orientation: --up -y is --up y upside down, --rotate composes with --
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "orientation";
   fs::create_directories(dir);
   const int w = 160, h = 120;
-  const std::string scene = "render --mesh fandisk --style primid --width 160 --height 120 ";
+  const std::string scene = "render --mesh fandisk --style primid --width 160 --height 120 --view 0,0 ";
   auto ids = [&](const std::string& extra, const std::string& name) {
     REQUIRE(runNprt(scene + extra + " --out " + (dir / name).string()).status == 0);
     return rgbOf((dir / name).string());
@@ -714,7 +770,7 @@ TEST_CASE("Orientation: --up -y is --up y upside down, --rotate composes with --
   // The sidecar says either, the command line overrides it.
   fs::copy_file(nprt::test::sharedMeshes() / "fandisk.off", dir / "fandisk.off", fs::copy_options::overwrite_existing);
   const std::string local =
-      "render --mesh " + (dir / "fandisk.off").string() + " --style primid --width 160 --height 120 ";
+      "render --mesh " + (dir / "fandisk.off").string() + " --style primid --width 160 --height 120 --view 0,0 ";
   std::ofstream(dir / "fandisk.nprt") << "up = -y\nrotate = 0, 0, 0 # none\n";
   REQUIRE(runNprt(local + "--out " + (dir / "side.png").string()).status == 0);
   CHECK(rgbOf((dir / "side.png").string()) == down);

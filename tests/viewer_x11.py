@@ -134,7 +134,7 @@ class ViewerInX(unittest.TestCase):
         return v
 
     def test_w_held_moves_forward_by_speed_times_time(self):
-        v = self.viewer("--style", "three-tone")
+        v = self.viewer("--style", "three-tone", "--view", "0,0")
         start = v.poses()[-1]
         t0 = time.time()
         v.key("w", hold=1.0)

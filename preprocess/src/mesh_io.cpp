@@ -175,8 +175,8 @@ MeshSidecar parseSidecar(const std::string& text, const std::string& name) {
     if (line.empty()) continue;
     const std::size_t eq = line.find('=');
     const std::string key = trim(line.substr(0, eq)), value = eq == std::string::npos ? "" : trim(line.substr(eq + 1));
-    if (eq == std::string::npos || (key != "up" && key != "rotate"))
-      throw FileError(name, n, "expected 'up = AXIS' or 'rotate = RX,RY,RZ', found '" + line + "'");
+    if (eq == std::string::npos || (key != "up" && key != "rotate" && key != "view"))
+      throw FileError(name, n, "expected 'up = AXIS', 'rotate = RX,RY,RZ' or 'view = AZ,EL', found '" + line + "'");
     if (key == "up") {
       static const char* const axes[] = {"x", "y", "z", "+x", "+y", "+z", "-x", "-y", "-z"};
       if (std::find(std::begin(axes), std::end(axes), value) == std::end(axes))
@@ -184,17 +184,29 @@ MeshSidecar parseSidecar(const std::string& text, const std::string& name) {
       s.up = value[0] == '+' ? value.substr(1) : value;
       continue;
     }
-    std::array<float, 3> r{};
-    std::size_t at = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t end = k < 2 ? value.find(',', at) : value.size();
-      const std::string part = end == std::string::npos ? std::string() : trim(value.substr(at, end - at));
-      auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), r[static_cast<std::size_t>(k)]);
-      if (part.empty() || ec != std::errc() || p != part.data() + part.size() ||
-          !(std::abs(r[static_cast<std::size_t>(k)]) <= 1e6F))
-        throw FileError(name, n, "expected three angles RX,RY,RZ in degrees (within +-1e6), found '" + value + "'");
-      at = end + 1;
+    // Comma-separated angles in degrees, each within +-1e6.
+    auto angles = [&](auto& r, const char* what) {
+      const int count = static_cast<int>(r.size());
+      std::size_t at = 0;
+      for (int k = 0; k < count; ++k) {
+        const std::size_t end = k + 1 < count ? value.find(',', at) : value.size();
+        const std::string part = end == std::string::npos ? std::string() : trim(value.substr(at, end - at));
+        auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), r[static_cast<std::size_t>(k)]);
+        if (part.empty() || ec != std::errc() || p != part.data() + part.size() ||
+            !(std::abs(r[static_cast<std::size_t>(k)]) <= 1e6F))
+          throw FileError(name, n,
+                          std::string("expected ") + what + " in degrees (within +-1e6), found '" + value + "'");
+        at = end + 1;
+      }
+    };
+    if (key == "view") {
+      std::array<float, 2> v{};
+      angles(v, "two angles AZ,EL");
+      s.view = v;
+      continue;
     }
+    std::array<float, 3> r{};
+    angles(r, "three angles RX,RY,RZ");
     s.rotate = r;
   }
   return s;

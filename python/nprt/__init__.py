@@ -2,7 +2,8 @@
 
 Every function calls the command line's own C++ code (the extension ``nprt._nprt``), so a render
 here and ``nprt render`` with the same options give the same bits. Scene options are the command
-line's, as keywords (``--line-width 3`` is ``line_width=3``; ``--view 30,10`` is ``view=(30, 10)``),
+line's, as keywords (``--line-width 3`` is ``line_width=3``; ``--view 30,10`` is ``view=(30, 10)``,
+``view="auto"``, the default, the view ``nprt render --view auto`` chooses),
 checked by the same parser with the same messages. Bad arrays or values raise ValueError; an
 unknown keyword raises TypeError naming the nearest known one. The GIL is released while
 estimating and rendering, so Python threads overlap.
@@ -49,7 +50,7 @@ def mesh_info(V, F, name=None):
     return _nprt.mesh_info(V, F, "" if name is None else str(name))
 
 
-def render(V, F, style="normals", width=800, height=600, view=(0, 0), backend="cpu", threads=None, legend=True,
+def render(V, F, style="normals", width=800, height=600, view="auto", backend="cpu", threads=None, legend=True,
            **options):
     """Renders V, F as ``nprt render`` does, returning a dict of arrays, rows top first:
     ``colour`` uint8 [h, w, 4] (RGBA, as PIL reads the PNG), ``depth`` float32 [h, w] (window depth,
@@ -78,7 +79,7 @@ class Scene:
     `options`: the scene options of ``render``; the view, pose, width and height given to
     ``render`` or ``camera`` replace the scene's for that call (None: the scene's)."""
 
-    def __init__(self, V, F, style="normals", width=800, height=600, view=(0, 0), **options):
+    def __init__(self, V, F, style="normals", width=800, height=600, view="auto", **options):
         options.update(style=style, width=width, height=height, view=view)
         self._scene = _nprt.Scene(V, F, options)
 

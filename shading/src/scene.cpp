@@ -357,7 +357,66 @@ void setHatchTexture(Scene& s, const SceneOptions& o, bool tam) {
 
 } // namespace
 
-Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& o) {
+void chooseView(const preprocess::Mesh& mesh, SceneOptions& o) {
+  if (!o.camera.autoView) return;
+  o.camera.autoView = false;
+  if (o.pose) return;
+  const Stage stage("scene: view chosen");
+  // On disk (core/cache.hpp): the 24 renders are a few tens of ms on a 100k-triangle mesh, and
+  // the choice depends on the mesh and the camera's lens, orientation and aspect alone.
+  cache::KeyBuilder k("view");
+  k.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3))
+      .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
+      .value(o.rotateDeg)
+      .value(o.camera.up)
+      .value(o.camera.distance)
+      .value(o.camera.fovDeg)
+      .value(o.camera.projection)
+      .value(o.camera.orthoHeight)
+      .value(o.width)
+      .value(o.height);
+  const cache::Key key = k.key();
+  if (const auto bytes = cache::load("view", key); bytes && bytes->size() == sizeof(float)) {
+    float az;
+    std::memcpy(&az, bytes->data(), sizeof az);
+    if (az >= 0.0F && az < 360.0F && std::fmod(az, 15.0F) == 0.0F) { // one of the azimuths tried
+      o.camera.azimuthDeg = az;
+      o.camera.elevationDeg = kAutoViewElevation;
+      return;
+    }
+  }
+  SceneOptions probe;
+  probe.style = Style::Depth;
+  probe.width = 160;
+  probe.height = std::clamp(static_cast<int>(std::lround(160.0 * o.height / o.width)), 1, 1024);
+  probe.camera = o.camera;
+  probe.camera.elevationDeg = kAutoViewElevation;
+  probe.rotateDeg = o.rotateDeg;
+  Scene s = makeScene(mesh, probe);
+  const float aspect = static_cast<float>(probe.width) / static_cast<float>(probe.height);
+  std::size_t most = 0;
+  float best = 0.0F;
+  for (int k = 0; k < 24; ++k) {
+    probe.camera.azimuthDeg = 15.0F * static_cast<float>(k);
+    setCamera(s, orbitCamera(probe.camera, aspect));
+    const raster::Framebuffer fb = renderCpu(s, PrimitiveIds::Drop);
+    const auto& px = fb.colours();
+    const auto covered =
+        static_cast<std::size_t>(std::count_if(px.begin(), px.end(), [](const raster::Rgba8& c) { return c[3] != 0; }));
+    if (covered > most) most = covered, best = probe.camera.azimuthDeg;
+  }
+  o.camera.azimuthDeg = best;
+  o.camera.elevationDeg = kAutoViewElevation;
+  cache::store("view", key, std::string(reinterpret_cast<const char*>(&best), sizeof best));
+}
+
+Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options) {
+  if (options.camera.autoView) {
+    SceneOptions chosen = options;
+    chooseView(mesh, chosen);
+    return makeScene(mesh, chosen);
+  }
+  const SceneOptions& o = options;
   checkSceneOptions(o);
   Scene s;
   s.supersample = o.supersample;

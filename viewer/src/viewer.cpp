@@ -521,13 +521,15 @@ std::vector<InputEvent> checkedScript(const ViewerOptions& o, std::ofstream& rec
 
 } // namespace
 
-int runViewer(const ViewerOptions& o) {
+int runViewer(const ViewerOptions& given) {
   const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
   // Everything that can be wrong with the input is found before a window opens.
   std::ofstream record;
-  const std::vector<InputEvent> script = checkedScript(o, record);
+  const std::vector<InputEvent> script = checkedScript(given, record);
   Stage stage("view: mesh");
-  const preprocess::Mesh mesh = preprocess::readMesh(o.mesh);
+  const preprocess::Mesh mesh = preprocess::readMesh(given.mesh);
+  ViewerOptions o = given; // --view auto: the view chosen for the mesh, the start of the viewer
+  shading::chooseView(mesh, o.scene);
   shading::checkSceneOptions(o.scene);
   const auto estimators = preprocess::estimatorNames();
   ViewState v{o.scene.style, o.backend, 0, o.scene.lines.any(), o.scene.lines.any()};

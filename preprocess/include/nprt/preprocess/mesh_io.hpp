@@ -52,12 +52,15 @@ std::filesystem::path resolveMesh(const std::string& pathOrName);
 /// name, extension .nprt), else, for a mesh in a folder of NPRT_MODEL_PATH, in another of its
 /// folders (the shared meshes are read-only: the repository's data/models holds theirs).
 /// One `key = value` per line, `#` comments:
-///   up = x | y | z     the model's up axis (`--up` overrides it)
+///   up = x | y | z     the model's up axis, either way along it (`--up` overrides it)
+///   rotate = RX,RY,RZ  the model turned about its centre (`--rotate`)
+///   view = AZ,EL       its default view (`--view`; without one, `--view auto`)
 /// No sidecar: every field empty. A malformed one: nprt::FileError naming its line.
 struct MeshSidecar {
   std::filesystem::path file;                 ///< the sidecar read, or empty
   std::string up;                             ///< "x", "y", "z", "-x", "-y", "-z" (canonical), or "" (not said)
   std::optional<std::array<float, 3>> rotate; ///< `rotate = RX,RY,RZ` (degrees, as --rotate)
+  std::optional<std::array<float, 2>> view;   ///< `view = AZ,EL` (degrees, as --view): the mesh's default view
 };
 MeshSidecar readSidecar(const std::filesystem::path& mesh);
 /// A sidecar's text (`name` for the messages); its fuzzer's way in.

@@ -35,6 +35,9 @@ struct CameraParams {
   /// The orthographic view's height in model units (the model fills the unit sphere); 0: frame
   /// the unit sphere as the perspective camera does, 2.2 across the smaller side.
   float orthoHeight = 0.0F;
+  /// `--view auto`: azimuth and elevation are chosen for the mesh when its scene is made
+  /// (scene.hpp's chooseView), and these two are then the ones chosen.
+  bool autoView = false;
 };
 
 struct Camera {

@@ -197,7 +197,15 @@ struct Scene {
 /// through (makeScene calls it). Throws nprt::UsageError naming the option and the value.
 void checkSceneOptions(const SceneOptions& options);
 
-/// The scene of a mesh; checkSceneOptions first.
+/// `--view auto` (options.camera.autoView) resolved: the elevation kAutoViewElevation, and of the
+/// azimuths 0, 15, ..., 345 degrees the one whose view of the mesh covers the most pixels (a
+/// depth-only render at a small size, the options' aspect, occlusion included; the first of
+/// equals), the view that shows most of the model (the view study, docs/view-study.md). Options
+/// without autoView, or with a pose, are left as they are; the flag is cleared.
+inline constexpr float kAutoViewElevation = 10.0F;
+void chooseView(const preprocess::Mesh& mesh, SceneOptions& options);
+
+/// The scene of a mesh; checkSceneOptions first (and chooseView on a copy of `options`).
 Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options);
 
 /// GL_LIGHT0's eye-space position for a light at azimuth, elevation (degrees) from the view
