@@ -70,7 +70,7 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const LoadedScene& loaded) 
   s["directions"] = a.directions;
   s["pencil"] = a.pencil;
   s["paper"] = a.paper;
-  s["estimator"] = a.estimator.name;
+  s["estimator"] = sceneEstimator(a).name;
   s["normals"] = a.estimator.normals;
   s["rings"] = a.estimator.rings;
   s["degree"] = a.estimator.degree;

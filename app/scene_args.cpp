@@ -20,13 +20,14 @@
 
 namespace nprt::app {
 
-void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what) {
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what, const char* autoMeans) {
   std::vector<std::string> names;
   std::string list;
   for (std::string_view n : preprocess::estimatorNames()) {
     names.emplace_back(n);
     list.append(list.empty() ? "" : " | ").append(n);
   }
+  if (autoMeans) names.emplace_back("auto"), list.append(" | auto (").append(autoMeans).append(")");
   cmd->add_option("--estimator", e.name, what + "curvature estimator: " + list)
       ->check(oneOf(names))
       ->capture_default_str();
@@ -172,7 +173,8 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "pencil, tam: TOOTH,DEPTH of the paper under the strokes: its grain's size in texels of the "
                   "map (1 .. 32) and how deep its valleys lie below its peaks (0 smooth .. 1)")
       ->capture_default_str();
-  addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ");
+  addEstimatorOptions(cmd, s.estimator, "pencil, curvature: ",
+                      "taubin1995 for the report's hatching, else quadric: docs/curvature/table.md");
   const auto quantities = shading::curvatureQuantityNames();
   cmd->add_option("--curvature", s.curvature, "curvature style: the quantity shown, k1 | k2 | mean | gaussian")
       ->check(oneOf(std::vector<std::string>(quantities.begin(), quantities.end())))
@@ -235,6 +237,12 @@ glm::vec4 parseBackground(const std::string& text) {
   return {channel(0), channel(1), channel(2), 1.0F};
 }
 
+EstimatorArgs sceneEstimator(const SceneArgs& a) {
+  EstimatorArgs e = a.estimator;
+  if (e.name == "auto") e.name = a.style == "pencil" && a.hatching == "report" ? "taubin1995" : "quadric";
+  return e;
+}
+
 std::string viewText(const shading::CameraParams& c) {
   std::ostringstream s;
   s << c.azimuthDeg << ',' << c.elevationDeg;
@@ -288,8 +296,9 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.supersample = a.supersample;
   o.pencilGrade = shading::parsePencilGrade(a.pencil);
   std::tie(o.paperTooth, o.paperDepth) = parsePaper(a.paper);
-  o.estimator = a.estimator.name;
-  o.estimatorOptions = estimatorOptions(a.estimator);
+  const EstimatorArgs estimator = sceneEstimator(a);
+  o.estimator = estimator.name;
+  o.estimatorOptions = estimatorOptions(estimator);
   o.curvature = shading::parseCurvatureQuantity(a.curvature);
   o.curvatureRange = a.curvatureRange;
   const bool npr = shading::styleInfo(o.style).npr();
@@ -342,7 +351,7 @@ std::vector<std::string> ignoredOptions(const CLI::App& cmd, const SceneArgs& a)
       if (given(o)) w.push_back(std::string(o) + " does nothing for the style " + a.style + " (" + readers + ")");
   };
   if (info.estimatesCurvature())
-    w = ignoredOptions(cmd, a.estimator);
+    w = ignoredOptions(cmd, sceneEstimator(a));
   else
     unread({"--estimator", "--normals", "--rings", "--degree"}, "the pencil and curvature styles read it");
   if (!info.hatching())

@@ -26,7 +26,8 @@ struct EstimatorArgs {
   std::string normals = "auto"; ///< area | angle | max1999 | auto (area for Taubin, else Max 1999)
   int rings = 2, degree = 2;
 };
-void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what);
+/// `autoMeans`: the scene's --estimator also takes auto, resolved by sceneEstimator (its help).
+void addEstimatorOptions(CLI::App* cmd, EstimatorArgs& e, const std::string& what, const char* autoMeans = nullptr);
 preprocess::EstimatorOptions estimatorOptions(const EstimatorArgs& e);
 
 /// What `render`, `compare` and `view` share: the scene.
@@ -60,7 +61,8 @@ struct SceneArgs {
   std::string pencil = "2B";
   std::string paper = "4,0.5";
   LineVisibility lineVisibility = LineVisibility::Depth;
-  EstimatorArgs estimator;
+  /// auto: the report's taubin1995 for its hatching, else the study's choice (sceneEstimator)
+  EstimatorArgs estimator{"auto"};
   std::string curvature = "mean"; ///< the curvature style's quantity
   float curvatureRange = 0.0F;    ///< its colour map's range; 0: automatic
 };
@@ -77,6 +79,10 @@ std::pair<float, float> parsePaper(const std::string& text);
 
 /// The scene options from the command line; throws nprt::Error on a malformed value.
 shading::SceneOptions sceneOptions(const SceneArgs& a);
+/// The scene's estimator with auto resolved: taubin1995 for the report's hatching (the report's
+/// own), quadric for the tonal art map and the curvature style (the curvature study's most
+/// accurate directions and curvatures of the fast estimators: docs/curvature/table.md).
+EstimatorArgs sceneEstimator(const SceneArgs& a);
 /// "AZ,EL" of a camera, as --view takes it.
 std::string viewText(const shading::CameraParams& c);
 /// What the mesh's sidecar (preprocess::readSidecar) says where the command line does not: the up

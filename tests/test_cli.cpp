@@ -277,7 +277,7 @@ TEST_CASE("nprt: a mistyped command, option, value or mesh is answered with the 
        "ridge, valley, apparent-ridge, found 'ridges'; did you mean 'ridge'?"},
       {"render --mesh eight --style pencil --estimator taubin --out x.png",
        "nprt: error: --estimator: expected one of taubin1995, rusinkiewicz2004, meyer2003, quadric, cgal-jet, "
-       "normal-cycle, found 'taubin'; did you mean 'taubin1995'? ('nprt --help' or 'nprt COMMAND --help' for the "
+       "normal-cycle, auto, found 'taubin'; did you mean 'taubin1995'? ('nprt --help' or 'nprt COMMAND --help' for the "
        "options)"},
       // Nothing near: no suggestion.
       {"frobnicate", "nprt: error: unknown command 'frobnicate' ('nprt --help' lists them)"},
@@ -397,7 +397,12 @@ TEST_CASE("An option the style or estimator never reads gives a warning, and the
        "nprt: warning: --seed does nothing for the style curvature (the pencil style reads it)\n"},
       {"--style pencil --curvature-range 2",
        "nprt: warning: --curvature-range does nothing for the style pencil (the curvature style reads it)\n"},
-      {"--style pencil --degree 3", "nprt: warning: --degree does nothing for the estimator taubin1995\n"},
+      {"--style pencil --degree 3", "nprt: warning: --degree does nothing for the estimator quadric\n"},
+      {"--style pencil --hatching report --degree 3",
+       "nprt: warning: --degree does nothing for the estimator taubin1995\n"},
+      {"--style pencil --hatching report --rings 3",
+       "nprt: warning: --rings does nothing for the estimator taubin1995\n"},
+      {"--style pencil --rings 3", ""},
       {"--style pencil --estimator cgal-jet --degree 3", ""},
       {"--style pencil --estimator quadric --rings 3", ""},
       {"--style flat --line-width 3",
