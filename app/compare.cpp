@@ -174,7 +174,7 @@ nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& lo
   j["threads"] = threads;
   j["style"] = std::string(shading::styleName(loaded.scene.style));
   j["mesh"] = loaded.path.string();
-  j["view"] = o.scene.view;
+  j["view"] = j["scene"]["view"]; // as used
   j["cull"] = o.scene.cull;
   j["LP_NUM_THREADS"] = env("LP_NUM_THREADS");
   j["GALLIVM_PERF"] = env("GALLIVM_PERF");

@@ -227,6 +227,8 @@ TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and c
         j["covered_cpu"].get<std::size_t>() - j["primid_mismatch"].get<std::size_t>());
   CHECK(j["command"].get<std::string>().find("nprt compare --mesh horse") == 0);
   CHECK(j["scene"]["up"] == "z"); // the horse's sidecar
+  CHECK(j["scene"]["view"] == "225,0");
+  CHECK(j["view"] == "225,0");
   for (const auto& m : j["mismatches"]) {
     CHECK(m["x"].get<int>() >= 0);
     CHECK(m["y"].get<int>() < 768);
