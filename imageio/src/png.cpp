@@ -41,10 +41,10 @@ constexpr std::size_t kStripBytes = std::size_t{1} << 18;
 /// Deflate's window (RFC 1951): a strip may refer this far back into the strip before it.
 constexpr std::size_t kWindow = 32768;
 
-/// The rows [y0, y1) of the image filtered (PNG spec 7.3), appended to `out`: each its filter type
-/// byte and its bytes, all rows Up (the first against a row of zeros, as libpng writes it, or None
-/// when it is the only row). With `dropAlpha` the rows are 8-bit RGBA and the file's RGB: every
-/// fourth byte is left out as the rows are filtered, not in a copy before.
+/// The rows [y0, y1) of the image filtered (PNG spec 7.3), written to `to` (rowBytes() each): each
+/// its filter type byte and its bytes, all rows Up (the first against a row of zeros, as libpng
+/// writes it, or None when it is the only row). With `dropAlpha` the rows are 8-bit RGBA and the
+/// file's RGB: every fourth byte is left out as the rows are filtered, not in a copy before.
 struct Rows {
   const unsigned char* first;
   std::ptrdiff_t stride;
@@ -53,24 +53,22 @@ struct Rows {
   bool dropAlpha = false;
 
   std::size_t rowBytes() const { return pixelBytes + 1; }
-  void filter(int y0, int y1, std::vector<unsigned char>& out) const {
+  void filter(int y0, int y1, unsigned char* to) const {
     static constexpr unsigned char kZeros[4] = {};
-    for (int y = y0; y < y1; ++y) {
+    for (int y = y0; y < y1; ++y, to += rowBytes()) {
       const unsigned char* row = first + static_cast<std::ptrdiff_t>(y) * stride;
-      out.push_back(height == 1 ? 0 : 2);
-      const std::size_t at = out.size();
-      out.resize(at + pixelBytes);
-      unsigned char* to = out.data() + at;
+      to[0] = height == 1 ? 0 : 2;
+      unsigned char* const bytes = to + 1;
+      const unsigned char* above = y == 0 ? nullptr : row - stride;
       if (dropAlpha) {
         for (std::size_t i = 0, j = 0; i < pixelBytes; i += 3, j += 4) {
-          const unsigned char* up = y == 0 ? kZeros : row - stride + j;
-          for (std::size_t c = 0; c < 3; ++c) to[i + c] = static_cast<unsigned char>(row[j + c] - up[c]);
+          const unsigned char* up = above ? above + j : kZeros;
+          for (std::size_t c = 0; c < 3; ++c) bytes[i + c] = static_cast<unsigned char>(row[j + c] - up[c]);
         }
-      } else if (y == 0) {
-        std::copy_n(row, pixelBytes, to);
+      } else if (!above) {
+        std::copy_n(row, pixelBytes, bytes);
       } else {
-        const unsigned char* above = row - stride;
-        for (std::size_t i = 0; i < pixelBytes; ++i) to[i] = static_cast<unsigned char>(row[i] - above[i]);
+        for (std::size_t i = 0; i < pixelBytes; ++i) bytes[i] = static_cast<unsigned char>(row[i] - above[i]);
       }
     }
   }
@@ -91,16 +89,20 @@ struct Strip {
 Strip deflateStrip(const Rows& rows, int y0, int y1, bool last) {
   thread_local std::vector<unsigned char> filtered, out;
   const int windowRows = static_cast<int>((kWindow + rows.rowBytes() - 1) / rows.rowBytes());
-  filtered.clear();
-  rows.filter(std::max(0, y0 - windowRows), y1, filtered);
+  const int from = std::max(0, y0 - windowRows);
+  const std::size_t total = static_cast<std::size_t>(y1 - from) * rows.rowBytes();
+  // Grown, never shrunk nor cleared: resize zero-fills only what it adds.
+  if (filtered.size() < total) filtered.resize(total);
+  rows.filter(from, y1, filtered.data());
   const std::size_t length = static_cast<std::size_t>(y1 - y0) * rows.rowBytes();
-  const unsigned char* data = filtered.data() + (filtered.size() - length);
+  const unsigned char* data = filtered.data() + (total - length);
   z_stream z{};
   if (deflateInit2(&z, kLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
     throw Error("cannot encode a PNG: zlib could not start");
-  const std::size_t primed = std::min<std::size_t>(filtered.size() - length, kWindow);
+  const std::size_t primed = std::min<std::size_t>(total - length, kWindow);
   if (primed > 0) deflateSetDictionary(&z, data - primed, static_cast<uInt>(primed));
-  out.resize(deflateBound(&z, static_cast<uLong>(length)) + 16);
+  if (const std::size_t bound = deflateBound(&z, static_cast<uLong>(length)) + 16; out.size() < bound)
+    out.resize(bound);
   z.next_in = const_cast<Bytef*>(data);
   z.avail_in = static_cast<uInt>(length);
   z.next_out = out.data();
