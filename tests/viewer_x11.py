@@ -160,6 +160,16 @@ class ViewerInX(unittest.TestCase):
         v.key("e")
         v.wait_for(lambda text: len(re.findall(r"^fps: [0-9.]+, [0-9.]+ ms/frame .* backend gl", text, re.M)) >= 2)
 
+    def test_a_scene_not_made_yet_is_made_while_the_window_goes_on_drawing(self):
+        # Cache off: the pencil scene's curvature and solves are made anew (some 300 ms here), on
+        # another thread, while the frames show the three-tone scene.
+        v = Viewer(dict(self.env, NPRT_CACHE="off"), self.tmp, "--style", "three-tone")
+        self.addCleanup(v.close)
+        v.key("r")
+        v.wait_for(lambda text: re.search(r"^scene: pencil", text, re.M), timeout=60)
+        meanwhile = int(re.search(r"^scene: pencil.* (\d+) frames shown meanwhile$", v.text(), re.M).group(1))
+        self.assertGreater(meanwhile, 0)
+
     def test_h_lists_the_keys_in_the_title_bar_and_on_the_terminal(self):
         v = self.viewer("--style", "flat")
         name = lambda: v.xdo("getwindowname", v.window).strip()

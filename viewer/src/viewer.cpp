@@ -281,42 +281,44 @@ void applyKey(char k, ViewState& v, GLFWwindow* window) {
 
 /// The scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature,
 /// hatch coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
-/// The estimator counts only for the styles that estimate curvature. The first scene is made on
-/// another thread while the window and its GL context open (some 150 ms on llvmpipe under Xvfb,
-/// as long as a cold pencil scene's solves).
+/// The estimator counts only for the styles that estimate curvature. Scenes are made on another
+/// thread: the first while the window and its GL context open (some 150 ms on llvmpipe under Xvfb,
+/// as long as a cold pencil scene's solves), each later one, in a live session, while the window
+/// goes on drawing the last (a cold pencil scene is 250-600 ms of solves: R or T answers at once).
 class SceneCache {
 public:
-  SceneCache(const preprocess::Mesh& mesh, const shading::SceneOptions& options, const ViewState& first)
-      : mesh_(mesh), options_(options), firstKey_(keyOf(first)) {
-    first_ = std::async(std::launch::async, [this, so = optionsFor(firstKey_)] {
-      const auto t0 = std::chrono::steady_clock::now();
-      auto scene = std::make_unique<shading::Scene>(shading::makeScene(mesh_, so));
-      return std::pair{std::move(scene), secondsSince(t0)};
-    });
+  /// `background`: a scene not made yet is made on another thread while the frames go on showing
+  /// the last one (a live session: a switch never stalls the window); without it (a replay, whose
+  /// frames are a function of its script), get() waits for it.
+  SceneCache(const preprocess::Mesh& mesh, const shading::SceneOptions& options, const ViewState& first,
+             bool background)
+      : mesh_(mesh), options_(options), background_(background), pendingKey_(keyOf(first)) {
+    pending_ = make(pendingKey_);
   }
   ~SceneCache() {
-    if (first_.valid()) first_.wait();
+    if (pending_.valid()) pending_.wait();
   }
   SceneCache(const SceneCache&) = delete;
   SceneCache& operator=(const SceneCache&) = delete;
 
+  /// v's scene; while it is being made in the background, the one shown last.
   shading::Scene& get(const ViewState& v) {
     const Key key = keyOf(v);
-    auto& s = scenes_[key];
-    if (!s) {
-      const shading::SceneOptions so = optionsFor(key);
-      double seconds = 0;
-      if (first_.valid() && key == firstKey_) {
-        std::tie(s, seconds) = first_.get();
-      } else {
-        const auto t0 = std::chrono::steady_clock::now();
-        s = std::make_unique<shading::Scene>(shading::makeScene(mesh_, so));
-        seconds = secondsSince(t0);
-      }
-      std::cout << "scene: " << shading::styleName(v.style) << (v.lines ? " with lines" : "") << ", estimator "
-                << so.estimator << ", made in " << seconds * 1e3 << " ms\n";
+    if (const auto it = scenes_.find(key); it != scenes_.end()) return *(shown_ = it->second.get());
+    if (!pending_.valid()) pendingKey_ = key, pending_ = make(key); // one at a time: the others after it
+    if (!background_ || !shown_ || pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto [scene, seconds] = pending_.get();
+      const shading::SceneOptions so = optionsFor(pendingKey_);
+      std::cout << "scene: " << shading::styleName(so.style) << (so.lines.any() ? " with lines" : "") << ", estimator "
+                << so.estimator << ", made in " << seconds * 1e3 << " ms, " << meanwhile_
+                << " frames shown meanwhile\n";
+      scenes_[pendingKey_] = std::move(scene);
+      meanwhile_ = 0;
+      if (pendingKey_ != key) return get(v);
+      return *(shown_ = scenes_[key].get());
     }
-    return *s;
+    ++meanwhile_;
+    return *shown_;
   }
 
 private:
@@ -333,11 +335,21 @@ private:
     so.lines = std::get<2>(key) ? options_.lines : preprocess::LineTypeSet{};
     return so;
   }
+  std::future<std::pair<std::unique_ptr<shading::Scene>, double>> make(const Key& key) const {
+    return std::async(std::launch::async, [this, so = optionsFor(key)] {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto scene = std::make_unique<shading::Scene>(shading::makeScene(mesh_, so));
+      return std::pair{std::move(scene), secondsSince(t0)};
+    });
+  }
   const preprocess::Mesh& mesh_;
   const shading::SceneOptions& options_;
-  Key firstKey_;
-  std::future<std::pair<std::unique_ptr<shading::Scene>, double>> first_;
+  const bool background_;
+  Key pendingKey_;
+  std::future<std::pair<std::unique_ptr<shading::Scene>, double>> pending_;
   std::map<Key, std::unique_ptr<shading::Scene>> scenes_;
+  shading::Scene* shown_ = nullptr;
+  int meanwhile_ = 0; ///< frames that showed shown_ while the pending scene was made
 };
 
 /// The light's sphere: a subdivided icosahedron of radius 0.04 (as the test sphere has it), placed
@@ -535,7 +547,7 @@ int runViewer(const ViewerOptions& given) {
   ViewState v{o.scene.style, o.backend, 0, o.scene.lines.any(), o.scene.lines.any()};
   for (std::size_t i = 0; i < estimators.size(); ++i)
     if (estimators[i] == o.scene.estimator) v.estimator = i;
-  SceneCache scenes(mesh, o.scene, v);
+  SceneCache scenes(mesh, o.scene, v, o.replay.empty());
   const std::string meshName = o.mesh.stem().string();
 
   stage.next("view: window and GL context");
