@@ -12,6 +12,7 @@
 #include "nprt/core/error.hpp"
 #include "nprt/core/names.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
+#include "nprt/raster/trace.hpp"
 #include "nprt/reference/compare.hpp"
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/explain.hpp"
@@ -19,11 +20,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string_view>
 
 namespace nprt::app {
 
@@ -82,6 +86,19 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const LoadedScene& loaded) 
 
 namespace {
 
+/// The pixels where both backends show the same primitive and the colours differ by one unit,
+/// with their reasons (docs/guides/usage.md): llvmpipe's 8.8 fixed-point texture filter
+/// (GL-RULES.md: its default path for RGBA8 textures, off under GALLIVM_PERF=no_aos_sampling) in
+/// a style that samples a texture; else, for at most kTraced of them traced on the CPU (evenly
+/// spread), a differing channel whose float value lies within kTie of a rounding boundary (k + 1/2
+/// units: one float ulp of the shader's arithmetic, which llvmpipe's compiler orders its own way,
+/// decides it); the traced rest unexplained.
+struct UnitDifferences {
+  static constexpr std::size_t kTraced = 32;
+  static constexpr double kTie = 0.01;
+  std::size_t pixels = 0, textureFilter = 0, traced = 0, roundingTie = 0, unexplained = 0;
+};
+
 /// The two images of one compare run, and the mismatches between them, classified.
 struct Comparison {
   std::string nameB; ///< "gl" or "embree"
@@ -91,9 +108,57 @@ struct Comparison {
   reference::CompareMetrics m;
   std::vector<reference::PixelMismatch> mismatches;
   reference::MismatchCounts why;
+  UnitDifferences unit;
 };
 
 double share(std::size_t n, std::size_t of) { return of ? static_cast<double>(n) / static_cast<double>(of) : 1.0; }
+
+/// Whether the last fragment the CPU kept at GL pixel (x, y) (a triangle's) has, in a channel where
+/// the two images differ, a value within kTie of a rounding boundary.
+bool roundingTie(const shading::Scene& scene, int x, int y, const raster::Rgba8& a, const raster::Rgba8& b) {
+  raster::PixelTrace trace;
+  trace.x = x, trace.y = y;
+  raster::Framebuffer replay(scene.width, scene.height, raster::DepthFormat::D24, true);
+  shading::renderCpu(scene, replay, &trace);
+  const raster::TracedFragment* last = nullptr;
+  for (const raster::TracedFragment& f : trace.fragments)
+    if (f.kept) last = &f;
+  if (!last || last->line) return false;
+  for (int k = 0; k < 4; ++k) {
+    if (a[static_cast<std::size_t>(k)] == b[static_cast<std::size_t>(k)]) continue;
+    const double v = std::clamp(static_cast<double>(last->shaded[k]), 0.0, 1.0) * 255.0;
+    if (std::abs(v - std::floor(v) - 0.5) < UnitDifferences::kTie) return true;
+  }
+  return false;
+}
+
+UnitDifferences unitDifferences(const shading::Scene& scene, const raster::Framebuffer& a, const raster::Framebuffer& b,
+                                const std::string& renderer) {
+  UnitDifferences u;
+  std::vector<std::size_t> at; // pixel indices, bottom row first
+  for (std::size_t i = 0; i < a.colours().size(); ++i) {
+    const raster::Rgba8 ca = a.colours()[i], cb = b.colours()[i];
+    int most = 0;
+    for (std::size_t k = 0; k < 4; ++k) most = std::max(most, std::abs(int(ca[k]) - int(cb[k])));
+    if (most == 1 && a.primitiveIdStorage()[i] == b.primitiveIdStorage()[i]) at.push_back(i);
+  }
+  u.pixels = at.size();
+  const char* perf = std::getenv("GALLIVM_PERF");
+  const bool aos = renderer.find("llvmpipe") != std::string::npos &&
+                   !(perf && std::string_view(perf).find("no_aos_sampling") != std::string_view::npos);
+  if (aos && (scene.hatchTexture || scene.tamTexture)) {
+    u.textureFilter = u.pixels;
+    return u;
+  }
+  u.traced = std::min(at.size(), UnitDifferences::kTraced);
+  for (std::size_t t = 0; t < u.traced; ++t) {
+    const std::size_t i = at[t * at.size() / u.traced];
+    const int x = static_cast<int>(i % static_cast<std::size_t>(a.width())),
+              y = static_cast<int>(i / static_cast<std::size_t>(a.width()));
+    ++(roundingTie(scene, x, y, a.colours()[i], b.colours()[i]) ? u.roundingTie : u.unexplained);
+  }
+  return u;
+}
 
 Comparison compareBackends(LoadedScene& loaded, bool embree) {
   const shading::Scene& scene = loaded.scene;
@@ -129,6 +194,7 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
        : p.why == reference::Mismatch::DepthTie ? c.why.depthTie
        : p.why == reference::Mismatch::Line     ? c.why.line
                                                 : c.why.unexplained);
+  if (c.gl) c.unit = unitDifferences(scene, c.a, c.b, c.gl->renderer());
   return c;
 }
 
@@ -164,6 +230,13 @@ nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& lo
   j["mismatch_line"] = c.why.line;
   j["mismatch_unexplained"] = c.why.unexplained;
   if (c.gl) {
+    // unit_pixels = unit_texture_filter + the pixels traced or not; unit_traced = unit_rounding_tie
+    // + unit_unexplained.
+    j["unit_pixels"] = c.unit.pixels;
+    j["unit_texture_filter"] = c.unit.textureFilter;
+    j["unit_traced"] = c.unit.traced;
+    j["unit_rounding_tie"] = c.unit.roundingTie;
+    j["unit_unexplained"] = c.unit.unexplained;
     j["depth_mismatch"] = m.depthMismatch;
     j["depth_max_steps"] = m.depthMaxSteps;
     j["gl_renderer"] = c.gl->renderer();
@@ -212,6 +285,10 @@ int summarise(const CompareOptions& o, const Comparison& c) {
        << 100 * share(m.within1Pixels, m.pixels) << "% within 1; " << c.mismatches.size()
        << " pixels differ in primitive (" << c.why.edge << " at an edge, " << c.why.depthTie << " depth ties, "
        << c.why.line << " line pixels, " << c.why.unexplained << " unexplained)";
+  if (c.gl)
+    line << "; " << c.unit.pixels << " one unit apart (" << c.unit.textureFilter
+         << " llvmpipe's fixed-point texture filter; of " << c.unit.traced << " traced, " << c.unit.roundingTie
+         << " rounding ties, " << c.unit.unexplained << " unexplained)";
   if (!o.out.empty()) line << " -> " << o.out;
   std::cerr << line.str() << '\n';
   int status = 0;
@@ -227,6 +304,11 @@ int summarise(const CompareOptions& o, const Comparison& c) {
   }
   if (o.failUnexplained && c.why.unexplained > 0) {
     std::cerr << "nprt: compare: " << c.why.unexplained << " pixels differ in primitive for no reason found "
+              << "(--fail-unexplained)\n";
+    status = 3;
+  }
+  if (o.failUnexplained && c.unit.unexplained > 0) {
+    std::cerr << "nprt: compare: " << c.unit.unexplained << " traced pixels one unit apart for no reason found "
               << "(--fail-unexplained)\n";
     status = 3;
   }

@@ -114,7 +114,10 @@ document.getElementById("command").textContent = R.command;
 document.getElementById("headline").textContent = W + "x" + H + ", style " + R.scene.style + ": " +
   pct(R.identical_share) + " identical, " + pct(R.within1_share) + " within 1; " + R.mismatch_pixels +
   " pixels differ in primitive (" + R.mismatch_at_edge + " at an edge, " + R.mismatch_depth_tie +
-  " depth ties, " + R.mismatch_line + " line pixels, " + R.mismatch_unexplained + " unexplained).";
+  " depth ties, " + R.mismatch_line + " line pixels, " + R.mismatch_unexplained + " unexplained)" +
+  ("unit_pixels" in R ? "; " + R.unit_pixels + " one unit apart (" + R.unit_texture_filter +
+   " llvmpipe's fixed-point texture filter; of " + R.unit_traced + " traced, " + R.unit_rounding_tie +
+   " rounding ties, " + R.unit_unexplained + " unexplained)." : ".");
 
 const PANELS = [
   {name: "cpu", label: "cpu: nprt's rasterizer (" + R.cpu_model + ", " + R.threads +
@@ -269,7 +272,15 @@ const FIGURES = [
    "depth from float plane equations, nprt from double ones rounded once (raster/setup.hpp), so the two part by " +
    "up to depth_max_steps; no colour reads the depth, and the depth test between two primitives this close is " +
    "what mismatch_depth_tie explains"],
-  ["depth_max_steps", "gl: the largest D24 difference where both show the same primitive"]];
+  ["depth_max_steps", "gl: the largest D24 difference where both show the same primitive"],
+  ["unit_pixels", "gl: same primitive, colours one unit apart in some channel"],
+  ["unit_texture_filter", "of unit_pixels, in a style that samples a texture, with llvmpipe on its default " +
+   "8.8 fixed-point filter for RGBA8 textures (GL-RULES.md; GALLIVM_PERF=no_aos_sampling filters in float, as nprt does)"],
+  ["unit_traced", "of the others, those traced through nprt's pipeline (at most 32, evenly spread)"],
+  ["unit_rounding_tie", "of unit_traced: a differing channel's float value within 0.01 of a unit of k + 1/2, where " +
+   "one float ulp of the shader's arithmetic (which llvmpipe's compiler orders and fuses its own way) decides " +
+   "the rounding"],
+  ["unit_unexplained", "of unit_traced: the rest"]];
 const figures = document.getElementById("figures");
 for (const [k, what] of FIGURES) {
   if (!(k in R)) continue;

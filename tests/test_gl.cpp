@@ -239,7 +239,28 @@ TEST_CASE("nprt compare: report.json's counts add up, each mismatch listed and c
   CHECK(runNprt(scene + " --fail-coverage " + std::to_string(n)).status == 0);
   CHECK(runNprt(scene + " --fail-within1 1").status == (j["within1_share"].get<double>() < 1 ? 3 : 0));
   const Run unexplained = runNprt(scene + " --fail-unexplained", true);
-  CHECK(unexplained.status == (j["mismatch_unexplained"].get<std::size_t>() > 0 ? 3 : 0));
+  CHECK(unexplained.status ==
+        (j["mismatch_unexplained"].get<std::size_t>() + j["unit_unexplained"].get<std::size_t>() > 0 ? 3 : 0));
+  // The one-unit pixels: the traced ones are ties or unexplained, none counted twice.
+  CHECK(j["unit_traced"].get<std::size_t>() ==
+        j["unit_rounding_tie"].get<std::size_t>() + j["unit_unexplained"].get<std::size_t>());
+  CHECK(j["unit_texture_filter"].get<std::size_t>() + j["unit_traced"].get<std::size_t>() <=
+        j["unit_pixels"].get<std::size_t>());
+  CHECK(j["unit_traced"].get<std::size_t>() <= 32);
+}
+
+TEST_CASE("nprt compare: every one-unit pixel of the normals style traced is a rounding tie", "[gl][cli]") {
+  // The normals style samples no texture: its one-unit pixels (a few in 10^5) are float values on a
+  // rounding boundary, k + 1/2 units within 0.01 (traced through nprt's pipeline).
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-unit";
+  const Run r = runNprt("compare --mesh camel --style normals --width 800 --height 600 --view 0,0 --out " + dir);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["unit_pixels"].get<std::size_t>() > 0); // 4 on llvmpipe 22.3.6 here
+  CHECK(j["unit_texture_filter"] == 0);
+  CHECK(j["unit_traced"].get<std::size_t>() == std::min<std::size_t>(j["unit_pixels"].get<std::size_t>(), 32));
+  CHECK(j["unit_rounding_tie"] == j["unit_traced"]);
+  CHECK(j["unit_unexplained"] == 0);
 }
 
 TEST_CASE("nprt compare: the page's --debug-pixel command is the compare's own, as a render", "[gl][cli]") {
