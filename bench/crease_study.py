@@ -48,26 +48,11 @@ def dihedral_angles(V, F):
 
 
 TYPES = ["silhouette", "boundary", "crease", "contour", "suggestive"]
-HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def sidecar(name):
-    """The mesh's sidecar in data/models as keyword options (up, view), as nprt render reads it."""
-    path = os.path.join(HERE, "data", "models", name + ".nprt")
-    keys = {}
-    if os.path.exists(path):
-        for line in open(path):
-            key, _, value = line.split("#")[0].partition("=")
-            if key.strip() in ("up", "view"):
-                keys[key.strip()] = value.strip()
-    view = tuple(float(x) for x in keys["view"].split(",")) if "view" in keys else "auto"
-    return dict(up=keys.get("up", "y"), view=view)
-
-
 def line_pixels(V, F, name):
     """Line pixels (black: three-tone's darkest tone is 0.6 of the diffuse colour) of each type
     alone and of the default set."""
-    opts = dict(style="three-tone", width=640, height=480, **sidecar(name))
+    side = nprt.sidecar(name)  # as nprt render --mesh NAME reads it: up, and the view (else auto)
+    opts = dict(style="three-tone", width=640, height=480, up=side.get("up", "y"), view=side.get("view", "auto"))
 
     def count(lines):
         return int(np.all(nprt.render(V, F, lines=lines, **opts)["colour"][..., :3] == 0, axis=2).sum())

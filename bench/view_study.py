@@ -26,18 +26,6 @@ from machine import machine  # noqa: E402
 MESHES = ["horse", "camel", "bunny", "elephant-with-holes", "fandisk", "eight", "mesh_with_border", "torus_quad"]
 ELEVATIONS = [0, 10, 20, 30]
 AZIMUTHS = list(range(0, 360, 15))
-HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def sidecar_up(name):
-    """The up axis the mesh's sidecar in data/models gives, else y (as nprt render reads it)."""
-    path = os.path.join(HERE, "data", "models", name + ".nprt")
-    if os.path.exists(path):
-        for line in open(path):
-            key, _, value = line.split("#")[0].partition("=")
-            if key.strip() == "up":
-                return value.strip()
-    return "y"
 
 
 def main(argv=None):
@@ -47,7 +35,7 @@ def main(argv=None):
     rows, tiles = [], []
     for name in MESHES:
         V, F = nprt.read_mesh(nprt.resolve_mesh(name))
-        up = sidecar_up(name)
+        up = nprt.sidecar(name).get("up", "y")
         scene = nprt.Scene(V, F, style="depth", width=160, height=120, lines="none", up=up)
         cover = {(az, el): int((scene.render(view=(az, el))["depth"] < 1).sum()) for el in ELEVATIONS for az in AZIMUTHS}
         most = max(cover.values())

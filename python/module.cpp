@@ -501,6 +501,14 @@ PYBIND11_MODULE(_nprt, m) {
     return meshArrays(mesh);
   });
   m.def("resolve_mesh", [](const std::string& path) { return nprt::preprocess::resolveMesh(path).string(); });
+  m.def("sidecar", [](const std::string& path) {
+    const nprt::preprocess::MeshSidecar s = nprt::preprocess::readSidecar(nprt::preprocess::resolveMesh(path));
+    py::dict d;
+    if (!s.up.empty()) d["up"] = s.up;
+    if (s.rotate) d["rotate"] = py::make_tuple((*s.rotate)[0], (*s.rotate)[1], (*s.rotate)[2]);
+    if (s.view) d["view"] = py::make_tuple((*s.view)[0], (*s.view)[1]);
+    return d;
+  });
   m.def("mesh_info", [](const py::handle& v, const py::handle& f, const std::string& name) {
     return jsonToPython(nprt::app::meshInfoJson(meshArg(v, f), name));
   });

@@ -29,7 +29,7 @@ except ImportError as _e:  # pragma: no cover
         "nprt's extension did not load in " + _sys.executable + " (" + str(_e) + "): it is built for Debian's "
         "/usr/bin/python3 by scripts/setup") from _e
 
-__all__ = ["read_mesh", "mesh_info", "render", "Scene", "curvature", "compare", "test_surface", "test_surface_names",
+__all__ = ["read_mesh", "sidecar", "mesh_info", "render", "Scene", "curvature", "compare", "test_surface", "test_surface_names",
            "run_job", "read_manifest"]
 
 
@@ -43,6 +43,13 @@ def read_mesh(path):
 def resolve_mesh(path):
     """The file ``--mesh path`` would read."""
     return _nprt.resolve_mesh(str(path))
+
+
+def sidecar(path):
+    """What the mesh's sidecar (NAME.nprt, as ``nprt render`` finds it) says, as scene keywords:
+    ``up``, ``rotate``, ``view`` where it gives them (``render(V, F, **nprt.sidecar(name))`` renders
+    as ``nprt render --mesh name`` does); {} without one."""
+    return _nprt.sidecar(str(path))
 
 
 def mesh_info(V, F, name=None):

@@ -317,3 +317,18 @@ def test_scene_camera_projects_the_depth_buffer(horse):
         scene.render(width=0)
     with pytest.raises(TypeError, match="unexpected keyword|got an unexpected"):
         scene.render(style="pencil")
+
+
+def test_sidecar_keywords_render_as_the_cli_reads_the_mesh(horse, tmp_path):
+    # The horse's sidecar (data/models/horse.nprt) stands it up and gives its view.
+    assert nprt.sidecar("horse") == {"up": "z", "view": (90.0, 10.0)}
+    assert nprt.sidecar("camel") == {}  # no sidecar: nothing said
+    out = tmp_path / "h.png"
+    cli("render", "--mesh", "horse", "--style", "flat", "--width", "96", "--height", "72", "--out", str(out))
+    V, F = horse
+    img = nprt.render(V, F, style="flat", width=96, height=72, **nprt.sidecar("horse"))["colour"]
+    assert np.array_equal(img, png(out))
+    # Without a sidecar's view, the default is --view auto, the same in both.
+    cli("render", "--mesh", "camel", "--style", "flat", "--width", "96", "--height", "72", "--out", str(out))
+    C = nprt.read_mesh("camel")
+    assert np.array_equal(nprt.render(*C, style="flat", width=96, height=72)["colour"], png(out))
