@@ -7,11 +7,11 @@
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
 #include "nprt/core/stages.hpp"
+#include "nprt/preprocess/mesh_cache.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/line_visibility.hpp"
 #include "nprt/shading/memory.hpp"
 
-#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <iostream>
@@ -77,39 +77,6 @@ void checkMemory(const std::string& what, shading::MemoryEstimate need) {
 }
 } // namespace
 
-preprocess::Mesh readMeshCached(const std::filesystem::path& path) {
-  const std::string bytes = preprocess::readMeshFile(path);
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  cache::KeyBuilder key("mesh");
-  key.text(ext).bytes(bytes.data(), bytes.size());
-  const cache::Key k = key.key();
-  // The payload: the positions, the triangles and the reader's three counts.
-  if (const auto cached = cache::load("mesh", k)) {
-    preprocess::Mesh m;
-    cache::PayloadReader r(*cached);
-    if (r.array(m.positions)
-            .array(m.triangles)
-            .value(m.inputFaces)
-            .value(m.degenerateFaces)
-            .value(m.duplicateFaces)
-            .complete()) {
-      m.source = path.string();
-      return m;
-    }
-  }
-  preprocess::Mesh m = preprocess::readMeshFromMemory(bytes, path.string(), path.extension().string());
-  const std::string payload = cache::PayloadWriter()
-                                  .array(m.positions)
-                                  .array(m.triangles)
-                                  .value(m.inputFaces)
-                                  .value(m.degenerateFaces)
-                                  .value(m.duplicateFaces)
-                                  .bytes;
-  cache::store("mesh", k, payload);
-  return m;
-}
-
 LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   shading::SceneOptions so = sceneOptions(a);
   LoadedScene l;
@@ -122,7 +89,7 @@ LoadedScene loadScene(const SceneArgs& a, int framebuffers, bool imagePlugin) {
   if (!ec) checkMemory("reading " + l.path.string(), {{{"file and mesh", 3 * fileBytes}}});
   const preprocess::Mesh mesh = [&] {
     const Stage stage("read");
-    return readMeshCached(l.path);
+    return preprocess::readMeshCached(l.path);
   }();
   {
     const std::uint64_t meshBytes =

@@ -161,11 +161,6 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o);
 SceneArgs linesSceneArgs(const LinesOptions& o);
 int runCurvatureBench(const CurvatureBenchOptions& o, int threads);
 
-/// preprocess::readMesh through the on-disk cache (core/cache.hpp): the parsed mesh stored under
-/// its file's bytes and extension, so a later command reads it back instead of parsing the text
-/// (the horse's OFF: 28 ms parsed); the same Mesh either way (tested).
-preprocess::Mesh readMeshCached(const std::filesystem::path& path);
-
 /// The mesh found, read and made into a scene, with Embree line visibility when asked for.
 struct LoadedScene {
   std::filesystem::path path;

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "nprt/imageio/image_io.hpp"
+#include "nprt/preprocess/mesh_cache.hpp"
 
 #include "nprt/preprocess/curvature.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
@@ -98,7 +99,7 @@ bool endsWith(const std::string& s, std::string_view suffix) {
 
 int runCurvature(const CurvatureOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
-  const preprocess::Mesh mesh = readMeshCached(path);
+  const preprocess::Mesh mesh = preprocess::readMeshCached(path);
   const preprocess::EstimatorOptions e = estimatorOptions(o.estimator);
   const preprocess::Curvature c = preprocess::estimateCurvature(o.estimator.name, mesh.positions, mesh.triangles, e);
   std::string lower = o.out;

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "nprt/preprocess/mesh_cache.hpp"
 #include "nprt/preprocess/mesh_info.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 
@@ -36,7 +37,7 @@ nlohmann::ordered_json meshInfoJson(const preprocess::Mesh& mesh, const std::str
 
 int runInfo(const InfoOptions& o) {
   const auto path = preprocess::resolveMesh(o.mesh);
-  const nlohmann::ordered_json j = meshInfoJson(readMeshCached(path), path.string());
+  const nlohmann::ordered_json j = meshInfoJson(preprocess::readMeshCached(path), path.string());
   if (o.json) {
     std::cout << j.dump() << '\n';
   } else {

@@ -26,10 +26,11 @@ add_library(nprt_preprocess
   src/lines.cpp
   src/chains.cpp
   src/direction_field.cpp
+  src/mesh_cache.cpp
 )
 add_library(nprt::preprocess ALIAS nprt_preprocess)
 target_include_directories(nprt_preprocess PUBLIC include)
-target_link_libraries(nprt_preprocess PUBLIC nprt_mesh_io nprt::core glm::glm PRIVATE nprt_options)
+target_link_libraries(nprt_preprocess PUBLIC nprt_mesh_io nprt::core glm::glm PRIVATE nprt_options nprt::cache)
 target_compile_definitions(nprt_preprocess PRIVATE NPRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # CGAL (libcgal-dev, header-only) with Eigen (libeigen3-dev) for its jet fitting: the curvature

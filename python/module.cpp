@@ -17,6 +17,7 @@
 #include "nprt/core/parallel.hpp"
 #include "nprt/core/suggest.hpp"
 #include "nprt/preprocess/curvature.hpp"
+#include "nprt/preprocess/mesh_cache.hpp"
 #include "nprt/preprocess/mesh_io.hpp"
 #include "nprt/reference/embree_visibility.hpp"
 #include "nprt/reference/line_visibility.hpp"
@@ -496,7 +497,7 @@ PYBIND11_MODULE(_nprt, m) {
     nprt::preprocess::Mesh mesh;
     {
       py::gil_scoped_release free;
-      mesh = nprt::preprocess::readMesh(nprt::preprocess::resolveMesh(path));
+      mesh = nprt::preprocess::readMeshCached(nprt::preprocess::resolveMesh(path));
     }
     return meshArrays(mesh);
   });

@@ -1,4 +1,5 @@
 #include "nprt/viewer/viewer.hpp"
+#include "nprt/preprocess/mesh_cache.hpp"
 
 #include "nprt/core/error.hpp"
 #include "nprt/core/names.hpp"
@@ -539,7 +540,7 @@ int runViewer(const ViewerOptions& given) {
   std::ofstream record;
   const std::vector<InputEvent> script = checkedScript(given, record);
   Stage stage("view: mesh");
-  const preprocess::Mesh mesh = preprocess::readMesh(given.mesh);
+  const preprocess::Mesh mesh = preprocess::readMeshCached(given.mesh);
   ViewerOptions o = given; // --view auto: the view chosen for the mesh, the start of the viewer
   shading::chooseView(mesh, o.scene);
   shading::checkSceneOptions(o.scene);
