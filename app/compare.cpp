@@ -115,10 +115,11 @@ double share(std::size_t n, std::size_t of) { return of ? static_cast<double>(n)
 
 /// Whether the last fragment the CPU kept at GL pixel (x, y) (a triangle's) has, in a channel where
 /// the two images differ, a value within kTie of a rounding boundary.
-bool roundingTie(const shading::Scene& scene, int x, int y, const raster::Rgba8& a, const raster::Rgba8& b) {
+/// `replay`: the traced draws' framebuffer, reused from pixel to pixel (a trace touches its pixel alone).
+bool roundingTie(const shading::Scene& scene, raster::Framebuffer& replay, int x, int y, const raster::Rgba8& a,
+                 const raster::Rgba8& b) {
   raster::PixelTrace trace;
   trace.x = x, trace.y = y;
-  raster::Framebuffer replay(scene.width, scene.height, raster::DepthFormat::D24, true);
   shading::renderCpu(scene, replay, &trace);
   const raster::TracedFragment* last = nullptr;
   for (const raster::TracedFragment& f : trace.fragments)
@@ -151,11 +152,12 @@ UnitDifferences unitDifferences(const shading::Scene& scene, const raster::Frame
     return u;
   }
   u.traced = std::min(at.size(), UnitDifferences::kTraced);
+  raster::Framebuffer replay(scene.width, scene.height, raster::DepthFormat::D24, true);
   for (std::size_t t = 0; t < u.traced; ++t) {
     const std::size_t i = at[t * at.size() / u.traced];
     const int x = static_cast<int>(i % static_cast<std::size_t>(a.width())),
               y = static_cast<int>(i / static_cast<std::size_t>(a.width()));
-    ++(roundingTie(scene, x, y, a.colours()[i], b.colours()[i]) ? u.roundingTie : u.unexplained);
+    ++(roundingTie(scene, replay, x, y, a.colours()[i], b.colours()[i]) ? u.roundingTie : u.unexplained);
   }
   return u;
 }

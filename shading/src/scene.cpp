@@ -127,6 +127,13 @@ void setCurvature(Scene& s, const preprocess::Mesh& mesh, const SceneOptions& o,
 } // namespace
 
 namespace {
+/// A mesh's positions and triangles into a cache key: what every cached product of it depends on.
+cache::KeyBuilder& keyMesh(cache::KeyBuilder& k, const std::vector<glm::vec3>& positions,
+                           const std::vector<preprocess::Triangle>& triangles) {
+  return k.bytes(positions.data(), positions.size() * sizeof(glm::vec3))
+      .bytes(triangles.data(), triangles.size() * sizeof(preprocess::Triangle));
+}
+
 template <class M> bool finiteMatrix(const M& m) {
   for (int c = 0; c < M::length(); ++c)
     for (int r = 0; r < M::col_type::length(); ++r)
@@ -216,16 +223,12 @@ std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::v
                                                         const std::vector<preprocess::Triangle>& triangles,
                                                         preprocess::LineTypeSet types,
                                                         const preprocess::LineThresholds& t) {
-  const auto bytesOf = [&](cache::KeyBuilder& k) -> cache::KeyBuilder& {
-    return k.bytes(positions.data(), positions.size() * sizeof(glm::vec3))
-        .bytes(triangles.data(), triangles.size() * sizeof(preprocess::Triangle));
-  };
   auto make = [&] {
     if (!preprocess::needsFeatureEdges(types))
       return std::make_shared<const preprocess::LineMesh>(preprocess::makeLineMesh(positions, triangles, types, t));
     preprocess::checkThresholds(t); // before its value keys anything
     cache::KeyBuilder ek("edges");
-    const cache::Key edgeKey = bytesOf(ek).value(t.creaseDegrees).key();
+    const cache::Key edgeKey = keyMesh(ek, positions, triangles).value(t.creaseDegrees).key();
     if (const auto bytes = cache::load("edges", edgeKey))
       if (const auto edges = edgesOf(*bytes))
         return std::make_shared<const preprocess::LineMesh>(
@@ -236,7 +239,7 @@ std::shared_ptr<const preprocess::LineMesh> lineMeshFor(const std::vector<glm::v
   };
   if (cache::inMemoryBytes() == 0) return make();
   cache::KeyBuilder k("lines");
-  bytesOf(k)
+  keyMesh(k, positions, triangles)
       .value(types.bits)
       .value(t.suggestive)
       .value(t.ridge)
@@ -277,8 +280,7 @@ std::vector<preprocess::FaceHatch> faceHatch(const Scene& s, const preprocess::M
   std::vector<preprocess::FaceHatch> fh;
   const float hatchScale = o.hatchScale > 0.0F ? o.hatchScale : tam ? 3.0F : 1.0F;
   cache::KeyBuilder key("hatch");
-  key.bytes(s.positions.data(), s.positions.size() * sizeof(glm::vec3))
-      .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
+  keyMesh(key, s.positions, mesh.triangles)
       .text(o.estimator)
       .value(o.estimatorOptions.normals)
       .value(o.estimatorOptions.rings)
@@ -365,8 +367,7 @@ void chooseView(const preprocess::Mesh& mesh, SceneOptions& o) {
   // On disk (core/cache.hpp): the 24 renders are a few tens of ms on a 100k-triangle mesh, and
   // the choice depends on the mesh and the camera's lens, orientation and aspect alone.
   cache::KeyBuilder k("view");
-  k.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3))
-      .bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(preprocess::Triangle))
+  keyMesh(k, mesh.positions, mesh.triangles)
       .value(o.rotateDeg)
       .value(o.camera.up)
       .value(o.camera.distance)

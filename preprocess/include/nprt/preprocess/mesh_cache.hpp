@@ -1,7 +1,7 @@
 #pragma once
 // A mesh file read through the on-disk cache (core/cache.hpp): the parsed arrays of a file's bytes,
-// kept under a key of its extension and bytes, so that a second read skips the parser (the
-// horse's OFF: 15-20 ms to parse, 3 ms from the cache). Every front end reads meshes so.
+// kept under a key of its extension and bytes, so that a second read skips the text parser (most of
+// a small render's reading). Every front end reads meshes so; the benches parse, to time it.
 
 #include "nprt/preprocess/mesh.hpp"
 
