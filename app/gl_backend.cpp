@@ -28,6 +28,12 @@ raster::Framebuffer GlBackend::render(const shading::Scene& scene) {
   if (std::string error; !plugin_.render(context_, scene, out, error)) throw Error(error);
   return out;
 }
+std::vector<raster::Framebuffer> GlBackend::renderSamples(const shading::Scene& scene) {
+  std::vector<raster::Framebuffer> out;
+  if (std::string error; !plugin_.renderSamples(context_, scene, out, error)) throw Error(error);
+  return out;
+}
+
 std::string GlBackend::renderer() const {
   std::string r, v, p;
   plugin_.describe(context_, r, v, p);

@@ -35,6 +35,16 @@ bool render(void* context, const nprt::shading::Scene& scene, nprt::raster::Fram
     return false;
   }
 }
+bool renderSamples(void* context, const nprt::shading::Scene& scene, std::vector<nprt::raster::Framebuffer>& out,
+                   std::string& error) {
+  try {
+    out = nprt::reference::renderGlSamples(*static_cast<GlContext*>(context), scene);
+    return true;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+}
 int view(const nprt::viewer::ViewerOptions& options, std::string& error, bool& usage) {
   usage = false;
   try {
@@ -47,7 +57,7 @@ int view(const nprt::viewer::ViewerOptions& options, std::string& error, bool& u
   return -1;
 }
 
-const GlPlugin kTable{nprt::app::kGlPluginAbi, openContext, closeContext, describe, render, view};
+const GlPlugin kTable{nprt::app::kGlPluginAbi, openContext, closeContext, describe, render, renderSamples, view};
 } // namespace
 
 extern "C" [[gnu::visibility("default")]] const GlPlugin* nprt_gl_plugin() { return &kTable; }

@@ -11,6 +11,7 @@
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/shading/scene.hpp"
 #include <string>
+#include <vector>
 
 namespace nprt::viewer {
 struct ViewerOptions;
@@ -27,11 +28,14 @@ struct GlPlugin {
   void (*describe)(const void* context, std::string& renderer, std::string& version, std::string& platform);
   /// reference::renderGl into `out`; false with `error` set on a GL failure.
   bool (*render)(void* context, const shading::Scene& scene, raster::Framebuffer& out, std::string& error);
+  /// reference::renderGlSamples into `out` (a multisampled scene); false with `error` set.
+  bool (*renderSamples)(void* context, const shading::Scene& scene, std::vector<raster::Framebuffer>& out,
+                        std::string& error);
   /// viewer::runViewer's exit status, or -1 with `error` set (`usage`: a usage error).
   int (*view)(const viewer::ViewerOptions& options, std::string& error, bool& usage);
 };
 
-inline constexpr int kGlPluginAbi = 1;
+inline constexpr int kGlPluginAbi = 2;
 
 /// The plugin, opened once per process; throws nprt::Error naming it and the reason when it
 /// cannot be opened (`what` says what needed it).
@@ -48,6 +52,8 @@ public:
 
   /// The scene rendered by OpenGL: colour, D24 depth and primitive ids, bottom row first.
   raster::Framebuffer render(const shading::Scene& scene);
+  /// A multisampled scene's samples, one framebuffer each.
+  std::vector<raster::Framebuffer> renderSamples(const shading::Scene& scene);
   std::string renderer() const; ///< GL_RENDERER
   std::string version() const;  ///< GL_VERSION
   std::string platform() const; ///< the EGL platform

@@ -32,8 +32,9 @@ int runRender(const RenderOptions& o, int threads) {
   const auto& path = loaded.path;
   // Parsed first, so that a malformed value fails before the render.
   const std::pair<int, int> pixel = o.debugPixel.empty() ? std::pair{0, 0} : parsePixel(o.debugPixel);
-  if (!o.debugPixel.empty() && scene.supersample > 1)
-    throw UsageError("--debug-pixel traces one sample a pixel: not with --supersample");
+  if (!o.debugPixel.empty() && (scene.supersample > 1 || scene.samples > 1))
+    throw UsageError(std::string("--debug-pixel traces one sample a pixel: not with ") +
+                     (scene.samples > 1 ? "--samples 4" : "--supersample"));
   if (!o.debugPixel.empty()) checkDebugPixel(scene, pixel.first, pixel.second); // before anything is written
   std::unique_ptr<GlBackend> gl;
   if (o.backend == shading::Backend::Gl) gl = std::make_unique<GlBackend>();
@@ -60,6 +61,7 @@ int runRender(const RenderOptions& o, int threads) {
             << (scene.supersample > 1 ? " (" + std::to_string(scene.supersample) + "x" +
                                             std::to_string(scene.supersample) + " samples a pixel)"
                                       : std::string())
+            << (scene.samples > 1 ? ", " + std::to_string(scene.samples) + "x multisampled" : std::string())
             << ", backend " << nameOf(o.backend)
             << (o.backend == shading::Backend::Cpu ? std::string(" (") + std::string(raster::simdName()) + ")"
                                                    : std::string())

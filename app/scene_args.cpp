@@ -69,6 +69,11 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& s) {
                   "keep their width in pixels)")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
+  cmd->add_option("--samples", s.samples,
+                  "multisampling: 1, or 4 samples a pixel at GL's positions, coverage and depth per sample, "
+                  "shaded once a pixel, resolved as glBlitFramebuffer does (both backends)")
+      ->check(CLI::IsMember({1, 4}))
+      ->capture_default_str();
   cmd->add_option("--view", s.view,
                   "AZ,EL: the eye's azimuth and elevation in degrees, or auto: elevation 10 and the azimuth (a "
                   "multiple of 15) whose view covers the most pixels (default: the mesh's sidecar NAME.nprt "
@@ -294,6 +299,7 @@ shading::SceneOptions sceneOptions(const SceneArgs& a) {
   o.tamSize = a.tamSize;
   o.paperAbove = a.paperAbove;
   o.supersample = a.supersample;
+  o.samples = a.samples;
   o.pencilGrade = shading::parsePencilGrade(a.pencil);
   std::tie(o.paperTooth, o.paperDepth) = parsePaper(a.paper);
   const EstimatorArgs estimator = sceneEstimator(a);

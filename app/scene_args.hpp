@@ -36,6 +36,7 @@ struct SceneArgs {
   std::string style = "normals";
   int width = 800, height = 600;
   int supersample = 1;
+  int samples = 1;
   std::string view; ///< "AZ,EL" or "auto"; empty: the mesh's sidecar, else auto
   std::string pose; ///< "EX,EY,EZ,YAW,PITCH,SPIN": a free camera (the viewer prints it), overrides --view
   float distance = 0, fov = 35;

@@ -384,3 +384,100 @@ TEST_CASE("GL: supersampled scenes agree with the CPU backend, sample for sample
       CHECK(static_cast<double>(within1) >= 0.999 * static_cast<double>(a.colours().size()));
     }
 }
+
+TEST_CASE("GL: 4x multisampling at llvmpipe's sample positions", "[gl][msaa]") {
+  (void)gl();
+  shading::SceneOptions o;
+  o.width = 64, o.height = 48, o.samples = 4, o.style = shading::Style::Normals;
+  const shading::Scene s = shading::makeScene(sharedMesh("fandisk"), o);
+  reference::GlRenderer r;
+  r.upload(s);
+  r.draw(s);
+  const std::vector<std::array<float, 2>> p = r.samplePositions();
+  REQUIRE(p.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    INFO("sample " << k << " at " << p[k][0] << ", " << p[k][1]);
+    CHECK(p[k][0] * 256.0F == static_cast<float>(raster::kSamplePositions4[k].x));
+    CHECK(p[k][1] * 256.0F == static_cast<float>(raster::kSamplePositions4[k].y));
+  }
+}
+
+TEST_CASE("GL: 4x multisampled scenes agree with the CPU backend, sample for sample and resolved", "[gl][msaa]") {
+  // Per sample: coverage identical; the same primitive, but where lines are drawn over the mesh
+  // (LEQUAL against its polygon offset) and the two backends' float depths put a line and the
+  // mesh within llvmpipe's float depth-plane error (1e-5, as compareWithGl) of each other
+  // (a line-over-mesh depth tie). Resolved: within one
+  // unit on 99.9% of pixels, and the CPU's resolve of GL's own samples is GL's blit exactly.
+  constexpr double kTieD24 = 1e-5 * raster::kD24Max;
+  for (const char* mesh : {"horse", "camel", "fandisk"})
+    for (const shading::StyleInfo& info : shading::styles())
+      for (const raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back}) {
+        INFO(mesh << " " << info.name << " cull " << (cull == raster::CullMode::Back ? "back" : "none"));
+        shading::SceneOptions o;
+        o.width = 200, o.height = 150, o.style = info.style, o.cull = cull, o.samples = 4;
+        o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
+        o.camera.up = std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y;
+        if (info.style == shading::Style::ThreeTone || info.hatching()) o.lines = shading::featureEdgeLines();
+        const shading::Scene s = shading::makeScene(sharedMesh(mesh), o);
+        const std::vector<raster::Framebuffer> a = shading::renderCpuSamples(s);
+        const std::vector<raster::Framebuffer> b = reference::renderGlSamples(gl(), s);
+        REQUIRE(a.size() == 4);
+        REQUIRE(b.size() == 4);
+        // Where a sample shows a line on one backend and not on the other: the line's window depth
+        // there (the projection onto the segment, as both backends interpolate a multisampled line).
+        const std::vector<raster::Framebuffer> meshOnly = [&] {
+          shading::Scene m = s;
+          m.linePoints.clear();
+          return shading::renderCpuSamples(m);
+        }();
+        const glm::mat4 mvp = s.camera.projection * s.camera.view;
+        auto lineDepthAt = [&](std::uint32_t line, double sx, double sy) {
+          glm::dvec3 w[2];
+          for (int e = 0; e < 2; ++e) {
+            const glm::vec4 c = mvp * glm::vec4(s.linePoints[2 * line + e], 1.0F);
+            w[e] = {(c.x / c.w + 1.0) * 0.5 * s.width, (c.y / c.w + 1.0) * 0.5 * s.height, (c.z / c.w + 1.0) * 0.5};
+          }
+          const glm::dvec2 d(w[1] - w[0]);
+          const double t = glm::dot(glm::dvec2(sx, sy) - glm::dvec2(w[0]), d) / glm::dot(d, d);
+          return (w[0].z + t * (w[1].z - w[0].z)) * raster::kD24Max;
+        };
+        std::vector<std::uint8_t> tied(a[0].colours().size(), 0); // a pixel with a tie in any sample
+        for (std::size_t k = 0; k < 4; ++k) {
+          INFO("sample " << k);
+          const reference::CompareMetrics m = reference::compareImages(a[k], b[k]);
+          CHECK(m.coveredA > 1000);
+          CHECK(m.coverageMismatch == 0);
+          std::size_t ties = 0, unexplained = 0;
+          for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+              if (a[k].primitiveId(x, y) == b[k].primitiveId(x, y)) continue;
+              const std::uint32_t mesh = meshOnly[k].primitiveId(x, y);
+              const std::uint32_t line =
+                  a[k].primitiveId(x, y) != mesh ? a[k].primitiveId(x, y) : b[k].primitiveId(x, y);
+              const double sx = x + raster::kSamplePositions4[k].x / 256.0,
+                           sy = y + raster::kSamplePositions4[k].y / 256.0;
+              const bool tie = !s.linePoints.empty() && mesh != raster::kNoPrimitive && line != mesh &&
+                               2 * std::size_t{line} + 1 < s.linePoints.size() &&
+                               std::abs(lineDepthAt(line, sx, sy) - double(a[k].depthBits(x, y))) <= kTieD24;
+              (tie ? ties : unexplained) += 1;
+              tied[a[k].index(x, y)] |= tie;
+            }
+          INFO(ties << " line-over-mesh depth ties");
+          CHECK(unexplained <= m.coveredA / 10000 + 2);
+          CHECK(static_cast<double>(m.within1Pixels + ties) >= 0.999 * static_cast<double>(m.pixels));
+        }
+        const raster::Framebuffer gla = reference::renderGl(gl(), s);
+        const raster::Framebuffer own = shading::resolveMultisample(b);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < own.colours().size(); ++i) differ += own.colours()[i] != gla.colours()[i];
+        CHECK(differ == 0);
+        const raster::Framebuffer cpu = shading::resolveMultisample(a);
+        std::size_t within1 = 0;
+        for (std::size_t i = 0; i < cpu.colours().size(); ++i) {
+          int d = 0;
+          for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(cpu.colours()[i][c] - gla.colours()[i][c]));
+          within1 += d <= 1 || tied[i];
+        }
+        CHECK(static_cast<double>(within1) >= 0.999 * static_cast<double>(cpu.colours().size()));
+      }
+}

@@ -166,33 +166,43 @@ void applyState(const raster::DrawState& st) {
   glLineWidth(st.lineWidth);
 }
 
-/// An FBO with the three attachments; deleted with the object.
+/// An FBO with the three attachments; deleted with the object. With samples > 1 they are
+/// multisampled textures (fixed sample locations), which a shader can read sample by sample.
 struct Fbo {
   GLuint fbo = 0, colour = 0, depth = 0, prim = 0;
-  int width = 0, height = 0;
-  Fbo(int w, int h) : width(w), height(h) {
+  int width = 0, height = 0, samples = 1;
+  Fbo(int w, int h, int n) : width(w), height(h), samples(n) {
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    auto rb = [&](GLenum format, GLenum attachment) {
+    auto attach = [&](GLenum format, GLenum attachment) {
       GLuint r = 0;
-      glGenRenderbuffers(1, &r);
-      glBindRenderbuffer(GL_RENDERBUFFER, r);
-      glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, r);
+      if (n > 1) {
+        glGenTextures(1, &r);
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, r);
+        glTexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, n, format, w, h, GL_TRUE);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D_MULTISAMPLE, r, 0);
+      } else {
+        glGenRenderbuffers(1, &r);
+        glBindRenderbuffer(GL_RENDERBUFFER, r);
+        glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, r);
+      }
       return r;
     };
-    colour = rb(GL_RGBA8, GL_COLOR_ATTACHMENT0);
-    prim = rb(GL_R32UI, GL_COLOR_ATTACHMENT1);
-    depth = rb(GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+    colour = attach(GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    prim = attach(GL_R32UI, GL_COLOR_ATTACHMENT1);
+    depth = attach(GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
     const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glDrawBuffers(2, bufs);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw Error("OpenGL: incomplete framebuffer");
   }
   ~Fbo() {
-    glDeleteRenderbuffers(1, &colour);
-    glDeleteRenderbuffers(1, &prim);
-    glDeleteRenderbuffers(1, &depth);
+    const GLuint names[] = {colour, prim, depth};
+    if (samples > 1)
+      glDeleteTextures(3, names);
+    else
+      glDeleteRenderbuffers(3, names);
     glDeleteFramebuffers(1, &fbo);
   }
   Fbo(const Fbo&) = delete;
@@ -214,22 +224,45 @@ struct Program {
 
 } // namespace
 
+/// Copies sample `s` of a multisampled FBO's attachments into a single-sampled one: colour,
+/// primitive id, and depth through gl_FragDepth (a D24 value read as a float and written back as
+/// one is the same value), one fragment a pixel.
+const char* const kSampleCopyVertex = R"glsl(#version 450 core
+void main() { gl_Position = vec4(vec2(gl_VertexID & 1, gl_VertexID >> 1) * 4.0 - 1.0, 0.0, 1.0); }
+)glsl";
+const char* const kSampleCopyFragment = R"glsl(#version 450 core
+uniform sampler2DMS colourSamples;
+uniform usampler2DMS primSamples;
+uniform sampler2DMS depthSamples;
+uniform int s;
+layout(location = 0) out vec4 colour;
+layout(location = 1) out uint primitiveId;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  colour = texelFetch(colourSamples, p, s);
+  primitiveId = texelFetch(primSamples, p, s).r;
+  gl_FragDepth = texelFetch(depthSamples, p, s).r;
+}
+)glsl";
+
 struct GlRenderer::Impl {
-  GLuint vao = 0, lineVao = 0, markerVao = 0, vbo[8] = {}, tex = 0;
+  GLuint vao = 0, lineVao = 0, markerVao = 0, emptyVao = 0, vbo[8] = {}, tex = 0;
   std::size_t indexCount = 0;
-  std::unique_ptr<Program> program, lineProgram;
-  std::unique_ptr<Fbo> fbo;
+  std::unique_ptr<Program> program, lineProgram, sampleCopy;
+  std::unique_ptr<Fbo> fbo, resolved; ///< resolved: with multisampling, the single-sampled target
 
   Impl() {
     glGenVertexArrays(1, &vao);
     glGenVertexArrays(1, &lineVao);
     glGenVertexArrays(1, &markerVao);
+    glGenVertexArrays(1, &emptyVao);
     glGenBuffers(8, vbo);
   }
   ~Impl() {
-    program.reset(), lineProgram.reset(), fbo.reset();
+    program.reset(), lineProgram.reset(), sampleCopy.reset(), fbo.reset(), resolved.reset();
     if (tex) glDeleteTextures(1, &tex);
     glDeleteBuffers(8, vbo);
+    glDeleteVertexArrays(1, &emptyVao);
     glDeleteVertexArrays(1, &markerVao);
     glDeleteVertexArrays(1, &lineVao);
     glDeleteVertexArrays(1, &vao);
@@ -380,15 +413,20 @@ void clearFrame(const glm::vec4& background) {
 void GlRenderer::draw(const shading::Scene& s) {
   Impl& g = *impl_;
   if (!g.program) throw Error("GlRenderer::draw before upload");
-  if (!g.fbo || g.fbo->width != s.width || g.fbo->height != s.height) {
-    g.fbo.reset();
-    g.fbo = std::make_unique<Fbo>(s.width, s.height);
+  if (!g.fbo || g.fbo->width != s.width || g.fbo->height != s.height || g.fbo->samples != s.samples) {
+    g.fbo.reset(), g.resolved.reset();
+    g.fbo = std::make_unique<Fbo>(s.width, s.height, s.samples);
+    if (s.samples > 1) g.resolved = std::make_unique<Fbo>(s.width, s.height, 1);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, g.fbo->fbo);
   glViewport(0, 0, s.width, s.height);
   glDepthRange(0.0, 1.0);
   glDisable(GL_DITHER); // GL enables dithering by default; it may perturb the unorm conversion
-  glDisable(GL_MULTISAMPLE);
+  if (s.samples > 1)
+    glEnable(GL_MULTISAMPLE);
+  else
+    glDisable(GL_MULTISAMPLE);
+  glDisable(GL_SAMPLE_SHADING);
 
   const glm::mat4 mvp = s.camera.projection * s.camera.view;
   setStyleUniforms(*g.program, s, mvp, g.tex);
@@ -423,9 +461,10 @@ void GlRenderer::draw(const shading::Scene& s) {
   check("draw");
 }
 
-raster::Framebuffer GlRenderer::readBack() const {
-  const Fbo& f = *impl_->fbo;
-  // Bottom row first, as the CPU framebuffer stores it.
+namespace {
+/// A single-sampled FBO's colour, D24 depth and primitive ids, bottom row first (as the CPU
+/// framebuffer stores them).
+raster::Framebuffer readFbo(const Fbo& f) {
   raster::Framebuffer fb(f.width, f.height, raster::DepthFormat::D24, true);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, f.fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -438,6 +477,80 @@ raster::Framebuffer GlRenderer::readBack() const {
   for (std::size_t i = 0; i < depth.size(); ++i) fb.depthStorage()[i] = raster::depthToD24(depth[i]);
   check("read back");
   return fb;
+}
+} // namespace
+
+raster::Framebuffer GlRenderer::readBack() const {
+  const Impl& g = *impl_;
+  if (g.fbo->samples == 1) return readFbo(*g.fbo);
+  // The resolve: glBlitFramebuffer of the colour; depth and primitive ids are sample 0's.
+  raster::Framebuffer fb = std::move(readSamples().front());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo->fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolved->fbo);
+  const GLenum first[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+  glDrawBuffers(2, first);
+  glBlitFramebuffer(0, 0, g.fbo->width, g.fbo->height, 0, 0, g.fbo->width, g.fbo->height, GL_COLOR_BUFFER_BIT,
+                    GL_NEAREST);
+  const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, both);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolved->fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, g.fbo->width, g.fbo->height, GL_RGBA, GL_UNSIGNED_BYTE, fb.colours().data());
+  check("resolve");
+  return fb;
+}
+
+std::vector<raster::Framebuffer> GlRenderer::readSamples() const {
+  Impl& g = *impl_;
+  if (!g.fbo || g.fbo->samples == 1) throw Error("GlRenderer::readSamples: no multisampled frame");
+  if (!g.sampleCopy) g.sampleCopy = std::make_unique<Program>(kSampleCopyVertex, kSampleCopyFragment);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.resolved->fbo);
+  glViewport(0, 0, g.fbo->width, g.fbo->height);
+  glDisable(GL_MULTISAMPLE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_ALWAYS);
+  glDepthMask(GL_TRUE);
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glUseProgram(g.sampleCopy->id);
+  const GLuint textures[] = {g.fbo->colour, g.fbo->prim, g.fbo->depth};
+  for (GLuint unit = 0; unit < 3; ++unit) {
+    glActiveTexture(GL_TEXTURE0 + unit + 4);
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, textures[unit]);
+  }
+  glUniform1i(g.sampleCopy->at("colourSamples"), 4);
+  glUniform1i(g.sampleCopy->at("primSamples"), 5);
+  glUniform1i(g.sampleCopy->at("depthSamples"), 6);
+  glBindVertexArray(g.emptyVao); // the triangle comes from gl_VertexID
+  std::vector<raster::Framebuffer> out;
+  for (int k = 0; k < g.fbo->samples; ++k) {
+    glUniform1i(g.sampleCopy->at("s"), k);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    out.push_back(readFbo(*g.resolved));
+  }
+  glActiveTexture(GL_TEXTURE0);
+  check("reading the samples");
+  return out;
+}
+
+std::vector<std::array<float, 2>> GlRenderer::samplePositions() const {
+  const Impl& g = *impl_;
+  if (!g.fbo) throw Error("GlRenderer::samplePositions before a draw");
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo->fbo);
+  GLint n = 0;
+  glGetIntegerv(GL_SAMPLES, &n);
+  std::vector<std::array<float, 2>> out;
+  for (GLint k = 0; k < std::max(n, 1); ++k) {
+    std::array<float, 2> p{0.5F, 0.5F};
+    if (n > 0) glGetMultisamplefv(GL_SAMPLE_POSITION, static_cast<GLuint>(k), p.data());
+    out.push_back(p);
+  }
+  check("sample positions");
+  return out;
 }
 
 unsigned GlRenderer::framebuffer() const { return impl_->fbo ? impl_->fbo->fbo : 0; }
@@ -459,6 +572,13 @@ raster::Framebuffer renderGl(GlContext& /*context*/, const shading::Scene& s, Gl
     timing->medianMs = ms[ms.size() / 2];
   }
   return r.readBack();
+}
+
+std::vector<raster::Framebuffer> renderGlSamples(GlContext& /*context*/, const shading::Scene& s) {
+  GlRenderer r;
+  r.upload(s);
+  r.draw(s);
+  return r.readSamples();
 }
 
 } // namespace nprt::reference

@@ -4,12 +4,16 @@
 #include "render_cpu_impl.hpp"
 
 #include "nprt/raster/simd.hpp"
+#include "nprt/shading/supersample.hpp"
+
+#include "nprt/core/error.hpp"
 
 namespace nprt::shading {
 
 #if defined(NPRT_HAVE_AVX2_BUILD)
 namespace avx2 {
-void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats);
+void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
+                  raster::SamplePosition sample);
 }
 #endif
 
@@ -39,17 +43,45 @@ std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triang
 }
 } // namespace detail
 
+namespace {
+void renderSample(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
+                  raster::SamplePosition sample) {
+#if defined(NPRT_HAVE_AVX2_BUILD)
+  if (raster::simdActive()) return avx2::renderCpuIsa(s, fb, trace, stats, sample);
+#endif
+  base::renderCpuIsa(s, fb, trace, stats, sample);
+}
+} // namespace
+
 raster::Framebuffer renderCpu(const Scene& s, PrimitiveIds ids) {
+  if (s.samples > 1) return resolveMultisample(renderCpuSamples(s, ids));
   raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, ids == PrimitiveIds::Keep);
   renderCpu(s, fb);
   return fb;
 }
 
 void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
-#if defined(NPRT_HAVE_AVX2_BUILD)
-  if (raster::simdActive()) return avx2::renderCpuIsa(s, fb, trace, stats);
-#endif
-  base::renderCpuIsa(s, fb, trace, stats);
+  if (s.samples > 1) {
+    if (trace) throw Error("a pixel trace follows one sample a pixel: not with multisampling");
+    std::vector<raster::Framebuffer> samples;
+    for (const raster::SamplePosition& p : raster::kSamplePositions4) {
+      samples.emplace_back(s.width, s.height, raster::DepthFormat::D24, fb.primitiveIdStorage().size() > 0);
+      renderSample(s, samples.back(), nullptr, stats, p);
+    }
+    fb = resolveMultisample(samples);
+    return;
+  }
+  renderSample(s, fb, trace, stats, {128, 128});
+}
+
+std::vector<raster::Framebuffer> renderCpuSamples(const Scene& s, PrimitiveIds ids) {
+  if (s.samples != 4) throw Error("renderCpuSamples: a scene of 4 samples a pixel expected");
+  std::vector<raster::Framebuffer> samples;
+  for (const raster::SamplePosition& p : raster::kSamplePositions4) {
+    samples.emplace_back(s.width, s.height, raster::DepthFormat::D24, ids == PrimitiveIds::Keep);
+    renderSample(s, samples.back(), nullptr, nullptr, p);
+  }
+  return samples;
 }
 
 } // namespace nprt::shading

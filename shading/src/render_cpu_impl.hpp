@@ -346,8 +346,11 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment,
 } // namespace
 
 /// This instruction set's renderCpu (render_cpu.cpp chooses; scene.hpp documents it).
-void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
+void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
+                  raster::SamplePosition sample) {
   raster::DrawState mesh = s.state, lines = s.lineState;
+  mesh.sampleX = lines.sampleX = sample.x, mesh.sampleY = lines.sampleY = sample.y;
+  lines.rectangularLines = s.samples > 1;
   mesh.trace = lines.trace = trace;
   mesh.stats = lines.stats = stats;
   const glm::vec4 bg = glm::clamp(s.background, 0.0F, 1.0F);

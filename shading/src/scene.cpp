@@ -152,6 +152,8 @@ void checkSceneOptions(const SceneOptions& o) {
   in("--width", o.width, 1, raster::kMaxFramebufferExtent);
   in("--height", o.height, 1, raster::kMaxFramebufferExtent);
   in("--supersample", o.supersample, 1, 4);
+  if (o.samples != 1 && o.samples != 4)
+    throw UsageError("--samples: expected 1 or 4 (GL_MAX_SAMPLES of llvmpipe), found " + std::to_string(o.samples));
   // The framebuffer's largest side (the rasterizer's fixed-point budget, setup.hpp) and the
   // widest line llvmpipe draws (GL_ALIASED_LINE_WIDTH_RANGE up to 255), so that both backends
   // draw every scene.
@@ -421,6 +423,7 @@ Scene makeScene(const preprocess::Mesh& mesh, const SceneOptions& options) {
   checkSceneOptions(o);
   Scene s;
   s.supersample = o.supersample;
+  s.samples = o.samples;
   s.width = o.width * o.supersample;
   s.height = o.height * o.supersample;
   Stage stage("scene: normals");

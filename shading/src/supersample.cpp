@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 namespace nprt::shading {
@@ -80,6 +81,31 @@ std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& s, i
     for (int k = 0; k < 3; ++k) out[i][k] = static_cast<std::uint16_t>(std::lround(rgb[k] * 65535.0));
     out[i][3] = static_cast<std::uint16_t>(std::lround(coverage * 65535.0));
   });
+  return out;
+}
+
+raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples) {
+  if (samples.empty()) throw Error("resolveMultisample: no samples");
+  const raster::Framebuffer& first = samples.front();
+  for (const raster::Framebuffer& f : samples)
+    if (f.width() != first.width() || f.height() != first.height())
+      throw Error("resolveMultisample: samples of one size expected");
+  raster::Framebuffer out = first;
+  auto& colours = out.colours();
+  // llvmpipe resolves with util_blitter's resolve shader: the samples fetched as floats (unorm8
+  // c as c * float(1/255): lp_build_unsigned_norm_to_float), summed in sample order from 0,
+  // times 1/n, stored as unorm8 by lp_build_clamped_float_to_unsigned_norm: x * 255/256 added to
+  // 2^15, whose float rounding (to nearest even) leaves round(x * 255) in the low 8 bits. Every
+  // step in float, none fused (-ffp-contract=off). Measured: the rounding of ties in the mean
+  // follows these float errors (0, 0, 217, 217 gives 109; 0, 0, 130, 0 gives 32).
+  const float inv255 = 1.0F / 255.0F, invN = 1.0F / static_cast<float>(samples.size());
+  for (std::size_t i = 0; i < colours.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k) {
+      float sum = 0.0F;
+      for (const raster::Framebuffer& f : samples) sum += static_cast<float>(f.colours()[i][k]) * inv255;
+      const float v = std::clamp(sum * invN, 0.0F, 1.0F) * (255.0F / 256.0F) + 32768.0F;
+      colours[i][k] = static_cast<std::uint8_t>(std::bit_cast<std::uint32_t>(v) & 0xFFu);
+    }
   return out;
 }
 

@@ -156,7 +156,7 @@ template <class Shader> struct DrawCall {
   /// (kept by the vertex stage, or recomputed from the vertex id).
   bool deferred = shadesVisibleOnly<Shader>() && N > 0 && !state.blend && topology == Topology::Triangles &&
                   !state.trace && (!arrays || shared);
-  Viewport vp{0, 0, fb.width(), fb.height()};
+  Viewport vp{0, 0, fb.width(), fb.height(), 128 - state.sampleX, 128 - state.sampleY};
   ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
   bool d32f = fb.depthFormat() == DepthFormat::D32F;
   std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
@@ -514,7 +514,7 @@ template <class Shader> struct DrawCall {
         }
         const WindowVertex w = toWindow(f.clip[v], vp);
         f.window[v] = {w.x, w.y, w.z};
-        f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
+        f.fixedX[v] = snap(w.x) + vp.shiftX, f.fixedY[v] = snap(w.y) + vp.shiftY;
       }
     }
     ++tr.draws;

@@ -80,8 +80,10 @@ template <int N> NPRT_STEP std::uint8_t quadCoverage(const SetupTriangle<N>& t, 
   return cover;
 }
 
-/// Barycentrics and depth at the four pixel centres (helper lanes too, for derivatives).
-template <int N> NPRT_STEP void quadInterpolate(const SetupTriangle<N>& t, QuadSteps<N>& s, FragmentQuad<N>& q) {
+/// Barycentrics at the four pixel centres (helper lanes too, for derivatives), depth at the
+/// state's sample (the centre, without multisampling).
+template <int N>
+NPRT_STEP void quadInterpolate(const SetupTriangle<N>& t, const DrawState& state, QuadSteps<N>& s, FragmentQuad<N>& q) {
   for (int lane = 0; lane < 4; ++lane) {
     const float fx = static_cast<float>(s.qx + (lane & 1)) + 0.5F, fy = static_cast<float>(s.qy + (lane >> 1)) + 0.5F;
     const float dx = fx - t.x0, dy = fy - t.y0;
@@ -90,7 +92,9 @@ template <int N> NPRT_STEP void quadInterpolate(const SetupTriangle<N>& t, QuadS
     s.l[0][lane] = 1.0F - s.l[1][lane] - s.l[2][lane];
     q.fragCoordX[lane] = fx;
     q.fragCoordY[lane] = fy;
-    s.z[lane] = t.z0 + t.dzdx * (double(fx) - t.x0) + t.dzdy * (double(fy) - t.y0);
+    const float zx = static_cast<float>(s.qx + (lane & 1)) + state.sampleFx();
+    const float zy = static_cast<float>(s.qy + (lane >> 1)) + state.sampleFy();
+    s.z[lane] = t.z0 + t.dzdx * (double(zx) - t.x0) + t.dzdy * (double(zy) - t.y0);
     q.fragDepth[lane] = static_cast<float>(s.z[lane]);
   }
 }
@@ -205,7 +209,7 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
       const std::uint8_t colMask = static_cast<std::uint8_t>((qx >= x0 ? 0x5 : 0) | (qx + 1 < x1 ? 0xA : 0));
       s.cover = quadCoverage(t, E) & rowMask & colMask;
       if (s.cover) {
-        quadInterpolate(t, s, q);
+        quadInterpolate(t, state, s, q);
         quadDepthTest(s, state, d32f, fb);
         if (s.pass || Shader::kMayDiscard || kTrace) {
           quadVaryings(t, s, q);

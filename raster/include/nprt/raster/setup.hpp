@@ -53,6 +53,9 @@ static_assert(2 * (kWindowBits + kSubpixelBits + 1) < 63, "edge deltas' products
 
 struct Viewport {
   int x = 0, y = 0, width = 1, height = 1;
+  /// Added to every snapped coordinate: 128 minus the sample position (DrawState::sampleX, Y), so
+  /// that the edge functions at pixel centres (256 px, 256 py) are those at the sample.
+  std::int32_t shiftX = 0, shiftY = 0;
 };
 
 /// An edge function E(px, py) = c + stepX * px + stepY * py at pixel (px, py), whose centre is
@@ -182,7 +185,8 @@ template <class L, class Out> void project(typename L::Float x, typename L::Floa
   toWindow<L>(x, y, z, w, vp, window);
   // The record as floats (w: 4), then as int32 (X, Y: 4 and 5).
   L::storeRows(window, [&](int l) { return reinterpret_cast<float*>(out(l)); });
-  L::storePairs(snap<L>(window[0]), snap<L>(window[1]),
+  using I = typename L::Int;
+  L::storePairs(snap<L>(window[0]) + I(vp.shiftX), snap<L>(window[1]) + I(vp.shiftY),
                 [&](int l) { return reinterpret_cast<std::int32_t*>(out(l)) + 4; });
 }
 inline ProjectedVertex project(const glm::vec4& clip, const Viewport& vp) {

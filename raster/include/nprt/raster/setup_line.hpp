@@ -106,14 +106,12 @@ inline LineEnds lineEnds(const float xw[2], const float yw[2]) {
   return e;
 }
 
-/// The parallelogram: the ends moved by their offsets, widened by halfWidth (fixed point) in the
-/// minor direction, oriented counter-clockwise so that makeEdge's ownership rule applies; false
-/// when it has no area or lies off the viewport.
-template <int N> bool lineParallelogram(const float xw[2], const float yw[2], const LineEnds& e, std::int64_t halfWidth,
-                                        const Viewport& vp, SetupTriangle<N>& out) {
-  const std::int64_t ax = snap(xw[e.first] + e.xOff), ay = snap(yw[e.first] + e.yOff);
-  const std::int64_t bx = snap(xw[e.second] + e.xOffEnd), by = snap(yw[e.second] + e.yOffEnd);
-  std::int64_t X[4], Y[4];
+/// The parallelogram of the ends moved by their offsets, widened by halfWidth (fixed point) in
+/// the minor direction, as X, Y (fixed point, counter-clockwise or clockwise).
+inline void lineCorners(const float xw[2], const float yw[2], const LineEnds& e, std::int64_t halfWidth,
+                        const Viewport& vp, std::int64_t (&X)[4], std::int64_t (&Y)[4]) {
+  const std::int64_t ax = snap(xw[e.first] + e.xOff) + vp.shiftX, ay = snap(yw[e.first] + e.yOff) + vp.shiftY;
+  const std::int64_t bx = snap(xw[e.second] + e.xOffEnd) + vp.shiftX, by = snap(yw[e.second] + e.yOffEnd) + vp.shiftY;
   if (e.xMajor) {
     X[0] = ax, Y[0] = ay - halfWidth, X[1] = bx, Y[1] = by - halfWidth;
     X[2] = bx, Y[2] = by + halfWidth, X[3] = ax, Y[3] = ay + halfWidth;
@@ -121,6 +119,28 @@ template <int N> bool lineParallelogram(const float xw[2], const float yw[2], co
     X[0] = ax - halfWidth, Y[0] = ay, X[1] = bx - halfWidth, Y[1] = by;
     X[2] = bx + halfWidth, Y[2] = by, X[3] = ax + halfWidth, Y[3] = ay;
   }
+}
+
+/// A multisampled line's rectangle (GL 4.6 §14.5.4: the segment widened by width / 2 on each
+/// side, perpendicular to it, ends not moved), as llvmpipe's rectangular lines make it: the
+/// perpendicular offset (-dy, dx) width / (2 |d|) snapped on its own, then subtracted from and
+/// added to the snapped ends.
+inline void rectangleCorners(const float xw[2], const float yw[2], float width, const Viewport& vp,
+                             std::int64_t (&X)[4], std::int64_t (&Y)[4]) {
+  const float dx = xw[0] - xw[1], dy = yw[0] - yw[1];
+  const float scale = (width * 0.5F) / std::sqrt(dx * dx + dy * dy);
+  const std::int64_t tx = roundToInt(-dy * scale * static_cast<float>(kFixedOne));
+  const std::int64_t ty = roundToInt(dx * scale * static_cast<float>(kFixedOne));
+  const std::int64_t ax = snap(xw[0]) + vp.shiftX, ay = snap(yw[0]) + vp.shiftY;
+  const std::int64_t bx = snap(xw[1]) + vp.shiftX, by = snap(yw[1]) + vp.shiftY;
+  X[0] = ax - tx, Y[0] = ay - ty, X[1] = bx - tx, Y[1] = by - ty;
+  X[2] = bx + tx, Y[2] = by + ty, X[3] = ax + tx, Y[3] = ay + ty;
+}
+
+/// The quadrilateral X, Y as a line's edges, oriented counter-clockwise so that makeEdge's
+/// ownership rule applies; false when it has no area or lies off the viewport.
+template <int N>
+bool lineQuad(const std::int64_t (&X)[4], const std::int64_t (&Y)[4], const Viewport& vp, SetupTriangle<N>& out) {
   // Orient counter-clockwise (shoelace), so that makeEdge's ownership rule applies.
   std::int64_t area2 = 0;
   for (int i = 0; i < 4; ++i) area2 += X[i] * Y[(i + 1) % 4] - X[(i + 1) % 4] * Y[i];
@@ -135,15 +155,47 @@ template <int N> bool lineParallelogram(const float xw[2], const float yw[2], co
   return pixelBounds(X, Y, vp, out);
 }
 
-/// Interpolation along the major axis between the unmoved ends, l1 = (x - x0) / (x1 - x0) ("the
-/// preferred wide-lines formula"): varyings, 1/w and depth.
+/// llvmpipe's binning of a multisampled line (lp_setup_line.c, measured against it): its bounds
+/// are the pixels [ceil(min x), ceil(max x) - 1] of the corners (y likewise: the bottom-left
+/// rule's adjustment is off for a GL framebuffer) in window coordinates, which with
+/// multisampling have no half-pixel offset; empty bounds drop the line (a 0.5-pixel horizontal segment inside one pixel
+/// column covers no sample), and only the 64 x 64 tiles they touch rasterize it, over whole tiles. `out`'s bounds are
+/// clamped to those tiles; false when the line is dropped.
+template <int N> bool binLikeLlvmpipe(const std::int64_t (&X)[4], const std::int64_t (&Y)[4], const Viewport& vp,
+                                      SetupTriangle<N>& out) {
+  constexpr int kLlvmpipeTile = 64;
+  // The corners as llvmpipe snaps them: without the sample's shift and the half-pixel offset.
+  auto bounds = [](const std::int64_t(&c)[4], std::int64_t shift, int& lo, int& hi) {
+    const std::int64_t a = std::min({c[0], c[1], c[2], c[3]}) - shift + kFixedOne / 2;
+    const std::int64_t b = std::max({c[0], c[1], c[2], c[3]}) - shift + kFixedOne / 2;
+    lo = static_cast<int>((a + kFixedOne - 1) >> kSubpixelBits);
+    hi = static_cast<int>(((b + kFixedOne - 1) >> kSubpixelBits) - 1);
+    return lo <= hi;
+  };
+  int x0, x1, y0, y1;
+  if (!bounds(X, vp.shiftX, x0, x1) || !bounds(Y, vp.shiftY, y0, y1)) return false;
+  out.minX = std::max(out.minX, x0 & ~(kLlvmpipeTile - 1)), out.maxX = std::min(out.maxX, x1 | (kLlvmpipeTile - 1));
+  out.minY = std::max(out.minY, y0 & ~(kLlvmpipeTile - 1)), out.maxY = std::min(out.maxY, y1 | (kLlvmpipeTile - 1));
+  return out.minX <= out.maxX && out.minY <= out.maxY;
+}
+
+/// Interpolation between the unmoved ends, l1 = (x - x0) / (x1 - x0) along the major axis ("the
+/// preferred wide-lines formula") or, for a rectangular line, l1 = ((p - p0) . d) / |d|^2, the
+/// projection onto the segment d = p1 - p0 (lp_setup_line.c keeps both components of d then,
+/// 1 / |d|^2 in float): varyings, 1/w and depth.
 template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex<N>& b, const float xw[2],
                                         const float yw[2], const float zw[2], const float invW[2], bool xMajor,
-                                        SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
+                                        bool rectangular, SetupTriangle<N>& out, VaryingPlanes<N>& planes) {
   out.x0 = xw[0], out.y0 = yw[0];
   const float dMajor = xMajor ? xw[1] - xw[0] : yw[1] - yw[0];
-  out.b1x = xMajor ? 1.0F / dMajor : 0.0F;
-  out.b1y = xMajor ? 0.0F : 1.0F / dMajor;
+  const float dx = xw[1] - xw[0], dy = yw[1] - yw[0];
+  const float invArea = 1.0F / (dx * dx + dy * dy);
+  if (rectangular) {
+    out.b1x = dx * invArea, out.b1y = dy * invArea;
+  } else {
+    out.b1x = xMajor ? 1.0F / dMajor : 0.0F;
+    out.b1y = xMajor ? 0.0F : 1.0F / dMajor;
+  }
   out.b2x = out.b2y = 0.0F;
   for (int i = 0; i < 3; ++i) out.invW[i] = invW[i < 2 ? i : 1];
   for (int k = 0; k < N; ++k) {
@@ -152,16 +204,26 @@ template <int N> void lineInterpolation(const ClipVertex<N>& a, const ClipVertex
   }
   out.setPlanes(planes);
   out.z0 = zw[0];
-  out.dzdx = xMajor ? (double(zw[1]) - zw[0]) / dMajor : 0.0;
-  out.dzdy = xMajor ? 0.0 : (double(zw[1]) - zw[0]) / dMajor;
+  const double dz = double(zw[1]) - zw[0];
+  if (rectangular) {
+    // Measured on llvmpipe: a multisampled line's depth is its plane's value half a pixel up and
+    // to the right of the sample (its coefficients keep the half-pixel offset that its
+    // multisampled rasterization drops); a triangle's is the sample's own.
+    out.dzdx = dz * dx * invArea, out.dzdy = dz * dy * invArea;
+    out.z0 += 0.5 * (out.dzdx + out.dzdy);
+  } else {
+    out.dzdx = xMajor ? dz / dMajor : 0.0;
+    out.dzdy = xMajor ? 0.0 : dz / dMajor;
+  }
 }
 
 } // namespace detail
 
 /// Sets up a line segment from clip-space vertices inside the clip volume, as llvmpipe's
-/// lp_setup_line.c does for non-smooth, non-multisampled lines (GL 4.6 §14.5): a parallelogram
-/// that extends round(width) pixels in the minor direction, whose ends are moved by half a pixel
-/// along the major axis so that the diamond-exit rule decides whether each end pixel is drawn.
+/// lp_setup_line.c does (GL 4.6 §14.5): without multisampling a parallelogram that extends
+/// round(width) pixels in the minor direction, whose ends are moved by half a pixel along the
+/// major axis so that the diamond-exit rule decides whether each end pixel is drawn; with it
+/// (DrawState::rectangularLines) the rectangle of rectangleCorners.
 /// Its varyings' planes go to `planes`, which `out` points to (as setupTriangle's).
 template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const ClipVertex<N>& b, const Viewport& vp,
                                                   const DrawState& state, bool /*d32f*/, std::uint32_t primitiveId,
@@ -175,10 +237,17 @@ template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const 
   const float dx = xw[0] - xw[1], dy = yw[0] - yw[1];
   if (dx * dx + dy * dy == 0.0F) return false;
   const detail::LineEnds ends = detail::lineEnds(xw, yw);
-  const std::int64_t halfWidth =
-      static_cast<std::int64_t>(std::lround(std::max(1.0F, state.lineWidth))) * kFixedOne / 2;
-  if (!detail::lineParallelogram(xw, yw, ends, halfWidth, vp, out)) return false;
-  detail::lineInterpolation(a, b, xw, yw, zw, invW, ends.xMajor, out, planes);
+  std::int64_t X[4], Y[4];
+  if (state.rectangularLines) {
+    detail::rectangleCorners(xw, yw, state.lineWidth, vp, X, Y);
+    if (!detail::lineQuad(X, Y, vp, out) || !detail::binLikeLlvmpipe(X, Y, vp, out)) return false;
+  } else {
+    const std::int64_t halfWidth =
+        static_cast<std::int64_t>(std::lround(std::max(1.0F, state.lineWidth))) * kFixedOne / 2;
+    detail::lineCorners(xw, yw, ends, halfWidth, vp, X, Y);
+    if (!detail::lineQuad(X, Y, vp, out)) return false;
+  }
+  detail::lineInterpolation(a, b, xw, yw, zw, invW, ends.xMajor, state.rectangularLines, out, planes);
   out.primitiveId = primitiveId;
   out.frontFacing = true;
   return true;

@@ -20,6 +20,15 @@ struct ClearValues {
   float depth = 1.0F;
 };
 
+/// A sample's place in a pixel, in 1/256 pixel from its lower-left corner (y up).
+struct SamplePosition {
+  int x, y;
+};
+/// 4x multisampling's sample positions: llvmpipe's, as glGetMultisamplefv(GL_SAMPLE_POSITION)
+/// reports them, (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875) (the standard
+/// rotated grid), in sample order.
+inline constexpr SamplePosition kSamplePositions4[4] = {{96, 32}, {224, 96}, {32, 160}, {160, 224}};
+
 struct DrawState {
   CullMode cull = CullMode::None; ///< front faces are counter-clockwise in window coordinates (GL_CCW)
   bool depthTest = true;
@@ -33,6 +42,16 @@ struct DrawState {
   bool blend = false;
   /// glLineWidth, in pixels.
   float lineWidth = 1.0F;
+  /// Multisampling (GL 4.6 §14.3.1): the position of the sample this draw rasterizes, in 1/256
+  /// pixel from the pixel's lower-left corner (the centre, 128, without multisampling). Coverage
+  /// and depth are taken there; the fragment is still shaded at the pixel's centre.
+  int sampleX = 128, sampleY = 128;
+  /// Lines as the rectangles of multisampled rasterization (GL 4.6 §14.5.4, llvmpipe's
+  /// rectangular lines, setup_line.hpp) rather than the aliased diamond-exit parallelograms.
+  bool rectangularLines = false;
+  /// The sample's place in the pixel as floats (exact: multiples of 1/256).
+  float sampleFx() const { return static_cast<float>(sampleX) / 256.0F; }
+  float sampleFy() const { return static_cast<float>(sampleY) / 256.0F; }
   /// Added to the index of each primitive to give gl_PrimitiveID.
   std::uint32_t primitiveIdBase = 0;
   /// Debugging (trace.hpp): when set, the draw touches only the pixel (trace->x, trace->y) and

@@ -121,12 +121,13 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
   const bool test = state.depthTest && state.depthFunc != DepthFunc::Always;
   const bool write = state.depthTest && state.depthWrite, lequal = state.depthFunc == DepthFunc::LEqual;
   const D z0(t.z0), dzdx(t.dzdx), dzdy(t.dzdy), tx0(t.x0), ty0(t.y0);
+  const F sampleX(state.sampleFx()), sampleY(state.sampleFy());
   const I owner(static_cast<std::int32_t>(index));
   unsigned anyPassed = 0;
   std::uint64_t fragments = 0, passed = 0;
   for (int px = x0; px < x1; px += kCols) {
-    // The x term of depth per lane: fx = px + dx + 0.5 exactly in float.
-    const D zx = z0 + dzdx * (L::widen(L::toFloat(I(px) + dx) + F(0.5F)) - tx0);
+    // The x term of depth per lane: fx = px + dx + the sample's x (0.5 at the centre), exact in float.
+    const D zx = z0 + dzdx * (L::widen(L::toFloat(I(px) + dx) + sampleX) - tx0);
     const auto inCols = I(std::min(kCols, x1 - px)) > dx;
     I E[kEdges];
     for (int e = 0; e < kEdges; ++e) E[e] = row[e];
@@ -141,8 +142,8 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
       // every lane masked, the loads and stores below touch nothing, and on a dense mesh which
       // groups are empty follows no pattern (half the triangles face away, behind the other
       // half; small ones cover few of their bounds' pixels), so the branches were mispredicted
-      // (measured: coverage some 6% slower with them). The y term: fy = py + dy + 0.5.
-      const D zy = dzdy * (L::widen(L::toFloat(I(py) + dy) + F(0.5F)) - ty0);
+      // (measured: coverage some 6% slower with them). The y term: fy = py + dy + the sample's y.
+      const D zy = dzdy * (L::widen(L::toFloat(I(py) + dy) + sampleY) - ty0);
       const I zv = L::roundToInt(L::clampUnit(zx + zy) * D(kD24Max));
       // Row r's addresses: its own inside the bounds, else the first row's, its lanes masked off
       // (no address past the last row of the buffers is formed).
@@ -181,7 +182,8 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
   // Depth is z0 + dzdx (x - x0) + dzdy (y - y0), summed in that order (rasterize.hpp): the x term
   // per column, the y term per row, one addition per pixel.
   double zx[kTileSize];
-  for (int px = x0; px < x1; ++px) zx[px - x0] = t.z0 + t.dzdx * (double(static_cast<float>(px) + 0.5F) - t.x0);
+  const float sampleX = state.sampleFx(), sampleY = state.sampleFy();
+  for (int px = x0; px < x1; ++px) zx[px - x0] = t.z0 + t.dzdx * (double(static_cast<float>(px) + sampleX) - t.x0);
 
   bool wrote = false;
   auto fragment = [&](int px, int py, double zy) {
@@ -199,7 +201,7 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
   std::int64_t row[4];
   for (int e = 0; e < 4; ++e) row[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * x0 + t.edgeAt(e).stepY * y0;
   for (int py = y0; py < y1; ++py) {
-    const double zy = t.dzdy * (double(static_cast<float>(py) + 0.5F) - t.y0);
+    const double zy = t.dzdy * (double(static_cast<float>(py) + sampleY) - t.y0);
     std::int64_t E[4] = {row[0], row[1], row[2], row[3]};
     for (int px = x0; px < x1; ++px) {
       if ((E[0] | E[1] | E[2] | E[3]) >= 0) fragment(px, py, zy);

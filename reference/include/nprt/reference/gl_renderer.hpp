@@ -6,7 +6,9 @@
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/shading/scene.hpp"
 
+#include <array>
 #include <memory>
+#include <vector>
 
 namespace nprt::reference {
 
@@ -33,8 +35,14 @@ public:
   void upload(const shading::Scene& scene);
   /// One frame at scene.width x scene.height into the FBO; throws nprt::Error on a GL failure.
   void draw(const shading::Scene& scene);
-  /// The last frame: colour, D24 depth and primitive ids, bottom row first.
+  /// The last frame: colour, D24 depth and primitive ids, bottom row first; multisampled, the
+  /// colour resolved by glBlitFramebuffer, depth and primitive ids sample 0's.
   raster::Framebuffer readBack() const;
+  /// A multisampled frame's samples, one framebuffer each (as renderCpuSamples gives them).
+  std::vector<raster::Framebuffer> readSamples() const;
+  /// The FBO's sample positions in the pixel (glGetMultisamplefv(GL_SAMPLE_POSITION)), in sample
+  /// order; one entry, the centre, without multisampling.
+  std::vector<std::array<float, 2>> samplePositions() const;
   /// The FBO's name (for glBlitFramebuffer), 0 before the first draw.
   unsigned framebuffer() const;
 
@@ -45,5 +53,7 @@ private:
 
 /// Renders `scene` with the current context. Throws nprt::Error on a GL failure.
 raster::Framebuffer renderGl(GlContext& context, const shading::Scene& scene, GlTiming* timing = nullptr);
+/// A multisampled scene's samples rendered with the current context (GlRenderer::readSamples).
+std::vector<raster::Framebuffer> renderGlSamples(GlContext& context, const shading::Scene& scene);
 
 } // namespace nprt::reference

@@ -59,6 +59,10 @@ struct SceneOptions {
   /// Rendered at N x N samples a pixel (N x the width and height, lines N x as wide, the tonal
   /// art map's level of detail the final image's) and resolved by resolveSupersample: 1 .. 4.
   int supersample = 1;
+  /// Multisampling (GL 4.6 §14.3.1): 1, or 4 samples a pixel at raster::kSamplePositions4,
+  /// coverage and depth per sample, each fragment shaded once at its pixel's centre, resolved by
+  /// resolveMultisample (supersample.hpp).
+  int samples = 1;
   CameraParams camera;
   /// When set, the camera is this free pose (the viewer's; `render --pose`) rather than the orbit
   /// camera of `camera` (whose up axis and field of view still apply).
@@ -138,6 +142,7 @@ struct Marker {
 struct Scene {
   int width = 0, height = 0;          ///< the framebuffer's: SceneOptions' times supersample
   int supersample = 1;                ///< SceneOptions::supersample
+  int samples = 1;                    ///< SceneOptions::samples
   std::vector<glm::vec3> positions;   ///< #V, model space = the unit-sphere-normalised mesh
   std::vector<glm::vec3> normals;     ///< #V unit vertex normals (area-weighted)
   std::vector<std::uint32_t> indices; ///< 3 #F
@@ -237,7 +242,12 @@ raster::Framebuffer renderCpu(const Scene& scene, PrimitiveIds ids = PrimitiveId
 /// its pixel is rendered, every fragment there recorded (raster/trace.hpp): the same values at
 /// that pixel as the full render.
 /// With stats, the draws' counters and stage times are added to it (raster/stats.hpp).
+/// With scene.samples > 1, the resolve of renderCpuSamples (no trace).
 void renderCpu(const Scene& scene, raster::Framebuffer& fb, raster::PixelTrace* trace = nullptr,
                raster::DrawStats* stats = nullptr);
+/// A multisampled scene's samples (scene.samples == 4): framebuffer k the frame rasterized at
+/// raster::kSamplePositions4[k] (coverage, depth and the depth test there), every fragment shaded
+/// at its pixel's centre, as GL does without sample shading; resolveMultisample makes the image.
+std::vector<raster::Framebuffer> renderCpuSamples(const Scene& scene, PrimitiveIds ids = PrimitiveIds::Keep);
 
 } // namespace nprt::shading

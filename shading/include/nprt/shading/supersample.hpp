@@ -21,4 +21,10 @@ raster::Framebuffer resolveSupersample(raster::Framebuffer samples, int n);
 /// instead of 1/255. With n = 1, each 8-bit value widened exactly (v x 257).
 std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& samples, int n);
 
+/// The resolve of a multisampled render (SceneOptions::samples; one framebuffer per sample, all
+/// of one size), as glBlitFramebuffer from a multisampled RGBA8 buffer does it on llvmpipe: per
+/// channel the mean of the samples' stored values (GL resolves a linear RGBA8 buffer without
+/// regard to sRGB), in float, rounded to nearest. Depth and primitive ids are sample 0's.
+raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples);
+
 } // namespace nprt::shading
