@@ -97,6 +97,7 @@ const std::vector<Pass>& allPasses() {
 struct Setting {
   int width, height;
   raster::CullMode cull;
+  int samples = 1; ///< multisampling (SceneOptions::samples)
 };
 
 shading::Scene sceneFor(const preprocess::Mesh& mesh, const Pass& p, const Setting& s) {
@@ -105,6 +106,7 @@ shading::Scene sceneFor(const preprocess::Mesh& mesh, const Pass& p, const Setti
   o.style = p.style;
   o.hatching = shading::Hatching::Report; // "pencil" is the report's method; "pencil-tam" names its style
   o.cull = s.cull;
+  o.samples = s.samples;
   o.camera.up = shading::UpAxis::Z;
   o.camera.azimuthDeg = 90, o.camera.elevationDeg = 10;
   if (p.lines) o.lines = shading::featureEdgeLines();
@@ -161,7 +163,12 @@ std::pair<double, double> memoryBandwidth(int threads) {
   return {write, read};
 }
 
-/// llvmpipe's median ms per (pass, cull, size) in a child process: LP_NUM_THREADS and GALLIVM_PERF
+std::string key(const Pass& p, const Setting& s) {
+  return p.name + "/" + std::to_string(int(s.cull)) + "/" + std::to_string(s.width) + "x" + std::to_string(s.height) +
+         (s.samples > 1 ? "/s" + std::to_string(s.samples) : std::string());
+}
+
+/// llvmpipe's median ms per (pass, cull, size, samples) in a child process: LP_NUM_THREADS and GALLIVM_PERF
 /// are read once per process, so each setting gets its own.
 std::map<std::string, double> llvmpipeRun(const preprocess::Mesh& mesh, const std::vector<Pass>& passes,
                                           const std::vector<Setting>& settings, int threads, const char* gallivm,
@@ -188,7 +195,7 @@ std::map<std::string, double> llvmpipeRun(const preprocess::Mesh& mesh, const st
         for (const Pass& p : passes) {
           reference::GlTiming t{frames, 0};
           (void)reference::renderGl(gl, sceneFor(mesh, p, s), &t);
-          o << p.name << "/" << int(s.cull) << "/" << s.width << "x" << s.height << " " << t.medianMs << "\n";
+          o << key(p, s) << " " << t.medianMs << "\n";
         }
     } catch (const std::exception& e) {
       o << "error " << e.what() << "\n";
@@ -221,10 +228,6 @@ std::map<std::string, double> llvmpipeRun(const preprocess::Mesh& mesh, const st
   return out;
 }
 
-std::string key(const Pass& p, const Setting& s) {
-  return p.name + "/" + std::to_string(int(s.cull)) + "/" + std::to_string(s.width) + "x" + std::to_string(s.height);
-}
-
 /// One CPU frame of a pass: the render, and for pass+lines the view's line extraction first.
 void cpuFrame(shading::Scene& scene, raster::Framebuffer& fb, const Pass& p, raster::DrawStats* stats) {
   if (p.lines) shading::updateLines(scene);
@@ -233,7 +236,7 @@ void cpuFrame(shading::Scene& scene, raster::Framebuffer& fb, const Pass& p, ras
 
 /// The bench's settings (its command line) and what follows from them.
 struct Bench {
-  std::string meshName = "horse", jsonPath, size = "1920x1080", passList;
+  std::string meshName = "horse", jsonPath, size = "1920x1080", passList, sampleList = "1";
   int frames = 15, maxThreads = static_cast<int>(std::thread::hardware_concurrency()), subdivisions = 0;
   int breakdownThreads = 1;
   bool curves = false, noGl = false;
@@ -269,6 +272,8 @@ struct Bench {
         ->check(CLI::Range(1, 256))
         ->capture_default_str();
     app.add_option("--passes", passList, "comma list of passes (default: all seven)");
+    app.add_option("--samples", sampleList, "comma list of sample counts, 1 and 4 (4: multisampled, resolved)")
+        ->capture_default_str();
     app.add_option("--subdivide", subdivisions,
                    "split every triangle in 4 this many times first (2: the horse's 1.55 M)")
         ->check(CLI::Range(0, 4))
@@ -302,7 +307,15 @@ struct Bench {
     mesh = preprocess::readMesh(preprocess::resolveMesh(meshName));
     for (int k = 0; k < subdivisions; ++k) mesh = subdivide(mesh);
     threadCounts = maxThreads > 1 ? std::vector<int>{1, maxThreads} : std::vector<int>{1};
-    settings = {{w, h, raster::CullMode::None}, {w, h, raster::CullMode::Back}};
+    for (const std::string& n : {std::string("1"), std::string("4")})
+      if (("," + sampleList + ",").find("," + n + ",") != std::string::npos)
+        for (const raster::CullMode c : {raster::CullMode::None, raster::CullMode::Back})
+          settings.push_back({w, h, c, std::stoi(n)});
+    if (settings.empty()) {
+      std::cerr << "nprt_bench_raster: error: --samples: expected a comma list of 1 and 4, found '" << sampleList
+                << "'\n";
+      return false;
+    }
     // Curves: triangle counts (the mesh subdivided) and resolutions, pencil and flat, all threads.
     levels = {mesh};
     if (curves)
@@ -369,8 +382,8 @@ struct Bench {
   /// The main table: nprt and llvmpipe per pass, cull mode and thread count; and the stage
   /// breakdown's frames.
   void mainTable() {
-    std::cout << "| pass | cull | threads | nprt ms | llvmpipe ms | llvmpipe no_aos ms | llvmpipe / nprt |\n"
-                 "|---|---|---|---|---|---|---|\n";
+    std::cout << "| pass | cull | samples | threads | nprt ms | llvmpipe ms | llvmpipe no_aos ms | llvmpipe / nprt |\n"
+                 "|---|---|---|---|---|---|---|---|\n";
     for (const Setting& s : settings)
       for (const Pass& p : passes) {
         shading::Scene scene = sceneFor(mesh, p, s);
@@ -379,16 +392,17 @@ struct Bench {
           tbb::task_arena arena(t);
           const double ms = medianMs(frames, [&] { arena.execute([&] { cpuFrame(scene, fb, p, nullptr); }); });
           const double def = glMs(t, "", key(p, s)), noAos = glMs(t, "no_aos_sampling", key(p, s));
-          std::cout << "| " << p.name << " | " << (s.cull == raster::CullMode::Back ? "back" : "none") << " | " << t
-                    << " | " << fmt("%.2f", ms) << " | " << (def > 0 ? fmt("%.2f", def) : "-") << " | "
-                    << (noAos > 0 ? fmt("%.2f", noAos) : "-") << " | " << (def > 0 ? fmt("%.2f", def / ms) : "-")
-                    << " |\n";
+          std::cout << "| " << p.name << " | " << (s.cull == raster::CullMode::Back ? "back" : "none") << " | "
+                    << s.samples << " | " << t << " | " << fmt("%.2f", ms) << " | "
+                    << (def > 0 ? fmt("%.2f", def) : "-") << " | " << (noAos > 0 ? fmt("%.2f", noAos) : "-") << " | "
+                    << (def > 0 ? fmt("%.2f", def / ms) : "-") << " |\n";
           Json row = {
               {"pass", p.name}, {"threads", t}, {"cpu_ms", ms}, {"llvmpipe_ms", def}, {"llvmpipe_no_aos_ms", noAos}};
           if (s.cull == raster::CullMode::Back) row["cull"] = "back";
+          if (s.samples > 1) row["samples"] = s.samples;
           report["results"].push_back(row);
         }
-        if (s.cull != raster::CullMode::None) continue;
+        if (s.cull != raster::CullMode::None || s.samples > 1) continue;
         // The stage breakdown, at one thread unless --breakdown-threads says otherwise.
         tbb::task_arena one(breakdownThreads);
         StageRow& r = stages.emplace_back();

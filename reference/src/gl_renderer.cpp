@@ -458,6 +458,16 @@ void GlRenderer::draw(const shading::Scene& s) {
     applyState(st);
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(s.marker->indices.size()), GL_UNSIGNED_INT, nullptr);
   }
+  if (s.samples > 1) { // the resolve, part of the frame: glBlitFramebuffer of the colour
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo->fbo);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolved->fbo);
+    const GLenum first[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+    glDrawBuffers(2, first);
+    glBlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, both);
+  }
   check("draw");
 }
 
@@ -483,22 +493,16 @@ raster::Framebuffer readFbo(const Fbo& f) {
 raster::Framebuffer GlRenderer::readBack() const {
   const Impl& g = *impl_;
   if (g.fbo->samples == 1) return readFbo(*g.fbo);
-  // The resolve: glBlitFramebuffer of the colour; depth and primitive ids are sample 0's.
-  raster::Framebuffer fb = std::move(readSamples().front());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo->fbo);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolved->fbo);
-  const GLenum first[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
-  glDrawBuffers(2, first);
-  glBlitFramebuffer(0, 0, g.fbo->width, g.fbo->height, 0, 0, g.fbo->width, g.fbo->height, GL_COLOR_BUFFER_BIT,
-                    GL_NEAREST);
-  const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, both);
+  // The colour draw() resolved; depth and primitive ids are sample 0's (readSamples draws over
+  // the resolved target, so it comes second).
+  std::vector<raster::Rgba8> resolved(static_cast<std::size_t>(g.fbo->width) * g.fbo->height);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolved->fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, g.fbo->width, g.fbo->height, GL_RGBA, GL_UNSIGNED_BYTE, fb.colours().data());
-  check("resolve");
+  glReadPixels(0, 0, g.fbo->width, g.fbo->height, GL_RGBA, GL_UNSIGNED_BYTE, resolved.data());
+  raster::Framebuffer fb = std::move(readSamples().front());
+  fb.colours() = std::move(resolved);
+  check("read back");
   return fb;
 }
 

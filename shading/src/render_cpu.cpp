@@ -54,24 +54,26 @@ void renderSample(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* t
 } // namespace
 
 raster::Framebuffer renderCpu(const Scene& s, PrimitiveIds ids) {
-  if (s.samples > 1) return resolveMultisample(renderCpuSamples(s, ids));
   raster::Framebuffer fb(s.width, s.height, raster::DepthFormat::D24, ids == PrimitiveIds::Keep);
   renderCpu(s, fb);
   return fb;
 }
 
 void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
-  if (s.samples > 1) {
-    if (trace) throw Error("a pixel trace follows one sample a pixel: not with multisampling");
-    std::vector<raster::Framebuffer> samples;
-    for (const raster::SamplePosition& p : raster::kSamplePositions4) {
-      samples.emplace_back(s.width, s.height, raster::DepthFormat::D24, fb.primitiveIdStorage().size() > 0);
-      renderSample(s, samples.back(), nullptr, stats, p);
-    }
-    fb = resolveMultisample(samples);
-    return;
+  if (s.samples == 1) return renderSample(s, fb, trace, stats, {128, 128});
+  if (trace) throw Error("a pixel trace follows one sample a pixel: not with multisampling");
+  // Sample 0 into fb itself (its depth and primitive ids are the resolved frame's), the others
+  // into buffers kept between frames (fresh pages would cost more than the samples' rendering).
+  thread_local std::vector<raster::Framebuffer> others;
+  if (others.size() != static_cast<std::size_t>(s.samples - 1) || others[0].width() != fb.width() ||
+      others[0].height() != fb.height() || others[0].hasPrimitiveIds() != fb.hasPrimitiveIds()) {
+    others.clear();
+    for (int k = 1; k < s.samples; ++k)
+      others.emplace_back(fb.width(), fb.height(), fb.depthFormat(), fb.hasPrimitiveIds());
   }
-  renderSample(s, fb, trace, stats, {128, 128});
+  renderSample(s, fb, nullptr, stats, raster::kSamplePositions4[0]);
+  for (int k = 1; k < s.samples; ++k) renderSample(s, others[k - 1], nullptr, stats, raster::kSamplePositions4[k]);
+  resolveMultisampleInto(fb, others);
 }
 
 std::vector<raster::Framebuffer> renderCpuSamples(const Scene& s, PrimitiveIds ids) {

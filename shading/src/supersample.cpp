@@ -1,11 +1,15 @@
 #include "nprt/shading/supersample.hpp"
 
 #include "nprt/core/error.hpp"
+#include "nprt/core/parallel.hpp"
 
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <span>
 
 namespace nprt::shading {
 
@@ -84,28 +88,52 @@ std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& s, i
   return out;
 }
 
-raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples) {
-  if (samples.empty()) throw Error("resolveMultisample: no samples");
-  const raster::Framebuffer& first = samples.front();
-  for (const raster::Framebuffer& f : samples)
+namespace {
+/// resolveMultisampleInto's arithmetic over bytes [0, n) of the four samples' colours, into out
+/// (which may be s0): straight-line, so that the compiler vectorises it.
+void resolveBytes(const std::uint8_t* s0, const std::uint8_t* __restrict s1, const std::uint8_t* __restrict s2,
+                  const std::uint8_t* __restrict s3, std::uint8_t* out, std::size_t n) {
+  constexpr float kInv255 = 1.0F / 255.0F;
+  for (std::size_t i = 0; i < n; ++i) {
+    float sum = 0.0F + static_cast<float>(s0[i]) * kInv255;
+    sum += static_cast<float>(s1[i]) * kInv255;
+    sum += static_cast<float>(s2[i]) * kInv255;
+    sum += static_cast<float>(s3[i]) * kInv255;
+    // In [0, 1] without llvmpipe's clamp: float(255 * float(1/255)) is 1 exactly, so the mean
+    // of four samples is at most 1 (a clamp's compare would keep the loop from vectorising).
+    const float v = sum * 0.25F * (255.0F / 256.0F) + 32768.0F;
+    out[i] = static_cast<std::uint8_t>(std::bit_cast<std::uint32_t>(v));
+  }
+}
+} // namespace
+
+void resolveMultisampleInto(raster::Framebuffer& first, std::span<const raster::Framebuffer> others) {
+  for (const raster::Framebuffer& f : others)
     if (f.width() != first.width() || f.height() != first.height())
       throw Error("resolveMultisample: samples of one size expected");
-  raster::Framebuffer out = first;
-  auto& colours = out.colours();
   // llvmpipe resolves with util_blitter's resolve shader: the samples fetched as floats (unorm8
   // c as c * float(1/255): lp_build_unsigned_norm_to_float), summed in sample order from 0,
   // times 1/n, stored as unorm8 by lp_build_clamped_float_to_unsigned_norm: x * 255/256 added to
   // 2^15, whose float rounding (to nearest even) leaves round(x * 255) in the low 8 bits. Every
   // step in float, none fused (-ffp-contract=off). Measured: the rounding of ties in the mean
   // follows these float errors (0, 0, 217, 217 gives 109; 0, 0, 130, 0 gives 32).
-  const float inv255 = 1.0F / 255.0F, invN = 1.0F / static_cast<float>(samples.size());
-  for (std::size_t i = 0; i < colours.size(); ++i)
-    for (std::size_t k = 0; k < 4; ++k) {
-      float sum = 0.0F;
-      for (const raster::Framebuffer& f : samples) sum += static_cast<float>(f.colours()[i][k]) * inv255;
-      const float v = std::clamp(sum * invN, 0.0F, 1.0F) * (255.0F / 256.0F) + 32768.0F;
-      colours[i][k] = static_cast<std::uint8_t>(std::bit_cast<std::uint32_t>(v) & 0xFFu);
-    }
+  if (others.size() != 3) throw Error("resolveMultisample: 4 samples expected");
+  auto bytesOf = [](const raster::Framebuffer& f) { return reinterpret_cast<const std::uint8_t*>(f.colours().data()); };
+  const std::uint8_t *const s0 = bytesOf(first), *const s1 = bytesOf(others[0]), *const s2 = bytesOf(others[1]),
+                            *const s3 = bytesOf(others[2]);
+  auto* const out = reinterpret_cast<std::uint8_t*>(first.colours().data());
+  const std::size_t bytes = first.colours().size() * 4;
+  constexpr std::size_t kChunk = 1 << 14; // bytes a task
+  parallel::forRange<std::size_t>(0, (bytes + kChunk - 1) / kChunk, 1, [&](parallel::Range<std::size_t> r) {
+    const std::size_t at = r.begin() * kChunk, end = std::min(bytes, r.end() * kChunk);
+    resolveBytes(s0 + at, s1 + at, s2 + at, s3 + at, out + at, end - at);
+  });
+}
+
+raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples) {
+  if (samples.empty()) throw Error("resolveMultisample: no samples");
+  raster::Framebuffer out = samples.front();
+  resolveMultisampleInto(out, std::span(samples).subspan(1));
   return out;
 }
 

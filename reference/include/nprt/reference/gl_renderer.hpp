@@ -33,10 +33,11 @@ public:
 
   /// The mesh, the style's program and texture (again when the mesh, style or estimator changes).
   void upload(const shading::Scene& scene);
-  /// One frame at scene.width x scene.height into the FBO; throws nprt::Error on a GL failure.
+  /// One frame at scene.width x scene.height into the FBO (multisampled: resolved too); throws
+  /// nprt::Error on a GL failure.
   void draw(const shading::Scene& scene);
   /// The last frame: colour, D24 depth and primitive ids, bottom row first; multisampled, the
-  /// colour resolved by glBlitFramebuffer, depth and primitive ids sample 0's.
+  /// colour draw() resolved by glBlitFramebuffer, depth and primitive ids sample 0's.
   raster::Framebuffer readBack() const;
   /// A multisampled frame's samples, one framebuffer each (as renderCpuSamples gives them).
   std::vector<raster::Framebuffer> readSamples() const;

@@ -10,6 +10,7 @@
 
 #include "nprt/raster/framebuffer.hpp"
 
+#include <span>
 #include <vector>
 
 namespace nprt::shading {
@@ -26,5 +27,8 @@ std::vector<raster::Rgba16> resolveSupersample16(const raster::Framebuffer& samp
 /// channel the mean of the samples' stored values (GL resolves a linear RGBA8 buffer without
 /// regard to sRGB), in float, rounded to nearest. Depth and primitive ids are sample 0's.
 raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples);
+/// The same in place: `first`'s colours (sample 0's) replaced by the resolve of it and `others`
+/// (samples 1, 2, 3), its depth and primitive ids kept.
+void resolveMultisampleInto(raster::Framebuffer& first, std::span<const raster::Framebuffer> others);
 
 } // namespace nprt::shading
