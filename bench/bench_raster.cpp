@@ -255,6 +255,8 @@ struct Bench {
 
   struct StageRow {
     std::string pass;
+    int samples = 1;
+    std::string label() const { return samples > 1 ? pass + " (" + std::to_string(samples) + " samples)" : pass; }
     raster::DrawStats stats;
     double ms = 0, linesMs = 0;
     std::size_t pixels = 0, setupBytes = 0, vertexBytes = 0;
@@ -402,11 +404,11 @@ struct Bench {
           if (s.samples > 1) row["samples"] = s.samples;
           report["results"].push_back(row);
         }
-        if (s.cull != raster::CullMode::None || s.samples > 1) continue;
+        if (s.cull != raster::CullMode::None) continue;
         // The stage breakdown, at one thread unless --breakdown-threads says otherwise.
         tbb::task_arena one(breakdownThreads);
         StageRow& r = stages.emplace_back();
-        r.pass = p.name;
+        r.pass = p.name, r.samples = s.samples;
         r.pixels = static_cast<std::size_t>(scene.width) * scene.height;
         for (int f = 0; f < frames; ++f)
           one.execute([&] {
@@ -446,13 +448,13 @@ struct Bench {
       const double shaded = double(r.stats.shaded) / n;
       const double clear = double(r.stats.clearNs) / n / 1e6, cov = double(r.stats.coverageNs) / n / 1e6,
                    planes = double(r.stats.planesNs) / n / 1e6, shade = double(r.stats.shadingNs) / n / 1e6;
-      std::cout << "| " << r.pass << " | " << fmt("%.2f", r.linesMs) << " | " << fmt("%.2f", r.stats.vertexMs / n)
+      std::cout << "| " << r.label() << " | " << fmt("%.2f", r.linesMs) << " | " << fmt("%.2f", r.stats.vertexMs / n)
                 << " | " << fmt("%.2f", r.stats.setupMs / n) << " | " << fmt("%.2f", clear) << " | " << fmt("%.2f", cov)
                 << " | " << fmt("%.2f", planes) << " | " << fmt("%.2f", shade) << " | " << fmt("%.2f", r.ms) << " | "
                 << fmt("%.1f", double(r.stats.primitives) / n / (r.ms * 1e3)) << " | "
                 << fmt("%.1f", frags / (r.ms * 1e3)) << " | " << fmt("%.3f", shaded / double(r.pixels)) << " | "
                 << fmt("%.2f", shaded / std::max(1.0, double(r.stats.depthPassed) / n)) << " |\n";
-      report["stages"].push_back({{"pass", r.pass},
+      report["stages"].push_back({{"pass", r.label()},
                                   {"lines_ms", r.linesMs},
                                   {"vertex_ms", r.stats.vertexMs / n},
                                   {"setup_ms", r.stats.setupMs / n},
@@ -477,7 +479,8 @@ struct Bench {
                  "| pass | framebuffer bytes | setup records bytes | vertex bytes | at write bandwidth, all threads | "
                  "texel fetches / shaded | flops / shaded (counted in the source) |\n|---|---|---|---|---|---|---|\n";
     for (const StageRow& r : stages) {
-      const double fbBytes = 12.0 * static_cast<double>(r.pixels); // RGBA8 + D24 + primitive id, each once
+      // RGBA8 + D24 + primitive id, each once a sample
+      const double fbBytes = 12.0 * static_cast<double>(r.pixels) * r.samples;
       const double total = fbBytes + 2.0 * double(r.setupBytes) + 2.0 * double(r.vertexBytes); // written and read back
       const bool pencil = r.pass.rfind("pencil", 0) == 0;
       // Interpolation: 24 + 4 per varying (visibility.hpp, interpolate); colour conversion 16.
@@ -492,7 +495,7 @@ struct Bench {
       // Trilinear samples of 8 texels, three per fragment; the tonal art map's one where the face
       // has one chart (styles.glsl's tamFragment), three elsewhere.
       const std::string fetches = r.pass.rfind("pencil-tam", 0) == 0 ? "8-24" : pencil ? "24" : "0";
-      std::cout << "| " << r.pass << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
+      std::cout << "| " << r.label() << " | " << fmt("%.1f MB", fbBytes / 1e6) << " | "
                 << fmt("%.1f MB", double(r.setupBytes) / 1e6) << " | " << fmt("%.1f MB", double(r.vertexBytes) / 1e6)
                 << " | " << fmt("%.2f ms", total / (bwWriteN * 1e6)) << " | " << fetches << " | " << flops << " |\n";
     }

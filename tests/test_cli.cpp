@@ -864,3 +864,25 @@ TEST_CASE("Supersample: a W x H image, 1 is no supersampling, bad values exit 2"
   }
   CHECK(runNprt("view --mesh camel --supersample 2").status == 2);
 }
+
+TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges; other counts exit 2", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "samples";
+  fs::create_directories(dir);
+  const std::string scene = "render --mesh camel --style three-tone --width 120 --height 90 ";
+  const fs::path out = dir / "msaa.png";
+  const Run r = runNprt(scene + "--samples 4 --out " + out.string(), true);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("120x90, 4x multisampled") != std::string::npos);
+  const auto px = rgbaOf(out.string());
+  CHECK(px.size() == std::size_t{120} * 90);
+  CHECK(std::set<std::array<std::uint8_t, 4>>(px.begin(), px.end()).size() > 20); // edges blended
+  REQUIRE(runNprt(scene + "--out " + (dir / "one.png").string()).status == 0);
+  REQUIRE(runNprt(scene + "--samples 1 --out " + (dir / "one-given.png").string()).status == 0);
+  CHECK(fileBytes((dir / "one.png").string()) == fileBytes((dir / "one-given.png").string()));
+  for (const char* bad : {"--samples 2", "--samples 8", "--samples 0", "--samples x", "--samples 4 --debug-pixel 10,10"}) {
+    INFO(bad);
+    CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
+  }
+  CHECK(runNprt("view --mesh camel --samples 4").status == 2);
+}

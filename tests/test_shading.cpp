@@ -558,3 +558,36 @@ TEST_CASE("Supersample: the samples are the larger render's, resolved in linear 
     CHECK_THROWS_AS(shading::makeScene(camel, bad), UsageError);
   }
 }
+
+TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled primitive has its colour", "[shading][msaa]") {
+  // The fragment is shaded once, at the pixel's centre (GL 4.6 §14.3.1): where every sample shows
+  // the primitive that owns the centre without multisampling, the resolve of four equal colours is
+  // that colour, bit for bit; and no pixel differs elsewhere unless its samples differ.
+  for (const shading::Style style : {shading::Style::ThreeTone, shading::Style::Pencil, shading::Style::Normals}) {
+    INFO(shading::styleName(style));
+    shading::Scene one = meshScene("horse", style, {90.0F, 10.0F}, 160, 120);
+    shading::Scene four = one;
+    four.samples = 4;
+    const raster::Framebuffer a = shading::renderCpu(one);
+    const std::vector<raster::Framebuffer> s = shading::renderCpuSamples(four);
+    const raster::Framebuffer r = shading::resolveMultisample(s);
+    std::size_t interior = 0, edge = 0;
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 160; ++x) {
+        const std::uint32_t id = a.primitiveId(x, y);
+        bool same = true, alike = true;
+        for (const raster::Framebuffer& f : s) {
+          same = same && f.primitiveId(x, y) == id;
+          alike = alike && f.primitiveId(x, y) == s[0].primitiveId(x, y);
+        }
+        if (same) {
+          ++interior;
+          CHECK(r.colour(x, y) == a.colour(x, y));
+        } else if (!alike) {
+          ++edge;
+        }
+      }
+    CHECK(interior > 10000);
+    CHECK(edge > 100);
+  }
+}

@@ -13,7 +13,7 @@ namespace nprt::shading {
 #if defined(NPRT_HAVE_AVX2_BUILD)
 namespace avx2 {
 void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
-                  raster::SamplePosition sample);
+                  raster::Framebuffer* const* moreSamples);
 }
 #endif
 
@@ -44,12 +44,13 @@ std::uint64_t drawBytes(Style style, std::size_t vertexCount, std::size_t triang
 } // namespace detail
 
 namespace {
-void renderSample(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
-                  raster::SamplePosition sample) {
+/// The frame into fb, and with multisampling its samples 1, 2, 3 into moreSamples (draw.hpp).
+void renderIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
+               raster::Framebuffer* const* moreSamples) {
 #if defined(NPRT_HAVE_AVX2_BUILD)
-  if (raster::simdActive()) return avx2::renderCpuIsa(s, fb, trace, stats, sample);
+  if (raster::simdActive()) return avx2::renderCpuIsa(s, fb, trace, stats, moreSamples);
 #endif
-  base::renderCpuIsa(s, fb, trace, stats, sample);
+  base::renderCpuIsa(s, fb, trace, stats, moreSamples);
 }
 } // namespace
 
@@ -60,7 +61,7 @@ raster::Framebuffer renderCpu(const Scene& s, PrimitiveIds ids) {
 }
 
 void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats) {
-  if (s.samples == 1) return renderSample(s, fb, trace, stats, {128, 128});
+  if (s.samples == 1) return renderIsa(s, fb, trace, stats, nullptr);
   if (trace) throw Error("a pixel trace follows one sample a pixel: not with multisampling");
   // Sample 0 into fb itself (its depth and primitive ids are the resolved frame's), the others
   // into buffers kept between frames (fresh pages would cost more than the samples' rendering).
@@ -71,18 +72,18 @@ void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trac
     for (int k = 1; k < s.samples; ++k)
       others.emplace_back(fb.width(), fb.height(), fb.depthFormat(), fb.hasPrimitiveIds());
   }
-  renderSample(s, fb, nullptr, stats, raster::kSamplePositions4[0]);
-  for (int k = 1; k < s.samples; ++k) renderSample(s, others[k - 1], nullptr, stats, raster::kSamplePositions4[k]);
+  raster::Framebuffer* targets[3] = {&others[0], &others[1], &others[2]};
+  renderIsa(s, fb, nullptr, stats, targets);
   resolveMultisampleInto(fb, others);
 }
 
 std::vector<raster::Framebuffer> renderCpuSamples(const Scene& s, PrimitiveIds ids) {
   if (s.samples != 4) throw Error("renderCpuSamples: a scene of 4 samples a pixel expected");
   std::vector<raster::Framebuffer> samples;
-  for (const raster::SamplePosition& p : raster::kSamplePositions4) {
+  for (int k = 0; k < 4; ++k)
     samples.emplace_back(s.width, s.height, raster::DepthFormat::D24, ids == PrimitiveIds::Keep);
-    renderSample(s, samples.back(), nullptr, nullptr, p);
-  }
+  raster::Framebuffer* targets[3] = {&samples[1], &samples[2], &samples[3]};
+  renderIsa(s, samples[0], nullptr, nullptr, targets);
   return samples;
 }
 

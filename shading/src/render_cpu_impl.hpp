@@ -347,9 +347,10 @@ template <class V, V (*Vertex)(glsl::Attributes, glsl::Uniforms), auto Fragment,
 
 /// This instruction set's renderCpu (render_cpu.cpp chooses; scene.hpp documents it).
 void renderCpuIsa(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trace, raster::DrawStats* stats,
-                  raster::SamplePosition sample) {
+                  raster::Framebuffer* const* moreSamples) {
   raster::DrawState mesh = s.state, lines = s.lineState;
-  mesh.sampleX = lines.sampleX = sample.x, mesh.sampleY = lines.sampleY = sample.y;
+  mesh.samples = lines.samples = s.samples;
+  mesh.moreSamples = lines.moreSamples = moreSamples;
   lines.rectangularLines = s.samples > 1;
   mesh.trace = lines.trace = trace;
   mesh.stats = lines.stats = stats;

@@ -58,6 +58,7 @@ def test_mesh_info_is_info_json(horse, tmp_path):
     ("curvature", ["--curvature", "gaussian", "--estimator", "rusinkiewicz2004"]),
     ("primid", ["--cull", "back"]),
     ("pencil", ["--supersample", "2"]),
+    ("three-tone", ["--samples", "4", "--lines", "silhouette,crease"]),
 ])
 def test_render_is_the_cli_render_bit_for_bit(horse, tmp_path, style, extra):
     out = tmp_path / (style + ".png")

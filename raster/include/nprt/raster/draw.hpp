@@ -156,7 +156,7 @@ template <class Shader> struct DrawCall {
   /// (kept by the vertex stage, or recomputed from the vertex id).
   bool deferred = shadesVisibleOnly<Shader>() && N > 0 && !state.blend && topology == Topology::Triangles &&
                   !state.trace && (!arrays || shared);
-  Viewport vp{0, 0, fb.width(), fb.height(), 128 - state.sampleX, 128 - state.sampleY};
+  Viewport vp{0, 0, fb.width(), fb.height(), state.samples > 1 ? kSampleMargin : 0};
   ClipPlanes planes = ClipPlanes::forViewport(vp.width, vp.height);
   bool d32f = fb.depthFormat() == DepthFormat::D32F;
   std::size_t perPrim = topology == Topology::Triangles ? 3 : 2;
@@ -447,7 +447,6 @@ template <class Shader> struct DrawCall {
     const int tx = static_cast<int>(b % tilesX), ty = static_cast<int>(b / tilesX);
     const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, vp.width),
                     std::min((ty + 1) * kTileSize, vp.height)};
-    DrawStats* stats = state.stats;
     auto& prims = tilePrimitives<N>();
     prims.clear();
     for (std::size_t slot = 0; slot < batchCount; ++slot) {
@@ -455,22 +454,44 @@ template <class Shader> struct DrawCall {
       for (std::uint32_t i : chunk.bins[b]) prims.push_back(&chunk.setups[i]);
     }
     // A tile known to hold the clear's values already is not written again (draw(), below);
-    // one drawn into is no longer known to.
-    std::uint8_t& clean = fb.cleanTiles().tile[b];
-    if (clear && !clean) {
+    // one drawn into is no longer known to. Each sample's framebuffer keeps its own.
+    auto clearOf = [&](Framebuffer& target) {
+      std::uint8_t& clean = target.cleanTiles().tile[b];
+      const bool clearIt = clear && !clean;
+      if (!prims.empty())
+        clean = 0;
+      else if (clear)
+        clean = 1;
+      return clearIt;
+    };
+    if (state.samples == 1) return rasterizeSample(prims, tile, state, fb, buf, clearOf(fb), nullptr, 0);
+    SampleReuse& reuse = SampleReuse::forThisThread();
+    for (int k = 0; k < state.samples; ++k) {
+      DrawState at = state;
+      at.sampleX = kSamplePositions4[k].x, at.sampleY = kSamplePositions4[k].y;
+      Framebuffer& target = k == 0 ? fb : *state.moreSamples[k - 1];
+      rasterizeSample(prims, tile, at, target, buf, clearOf(target), &reuse, k);
+    }
+    reuse.forget();
+  }
+
+  /// One sample of tile `tile` (the only one without multisampling) into `target`, cleared first
+  /// when `clearIt`.
+  void rasterizeSample(std::span<const SetupTriangle<N>* const> prims, const Tile& tile, const DrawState& state,
+                       Framebuffer& target, const DrawBuffers<N>& buf, bool clearIt, SampleReuse* reuse,
+                       int sample) const {
+    DrawStats* stats = state.stats;
+    if (clearIt) {
       const auto c0 = stats ? nowNs() : 0;
-      clearTile(fb, tile, *state.clear, prims.empty());
+      clearTile(target, tile, *state.clear, prims.empty());
       if (stats) stats->clearNs += nowNs() - c0;
     }
-    if (!prims.empty())
-      clean = 0;
-    else if (clear)
-      clean = 1;
     if constexpr (shadesVisibleOnly<Shader>()) {
       if (!state.blend && topology == Topology::Triangles) {
         TileCounts counts;
         counts.timed = stats != nullptr;
-        rasterizeTileVisible<Shader>(prims, tile, state, shader, fb, counts, VertexSource{*this, buf});
+        rasterizeTileVisible<Shader>(prims, tile, state, shader, target, counts, VertexSource{*this, buf}, reuse,
+                                     sample);
         if (stats) {
           stats->fragments += counts.fragments;
           stats->depthPassed += counts.depthPassed;
@@ -483,7 +504,7 @@ template <class Shader> struct DrawCall {
       }
     }
     const auto r0 = stats ? nowNs() : 0;
-    for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, fb);
+    for (const SetupTriangle<N>* s : prims) rasterizeTriangle(*s, tile, state, shader, target);
     if (stats) stats->coverageNs += nowNs() - r0;
   }
 
@@ -514,7 +535,7 @@ template <class Shader> struct DrawCall {
         }
         const WindowVertex w = toWindow(f.clip[v], vp);
         f.window[v] = {w.x, w.y, w.z};
-        f.fixedX[v] = snap(w.x) + vp.shiftX, f.fixedY[v] = snap(w.y) + vp.shiftY;
+        f.fixedX[v] = snap(w.x), f.fixedY[v] = snap(w.y);
       }
     }
     ++tr.draws;
@@ -583,16 +604,19 @@ template <class Shader> void draw(Framebuffer& fb, const DrawState& state, const
   // those are its empty tiles, whose clear, with streaming stores, waited on the memory's write
   // bandwidth: 0.6 ms of the horse's 1080p frame at one thread, half its tiles. GPUs keep such
   // fast-clear state too; llvmpipe writes every tile's clear (lp_rast_clear_color).
-  Framebuffer::CleanTiles& clean = fb.cleanTiles();
-  if (!clean.known || clean.tile.size() != call.tileCount) {
-    clean.tile.assign(call.tileCount, 0);
-    clean.known = true;
-  }
-  if (state.clear) {
-    const detail::ClearBits bits = detail::clearBits(fb, *state.clear);
-    if (clean.colour != bits.colour || clean.depth != bits.depth) {
-      std::fill(clean.tile.begin(), clean.tile.end(), std::uint8_t{0});
-      clean.colour = bits.colour, clean.depth = bits.depth;
+  for (int k = 0; k < state.samples; ++k) {
+    Framebuffer& target = k == 0 ? fb : *state.moreSamples[k - 1];
+    Framebuffer::CleanTiles& clean = target.cleanTiles();
+    if (!clean.known || clean.tile.size() != call.tileCount) {
+      clean.tile.assign(call.tileCount, 0);
+      clean.known = true;
+    }
+    if (state.clear) {
+      const detail::ClearBits bits = detail::clearBits(target, *state.clear);
+      if (clean.colour != bits.colour || clean.depth != bits.depth) {
+        std::fill(clean.tile.begin(), clean.tile.end(), std::uint8_t{0});
+        clean.colour = bits.colour, clean.depth = bits.depth;
+      }
     }
   }
   for (std::size_t firstChunk = 0; firstChunk < chunkCount || firstChunk == 0; firstChunk += batchChunks) {

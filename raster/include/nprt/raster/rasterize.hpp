@@ -198,7 +198,10 @@ void rasterizeTriangle(const SetupTriangle<Shader::kVaryings>& t, const Tile& ti
       for (int lane = 0; lane < 4; ++lane) q.dVdx[k][lane] = q.dVdy[k][lane] = 0.0F;
   // Edge functions at the quad's lower-left pixel, stepped exactly in 64-bit integers.
   std::int64_t rowE[4];
-  for (int e = 0; e < 4; ++e) rowE[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * qx0 + t.edgeAt(e).stepY * qy0;
+  for (int e = 0; e < 4; ++e) {
+    const Edge& g = t.edgeAt(e);
+    rowE[e] = g.c + sampleOffset(g, state) + g.stepX * qx0 + g.stepY * qy0;
+  }
   for (int qy = qy0; qy < y1; qy += 2) {
     // Lanes outside the clipped box (tile, viewport, bounding box) are never covered.
     const std::uint8_t rowMask = static_cast<std::uint8_t>((qy >= y0 ? 0x3 : 0) | (qy + 1 < y1 ? 0xC : 0));

@@ -53,9 +53,9 @@ static_assert(2 * (kWindowBits + kSubpixelBits + 1) < 63, "edge deltas' products
 
 struct Viewport {
   int x = 0, y = 0, width = 1, height = 1;
-  /// Added to every snapped coordinate: 128 minus the sample position (DrawState::sampleX, Y), so
-  /// that the edge functions at pixel centres (256 px, 256 py) are those at the sample.
-  std::int32_t shiftX = 0, shiftY = 0;
+  /// Multisampling: every primitive's pixel bounds widened by this many 1/256 pixel (the samples'
+  /// largest distance from the pixel centre, 96), so that one setup serves every sample.
+  std::int32_t margin = 0;
 };
 
 /// An edge function E(px, py) = c + stepX * px + stepY * py at pixel (px, py), whose centre is
@@ -134,8 +134,8 @@ static_assert(sizeof(SetupTriangle<32>) == 3 * 64);
 
 /// Snapped extent (1/256 pixel) below which a primitive's edge functions fit 32 bits: 64 pixels.
 inline constexpr std::int64_t kSmallExtent = std::int64_t{1} << 14;
-static_assert(2 * kSmallExtent * (kSmallExtent + 8 * kFixedOne) < (std::int64_t{1} << 30),
-              "a small primitive's edge functions over its bounds fit an int32");
+static_assert(2 * kSmallExtent * (kSmallExtent + 9 * kFixedOne) < (std::int64_t{1} << 30),
+              "a small primitive's edge functions over its bounds (a multisampling margin included) fit an int32");
 
 struct WindowVertex {
   float x, y, z, invW;
@@ -185,14 +185,20 @@ template <class L, class Out> void project(typename L::Float x, typename L::Floa
   toWindow<L>(x, y, z, w, vp, window);
   // The record as floats (w: 4), then as int32 (X, Y: 4 and 5).
   L::storeRows(window, [&](int l) { return reinterpret_cast<float*>(out(l)); });
-  using I = typename L::Int;
-  L::storePairs(snap<L>(window[0]) + I(vp.shiftX), snap<L>(window[1]) + I(vp.shiftY),
+  L::storePairs(snap<L>(window[0]), snap<L>(window[1]),
                 [&](int l) { return reinterpret_cast<std::int32_t*>(out(l)) + 4; });
 }
 inline ProjectedVertex project(const glm::vec4& clip, const Viewport& vp) {
   ProjectedVertex p;
   project<Lanes<1>>(clip.x, clip.y, clip.z, clip.w, vp, [&](int) { return &p; });
   return p;
+}
+
+/// The edge function's value at the state's sample (DrawState::sampleX, Y) less its value at the
+/// pixel centre: steps are whole pixels (multiples of 256), so the sample's offset from the centre,
+/// in 1/256 pixel, gives an exact integer. 0 without multisampling.
+inline std::int64_t sampleOffset(const Edge& g, const DrawState& state) {
+  return (g.stepX * (state.sampleX - 128) + g.stepY * (state.sampleY - 128)) / kFixedOne;
 }
 
 inline Edge makeEdge(std::int64_t xi, std::int64_t yi, std::int64_t xj, std::int64_t yj) {
@@ -217,10 +223,11 @@ pixelBounds(const std::int64_t (&X)[K], const std::int64_t (&Y)[K], const Viewpo
     minX = std::min(minX, X[i]), maxX = std::max(maxX, X[i]);
     minY = std::min(minY, Y[i]), maxY = std::max(maxY, Y[i]);
   }
-  out.minX = static_cast<int>(std::max<std::int64_t>(-((-minX) >> kSubpixelBits), vp.x));
-  out.maxX = static_cast<int>(std::min<std::int64_t>(maxX >> kSubpixelBits, vp.x + vp.width - 1));
-  out.minY = static_cast<int>(std::max<std::int64_t>(-((-minY) >> kSubpixelBits), vp.y));
-  out.maxY = static_cast<int>(std::min<std::int64_t>(maxY >> kSubpixelBits, vp.y + vp.height - 1));
+  const std::int64_t m = vp.margin;
+  out.minX = static_cast<int>(std::max<std::int64_t>(-((m - minX) >> kSubpixelBits), vp.x));
+  out.maxX = static_cast<int>(std::min<std::int64_t>((maxX + m) >> kSubpixelBits, vp.x + vp.width - 1));
+  out.minY = static_cast<int>(std::max<std::int64_t>(-((m - minY) >> kSubpixelBits), vp.y));
+  out.maxY = static_cast<int>(std::min<std::int64_t>((maxY + m) >> kSubpixelBits, vp.y + vp.height - 1));
   out.small = maxX - minX < kSmallExtent && maxY - minY < kSmallExtent;
   return out.minX <= out.maxX && out.minY <= out.maxY;
 }
@@ -296,10 +303,11 @@ template <class L> struct SetupLanes {
   [[gnu::always_inline]] void bound(const Viewport& vp) {
     const I minX = L::min(X[0], L::min(X[1], X[2])), maxX = L::max(X[0], L::max(X[1], X[2]));
     const I minY = L::min(Y[0], L::min(Y[1], Y[2])), maxY = L::max(Y[0], L::max(Y[1], Y[2]));
-    minPX = L::max(-((-minX) >> kSubpixelBits), I(vp.x));
-    maxPX = L::min(maxX >> kSubpixelBits, I(vp.x + vp.width - 1));
-    minPY = L::max(-((-minY) >> kSubpixelBits), I(vp.y));
-    maxPY = L::min(maxY >> kSubpixelBits, I(vp.y + vp.height - 1));
+    const I m(vp.margin); // multisampling's margin (Viewport)
+    minPX = L::max(-((m - minX) >> kSubpixelBits), I(vp.x));
+    maxPX = L::min((maxX + m) >> kSubpixelBits, I(vp.x + vp.width - 1));
+    minPY = L::max(-((m - minY) >> kSubpixelBits), I(vp.y));
+    maxPY = L::min((maxY + m) >> kSubpixelBits, I(vp.y + vp.height - 1));
     accept &= ~L::bits(minPX > maxPX || minPY > maxPY);
     const I extent(static_cast<std::int32_t>(kSmallExtent));
     smallBits = L::bits(maxX - minX < extent && maxY - minY < extent);
@@ -453,7 +461,7 @@ setupTriangles(const ProjectedVertex* const (&v)[L::kWidth][3], int count, const
   s.bound(vp);
   if (kOne && !s.accept) return 0;
   s.edges();
-  s.rejectUncoveredTiny();
+  if (vp.margin == 0) s.rejectUncoveredTiny(); // multisampled, a sample may be covered where no centre is
   s.template planes<kBarycentric>(state, d32f);
   if (!s.accept) return 0;
   s.template store<kBarycentric>(primitiveId, out);

@@ -109,9 +109,9 @@ inline LineEnds lineEnds(const float xw[2], const float yw[2]) {
 /// The parallelogram of the ends moved by their offsets, widened by halfWidth (fixed point) in
 /// the minor direction, as X, Y (fixed point, counter-clockwise or clockwise).
 inline void lineCorners(const float xw[2], const float yw[2], const LineEnds& e, std::int64_t halfWidth,
-                        const Viewport& vp, std::int64_t (&X)[4], std::int64_t (&Y)[4]) {
-  const std::int64_t ax = snap(xw[e.first] + e.xOff) + vp.shiftX, ay = snap(yw[e.first] + e.yOff) + vp.shiftY;
-  const std::int64_t bx = snap(xw[e.second] + e.xOffEnd) + vp.shiftX, by = snap(yw[e.second] + e.yOffEnd) + vp.shiftY;
+                        std::int64_t (&X)[4], std::int64_t (&Y)[4]) {
+  const std::int64_t ax = snap(xw[e.first] + e.xOff), ay = snap(yw[e.first] + e.yOff);
+  const std::int64_t bx = snap(xw[e.second] + e.xOffEnd), by = snap(yw[e.second] + e.yOffEnd);
   if (e.xMajor) {
     X[0] = ax, Y[0] = ay - halfWidth, X[1] = bx, Y[1] = by - halfWidth;
     X[2] = bx, Y[2] = by + halfWidth, X[3] = ax, Y[3] = ay + halfWidth;
@@ -125,14 +125,14 @@ inline void lineCorners(const float xw[2], const float yw[2], const LineEnds& e,
 /// side, perpendicular to it, ends not moved), as llvmpipe's rectangular lines make it: the
 /// perpendicular offset (-dy, dx) width / (2 |d|) snapped on its own, then subtracted from and
 /// added to the snapped ends.
-inline void rectangleCorners(const float xw[2], const float yw[2], float width, const Viewport& vp,
-                             std::int64_t (&X)[4], std::int64_t (&Y)[4]) {
+inline void rectangleCorners(const float xw[2], const float yw[2], float width, std::int64_t (&X)[4],
+                             std::int64_t (&Y)[4]) {
   const float dx = xw[0] - xw[1], dy = yw[0] - yw[1];
   const float scale = (width * 0.5F) / std::sqrt(dx * dx + dy * dy);
   const std::int64_t tx = roundToInt(-dy * scale * static_cast<float>(kFixedOne));
   const std::int64_t ty = roundToInt(dx * scale * static_cast<float>(kFixedOne));
-  const std::int64_t ax = snap(xw[0]) + vp.shiftX, ay = snap(yw[0]) + vp.shiftY;
-  const std::int64_t bx = snap(xw[1]) + vp.shiftX, by = snap(yw[1]) + vp.shiftY;
+  const std::int64_t ax = snap(xw[0]), ay = snap(yw[0]);
+  const std::int64_t bx = snap(xw[1]), by = snap(yw[1]);
   X[0] = ax - tx, Y[0] = ay - ty, X[1] = bx - tx, Y[1] = by - ty;
   X[2] = bx + tx, Y[2] = by + ty, X[3] = ax + tx, Y[3] = ay + ty;
 }
@@ -161,19 +161,18 @@ bool lineQuad(const std::int64_t (&X)[4], const std::int64_t (&Y)[4], const View
 /// multisampling have no half-pixel offset; empty bounds drop the line (a 0.5-pixel horizontal segment inside one pixel
 /// column covers no sample), and only the 64 x 64 tiles they touch rasterize it, over whole tiles. `out`'s bounds are
 /// clamped to those tiles; false when the line is dropped.
-template <int N> bool binLikeLlvmpipe(const std::int64_t (&X)[4], const std::int64_t (&Y)[4], const Viewport& vp,
-                                      SetupTriangle<N>& out) {
+template <int N> bool binLikeLlvmpipe(const std::int64_t (&X)[4], const std::int64_t (&Y)[4], SetupTriangle<N>& out) {
   constexpr int kLlvmpipeTile = 64;
-  // The corners as llvmpipe snaps them: without the sample's shift and the half-pixel offset.
-  auto bounds = [](const std::int64_t(&c)[4], std::int64_t shift, int& lo, int& hi) {
-    const std::int64_t a = std::min({c[0], c[1], c[2], c[3]}) - shift + kFixedOne / 2;
-    const std::int64_t b = std::max({c[0], c[1], c[2], c[3]}) - shift + kFixedOne / 2;
+  // The corners as llvmpipe snaps them with multisampling: without the half-pixel offset.
+  auto bounds = [](const std::int64_t(&c)[4], int& lo, int& hi) {
+    const std::int64_t a = std::min({c[0], c[1], c[2], c[3]}) + kFixedOne / 2;
+    const std::int64_t b = std::max({c[0], c[1], c[2], c[3]}) + kFixedOne / 2;
     lo = static_cast<int>((a + kFixedOne - 1) >> kSubpixelBits);
     hi = static_cast<int>(((b + kFixedOne - 1) >> kSubpixelBits) - 1);
     return lo <= hi;
   };
   int x0, x1, y0, y1;
-  if (!bounds(X, vp.shiftX, x0, x1) || !bounds(Y, vp.shiftY, y0, y1)) return false;
+  if (!bounds(X, x0, x1) || !bounds(Y, y0, y1)) return false;
   out.minX = std::max(out.minX, x0 & ~(kLlvmpipeTile - 1)), out.maxX = std::min(out.maxX, x1 | (kLlvmpipeTile - 1));
   out.minY = std::max(out.minY, y0 & ~(kLlvmpipeTile - 1)), out.maxY = std::min(out.maxY, y1 | (kLlvmpipeTile - 1));
   return out.minX <= out.maxX && out.minY <= out.maxY;
@@ -239,12 +238,12 @@ template <int N> [[gnu::noinline]] bool setupLine(const ClipVertex<N>& a, const 
   const detail::LineEnds ends = detail::lineEnds(xw, yw);
   std::int64_t X[4], Y[4];
   if (state.rectangularLines) {
-    detail::rectangleCorners(xw, yw, state.lineWidth, vp, X, Y);
-    if (!detail::lineQuad(X, Y, vp, out) || !detail::binLikeLlvmpipe(X, Y, vp, out)) return false;
+    detail::rectangleCorners(xw, yw, state.lineWidth, X, Y);
+    if (!detail::lineQuad(X, Y, vp, out) || !detail::binLikeLlvmpipe(X, Y, out)) return false;
   } else {
     const std::int64_t halfWidth =
         static_cast<std::int64_t>(std::lround(std::max(1.0F, state.lineWidth))) * kFixedOne / 2;
-    detail::lineCorners(xw, yw, ends, halfWidth, vp, X, Y);
+    detail::lineCorners(xw, yw, ends, halfWidth, X, Y);
     if (!detail::lineQuad(X, Y, vp, out)) return false;
   }
   detail::lineInterpolation(a, b, xw, yw, zw, invW, ends.xMajor, state.rectangularLines, out, planes);

@@ -28,6 +28,8 @@ struct SamplePosition {
 /// reports them, (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875) (the standard
 /// rotated grid), in sample order.
 inline constexpr SamplePosition kSamplePositions4[4] = {{96, 32}, {224, 96}, {32, 160}, {160, 224}};
+/// The farthest a sample of kSamplePositions4 lies from its pixel's centre in x or y, 1/256 pixel.
+inline constexpr int kSampleMargin = 96;
 
 struct DrawState {
   CullMode cull = CullMode::None; ///< front faces are counter-clockwise in window coordinates (GL_CCW)
@@ -42,9 +44,14 @@ struct DrawState {
   bool blend = false;
   /// glLineWidth, in pixels.
   float lineWidth = 1.0F;
-  /// Multisampling (GL 4.6 §14.3.1): the position of the sample this draw rasterizes, in 1/256
-  /// pixel from the pixel's lower-left corner (the centre, 128, without multisampling). Coverage
-  /// and depth are taken there; the fragment is still shaded at the pixel's centre.
+  /// Multisampling (GL 4.6 §14.3.1): 1, or 4 samples a pixel at kSamplePositions4, the draw's
+  /// framebuffer holding sample 0 and `moreSamples` samples 1, 2, 3 (framebuffers of its size).
+  /// Coverage and depth are taken at each sample, each fragment shaded once at its pixel's centre
+  /// (a pixel whose samples 0 and k show the same primitive takes sample 0's colour for k).
+  int samples = 1;
+  Framebuffer* const* moreSamples = nullptr;
+  /// The sample one pass of rasterization is at, in 1/256 pixel from the pixel's lower-left corner
+  /// (the centre, 128, without multisampling): set by the draw for each of its samples.
   int sampleX = 128, sampleY = 128;
   /// Lines as the rectangles of multisampled rasterization (GL 4.6 §14.5.4, llvmpipe's
   /// rectangular lines, setup_line.hpp) rather than the aliased diamond-exit parallelograms.

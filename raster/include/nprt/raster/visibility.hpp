@@ -74,6 +74,34 @@ struct TileVisibility {
   }
 };
 
+/// Multisampling: sample 0's owners of the tile, kept for the other samples' pass 2, where a pixel
+/// whose owner is sample 0's takes sample 0's colour rather than being shaded again (a fragment is
+/// shaded once, at its pixel's centre, whichever samples it covers: GL 4.6 §14.3.1).
+struct SampleReuse {
+  alignas(32) std::uint32_t owner[kTileSize * kTileSize]; ///< kNone outside the bounds kept
+  int minX = kTileSize, minY = kTileSize, maxX = -1, maxY = -1;
+  const Rgba8* colour = nullptr; ///< sample 0's colour buffer
+  SampleReuse() {
+    for (std::uint32_t& o : owner) o = TileVisibility::kNone;
+  }
+  /// vis's owners (before pass 2 resets them) kept.
+  void keep(const TileVisibility& vis, const Rgba8* sample0) {
+    minX = vis.minX, minY = vis.minY, maxX = vis.maxX, maxY = vis.maxY, colour = sample0;
+    for (int ly = minY; ly <= maxY; ++ly)
+      std::copy_n(vis.owner + ly * kTileSize + minX, maxX - minX + 1, owner + ly * kTileSize + minX);
+  }
+  /// Back to kNone everywhere, for the next tile.
+  void forget() {
+    for (int ly = minY; ly <= maxY; ++ly)
+      std::fill_n(owner + ly * kTileSize + minX, maxX - minX + 1, TileVisibility::kNone);
+    minX = minY = kTileSize, maxX = maxY = -1;
+  }
+  static SampleReuse& forThisThread() {
+    thread_local SampleReuse r;
+    return r;
+  }
+};
+
 /// Per-tile counts of the fragment work (stats.hpp).
 struct TileCounts {
   std::uint64_t fragments = 0, depthPassed = 0, shaded = 0;
@@ -114,7 +142,8 @@ void resolveSmallD24(const SetupTriangle<N>& t, std::uint32_t index, const Tile&
   for (int e = 0; e < kEdges; ++e) {
     const Edge& g = t.edgeAt(e);
     const auto sx = static_cast<std::int32_t>(g.stepX), sy = static_cast<std::int32_t>(g.stepY);
-    row[e] = I(static_cast<std::int32_t>(g.c + g.stepX * x0 + g.stepY * y0)) + (dx * I(sx) + dy * I(sy));
+    row[e] = I(static_cast<std::int32_t>(g.c + sampleOffset(g, state) + g.stepX * x0 + g.stepY * y0)) +
+             (dx * I(sx) + dy * I(sy));
     stepX[e] = I(kCols * sx);
     stepY[e] = I(kRows * sy);
   }
@@ -199,7 +228,10 @@ template <int N> [[gnu::noinline]] void resolveByPixel(const SetupTriangle<N>& t
   };
 
   std::int64_t row[4];
-  for (int e = 0; e < 4; ++e) row[e] = t.edgeAt(e).c + t.edgeAt(e).stepX * x0 + t.edgeAt(e).stepY * y0;
+  for (int e = 0; e < 4; ++e) {
+    const Edge& g = t.edgeAt(e);
+    row[e] = g.c + sampleOffset(g, state) + g.stepX * x0 + g.stepY * y0;
+  }
   for (int py = y0; py < y1; ++py) {
     const double zy = t.dzdy * (double(static_cast<float>(py) + sampleY) - t.y0);
     std::int64_t E[4] = {row[0], row[1], row[2], row[3]};
@@ -242,12 +274,19 @@ template <int N> struct DeferredPlanes {
   std::vector<VaryingPlanes<N>> planes;
   std::vector<std::uint32_t> stamp;
   std::vector<std::uint32_t> needed; ///< the tile's primitives that own a pixel (a count says how many)
+  /// made[k] == current: entry k's planes are made for this tile (a multisampled draw's later
+  /// samples need most of them again).
+  std::vector<std::uint32_t> made;
   std::uint32_t current = 0;
   void startTile(std::size_t primitives) {
     if (planes.size() < primitives) planes.resize(primitives);
     if (needed.size() < primitives) needed.resize(primitives);
     if (stamp.size() < primitives + 1) stamp.resize(primitives + 1, current); // + 1: the spare entry
-    if (++current == 0) std::fill(stamp.begin(), stamp.end(), current++);     // wrapped: every entry stale
+    if (made.size() < primitives) made.resize(primitives, current);
+    if (++current == 0) { // wrapped: every entry stale
+      std::fill(stamp.begin(), stamp.end(), current);
+      std::fill(made.begin(), made.end(), current++);
+    }
   }
   static DeferredPlanes& forThisThread() {
     thread_local DeferredPlanes p;
@@ -298,7 +337,8 @@ template <int N, class VertexSource> void makeDeferredPlanes(std::span<const Set
     if (j + kAhead < neededCount)
       if (const SetupTriangle<N>& a = *prims[needed[j + kAhead]]; a.deferred) source.prefetch(a);
     const std::uint32_t k = needed[j];
-    if (!prims[k]->deferred) continue;
+    if (!prims[k]->deferred || deferred.made[k] == current) continue;
+    deferred.made[k] = current;
     float scratch[3][N > 0 ? N : 1];
     const float* v[3];
     for (int i = 0; i < 3; ++i) v[i] = source.get(*prims[k], i, scratch[i]);
@@ -371,10 +411,12 @@ template <class L, int N> void writePrimitiveIds(std::span<const SetupTriangle<N
 
 /// Pass 2 with colour writes on: the written pixels (listWritten) shaded Q = shaderLanes<Shader>()
 /// at a time, each interpolated in its owner's planes (a deferred primitive's made by
-/// makeDeferredPlanes), their colours and primitive ids written.
+/// makeDeferredPlanes), their colours and primitive ids written; with `reuse` (a multisampled
+/// draw's samples after the first), a pixel whose owner is sample 0's takes sample 0's colour.
 template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::kVaryings>* const> prims,
                                           const Tile& tile, const Shader& shader, Framebuffer& fb, TileVisibility& vis,
-                                          const DeferredPlanes<Shader::kVaryings>& deferred, TileCounts& counts) {
+                                          const DeferredPlanes<Shader::kVaryings>& deferred, TileCounts& counts,
+                                          const SampleReuse* reuse) {
   constexpr int N = Shader::kVaryings;
   constexpr int Q = shaderLanes<Shader>();
   constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
@@ -459,7 +501,30 @@ template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::
     }
     flush(n);
   };
-  listWritten<WidestLanes, Q>(vis, take);
+  if (!reuse) return listWritten<WidestLanes, Q>(vis, take);
+  // Pixels sample 0 shaded for the same primitive take its colour; the others are gathered into
+  // full groups of Q before they are shaded (a group shaded for a few lanes costs a whole one).
+  alignas(32) std::int32_t keptOwner[2 * Q], keptPixel[2 * Q];
+  int kept = 0;
+  listWritten<WidestLanes, Q>(vis, [&](const std::int32_t* owner, const std::int32_t* pixel, int n) {
+    for (int l = 0; l < n; ++l) {
+      const auto at64 = static_cast<std::uint32_t>(pixel[l]);
+      if (reuse->owner[at64] != static_cast<std::uint32_t>(owner[l])) {
+        keptOwner[kept] = owner[l], keptPixel[kept] = pixel[l], ++kept;
+        continue;
+      }
+      const std::size_t at = static_cast<std::size_t>(tile.y0 + static_cast<int>(at64 / kTileSize)) * width +
+                             static_cast<std::size_t>(tile.x0 + static_cast<int>(at64 % kTileSize));
+      colour[at] = reuse->colour[at];
+      if (prim) prim[at] = prims[static_cast<std::size_t>(owner[l])]->primitiveId;
+    }
+    if (kept >= Q) {
+      take(keptOwner, keptPixel, Q);
+      kept -= Q;
+      std::copy_n(keptOwner + Q, kept, keptOwner), std::copy_n(keptPixel + Q, kept, keptPixel);
+    }
+  });
+  if (kept > 0) take(keptOwner, keptPixel, kept);
 }
 
 } // namespace detail
@@ -469,10 +534,12 @@ template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::
 /// primitive's vertices for its planes (get(primitive, k, float* scratch) -> const float*, and
 /// prefetch(primitive) ahead of it): only those that own a pixel are ever made (most of a dense
 /// mesh's triangles are hidden or cover no pixel centre).
+/// Multisampled (`reuse` set), sample 0's owners are kept in it before its pass 2, and the other
+/// samples' pass 2 takes sample 0's colour where the owner is the same (SampleReuse).
 template <class Shader, class VertexSource>
 void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* const> prims, const Tile& tile,
                           const DrawState& state, const Shader& shader, Framebuffer& fb, TileCounts& counts,
-                          const VertexSource& source) {
+                          const VertexSource& source, SampleReuse* reuse = nullptr, int sample = 0) {
   constexpr int N = Shader::kVaryings;
   static_assert(shadesVisibleOnly<Shader>());
   TileVisibility& vis = TileVisibility::forThisThread();
@@ -480,6 +547,7 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
   detail::resolveTile(prims, tile, state, fb, vis, counts);
   const std::uint64_t t1 = counts.timed ? nowNs() : 0;
   counts.coverageNs += t1 - t0;
+  if (reuse && sample == 0) reuse->keep(vis, fb.pixels().colour);
   if (vis.maxX < 0) return;
   if (!state.colourWrite) {
     detail::writePrimitiveIds<WidestLanes>(prims, tile, fb, vis);
@@ -487,11 +555,11 @@ void rasterizeTileVisible(std::span<const SetupTriangle<Shader::kVaryings>* cons
     return;
   }
   DeferredPlanes<N>& deferred = DeferredPlanes<N>::forThisThread();
-  deferred.startTile(prims.size());
+  if (sample == 0) deferred.startTile(prims.size()); // once a tile: later samples reuse the planes made
   if constexpr (readsVaryings<Shader>()) detail::makeDeferredPlanes(prims, vis, source, deferred);
   const std::uint64_t t2 = counts.timed ? nowNs() : 0;
   counts.planesNs += t2 - t1;
-  detail::shadeWritten(prims, tile, shader, fb, vis, deferred, counts);
+  detail::shadeWritten(prims, tile, shader, fb, vis, deferred, counts, reuse && sample > 0 ? reuse : nullptr);
   if (counts.timed) counts.shadingNs += nowNs() - t2;
 }
 
