@@ -880,7 +880,8 @@ TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges; other 
   REQUIRE(runNprt(scene + "--out " + (dir / "one.png").string()).status == 0);
   REQUIRE(runNprt(scene + "--samples 1 --out " + (dir / "one-given.png").string()).status == 0);
   CHECK(fileBytes((dir / "one.png").string()) == fileBytes((dir / "one-given.png").string()));
-  for (const char* bad : {"--samples 2", "--samples 8", "--samples 0", "--samples x", "--samples 4 --debug-pixel 10,10"}) {
+  for (const char* bad :
+       {"--samples 2", "--samples 8", "--samples 0", "--samples x", "--samples 4 --debug-pixel 10,10"}) {
     INFO(bad);
     CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
   }

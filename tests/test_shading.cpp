@@ -559,7 +559,8 @@ TEST_CASE("Supersample: the samples are the larger render's, resolved in linear 
   }
 }
 
-TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled primitive has its colour", "[shading][msaa]") {
+TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled primitive has its colour",
+          "[shading][msaa]") {
   // The fragment is shaded once, at the pixel's centre (GL 4.6 §14.3.1): where every sample shows
   // the primitive that owns the centre without multisampling, the resolve of four equal colours is
   // that colour, bit for bit; and no pixel differs elsewhere unless its samples differ.
@@ -571,7 +572,7 @@ TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled pri
     const raster::Framebuffer a = shading::renderCpu(one);
     const std::vector<raster::Framebuffer> s = shading::renderCpuSamples(four);
     const raster::Framebuffer r = shading::resolveMultisample(s);
-    std::size_t interior = 0, edge = 0;
+    std::size_t interior = 0, edge = 0, differ = 0;
     for (int y = 0; y < 120; ++y)
       for (int x = 0; x < 160; ++x) {
         const std::uint32_t id = a.primitiveId(x, y);
@@ -582,11 +583,12 @@ TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled pri
         }
         if (same) {
           ++interior;
-          CHECK(r.colour(x, y) == a.colour(x, y));
+          differ += r.colour(x, y) != a.colour(x, y);
         } else if (!alike) {
           ++edge;
         }
       }
+    CHECK(differ == 0);
     CHECK(interior > 10000);
     CHECK(edge > 100);
   }
