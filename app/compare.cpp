@@ -52,6 +52,7 @@ nlohmann::ordered_json sceneJson(const SceneArgs& a, const LoadedScene& loaded) 
   s["width"] = a.width;
   s["height"] = a.height;
   s["supersample"] = a.supersample;
+  s["samples"] = a.samples;
   s["view"] = a.view.empty() || a.view == "auto" ? viewText(loaded.options.camera) : a.view;
   s["pose"] = a.pose;
   s["distance"] = a.distance;
@@ -109,6 +110,9 @@ struct Comparison {
   std::vector<reference::PixelMismatch> mismatches;
   reference::MismatchCounts why;
   UnitDifferences unit;
+  /// Multisampled: per sample, pixels covered by one backend only, and covered by both by
+  /// different primitives.
+  std::vector<std::size_t> sampleCoverageMismatch, samplePrimIdMismatch;
 };
 
 double share(std::size_t n, std::size_t of) { return of ? static_cast<double>(n) / static_cast<double>(of) : 1.0; }
@@ -151,6 +155,7 @@ UnitDifferences unitDifferences(const shading::Scene& scene, const raster::Frame
     u.textureFilter = u.pixels;
     return u;
   }
+  if (scene.samples > 1) return u; // a trace follows one sample a pixel: none traced
   u.traced = std::min(at.size(), UnitDifferences::kTraced);
   raster::Framebuffer replay(scene.width, scene.height, raster::DepthFormat::D24, true);
   for (std::size_t t = 0; t < u.traced; ++t) {
@@ -197,6 +202,14 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
        : p.why == reference::Mismatch::Line     ? c.why.line
                                                 : c.why.unexplained);
   if (c.gl) c.unit = unitDifferences(scene, c.a, c.b, c.gl->renderer());
+  if (c.gl && scene.samples > 1) {
+    const std::vector<raster::Framebuffer> a = shading::renderCpuSamples(scene), b = c.gl->renderSamples(scene);
+    for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
+      const reference::CompareMetrics m = reference::compareImages(a[k], b[k]);
+      c.sampleCoverageMismatch.push_back(m.coverageMismatch);
+      c.samplePrimIdMismatch.push_back(m.primIdMismatch);
+    }
+  }
   return c;
 }
 
@@ -239,6 +252,10 @@ nlohmann::ordered_json reportJson(const CompareOptions& o, const LoadedScene& lo
     j["unit_traced"] = c.unit.traced;
     j["unit_rounding_tie"] = c.unit.roundingTie;
     j["unit_unexplained"] = c.unit.unexplained;
+    if (!c.sampleCoverageMismatch.empty()) {
+      j["sample_coverage_mismatch"] = c.sampleCoverageMismatch;
+      j["sample_primid_mismatch"] = c.samplePrimIdMismatch;
+    }
     j["depth_mismatch"] = m.depthMismatch;
     j["depth_max_steps"] = m.depthMaxSteps;
     j["gl_renderer"] = c.gl->renderer();

@@ -481,3 +481,17 @@ TEST_CASE("GL: 4x multisampled scenes agree with the CPU backend, sample for sam
         CHECK(static_cast<double>(within1) >= 0.999 * static_cast<double>(cpu.colours().size()));
       }
 }
+
+TEST_CASE("nprt compare --samples 4: per-sample coverage in report.json, resolved images within one unit",
+          "[gl][msaa][cli]") {
+  const std::string dir = std::string(NPRT_BINARY_DIR) + "/compare-msaa";
+  const Run run = runNprt("compare --mesh camel --style three-tone --width 240 --height 180 --samples 4 --out " + dir);
+  REQUIRE(run.status == 0);
+  std::ifstream f(dir + "/report.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  CHECK(j["scene"]["samples"] == 4);
+  REQUIRE(j["sample_coverage_mismatch"].size() == 4);
+  for (const auto& n : j["sample_coverage_mismatch"]) CHECK(n == 0);
+  CHECK(j["coverage_mismatch"] == 0);
+  CHECK(j["within1_share"].get<double>() >= 0.999);
+}
