@@ -43,6 +43,7 @@ int runRender(const RenderOptions& o, int threads) {
   raster::Framebuffer samples =
       gl ? gl->render(scene)
          : shading::renderCpu(scene, o.debugPixel.empty() ? shading::PrimitiveIds::Drop : shading::PrimitiveIds::Keep);
+  shading::straightenAlpha(samples, scene.samples, scene.background);
   std::vector<raster::Rgba16> wide; // --bit-depth 16: resolved from the samples before they are moved on
   if (o.bitDepth == 16) wide = shading::resolveSupersample16(samples, scene.supersample);
   const raster::Framebuffer fb = shading::resolveSupersample(std::move(samples), scene.supersample);

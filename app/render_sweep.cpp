@@ -196,6 +196,7 @@ int runRenderSweep(const RenderOptions& o, int threads) {
     shading::setCamera(scene, shading::orbitCamera(params, aspect));
     if (embree) embree->applyLineVisibility(scene);
     raster::Framebuffer samples = gl ? gl->render(scene) : shading::renderCpu(scene, shading::PrimitiveIds::Drop);
+    shading::straightenAlpha(samples, scene.samples, scene.background);
     std::vector<raster::Rgba16> wide; // --bit-depth 16
     if (o.bitDepth == 16) wide = shading::resolveSupersample16(samples, scene.supersample);
     const raster::Framebuffer fb = shading::resolveSupersample(std::move(samples), scene.supersample);

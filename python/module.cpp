@@ -168,6 +168,7 @@ Frame renderFrame(const shading::Scene& scene, shading::Backend backend, bool le
   } else {
     fb.emplace(shading::renderCpu(scene));
   }
+  shading::straightenAlpha(*fb, scene.samples, scene.background);
   Frame f{shading::resolveSupersample(std::move(*fb), scene.supersample), {}};
   f.colours =
       shading::styleInfo(scene.style).curvature() && legend ? app::withCurvatureLegend(f.fb, scene) : f.fb.colours();

@@ -593,3 +593,24 @@ TEST_CASE("Multisampling: a pixel whose four samples show the single-sampled pri
     CHECK(edge > 100);
   }
 }
+
+TEST_CASE("Multisampling over a transparent background: straight alpha, the covered samples' colour",
+          "[shading][msaa]") {
+  std::vector<raster::Framebuffer> s;
+  for (int k = 0; k < 4; ++k) {
+    s.emplace_back(1, 1);
+    s.back().colour(0, 0) = k < 2 ? raster::Rgba8{200, 100, 51, 255} : raster::Rgba8{0, 0, 0, 0};
+  }
+  raster::Framebuffer r = shading::resolveMultisample(s);
+  CHECK(r.colour(0, 0)[3] == 128); // 510 / 4 = 127.5, llvmpipe's float rounding gives 128
+  CHECK(r.colour(0, 0)[0] == 100); // premultiplied: half the colour
+  shading::straightenAlpha(r, 4, glm::vec4(0.0F));
+  for (int k = 0; k < 3; ++k) CHECK(std::abs(int(r.colour(0, 0)[k]) - int(s[0].colour(0, 0)[k])) <= 1);
+  CHECK(r.colour(0, 0)[3] == 128);
+  // Not over an opaque background, nor with one sample.
+  raster::Framebuffer same = shading::resolveMultisample(s);
+  shading::straightenAlpha(same, 4, glm::vec4(1.0F));
+  CHECK(same.colours() == shading::resolveMultisample(s).colours());
+  shading::straightenAlpha(same, 1, glm::vec4(0.0F));
+  CHECK(same.colours() == shading::resolveMultisample(s).colours());
+}

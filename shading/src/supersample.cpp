@@ -130,6 +130,15 @@ void resolveMultisampleInto(raster::Framebuffer& first, std::span<const raster::
   });
 }
 
+void straightenAlpha(raster::Framebuffer& fb, int samples, const glm::vec4& background) {
+  if (samples <= 1 || background != glm::vec4(0.0F)) return;
+  for (raster::Rgba8& c : fb.colours()) {
+    const unsigned a = c[3];
+    if (a == 0 || a == 255) continue;
+    for (std::size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(std::min(255u, (c[k] * 255u + a / 2) / a));
+  }
+}
+
 raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& samples) {
   if (samples.empty()) throw Error("resolveMultisample: no samples");
   raster::Framebuffer out = samples.front();

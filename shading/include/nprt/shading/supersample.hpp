@@ -10,6 +10,8 @@
 
 #include "nprt/raster/framebuffer.hpp"
 
+#include <glm/vec4.hpp>
+
 #include <span>
 #include <vector>
 
@@ -30,5 +32,12 @@ raster::Framebuffer resolveMultisample(const std::vector<raster::Framebuffer>& s
 /// The same in place: `first`'s colours (sample 0's) replaced by the resolve of it and `others`
 /// (samples 1, 2, 3), its depth and primitive ids kept.
 void resolveMultisampleInto(raster::Framebuffer& first, std::span<const raster::Framebuffer> others);
+
+/// The resolved image as an image file's straight alpha wants it: over a transparent black
+/// background (`--background none`) the resolve's colours are those of the covered samples
+/// times their share (the transparent ones add black: premultiplied by alpha), so each colour is
+/// divided by its alpha, rounded to nearest, and a pixel half covered by orange is orange at half
+/// alpha rather than a darker orange. A no-op unless `samples` > 1 and `background` is (0, 0, 0, 0).
+void straightenAlpha(raster::Framebuffer& fb, int samples, const glm::vec4& background);
 
 } // namespace nprt::shading
