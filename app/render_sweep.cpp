@@ -224,8 +224,9 @@ int runRenderSweep(const RenderOptions& o, int threads) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (tty) std::cerr << '\n';
   std::cerr << "nprt: rendered " << loaded.path.string() << " (" << loaded.triangles << " triangles), style "
-            << shading::styleName(scene.style) << ", " << frameWidth << "x" << frameHeight << ", backend "
-            << nameOf(o.backend)
+            << shading::styleName(scene.style) << ", " << frameWidth << "x" << frameHeight
+            << (scene.samples > 1 ? ", " + std::to_string(scene.samples) + "x multisampled" : std::string())
+            << ", backend " << nameOf(o.backend)
             << (o.backend == shading::Backend::Cpu ? std::string(" (") + std::string(raster::simdName()) + ")"
                                                    : std::string())
             << ", " << threads << " threads, " << n << " views in " << ms << " ms (" << ms / static_cast<double>(n)
