@@ -865,7 +865,7 @@ TEST_CASE("Supersample: a W x H image, 1 is no supersampling, bad values exit 2"
   CHECK(runNprt("view --mesh camel --supersample 2").status == 2);
 }
 
-TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges; other counts exit 2", "[cli]") {
+TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges, other counts exit 2", "[cli]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(NPRT_BINARY_DIR) / "samples";
   fs::create_directories(dir);
