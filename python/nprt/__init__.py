@@ -67,7 +67,8 @@ def render(V, F, style="normals", width=800, height=600, view="auto", backend="c
     distance, pose, line_width, line_width_scale, crease_angle, line_visibility, hatch_scale, seed, hatching,
     directions, tam_size, paper_above, pencil, paper, estimator, normals,
     rings, degree, curvature, curvature_range, supersample: the colour resolved, the depth the
-    nearest sample's, no primitive ids). `backend` "cpu" or "gl"; `threads` None: all cores;
+    nearest sample's, no primitive ids; samples=4: multisampled as GL, the depth and primitive ids
+    sample 0's). `backend` "cpu" or "gl"; `threads` None: all cores;
     `legend` False: the curvature style without its colour bar (``--no-legend``)."""
     options.update(style=style, width=width, height=height, view=view)
     return _nprt.render(V, F, options, backend, bool(legend), int(threads or 0))
