@@ -307,6 +307,17 @@ TEST_CASE("Memory: the estimate bounds the whole process's peak RSS, three meshe
         CHECK(rss <= estimate);
       }
   }
+  // Multisampled: a framebuffer a sample.
+  const std::string args = "render --mesh " + std::string(NPRT_SOURCE_DIR) +
+                           "/../shared/meshes/horse.off --style pencil --width 1920 --height 1080 --samples 4 --out " +
+                           (dir / "m.png").string();
+  const std::uint64_t reading = estimateIn(shell("nprt " + args + " --max-memory 1").out);
+  const std::uint64_t estimate = estimateIn(shell("nprt " + args + " --max-memory " + std::to_string(reading)).out);
+  REQUIRE(estimate > 0);
+  const auto [rss, status] = peakRss(args);
+  REQUIRE(status == 0);
+  INFO("--samples 4: peak RSS " << rss << ", estimate " << estimate);
+  CHECK(rss <= estimate);
 #endif
 }
 

@@ -104,8 +104,10 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
   const U tamTexels = U(o.tamSize) * U(o.tamSize);
   if (hatching && !tam) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
   if (tam) render.parts.push_back({"tonal art map", 2 * (tamTexels * 2 * 4 * 4 / 3) + 9 * tamTexels * 4 * 4 / 3});
-  const U pixels = U(o.width) * U(o.height), samples = pixels * U(o.supersample) * U(o.supersample);
-  // The samples' framebuffers, the resolved one beside them (with supersample) and the PNG.
+  const U pixels = U(o.width) * U(o.height),
+          samples = pixels * U(o.supersample) * U(o.supersample) * U(std::max(o.samples, 1));
+  // The samples' framebuffers (multisampled: one a sample), the resolved one beside them (with
+  // supersample) and the PNG.
   render.parts.push_back({"framebuffer", samples * 3 * sizeof(std::uint32_t) * U(framebuffers) +
                                              (o.supersample > 1 ? pixels * 3 * sizeof(std::uint32_t) : 0) +
                                              pixels * 4});
