@@ -26,24 +26,22 @@ void describe(const void* context, std::string& renderer, std::string& version, 
   const auto* gl = static_cast<const GlContext*>(context);
   renderer = gl->renderer(), version = gl->version(), platform = gl->platform();
 }
-bool render(void* context, const nprt::shading::Scene& scene, nprt::raster::Framebuffer& out, std::string& error) {
+/// f() with its exception turned into `error` and false: exceptions do not cross the plugin's boundary.
+template <class F> bool caught(std::string& error, const F& f) {
   try {
-    out = nprt::reference::renderGl(*static_cast<GlContext*>(context), scene);
+    f();
     return true;
   } catch (const std::exception& e) {
     error = e.what();
     return false;
   }
 }
+bool render(void* context, const nprt::shading::Scene& scene, nprt::raster::Framebuffer& out, std::string& error) {
+  return caught(error, [&] { out = nprt::reference::renderGl(*static_cast<GlContext*>(context), scene); });
+}
 bool renderSamples(void* context, const nprt::shading::Scene& scene, std::vector<nprt::raster::Framebuffer>& out,
                    std::string& error) {
-  try {
-    out = nprt::reference::renderGlSamples(*static_cast<GlContext*>(context), scene);
-    return true;
-  } catch (const std::exception& e) {
-    error = e.what();
-    return false;
-  }
+  return caught(error, [&] { out = nprt::reference::renderGlSamples(*static_cast<GlContext*>(context), scene); });
 }
 int view(const nprt::viewer::ViewerOptions& options, std::string& error, bool& usage) {
   usage = false;

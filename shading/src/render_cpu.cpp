@@ -67,7 +67,8 @@ void renderCpu(const Scene& s, raster::Framebuffer& fb, raster::PixelTrace* trac
   // into buffers kept between frames (fresh pages would cost more than the samples' rendering).
   thread_local std::vector<raster::Framebuffer> others;
   if (others.size() != static_cast<std::size_t>(s.samples - 1) || others[0].width() != fb.width() ||
-      others[0].height() != fb.height() || others[0].hasPrimitiveIds() != fb.hasPrimitiveIds()) {
+      others[0].height() != fb.height() || others[0].depthFormat() != fb.depthFormat() ||
+      others[0].hasPrimitiveIds() != fb.hasPrimitiveIds()) {
     others.clear();
     for (int k = 1; k < s.samples; ++k)
       others.emplace_back(fb.width(), fb.height(), fb.depthFormat(), fb.hasPrimitiveIds());
