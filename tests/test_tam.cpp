@@ -11,6 +11,8 @@
 #include "nprt/shading/tonal_art_map.hpp"
 #include "scene_support.hpp"
 
+#include "../shading/src/style_math.hpp" // the styles' GLSL compiled as C++
+
 #include <catch2/catch.hpp>
 #include <glm/glm.hpp>
 
@@ -158,20 +160,74 @@ TEST_CASE("Tonal art map: toroidal, seeded, and its tones do not depend on the s
   CHECK_THROWS_WITH(shading::makeTonalArtMap(p), Catch::Contains("power of two"));
 }
 
-TEST_CASE("Tonal art map texture: tones 0-3 and 3-6 in the layers' channels, a full mip chain", "[shading][tam]") {
+TEST_CASE("Tonal art map texture: two tones and the darker one's thresholds a layer, a full mip chain",
+          "[shading][tam]") {
   const shading::TonalArtMap& m = defaultMap();
   const raster::Texture t = m.texture();
   CHECK(t.target() == raster::TextureTarget::Tex2DArray);
   CHECK(t.levelCount() == 9); // 256 .. 1
   CHECK(t.level(8).width == 1);
-  const raster::TextureLevel& l0 = t.level(0);
-  const std::size_t texels = static_cast<std::size_t>(l0.width) * l0.height;
-  for (std::size_t i = 0; i < texels; i += 97)
-    for (int layer = 0; layer < 2; ++layer)
-      for (int c = 0; c < 4; ++c) {
-        const float v = m.images[3 * layer + c][0][i];
-        CHECK(l0.texels[(layer * texels + i) * 4 + c] == std::lround(v * 255.0F));
+  REQUIRE(m.thresholds.size() == static_cast<std::size_t>(shading::kTamTones));
+  for (int l = 0; l < t.levelCount(); ++l) {
+    const raster::TextureLevel& v = t.level(l);
+    REQUIRE(v.depth == shading::kTamTones);
+    const std::size_t texels = static_cast<std::size_t>(v.width) * v.height;
+    for (int k = 1; k <= shading::kTamTones; ++k)
+      for (std::size_t i = 0; i < texels; i += 97) {
+        const std::uint8_t* c = &v.texels[((k - 1) * texels + i) * 4];
+        INFO("level " << l << ", tone " << k << ", texel " << i);
+        if (l < m.params.drawnLevels) { // the drawn levels: the two tones, the thresholds, A = 1
+          CHECK(c[0] == std::lround(m.images[k - 1][l][i] * 255.0F));
+          CHECK(c[1] == std::lround(m.images[k][l][i] * 255.0F));
+          CHECK(c[2] == std::lround(m.thresholds[k - 1][l][i] * 255.0F));
+          CHECK(c[3] == 255);
+        } else { // box-filtered: linear between the tones
+          CHECK(c[2] == 128);
+          CHECK(c[3] == 0);
+        }
+        CHECK(c[1] <= c[0] + 1); // the darker tone holds every stroke of the lighter (rounded box filters)
       }
+  }
+}
+
+TEST_CASE("Threshold textures: every texel goes from the lighter tone to the darker, the mean tone evenly",
+          "[shading][tam]") {
+  // styles.glsl tamTexel, the CPU backend's own: at f = 0 the lighter tone and at f = 1 the darker,
+  // exactly (so the layers meet without a step at whole tones), monotone between; and since each
+  // texel's threshold is its stroke's middle in the tone's darkening, the mean over a level rises
+  // with f as evenly as the strokes allow: the ramps (a quarter of a tone, its thresholds mapped
+  // into [1/8, 7/8]) bend a continuum of strokes off the line by at most
+  // w (1 - 2 w) / (2 (1 - w)) = 1/12 of the tone's step, and the strokes come whole, each up to
+  // half its share off (at the coarsest drawn level, 32 texels, a stroke is some 0.2 of a step):
+  // within 0.2 of a step in all.
+  const shading::TonalArtMap& m = defaultMap();
+  const raster::Texture t = m.texture();
+  for (int l = 0; l < m.params.drawnLevels; ++l) {
+    const raster::TextureLevel& v = t.level(l);
+    const std::size_t texels = static_cast<std::size_t>(v.width) * v.height;
+    for (int k = 1; k <= shading::kTamTones; ++k) {
+      const std::uint8_t* texel = &v.texels[(k - 1) * texels * 4];
+      auto at = [&](std::size_t i, float f) {
+        const glm::vec4 c(texel[4 * i] / 255.0F, texel[4 * i + 1] / 255.0F, texel[4 * i + 2] / 255.0F,
+                          texel[4 * i + 3] / 255.0F);
+        return shading::glsl::tamTexel(c, f);
+      };
+      double lighter = 0, darker = 0;
+      for (std::size_t i = 0; i < texels; ++i) {
+        REQUIRE(at(i, 0.0F) == texel[4 * i] / 255.0F);
+        REQUIRE(at(i, 1.0F) == texel[4 * i + 1] / 255.0F);
+        lighter += at(i, 0.0F), darker += at(i, 1.0F);
+        for (float f = 0.05F; f < 1.0F; f += 0.05F) REQUIRE(at(i, f) <= at(i, f - 0.05F) + 1e-6F);
+      }
+      for (float f = 0.1F; f < 1.0F; f += 0.1F) {
+        double mean = 0;
+        for (std::size_t i = 0; i < texels; ++i) mean += at(i, f);
+        const double deviation = std::abs(mean - (lighter + f * (darker - lighter))) / (lighter - darker);
+        INFO("level " << l << ", tone " << k << ", f " << f);
+        CHECK(deviation <= 0.2);
+      }
+    }
+  }
 }
 
 TEST_CASE("The 2D-array sampler gives textureLod's bits at any level of detail", "[shading][tam]") {

@@ -140,9 +140,10 @@ vec4 pencilFragment(Pencil v, Uniforms u, Textures t, Fragment f) {
 // Hatching with a tonal art map (Praun, Hoppe, Webb and Finkelstein 2001), the report's pencil
 // style made to hold at any distance: the same three coordinate sets per face, but
 //  - the tone is continuous: x = (1 - p) kTamTones, between the two bracketing tones of the map
-//    (tone 0 is white paper, kTamTones the darkest), each tone a channel of the 2D array's layers
-//    (layer 0 holds tones 0-3 in RGBA, layer 1 tones 3-6), so that the tone axis is never
-//    filtered into the wrong tone (Webb, Praun, Finkelstein and Hoppe 2002);
+//    (tone 0 is white paper, kTamTones the darkest), both in one layer of the 2D array (layer k
+//    holds tones k and k + 1), so that the tone axis is never filtered into the wrong tone, and
+//    the darker tone's strokes appear whole as the tone passes their thresholds rather than
+//    fading in grey (threshold textures: Webb, Praun, Finkelstein and Hoppe 2002);
 //  - the level of detail comes from the coordinates' screen derivatives (GL 4.6 eq. 8.4-8.6,
 //    the exact rho), and the two levels are blended as LINEAR_MIPMAP_LINEAR does (eq. 8.18),
 //    in this source, so no driver's own LOD shortcut enters;
@@ -182,10 +183,10 @@ Tam tamDy(Tam v) {
 }
 #endif
 
-// One coordinate set's tone: level of detail lambda = log2(rho) - kTamLodBias, rho the larger
+// One coordinate set's texel: level of detail lambda = log2(rho) - kTamLodBias, rho the larger
 // screen-space length of the texel-scaled derivatives (GL 4.6 eq. 8.5-8.6), clamped to [0, 16]
 // (the texture's own maximum level clamps further); the levels floor(lambda) and
-// floor(lambda) + 1 blended by frac(lambda); the channels weighted by `tone`. The bias: at GL's
+// floor(lambda) + 1 blended by frac(lambda). The bias: at GL's
 // own lambda a level's texel spans 0.5-1 pixel along the axis of larger derivative (more across
 // the other), so the map's 2.4-texel strokes are 1.2-2.4 px there and the level blended in
 // twice that (a 3.9 px median width, measured by the hatching issue); half a level finer they
@@ -198,7 +199,7 @@ Tam tamDy(Tam v) {
 // (infinite zoom: Benard, Bousseau and Thollot 2009); at most 2^8, where floats keep 15 bits of
 // a repeat's fraction. Unmagnified the two samples are exactly the two levels above.
 const float kTamLodBias = 0.5F;
-float tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer, vec4 tone) {
+vec4 tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer) {
   vec2 ux = dx * size;
   vec2 uy = dy * size;
   float rho = max(sqrt(dot(ux, ux)), sqrt(dot(uy, uy)));
@@ -212,7 +213,21 @@ float tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float
   float w = mix(max(lambda, 0.0F) - d, zoom - k, magnified);
   vec4 a = textureLod(tam, vec3(stA, layer), d);
   vec4 b = textureLod(tam, vec3(stB, layer), mix(d + 1.0F, 0.0F, magnified));
-  return dot(mix(a, b, w), tone);
+  return mix(a, b, w);
+}
+
+// A texel's tone at f in [0, 1] of the way from its layer's lighter tone (R) to its darker (G):
+// a stroke of the darker tone appears as f passes its threshold B (tonal_art_map.hpp), over a
+// ramp kTamThresholdWidth wide, the thresholds mapped into [w / 2, 1 - w / 2] so every ramp ends
+// within the layer (f = 0 is the lighter tone, f = 1 the darker, exactly); where A = 0 (the
+// levels without strokes of their own, and blended towards them) the two tones blend linearly.
+// A quarter of a tone: a stroke's ramp spans 0.03 of n.l at the default tone curve, narrow enough
+// that strokes come whole, wide enough that their ends do not alias where the tone turns slowly.
+const float kTamThresholdWidth = 0.25F;
+float tamTexel(vec4 c, float f) {
+  float t = mix(0.5F * kTamThresholdWidth, 1.0F - 0.5F * kTamThresholdWidth, c.z);
+  float ramp = clamp((f - t) / kTamThresholdWidth + 0.5F, 0.0F, 1.0F);
+  return mix(c.x, c.y, mix(f, ramp, c.w));
 }
 
 // The tone curve, as an illustrator hatches (Hertzmann and Zorin 2000: highlights white,
@@ -227,19 +242,17 @@ float tamTone(float p, float paperAbove) {
 vec4 tamFragment(Tam v, Tam dx, Tam dy, Uniforms u, Textures t, Fragment f) {
   float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
   float x = tamTone(p, u.paperAbove);
-  float layer = mix(0.0F, 1.0F, x > 3.0F);
-  float y = x - 3.0F * layer; // 0 .. 3: the channel, fractional between two tones
-  vec4 tone = vec4(max(1.0F - abs(y), 0.0F), max(1.0F - abs(y - 1.0F), 0.0F), max(1.0F - abs(y - 2.0F), 0.0F),
-                   max(1.0F - abs(y - 3.0F), 0.0F));
-  float m = tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamScale, layer, tone);
+  float layer = min(floor(x), kTamTones - 1.0F);
+  float between = x - layer; // 0 .. 1 from the layer's lighter tone to its darker
+  float m = tamTexel(tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamScale, layer), between);
   // Where the face has one chart (hatch.cpp gives its three sets the same values, so they
   // interpolate to the same bits) the blend would draw the same strokes three times: one sample.
   // The body computes every lane of a group when any needs it (style_math_wide.hpp), and `split`
   // selects per lane.
   bool split = v.st0 != v.st1 || v.st1 != v.st2;
   if (split) {
-    float b = tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamScale, layer, tone);
-    float c = tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamScale, layer, tone);
+    float b = tamTexel(tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamScale, layer), between);
+    float c = tamTexel(tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamScale, layer), between);
     m = mix(m, v.weights.x * m + v.weights.y * b + v.weights.z * c, split);
   }
   return vec4(m, m, m, 1.0F);

@@ -99,11 +99,12 @@ MemoryEstimate estimateRenderMemory(std::size_t v, std::size_t f, const SceneOpt
                                      : v * 2 * vec3 + f * tri + (curvature ? v * 4 : 0)},
                   {"lines", lineBytes},
                   {"draw", detail::drawBytes(program, v, f)}};
-  // The hatch texture; or the tonal art map (4/3 of 2 layers of RGBA a level, again as the
-  // sampler's packed copy) and, while it is drawn, its 7 tones' float images and the grain.
+  // The hatch texture; or the tonal art map (4/3 of 6 layers of RGBA a level, again as the
+  // sampler's packed copy) and, while it is drawn, its 7 tones' float images, the 6 tones'
+  // thresholds, the two being drawn and the grain.
   const U tamTexels = U(o.tamSize) * U(o.tamSize);
   if (hatching && !tam) render.parts.push_back({"hatch texture", U(o.hatchSize) * o.hatchSize * o.hatchLayers});
-  if (tam) render.parts.push_back({"tonal art map", 2 * (tamTexels * 2 * 4 * 4 / 3) + 9 * tamTexels * 4 * 4 / 3});
+  if (tam) render.parts.push_back({"tonal art map", 2 * (tamTexels * 6 * 4 * 4 / 3) + 17 * tamTexels * 4 * 4 / 3});
   const U pixels = U(o.width) * U(o.height),
           samples = pixels * U(o.supersample) * U(o.supersample) * U(std::max(o.samples, 1));
   // The samples' framebuffers (multisampled: one a sample), the resolved one beside them (with

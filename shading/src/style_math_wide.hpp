@@ -130,6 +130,8 @@ inline Float min(Float x, Float y) { return select(x, y, y < x); }
 inline Float clamp(Float x, Float lo, Float hi) { return min(max(x, lo), hi); }
 inline Vec3 clamp(Vec3 v, Float lo, Float hi) { return {clamp(v.x, lo, hi), clamp(v.y, lo, hi), clamp(v.z, lo, hi)}; }
 inline Float mix(Float x, Float y, Bool b) { return select(x, y, b); }
+/// glm's scalar mix: x (1 - a) + y a.
+inline Float mix(Float x, Float y, Float a) { return x * (Float(1.0F) - a) + y * a; }
 inline Vec3 mix(Vec3 x, Vec3 y, Float a) {
   const Float na = Float(1.0F) - a;
   return {x.x * na + y.x * a, x.y * na + y.y * a, x.z * na + y.z * a};

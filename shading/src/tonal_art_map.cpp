@@ -229,7 +229,7 @@ public:
     goodness_.resize(candidates_.size()), owns_.resize(candidates_.size());
   }
 
-  /// Tone `tone`'s strokes on every level, then its images.
+  /// Tone `tone`'s strokes on every level, then its images and thresholds.
   void drawTone(int tone) {
     const double target = m_.target(tone);
     const bool alongT = tone > kTamTones / 2;
@@ -237,8 +237,17 @@ public:
     // adds (its own direction's share: cross-hatching tones add to the single hatching's).
     const double darkness = alongT ? m_.target(kTamTones / 2) - target : 1.0 - target;
     const double sigma = std::max(1.0, p_.strokeWidth / std::max(darkness, 0.05) / 3);
+    toneStart_ = sum_;
+    threshold_.resize(current_.size()), strongest_.resize(current_.size());
+    for (std::size_t l = 0; l < current_.size(); ++l) {
+      threshold_[l].assign(current_[l].size(), -1.0F);
+      strongest_[l].assign(current_[l].size(), 0.0F);
+    }
     for (int level = m_.params.drawnLevels - 1; level >= 0; --level) drawLevel(tone, level, target, alongT, sigma);
     m_.images.push_back(current_);
+    auto& thresholds = m_.thresholds.emplace_back();
+    for (std::size_t l = 0; l < current_.size(); ++l)
+      thresholds.push_back(normalisedThresholds(l, toneStart_[l] - sum_[l], m_.levelSize(static_cast<int>(l))));
   }
 
 private:
@@ -250,6 +259,35 @@ private:
   std::vector<double> sum_;
   std::vector<TamStroke> candidates_;
   std::vector<double> goodness_, owns_;
+  // The tone being drawn, per level and texel: the darkening of the level before the stroke that
+  // darkened the texel most, plus half that stroke's own (-1: no stroke yet), and that most.
+  std::vector<std::vector<float>> threshold_, strongest_;
+  std::vector<double> toneStart_;                      // sum_ when the tone began
+  std::vector<std::pair<std::size_t, float>> touched_; // the texels a stroke darkens, by how much
+
+  /// The tone's thresholds at level l (TonalArtMap::thresholds): each texel's stroke's middle as
+  /// a share of the tone's darkening `total` there; a texel no stroke touched takes its most
+  /// darkened 4-neighbour's (so filtering at a stroke's edge does not mix in a foreign
+  /// threshold), 1/2 if none.
+  std::vector<float> normalisedThresholds(std::size_t l, double total, int n) const {
+    const auto& t = threshold_[l];
+    const auto& d = strongest_[l];
+    std::vector<float> out(t.size(), 0.5F);
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        std::size_t from = static_cast<std::size_t>(y) * n + x;
+        if (t[from] < 0) {
+          float most = 0;
+          for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{n - 1, 0}, std::pair{0, 1}, std::pair{0, n - 1}}) {
+            const std::size_t j = static_cast<std::size_t>((y + dy) % n) * n + (x + dx) % n;
+            if (t[j] >= 0 && d[j] > most) most = d[j], from = j;
+          }
+        }
+        if (t[from] >= 0 && total > 0)
+          out[static_cast<std::size_t>(y) * n + x] = std::clamp(static_cast<float>(t[from] / total), 0.0F, 1.0F);
+      }
+    return out;
+  }
 
   TamStroke candidate(int tone, int level) {
     TamStroke s;
@@ -315,9 +353,12 @@ private:
       auto& im = current_[static_cast<std::size_t>(l)];
       const auto& gr = height_[static_cast<std::size_t>(l)];
       double& sum = sum_[static_cast<std::size_t>(l)];
+      const double before = sum;
+      touched_.clear();
       forEachTexel(s, m_.levelSize(l), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
         const float next = graphite_.apply(im[i], c, pr, gr[i]);
         sum += static_cast<double>(next) - im[i];
+        touched_.emplace_back(i, im[i] - next);
         if (l == level) { // darkness rises by im - next: spread it across the strokes
           const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
           for (int k = -radius; k <= radius; ++k) {
@@ -328,6 +369,12 @@ private:
         }
         im[i] = next;
       });
+      // The stroke's middle in the tone's darkening at this level (drawTone normalises it).
+      const float middle = static_cast<float>(toneStart_[static_cast<std::size_t>(l)] - 0.5 * (before + sum));
+      auto& t = threshold_[static_cast<std::size_t>(l)];
+      auto& most = strongest_[static_cast<std::size_t>(l)];
+      for (const auto& [i, d] : touched_)
+        if (d > most[i]) most[i] = d, t[i] = middle;
     }
   }
 
@@ -391,25 +438,34 @@ TonalArtMap makeTonalArtMap(const TamParams& p) {
 
 raster::Texture TonalArtMap::texture() const {
   const int levels = params.drawnLevels;
+  constexpr int kLayers = kTamTones;
   auto texel = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0F, 1.0F) * 255.0F)); };
   std::vector<raster::TextureLevel> chain;
   for (int l = 0; l < levels; ++l) {
     const int n = levelSize(l);
-    raster::TextureLevel level{n, n, 2, std::vector<std::uint8_t>(static_cast<std::size_t>(n) * n * 2 * 4)};
-    for (int layer = 0; layer < 2; ++layer)
-      for (int c = 0; c < 4; ++c) {
-        const auto& im = images[static_cast<std::size_t>(3 * layer + c)][static_cast<std::size_t>(l)];
-        for (std::size_t i = 0; i < im.size(); ++i)
-          level.texels[(static_cast<std::size_t>(layer) * im.size() + i) * 4 + static_cast<std::size_t>(c)] =
-              texel(im[i]);
-      }
+    const std::size_t texels = static_cast<std::size_t>(n) * n;
+    raster::TextureLevel level{n, n, kLayers, std::vector<std::uint8_t>(texels * kLayers * 4)};
+    for (int k = 1; k <= kTamTones; ++k) {
+      const auto& lighter = images[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(l)];
+      const auto& darker = images[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)];
+      const auto& threshold = thresholds[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(l)];
+      std::uint8_t* out = level.texels.data() + static_cast<std::size_t>(k - 1) * texels * 4;
+      for (std::size_t i = 0; i < texels; ++i)
+        out[4 * i] = texel(lighter[i]), out[4 * i + 1] = texel(darker[i]), out[4 * i + 2] = texel(threshold[i]),
+                out[4 * i + 3] = 255;
+    }
     chain.push_back(std::move(level));
   }
-  // The coarser levels: box filters of the coarsest drawn one (Texture::generateMipmaps).
+  // The coarser levels: box filters of the coarsest drawn one (Texture::generateMipmaps), their
+  // strokes blended linearly between the tones.
   raster::Texture coarse(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, chain.back().width,
-                         chain.back().height, 2, chain.back().texels);
+                         chain.back().height, kLayers, chain.back().texels);
   coarse.generateMipmaps();
-  for (int l = 1; l < coarse.levelCount(); ++l) chain.push_back(coarse.level(l));
+  for (int l = 1; l < coarse.levelCount(); ++l) {
+    raster::TextureLevel level = coarse.level(l);
+    for (std::size_t i = 0; i < level.texels.size(); i += 4) level.texels[i + 2] = 128, level.texels[i + 3] = 0;
+    chain.push_back(std::move(level));
+  }
   return raster::Texture(raster::TextureTarget::Tex2DArray, raster::TextureFormat::RGBA8, std::move(chain));
 }
 

@@ -26,9 +26,17 @@
 //
 // Tone k's target mean intensity is 1 - (k / 6) (1 - darkest) b / b(8B), b the grade's blackest:
 // tone 0 is the white paper itself, and a harder pencil's darkest tone is lighter.
-// The texture (for styles.glsl's tamFragment): RGBA8, a 2D array of two layers, layer 0 holding
-// tones 0-3 in R, G, B, A and layer 1 tones 3-6, with its full mip chain; the levels coarser than
-// the drawn ones are box-filtered from the coarsest drawn level.
+// Strokes stay crisp while the tone varies between two tones (threshold textures: Webb, Praun,
+// Finkelstein and Hoppe, "Fine tone control in hardware hatching", NPAR 2002): each texel of
+// tone k holds, besides its intensity, the threshold at which tone k's strokes over it appear,
+// the middle of its stroke's share of the tone's darkening at that level, so that a tone between
+// k - 1 and k draws the strokes whose thresholds it has passed, each at full darkness, and the mean
+// tone still rises evenly.
+// The texture (for styles.glsl's tamFragment): RGBA8, a 2D array of six layers, layer k - 1 holding
+// tone k - 1's intensity in R, tone k's in G, tone k's thresholds in B and 1 in A (the drawn
+// levels: thresholds apply), with its full mip chain; the levels coarser than the drawn ones are
+// box-filtered from the coarsest drawn level, with A = 0 (no strokes of their own to threshold:
+// the two tones blend linearly) and B = 1/2.
 
 #include "nprt/raster/texture.hpp"
 
@@ -73,7 +81,7 @@ struct TamParams {
   bool operator==(const TamParams&) const = default;
 };
 
-inline constexpr int kTamTones = 6; ///< dark tones; styles.glsl's kTamTones and its two layers
+inline constexpr int kTamTones = 6; ///< dark tones; styles.glsl's kTamTones, and the texture's layers
 
 struct TamStroke {
   float cx, cy;    ///< centre, in [0, 1)^2 of the tile
@@ -90,6 +98,8 @@ struct TonalArtMap {
   /// images[tone][level]: intensities in [0, 1] (1 is white paper), levels 0 .. drawnLevels - 1,
   /// level l being (size >> l)^2 texels, row-major; tone 0 is all white.
   std::vector<std::vector<std::vector<float>>> images;
+  /// thresholds[tone - 1][level]: for tones 1 .. 6, each texel's threshold in [0, 1] (above).
+  std::vector<std::vector<std::vector<float>>> thresholds;
   std::vector<TamStroke> strokes; ///< in the order chosen
   float target(int tone) const;
   int levelSize(int level) const { return params.size >> level; }
