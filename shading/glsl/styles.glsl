@@ -197,8 +197,14 @@ Tam tamDy(Tam v) {
 // level is drawn at 2^k and 2^(k+1) times the coordinates, k = floor(-lambda), blended by
 // frac(-lambda), so the map's nested strokes keep their width on screen within an octave
 // (infinite zoom: Benard, Bousseau and Thollot 2009); at most 2^8, where floats keep 15 bits of
-// a repeat's fraction. Unmagnified the two samples are exactly the two levels above.
+// a repeat's fraction. Unmagnified the two samples are exactly the two levels above. The two
+// octaves hold different strokes, each drawn at its blend weight where both show, so they blend
+// over the middle kTamZoomBlend of the octave alone: blended over all of it, close views' strokes
+// were grey and wide (stroke core 0.42, 90th percentile width 6.5 px on the horse,
+// bench/hatch_metrics.py; what this costs is in docs/guides/hatching.md). The levels of a
+// minified map hold the same strokes, so their blend keeps GL's whole level.
 const float kTamLodBias = 0.5F;
+const float kTamZoomBlend = 0.3F;
 vec4 tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer) {
   vec2 ux = dx * size;
   vec2 uy = dy * size;
@@ -210,7 +216,7 @@ vec4 tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float 
   float d = floor(max(lambda, 0.0F));
   vec2 stA = st * exp2(k);
   vec2 stB = stA * mix(1.0F, 2.0F, magnified);
-  float w = mix(max(lambda, 0.0F) - d, zoom - k, magnified);
+  float w = mix(max(lambda, 0.0F) - d, clamp((zoom - k - 0.5F) / kTamZoomBlend + 0.5F, 0.0F, 1.0F), magnified);
   vec4 a = textureLod(tam, vec3(stA, layer), d);
   vec4 b = textureLod(tam, vec3(stB, layer), mix(d + 1.0F, 0.0F, magnified));
   return mix(a, b, w);
