@@ -126,7 +126,12 @@ void addLinesOptions(CLI::App* cmd, LinesOptions& o) {
       ->check(nonEmptyPath())
       ->required();
   addNamedOption(cmd, "--hidden", o.hidden, "lines behind surfaces (QI > 0): none | dashed | grey");
-  addNamedOption(cmd, "--fill", o.fill, "the raster style underneath, as a PNG: none | three-tone | pencil");
+  addNamedOption(cmd, "--fill", o.fill,
+                 "none | three-tone | pencil (that raster style underneath, as a PNG) | flat (the view map's regions "
+                 "as closed vector paths in the material's colour; silhouette and boundary lines are added)");
+  cmd->add_flag("--check", o.check,
+                "the view map's checks in the figures: QI changes inside a view edge (Appel: it may change only "
+                "at a crossing or a cusp) and visible contour ends that nothing explains, with where they are");
   addNamedOption(cmd, "--line-style", o.lineStyle,
                  "stroke widths: uniform | depth (nearer paths wider) | curvature (paths over more curved surface "
                  "wider: max(|k1|, |k2|) along the chain); 0.5 to 2 x --line-width");

@@ -65,9 +65,10 @@ enum class HiddenLines { None, Dashed, Grey };
 constexpr std::array<std::string_view, 3> namesOf(HiddenLines) { return {"none", "dashed", "grey"}; }
 /// nprt lines --line-style: the line drawing's stroke-width model (reference/stroke_widths.hpp).
 using reference::LineWidths;
-/// nprt lines --fill: the raster style underneath (its style's name), or none.
-enum class LinesFill { None, ThreeTone, Pencil };
-constexpr std::array<std::string_view, 3> namesOf(LinesFill) { return {"none", "three-tone", "pencil"}; }
+/// nprt lines --fill: the raster style underneath (its style's name), the view map's regions
+/// filled as vector paths (flat), or none.
+enum class LinesFill { None, ThreeTone, Pencil, Flat };
+constexpr std::array<std::string_view, 4> namesOf(LinesFill) { return {"none", "three-tone", "pencil", "flat"}; }
 /// nprt lines --format: by --out's extension (.pdf: pdf, else svg), or as named.
 enum class LinesFormat { Auto, Svg, Pdf };
 constexpr std::array<std::string_view, 3> namesOf(LinesFormat) { return {"auto", "svg", "pdf"}; }
@@ -80,7 +81,8 @@ struct LinesOptions {
   LineWidths lineStyle = LineWidths::Uniform;
   int smoothing = 1;
   LinesFormat format = LinesFormat::Auto;
-  float taper = 0; ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
+  float taper = 0;    ///< pixels over which an open path's visible stroke narrows to 0 at its ends (0: none)
+  bool check = false; ///< the view map's checks in the figures (reference/view_map.hpp)
 };
 
 struct TamOptions {

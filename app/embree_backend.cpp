@@ -36,9 +36,10 @@ void applyEmbreeLineVisibility(shading::Scene& scene) {
   if (std::string error; !embreePlugin("--line-visibility embree").lineVisibility(scene, nullptr, error))
     throw Error(error);
 }
-reference::LineDrawing drawLines(const shading::Scene& scene, const reference::LineDrawingOptions& options) {
+reference::LineDrawing drawLines(const shading::Scene& scene, const reference::LineDrawingOptions& options,
+                                 reference::ViewMap* viewMap) {
   reference::LineDrawing out;
-  if (std::string error; !embreePlugin("nprt lines").drawLines(scene, options, out, error)) throw Error(error);
+  if (std::string error; !embreePlugin("nprt lines").drawLines(scene, options, out, viewMap, error)) throw Error(error);
   return out;
 }
 

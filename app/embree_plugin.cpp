@@ -43,9 +43,11 @@ bool lineVisibility(nprt::shading::Scene& scene, const void* embree, std::string
   }
 }
 bool drawLines(const nprt::shading::Scene& scene, const nprt::reference::LineDrawingOptions& options,
-               nprt::reference::LineDrawing& out, std::string& error) {
+               nprt::reference::LineDrawing& out, nprt::reference::ViewMap* viewMap, std::string& error) {
   try {
-    out = nprt::reference::drawLines(scene, options);
+    const EmbreeScene embree(scene.positions, scene.indices);
+    out = nprt::reference::drawLines(scene, options, &embree);
+    if (viewMap) *viewMap = nprt::reference::makeViewMap(scene, embree);
     return true;
   } catch (const std::exception& e) {
     error = e.what();

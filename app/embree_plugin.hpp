@@ -8,6 +8,7 @@
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/reference/line_drawing.hpp"
+#include "nprt/reference/view_map.hpp"
 #include "nprt/shading/scene.hpp"
 
 #include <glm/vec3.hpp>
@@ -28,12 +29,12 @@ struct EmbreePlugin {
   bool (*primitiveIdImage)(const void* scene, int width, int height, raster::Framebuffer& out, std::string& error);
   /// reference::applyEmbreeLineVisibility, with the scene's BVH (`embree` from openScene) or its own.
   bool (*lineVisibility)(shading::Scene& scene, const void* embree, std::string& error);
-  /// reference::drawLines.
+  /// reference::drawLines, and with `viewMap` reference::makeViewMap against the same BVH.
   bool (*drawLines)(const shading::Scene& scene, const reference::LineDrawingOptions& options,
-                    reference::LineDrawing& out, std::string& error);
+                    reference::LineDrawing& out, reference::ViewMap* viewMap, std::string& error);
 };
 
-inline constexpr int kEmbreePluginAbi = 1;
+inline constexpr int kEmbreePluginAbi = 2;
 
 /// The plugin, opened once per process; throws nprt::Error naming it and the reason when it
 /// cannot be opened (`what` says what needed it).
@@ -59,7 +60,8 @@ private:
 
 /// The scene's lines' visibility by rays against a BVH built for it.
 void applyEmbreeLineVisibility(shading::Scene& scene);
-/// reference::drawLines through the plugin.
-reference::LineDrawing drawLines(const shading::Scene& scene, const reference::LineDrawingOptions& options);
+/// reference::drawLines through the plugin, and with `viewMap` the view's map (one BVH for both).
+reference::LineDrawing drawLines(const shading::Scene& scene, const reference::LineDrawingOptions& options,
+                                 reference::ViewMap* viewMap = nullptr);
 
 } // namespace nprt::app

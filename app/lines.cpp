@@ -169,8 +169,16 @@ std::string pdfBytes(const reference::LineDrawing& d, const std::vector<StrokeSt
 
 SceneArgs linesSceneArgs(const LinesOptions& o) {
   SceneArgs args = o.scene;
-  if (args.lines == "auto") args.lines = "contour,suggestive,boundary,crease";
-  args.style = o.fill == LinesFill::None ? "flat" : std::string(nameOf(o.fill));
+  const bool regions = o.fill == LinesFill::Flat;
+  // The view map's regions are bounded by the mesh's own contour (its silhouette edges, which
+  // the raster's coverage follows) and its boundaries, so a flat fill draws those for contours.
+  if (args.lines == "auto")
+    args.lines = regions ? "silhouette,suggestive,boundary,crease" : "contour,suggestive,boundary,crease";
+  if (regions)
+    for (const char* type : {"silhouette", "boundary"})
+      if (args.lines != "none" && ("," + args.lines + ",").find(std::string(",") + type + ",") == std::string::npos)
+        args.lines += std::string(",") + type;
+  args.style = o.fill == LinesFill::None || regions ? "flat" : std::string(nameOf(o.fill));
   return args;
 }
 
@@ -204,9 +212,33 @@ std::vector<StrokeStyle> strokeStyles(const reference::LineDrawing& drawing, con
 
 /// The drawing as an SVG document: paper or the fill image under the paths, hidden paths first
 /// (underneath), then the visible ones, a group per type in the types' order.
+/// The view map's faces as closed paths, largest first (each nested face painted over its hole):
+/// the material's colour where the face shows the surface, the paper's where the background.
+std::string regionsGroup(const reference::ViewMap& map, const shading::Scene& scene) {
+  auto hex = [](glm::vec3 c) {
+    char b[8];
+    const auto byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0F, 1.0F) * 255.0F)); };
+    std::snprintf(b, sizeof b, "%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
+    return std::string(b);
+  };
+  const std::string surface = hex(scene.diffuse);
+  std::string g = "<g id=\"regions\" stroke=\"none\">\n";
+  for (const reference::ViewFace& f : map.faces) {
+    g += "<path d=\"M";
+    for (std::size_t i = 0; i < f.boundary.size(); ++i) {
+      if (i > 0) g += ' ';
+      g += number(f.boundary[i].x);
+      g += ' ';
+      g += number(f.boundary[i].y);
+    }
+    g += " Z\" fill=\"#" + (f.primitive == raster::kNoPrimitive ? std::string("ffffff") : surface) + "\"/>\n";
+  }
+  return g + "</g>\n";
+}
+
 std::string svgDocument(const reference::LineDrawing& drawing, const std::vector<StrokeStyle>& styles,
-                        const LinesOptions& o, const shading::Scene& scene, const raster::Framebuffer* fill, float w,
-                        int threads) {
+                        const LinesOptions& o, const shading::Scene& scene, const raster::Framebuffer* fill,
+                        const reference::ViewMap* regions, float w, int threads) {
   std::string svg;
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" +
@@ -223,6 +255,7 @@ std::string svgDocument(const reference::LineDrawing& drawing, const std::vector
            std::to_string(scene.width) + "\" height=\"" + std::to_string(scene.height) +
            "\" xlink:href=\"data:image/png;base64," +
            base64(imageio::encodeImage("fill.png", fill->width(), fill->height(), fill->colours())) + "\"/>\n";
+  if (regions) svg += regionsGroup(*regions, scene);
   // Hidden lines first (underneath), then the visible ones, a group per type in the types' order.
   for (const bool hiddenPass : {true, false}) {
     for (int t = 0; t < preprocess::kLineTypeCount; ++t) {
@@ -289,6 +322,31 @@ nlohmann::ordered_json linesFigures(const reference::LineDrawing& drawing, const
   return j;
 }
 
+/// The view map's size and checks (reference/view_map.hpp), with where the first failures lie.
+nlohmann::ordered_json viewMapFigures(const reference::ViewMap& m) {
+  std::size_t visible = 0, surfaceFaces = 0;
+  for (const auto& e : m.edges) visible += e.qi == 0;
+  for (const auto& f : m.faces) surfaceFaces += f.primitive != raster::kNoPrimitive;
+  auto where = [](const std::vector<glm::vec2>& at) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < at.size() && i < 20; ++i) a.push_back({at[i].x, at[i].y});
+    return a;
+  };
+  nlohmann::ordered_json j;
+  j["vertices"] = m.vertices.size();
+  j["crossings"] = m.crossings;
+  j["cusps"] = m.cusps;
+  j["edges"] = m.edges.size();
+  j["visible_edges"] = visible;
+  j["faces"] = m.faces.size();
+  j["surface_faces"] = surfaceFaces;
+  j["illegal_qi_changes"] = m.illegalQiChanges;
+  j["illegal_qi_changes_at"] = where(m.illegalAt);
+  j["open_ends"] = m.openEnds;
+  j["open_ends_at"] = where(m.openAt);
+  return j;
+}
+
 } // namespace
 
 nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, int threads,
@@ -298,11 +356,14 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   reference::LineDrawingOptions lo;
   lo.hidden = o.hidden != HiddenLines::None;
   lo.smoothing = o.smoothing;
-  drawingOut = app::drawLines(scene, lo); // qualified: not ADL's reference::drawLines
+  const bool regions = o.fill == LinesFill::Flat;
+  std::optional<reference::ViewMap> map;
+  if (regions || o.check) map.emplace();
+  drawingOut = app::drawLines(scene, lo, map ? &*map : nullptr); // qualified: not ADL's reference::drawLines
   const reference::LineDrawing& drawing = drawingOut;
 
   std::optional<raster::Framebuffer> fill;
-  if (o.fill != LinesFill::None) {
+  if (o.fill != LinesFill::None && !regions) {
     shading::Scene under = scene;
     under.linePoints.clear();
     under.lineSegments.clear();
@@ -314,11 +375,15 @@ nlohmann::ordered_json linesScene(const LinesOptions& o, LoadedScene& loaded, in
   if (o.out.empty()) {
     // No file (the Python module's lines() without out): the figures and paths only.
   } else if (pdf) {
+    if (regions) throw UsageError("--fill flat: expected an SVG drawing (--format svg)");
     imageio::writeBytes(o.out, pdfBytes(drawing, styles, o.taper, fill ? &*fill : nullptr));
   } else {
-    imageio::writeText(o.out, svgDocument(drawing, styles, o, scene, fill ? &*fill : nullptr, args.lineWidth, threads));
+    imageio::writeText(o.out, svgDocument(drawing, styles, o, scene, fill ? &*fill : nullptr, regions ? &*map : nullptr,
+                                          args.lineWidth, threads));
   }
-  return linesFigures(drawing, o, loaded);
+  nlohmann::ordered_json j = linesFigures(drawing, o, loaded);
+  if (map) j["view_map"] = viewMapFigures(*map);
+  return j;
 }
 
 } // namespace nprt::app

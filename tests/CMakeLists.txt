@@ -19,7 +19,7 @@ nprt_test(test_preprocess preprocess test_mesh_io.cpp test_connectivity.cpp test
 target_link_libraries(test_preprocess PRIVATE nprt::preprocess nprt_surfaces nprt_curvature_study)
 
 # Line drawings against exact geometry (the lines issue): label `lines`.
-nprt_test(test_lines lines test_lines.cpp test_line_drawing.cpp)
+nprt_test(test_lines lines test_lines.cpp test_line_drawing.cpp test_view_map.cpp)
 target_link_libraries(test_lines PRIVATE nprt::embree nprt_surfaces)
 # nprt lines' SVG, rasterised by rsvg-convert, against the raster line render of the same views.
 add_test(NAME "nprt lines: the SVG rasterised agrees with the raster lines on four meshes"

@@ -1,0 +1,85 @@
+#pragma once
+// A view map (Freestyle's term; Eisemann, Winnemoller, Hart and Salesin 2008 for vector art with
+// regions): the view's curves (its line segments, chained: chains.hpp) projected to the image and
+// intersected there into a planar map:
+//  - vertices: the chains' ends and junctions, the image-plane crossings of any two curves and the
+//    cusps (where a projected curve turns back);
+//  - edges: the curves cut at those vertices, each with its type and its quantitative invisibility
+//    (QI, Appel 1967: how many surfaces lie between it and the eye), which by Appel's argument can
+//    change only at a vertex, so it is counted once per edge (Embree, at the edge's middle) and
+//    also at every piece of at most a pixel along it, as the check: a change inside an edge is an
+//    illegal QI change;
+//  - faces: the bounded regions of the visible edges (QI 0), traced around the planar graph
+//    (each visible edge two half-edges, the next half-edge at a vertex the one after the twin in
+//    angular order), each labelled with what it shows (the first surface an eye ray through a point
+//    inside it meets, by Embree, or the background).
+// A visible curve that passes behind another ends at their crossing, a vertex both share, so the
+// regions close exactly (no gap between a T-junction's stem and its bar). The map needs the
+// occluding contours among its curves: silhouette edges (the mesh's own contour, where its faces
+// turn from the eye) and boundaries.
+
+#include "nprt/preprocess/lines.hpp"
+#include "nprt/raster/framebuffer.hpp"
+#include "nprt/shading/scene.hpp"
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace nprt::reference {
+
+class EmbreeScene;
+
+enum class ViewVertexKind : std::uint8_t {
+  End,      ///< an open curve's own end
+  Junction, ///< chains' ends where three or more segments meet (a T or an X on the mesh)
+  Crossing, ///< two curves cross in the image
+  Cusp,     ///< a projected curve turns back (its image direction reverses)
+};
+
+struct ViewVertex {
+  glm::vec2 point{0.0F}; ///< image coordinates, pixels (origin top left, y down)
+  ViewVertexKind kind = ViewVertexKind::End;
+  int visibleDegree = 0; ///< visible edges ending here (an edge from here back here counts twice)
+};
+
+struct ViewEdge {
+  preprocess::LineType type = preprocess::LineType::Silhouette;
+  std::vector<glm::vec2> points; ///< image coordinates, from vertex `from` to vertex `to`
+  std::vector<glm::vec3> model;  ///< the same points on the mesh (model space)
+  int from = -1, to = -1;
+  int qi = 0;                   ///< at the edge's middle, capped at kMaxQi
+  bool qiChangesInside = false; ///< a piece's QI differs from qi more than a piece from the ends
+};
+
+struct ViewFace {
+  std::vector<glm::vec2> boundary;                ///< the outer ring, image coordinates (holes are faces drawn over it)
+  double area = 0;                                ///< pixels^2, of the ring
+  std::uint32_t primitive = raster::kNoPrimitive; ///< the triangle seen inside; kNoPrimitive: the background
+  glm::vec2 sample{0.0F};                         ///< the point inside that was looked through
+};
+
+struct ViewMapOptions {
+  float pieceLength = 1.0F; ///< pixels per QI sample along an edge (the check)
+  float tolerance = 2e-3F;  ///< the QI rays' start, as line_drawing.hpp's
+};
+
+struct ViewMap {
+  int width = 0, height = 0;
+  std::vector<ViewVertex> vertices;
+  std::vector<ViewEdge> edges;
+  std::vector<ViewFace> faces; ///< largest first: painted in order, each nested face covers its hole
+  std::size_t crossings = 0, cusps = 0;
+  /// The checks: edges whose QI changes inside them, and visible curve ends that are neither at a
+  /// junction, a crossing or a cusp nor a curve's own end (a mesh boundary's, an open line's).
+  std::size_t illegalQiChanges = 0;
+  std::size_t openEnds = 0;
+  std::vector<glm::vec2> illegalAt, openAt; ///< where (image coordinates)
+};
+
+/// The view map of the scene's line segments (scene.lineSegments, for scene.camera).
+ViewMap makeViewMap(const shading::Scene& scene, const EmbreeScene& embree, const ViewMapOptions& options = {});
+
+} // namespace nprt::reference

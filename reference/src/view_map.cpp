@@ -1,0 +1,569 @@
+#include "nprt/reference/view_map.hpp"
+
+#include "nprt/core/stages.hpp"
+
+#include "nprt/preprocess/chains.hpp"
+#include "nprt/reference/embree_visibility.hpp"
+#include "nprt/reference/line_drawing.hpp"
+#include "nprt/reference/line_visibility.hpp"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace nprt::reference {
+
+namespace {
+
+using preprocess::LineType;
+
+/// A chain's points in the image and on the mesh, and per point the vertex it is (-1: none yet).
+struct ImageChain {
+  LineType type;
+  bool closed;
+  std::vector<glm::vec2> image;
+  std::vector<glm::vec3> model;
+  std::vector<float> w; ///< clip w, for perspective-correct points between two
+};
+
+/// Where segment (a, b) meets (c, d) properly: the parameters along both, inside (0, 1).
+bool crossing(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d, double& s, double& t) {
+  const glm::dvec2 r = b - a, q = d - c, ac = c - a;
+  const double den = r.x * q.y - r.y * q.x;
+  if (den == 0) return false; // parallel (a collinear overlap is no crossing either)
+  s = (ac.x * q.y - ac.y * q.x) / den;
+  t = (ac.x * r.y - ac.y * r.x) / den;
+  // Closed, and a little beyond, so that a curve through another's point is not missed by rounding.
+  constexpr double kSlack = 1e-6;
+  return s >= -kSlack && s <= 1 + kSlack && t >= -kSlack && t <= 1 + kSlack;
+}
+
+struct Key3 {
+  std::uint32_t x, y, z;
+  bool operator==(const Key3&) const = default;
+};
+struct Key3Hash {
+  std::size_t operator()(const Key3& k) const {
+    return (std::size_t{k.x} * 0x9E3779B97F4A7C15ULL) ^ (std::size_t{k.y} * 0xC2B2AE3D27D4EB4FULL) ^ k.z;
+  }
+};
+Key3 keyOf(glm::vec3 p) {
+  Key3 k;
+  std::memcpy(&k.x, &p.x, 4), std::memcpy(&k.y, &p.y, 4), std::memcpy(&k.z, &p.z, 4);
+  return k;
+}
+
+/// A split of chain edge e at parameter t (image space) into vertex v.
+struct Split {
+  double t;
+  int vertex;
+};
+
+class Builder {
+public:
+  Builder(const shading::Scene& s, const EmbreeScene& embree, const ViewMapOptions& o)
+      : s_(s), embree_(embree), o_(o), mvp_(s.camera.projection * s.camera.view) {
+    map_.width = s.width, map_.height = s.height;
+  }
+
+  ViewMap build() {
+    chainsInImage();
+    findCrossings();
+    findCusps();
+    cutEdges();
+    countQi();
+    traceFaces();
+    checkEnds();
+    return std::move(map_);
+  }
+
+private:
+  const shading::Scene& s_;
+  const EmbreeScene& embree_;
+  const ViewMapOptions& o_;
+  const glm::mat4 mvp_;
+  ViewMap map_;
+  std::vector<ImageChain> chains_;
+  std::vector<std::vector<int>> pointVertex_;           // per chain point, its vertex (-1: none)
+  std::vector<std::vector<std::vector<Split>>> splits_; // per chain edge, the crossings on it
+  std::vector<std::size_t> chainBase_;                  // per chain, the index of its first edge in convex_
+  std::vector<int> convex_;                             // per chain edge (meshFacts)
+
+  glm::vec2 project(glm::vec3 p, float& w) const {
+    const glm::vec4 c = mvp_ * glm::vec4(p, 1.0F);
+    w = c.w;
+    return {(c.x / c.w * 0.5F + 0.5F) * static_cast<float>(s_.width),
+            (0.5F - c.y / c.w * 0.5F) * static_cast<float>(s_.height)};
+  }
+
+  int addVertex(glm::vec2 p, ViewVertexKind kind) {
+    map_.vertices.push_back({p, kind, 0});
+    return static_cast<int>(map_.vertices.size() - 1);
+  }
+
+  /// The chains, projected; their ends made vertices, one per 3D point (chains of any type that
+  /// end at the same point share it). Chains with a point behind the eye are left out.
+  void chainsInImage() {
+    std::unordered_map<Key3, int, Key3Hash> ends;
+    for (const preprocess::Polyline& c : preprocess::chainSegments(s_.lineSegments)) {
+      ImageChain ic{c.type, c.closed, {}, {}, {}};
+      bool ok = c.points.size() >= 2;
+      for (const glm::vec3& p : c.points) {
+        float w = 0;
+        ic.image.push_back(project(p, w));
+        ic.w.push_back(w);
+        ok = ok && w > 0;
+      }
+      if (!ok) continue;
+      ic.model = c.points;
+      if (ic.closed) { // repeat the first point: edge k runs from point k to point k + 1
+        ic.image.push_back(ic.image.front()), ic.model.push_back(ic.model.front()), ic.w.push_back(ic.w.front());
+      }
+      std::vector<int> vertex(ic.image.size(), -1);
+      if (!ic.closed)
+        for (const std::size_t i : {std::size_t{0}, ic.image.size() - 1}) {
+          const auto [it, fresh] = ends.try_emplace(keyOf(ic.model[i]), -1);
+          if (fresh)
+            it->second = addVertex(ic.image[i], ViewVertexKind::End);
+          else // a second chain end here: chaining stops only where three or more segments meet
+            map_.vertices[static_cast<std::size_t>(it->second)].kind = ViewVertexKind::Junction;
+          vertex[i] = it->second;
+        }
+      pointVertex_.push_back(std::move(vertex));
+      splits_.emplace_back(ic.image.size() - 1);
+      chains_.push_back(std::move(ic));
+    }
+    // A chain that passes through another's end (a boundary where a silhouette ends on it, a
+    // contour where a crease meets it) is cut there too, so the two meet at one vertex.
+    for (std::size_t c = 0; c < chains_.size(); ++c)
+      for (std::size_t i = 0; i < chains_[c].model.size(); ++i)
+        if (pointVertex_[c][i] < 0)
+          if (const auto it = ends.find(keyOf(chains_[c].model[i])); it != ends.end()) {
+            pointVertex_[c][i] = it->second;
+            map_.vertices[static_cast<std::size_t>(it->second)].kind = ViewVertexKind::Junction;
+            if (chains_[c].closed && i == 0) pointVertex_[c].back() = it->second;
+          }
+  }
+
+  /// Every proper crossing of two chain edges in the image (a grid of 16-pixel cells over their
+  /// bounds; edges that share an end meet at a vertex, not a crossing), a vertex each.
+  void findCrossings() {
+    struct Ref {
+      int chain, edge;
+    };
+    std::vector<Ref> refs;
+    glm::vec2 lo(1e30F), hi(-1e30F);
+    for (int c = 0; c < static_cast<int>(chains_.size()); ++c)
+      for (int e = 0; e + 1 < static_cast<int>(chains_[c].image.size()); ++e) {
+        refs.push_back({c, e});
+        lo = glm::min(lo, glm::min(chains_[c].image[e], chains_[c].image[e + 1]));
+        hi = glm::max(hi, glm::max(chains_[c].image[e], chains_[c].image[e + 1]));
+      }
+    if (refs.empty()) return;
+    constexpr float kCell = 16.0F;
+    const int nx = std::clamp(static_cast<int>((hi.x - lo.x) / kCell) + 1, 1, 4096);
+    const int ny = std::clamp(static_cast<int>((hi.y - lo.y) / kCell) + 1, 1, 4096);
+    const glm::vec2 cell((hi.x - lo.x) / static_cast<float>(nx) + 1e-3F,
+                         (hi.y - lo.y) / static_cast<float>(ny) + 1e-3F);
+    std::vector<std::vector<int>> grid(static_cast<std::size_t>(nx) * ny);
+    auto cellOf = [&](glm::vec2 p) {
+      return glm::ivec2(std::clamp(static_cast<int>((p.x - lo.x) / cell.x), 0, nx - 1),
+                        std::clamp(static_cast<int>((p.y - lo.y) / cell.y), 0, ny - 1));
+    };
+    for (int r = 0; r < static_cast<int>(refs.size()); ++r) {
+      const auto& ch = chains_[refs[r].chain];
+      const glm::ivec2 a = cellOf(glm::min(ch.image[refs[r].edge], ch.image[refs[r].edge + 1]));
+      const glm::ivec2 b = cellOf(glm::max(ch.image[refs[r].edge], ch.image[refs[r].edge + 1]));
+      for (int y = a.y; y <= b.y; ++y)
+        for (int x = a.x; x <= b.x; ++x) grid[static_cast<std::size_t>(y) * nx + x].push_back(r);
+    }
+    std::unordered_set<std::uint64_t> tested; // a pair sharing several cells is tested once
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const auto& in = grid[static_cast<std::size_t>(y) * nx + x];
+        for (std::size_t i = 0; i < in.size(); ++i)
+          for (std::size_t j = i + 1; j < in.size(); ++j) {
+            const auto lo = static_cast<std::uint64_t>(std::min(in[i], in[j]));
+            const auto hi = static_cast<std::uint64_t>(std::max(in[i], in[j]));
+            if (!tested.insert(lo << 32 | hi).second) continue;
+            const Ref p = refs[in[i]], q = refs[in[j]];
+            const auto &P = chains_[p.chain], &Q = chains_[q.chain];
+            const glm::vec3 pa = P.model[p.edge], pb = P.model[p.edge + 1], qa = Q.model[q.edge],
+                            qb = Q.model[q.edge + 1];
+            if (pa == qa || pa == qb || pb == qa || pb == qb) continue;
+            double sp, tq;
+            if (!crossing(P.image[p.edge], P.image[p.edge + 1], Q.image[q.edge], Q.image[q.edge + 1], sp, tq)) continue;
+            // A crossing at a chain's own point (a curve through faces meets a mesh edge at one of
+            // its points, which lies on that edge): that point is the vertex, on both curves.
+            const int ep = sp <= kAtPoint ? 0 : sp >= 1 - kAtPoint ? 1 : -1;
+            const int eq = tq <= kAtPoint ? 0 : tq >= 1 - kAtPoint ? 1 : -1;
+            int v = -1;
+            if (eq >= 0) v = pointVertex(q.chain, q.edge + static_cast<std::size_t>(eq), ep >= 0 ? -1 : -2);
+            if (ep >= 0) v = pointVertex(p.chain, p.edge + static_cast<std::size_t>(ep), v);
+            if (ep >= 0 && eq >= 0) (void)pointVertex(q.chain, q.edge + static_cast<std::size_t>(eq), v);
+            if (v < 0)
+              v = addVertex(glm::mix(P.image[p.edge], P.image[p.edge + 1], static_cast<float>(sp)),
+                            ViewVertexKind::Crossing);
+            if (ep < 0) splits_[p.chain][p.edge].push_back({sp, v});
+            if (eq < 0) splits_[q.chain][q.edge].push_back({tq, v});
+          }
+      }
+    for (const ViewVertex& v : map_.vertices) map_.crossings += v.kind == ViewVertexKind::Crossing;
+  }
+
+  /// Within this share of an edge from its end, a crossing is at the chain's point there.
+  static constexpr double kAtPoint = 1e-6;
+
+  /// Chain c's point i made a vertex: `v` when given (>= 0), else its own (a new crossing, or
+  /// -2: none made yet, to be given by the other curve; returns -1 then). Returns the vertex.
+  int pointVertex(std::size_t c, std::size_t i, int v) {
+    auto& pv = pointVertex_[c];
+    const std::size_t last = pv.size() - 1;
+    if (chains_[c].closed && i == last) i = 0;
+    if (pv[i] >= 0) return pv[i];
+    if (v == -2) return -1;
+    if (v < 0) v = addVertex(chains_[c].image[i], ViewVertexKind::Crossing);
+    pv[i] = v;
+    if (chains_[c].closed && i == 0) pv[last] = v;
+    return v;
+  }
+
+  /// The cusps: on the mesh's own contour, the vertices between a convex and a concave silhouette
+  /// edge (the mesh's kr = 0: a concave contour edge is hidden by its own faces, so visibility
+  /// may change there without a crossing; Benard and Hertzmann 2019, "Line drawings from 3D
+  /// models", section 4.4); on other curves, where the image direction turns back (an angle over
+  /// 90 degrees between the edges before and after).
+  void findCusps() {
+    meshFacts();
+    for (std::size_t c = 0; c < chains_.size(); ++c) {
+      const auto& p = chains_[c].image;
+      const std::size_t n = p.size(), edges = n - 1, base = chainBase_[c];
+      const bool mesh = chains_[c].type == LineType::Silhouette;
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool interior = i > 0 && i + 1 < n;
+        if (!interior && !(chains_[c].closed && i == 0)) continue;
+        const std::size_t before = interior ? i - 1 : edges - 1, after = interior ? i : 0;
+        const bool cusp = mesh ? convex_[base + before] * convex_[base + after] < 0
+                               : glm::dot(p[before + 1] - p[before], p[after + 1] - p[after]) < 0;
+        if (!cusp || pointVertex_[c][i] >= 0) continue;
+        const int v = addVertex(p[i], ViewVertexKind::Cusp);
+        ++map_.cusps;
+        pointVertex_[c][i] = v;
+        if (i == 0) pointVertex_[c][n - 1] = v;
+      }
+    }
+  }
+
+  /// convex_, per chain edge (in chain order): for a silhouette edge +1 where it is convex (each
+  /// face's third vertex below the other's plane), -1 where concave; 0 for other curves. The
+  /// mesh's vertices are found by their positions' bits.
+  void meshFacts() {
+    std::unordered_map<Key3, std::uint32_t, Key3Hash> vertexOf;
+    for (const ImageChain& c : chains_)
+      if (c.type == LineType::Silhouette)
+        for (const glm::vec3& q : c.model) vertexOf.try_emplace(keyOf(q), 0xffffffffU);
+    for (std::uint32_t v = 0; v < s_.positions.size(); ++v)
+      if (auto it = vertexOf.find(keyOf(s_.positions[v])); it != vertexOf.end() && it->second == 0xffffffffU)
+        it->second = v;
+    std::vector<std::uint8_t> on(s_.positions.size(), 0);
+    for (const auto& [k, v] : vertexOf)
+      if (v < on.size()) on[v] = 1;
+    // Per mesh edge between those vertices, its triangles: the third vertex and the winding normal.
+    auto edgeKey = [](std::uint32_t a, std::uint32_t b) {
+      return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::pair<glm::vec3, glm::vec3>>> faces;
+    for (std::size_t t = 0; t + 2 < s_.indices.size(); t += 3) {
+      const std::uint32_t* x = &s_.indices[t];
+      const glm::vec3 n = glm::cross(s_.positions[x[1]] - s_.positions[x[0]], s_.positions[x[2]] - s_.positions[x[0]]);
+      for (int k = 0; k < 3; ++k)
+        if (on[x[k]] && on[x[(k + 1) % 3]])
+          faces[edgeKey(x[k], x[(k + 1) % 3])].push_back({s_.positions[x[(k + 2) % 3]], n});
+    }
+    for (const ImageChain& c : chains_) {
+      chainBase_.push_back(convex_.size());
+      for (std::size_t e = 0; e + 1 < c.model.size(); ++e) {
+        int convex = 0;
+        if (c.type == LineType::Silhouette)
+          if (const auto it = faces.find(edgeKey(vertexOf.at(keyOf(c.model[e])), vertexOf.at(keyOf(c.model[e + 1]))));
+              it != faces.end() && it->second.size() == 2) {
+            const auto& [q0, n0] = it->second[0];
+            const auto& [q1, n1] = it->second[1];
+            const float below = glm::dot(q1 - c.model[e], n0) + glm::dot(q0 - c.model[e], n1);
+            convex = below < 0 ? 1 : below > 0 ? -1 : 0;
+          }
+        convex_.push_back(convex);
+      }
+    }
+  }
+
+  /// A point `t` of the way along chain edge e in the image, on the mesh (perspective-correct).
+  glm::vec3 modelAt(const ImageChain& c, std::size_t e, double t) const {
+    const double wa = c.w[e], wb = c.w[e + 1];
+    const double u = (t / wb) / ((1 - t) / wa + t / wb);
+    return glm::mix(c.model[e], c.model[e + 1], static_cast<float>(u));
+  }
+
+  /// Each chain cut at its vertices into edges: its points and crossings in order along it, a
+  /// closed chain's walk begun (and ended) at its first vertex; one without any gets one at its
+  /// first point.
+  void cutEdges() {
+    struct Stop {
+      std::size_t edge;
+      double t;
+      int vertex;
+    };
+    for (std::size_t c = 0; c < chains_.size(); ++c) {
+      const ImageChain& ch = chains_[c];
+      auto& pv = pointVertex_[c];
+      const std::size_t edges = ch.image.size() - 1;
+      std::vector<Stop> stops;
+      for (std::size_t e = 0; e < edges; ++e) {
+        stops.push_back({e, 0.0, pv[e]});
+        auto& sp = splits_[c][e];
+        std::sort(sp.begin(), sp.end(), [](const Split& x, const Split& y) { return x.t < y.t; });
+        // One split per vertex (a curve through another's point is found on both its edges there).
+        sp.erase(std::unique(sp.begin(), sp.end(), [](const Split& x, const Split& y) { return x.vertex == y.vertex; }),
+                 sp.end());
+        for (const Split& x : sp) stops.push_back({e, x.t, x.vertex});
+      }
+      if (!ch.closed) {
+        stops.push_back({edges - 1, 1.0, pv.back()});
+      } else {
+        auto firstVertex = std::find_if(stops.begin(), stops.end(), [](const Stop& x) { return x.vertex >= 0; });
+        if (firstVertex == stops.end()) {
+          stops.front().vertex = addVertex(ch.image.front(), ViewVertexKind::End);
+          firstVertex = stops.begin();
+        }
+        std::rotate(stops.begin(), firstVertex, stops.end());
+        stops.push_back(stops.front());
+      }
+      ViewEdge cur;
+      auto add = [&](const Stop& x) {
+        cur.points.push_back(glm::mix(ch.image[x.edge], ch.image[x.edge + 1], static_cast<float>(x.t)));
+        cur.model.push_back(x.t == 0 ? ch.model[x.edge] : x.t == 1 ? ch.model[x.edge + 1] : modelAt(ch, x.edge, x.t));
+      };
+      cur.type = ch.type, cur.from = stops.front().vertex;
+      add(stops.front());
+      for (std::size_t i = 1; i < stops.size(); ++i) {
+        add(stops[i]);
+        if (stops[i].vertex < 0) continue;
+        cur.to = stops[i].vertex;
+        ViewEdge next;
+        next.type = ch.type, next.from = cur.to;
+        next.points.push_back(cur.points.back()), next.model.push_back(cur.model.back());
+        map_.edges.push_back(std::move(cur));
+        cur = std::move(next);
+      }
+    }
+  }
+
+  /// QI per edge at its middle, and at every piece along it for the check.
+  void countQi() {
+    std::vector<glm::vec3> from, to;
+    std::vector<std::size_t> first;
+    std::vector<double> along; // per ray, its image distance from the edge's nearer end
+    for (const ViewEdge& e : map_.edges) {
+      first.push_back(from.size());
+      const float tol = lineTolerance(s_, e.type, o_.tolerance);
+      auto ray = [&](glm::vec3 m) {
+        from.push_back(m + tol * glm::normalize(s_.camera.viewpoint().from(m)));
+        to.push_back(towardsViewer(s_.camera, m));
+      };
+      // The middle: the point half way along the edge's image length.
+      double total = 0;
+      for (std::size_t i = 0; i + 1 < e.points.size(); ++i) total += glm::length(e.points[i + 1] - e.points[i]);
+      double run = 0;
+      glm::vec3 middle = e.model.front();
+      for (std::size_t i = 0; i + 1 < e.points.size(); ++i) {
+        const double len = glm::length(e.points[i + 1] - e.points[i]);
+        if (run + len >= 0.5 * total) {
+          const float t = len > 0 ? static_cast<float>((0.5 * total - run) / len) : 0.0F;
+          middle = glm::mix(e.model[i], e.model[i + 1], t);
+          break;
+        }
+        run += len;
+      }
+      ray(middle);
+      along.push_back(0.5 * total);
+      run = 0;
+      for (std::size_t i = 0; i + 1 < e.points.size(); ++i) {
+        const float len = glm::length(e.points[i + 1] - e.points[i]);
+        const int n = std::clamp(static_cast<int>(std::ceil(len / o_.pieceLength)), 1, 4096);
+        for (int k = 0; k < n; ++k) {
+          const float t = (static_cast<float>(k) + 0.5F) / static_cast<float>(n);
+          ray(glm::mix(e.model[i], e.model[i + 1], t));
+          along.push_back(std::min(run + t * len, total - run - t * len)); // from the nearer end
+        }
+        run += len;
+      }
+    }
+    first.push_back(from.size());
+    std::vector<std::uint8_t> qi;
+    embree_.crossingCounts(from, to, kMaxQi, qi);
+    // Each edge's QI: the most common over its pieces more than kGraze pixels from both ends
+    // (nearer, a ray from the curve grazes the occluder it passes behind, or the fold of a
+    // cusp); an edge shorter than that takes its middle's. The check: two pieces in a row there
+    // that differ from it (Appel: QI is constant between the map's vertices).
+    constexpr double kGraze = 3.0;
+    for (std::size_t i = 0; i < map_.edges.size(); ++i) {
+      ViewEdge& e = map_.edges[i];
+      int count[kMaxQi + 1] = {};
+      for (std::size_t k = first[i] + 1; k < first[i + 1]; ++k)
+        if (along[k] > kGraze) ++count[qi[k]];
+      const int* most = std::max_element(count, count + kMaxQi + 1);
+      e.qi = *most > 0 ? static_cast<int>(most - count) : qi[first[i]];
+      for (std::size_t k = first[i] + 2; k < first[i + 1]; ++k)
+        if (along[k] > kGraze && along[k - 1] > kGraze && qi[k] != e.qi && qi[k - 1] != e.qi) e.qiChangesInside = true;
+      if (e.qiChangesInside) {
+        ++map_.illegalQiChanges;
+        map_.illegalAt.push_back(e.points[e.points.size() / 2]);
+      }
+      if (e.qi == 0) {
+        ++map_.vertices[static_cast<std::size_t>(e.from)].visibleDegree;
+        ++map_.vertices[static_cast<std::size_t>(e.to)].visibleDegree;
+      }
+    }
+  }
+
+  /// What an eye ray through image point p meets first: a triangle or nothing.
+  std::uint32_t seenAt(glm::vec2 p) const {
+    const glm::mat4 inv = glm::inverse(mvp_);
+    const float x = 2.0F * p.x / static_cast<float>(s_.width) - 1.0F,
+                y = 1.0F - 2.0F * p.y / static_cast<float>(s_.height);
+    const glm::vec4 a = inv * glm::vec4(x, y, -1.0F, 1.0F), b = inv * glm::vec4(x, y, 1.0F, 1.0F);
+    std::vector<std::uint32_t> ids;
+    embree_.firstHits({glm::vec3(a) / a.w}, {glm::vec3(b) / b.w}, ids);
+    return ids.front();
+  }
+
+  /// The faces of the visible edges: half-edges sorted by angle at each vertex; a face's next
+  /// half-edge after u -> v is the one before v -> u in counter-clockwise order around v, so the
+  /// face lies on the left and a bounded face's ring has positive area (the unbounded face's and
+  /// the rings around holes negative).
+  void traceFaces() {
+    struct Half {
+      int edge;
+      bool forward;
+    };
+    std::vector<Half> halves;
+    std::vector<std::vector<int>> around(map_.vertices.size());
+    auto tail = [&](const Half& h) { return h.forward ? map_.edges[h.edge].from : map_.edges[h.edge].to; };
+    auto head = [&](const Half& h) { return h.forward ? map_.edges[h.edge].to : map_.edges[h.edge].from; };
+    auto direction = [&](const Half& h) { // the first segment of non-zero length, leaving tail(h)
+      const auto& p = map_.edges[h.edge].points;
+      const std::size_t n = p.size();
+      for (std::size_t i = 1; i < n; ++i) {
+        const glm::vec2 d = h.forward ? p[i] - p[0] : p[n - 1 - i] - p[n - 1];
+        if (d != glm::vec2(0.0F)) return d;
+      }
+      return glm::vec2(1.0F, 0.0F);
+    };
+    for (int e = 0; e < static_cast<int>(map_.edges.size()); ++e) {
+      if (map_.edges[e].qi != 0) continue;
+      for (const bool f : {true, false}) {
+        halves.push_back({e, f});
+        around[static_cast<std::size_t>(tail(halves.back()))].push_back(static_cast<int>(halves.size() - 1));
+      }
+    }
+    std::vector<double> angle(halves.size());
+    for (std::size_t h = 0; h < halves.size(); ++h) {
+      const glm::vec2 d = direction(halves[h]);
+      angle[h] = std::atan2(static_cast<double>(d.y), static_cast<double>(d.x));
+    }
+    std::vector<int> position(halves.size());
+    for (auto& a : around) {
+      std::sort(a.begin(), a.end(),
+                [&](int x, int y) { return angle[x] < angle[y] || (angle[x] == angle[y] && x < y); });
+      for (std::size_t i = 0; i < a.size(); ++i) position[static_cast<std::size_t>(a[i])] = static_cast<int>(i);
+    }
+    auto twin = [](int h) { return h ^ 1; };
+    std::vector<bool> used(halves.size(), false);
+    for (std::size_t start = 0; start < halves.size(); ++start) {
+      if (used[start]) continue;
+      ViewFace f;
+      double area = 0;
+      int h = static_cast<int>(start);
+      std::size_t guard = 0;
+      while (!used[static_cast<std::size_t>(h)] && guard++ <= halves.size()) {
+        used[static_cast<std::size_t>(h)] = true;
+        const ViewEdge& e = map_.edges[halves[h].edge];
+        const std::size_t n = e.points.size();
+        for (std::size_t i = 0; i + 1 < n; ++i) {
+          const glm::dvec2 a = halves[h].forward ? e.points[i] : e.points[n - 1 - i];
+          const glm::dvec2 b = halves[h].forward ? e.points[i + 1] : e.points[n - 2 - i];
+          area += a.x * b.y - a.y * b.x;
+          f.boundary.push_back(glm::vec2(a));
+        }
+        const auto& at = around[static_cast<std::size_t>(head(halves[h]))];
+        const int t = twin(h);
+        const int k = position[static_cast<std::size_t>(t)];
+        h = at[static_cast<std::size_t>((k + static_cast<int>(at.size()) - 1) % static_cast<int>(at.size()))];
+      }
+      f.area = 0.5 * area;
+      if (f.area <= 0.25 || f.boundary.size() < 3) continue; // the unbounded face, a hole's ring, slivers
+      f.sample = insidePoint(f.boundary);
+      f.primitive = seenAt(f.sample);
+      map_.faces.push_back(std::move(f));
+    }
+    std::stable_sort(map_.faces.begin(), map_.faces.end(),
+                     [](const ViewFace& a, const ViewFace& b) { return a.area > b.area; });
+  }
+
+  /// A point inside a ring (positive area: inside on the left of each segment): a little to the
+  /// left of the middle of its longest segment, nearer while that is not inside.
+  static glm::vec2 insidePoint(const std::vector<glm::vec2>& ring) {
+    std::size_t best = 0;
+    float longest = -1;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const float l = glm::length(ring[(i + 1) % ring.size()] - ring[i]);
+      if (l > longest) longest = l, best = i;
+    }
+    const glm::vec2 a = ring[best], b = ring[(best + 1) % ring.size()], d = glm::normalize(b - a);
+    const glm::vec2 left(-d.y, d.x);
+    for (float off = 0.5F; off > 1e-3F; off *= 0.5F) {
+      const glm::vec2 p = 0.5F * (a + b) + off * left;
+      if (inside(ring, p)) return p;
+    }
+    return 0.5F * (a + b);
+  }
+
+  static bool inside(const std::vector<glm::vec2>& ring, glm::vec2 p) {
+    bool in = false;
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+      if ((ring[i].y > p.y) != (ring[j].y > p.y) &&
+          p.x < (ring[j].x - ring[i].x) * (p.y - ring[i].y) / (ring[j].y - ring[i].y) + ring[i].x)
+        in = !in;
+    return in;
+  }
+
+  /// Visible occluding-contour ends that nothing explains: a vertex with one visible edge of a
+  /// silhouette, a boundary or a contour, which is not a cusp and not a crossing's (a T-junction
+  /// has three) and not the end of an open chain of its own type (a boundary of an open mesh).
+  void checkEnds() {
+    for (const ViewEdge& e : map_.edges) {
+      if (e.qi != 0 || !(e.type == LineType::Silhouette || e.type == LineType::Boundary || e.type == LineType::Contour))
+        continue;
+      for (const int v : {e.from, e.to}) {
+        const ViewVertex& x = map_.vertices[static_cast<std::size_t>(v)];
+        if (x.visibleDegree == 1 && x.kind != ViewVertexKind::Cusp && x.kind != ViewVertexKind::Junction) {
+          ++map_.openEnds;
+          map_.openAt.push_back(x.point);
+        }
+      }
+    }
+  }
+};
+
+} // namespace
+
+ViewMap makeViewMap(const shading::Scene& scene, const EmbreeScene& embree, const ViewMapOptions& options) {
+  const Stage stage("lines: view map");
+  return Builder(scene, embree, options).build();
+}
+
+} // namespace nprt::reference

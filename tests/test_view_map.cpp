@@ -1,0 +1,119 @@
+// The view map (reference/view_map.hpp): its regions against what a torus shows by construction,
+// its checks, and its filled faces against the rasterizer's coverage of the same view.
+
+#include "nprt/reference/embree_visibility.hpp"
+#include "nprt/reference/view_map.hpp"
+#include "nprt/surfaces/surfaces.hpp"
+#include "scene_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <glm/glm.hpp>
+
+using namespace nprt;
+
+namespace {
+
+shading::Scene viewMapScene(const preprocess::Mesh& mesh, float azimuth, float elevation, shading::UpAxis up, int width,
+                            int height) {
+  shading::SceneOptions o;
+  o.width = width, o.height = height;
+  o.style = shading::Style::Flat;
+  o.camera.up = up;
+  o.camera.azimuthDeg = azimuth, o.camera.elevationDeg = elevation;
+  o.lines.add(preprocess::LineType::Silhouette).add(preprocess::LineType::Boundary);
+  return shading::makeScene(mesh, o);
+}
+
+bool inside(const std::vector<glm::vec2>& ring, glm::vec2 p) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+    if ((ring[i].y > p.y) != (ring[j].y > p.y) &&
+        p.x < (ring[j].x - ring[i].x) * (p.y - ring[i].y) / (ring[j].y - ring[i].y) + ring[i].x)
+      in = !in;
+  return in;
+}
+
+/// The faces painted largest first at pixel centres: 1 where the last face painted shows the
+/// surface (image rows top first, as the map's coordinates).
+std::vector<std::uint8_t> paint(const reference::ViewMap& m) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(m.width) * m.height, 0);
+  for (const reference::ViewFace& f : m.faces) {
+    glm::vec2 lo(1e9F), hi(-1e9F);
+    for (const glm::vec2& p : f.boundary) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    for (int y = std::max(0, static_cast<int>(lo.y)); y < std::min(m.height, static_cast<int>(hi.y) + 1); ++y)
+      for (int x = std::max(0, static_cast<int>(lo.x)); x < std::min(m.width, static_cast<int>(hi.x) + 1); ++x)
+        if (inside(f.boundary, {static_cast<float>(x) + 0.5F, static_cast<float>(y) + 0.5F}))
+          out[static_cast<std::size_t>(y) * m.width + x] = f.primitive != raster::kNoPrimitive;
+  }
+  return out;
+}
+
+/// 1 at pixels whose centre lies within `r` pixels of a visible edge.
+std::vector<std::uint8_t> nearVisibleEdges(const reference::ViewMap& m, float r) {
+  std::vector<std::uint8_t> near(static_cast<std::size_t>(m.width) * m.height, 0);
+  for (const reference::ViewEdge& e : m.edges) {
+    if (e.qi != 0) continue;
+    for (std::size_t i = 0; i + 1 < e.points.size(); ++i) {
+      const glm::vec2 a = e.points[i], b = e.points[i + 1];
+      const glm::vec2 lo = glm::min(a, b) - r, hi = glm::max(a, b) + r;
+      for (int y = std::max(0, static_cast<int>(lo.y)); y < std::min(m.height, static_cast<int>(hi.y) + 1); ++y)
+        for (int x = std::max(0, static_cast<int>(lo.x)); x < std::min(m.width, static_cast<int>(hi.x) + 1); ++x) {
+          const glm::vec2 p(static_cast<float>(x) + 0.5F, static_cast<float>(y) + 0.5F), d = b - a;
+          const float t = glm::dot(d, d) > 0 ? glm::clamp(glm::dot(p - a, d) / glm::dot(d, d), 0.0F, 1.0F) : 0.0F;
+          if (glm::length(p - (a + t * d)) <= r) near[static_cast<std::size_t>(y) * m.width + x] = 1;
+        }
+    }
+  }
+  return near;
+}
+
+} // namespace
+
+TEST_CASE("View map: a torus seen from above is a ring around a hole, seen edge-on one region", "[lines][viewmap]") {
+  // R = 1, r = 0.4: from elevation 60 the hole shows (the eye sees through it where
+  // tan(elevation) > r / (R - r) roughly), at 10 it does not. Every visible contour end is at a
+  // crossing or a cusp, and QI is constant along every edge (Appel).
+  const surfaces::TestSurface t = surfaces::torus(1.0, 0.4, 96, 48);
+  for (const auto& [elevation, faces] : {std::pair{60.0F, 2}, std::pair{30.0F, 2}, std::pair{10.0F, 1}}) {
+    INFO("elevation " << elevation);
+    const shading::Scene s = viewMapScene(t.mesh, 0, elevation, shading::UpAxis::Z, 400, 300);
+    const reference::EmbreeScene embree(s.positions, s.indices);
+    const reference::ViewMap m = reference::makeViewMap(s, embree);
+    CHECK(m.illegalQiChanges == 0);
+    CHECK(m.openEnds == 0);
+    REQUIRE(m.faces.size() == static_cast<std::size_t>(faces));
+    CHECK(m.faces[0].primitive != raster::kNoPrimitive);                 // the torus, largest
+    if (faces == 2) CHECK(m.faces[1].primitive == raster::kNoPrimitive); // the hole, inside it
+  }
+}
+
+TEST_CASE("View map: the faces filled cover exactly what the rasterizer covers, away from the lines",
+          "[lines][viewmap]") {
+  // The faces' rings are the visible silhouette edges projected as the rasterizer projects the
+  // triangles, so every pixel centre more than a pixel and a half from a visible edge is inside a
+  // surface face exactly where the rasterizer covers it.
+  for (const char* mesh : {"horse", "camel", "fandisk"})
+    for (const auto& [az, el] : {std::pair{90.0F, 10.0F}, std::pair{30.0F, 25.0F}}) {
+      INFO(mesh << " view " << az << "," << el);
+      const shading::Scene s =
+          viewMapScene(test::sharedMesh(mesh), az, el,
+                       std::string(mesh) == "horse" ? shading::UpAxis::Z : shading::UpAxis::Y, 320, 240);
+      const reference::EmbreeScene embree(s.positions, s.indices);
+      const reference::ViewMap m = reference::makeViewMap(s, embree);
+      const std::vector<std::uint8_t> painted = paint(m), near = nearVisibleEdges(m, 1.5F);
+      const raster::Framebuffer fb = shading::renderCpu(s);
+      std::size_t compared = 0, differ = 0, covered = 0;
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * s.width + x;
+          if (near[i]) continue;
+          const bool raster = fb.primitiveIdStorage()[fb.index(x, s.height - 1 - y)] != raster::kNoPrimitive;
+          ++compared, covered += raster, differ += raster != (painted[i] != 0);
+        }
+      INFO(differ << " of " << compared << " pixels differ (" << covered << " covered)");
+      CHECK(covered > 2000);
+      CHECK(differ == 0);
+      CHECK(m.illegalQiChanges == 0);
+    }
+}
