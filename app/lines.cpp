@@ -222,7 +222,9 @@ std::string regionsGroup(const reference::ViewMap& map, const shading::Scene& sc
     return std::string(b);
   };
   const std::string surface = hex(scene.diffuse);
-  std::string g = "<g id=\"regions\" stroke=\"none\">\n";
+  // Faces that meet along a hidden curve show one surface: drawn without antialiasing, they tile
+  // the pixels with no seam between them (their visible borders lie under the strokes).
+  std::string g = "<g id=\"regions\" stroke=\"none\" shape-rendering=\"crispEdges\">\n";
   for (const reference::ViewFace& f : map.faces) {
     g += "<path d=\"M";
     for (std::size_t i = 0; i < f.boundary.size(); ++i) {

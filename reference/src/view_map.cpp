@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -105,11 +107,37 @@ private:
     return static_cast<int>(map_.vertices.size() - 1);
   }
 
+  /// The segments, less any mesh edge drawn twice (a crease that is also a silhouette edge, or a
+  /// boundary): two curves along one edge would overlap in the image without crossing, and the
+  /// faces could not be traced around them. The occluding one stays.
+  static preprocess::LineSegments withoutDuplicates(const preprocess::LineSegments& in) {
+    auto edgeKey = [&](std::size_t i) {
+      Key3 a = keyOf(in.points[2 * i]), b = keyOf(in.points[2 * i + 1]);
+      if (std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z)) std::swap(a, b);
+      return std::pair{a, b};
+    };
+    struct PairHash {
+      std::size_t operator()(const std::pair<Key3, Key3>& p) const {
+        return Key3Hash{}(p.first) * 31 ^ Key3Hash {}(p.second);
+      }
+    };
+    std::unordered_set<std::pair<Key3, Key3>, PairHash> occluding;
+    for (std::size_t i = 0; i < in.size(); ++i)
+      if (in.types[i] == LineType::Silhouette || in.types[i] == LineType::Boundary) occluding.insert(edgeKey(i));
+    preprocess::LineSegments out;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      if (in.types[i] == LineType::Crease && occluding.count(edgeKey(i))) continue;
+      out.points.push_back(in.points[2 * i]), out.points.push_back(in.points[2 * i + 1]);
+      out.types.push_back(in.types[i]), out.ends.push_back(in.ends[i]);
+    }
+    return out;
+  }
+
   /// The chains, projected; their ends made vertices, one per 3D point (chains of any type that
   /// end at the same point share it). Chains with a point behind the eye are left out.
   void chainsInImage() {
     std::unordered_map<Key3, int, Key3Hash> ends;
-    for (const preprocess::Polyline& c : preprocess::chainSegments(s_.lineSegments)) {
+    for (const preprocess::Polyline& c : preprocess::chainSegments(withoutDuplicates(s_.lineSegments))) {
       ImageChain ic{c.type, c.closed, {}, {}, {}};
       bool ok = c.points.size() >= 2;
       for (const glm::vec3& p : c.points) {
@@ -430,30 +458,53 @@ private:
     }
   }
 
-  /// What an eye ray through image point p meets first: a triangle or nothing.
-  std::uint32_t seenAt(glm::vec2 p) const {
+  /// What eye rays through the faces' sample points meet first: a triangle or nothing.
+  void look() {
     const glm::mat4 inv = glm::inverse(mvp_);
-    const float x = 2.0F * p.x / static_cast<float>(s_.width) - 1.0F,
-                y = 1.0F - 2.0F * p.y / static_cast<float>(s_.height);
-    const glm::vec4 a = inv * glm::vec4(x, y, -1.0F, 1.0F), b = inv * glm::vec4(x, y, 1.0F, 1.0F);
+    std::vector<glm::vec3> from, to;
+    for (const ViewFace& f : map_.faces) {
+      const float x = 2.0F * f.sample.x / static_cast<float>(s_.width) - 1.0F,
+                  y = 1.0F - 2.0F * f.sample.y / static_cast<float>(s_.height);
+      const glm::vec4 a = inv * glm::vec4(x, y, -1.0F, 1.0F), b = inv * glm::vec4(x, y, 1.0F, 1.0F);
+      from.push_back(glm::vec3(a) / a.w), to.push_back(glm::vec3(b) / b.w);
+    }
     std::vector<std::uint32_t> ids;
-    embree_.firstHits({glm::vec3(a) / a.w}, {glm::vec3(b) / b.w}, ids);
-    return ids.front();
+    embree_.firstHits(from, to, ids);
+    for (std::size_t i = 0; i < map_.faces.size(); ++i) map_.faces[i].primitive = ids[i];
   }
 
-  /// The faces of the visible edges: half-edges sorted by angle at each vertex; a face's next
-  /// half-edge after u -> v is the one before v -> u in counter-clockwise order around v, so the
-  /// face lies on the left and a bounded face's ring has positive area (the unbounded face's and
-  /// the rings around holes negative).
+  /// The faces: of the visible edges and of every occluding contour and boundary edge, visible or
+  /// not (a hidden one only divides a region that shows one surface, and with them every region
+  /// is closed whatever a QI count near a cusp says). Half-edges sorted by angle at each vertex; a
+  /// face's next half-edge after u -> v is the one before v -> u in counter-clockwise order
+  /// around v, so the face lies on the left and a bounded face's ring has positive area (the
+  /// unbounded face's and the rings around holes negative).
   void traceFaces() {
     struct Half {
       int edge;
       bool forward;
     };
+    // An edge with no length to speak of (two vertices at one image point: a crossing at a
+    // chain's point, rounded) has no direction to sort by: its two vertices are one.
+    constexpr float kPointLike = 1e-3F; // pixels
+    std::vector<int> same(map_.vertices.size());
+    std::iota(same.begin(), same.end(), 0);
+    auto root = [&](int v) {
+      while (same[static_cast<std::size_t>(v)] != v)
+        v = same[static_cast<std::size_t>(v)] = same[static_cast<std::size_t>(same[static_cast<std::size_t>(v)])];
+      return v;
+    };
+    auto pointLike = [&](const ViewEdge& e) {
+      for (const glm::vec2& p : e.points)
+        if (glm::length(p - e.points.front()) > kPointLike) return false;
+      return true;
+    };
+    for (const ViewEdge& e : map_.edges)
+      if (pointLike(e)) same[static_cast<std::size_t>(root(e.from))] = root(e.to);
     std::vector<Half> halves;
     std::vector<std::vector<int>> around(map_.vertices.size());
-    auto tail = [&](const Half& h) { return h.forward ? map_.edges[h.edge].from : map_.edges[h.edge].to; };
-    auto head = [&](const Half& h) { return h.forward ? map_.edges[h.edge].to : map_.edges[h.edge].from; };
+    auto tail = [&](const Half& h) { return root(h.forward ? map_.edges[h.edge].from : map_.edges[h.edge].to); };
+    auto head = [&](const Half& h) { return root(h.forward ? map_.edges[h.edge].to : map_.edges[h.edge].from); };
     auto direction = [&](const Half& h) { // the first segment of non-zero length, leaving tail(h)
       const auto& p = map_.edges[h.edge].points;
       const std::size_t n = p.size();
@@ -464,7 +515,9 @@ private:
       return glm::vec2(1.0F, 0.0F);
     };
     for (int e = 0; e < static_cast<int>(map_.edges.size()); ++e) {
-      if (map_.edges[e].qi != 0) continue;
+      const LineType t = map_.edges[e].type;
+      if ((map_.edges[e].qi != 0 && t != LineType::Silhouette && t != LineType::Boundary) || pointLike(map_.edges[e]))
+        continue;
       for (const bool f : {true, false}) {
         halves.push_back({e, f});
         around[static_cast<std::size_t>(tail(halves.back()))].push_back(static_cast<int>(halves.size() - 1));
@@ -507,9 +560,9 @@ private:
       f.area = 0.5 * area;
       if (f.area <= 0.25 || f.boundary.size() < 3) continue; // the unbounded face, a hole's ring, slivers
       f.sample = insidePoint(f.boundary);
-      f.primitive = seenAt(f.sample);
       map_.faces.push_back(std::move(f));
     }
+    look();
     std::stable_sort(map_.faces.begin(), map_.faces.end(),
                      [](const ViewFace& a, const ViewFace& b) { return a.area > b.area; });
   }
