@@ -1,5 +1,6 @@
 #include "nprt/reference/view_map.hpp"
 
+#include "nprt/core/parallel.hpp"
 #include "nprt/core/stages.hpp"
 
 #include "nprt/preprocess/chains.hpp"
@@ -73,11 +74,18 @@ public:
   }
 
   ViewMap build() {
-    chainsInImage();
-    findCrossings();
-    findCusps();
-    cutEdges();
-    countQi();
+    {
+      const Stage stage("lines: view map: chains and crossings");
+      chainsInImage();
+      findCrossings();
+      findCusps();
+      cutEdges();
+    }
+    {
+      const Stage stage("lines: view map: QI");
+      countQi();
+    }
+    const Stage stage("lines: view map: faces");
     traceFaces();
     checkEnds();
     return std::move(map_);
@@ -182,12 +190,13 @@ private:
   void findCrossings() {
     struct Ref {
       int chain, edge;
+      glm::ivec2 first, last; // its cells
     };
     std::vector<Ref> refs;
     glm::vec2 lo(1e30F), hi(-1e30F);
     for (int c = 0; c < static_cast<int>(chains_.size()); ++c)
       for (int e = 0; e + 1 < static_cast<int>(chains_[c].image.size()); ++e) {
-        refs.push_back({c, e});
+        refs.push_back({c, e, {}, {}});
         lo = glm::min(lo, glm::min(chains_[c].image[e], chains_[c].image[e + 1]));
         hi = glm::max(hi, glm::max(chains_[c].image[e], chains_[c].image[e + 1]));
       }
@@ -203,42 +212,57 @@ private:
                         std::clamp(static_cast<int>((p.y - lo.y) / cell.y), 0, ny - 1));
     };
     for (int r = 0; r < static_cast<int>(refs.size()); ++r) {
-      const auto& ch = chains_[refs[r].chain];
-      const glm::ivec2 a = cellOf(glm::min(ch.image[refs[r].edge], ch.image[refs[r].edge + 1]));
-      const glm::ivec2 b = cellOf(glm::max(ch.image[refs[r].edge], ch.image[refs[r].edge + 1]));
-      for (int y = a.y; y <= b.y; ++y)
-        for (int x = a.x; x <= b.x; ++x) grid[static_cast<std::size_t>(y) * nx + x].push_back(r);
+      Ref& f = refs[static_cast<std::size_t>(r)];
+      const auto& ch = chains_[static_cast<std::size_t>(f.chain)];
+      f.first = cellOf(glm::min(ch.image[f.edge], ch.image[f.edge + 1]));
+      f.last = cellOf(glm::max(ch.image[f.edge], ch.image[f.edge + 1]));
+      for (int y = f.first.y; y <= f.last.y; ++y)
+        for (int x = f.first.x; x <= f.last.x; ++x) grid[static_cast<std::size_t>(y) * nx + x].push_back(r);
     }
-    std::unordered_set<std::uint64_t> tested; // a pair sharing several cells is tested once
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const auto& in = grid[static_cast<std::size_t>(y) * nx + x];
-        for (std::size_t i = 0; i < in.size(); ++i)
-          for (std::size_t j = i + 1; j < in.size(); ++j) {
-            const auto lo = static_cast<std::uint64_t>(std::min(in[i], in[j]));
-            const auto hi = static_cast<std::uint64_t>(std::max(in[i], in[j]));
-            if (!tested.insert(lo << 32 | hi).second) continue;
-            const Ref p = refs[in[i]], q = refs[in[j]];
-            const auto &P = chains_[p.chain], &Q = chains_[q.chain];
-            const glm::vec3 pa = P.model[p.edge], pb = P.model[p.edge + 1], qa = Q.model[q.edge],
-                            qb = Q.model[q.edge + 1];
-            if (pa == qa || pa == qb || pb == qa || pb == qb) continue;
-            double sp, tq;
-            if (!crossing(P.image[p.edge], P.image[p.edge + 1], Q.image[q.edge], Q.image[q.edge + 1], sp, tq)) continue;
-            // A crossing at a chain's own point (a curve through faces meets a mesh edge at one of
-            // its points, which lies on that edge): that point is the vertex, on both curves.
-            const int ep = sp <= kAtPoint ? 0 : sp >= 1 - kAtPoint ? 1 : -1;
-            const int eq = tq <= kAtPoint ? 0 : tq >= 1 - kAtPoint ? 1 : -1;
-            int v = -1;
-            if (eq >= 0) v = pointVertex(q.chain, q.edge + static_cast<std::size_t>(eq), ep >= 0 ? -1 : -2);
-            if (ep >= 0) v = pointVertex(p.chain, p.edge + static_cast<std::size_t>(ep), v);
-            if (ep >= 0 && eq >= 0) (void)pointVertex(q.chain, q.edge + static_cast<std::size_t>(eq), v);
-            if (v < 0)
-              v = addVertex(glm::mix(P.image[p.edge], P.image[p.edge + 1], static_cast<float>(sp)),
-                            ViewVertexKind::Crossing);
-            if (ep < 0) splits_[p.chain][p.edge].push_back({sp, v});
-            if (eq < 0) splits_[q.chain][q.edge].push_back({tq, v});
-          }
+    // The pairs of a row of cells in parallel, each pair in the first cell the two share (so once);
+    // then the vertices made in row order: the same map for every thread count.
+    struct Found {
+      Ref p, q;
+      double s, t;
+    };
+    std::vector<std::vector<Found>> rows(static_cast<std::size_t>(ny));
+    parallel::forRange<int>(0, ny, 1, [&](parallel::Range<int> range) {
+      for (int y = range.begin(); y < range.end(); ++y)
+        for (int x = 0; x < nx; ++x) {
+          const auto& in = grid[static_cast<std::size_t>(y) * nx + x];
+          for (std::size_t i = 0; i < in.size(); ++i)
+            for (std::size_t j = i + 1; j < in.size(); ++j) {
+              const Ref& p = refs[static_cast<std::size_t>(in[i])];
+              const Ref& q = refs[static_cast<std::size_t>(in[j])];
+              if (std::max(p.first.x, q.first.x) != x || std::max(p.first.y, q.first.y) != y) continue;
+              const auto &P = chains_[static_cast<std::size_t>(p.chain)],
+                         &Q = chains_[static_cast<std::size_t>(q.chain)];
+              const glm::vec3 pa = P.model[p.edge], pb = P.model[p.edge + 1], qa = Q.model[q.edge],
+                              qb = Q.model[q.edge + 1];
+              if (pa == qa || pa == qb || pb == qa || pb == qb) continue;
+              double sp, tq;
+              if (crossing(P.image[p.edge], P.image[p.edge + 1], Q.image[q.edge], Q.image[q.edge + 1], sp, tq))
+                rows[static_cast<std::size_t>(y)].push_back({p, q, sp, tq});
+            }
+        }
+    });
+    for (const auto& row : rows)
+      for (const auto& [p, q, sp, tq] : row) {
+        const ImageChain& P = chains_[static_cast<std::size_t>(p.chain)];
+        // A crossing at a chain's own point (a curve through faces meets a mesh edge at one of its
+        // points, which lies on that edge): that point is the vertex, on both curves.
+        const int ep = sp <= kAtPoint ? 0 : sp >= 1 - kAtPoint ? 1 : -1;
+        const int eq = tq <= kAtPoint ? 0 : tq >= 1 - kAtPoint ? 1 : -1;
+        const auto pc = static_cast<std::size_t>(p.chain), qc = static_cast<std::size_t>(q.chain);
+        const auto pe = static_cast<std::size_t>(p.edge), qe = static_cast<std::size_t>(q.edge);
+        int v = -1;
+        if (eq >= 0) v = pointVertex(qc, qe + static_cast<std::size_t>(eq), ep >= 0 ? -1 : -2);
+        if (ep >= 0) v = pointVertex(pc, pe + static_cast<std::size_t>(ep), v);
+        if (ep >= 0 && eq >= 0) (void)pointVertex(qc, qe + static_cast<std::size_t>(eq), v);
+        if (v < 0)
+          v = addVertex(glm::mix(P.image[pe], P.image[pe + 1], static_cast<float>(sp)), ViewVertexKind::Crossing);
+        if (ep < 0) splits_[pc][pe].push_back({sp, v});
+        if (eq < 0) splits_[qc][qe].push_back({tq, v});
       }
     for (const ViewVertex& v : map_.vertices) map_.crossings += v.kind == ViewVertexKind::Crossing;
   }
