@@ -112,6 +112,12 @@ void parseKeywords(CLI::App& cmd, const py::dict& kwargs, std::vector<std::strin
     std::string option = "--" + k;
     std::replace(option.begin(), option.end(), '_', '-');
     if (value.is_none()) continue;
+    if (const CLI::Option* flag = cmd.get_option_no_throw(option); flag && flag->get_items_expected_max() == 0) {
+      // A flag (lines' check): True sets it, False leaves it out.
+      if (!py::isinstance<py::bool_>(value)) throw py::value_error(k + ": expected True or False");
+      if (value.cast<bool>()) args.push_back(option);
+      continue;
+    }
     args.push_back(option);
     try {
       args.push_back(optionValue(value));

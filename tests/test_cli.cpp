@@ -579,11 +579,13 @@ TEST_CASE("nprt lines writes an SVG of chained paths, a group per type, and prin
   CHECK(withWidth > 10);
   CHECK(widths.size() > 5);
   // Out-of-range thresholds and values are refused (exit 2), and a drawing needs lines.
+  const std::string before = fileBytes(svg);
   for (const char* bad : {"--suggestive-threshold -1", "--ridge-threshold nan", "--hidden maybe", "--fill gooch",
-                          "--lines none", "--smooth 99"}) {
+                          "--lines none", "--smooth 99", "--fill flat --format pdf"}) {
     INFO(bad);
     CHECK(runNprt(std::string("lines --mesh eight ") + bad + " --out " + svg, true).status == 2);
   }
+  CHECK(fileBytes(svg) == before); // a refused drawing leaves what was there
   std::filesystem::remove_all(dir);
 }
 

@@ -126,7 +126,8 @@ def lines(V, F, out=None, threads=None, **options):
     each path a dict: ``type``, ``points`` float32 [n, 2] (image pixels, origin top left), ``closed``,
     ``qi`` (how many surfaces hide it). With `out`, the SVG (or .pdf) is written too. `options`: the
     scene keywords of render (lines, width, height, view, ...; no style) and lines' own (hidden, fill,
-    line_style, taper, smooth, format)."""
+    line_style, taper, smooth, format, check: True adds the view map's figures as ``view_map``;
+    fill="flat" draws its regions)."""
     if out is not None:
         options["out"] = str(out)
     return _nprt.lines(V, F, options, int(threads or 0))

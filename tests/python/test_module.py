@@ -241,6 +241,21 @@ def test_lines_gives_the_cli_figures_and_the_paths(horse, tmp_path):
         nprt.lines(*horse, hidden="maybe")
 
 
+def test_lines_view_map_regions_and_checks_as_the_cli(horse, tmp_path):
+    options = dict(view=(90, 10), width=320, height=240, up="z")
+    got = nprt.lines(*horse, out=tmp_path / "h.svg", fill="flat", check=True, **options)
+    want = json.loads(cli("lines", "--mesh", "horse", "--view", "90,10", "--width", "320", "--height", "240",
+                          "--fill", "flat", "--check", "--out", str(tmp_path / "cli.svg")).stdout)
+    assert got["view_map"] == want["view_map"]
+    assert got["view_map"]["surface_faces"] > 0 and got["view_map"]["faces"] >= got["view_map"]["surface_faces"]
+    strip = lambda p: [l for l in p.read_text().splitlines() if not l.startswith("<!--")]
+    assert strip(tmp_path / "h.svg") == strip(tmp_path / "cli.svg")
+    assert '<g id="regions"' in (tmp_path / "h.svg").read_text()
+    assert "view_map" not in nprt.lines(*horse, check=False, **options)
+    with pytest.raises(ValueError, match="check"):
+        nprt.lines(*horse, check="yes")
+
+
 def test_the_gil_is_released_while_rendering(horse):
     """With a switch interval of 5 s a thread that holds the GIL keeps it until it ends (the render
     below takes well under a second), so this thread's loop would not run at all while the render
