@@ -30,7 +30,8 @@ struct ImageChain {
   bool closed;
   std::vector<glm::vec2> image;
   std::vector<glm::vec3> model;
-  std::vector<float> w; ///< clip w, for perspective-correct points between two
+  std::vector<float> w;                  ///< clip w, for perspective-correct points between two
+  std::vector<std::uint32_t> meshVertex; ///< a silhouette chain's points' mesh vertices (else empty)
 };
 
 /// Where segment (a, b) meets (c, d) properly: the parameters along both, inside (0, 1).
@@ -145,8 +146,9 @@ private:
   /// end at the same point share it). Chains with a point behind the eye are left out.
   void chainsInImage() {
     std::unordered_map<Key3, int, Key3Hash> ends;
-    for (const preprocess::Polyline& c : preprocess::chainSegments(withoutDuplicates(s_.lineSegments))) {
-      ImageChain ic{c.type, c.closed, {}, {}, {}};
+    const preprocess::LineSegments segments = withoutDuplicates(s_.lineSegments);
+    for (const preprocess::Polyline& c : preprocess::chainSegments(segments)) {
+      ImageChain ic{c.type, c.closed, {}, {}, {}, {}};
       bool ok = c.points.size() >= 2;
       for (const glm::vec3& p : c.points) {
         float w = 0;
@@ -156,8 +158,16 @@ private:
       }
       if (!ok) continue;
       ic.model = c.points;
+      if (ic.type == LineType::Silhouette) // a mesh edge's segment keys its ends by vertex (lines.hpp)
+        for (std::size_t k = 0; k < c.points.size(); ++k) {
+          const std::size_t seg = c.segments[std::min(k, c.segments.size() - 1)];
+          const bool first = k < c.segments.size() ? segments.points[2 * seg] == c.points[k]
+                                                   : segments.points[2 * seg] != c.points[k - 1];
+          ic.meshVertex.push_back(static_cast<std::uint32_t>(segments.ends[seg][first ? 0 : 1] & ((1ULL << 62) - 1)));
+        }
       if (ic.closed) { // repeat the first point: edge k runs from point k to point k + 1
         ic.image.push_back(ic.image.front()), ic.model.push_back(ic.model.front()), ic.w.push_back(ic.w.front());
+        if (!ic.meshVertex.empty()) ic.meshVertex.push_back(ic.meshVertex.front());
       }
       std::vector<int> vertex(ic.image.size(), -1);
       if (!ic.closed)
@@ -201,7 +211,14 @@ private:
         hi = glm::max(hi, glm::max(chains_[c].image[e], chains_[c].image[e + 1]));
       }
     if (refs.empty()) return;
-    constexpr float kCell = 16.0F;
+    // Cells about four segments long (2 .. 16 px): a finely tessellated mesh's contour is many
+    // segments a pixel, and the pairs a cell holds grow as the square of them.
+    double total = 0;
+    for (const Ref& r : refs) {
+      const auto& ch = chains_[static_cast<std::size_t>(r.chain)];
+      total += glm::length(ch.image[r.edge + 1] - ch.image[r.edge]);
+    }
+    const auto kCell = static_cast<float>(std::clamp(4.0 * total / static_cast<double>(refs.size()), 2.0, 16.0));
     const int nx = std::clamp(static_cast<int>((hi.x - lo.x) / kCell) + 1, 1, 4096);
     const int ny = std::clamp(static_cast<int>((hi.y - lo.y) / kCell) + 1, 1, 4096);
     const glm::vec2 cell((hi.x - lo.x) / static_cast<float>(nx) + 1e-3F,
@@ -312,18 +329,12 @@ private:
 
   /// convex_, per chain edge (in chain order): for a silhouette edge +1 where it is convex (each
   /// face's third vertex below the other's plane), -1 where concave; 0 for other curves. The
-  /// mesh's vertices are found by their positions' bits.
+  /// mesh vertices are the silhouette segments' own (their end keys, lines.hpp).
   void meshFacts() {
-    std::unordered_map<Key3, std::uint32_t, Key3Hash> vertexOf;
-    for (const ImageChain& c : chains_)
-      if (c.type == LineType::Silhouette)
-        for (const glm::vec3& q : c.model) vertexOf.try_emplace(keyOf(q), 0xffffffffU);
-    for (std::uint32_t v = 0; v < s_.positions.size(); ++v)
-      if (auto it = vertexOf.find(keyOf(s_.positions[v])); it != vertexOf.end() && it->second == 0xffffffffU)
-        it->second = v;
     std::vector<std::uint8_t> on(s_.positions.size(), 0);
-    for (const auto& [k, v] : vertexOf)
-      if (v < on.size()) on[v] = 1;
+    for (const ImageChain& c : chains_)
+      for (const std::uint32_t v : c.meshVertex)
+        if (v < on.size()) on[v] = 1;
     // Per mesh edge between those vertices, its triangles: the third vertex and the winding normal.
     auto edgeKey = [](std::uint32_t a, std::uint32_t b) {
       return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
@@ -341,7 +352,7 @@ private:
       for (std::size_t e = 0; e + 1 < c.model.size(); ++e) {
         int convex = 0;
         if (c.type == LineType::Silhouette)
-          if (const auto it = faces.find(edgeKey(vertexOf.at(keyOf(c.model[e])), vertexOf.at(keyOf(c.model[e + 1]))));
+          if (const auto it = faces.find(edgeKey(c.meshVertex[e], c.meshVertex[e + 1]));
               it != faces.end() && it->second.size() == 2) {
             const auto& [q0, n0] = it->second[0];
             const auto& [q1, n1] = it->second[1];
