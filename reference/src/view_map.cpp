@@ -195,8 +195,8 @@ private:
           }
   }
 
-  /// Every proper crossing of two chain edges in the image (a grid of 16-pixel cells over their
-  /// bounds; edges that share an end meet at a vertex, not a crossing), a vertex each.
+  /// Every crossing of two chain edges in the image (a grid of cells over their bounds, about four
+  /// segments long; edges that share an end meet at a vertex, not a crossing), a vertex each.
   void findCrossings() {
     struct Ref {
       int chain, edge;
