@@ -210,8 +210,6 @@ std::vector<StrokeStyle> strokeStyles(const reference::LineDrawing& drawing, con
   return styles;
 }
 
-/// The drawing as an SVG document: paper or the fill image under the paths, hidden paths first
-/// (underneath), then the visible ones, a group per type in the types' order.
 /// The view map's faces as closed paths, largest first (each nested face painted over its hole):
 /// the material's colour where the face shows the surface, the paper's where the background.
 std::string regionsGroup(const reference::ViewMap& map, const shading::Scene& scene) {
@@ -238,6 +236,9 @@ std::string regionsGroup(const reference::ViewMap& map, const shading::Scene& sc
   return g + "</g>\n";
 }
 
+/// The drawing as an SVG document: paper, the fill image or the view map's regions under the
+/// paths, hidden paths first (underneath), then the visible ones, a group per type in the types'
+/// order.
 std::string svgDocument(const reference::LineDrawing& drawing, const std::vector<StrokeStyle>& styles,
                         const LinesOptions& o, const shading::Scene& scene, const raster::Framebuffer* fill,
                         const reference::ViewMap* regions, float w, int threads) {

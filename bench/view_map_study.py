@@ -23,7 +23,6 @@ import time
 
 import numpy as np
 from PIL import Image
-from scipy import ndimage
 
 import nprt
 
@@ -54,6 +53,18 @@ def torus_off(path, R=1.0, r=0.4, nu=96, nv=48):
         out.writelines(f"3 {a} {b} {c}\n" for a, b, c in f)
 
 
+def dilate(mask, steps):
+    """The mask grown by `steps` pixels through its 4-neighbours."""
+    for _ in range(steps):
+        grown = mask.copy()
+        grown[1:] |= mask[:-1]
+        grown[:-1] |= mask[1:]
+        grown[:, 1:] |= mask[:, :-1]
+        grown[:, :-1] |= mask[:, 1:]
+        mask = grown
+    return mask
+
+
 def one_view(mesh, up, scene, az, el, tmp):
     svg, png = os.path.join(tmp, "v.svg"), os.path.join(tmp, "v.png")
     cmd = [NPRT, "lines", "--mesh", mesh, "--up", up, "--view", f"{az},{el}", "--width", str(WIDTH),
@@ -62,7 +73,7 @@ def one_view(mesh, up, scene, az, el, tmp):
     subprocess.run(["rsvg-convert", "--background-color", "white", svg, "-o", png], check=True)
     drawn = np.asarray(Image.open(png).convert("RGB")).astype(int)
     covered = scene.render(view=(az, el))["depth"] < 1
-    strokes = ndimage.binary_dilation(drawn.sum(-1) < 3 * 128, iterations=2)
+    strokes = dilate(drawn.sum(-1) < 3 * 128, 2)
     surface = np.abs(drawn - SURFACE).sum(-1) < 24
     keep = ~strokes
     return figures, int(keep.sum()), int(((surface != covered) & keep).sum()), int((covered & keep).sum())

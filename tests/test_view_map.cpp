@@ -25,13 +25,17 @@ shading::Scene viewMapScene(const preprocess::Mesh& mesh, float azimuth, float e
   return shading::makeScene(mesh, o);
 }
 
+/// Whether p is inside a ring: its winding number is not 0 (an independent test of the map's
+/// even-odd one; the two agree on the map's rings, which do not cross themselves).
 bool inside(const std::vector<glm::vec2>& ring, glm::vec2 p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
-    if ((ring[i].y > p.y) != (ring[j].y > p.y) &&
-        p.x < (ring[j].x - ring[i].x) * (p.y - ring[i].y) / (ring[j].y - ring[i].y) + ring[i].x)
-      in = !in;
-  return in;
+  int winding = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const glm::vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+    const float side = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+    if (a.y <= p.y && b.y > p.y && side > 0) ++winding;
+    if (a.y > p.y && b.y <= p.y && side < 0) --winding;
+  }
+  return winding != 0;
 }
 
 /// The faces painted largest first at pixel centres: 1 where the last face painted shows the

@@ -14,9 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
-#include <tuple>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace nprt::reference {
 
@@ -116,37 +114,11 @@ private:
     return static_cast<int>(map_.vertices.size() - 1);
   }
 
-  /// The segments, less any mesh edge drawn twice (a crease that is also a silhouette edge, or a
-  /// boundary): two curves along one edge would overlap in the image without crossing, and the
-  /// faces could not be traced around them. The occluding one stays.
-  static preprocess::LineSegments withoutDuplicates(const preprocess::LineSegments& in) {
-    auto edgeKey = [&](std::size_t i) {
-      Key3 a = keyOf(in.points[2 * i]), b = keyOf(in.points[2 * i + 1]);
-      if (std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z)) std::swap(a, b);
-      return std::pair{a, b};
-    };
-    struct PairHash {
-      std::size_t operator()(const std::pair<Key3, Key3>& p) const {
-        return Key3Hash{}(p.first) * 31 ^ Key3Hash {}(p.second);
-      }
-    };
-    std::unordered_set<std::pair<Key3, Key3>, PairHash> occluding;
-    for (std::size_t i = 0; i < in.size(); ++i)
-      if (in.types[i] == LineType::Silhouette || in.types[i] == LineType::Boundary) occluding.insert(edgeKey(i));
-    preprocess::LineSegments out;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      if (in.types[i] == LineType::Crease && occluding.count(edgeKey(i))) continue;
-      out.points.push_back(in.points[2 * i]), out.points.push_back(in.points[2 * i + 1]);
-      out.types.push_back(in.types[i]), out.ends.push_back(in.ends[i]);
-    }
-    return out;
-  }
-
   /// The chains, projected; their ends made vertices, one per 3D point (chains of any type that
   /// end at the same point share it). Chains with a point behind the eye are left out.
   void chainsInImage() {
     std::unordered_map<Key3, int, Key3Hash> ends;
-    const preprocess::LineSegments segments = withoutDuplicates(s_.lineSegments);
+    const preprocess::LineSegments& segments = s_.lineSegments;
     for (const preprocess::Polyline& c : preprocess::chainSegments(segments)) {
       ImageChain ic{c.type, c.closed, {}, {}, {}, {}};
       bool ok = c.points.size() >= 2;
