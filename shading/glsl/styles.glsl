@@ -217,8 +217,12 @@ vec4 tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float 
   vec2 stA = st * exp2(k);
   vec2 stB = stA * mix(1.0F, 2.0F, magnified);
   float w = mix(max(lambda, 0.0F) - d, clamp((zoom - k - 0.5F) / kTamZoomBlend + 0.5F, 0.0F, 1.0F), magnified);
-  vec4 a = textureLod(tam, vec3(stA, layer), d);
-  vec4 b = textureLod(tam, vec3(stB, layer), mix(d + 1.0F, 0.0F, magnified));
+  // A level whose weight is 0 is not fetched: mix(x, y, a) = x (1 - a) + y a gives the other
+  // sample's bits exactly whether the unused one is fetched or zero (and so does x + a (y - x)).
+  vec4 a = vec4(0.0F);
+  vec4 b = vec4(0.0F);
+  if (w < 1.0F) a = textureLod(tam, vec3(stA, layer), d);
+  if (w > 0.0F) b = textureLod(tam, vec3(stB, layer), mix(d + 1.0F, 0.0F, magnified));
   return mix(a, b, w);
 }
 
@@ -248,18 +252,24 @@ float tamTone(float p, float paperAbove) {
 vec4 tamFragment(Tam v, Tam dx, Tam dy, Uniforms u, Textures t, Fragment f) {
   float p = max(dot(normalize(v.normal), normalize(v.light)), 0.0F);
   float x = tamTone(p, u.paperAbove);
-  float layer = min(floor(x), kTamTones - 1.0F);
-  float between = x - layer; // 0 .. 1 from the layer's lighter tone to its darker
-  float m = tamTexel(tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamScale, layer), between);
-  // Where the face has one chart (hatch.cpp gives its three sets the same values, so they
-  // interpolate to the same bits) the blend would draw the same strokes three times: one sample.
-  // The body computes every lane of a group when any needs it (style_math_wide.hpp), and `split`
-  // selects per lane.
-  bool split = v.st0 != v.st1 || v.st1 != v.st2;
-  if (split) {
-    float b = tamTexel(tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamScale, layer), between);
-    float c = tamTexel(tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamScale, layer), between);
-    m = mix(m, v.weights.x * m + v.weights.y * b + v.weights.z * c, split);
+  // Bare paper (x = 0) is tone 0, white at every level (tonal_art_map.hpp): nothing to fetch.
+  // The body computes every lane of a group when any needs it (style_math_wide.hpp), so `hatched`
+  // and `split` select per lane.
+  bool hatched = x > 0.0F;
+  float m = 1.0F;
+  if (hatched) {
+    float layer = min(floor(x), kTamTones - 1.0F);
+    float between = x - layer; // 0 .. 1 from the layer's lighter tone to its darker
+    float h = tamTexel(tamSample(t.tam, v.st0, dx.st0, dy.st0, u.tamScale, layer), between);
+    // Where the face has one chart (hatch.cpp gives its three sets the same values, so they
+    // interpolate to the same bits) the blend would draw the same strokes three times: one sample.
+    bool split = v.st0 != v.st1 || v.st1 != v.st2;
+    if (split) {
+      float b = tamTexel(tamSample(t.tam, v.st1, dx.st1, dy.st1, u.tamScale, layer), between);
+      float c = tamTexel(tamSample(t.tam, v.st2, dx.st2, dy.st2, u.tamScale, layer), between);
+      h = mix(h, v.weights.x * h + v.weights.y * b + v.weights.z * c, split);
+    }
+    m = mix(m, h, hatched);
   }
   return vec4(m, m, m, 1.0F);
 }

@@ -96,6 +96,7 @@ struct Vec4 {
     Float w, a;
   };
   Vec4() = default;
+  explicit Vec4(Float s) : x(s), y(s), z(s), w(s) {}
   Vec4(Float s0, Float s1, Float s2, Float s3) : x(s0), y(s1), z(s2), w(s3) {}
   Vec4(Vec3 v, Float s) : x(v.x), y(v.y), z(v.z), w(s) {}
 };
