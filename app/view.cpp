@@ -13,7 +13,6 @@ int runView(const ViewOptions& o, int threads) {
   viewer::ViewerOptions v;
   v.scene = sceneOptions(o.scene);
   if (v.scene.supersample != 1) throw UsageError("--supersample: the viewer draws one sample a pixel");
-  if (v.scene.samples != 1) throw UsageError("--samples: the viewer draws one sample a pixel");
   v.mesh = preprocess::resolveMesh(o.scene.mesh);
   applySidecar(o.scene, v.mesh, v.scene);
   v.embreeLines = o.scene.lineVisibility == LineVisibility::Embree;

@@ -887,5 +887,5 @@ TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges, other 
     INFO(bad);
     CHECK(runNprt(scene + bad + " --out " + (dir / "x.png").string()).status == 2);
   }
-  CHECK(runNprt("view --mesh camel --samples 4").status == 2);
+  CHECK(runNprt("view --mesh camel --samples 2").status == 2); // the viewer takes 1 and 4 (tests/viewer_x11.py)
 }

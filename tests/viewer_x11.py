@@ -260,6 +260,30 @@ class ViewerInX(unittest.TestCase):
         self.assertEqual(lines[65].split()[2], "pencil")  # R pressed at 0.7 s: three-tone -> pencil
 
 
+    def test_multisampled_replay_frames_are_nprt_render_samples_4(self):
+        # --samples 4 in the viewer: the CPU frames are `nprt render --samples 4` of their poses bit
+        # for bit; after B the GL frames are within the compare's thresholds of it.
+        script = os.path.join(self.tmp, "msaa.txt")
+        with open(script, "w") as f:
+            f.write("0.0 key down o\n0.0 key up o\n0.0 key down w\n0.3 key up w\n0.4 key down b\n0.42 key up b\n")
+        out = os.path.join(self.tmp, "msaa-frames")
+        r = run([NPRT, "view", "--mesh", MESH, "--width", str(W), "--height", str(H), "--style", "three-tone",
+                 "--samples", "4", "--replay", script, "--frames", "40", "--out-dir", out], env=self.env, timeout=300)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(out, "poses.txt")) as f:
+            lines = [l for l in f.read().split("\n") if l]
+        for i in (0, 10, 39):
+            name, pose, style, backend = lines[i].split()[:4]
+            self.assertEqual(backend, "cpu" if i < 39 else "gl")
+            expected = render(self.tmp, "msaa-%d.png" % i, [float(x) for x in pose.split(",")], style, "--samples", "4")
+            single = render(self.tmp, "msaa-1-%d.png" % i, [float(x) for x in pose.split(",")], style)
+            self.assertGreater(differing_pixels(expected, single), 100)  # the edges are blended
+            shown = os.path.join(out, name)
+            if backend == "cpu":
+                self.assertEqual(differing_pixels(shown, expected), 0, lines[i])
+            else:
+                self.assertLessEqual(differing_pixels(shown, expected, fuzz="0.4%"), W * H // 1000, lines[i])
+
     def test_a_replay_without_quit_ends_at_its_last_event(self):
         script = os.path.join(self.tmp, "no-quit.txt")
         with open(script, "w") as f:
