@@ -2,7 +2,6 @@
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
-#include "nprt/core/parallel.hpp"
 #include "nprt/core/random.hpp"
 #include "nprt/core/stages.hpp"
 
@@ -91,36 +90,6 @@ template <class F> void forEachTexel(const TamStroke& s, int res, float width, F
   }
 }
 
-/// A normalised Gaussian of `sigma` texels over -radius .. radius, radius = min(n / 2, 3 sigma).
-std::vector<float> gaussianKernel(double sigma, int n) {
-  const int radius = std::min(n / 2, static_cast<int>(std::ceil(3 * sigma)));
-  std::vector<float> kernel;
-  float total = 0;
-  for (int k = -radius; k <= radius; ++k)
-    total += kernel.emplace_back(static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma))));
-  for (float& w : kernel) w /= total;
-  return kernel;
-}
-
-/// The image's darkness 1 - intensity blurred across the strokes only (along t for strokes along
-/// s, along s for strokes along t), toroidally, by a Gaussian of `sigma` texels: low where the gap
-/// between strokes is wide (void and cluster, Ulichney 1993), whatever lies along the strokes.
-std::vector<float> blurredAcross(const std::vector<float>& im, int n, bool alongT, double sigma) {
-  const std::vector<float> kernel = gaussianKernel(sigma, n);
-  const int radius = static_cast<int>(kernel.size() / 2);
-  std::vector<float> out(im.size(), 0.0F);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      float s = 0;
-      for (int k = -radius; k <= radius; ++k) {
-        const int yy = alongT ? y : (y + k + n) % n, xx = alongT ? (x + k + n) % n : x;
-        s += kernel[static_cast<std::size_t>(k + radius)] * (1.0F - im[static_cast<std::size_t>(yy) * n + xx]);
-      }
-      out[static_cast<std::size_t>(y) * n + x] = s;
-    }
-  return out;
-}
-
 } // namespace
 
 int parsePencilGrade(const std::string& name) {
@@ -205,45 +174,107 @@ void checkParams(const TamParams& p) {
     throw UsageError("expected a tonal art map size that is a power of two in 16 .. 2048, found " +
                      std::to_string(p.size));
   if (p.drawnLevels < 1) throw UsageError("expected at least one drawn level, found " + std::to_string(p.drawnLevels));
-  if (!(p.darkest >= 0.0F && p.darkest < 1.0F) || !(p.strokeWidth >= 0.5F && p.strokeWidth <= 8.0F) || p.candidates < 1)
-    throw UsageError("expected darkest in [0, 1), stroke width in [0.5, 8] texels and at least one candidate");
+  if (!(p.darkest >= 0.0F && p.darkest < 1.0F) || !(p.strokeWidth >= 0.5F && p.strokeWidth <= 8.0F))
+    throw UsageError("expected darkest in [0, 1) and a stroke width in [0.5, 8] texels");
   if (p.grade < 0 || p.grade >= kPencilGrades || !(p.tooth >= 1.0F && p.tooth <= 32.0F) ||
       !(p.toothDepth >= 0.0F && p.toothDepth <= 1.0F))
     throw UsageError("expected a pencil grade 6H .. 8B, a paper tooth of 1 .. 32 texels and a depth in [0, 1]");
 }
 
-/// The map being drawn (Praun et al. 2001): per level the paper's height, the image so far and
-/// its sum; tone by tone, level by level from the coarsest, the best of p.candidates random
-/// strokes drawn until the level reaches the tone's target.
+/// The strokes of one direction in the order every image takes them (Praun et al. 2001's
+/// nesting, with the placement made even): rows across the tile at heights
+/// y_k = frac(y_0 + k / phi), the golden-ratio sequence, whose every prefix splits the tile into
+/// gaps of at most three lengths, in ratio phi (the three-gap theorem: Sos 1958, Swierczkowski
+/// 1959). Each tone at each level is a prefix of the list, so its rows are evenly spaced
+/// whatever their count, and a darker tone or a finer level continues the list. A row is strokes
+/// laid end to end from a random start, overlapping at their tapered ends, until it closes around
+/// the tile.
+class StrokeList {
+public:
+  StrokeList(bool alongT, std::uint64_t seed) : alongT_(alongT), random_{seed} {
+    row_ = static_cast<float>(random_.uniform());
+  }
+  const TamStroke& at(std::size_t i) {
+    while (strokes_.size() <= i) extend();
+    return strokes_[i];
+  }
+
+private:
+  bool alongT_;
+  SplitMix64 random_;
+  std::vector<TamStroke> strokes_;
+  float row_ = 0;        // this row's height in the tile
+  float start_ = 0;      // where the row began
+  float left_ = 0;       // the next stroke's start along the row
+  bool rowOpen_ = false; // a row is being laid
+
+  void extend() {
+    constexpr float kInverseGolden = 0.6180339887F;
+    if (!rowOpen_) {
+      start_ = left_ = static_cast<float>(random_.uniform());
+      rowOpen_ = true;
+    }
+    TamStroke s{};
+    // A third to two thirds of a tile long, the ends of neighbours overlapping over 0.03-0.09 (a
+    // stroke tapers over its last 0.18 of length: the overlap keeps the row dark where they meet);
+    // the row's last stroke reaches to its first.
+    s.length = static_cast<float>(random_.uniform(0.35, 0.65));
+    const float overlap = static_cast<float>(random_.uniform(0.03, 0.09));
+    const float remaining = start_ + 1.0F + overlap - left_;
+    if (remaining <= 0.65F)
+      s.length = std::max(remaining, 0.35F), rowOpen_ = false;
+    else // leave the row's last stroke at least a third of a tile
+      s.length = std::clamp(std::min(s.length, remaining - 0.35F), 0.35F, 0.65F);
+    // Within 0.015 rad of the axis and bent by up to 0.004 of a tile: its ends within 0.005 of a
+    // tile of the row (1.25 texels at 256), under a third of the darkest single hatching's
+    // spacing there (4.4 texels), so neighbouring rows do not touch.
+    s.angle = static_cast<float>(random_.uniform(-0.015, 0.015));
+    s.bend = static_cast<float>(random_.uniform(-0.004, 0.004));
+    s.pressure = static_cast<float>(random_.uniform(0.85, 1.0));
+    const float along = left_ + 0.5F * s.length;
+    s.cx = alongT_ ? row_ : along - std::floor(along);
+    s.cy = alongT_ ? along - std::floor(along) : row_;
+    s.alongT = alongT_;
+    left_ += s.length - overlap;
+    if (!rowOpen_) row_ = row_ + kInverseGolden - std::floor(row_ + kInverseGolden);
+    strokes_.push_back(s);
+  }
+};
+
+/// The map being drawn: per level the paper's height, the image so far and its sum; tone by tone,
+/// level by level from the coarsest, the next strokes of the tone's direction's list drawn until
+/// the level's mean is nearest the tone's target.
 class TamDrawing {
 public:
   TamDrawing(const TamParams& p, TonalArtMap& m)
-      : p_(p), m_(m), graphite_(Graphite::ofGrade(p.grade)), random_{p.seed} {
+      : p_(p), m_(m), graphite_(Graphite::ofGrade(p.grade)), rows_{StrokeList(false, p.seed), {}, 0},
+        columns_{StrokeList(true, ~p.seed), {}, 0} {
     const int levels = m.params.drawnLevels;
     height_.push_back(paperHeight(p.size, p.tooth, p.toothDepth, p.seed));
     for (int l = 1; l < levels; ++l) height_.push_back(halve(height_.back(), m.levelSize(l - 1)));
     for (int l = 0; l < levels; ++l) current_.emplace_back(height_[static_cast<std::size_t>(l)].size(), 1.0F);
     for (int l = 0; l < levels; ++l) sum_.push_back(static_cast<double>(current_[static_cast<std::size_t>(l)].size()));
+    rows_.drawn.assign(static_cast<std::size_t>(levels), 0);
+    columns_.drawn.assign(static_cast<std::size_t>(levels), 0);
     m.images.push_back(current_); // tone 0: the paper
-    candidates_.resize(static_cast<std::size_t>(p.candidates));
-    goodness_.resize(candidates_.size()), owns_.resize(candidates_.size());
   }
 
   /// Tone `tone`'s strokes on every level, then its images and thresholds.
   void drawTone(int tone) {
     const double target = m_.target(tone);
     const bool alongT = tone > kTamTones / 2;
-    // The spacing this tone's strokes would have if even: a stroke's width over the darkness it
-    // adds (its own direction's share: cross-hatching tones add to the single hatching's).
-    const double darkness = alongT ? m_.target(kTamTones / 2) - target : 1.0 - target;
-    const double sigma = std::max(1.0, p_.strokeWidth / std::max(darkness, 0.05) / 3);
     toneStart_ = sum_;
     threshold_.resize(current_.size()), strongest_.resize(current_.size());
     for (std::size_t l = 0; l < current_.size(); ++l) {
       threshold_[l].assign(current_[l].size(), -1.0F);
       strongest_[l].assign(current_[l].size(), 0.0F);
     }
-    for (int level = m_.params.drawnLevels - 1; level >= 0; --level) drawLevel(tone, level, target, alongT, sigma);
+    Direction& d = alongT ? columns_ : rows_;
+    for (int level = m_.params.drawnLevels - 1; level >= 0; --level) {
+      // A finer level holds at least the strokes of the coarser one (levels nest).
+      const std::size_t atLeast = level + 1 < m_.params.drawnLevels ? d.drawn[static_cast<std::size_t>(level) + 1] : 0;
+      drawLevel(tone, level, target, d, atLeast);
+    }
     m_.images.push_back(current_);
     auto& thresholds = m_.thresholds.emplace_back();
     for (std::size_t l = 0; l < current_.size(); ++l)
@@ -254,11 +285,15 @@ private:
   const TamParams& p_;
   TonalArtMap& m_;
   const Graphite graphite_;
-  SplitMix64 random_;
+  /// A direction's strokes, how many of them each level has drawn, and how many any level has.
+  struct Direction {
+    StrokeList list;
+    std::vector<std::size_t> drawn;
+    std::size_t recorded = 0;
+  };
+  Direction rows_, columns_; // single hatching's, cross-hatching's
   std::vector<std::vector<float>> height_, current_;
   std::vector<double> sum_;
-  std::vector<TamStroke> candidates_;
-  std::vector<double> goodness_, owns_;
   // The tone being drawn, per level and texel: the darkening of the level before the stroke that
   // darkened the texel most, plus half that stroke's own (-1: no stroke yet), and that most.
   std::vector<std::vector<float>> threshold_, strongest_;
@@ -289,141 +324,62 @@ private:
     return out;
   }
 
-  TamStroke candidate(int tone, int level) {
-    TamStroke s;
-    s.cx = static_cast<float>(random_.uniform()), s.cy = static_cast<float>(random_.uniform());
-    // A third to two thirds of a tile long, within 0.06 rad of the axis: longer and straighter
-    // strokes, continued across faces by the one-chart parametrisation, joined into stripes that
-    // ran around the body at the default distance (zebra stripes, looked at on the horse).
-    s.length = static_cast<float>(random_.uniform(0.35, 0.65));
-    s.angle = static_cast<float>(random_.uniform(-0.06, 0.06));
-    s.bend = static_cast<float>(random_.uniform(-0.008, 0.008));
-    s.pressure = static_cast<float>(random_.uniform(0.85, 1.0));
-    s.alongT = tone > kTamTones / 2;
-    s.tone = tone, s.level = level;
-    return s;
+  /// The stroke's darkening of level `level` as it stands.
+  double darkening(const TamStroke& s, int level) const {
+    const auto& im = current_[static_cast<std::size_t>(level)];
+    const auto& gr = height_[static_cast<std::size_t>(level)];
+    double d = 0;
+    forEachTexel(s, m_.levelSize(level), p_.strokeWidth,
+                 [&](std::size_t i, float c, float pr) { d += im[i] - graphite_.apply(im[i], c, pr, gr[i]); });
+    return d;
   }
 
-  /// A stroke's darkening and its ink (what it would darken on bare paper) on levels `level` .. 0
-  /// (it enters every finer level), and its darkening on `level` itself.
-  void effect(const TamStroke& s, int level, double& darkening, double& ink, double& ownDarkening) const {
-    darkening = ink = ownDarkening = 0;
-    for (int l = level; l >= 0; --l) {
-      const auto& im = current_[static_cast<std::size_t>(l)];
-      const auto& gr = height_[static_cast<std::size_t>(l)];
-      double d = 0, k = 0;
-      forEachTexel(s, m_.levelSize(l), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
-        d += im[i] - graphite_.apply(im[i], c, pr, gr[i]), k += 1.0F - graphite_.apply(1.0F, c, pr, gr[i]);
-      });
-      const double area = static_cast<double>(im.size());
-      darkening += d / area, ink += k / area;
-      if (l == level) ownDarkening = d;
-    }
+  /// Draws `s` on level `level`, noting each texel's threshold.
+  void draw(const TamStroke& s, int level) {
+    const std::size_t l = static_cast<std::size_t>(level);
+    auto& im = current_[l];
+    const auto& gr = height_[l];
+    double& sum = sum_[l];
+    const double before = sum;
+    touched_.clear();
+    forEachTexel(s, m_.levelSize(level), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
+      const float next = graphite_.apply(im[i], c, pr, gr[i]);
+      sum += static_cast<double>(next) - im[i];
+      touched_.emplace_back(i, im[i] - next);
+      im[i] = next;
+    });
+    // The stroke's middle in the tone's darkening at this level (drawTone normalises it).
+    const float middle = static_cast<float>(toneStart_[l] - 0.5 * (before + sum));
+    auto& t = threshold_[l];
+    auto& most = strongest_[l];
+    for (const auto& [i, d] : touched_)
+      if (d > most[i]) most[i] = d, t[i] = middle;
   }
 
-  /// Moved across its direction, within half the even spacing, to where the blurred darkness
-  /// along it is least: into the middle of the gap it landed in (void and cluster, Ulichney
-  /// 1993), rather than wherever the draw put it in that gap.
-  static void centreInGap(TamStroke& s, const std::vector<float>& crowding, int n, bool alongT, double sigma) {
-    const int reach = static_cast<int>(std::lround(1.5 * sigma));
-    float& across = alongT ? s.cx : s.cy;
-    const float along = alongT ? s.cy : s.cx;
-    double least = std::numeric_limits<double>::infinity();
-    int best = 0;
-    for (int k = -reach; k <= reach; ++k) {
-      double sum = 0;
-      for (int j = 0; j < 9; ++j) {
-        const float a = along + s.length * (static_cast<float>(j) / 8.0F - 0.5F);
-        const int ia = static_cast<int>(std::floor(a * static_cast<float>(n))) & (n - 1);
-        const int ib = (static_cast<int>(std::floor(across * static_cast<float>(n))) + k) & (n - 1);
-        sum += crowding[alongT ? static_cast<std::size_t>(ia) * n + ib : static_cast<std::size_t>(ib) * n + ia];
-      }
-      if (sum < least) least = sum, best = k;
-    }
-    across = across + static_cast<float>(best) / static_cast<float>(n);
-    across -= std::floor(across);
-  }
-
-  /// Draws `s` on levels `level` .. 0, its darkening on `level` spread across the strokes into
-  /// `crowding` by `kernel`.
-  void draw(const TamStroke& s, int level, bool alongT, std::vector<float>& crowding,
-            const std::vector<float>& kernel) {
-    const int n = m_.levelSize(level), radius = static_cast<int>(kernel.size() / 2);
-    for (int l = level; l >= 0; --l) {
-      auto& im = current_[static_cast<std::size_t>(l)];
-      const auto& gr = height_[static_cast<std::size_t>(l)];
-      double& sum = sum_[static_cast<std::size_t>(l)];
-      const double before = sum;
-      touched_.clear();
-      forEachTexel(s, m_.levelSize(l), p_.strokeWidth, [&](std::size_t i, float c, float pr) {
-        const float next = graphite_.apply(im[i], c, pr, gr[i]);
-        sum += static_cast<double>(next) - im[i];
-        touched_.emplace_back(i, im[i] - next);
-        if (l == level) { // darkness rises by im - next: spread it across the strokes
-          const int x = static_cast<int>(i) % n, y = static_cast<int>(i) / n;
-          for (int k = -radius; k <= radius; ++k) {
-            const int xx = alongT ? (x + k + n) % n : x, yy = alongT ? y : (y + k + n) % n;
-            crowding[static_cast<std::size_t>(yy) * n + xx] +=
-                kernel[static_cast<std::size_t>(k + radius)] * (im[i] - next);
-          }
-        }
-        im[i] = next;
-      });
-      // The stroke's middle in the tone's darkening at this level (drawTone normalises it).
-      const float middle = static_cast<float>(toneStart_[static_cast<std::size_t>(l)] - 0.5 * (before + sum));
-      auto& t = threshold_[static_cast<std::size_t>(l)];
-      auto& most = strongest_[static_cast<std::size_t>(l)];
-      for (const auto& [i, d] : touched_)
-        if (d > most[i]) most[i] = d, t[i] = middle;
-    }
-  }
-
-  void drawLevel(int tone, int level, double target, bool alongT, double sigma) {
+  /// The direction's next strokes on `level` until its mean is nearest `target`, and at least
+  /// `atLeast` of them there.
+  void drawLevel(int tone, int level, double target, Direction& d, std::size_t atLeast) {
     const double area = static_cast<double>(current_[static_cast<std::size_t>(level)].size());
-    const int n = m_.levelSize(level);
-    // The darkness blurred across the strokes, kept up to date stroke by stroke (each adds its
-    // change in darkness, times the kernel, to the texels across it).
-    std::vector<float> crowding = blurredAcross(current_[static_cast<std::size_t>(level)], n, alongT, sigma);
-    const std::vector<float> kernel = gaussianKernel(sigma, n);
-    for (int guard = 0; guard < 1000000 && sum_[static_cast<std::size_t>(level)] / area > target; ++guard) {
-      // Each candidate scored by its darkening per unit of ink (1 on bare paper, less where it
-      // overlaps) less three times the darkness blurred across the strokes under its footprint,
-      // relative to the darkest texel: of strokes that land on paper, the one in the widest gap
-      // wins, so the gaps stay even (measured on single hatching's gap variation at 256 texels:
-      // the crowding term lowers it, and three times it more than once does).
-      const double densest = *std::max_element(crowding.begin(), crowding.end());
-      // The candidates drawn in order, scored in parallel (each score reads the images alone),
-      // the first best kept: the map of one thread (the drawing was 220 ms of a pencil render).
-      for (TamStroke& c : candidates_) c = candidate(tone, level);
-      parallel::forRange<std::size_t>(0, candidates_.size(), 8, [&](parallel::Range<std::size_t> r) {
-        for (std::size_t c = r.begin(); c < r.end(); ++c) {
-          TamStroke& s = candidates_[c];
-          centreInGap(s, crowding, n, alongT, sigma);
-          double darkening, ink, own;
-          effect(s, level, darkening, ink, own);
-          double crowd = 0, weight = 0; // the blurred darkness under its own footprint, ink-weighted
-          forEachTexel(s, n, p_.strokeWidth, [&](std::size_t i, float cover, float pr) {
-            crowd += cover * pr * crowding[i], weight += cover * pr;
-          });
-          crowd = densest > 0 && weight > 0 ? crowd / weight / densest : 0.0;
-          goodness_[c] = (ink > 0 ? darkening / ink : 0) - 3 * crowd;
-          owns_[c] = own;
-        }
-      });
-      std::size_t pick = 0;
-      for (std::size_t c = 1; c < candidates_.size(); ++c)
-        if (goodness_[c] > goodness_[pick]) pick = c;
-      const double bestOwn = owns_[pick];
-      const double before = sum_[static_cast<std::size_t>(level)] / area, after = before - bestOwn / area;
-      // Stopping here is nearer the target (or the tooth is full: nothing darkens any more).
-      if (bestOwn <= 0 || target - after > before - target) break;
-      const TamStroke best = candidates_[pick];
-      draw(best, level, alongT, crowding, kernel);
-      m_.strokes.push_back(best);
+    std::size_t& drawn = d.drawn[static_cast<std::size_t>(level)];
+    for (int guard = 0; guard < 1000000; ++guard) {
+      const TamStroke& next = d.list.at(drawn);
+      if (drawn >= atLeast) {
+        const double before = sum_[static_cast<std::size_t>(level)] / area;
+        const double own = darkening(next, level), after = before - own / area;
+        // Stopping here is nearer the target (or the tooth is full: nothing darkens any more).
+        if (before <= target || own <= 0 || target - after > before - target) break;
+      }
+      draw(next, level);
+      if (drawn == d.recorded) { // first drawn here: its tone and level (TamStroke)
+        TamStroke s = next;
+        s.tone = tone, s.level = level;
+        m_.strokes.push_back(s);
+        ++d.recorded;
+      }
+      ++drawn;
     }
   }
 };
-
 } // namespace
 
 TonalArtMap makeTonalArtMap(const TamParams& p) {
@@ -531,10 +487,10 @@ std::shared_ptr<const raster::Texture> tonalArtMapTexture(const TamParams& p) {
       if (auto levels = levelsOf(std::string(nprt_builtin_tam, nprt_builtin_tam_end)))
         return texture(std::move(*levels));
     }
-    // On disk (core/cache.hpp): drawing the map is ~180 ms of a pencil render at the default size,
+    // On disk (core/cache.hpp): drawing the map is some 15 ms of a pencil render at the default size,
     // and it depends on its parameters alone.
     cache::KeyBuilder k("tam");
-    k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.candidates).value(p.seed);
+    k.value(p.size).value(p.drawnLevels).value(p.darkest).value(p.strokeWidth).value(p.seed);
     k.value(p.grade).value(p.tooth).value(p.toothDepth);
     const cache::Key ck = k.key();
     if (const auto bytes = cache::load("tam", ck))

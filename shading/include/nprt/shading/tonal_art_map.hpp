@@ -1,16 +1,15 @@
 #pragma once
 // A tonal art map (Praun, Hoppe, Webb and Finkelstein, "Real-Time Hatching", SIGGRAPH 2001, §3):
-// a sequence of hatching tones, each a mip chain of toroidal images, built by the paper's stroke
-// selection so that
-//  - tones nest: a darker tone holds every stroke of the lighter ones (§3.2);
-//  - levels nest: a stroke added to a coarse level is in every finer level too, drawn with the
-//    same width in texels at every level, so strokes keep their width on screen at any distance;
-//  - each stroke is the best of several random candidates: the one that darkens the most per
-//    unit of its own ink over every level it enters, less the darkness across the strokes at its
-//    centre blurred over a third of the tone's even spacing (so it lands in the widest gap: void
-//    and cluster), each candidate first moved across its direction, within half that spacing, to
-//    where that blurred darkness along it is least (the middle of its gap); each level takes
-//    strokes until its mean tone is as close as it gets to the tone's target.
+// a sequence of hatching tones, each a mip chain of toroidal images, whose strokes nest as the
+// paper's do (§3.2), placed evenly:
+//  - tones nest: a darker tone holds every stroke of the lighter ones;
+//  - levels nest: a stroke of a coarse level is in every finer level too, drawn with the same
+//    width in texels at every level, so strokes keep their width on screen at any distance;
+//  - each direction's strokes come in one order that every tone at every level takes a prefix
+//    of: rows across the tile at the golden-ratio sequence's heights (every prefix of it leaves
+//    gaps of at most three lengths, in ratio phi: the three-gap theorem), each row strokes laid
+//    end to end; each level takes the next strokes until its mean tone is as close as it gets to
+//    the tone's target.
 // Tones 1-3 are single hatching (strokes along s, the texture's horizontal), tones 4-6 add
 // strokes along t (cross-hatching). Strokes look drawn (Sousa and Buchanan 1999; the report's
 // Fig. 10): they taper in width and pressure towards both ends, bend slightly, vary in length,
@@ -73,7 +72,6 @@ struct TamParams {
   int drawnLevels = 4;
   float darkest = 0.15F;    ///< the darkest tone's target mean intensity
   float strokeWidth = 2.4F; ///< texels, at every drawn level
-  int candidates = 48;      ///< random strokes tried for each one added
   std::uint64_t seed = 1;
   int grade = 9;           ///< the pencil's grade (2B: parsePencilGrade)
   float tooth = 4.0F;      ///< the paper's grain size, in texels of the finest level (1 .. 32)
@@ -90,7 +88,7 @@ struct TamStroke {
   float bend;      ///< bow at the middle, in tile widths
   float pressure;  ///< darkness at the middle, 0 .. 1
   bool alongT;     ///< cross-hatching stroke
-  int tone, level; ///< where it was chosen (it is in every darker tone and finer level)
+  int tone, level; ///< where it was first drawn (it is in every darker tone and finer level)
 };
 
 struct TonalArtMap {
