@@ -134,6 +134,67 @@ def batch_rate(nprt, d, repeats, threads="1", kind="48"):
     return len(lines) / statistics.median(times[1:])
 
 
+GLFW_FLOOR = r"""#include <GLFW/glfw3.h>
+#include <stdio.h>
+#include <time.h>
+static double ms(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1e3 + t.tv_nsec / 1e6; }
+int main(int argc, char** argv) {
+  double t0 = ms();
+  if (!glfwInit()) return 1;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4); glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE); glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, 1);
+  GLFWwindow* w = glfwCreateWindow(atoi(argv[1]), atoi(argv[2]), "floor", 0, 0);
+  if (!w) return 1;
+  glfwMakeContextCurrent(w);
+  glfwSwapBuffers(w);
+  printf("first frame: %.3f ms\n", ms() - t0);
+  glfwTerminate();
+  return 0;
+}
+"""
+
+
+def viewer_first_frames(nprt, d, repeats, cache):
+    """The viewer's first frame under an Xvfb started here (llvmpipe through GLX), as it prints it
+    ("first frame: T ms after the viewer started"), for three-tone and pencil, the cache warm;
+    beside it the floor: a C program that only opens a GLFW window with a 4.5 core context of the
+    same size and swaps once, timed the same way in-process. {} without Xvfb or GLFW's headers."""
+    import shutil
+    floor = os.path.join(d, "glfw_floor")
+    with open(floor + ".c", "w") as f:
+        f.write("#include <stdlib.h>\n" + GLFW_FLOOR)
+    if not shutil.which("Xvfb") or subprocess.run(["cc", "-O2", floor + ".c", "-o", floor, "-lglfw"],
+                                                   capture_output=True).returncode != 0:
+        return {}
+    r, w = os.pipe()
+    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
+                            pass_fds=[w], stderr=subprocess.DEVNULL)
+    os.close(w)
+    with os.fdopen(r) as f:
+        env = dict(os.environ, DISPLAY=":" + f.readline().strip())
+    quit_script = os.path.join(d, "quit.txt")
+    with open(quit_script, "w") as f:
+        f.write("0.05 quit\n")
+
+    def first_frame(cmd):
+        times = []
+        for _ in range(repeats + 1):  # the first fills the cache
+            out = subprocess.run(cmd, capture_output=True, text=True, env=env).stdout
+            times += [float(line.split()[2]) for line in out.splitlines() if line.startswith("first frame:")]
+        return statistics.median(times[1:]) if len(times) > 1 else float("nan")
+
+    try:
+        size = ["1280", "720"]
+        view = [nprt, "--cache", cache, "--threads", "2", "view", "--mesh", HORSE, "--width", size[0], "--height",
+                size[1], "--replay", quit_script]
+        return {"size": "x".join(size), "glfw_floor_ms": first_frame([floor] + size),
+                "three_tone_ms": first_frame(view + ["--style", "three-tone"]),
+                "pencil_ms": first_frame(view + ["--style", "pencil"])}
+    finally:
+        xvfb.terminate()
+        xvfb.wait(timeout=10)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", default="build")
@@ -178,6 +239,8 @@ def main(argv=None):
         print("latency: batch", file=sys.stderr, flush=True)
         rate = batch_rate(nprt, d, 3)
         rate20 = batch_rate(nprt, d, 3, threads="2", kind="20")
+        print("latency: viewer", file=sys.stderr, flush=True)
+        viewer = viewer_first_frames(nprt, d, a.repeats, cache)
         rows = []
         for name, cmd, env in cases:
             print(f"latency: {name}", file=sys.stderr, flush=True)
@@ -188,7 +251,7 @@ def main(argv=None):
                          "libraries": n, "openimageio": oiio, "stages_ms": st})
     hello_ms = rows[0]["median_ms"]
     result = {"machine": machine(), "repeats": a.repeats, "rows": rows,
-              "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20}
+              "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20, "viewer_first_frame": viewer}
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "latency.json"), "w") as f:
         json.dump(result, f, indent=1)
@@ -203,8 +266,14 @@ def main(argv=None):
                      f"{breakdown(r['stages_ms'], r['median_ms'])} |")
     lines += ["", f"`nprt --threads 1 batch`, 48 jobs (4 meshes x 3 styles x 4 views, 160x120; in the batch's worker, "
               f"the cache warm), median of 3: {rate:.1f} jobs/s; `nprt --threads 2 batch`, 20 "
-              f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s.", "",
-              "![where the time goes](latency.png)"]
+              f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s.", ""]
+    if viewer:
+        lines += [f"`nprt view` under Xvfb (llvmpipe through GLX), the horse at {viewer['size']}, the cache warm, "
+                  f"median of {a.repeats}, from the viewer's start to its first frame shown: three-tone "
+                  f"{viewer['three_tone_ms']:.0f} ms, pencil {viewer['pencil_ms']:.0f} ms; a C program that only "
+                  f"opens a GLFW window with a 4.5 core context of that size and swaps once: "
+                  f"{viewer['glfw_floor_ms']:.0f} ms, timed the same way.", ""]
+    lines += ["![where the time goes](latency.png)"]
     with open(os.path.join(a.out, "latency.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     plot(rows, result["machine"], os.path.join(a.out, "latency.png"))
