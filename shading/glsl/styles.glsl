@@ -208,7 +208,7 @@ const float kTamZoomBlend = 0.3F;
 vec4 tamSample(sampler2DArray tam, vec2 st, vec2 dx, vec2 dy, float size, float layer) {
   vec2 ux = dx * size;
   vec2 uy = dy * size;
-  float rho = max(sqrt(dot(ux, ux)), sqrt(dot(uy, uy)));
+  float rho = sqrt(max(dot(ux, ux), dot(uy, uy))); // = max of the two lengths: sqrt is monotonic
   float lambda = clamp(log2(rho) - kTamLodBias, -8.0F, 16.0F);
   bool magnified = lambda < 0.0F;
   float zoom = max(-lambda, 0.0F);
