@@ -46,7 +46,8 @@ int runTam(const TamOptions& o) {
     nlohmann::ordered_json tone{{"tone", t},
                                 {"target", m.target(t)},
                                 {"mean_per_level", nlohmann::json::array()},
-                                {"gap_variation_per_level", nlohmann::json::array()}};
+                                {"gap_variation_per_level", nlohmann::json::array()},
+                                {"spacing_over_width_per_level", nlohmann::json::array()}};
     int y0 = gap;
     for (int l = 0; l < levels; ++l) {
       const int n = m.levelSize(l);
@@ -64,6 +65,9 @@ int runTam(const TamOptions& o) {
       const float cv = t >= 1 && t <= shading::kTamTones / 2 ? m.gapVariation(t, l) : std::nanf("");
       tone["gap_variation_per_level"].push_back(std::isfinite(cv) ? nlohmann::ordered_json(cv)
                                                                   : nlohmann::ordered_json());
+      const float sw = t >= 1 && t <= shading::kTamTones / 2 ? m.spacingOverWidth(t, l) : std::nanf("");
+      tone["spacing_over_width_per_level"].push_back(std::isfinite(sw) ? nlohmann::ordered_json(sw)
+                                                                       : nlohmann::ordered_json());
     }
     j["tones"].push_back(tone);
   }

@@ -162,6 +162,23 @@ float TonalArtMap::gapVariation(int tone, int level) const {
   return static_cast<float>(std::sqrt(var / static_cast<double>(gaps.size())) / mean);
 }
 
+float TonalArtMap::spacingOverWidth(int tone, int level) const {
+  const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
+  const int n = levelSize(level);
+  double paper = 0, marks = 0;
+  std::size_t paperRuns = 0, markRuns = 0;
+  for (int x = 0; x < n; ++x)
+    for (int y = 0; y < n; ++y) { // a run starts where the texel above (toroidally) differs
+      const bool mark = im[static_cast<std::size_t>(y) * n + x] < 0.75F;
+      const bool above = im[static_cast<std::size_t>((y + n - 1) % n) * n + x] < 0.75F;
+      (mark ? marks : paper) += 1;
+      if (mark != above) ++(mark ? markRuns : paperRuns);
+    }
+  if (paperRuns == 0 || markRuns == 0) return std::numeric_limits<float>::quiet_NaN();
+  const double width = marks / static_cast<double>(markRuns);
+  return static_cast<float>((paper / static_cast<double>(paperRuns) + width) / width);
+}
+
 float TonalArtMap::mean(int tone, int level) const {
   const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
   return static_cast<float>(std::accumulate(im.begin(), im.end(), 0.0) / static_cast<double>(im.size()));

@@ -105,6 +105,9 @@ struct TonalArtMap {
   /// The gaps between strokes along t (single hatching's), as runs of paper (intensity >= 0.75)
   /// between marks in each column: their coefficient of variation (NaN with fewer than two).
   float gapVariation(int tone, int level) const;
+  /// Along the same columns, the mean run of paper plus the mean run of marks (intensity < 0.75)
+  /// over the mean run of marks: the strokes' spacing over their width (NaN without both).
+  float spacingOverWidth(int tone, int level) const;
   /// The texture described above (texels rounded to nearest).
   raster::Texture texture() const;
 };
