@@ -12,7 +12,8 @@ namespace nprt::app {
 int runView(const ViewOptions& o, int threads) {
   viewer::ViewerOptions v;
   v.scene = sceneOptions(o.scene);
-  if (v.scene.supersample != 1) throw UsageError("--supersample: the viewer draws one sample a pixel");
+  if (v.scene.supersample != 1)
+    throw UsageError("--supersample: the viewer renders at the window's size (--samples 4 multisamples)");
   v.mesh = preprocess::resolveMesh(o.scene.mesh);
   applySidecar(o.scene, v.mesh, v.scene);
   v.embreeLines = o.scene.lineVisibility == LineVisibility::Embree;

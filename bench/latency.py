@@ -15,6 +15,7 @@ OUT/latency.json and OUT/latency.md; run on an otherwise idle machine.
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -136,6 +137,7 @@ def batch_rate(nprt, d, repeats, threads="1", kind="48"):
 
 GLFW_FLOOR = r"""#include <GLFW/glfw3.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 static double ms(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1e3 + t.tv_nsec / 1e6; }
 int main(int argc, char** argv) {
@@ -159,10 +161,9 @@ def viewer_first_frames(nprt, d, repeats, cache):
     ("first frame: T ms after the viewer started"), for three-tone and pencil, the cache warm;
     beside it the floor: a C program that only opens a GLFW window with a 4.5 core context of the
     same size and swaps once, timed the same way in-process. {} without Xvfb or GLFW's headers."""
-    import shutil
     floor = os.path.join(d, "glfw_floor")
     with open(floor + ".c", "w") as f:
-        f.write("#include <stdlib.h>\n" + GLFW_FLOOR)
+        f.write(GLFW_FLOOR)
     if not shutil.which("Xvfb") or subprocess.run(["cc", "-O2", floor + ".c", "-o", floor, "-lglfw"],
                                                    capture_output=True).returncode != 0:
         return {}

@@ -133,50 +133,50 @@ float TonalArtMap::target(int tone) const {
   return 1.0F - static_cast<float>(tone) / kTamTones * (1.0F - params.darkest) * b;
 }
 
-float TonalArtMap::gapVariation(int tone, int level) const {
-  // Along each column (single hatching runs along s, so its gaps are vertical), the runs of paper
-  // (intensity >= 0.75) between marks, toroidally; their coefficient of variation.
-  const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
-  const int n = levelSize(level);
-  std::vector<double> gaps;
+namespace {
+/// Along each column of a level (single hatching runs along s, so its gaps are vertical), the
+/// runs of paper (intensity >= 0.75) and of marks, toroidally, in columns that hold both.
+struct ColumnRuns {
+  std::vector<int> paper, marks;
+};
+ColumnRuns columnRuns(const std::vector<float>& im, int n) {
+  ColumnRuns r;
   for (int x = 0; x < n; ++x) {
-    int first = -1;
+    const auto mark = [&](int y) { return im[static_cast<std::size_t>(y % n) * n + x] < 0.75F; };
+    int first = -1; // a mark whose texel above is paper: where a run of marks starts
     for (int y = 0; y < n && first < 0; ++y)
-      if (im[static_cast<std::size_t>(y) * n + x] < 0.75F) first = y;
-    if (first < 0) continue;
+      if (mark(y) && !mark(y + n - 1)) first = y;
+    if (first < 0) continue; // all paper, or all marks
     int run = 0;
-    for (int k = 1; k <= n; ++k) {
-      const int y = (first + k) % n;
-      if (im[static_cast<std::size_t>(y) * n + x] >= 0.75F) {
-        ++run;
-      } else {
-        if (run > 0) gaps.push_back(run);
-        run = 0;
-      }
+    for (int k = 0; k < n; ++k) {
+      const int y = first + k;
+      ++run;
+      if (mark(y) != mark(y + 1)) (mark(y) ? r.marks : r.paper).push_back(run), run = 0;
     }
   }
+  return r;
+}
+double meanOf(const std::vector<int>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+} // namespace
+
+float TonalArtMap::gapVariation(int tone, int level) const {
+  const std::vector<int> gaps =
+      columnRuns(images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)], levelSize(level)).paper;
   if (gaps.size() < 2) return std::numeric_limits<float>::quiet_NaN();
-  const double mean = std::accumulate(gaps.begin(), gaps.end(), 0.0) / static_cast<double>(gaps.size());
+  const double mean = meanOf(gaps);
   double var = 0;
-  for (double g : gaps) var += (g - mean) * (g - mean);
+  for (const int g : gaps) var += (g - mean) * (g - mean);
   return static_cast<float>(std::sqrt(var / static_cast<double>(gaps.size())) / mean);
 }
 
 float TonalArtMap::spacingOverWidth(int tone, int level) const {
-  const auto& im = images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)];
-  const int n = levelSize(level);
-  double paper = 0, marks = 0;
-  std::size_t paperRuns = 0, markRuns = 0;
-  for (int x = 0; x < n; ++x)
-    for (int y = 0; y < n; ++y) { // a run starts where the texel above (toroidally) differs
-      const bool mark = im[static_cast<std::size_t>(y) * n + x] < 0.75F;
-      const bool above = im[static_cast<std::size_t>((y + n - 1) % n) * n + x] < 0.75F;
-      (mark ? marks : paper) += 1;
-      if (mark != above) ++(mark ? markRuns : paperRuns);
-    }
-  if (paperRuns == 0 || markRuns == 0) return std::numeric_limits<float>::quiet_NaN();
-  const double width = marks / static_cast<double>(markRuns);
-  return static_cast<float>((paper / static_cast<double>(paperRuns) + width) / width);
+  const ColumnRuns r =
+      columnRuns(images[static_cast<std::size_t>(tone)][static_cast<std::size_t>(level)], levelSize(level));
+  if (r.paper.empty() || r.marks.empty()) return std::numeric_limits<float>::quiet_NaN();
+  const double width = meanOf(r.marks);
+  return static_cast<float>((meanOf(r.paper) + width) / width);
 }
 
 float TonalArtMap::mean(int tone, int level) const {
@@ -379,7 +379,7 @@ private:
     const double area = static_cast<double>(current_[static_cast<std::size_t>(level)].size());
     std::size_t& drawn = d.drawn[static_cast<std::size_t>(level)];
     for (int guard = 0; guard < 1000000; ++guard) {
-      const TamStroke& next = d.list.at(drawn);
+      const TamStroke next = d.list.at(drawn); // a copy: the list grows as it is read
       if (drawn >= atLeast) {
         const double before = sum_[static_cast<std::size_t>(level)] / area;
         const double own = darkening(next, level), after = before - own / area;
