@@ -29,18 +29,17 @@ void onError(png_structp png, png_const_charp message) {
 }
 void onWarning(png_structp, png_const_charp) {}
 
-// zlib level 4 and one filter, Up, chosen by measurement on 1080p renders of every style:
-// libpng's default adaptive choice among the five filters per row was over half of the encoding,
-// and levels 5-6 a tenth more, for files 2-7% smaller; levels 1-3 (zlib's fast matcher) double
-// the three-tone files.
-constexpr int kLevel = 4;
+// One filter, Up, and zlib's run-length matcher (Z_RLE: matches at distance 1 only), chosen by
+// measurement on 1080p renders of every style (bench/png_deflate.py): libpng's adaptive choice
+// among the five filters per row was over half of the encoding; after Up, a render's flat regions
+// are runs of zeros, which the run-length matcher takes at 2.2x the speed of level 4's lazy
+// matcher for files 18% larger over the ten styles (level 1 was as fast, 22% larger).
+constexpr int kLevel = 1;
+constexpr int kStrategy = Z_RLE;
 /// Filtered bytes a strip: small enough that a 1080p frame has dozens of strips for the threads,
 /// large enough that the empty stored block closing each (5 bytes) and the restart of its
 /// matcher cost nothing measurable.
 constexpr std::size_t kStripBytes = std::size_t{1} << 18;
-/// Deflate's window (RFC 1951): a strip may refer this far back into the strip before it.
-constexpr std::size_t kWindow = 32768;
-
 /// The rows [y0, y1) of the image filtered (PNG spec 7.3), written to `to` (rowBytes() each): each
 /// its filter type byte and its bytes, all rows Up (the first against a row of zeros, as libpng
 /// writes it, or None when it is the only row). With `dropAlpha` the rows are 8-bit RGBA and the
@@ -81,15 +80,15 @@ struct Strip {
   std::size_t length = 0;
 };
 
-/// Rows [y0, y1) filtered and deflated raw, primed with the filtered window before them; `last`
-/// ends the stream (the final block), any other strip ends on a byte boundary with an empty stored
-/// block (Z_SYNC_FLUSH), so that the strips' outputs concatenate into one deflate stream. The
-/// filtered bytes and the output pass through the thread's scratch, reused strip after strip:
-/// fresh pages cost more here than the filtering (the kernel zeroes each one).
+/// Rows [y0, y1) filtered and deflated raw, primed with the filtered byte before them (the only
+/// one a run-length match reaches back to); `last` ends the stream (the final block), any other
+/// strip ends on a byte boundary with an empty stored block (Z_SYNC_FLUSH), so that the strips'
+/// outputs concatenate into one deflate stream. The filtered bytes and the output pass through the
+/// thread's scratch, reused strip after strip: fresh pages cost more here than the filtering (the
+/// kernel zeroes each one).
 Strip deflateStrip(const Rows& rows, int y0, int y1, bool last) {
   thread_local std::vector<unsigned char> filtered, out;
-  const int windowRows = static_cast<int>((kWindow + rows.rowBytes() - 1) / rows.rowBytes());
-  const int from = std::max(0, y0 - windowRows);
+  const int from = std::max(0, y0 - 1);
   const std::size_t total = static_cast<std::size_t>(y1 - from) * rows.rowBytes();
   // Grown, never shrunk nor cleared: resize zero-fills only what it adds.
   if (filtered.size() < total) filtered.resize(total);
@@ -97,10 +96,9 @@ Strip deflateStrip(const Rows& rows, int y0, int y1, bool last) {
   const std::size_t length = static_cast<std::size_t>(y1 - y0) * rows.rowBytes();
   const unsigned char* data = filtered.data() + (total - length);
   z_stream z{};
-  if (deflateInit2(&z, kLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  if (deflateInit2(&z, kLevel, Z_DEFLATED, -15, 8, kStrategy) != Z_OK)
     throw Error("cannot encode a PNG: zlib could not start");
-  const std::size_t primed = std::min<std::size_t>(total - length, kWindow);
-  if (primed > 0) deflateSetDictionary(&z, data - primed, static_cast<uInt>(primed));
+  if (total > length) deflateSetDictionary(&z, data - 1, 1);
   if (const std::size_t bound = deflateBound(&z, static_cast<uLong>(length)) + 16; out.size() < bound)
     out.resize(bound);
   z.next_in = const_cast<Bytef*>(data);
@@ -124,9 +122,9 @@ std::string zlibStream(const Rows& rows) {
     parts[static_cast<std::size_t>(s)] =
         deflateStrip(rows, s * rowsPerStrip, std::min(rows.height, (s + 1) * rowsPerStrip), s + 1 == strips);
   });
-  // CMF 0x78: deflate with a 32 KiB window; FLG 0x5E: level 2-5's FLEVEL 1, no dictionary, and
-  // the check bits that make 0x785E a multiple of 31.
-  std::string z = "\x78\x5E";
+  // CMF 0x78: deflate with a 32 KiB window; FLG 0x01: FLEVEL 0 (the fastest compressor), no
+  // dictionary, and the check bits that make 0x7801 a multiple of 31.
+  std::string z = "\x78\x01";
   uLong sum = adler32(0, nullptr, 0);
   for (const Strip& p : parts) {
     z += p.deflated;
