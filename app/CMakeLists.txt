@@ -35,6 +35,14 @@ set_target_properties(nprt_embreeplugin PROPERTIES OUTPUT_NAME nprt_embree PREFI
                                                    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib CXX_VISIBILITY_PRESET hidden)
 add_dependencies(nprt_app nprt_embreeplugin)
 
-add_executable(nprt main.cpp huge_pages.cpp)
-target_link_libraries(nprt PRIVATE nprt_options nprt_app nprt_tam_builtin CLI11::CLI11 TBB::tbb)
-target_compile_definitions(nprt PRIVATE NPRT_VERSION="${PROJECT_VERSION}")
+# The program, in libexec/, and the `nprt` command in bin/ that starts it with huge pages
+# (launcher.cpp: static, no library to load).
+add_executable(nprt_program main.cpp)
+target_link_libraries(nprt_program PRIVATE nprt_options nprt_app nprt_tam_builtin CLI11::CLI11 TBB::tbb)
+target_compile_definitions(nprt_program PRIVATE NPRT_VERSION="${PROJECT_VERSION}")
+set_target_properties(nprt_program PROPERTIES OUTPUT_NAME nprt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/libexec)
+add_executable(nprt launcher.cpp)
+target_compile_options(nprt PRIVATE -Wall -Wextra $<$<BOOL:${NPRT_WERROR}>:-Werror>)
+target_link_options(nprt PRIVATE -static)
+set_target_properties(nprt PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+add_dependencies(nprt nprt_program)

@@ -1,10 +1,10 @@
 #pragma once
 // Embree, as a plugin opened on demand (as OpenGL is: gl_plugin.hpp). Embree's 44 MB library costs
-// 2 ms of every start on this machine (a C program linked to it against one that is not), paid
-// twice by a render (huge_pages.hpp), though only ray-cast line visibility (--line-visibility
-// embree), compare's embree backend and `nprt lines` (quantitative invisibility) cast rays.
-// libnprt_embree.so (embree_plugin.cpp) links reference's ray casting (nprt::embree) with it; the
-// types are this build's own, as in the GL plugin, and errors cross as strings.
+// 2 ms of every start on this machine (a C program linked to it against one that is not), though
+// only ray-cast line visibility (--line-visibility embree), compare's embree backend and `nprt
+// lines` (quantitative invisibility) cast rays. libnprt_embree.so (embree_plugin.cpp) links
+// reference's ray casting (nprt::embree) with it; the types are this build's own, as in the GL
+// plugin, and errors cross as strings.
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/reference/line_drawing.hpp"

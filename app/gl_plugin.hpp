@@ -1,12 +1,12 @@
 #pragma once
 // OpenGL, as a plugin opened on demand (as OpenImageIO and cairo are: oiio_plugin.hpp). The GL
 // backend (reference/gl_*: EGL through libepoxy) and the viewer (GLFW over X11) bring libepoxy,
-// libglfw, libX11, libxcb and five more into every process that links them: 2 ms of every start
-// on this machine (a C program linked to glfw and epoxy against one that is not), paid twice by a
-// render (huge_pages.hpp). libnprt_gl.so (gl_plugin.cpp) links them with the viewer, and nprt
-// opens it the first time a command asks for `--backend gl`, `compare --backends cpu,gl` or
-// `view`. The plugin is this build's own code (same compiler, same headers, its own copy of
-// the static libraries), so C++ types cross the boundary; exceptions do not.
+// libglfw, libX11, libxcb and five more into every process that links them: 2 ms of every start on
+// this machine (a C program linked to glfw and epoxy against one that is not). libnprt_gl.so
+// (gl_plugin.cpp) links them with the viewer, and nprt opens it the first time a command asks for
+// `--backend gl`, `compare --backends cpu,gl` or `view`. The plugin is this build's own code (same
+// compiler, same headers, its own copy of the static libraries), so C++ types cross the boundary;
+// exceptions do not.
 
 #include "nprt/raster/framebuffer.hpp"
 #include "nprt/shading/scene.hpp"

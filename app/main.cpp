@@ -6,7 +6,6 @@
 #include "batch.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "huge_pages.hpp"
 
 #include "nprt/core/cache.hpp"
 #include "nprt/core/error.hpp"
@@ -24,8 +23,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <unistd.h>
 
 #ifndef NPRT_VERSION
 #define NPRT_VERSION "0.0.0"
@@ -167,20 +164,6 @@ int runMain(int argc, char** argv) {
     return 1;
   }
 }
-
-namespace {
-/// The huge-page exec (huge_pages.hpp) from the executable's pre-initialisation array, which the
-/// dynamic loader runs before any library's initialisers (ELF gABI, DT_PREINIT_ARRAY): the first
-/// process then pays only for mapping the libraries, not for starting them (Embree's, TBB's and
-/// the C++ library's static objects), which took most of its 8 ms. The C library has not yet set
-/// its `environ` then (its start-up does, after the initialisers): it is set here from the
-/// loader's own pointer, the value it is about to get.
-void beforeLibraries(int argc, char** argv, char** envp) {
-  environ = envp;
-  nprt::app::reexecWithHugePages(argc, argv);
-}
-[[gnu::used, gnu::section(".preinit_array")]] void (*const kBeforeLibraries)(int, char**, char**) = beforeLibraries;
-} // namespace
 
 int main(int argc, char** argv) {
   nprt::shading::startupFootprint() = nprt::shading::residentBytes(); // --max-memory counts it

@@ -38,10 +38,9 @@ def timed(cmd, repeats, env=None):
 
 
 def libraries(cmd, env=None):
-    """The shared objects the dynamic loader opened (LD_DEBUG=libs, 'calling init' lines), in the
-    process that runs the command: nprt re-executes itself once for huge pages (app/huge_pages.hpp),
-    and the tunable it adds is given here so that the first image's loading is not counted twice."""
-    e = dict(env or os.environ, LD_DEBUG="libs", GLIBC_TUNABLES="glibc.malloc.hugetlb=1")
+    """The shared objects the dynamic loader opened (LD_DEBUG=libs, 'calling init' lines): nprt's
+    program, which bin/nprt (static, app/launcher.cpp) executes."""
+    e = dict(env or os.environ, LD_DEBUG="libs")
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=e, text=True, errors="replace")
     inits = [line.split("calling init:")[1].strip() for line in r.stderr.splitlines() if "calling init:" in line]
     return len(inits), any("libOpenImageIO" in x for x in inits)
