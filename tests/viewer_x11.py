@@ -161,14 +161,33 @@ class ViewerInX(unittest.TestCase):
         v.wait_for(lambda text: len(re.findall(r"^fps: [0-9.]+, [0-9.]+ ms/frame .* backend gl", text, re.M)) >= 2)
 
     def test_a_scene_not_made_yet_is_made_while_the_window_goes_on_drawing(self):
-        # Cache off: the pencil scene's curvature and solves are made anew (some 300 ms here), on
-        # another thread, while the frames show the three-tone scene.
+        # Cache off: the pencil scene without lines (L: no switch made ahead leads there) has its
+        # curvature and solves made anew (some 300 ms here), on another thread, while the frames
+        # show the pencil scene with lines.
+        v = Viewer(dict(self.env, NPRT_CACHE="off"), self.tmp, "--style", "pencil")
+        self.addCleanup(v.close)
+        v.key("l")
+        v.wait_for(lambda text: re.search(r"^scene: pencil, ", text, re.M), timeout=60)
+        meanwhile = int(re.search(r"^scene: pencil, .* (\d+) frames shown meanwhile$", v.text(), re.M).group(1))
+        self.assertGreater(meanwhile, 0)
+
+    def test_the_scenes_r_and_t_switch_to_next_are_made_ahead(self):
+        # Cache off: from three-tone, the pencil scene (R's next) is made unasked; R then shows it
+        # without making it again, the window being `nprt render` of the pose; from pencil, the
+        # next estimator's (T's) and gooch (R's) are made ahead too.
         v = Viewer(dict(self.env, NPRT_CACHE="off"), self.tmp, "--style", "three-tone")
         self.addCleanup(v.close)
+        v.wait_for(lambda text: re.search(r"^scene: pencil with lines, .*ahead of a switch$", text, re.M), timeout=60)
         v.key("r")
-        v.wait_for(lambda text: re.search(r"^scene: pencil", text, re.M), timeout=60)
-        meanwhile = int(re.search(r"^scene: pencil.* (\d+) frames shown meanwhile$", v.text(), re.M).group(1))
-        self.assertGreater(meanwhile, 0)
+        v.wait_for(lambda text: "style: pencil" in text)
+        v.wait_for(lambda text: len(re.findall(r"^scene: .*ahead of a switch$", text, re.M)) >= 3, timeout=60)
+        text = v.text()
+        self.assertEqual(len(re.findall(r"^scene: pencil with lines, ", text, re.M)), 2, text)  # quadric's, T's next
+        self.assertRegex(text, r"(?m)^scene: gooch with lines, .*ahead of a switch$")
+        self.assertNotRegex(text, r"(?m)^scene: pencil.*frames shown meanwhile$")
+        shown = v.capture(os.path.join(self.tmp, "ahead.png"))
+        expected = render(self.tmp, "ahead-r.png", v.poses()[-1], "pencil")
+        self.assertEqual(differing_pixels(shown, expected), 0)
 
     def test_h_lists_the_keys_in_the_title_bar_and_on_the_terminal(self):
         v = self.viewer("--style", "flat")

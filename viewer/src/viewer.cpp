@@ -61,6 +61,14 @@ std::vector<shading::Style> cycleStyles() {
     if (i.style != shading::Style::PrimitiveId && i.style != shading::Style::Diffuse) s.push_back(i.style);
   return s;
 }
+/// The style R goes to from `style`, and the estimator T goes to from `estimator`.
+shading::Style nextStyle(shading::Style style) {
+  static const std::vector<shading::Style> cycle = cycleStyles();
+  std::size_t i = 0;
+  while (i < cycle.size() && cycle[i] != style) ++i;
+  return cycle[(i + 1) % cycle.size()];
+}
+std::size_t nextEstimator(std::size_t estimator) { return (estimator + 1) % preprocess::estimatorNames().size(); }
 
 std::string glfwMessage;
 void onGlfwError(int, const char* description) { glfwMessage = description ? description : "unknown"; }
@@ -238,8 +246,6 @@ struct ViewState {
 
 /// A key pressed this frame (its letter; 27 Esc) applied to the state, each change printed.
 void applyKey(char k, ViewState& v, GLFWwindow* window) {
-  static const std::vector<shading::Style> styleCycle = cycleStyles();
-  const auto estimators = preprocess::estimatorNames();
   switch (k) {
   case 27: v.quit = true; break;
   case 'e': v.printFps = !v.printFps; break;
@@ -265,16 +271,13 @@ void applyKey(char k, ViewState& v, GLFWwindow* window) {
     if (v.linesAvailable) v.lines = !v.lines;
     std::cout << "lines: " << (v.lines ? "on" : "off") << "\n";
     break;
-  case 'r': {
-    std::size_t i = 0;
-    while (i < styleCycle.size() && styleCycle[i] != v.style) ++i;
-    v.style = styleCycle[(i + 1) % styleCycle.size()];
+  case 'r':
+    v.style = nextStyle(v.style);
     std::cout << "style: " << shading::styleName(v.style) << "\n";
     break;
-  }
   case 't':
-    v.estimator = (v.estimator + 1) % estimators.size();
-    std::cout << "estimator: " << estimators[v.estimator] << "\n";
+    v.estimator = nextEstimator(v.estimator);
+    std::cout << "estimator: " << preprocess::estimatorNames()[v.estimator] << "\n";
     break;
   default: break;
   }
@@ -283,14 +286,16 @@ void applyKey(char k, ViewState& v, GLFWwindow* window) {
 /// The scenes, made once per (style, estimator, lines) and kept: the preprocessing (curvature,
 /// hatch coordinates, feature edges) is paid once, each frame only sets the camera and the lines.
 /// The estimator counts only for the styles that estimate curvature. Scenes are made on another
-/// thread: the first while the window and its GL context open (some 150 ms on llvmpipe under Xvfb,
-/// as long as a cold pencil scene's solves), each later one, in a live session, while the window
-/// goes on drawing the last (a cold pencil scene is 250-600 ms of solves: R or T answers at once).
+/// thread, one at a time: the first while the window and its GL context open (some 150 ms on
+/// llvmpipe under Xvfb), each later one, in a live session, while the window goes on drawing the
+/// last. A cold pencil scene is some 300 ms of solves and CGAL's jet fitting as long, so a live
+/// session also makes, as soon as the scene shown is made, the scenes that R and T would switch
+/// to next (nextStyle, nextEstimator): a switch after a pause that long shows the new scene at once.
 class SceneCache {
 public:
   /// `background`: a scene not made yet is made on another thread while the frames go on showing
-  /// the last one (a live session: a switch never stalls the window); without it (a replay, whose
-  /// frames are a function of its script), get() waits for it.
+  /// the last one (a live session: a switch never stalls the window), and the next ones are made
+  /// ahead; without it (a replay, whose frames are a function of its script), get() waits for it.
   SceneCache(const preprocess::Mesh& mesh, const shading::SceneOptions& options, const ViewState& first,
              bool background)
       : mesh_(mesh), options_(options), background_(background), pendingKey_(keyOf(first)) {
@@ -305,27 +310,45 @@ public:
   /// v's scene; while it is being made in the background, the one shown last.
   shading::Scene& get(const ViewState& v) {
     const Key key = keyOf(v);
-    if (const auto it = scenes_.find(key); it != scenes_.end()) return *(shown_ = it->second.get());
-    if (!pending_.valid()) pendingKey_ = key, pending_ = make(key); // one at a time: the others after it
-    if (!background_ || !shown_ || pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      auto [scene, seconds] = pending_.get();
-      const shading::SceneOptions so = optionsFor(pendingKey_);
-      std::cout << "scene: " << shading::styleName(so.style) << (so.lines.any() ? " with lines" : "") << ", estimator "
-                << so.estimator << ", made in " << seconds * 1e3 << " ms, " << meanwhile_
-                << " frames shown meanwhile\n";
-      scenes_[pendingKey_] = std::move(scene);
-      meanwhile_ = 0;
-      if (pendingKey_ != key) return get(v);
-      return *(shown_ = scenes_[key].get());
+    const bool made = scenes_.count(key) > 0;
+    if (!made && !pending_.valid()) pendingKey_ = key, pending_ = make(key);
+    if (pending_.valid()) {
+      if (!made && pendingKey_ == key) asked_ = true;
+      // Waited for when the frame has nothing else to show (the first, or any in a replay).
+      if ((!made && (!background_ || !shown_)) ||
+          pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        keep();
+        return get(v);
+      }
+      if (!made) return ++meanwhile_, *shown_;
     }
-    ++meanwhile_;
+    shown_ = scenes_[key].get();
+    if (background_ && !pending_.valid()) // the switches R and T offer next, made ahead
+      for (const Key& next : {keyOf(v, nextStyle(v.style), v.estimator), keyOf(v, v.style, nextEstimator(v.estimator))})
+        if (!scenes_.count(next)) {
+          pendingKey_ = next, pending_ = make(next), asked_ = false;
+          break;
+        }
     return *shown_;
   }
 
 private:
   using Key = std::tuple<shading::Style, std::size_t, bool>;
-  static Key keyOf(const ViewState& v) {
-    return Key{v.style, shading::styleInfo(v.style).estimatesCurvature() ? v.estimator : 0, v.lines};
+  static Key keyOf(const ViewState& v) { return keyOf(v, v.style, v.estimator); }
+  static Key keyOf(const ViewState& v, shading::Style style, std::size_t estimator) {
+    return Key{style, shading::styleInfo(style).estimatesCurvature() ? estimator : 0, v.lines};
+  }
+  /// The pending scene, made: kept, and its time printed (with the frames that showed the last
+  /// scene while it was asked for, or as made ahead).
+  void keep() {
+    auto [scene, seconds] = pending_.get();
+    const shading::SceneOptions so = optionsFor(pendingKey_);
+    std::cout << "scene: " << shading::styleName(so.style) << (so.lines.any() ? " with lines" : "") << ", estimator "
+              << so.estimator << ", made in " << seconds * 1e3 << " ms, "
+              << (asked_ ? std::to_string(meanwhile_) + " frames shown meanwhile" : std::string("ahead of a switch"))
+              << "\n";
+    scenes_[pendingKey_] = std::move(scene);
+    meanwhile_ = 0, asked_ = false;
   }
   shading::SceneOptions optionsFor(const Key& key) const {
     shading::SceneOptions so = options_;
@@ -350,7 +373,8 @@ private:
   std::future<std::pair<std::unique_ptr<shading::Scene>, double>> pending_;
   std::map<Key, std::unique_ptr<shading::Scene>> scenes_;
   shading::Scene* shown_ = nullptr;
-  int meanwhile_ = 0; ///< frames that showed shown_ while the pending scene was made
+  int meanwhile_ = 0; ///< frames that showed shown_ while the pending scene was asked for
+  bool asked_ = true; ///< the pending scene was asked for (not only made ahead)
 };
 
 /// The light's sphere: a subdivided icosahedron of radius 0.04 (as the test sphere has it), placed
