@@ -558,6 +558,21 @@ std::vector<InputEvent> checkedScript(const ViewerOptions& o, std::ofstream& rec
 
 } // namespace
 
+/// What the frame just drawn writes besides the window, read back from it: the screenshot P asked
+/// for, and a replay's numbered frame with its pose (--out-dir, the first --frames frames).
+void writeFrameFiles(const ViewerOptions& o, const ViewState& v, const Controls& controls, std::size_t frame, int width,
+                     int height, std::size_t& screenshots, std::ofstream& poses) {
+  const std::vector<raster::Rgba8> shown = readWindow(width, height);
+  if (v.screenshot) {
+    const std::filesystem::path path = (o.outDir.empty() ? std::filesystem::path(".") : o.outDir) /
+                                       ("nprt-view-" + std::to_string(++screenshots) + ".png");
+    nprt::imageio::writeImage(path, width, height, shown);
+    std::cout << "screenshot: " << path.string() << "\n";
+  }
+  if (poses.is_open() && frame < static_cast<std::size_t>(o.frames))
+    writeReplayFrame(o.outDir, frame, shown, width, height, controls, v, poses);
+}
+
 int runViewer(const ViewerOptions& given) {
   const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
   // Everything that can be wrong with the input is found before a window opens.
@@ -634,17 +649,7 @@ int runViewer(const ViewerOptions& given) {
     const double tRender = drawer.draw(scene, v, width, height);
 
     const auto t2 = std::chrono::steady_clock::now();
-    if (v.screenshot || poses.is_open()) {
-      const std::vector<raster::Rgba8> shown = readWindow(width, height);
-      if (v.screenshot) {
-        const std::filesystem::path path = (o.outDir.empty() ? std::filesystem::path(".") : o.outDir) /
-                                           ("nprt-view-" + std::to_string(++screenshots) + ".png");
-        nprt::imageio::writeImage(path, width, height, shown);
-        std::cout << "screenshot: " << path.string() << "\n";
-      }
-      if (poses.is_open() && frame < static_cast<std::size_t>(o.frames))
-        writeReplayFrame(o.outDir, frame, shown, width, height, controls, v, poses);
-    }
+    if (v.screenshot || poses.is_open()) writeFrameFiles(o, v, controls, frame, width, height, screenshots, poses);
     glfwSwapBuffers(window);
     glfwPollEvents();
     const double tPresent = secondsSince(t2);

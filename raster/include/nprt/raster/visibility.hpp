@@ -409,101 +409,133 @@ template <class L, int N> void writePrimitiveIds(std::span<const SetupTriangle<N
   }
 }
 
-/// Pass 2 with colour writes on: the written pixels (listWritten) shaded Q = shaderLanes<Shader>()
-/// at a time, each interpolated in its owner's planes (a deferred primitive's made by
-/// makeDeferredPlanes), their colours and primitive ids written; with `reuse` (a multisampled
-/// draw's samples after the first), a pixel whose owner is sample 0's takes sample 0's colour.
-template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::kVaryings>* const> prims,
-                                          const Tile& tile, const Shader& shader, Framebuffer& fb, TileVisibility& vis,
-                                          const DeferredPlanes<Shader::kVaryings>& deferred, TileCounts& counts,
-                                          const SampleReuse* reuse) {
-  constexpr int N = Shader::kVaryings;
-  constexpr int Q = shaderLanes<Shader>();
-  constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
-  Rgba8* colour = fb.pixels().colour;
-  std::uint32_t* prim = fb.pixels().primitiveId;
-  const int width = fb.width();
-  FragmentLanes<N, Q> q;
-  if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
-    for (int k = 0; k < derivativesFrom<Shader>(); ++k)
-      for (int l = 0; l < Q; ++l) q.dVdx[k][l] = q.dVdy[k][l] = 0.0F;
-  if constexpr (!kInterpolate)
-    for (int k = 0; k < N; ++k)
-      for (int l = 0; l < Q; ++l) q.varying[k][l] = 0.0F; // never read
-        // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
-        // varyings; lane by lane (interpolateLane) otherwise (without varyings, the optimiser drops what
-        // the shader does not read, which leaves little).
+/// Pass 2's lanes: groups of up to Q = shaderLanes<Shader>() written pixels of a tile, each
+/// interpolated in its owner's planes (a deferred primitive's made by makeDeferredPlanes), shaded
+/// together, their colours and primitive ids written.
+template <class Shader> class WrittenLanes {
+  static constexpr int N = Shader::kVaryings;
+  static constexpr int Q = shaderLanes<Shader>();
+  static constexpr bool kInterpolate = readsVaryings<Shader>(); // shader.hpp
+  // Eight lanes interpolated together (interpolate8) where the AVX2 build has eight lanes and
+  // varyings; lane by lane (interpolateLane) otherwise (without varyings, the optimiser drops what
+  // the shader does not read, which leaves little).
 #if defined(NPRT_BUILD_AVX2)
-  constexpr bool kWide = Q == 8 && kInterpolate;
+  static constexpr bool kWide = Q == 8 && kInterpolate;
 #else
-  constexpr bool kWide = false;
+  static constexpr bool kWide = false;
 #endif
-  std::size_t at[Q];
-  const SetupTriangle<N>* laneTriangle[8];
-  const VaryingPlanes<N>* lanePlanes[8];
-  int laneX[8], laneY[8];
-  auto flush = [&](int lanes) {
-#if defined(NPRT_BUILD_AVX2)
-    if constexpr (kWide) {
-      for (int l = lanes; l < 8; ++l) // unused lanes repeat lane 0
-        laneTriangle[l] = laneTriangle[0], lanePlanes[l] = lanePlanes[0], laneX[l] = laneX[0], laneY[l] = laneY[0];
-      interpolate8<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(laneTriangle, lanePlanes,
-                                                                                         laneX, laneY, q);
-    }
-#endif
-    // Unused lanes repeat lane 0, so the shader sees only real fragments.
-    for (int l = kWide ? Q : lanes; l < Q; ++l) {
-      for (int k = 0; k < N; ++k) q.varying[k][l] = q.varying[k][0];
-      if constexpr (shaderDerivatives<Shader>())
-        for (int k = derivativesFrom<Shader>(); k < N; ++k) q.dVdx[k][l] = q.dVdx[k][0], q.dVdy[k][l] = q.dVdy[k][0];
-      q.fragCoordX[l] = q.fragCoordX[0], q.fragCoordY[l] = q.fragCoordY[0], q.fragDepth[l] = q.fragDepth[0];
-      q.primitiveId[l] = q.primitiveId[0], q.frontFacing[l] = q.frontFacing[0];
-    }
-    q.coverage = static_cast<std::uint8_t>((1u << lanes) - 1u);
-    if constexpr (Q == 8) {
-      Rgba8 out[8];
-      shader.fragment8(q, out);
-      for (int l = 0; l < lanes; ++l) colour[at[l]] = out[l];
-    } else {
-      glm::vec4 out[4];
-      (void)shader.fragment(q, out);
-      for (int l = 0; l < lanes; ++l)
-        colour[at[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
-    }
-    counts.shaded += static_cast<std::uint64_t>(lanes);
-  };
-  // The list's first n pixels into lanes 0 .. n - 1, then shaded.
-  auto take = [&](const std::int32_t* owner, const std::int32_t* pixel, int n) {
-    auto one = [&](int l) {
-      const auto k = static_cast<std::uint32_t>(owner[l]);
-      const auto at64 = static_cast<std::uint32_t>(pixel[l]); // unsigned: % and / are a mask and a shift
-      const int px = tile.x0 + static_cast<int>(at64 % kTileSize), py = tile.y0 + static_cast<int>(at64 / kTileSize);
-      NPRT_ASSERT(k < prims.size() && px >= tile.x0 && px < tile.x1 && py >= tile.y0 && py < tile.y1);
-      const SetupTriangle<N>& t = *prims[k];
-      at[l] = static_cast<std::size_t>(py) * width + px;
-      if (prim) prim[at[l]] = t.primitiveId;
-      const VaryingPlanes<N>& planes = t.deferred ? deferred.planes[k] : t.planes();
-      if constexpr (kWide)
-        laneTriangle[l] = &t, lanePlanes[l] = &planes, laneX[l] = px, laneY[l] = py;
-      else
-        interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px, py, q, l);
-    };
+
+public:
+  static constexpr int kLanes = Q;
+  WrittenLanes(std::span<const SetupTriangle<N>* const> prims, const Tile& tile, const Shader& shader, Framebuffer& fb,
+               const DeferredPlanes<N>& deferred, TileCounts& counts)
+      : prims_(prims), tile_(tile), shader_(shader), colour_(fb.pixels().colour), prim_(fb.pixels().primitiveId),
+        width_(fb.width()), deferred_(deferred), counts_(counts) {
+    if constexpr (shaderDerivatives<Shader>()) // the derivatives not formed read as 0
+      for (int k = 0; k < derivativesFrom<Shader>(); ++k)
+        for (int l = 0; l < Q; ++l) q_.dVdx[k][l] = q_.dVdy[k][l] = 0.0F;
+    if constexpr (!kInterpolate)
+      for (int k = 0; k < N; ++k)
+        for (int l = 0; l < Q; ++l) q_.varying[k][l] = 0.0F; // never read
+  }
+
+  /// The list's first n (<= Q) pixels, owner[l] the index in `prims` of pixel[l]'s (its offset in
+  /// the tile), into lanes 0 .. n - 1, then shaded.
+  void shade(const std::int32_t* owner, const std::int32_t* pixel, int n) {
     // Unrolled lane by lane (n = 8 is the common call; rolled, the flat pass ran 6% slower),
     // rolled for kWide (unrolled, three-tone's pass 2 ran a tenth slower).
     if constexpr (kWide) {
 #pragma GCC unroll 1
-      for (int l = 0; l < n; ++l) one(l);
+      for (int l = 0; l < n; ++l) take(owner, pixel, l);
     } else {
       NPRT_ASSERT(n <= Q);
       if (n > Q) __builtin_unreachable();
 #pragma GCC unroll 8
-      for (int l = 0; l < n; ++l) one(l);
+      for (int l = 0; l < n; ++l) take(owner, pixel, l);
     }
     flush(n);
-  };
+  }
+
+private:
+  void take(const std::int32_t* owner, const std::int32_t* pixel, int l) {
+    const auto k = static_cast<std::uint32_t>(owner[l]);
+    const auto at64 = static_cast<std::uint32_t>(pixel[l]); // unsigned: % and / are a mask and a shift
+    const int px = tile_.x0 + static_cast<int>(at64 % kTileSize), py = tile_.y0 + static_cast<int>(at64 / kTileSize);
+    NPRT_ASSERT(k < prims_.size() && px >= tile_.x0 && px < tile_.x1 && py >= tile_.y0 && py < tile_.y1);
+    const SetupTriangle<N>& t = *prims_[k];
+    at_[l] = static_cast<std::size_t>(py) * width_ + px;
+    if (prim_) prim_[at_[l]] = t.primitiveId;
+    const VaryingPlanes<N>& planes = t.deferred ? deferred_.planes[k] : t.planes();
+    if constexpr (kWide)
+      laneTriangle_[l] = &t, lanePlanes_[l] = &planes, laneX_[l] = px, laneY_[l] = py;
+    else
+      interpolateLane<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(t, planes, px, py, q_, l);
+  }
+
+  void flush(int lanes) {
+#if defined(NPRT_BUILD_AVX2)
+    if constexpr (kWide) {
+      for (int l = lanes; l < 8; ++l) // unused lanes repeat lane 0
+        laneTriangle_[l] = laneTriangle_[0], lanePlanes_[l] = lanePlanes_[0], laneX_[l] = laneX_[0],
+        laneY_[l] = laneY_[0];
+      interpolate8<shaderDerivatives<Shader>(), derivativesFrom<Shader>(), kInterpolate>(laneTriangle_, lanePlanes_,
+                                                                                         laneX_, laneY_, q_);
+    }
+#endif
+    // Unused lanes repeat lane 0, so the shader sees only real fragments.
+    for (int l = kWide ? Q : lanes; l < Q; ++l) {
+      for (int k = 0; k < N; ++k) q_.varying[k][l] = q_.varying[k][0];
+      if constexpr (shaderDerivatives<Shader>())
+        for (int k = derivativesFrom<Shader>(); k < N; ++k)
+          q_.dVdx[k][l] = q_.dVdx[k][0], q_.dVdy[k][l] = q_.dVdy[k][0];
+      q_.fragCoordX[l] = q_.fragCoordX[0], q_.fragCoordY[l] = q_.fragCoordY[0], q_.fragDepth[l] = q_.fragDepth[0];
+      q_.primitiveId[l] = q_.primitiveId[0], q_.frontFacing[l] = q_.frontFacing[0];
+    }
+    q_.coverage = static_cast<std::uint8_t>((1u << lanes) - 1u);
+    if constexpr (Q == 8) {
+      Rgba8 out[8];
+      shader_.fragment8(q_, out);
+      for (int l = 0; l < lanes; ++l) colour_[at_[l]] = out[l];
+    } else {
+      glm::vec4 out[4];
+      (void)shader_.fragment(q_, out);
+      for (int l = 0; l < lanes; ++l)
+        colour_[at_[l]] = {toUnorm8(out[l].r), toUnorm8(out[l].g), toUnorm8(out[l].b), toUnorm8(out[l].a)};
+    }
+    counts_.shaded += static_cast<std::uint64_t>(lanes);
+  }
+
+  std::span<const SetupTriangle<N>* const> prims_;
+  const Tile& tile_;
+  const Shader& shader_;
+  Rgba8* colour_;
+  std::uint32_t* prim_;
+  int width_;
+  const DeferredPlanes<N>& deferred_;
+  TileCounts& counts_;
+  FragmentLanes<N, Q> q_;
+  std::size_t at_[Q];
+  const SetupTriangle<N>* laneTriangle_[8];
+  const VaryingPlanes<N>* lanePlanes_[8];
+  int laneX_[8], laneY_[8];
+};
+
+/// Pass 2 with colour writes on: the written pixels (listWritten) shaded by WrittenLanes; with
+/// `reuse` (a multisampled draw's samples after the first), a pixel whose owner is sample 0's
+/// takes sample 0's colour.
+template <class Shader> void shadeWritten(std::span<const SetupTriangle<Shader::kVaryings>* const> prims,
+                                          const Tile& tile, const Shader& shader, Framebuffer& fb, TileVisibility& vis,
+                                          const DeferredPlanes<Shader::kVaryings>& deferred, TileCounts& counts,
+                                          const SampleReuse* reuse) {
+  WrittenLanes<Shader> lanes(prims, tile, shader, fb, deferred, counts);
+  constexpr int Q = WrittenLanes<Shader>::kLanes;
+  auto take = [&](const std::int32_t* owner, const std::int32_t* pixel, int n) { lanes.shade(owner, pixel, n); };
   if (!reuse) return listWritten<WidestLanes, Q>(vis, take);
   // Pixels sample 0 shaded for the same primitive take its colour; the others are gathered into
   // full groups of Q before they are shaded (a group shaded for a few lanes costs a whole one).
+  Rgba8* colour = fb.pixels().colour;
+  std::uint32_t* prim = fb.pixels().primitiveId;
+  const int width = fb.width();
   alignas(32) std::int32_t keptOwner[2 * Q], keptPixel[2 * Q];
   int kept = 0;
   listWritten<WidestLanes, Q>(vis, [&](const std::int32_t* owner, const std::int32_t* pixel, int n) {
