@@ -57,16 +57,18 @@ struct ConnectionMatrix {
 
 /// The matrix above over n vertices: (i, i) += w, (j, j) += w, (i, j) -= w r, (j, i) -= w conj(r)
 /// for each term (an edge's terms summed in double, in their order), vertex v's diagonal being
-/// diagonalOf(v, W_v) for W_v the sum of its terms' weights.
+/// diagonalOf(v, W_v) for W_v the sum of its terms' weights (called on any thread).
 template <class Diagonal>
 ConnectionMatrix connectionMatrix(std::size_t n, const std::vector<ConnectionTerm>& terms, const Diagonal& diagonalOf) {
-  // Each term's two entries bucketed by row in the terms' order, then each row's (a dozen or so)
-  // sorted by column, stably, and the same column's summed in that order.
+  // Each term's two entries bucketed by row in the terms' order; then, rows in parallel, each
+  // row's (a dozen or so) sorted by column, stably (insertion: a stable sort's order, without
+  // std::stable_sort's buffer a row), and the same column's summed in that order.
   std::vector<std::size_t> at(n + 1, 0);
   std::vector<double> weights(n, 0.0);
   for (const ConnectionTerm& t : terms) ++at[t.i + 1], ++at[t.j + 1], weights[t.i] += t.w, weights[t.j] += t.w;
   for (std::size_t v = 0; v < n; ++v) at[v + 1] += at[v];
-  std::vector<std::pair<Index, std::complex<double>>> entries(at[n]);
+  using Entry = std::pair<Index, std::complex<double>>;
+  std::vector<Entry> entries(at[n]);
   {
     std::vector<std::size_t> fill(at.begin(), at.end() - 1);
     for (const ConnectionTerm& t : terms) {
@@ -76,24 +78,35 @@ ConnectionMatrix connectionMatrix(std::size_t n, const std::vector<ConnectionTer
   }
   ConnectionMatrix m;
   m.start.assign(n + 1, 0);
-  m.column.reserve(entries.size() / 2);
-  m.value.reserve(entries.size() / 2);
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto first = entries.begin() + static_cast<std::ptrdiff_t>(at[v]);
-    const auto last = entries.begin() + static_cast<std::ptrdiff_t>(at[v + 1]);
-    std::stable_sort(first, last, [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (auto k = first; k != last;) {
-      std::complex<double> sum = 0;
-      auto e = k;
-      for (; e != last && e->first == k->first; ++e) sum += e->second;
-      m.column.push_back(k->first);
-      m.value.push_back({static_cast<float>(sum.real()), static_cast<float>(sum.imag())});
-      k = e;
+  parallel::forRange<std::size_t>(0, n, 1024, [&](parallel::Range<std::size_t> rows) {
+    for (std::size_t v = rows.begin(); v < rows.end(); ++v) {
+      Entry* const first = entries.data() + at[v];
+      Entry* const last = entries.data() + at[v + 1];
+      for (Entry* e = first + 1; e < last; ++e) // insertion sort: equal columns keep their order
+        for (Entry* k = e; k > first && k->first < (k - 1)->first; --k) std::swap(*k, *(k - 1));
+      std::size_t columns = 0;
+      for (Entry* e = first; e < last; ++e) columns += e == first || e->first != (e - 1)->first;
+      m.start[v + 1] = columns;
     }
-    m.start[v + 1] = m.column.size();
-  }
+  });
+  for (std::size_t v = 0; v < n; ++v) m.start[v + 1] += m.start[v];
+  m.column.resize(m.start[n]);
+  m.value.resize(m.start[n]);
   m.diagonal.resize(n);
-  for (std::size_t v = 0; v < n; ++v) m.diagonal[v] = static_cast<float>(diagonalOf(v, weights[v]));
+  parallel::forRange<std::size_t>(0, n, 1024, [&](parallel::Range<std::size_t> rows) {
+    for (std::size_t v = rows.begin(); v < rows.end(); ++v) {
+      std::size_t out = m.start[v];
+      for (std::size_t k = at[v]; k < at[v + 1];) {
+        std::complex<double> sum = 0;
+        std::size_t e = k;
+        for (; e < at[v + 1] && entries[e].first == entries[k].first; ++e) sum += entries[e].second;
+        m.column[out] = entries[k].first;
+        m.value[out++] = {static_cast<float>(sum.real()), static_cast<float>(sum.imag())};
+        k = e;
+      }
+      m.diagonal[v] = static_cast<float>(diagonalOf(v, weights[v]));
+    }
+  });
   return m;
 }
 

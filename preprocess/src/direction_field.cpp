@@ -96,16 +96,20 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
   }
   const double mean = valid && total > 0 ? total / static_cast<double>(valid) : 1.0;
   // Cotangent weights per edge (both triangles' halves), vertex areas (a third of each face's);
-  // the energy as a connection Laplacian (connection_laplacian.hpp).
-  std::vector<ConnectionTerm> terms;
-  terms.reserve(3 * triangles.size());
+  // the energy as a connection Laplacian (connection_laplacian.hpp). Each face's terms are made
+  // in parallel, in its three slots (weight 0: none), then kept in face order; the areas summed
+  // in face order.
+  std::vector<ConnectionTerm> slots(3 * triangles.size());
+  std::vector<double> faceArea(triangles.size());
   auto angleIn = [&](std::size_t v, const glm::dvec3& d) { return std::atan2(glm::dot(d, e2[v]), glm::dot(d, e1[v])); };
-  for (const Triangle& t : triangles) {
+  parallel::forEach<std::size_t>(0, triangles.size(), [&](std::size_t f) {
+    const Triangle& t = triangles[f];
     const glm::dvec3 p[3] = {glm::dvec3(positions[t[0]]), glm::dvec3(positions[t[1]]), glm::dvec3(positions[t[2]])};
-    const double a = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
-    for (int k = 0; k < 3; ++k) area[t[k]] += a / 3;
-    if (!(a > 0)) continue;
+    const double a = faceArea[f] = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
     for (int k = 0; k < 3; ++k) {
+      ConnectionTerm& term = slots[3 * f + static_cast<std::size_t>(k)];
+      term.w = 0;
+      if (!(a > 0)) continue;
       // The edge opposite corner k, between i and j; half the cotangent of the angle at k.
       const Index i = t[(k + 1) % 3], j = t[(k + 2) % 3];
       const glm::dvec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
@@ -114,8 +118,15 @@ void globalPrincipalDirections(const std::vector<glm::vec3>& positions, const st
       if (wij == 0) continue;
       const glm::dvec3 e = glm::dvec3(positions[j]) - glm::dvec3(positions[i]);
       const double phi = angleIn(i, e) - angleIn(j, e); // transport from j's frame to i's
-      terms.push_back({i, j, wij, std::polar(1.0, 2 * phi)});
+      term = {i, j, wij, std::polar(1.0, 2 * phi)};
     }
+  });
+  std::vector<ConnectionTerm> terms;
+  terms.reserve(slots.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) area[triangles[f][k]] += faceArea[f] / 3;
+    for (std::size_t k = 3 * f; k < 3 * f + 3; ++k)
+      if (slots[k].w != 0) terms.push_back(slots[k]);
   }
   const double lambda = 1.0 / (static_cast<double>(length) * length);
   std::vector<Complex> rhs(n);
