@@ -239,6 +239,8 @@ def main(argv=None):
         print("latency: batch", file=sys.stderr, flush=True)
         rate = batch_rate(nprt, d, 3)
         rate20 = batch_rate(nprt, d, 3, threads="2", kind="20")
+        print("latency: turntable", file=sys.stderr, flush=True)
+        turntable, _, _ = timed(warm + ["--style", "three-tone"] + hd + ["--turntable", "360"] + out("tt/f.png"), 3)
         print("latency: viewer", file=sys.stderr, flush=True)
         viewer = viewer_first_frames(nprt, d, a.repeats, cache)
         rows = []
@@ -251,7 +253,8 @@ def main(argv=None):
                          "libraries": n, "openimageio": oiio, "stages_ms": st})
     hello_ms = rows[0]["median_ms"]
     result = {"machine": machine(), "repeats": a.repeats, "rows": rows,
-              "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20, "viewer_first_frame": viewer}
+              "batch_jobs_per_s": rate, "batch20_pencil_640x480_jobs_per_s": rate20,
+              "turntable360_three_tone_1080p_ms": turntable, "viewer_first_frame": viewer}
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "latency.json"), "w") as f:
         json.dump(result, f, indent=1)
@@ -266,7 +269,9 @@ def main(argv=None):
                      f"{breakdown(r['stages_ms'], r['median_ms'])} |")
     lines += ["", f"`nprt --threads 1 batch`, 48 jobs (4 meshes x 3 styles x 4 views, 160x120; in the batch's worker, "
               f"the cache warm), median of 3: {rate:.1f} jobs/s; `nprt --threads 2 batch`, 20 "
-              f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s.", ""]
+              f"default-pencil views of the horse at 640x480: {rate20:.1f} jobs/s. A 360-view turntable of the horse "
+              f"at 1920x1080 in three-tone (`render --turntable 360`, one process, the cache warm, the PNGs "
+              f"written), median of 3: {turntable / 1000:.2f} s.", ""]
     if viewer:
         lines += [f"`nprt view` under Xvfb (llvmpipe through GLX), the horse at {viewer['size']}, the cache warm, "
                   f"median of {a.repeats}, from the viewer's start to its first frame shown: three-tone "
