@@ -889,3 +889,34 @@ TEST_CASE("Samples: --samples 4 renders a W x H image with blended edges, other 
   }
   CHECK(runNprt("view --mesh camel --samples 2").status == 2); // the viewer takes 1 and 4 (tests/viewer_x11.py)
 }
+
+TEST_CASE("bin/nprt starts libexec/nprt with the same arguments, through a symlink too, and alone says why", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path bin = fs::path(NPRT_BINARY_DIR) / "bin" / "nprt";
+  const fs::path dir = fs::path(NPRT_BINARY_DIR) / "launcher";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directories(dir / "alone");
+  auto run = [](const std::string& cmd) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::string out;
+    std::array<char, 4096> buf{};
+    for (std::size_t n = 0; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+    const int st = pclose(p);
+    return Run{WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  };
+  const Run direct = run((fs::path(NPRT_BINARY_DIR) / "libexec" / "nprt").string() + " --version");
+  REQUIRE(direct.status == 0);
+  CHECK(run(bin.string() + " --version").out == direct.out);
+  fs::create_symlink(bin, dir / "elsewhere" / "nprt");
+  CHECK(run((dir / "elsewhere" / "nprt").string() + " --version").out == direct.out);
+  const Run usage = run((dir / "elsewhere" / "nprt").string() + " render --width 3");
+  CHECK(usage.status == 2); // the program's own exit status and message, arguments passed as given
+  CHECK(usage.out.find("nprt: error:") != std::string::npos);
+  fs::copy_file(bin, dir / "alone" / "nprt"); // no libexec/ beside its folder
+  const Run alone = run((dir / "alone" / "nprt").string() + " --version");
+  CHECK(alone.status == 127);
+  CHECK(alone.out == "nprt: error: cannot start " + (dir / "alone" / ".." / "libexec" / "nprt").string() +
+                         ": No such file or directory\n");
+}
