@@ -348,7 +348,8 @@ private:
               << (asked_ ? std::to_string(meanwhile_) + " frames shown meanwhile" : std::string("ahead of a switch"))
               << "\n";
     scenes_[pendingKey_] = std::move(scene);
-    meanwhile_ = 0, asked_ = false;
+    if (asked_) meanwhile_ = 0; // else the frames go on counting for the scene asked for next
+    asked_ = false;
   }
   shading::SceneOptions optionsFor(const Key& key) const {
     shading::SceneOptions so = options_;
@@ -556,8 +557,6 @@ std::vector<InputEvent> checkedScript(const ViewerOptions& o, std::ofstream& rec
   return script;
 }
 
-} // namespace
-
 /// What the frame just drawn writes besides the window, read back from it: the screenshot P asked
 /// for, and a replay's numbered frame with its pose (--out-dir, the first --frames frames).
 void writeFrameFiles(const ViewerOptions& o, const ViewState& v, const Controls& controls, std::size_t frame, int width,
@@ -572,6 +571,8 @@ void writeFrameFiles(const ViewerOptions& o, const ViewState& v, const Controls&
   if (poses.is_open() && frame < static_cast<std::size_t>(o.frames))
     writeReplayFrame(o.outDir, frame, shown, width, height, controls, v, poses);
 }
+
+} // namespace
 
 int runViewer(const ViewerOptions& given) {
   const auto started = std::chrono::steady_clock::now(); // for the first frame's latency, printed
