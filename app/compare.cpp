@@ -195,7 +195,8 @@ Comparison compareBackends(LoadedScene& loaded, bool embree) {
     std::swap(meshIndices, loaded.scene.indices);
   }
   c.mismatches = reference::classifyMismatches(window, scene.indices, c.a, c.b, edgeTol, embree ? 1e-6 : 1e-5,
-                                               lineCover ? &*lineCover : nullptr);
+                                               lineCover ? &*lineCover : nullptr,
+                                               static_cast<int>(std::ceil(scene.lineState.lineWidth)));
   for (const reference::PixelMismatch& p : c.mismatches)
     ++(p.why == reference::Mismatch::Edge       ? c.why.edge
        : p.why == reference::Mismatch::DepthTie ? c.why.depthTie

@@ -73,3 +73,32 @@ TEST_CASE("Line visibility: Embree ray casts agree with the depth buffer", "[emb
     CHECK(iou > 0.95);
   }
 }
+
+TEST_CASE("Mismatch classes: a line the other image draws a line width off is a line pixel, by id and colour",
+          "[embree][compare]") {
+  // Framebuffers of 8 x 8 with primitive ids: a (the CPU) shows triangle 0 at (3, 3), b (the other
+  // backend) line 5 there in black; the lines alone draw line 5 in black at (3, 5), two pixels up.
+  const std::vector<glm::vec3> window = {{0, 0, 0.5F}, {8, 0, 0.5F}, {0, 8, 0.5F}};
+  const std::vector<std::uint32_t> indices = {0, 1, 2};
+  raster::Framebuffer a(8, 8, raster::DepthFormat::D24, true), b(8, 8, raster::DepthFormat::D24, true),
+      lines(8, 8, raster::DepthFormat::D24, true);
+  auto put = [](raster::Framebuffer& f, int x, int y, std::uint32_t id, raster::Rgba8 c) {
+    f.primitiveIdStorage()[f.index(x, y)] = id;
+    f.colour(x, y) = c;
+  };
+  const raster::Rgba8 black{0, 0, 0, 255}, grey{90, 90, 90, 255}, tone{217, 140, 64, 255};
+  put(a, 3, 3, 0, tone);
+  put(b, 3, 3, 5, black);
+  auto classOf = [&](int width) {
+    const auto m = reference::classifyMismatches(window, indices, a, b, 1e-3, 1e-6, &lines, width);
+    REQUIRE(m.size() == 1);
+    return m[0].why;
+  };
+  put(lines, 3, 5, 5, black);
+  CHECK(classOf(2) == reference::Mismatch::Line);
+  CHECK(classOf(1) == reference::Mismatch::Unexplained); // farther than the line's width
+  put(lines, 3, 5, 5, grey);
+  CHECK(classOf(2) == reference::Mismatch::Unexplained); // another colour: not that line
+  put(lines, 3, 5, 6, black);
+  CHECK(classOf(2) == reference::Mismatch::Unexplained); // another line
+}

@@ -80,13 +80,26 @@ const char* mismatchName(Mismatch m) {
 std::vector<PixelMismatch> classifyMismatches(const std::vector<glm::vec3>& window,
                                               const std::vector<std::uint32_t>& indices, const raster::Framebuffer& a,
                                               const raster::Framebuffer& b, double edgeTol, double depthTol,
-                                              const raster::Framebuffer* lines) {
+                                              const raster::Framebuffer* lines, int lineWidthPx) {
+  // b's pixel (x, y) is a line the lines alone draw within lineWidthPx of it: its id and colour there.
+  auto lineBeside = [&](int x, int y) {
+    const std::uint32_t id = b.primitiveId(x, y);
+    if (id == raster::kNoPrimitive) return false;
+    for (int dy = -lineWidthPx; dy <= lineWidthPx; ++dy)
+      for (int dx = -lineWidthPx; dx <= lineWidthPx; ++dx) {
+        const int u = x + dx, v = y + dy;
+        if (u >= 0 && v >= 0 && u < lines->width() && v < lines->height() && lines->primitiveId(u, v) == id &&
+            lines->colour(u, v) == b.colour(x, y))
+          return true;
+      }
+    return false;
+  };
   std::vector<PixelMismatch> out;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
       const std::uint32_t ia = a.primitiveId(x, y), ib = b.primitiveId(x, y);
       if (ia == ib) continue;
-      const bool line = lines && lines->primitiveId(x, y) != raster::kNoPrimitive;
+      const bool line = lines && (lines->primitiveId(x, y) != raster::kNoPrimitive || lineBeside(x, y));
       out.push_back(
           {x, y, ia, ib, line ? Mismatch::Line : explainPixel(window, indices, x, y, ia, ib, edgeTol, depthTol)});
     }
